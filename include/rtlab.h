@@ -1,0 +1,167 @@
+/* rtlab.h: the public C API of librtlab, a Whitted ray tracer for the
+ * METU CENG 795 scene format whose acceleration structure is chosen at run
+ * time.
+ *
+ * Life cycle (modelled on Embree's rtcore.h):
+ *
+ *     rtl_scene *scene = rtl_scene_load("scene.json");     // parse
+ *     rtl_settings *s = rtl_settings_new();                // defaults
+ *     rtl_settings_set(s, "accel", "naive");
+ *     rtl_image *img = rtl_render(scene, 0, s);            // build + trace
+ *     rtl_image_write(img, "out.png");                     // atomic write
+ *     rtl_image_release(img); rtl_settings_release(s); rtl_scene_release(scene);
+ *
+ * Errors: a function that fails returns NULL, or an rtl_error other than
+ * RTL_ERROR_NONE, and records a code and a one-line message that
+ * rtl_get_error() and rtl_get_error_message() return. The record is kept
+ * per thread and is overwritten by the next failure on that thread only.
+ *
+ * The ABI is plain C: handles are opaque pointers, arguments are scalars,
+ * strings and pointers, no struct is passed by value and nothing calls
+ * back, so Python's ctypes can drive every function. */
+#ifndef RTLAB_H
+#define RTLAB_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(RTLAB_BUILDING_LIBRARY)
+#define RTL_API __attribute__((visibility("default")))
+#else
+#define RTL_API
+#endif
+
+typedef enum rtl_error {
+    RTL_ERROR_NONE = 0,
+    RTL_ERROR_INVALID_ARGUMENT = 1, /* a NULL handle, an unknown setting or value */
+    RTL_ERROR_INVALID_SCENE = 2,    /* the scene or a PLY file it names is malformed */
+    RTL_ERROR_IO = 3,               /* a file could not be opened, read or written */
+    RTL_ERROR_OUT_OF_MEMORY = 4,
+    RTL_ERROR_CANCELLED = 5         /* rtl_scene_cancel() stopped a render */
+} rtl_error;
+
+/* ---- library ---------------------------------------------------------- */
+
+/* "MAJOR.MINOR.PATCH" of the library actually loaded. */
+RTL_API const char *rtl_version(void);
+
+/* Code of the last failure on the calling thread (RTL_ERROR_NONE if none). */
+RTL_API rtl_error rtl_get_error(void);
+
+/* Message of the last failure on the calling thread, "" if none. For scene
+ * errors it names the file and the place in it, e.g.
+ * "scene.json: Scene.Objects.Mesh[3].Faces: vertex index 91 out of range (1..90)". */
+RTL_API const char *rtl_get_error_message(void);
+
+/* Accelerators compiled into this library, in registry order. name is what
+ * the "accel" setting takes; description is one line for --list-accels.
+ * Both return NULL for an index out of range. */
+RTL_API int rtl_accel_count(void);
+RTL_API const char *rtl_accel_name(int index);
+RTL_API const char *rtl_accel_description(int index);
+
+/* ---- settings --------------------------------------------------------- */
+
+/* A set of named render settings; a fresh one holds the defaults:
+ *
+ *   key       values                         default
+ *   accel     a name from rtl_accel_name()   "naive"
+ *   threads   0 (all cores) or a count       "0"
+ *
+ * Values are strings so the CLI and the Python harness pass options
+ * through unchanged and so later settings do not change the ABI. */
+typedef struct rtl_settings rtl_settings;
+
+RTL_API rtl_settings *rtl_settings_new(void);
+
+/* Validates and stores one setting. An unknown key or an invalid value fails
+ * with RTL_ERROR_INVALID_ARGUMENT and a message that lists the valid ones;
+ * the settings are then unchanged. */
+RTL_API rtl_error rtl_settings_set(rtl_settings *settings, const char *key, const char *value);
+
+/* The current value of a setting (owned by settings), NULL for an unknown key. */
+RTL_API const char *rtl_settings_get(const rtl_settings *settings, const char *key);
+
+RTL_API void rtl_settings_release(rtl_settings *settings);
+
+/* ---- scenes ----------------------------------------------------------- */
+
+typedef struct rtl_scene rtl_scene;
+
+/* Parses a scene file and the PLY files it names. NULL on failure. Keys the
+ * renderer does not use are kept as warnings (below), not errors. */
+RTL_API rtl_scene *rtl_scene_load(const char *path);
+
+RTL_API void rtl_scene_release(rtl_scene *scene);
+
+/* Warnings found while loading (e.g. an ignored key), one line each. */
+RTL_API int rtl_scene_warning_count(const rtl_scene *scene);
+RTL_API const char *rtl_scene_warning(const rtl_scene *scene, int index);
+
+/* Primitives: triangles (in meshes or loose), spheres and planes. */
+RTL_API long long rtl_scene_primitive_count(const rtl_scene *scene);
+
+/* Wall-clock milliseconds spent in rtl_scene_load (JSON and PLY). */
+RTL_API double rtl_scene_parse_ms(const rtl_scene *scene);
+
+/* Cameras, indexed 0 .. count-1 in file order. The image name is the base
+ * name of the camera's ImageName: a scene cannot direct output elsewhere. */
+RTL_API int rtl_scene_camera_count(const rtl_scene *scene);
+RTL_API int rtl_scene_camera_find(const rtl_scene *scene, const char *id); /* -1: none */
+RTL_API const char *rtl_scene_camera_id(const rtl_scene *scene, int camera);
+RTL_API const char *rtl_scene_camera_image_name(const rtl_scene *scene, int camera);
+RTL_API int rtl_scene_camera_width(const rtl_scene *scene, int camera);
+RTL_API int rtl_scene_camera_height(const rtl_scene *scene, int camera);
+
+/* Builds the accelerator the settings name (a no-op when it is already built
+ * with the same settings). rtl_render() commits on its own; call this to
+ * time the build apart from the render. */
+RTL_API rtl_error rtl_scene_commit(rtl_scene *scene, const rtl_settings *settings);
+
+/* Milliseconds the last real build of the accelerator took. */
+RTL_API double rtl_scene_build_ms(const rtl_scene *scene);
+
+/* Fraction in [0,1] of the render in progress (or the last one) done.
+ * Safe to call from another thread while rtl_render() runs. */
+RTL_API double rtl_scene_progress(const rtl_scene *scene);
+
+/* Asks a render in progress on this scene to stop; rtl_render() then fails
+ * with RTL_ERROR_CANCELLED. Only sets a flag, so a signal handler may call it. */
+RTL_API void rtl_scene_cancel(rtl_scene *scene);
+
+/* ---- rendering and images --------------------------------------------- */
+
+typedef struct rtl_image rtl_image;
+
+/* Renders one camera with the given settings (NULL: defaults). The result
+ * is independent of the thread count, bit for bit. NULL on failure. */
+RTL_API rtl_image *rtl_render(rtl_scene *scene, int camera, const rtl_settings *settings);
+
+RTL_API int rtl_image_width(const rtl_image *image);
+RTL_API int rtl_image_height(const rtl_image *image);
+
+/* width*height*3 floats, RGB, top row first, in the scene's radiance units
+ * (the course's 0..255 scale, not clamped). Owned by the image and valid
+ * until rtl_image_release(); the caller may read and write it. */
+RTL_API float *rtl_image_data(rtl_image *image);
+
+/* Milliseconds of tracing and shading that produced the image. */
+RTL_API double rtl_image_render_ms(const rtl_image *image);
+
+/* Writes the image to path: OpenEXR (linear 32-bit float RGB, value/255,
+ * so 1.0 is PNG white) when path ends in ".exr", else 8-bit PNG (clamped to
+ * [0,255] and rounded). The data goes to a temporary file in the same folder
+ * that is renamed over path only when complete, so an existing image is
+ * never left half-written. */
+RTL_API rtl_error rtl_image_write(const rtl_image *image, const char *path);
+
+RTL_API void rtl_image_release(rtl_image *image);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

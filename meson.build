@@ -1,0 +1,73 @@
+project('rtlab', 'c',
+  version : '0.1.0',
+  license : 'MIT',
+  meson_version : '>= 1.0',
+  default_options : ['c_std=c11', 'warning_level=2', 'buildtype=release', 'b_ndebug=if-release'])
+
+cc = meson.get_compiler('c')
+add_project_arguments('-D_GNU_SOURCE', language : 'c')
+
+m_dep = cc.find_library('m')
+omp_dep = dependency('openmp')
+threads_dep = dependency('threads')
+cjson_dep = dependency('libcjson')
+png_dep = dependency('libpng')
+# Only OpenEXR's C library (OpenEXRCore) is used; the pkg-config file also
+# names the C++ libraries, so take its include paths and link Core alone.
+exr_dep = declare_dependency(
+  dependencies : [dependency('OpenEXR').partial_dependency(compile_args : true),
+                  cc.find_library('OpenEXRCore-3_1')])
+
+inc = include_directories('include', 'src')
+
+core_sources = files(
+  'src/accel/accel.c',
+  'src/accel/naive.c',
+  'src/api/rtlab.c',
+  'src/api/settings.c',
+  'src/camera/camera.c',
+  'src/image/exr.c',
+  'src/image/image.c',
+  'src/image/png.c',
+  'src/materials/blinn_phong.c',
+  'src/materials/conductor.c',
+  'src/materials/dielectric.c',
+  'src/materials/material.c',
+  'src/materials/mirror.c',
+  'src/parse/ply.c',
+  'src/parse/scene_json.c',
+  'src/render/render.c',
+  'src/render/trace.c',
+  'src/scene/scene.c',
+  'src/util/error.c',
+  'src/util/file.c',
+)
+
+core_deps = [m_dep, omp_dep, threads_dep, cjson_dep, png_dep, exr_dep]
+
+# Everything is compiled once into a static archive: the shared library
+# exports only the RTL_API functions of rtlab.h, while the unit tests link
+# the archive and reach the internal modules directly.
+core = static_library('rtlab_core', core_sources,
+  include_directories : inc,
+  dependencies : core_deps,
+  c_args : ['-DRTLAB_BUILDING_LIBRARY', '-DRTL_VERSION_STRING="@0@"'.format(meson.project_version())],
+  gnu_symbol_visibility : 'hidden',
+  pic : true)
+
+librtlab = shared_library('rtlab',
+  link_whole : core,
+  dependencies : core_deps,
+  version : meson.project_version(),
+  install : true)
+install_headers('include/rtlab.h')
+
+core_dep = declare_dependency(link_with : core, include_directories : inc, dependencies : core_deps)
+rtlab_dep = declare_dependency(link_with : librtlab, include_directories : include_directories('include'))
+
+rtlab_exe = executable('rtlab', 'src/cli/main.c',
+  dependencies : [rtlab_dep, threads_dep],
+  install : true,
+  install_rpath : get_option('prefix') / get_option('libdir'))
+
+subdir('tests')

@@ -1,0 +1,81 @@
+#include "accel/accel.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "accel/registry.h"
+#include "scene/scene.h"
+#include "util/error.h"
+
+static const rtl_accel_type *const registry[] = {
+    &rtl_accel_naive,
+};
+enum { NTYPES = sizeof registry / sizeof registry[0] };
+
+int rtl_accel_type_count(void) { return NTYPES; }
+
+const rtl_accel_type *rtl_accel_type_at(int index) { return index >= 0 && index < NTYPES ? registry[index] : NULL; }
+
+const rtl_accel_type *rtl_accel_find(const char *name)
+{
+    char valid[512] = "";
+    for (int i = 0; i < NTYPES; i++) {
+        if (name && !strcmp(name, registry[i]->name))
+            return registry[i];
+        strncat(valid, i ? ", " : "", sizeof valid - strlen(valid) - 1);
+        strncat(valid, registry[i]->name, sizeof valid - strlen(valid) - 1);
+    }
+    rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "unknown accelerator '%s' (valid: %s)", name ? name : "(null)", valid);
+    return NULL;
+}
+
+rtl_accel *rtl_accel_build(const rtl_accel_type *type, const struct rtl_scene *scene)
+{
+    rtl_accel *a = malloc(sizeof *a);
+    if (!a) {
+        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building accelerator %s", type->name);
+        return NULL;
+    }
+    a->type = type;
+    if (!(a->impl = type->build(scene))) {
+        free(a);
+        return NULL;
+    }
+    return a;
+}
+
+void rtl_accel_release(rtl_accel *accel)
+{
+    if (!accel)
+        return;
+    accel->type->release(accel->impl);
+    free(accel);
+}
+
+int rtl_accel_closest(const rtl_accel *a, const struct rtl_scene *s, const rtl_ray *r, float tmin, float tmax,
+                      rtl_hit *hit)
+{
+    int found = a->type->closest(a->impl, s, r, tmin, tmax, hit);
+    if (found)
+        tmax = hit->t;
+    uint32_t base = s->ntris + s->nspheres;
+    for (uint32_t i = 0; i < s->nplanes; i++) {
+        float t;
+        if (rtl_plane_intersect(&s->planes[i], r, tmin, tmax, &t)) {
+            *hit = (rtl_hit){t, 0.0f, 0.0f, base + i};
+            tmax = t;
+            found = 1;
+        }
+    }
+    return found;
+}
+
+int rtl_accel_any(const rtl_accel *a, const struct rtl_scene *s, const rtl_ray *r, float tmin, float tmax)
+{
+    float t;
+    for (uint32_t i = 0; i < s->nplanes; i++)
+        if (rtl_plane_intersect(&s->planes[i], r, tmin, tmax, &t))
+            return 1;
+    return a->type->any(a->impl, s, r, tmin, tmax);
+}

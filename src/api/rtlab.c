@@ -1,0 +1,177 @@
+/* The public API (include/rtlab.h): argument checks, error records and
+ * timings around the modules that do the work. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "accel/accel.h"
+#include "api/settings.h"
+#include "image/image.h"
+#include "parse/scene_json.h"
+#include "render/render.h"
+#include "util/error.h"
+#include "util/timer.h"
+
+#ifndef RTL_VERSION_STRING
+#define RTL_VERSION_STRING "0.0.0"
+#endif
+
+const char *rtl_version(void) { return RTL_VERSION_STRING; }
+
+int rtl_accel_count(void) { return rtl_accel_type_count(); }
+
+const char *rtl_accel_name(int i)
+{
+    const rtl_accel_type *t = rtl_accel_type_at(i);
+    return t ? t->name : NULL;
+}
+
+const char *rtl_accel_description(int i)
+{
+    const rtl_accel_type *t = rtl_accel_type_at(i);
+    return t ? t->description : NULL;
+}
+
+rtl_scene *rtl_scene_load(const char *path)
+{
+    rtl_error_clear();
+    if (!path) {
+        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_scene_load: NULL path");
+        return NULL;
+    }
+    double t0 = rtl_now_ms();
+    struct rtl_scene *s = rtl_scene_read_json(path);
+    if (s)
+        s->parse_ms = rtl_now_ms() - t0;
+    return s;
+}
+
+void rtl_scene_release(rtl_scene *s) { rtl_scene_destroy(s); }
+
+int rtl_scene_warning_count(const rtl_scene *s) { return s ? s->nwarnings : 0; }
+
+const char *rtl_scene_warning(const rtl_scene *s, int i)
+{
+    return s && i >= 0 && i < s->nwarnings ? s->warnings[i] : NULL;
+}
+
+long long rtl_scene_primitive_count(const rtl_scene *s) { return s ? (long long)rtl_scene_nprims(s) : 0; }
+
+double rtl_scene_parse_ms(const rtl_scene *s) { return s ? s->parse_ms : 0.0; }
+
+double rtl_scene_build_ms(const rtl_scene *s) { return s ? s->build_ms : 0.0; }
+
+int rtl_scene_camera_count(const rtl_scene *s) { return s ? s->ncameras : 0; }
+
+static const rtl_camera *camera_at(const rtl_scene *s, int i)
+{
+    return s && i >= 0 && i < s->ncameras ? &s->cameras[i] : NULL;
+}
+
+int rtl_scene_camera_find(const rtl_scene *s, const char *id)
+{
+    for (int i = 0; s && id && i < s->ncameras; i++)
+        if (!strcmp(s->cameras[i].id, id))
+            return i;
+    return -1;
+}
+
+const char *rtl_scene_camera_id(const rtl_scene *s, int i)
+{
+    const rtl_camera *c = camera_at(s, i);
+    return c ? c->id : NULL;
+}
+
+const char *rtl_scene_camera_image_name(const rtl_scene *s, int i)
+{
+    const rtl_camera *c = camera_at(s, i);
+    return c ? c->image_name : NULL;
+}
+
+int rtl_scene_camera_width(const rtl_scene *s, int i)
+{
+    const rtl_camera *c = camera_at(s, i);
+    return c ? c->width : 0;
+}
+
+int rtl_scene_camera_height(const rtl_scene *s, int i)
+{
+    const rtl_camera *c = camera_at(s, i);
+    return c ? c->height : 0;
+}
+
+double rtl_scene_progress(const rtl_scene *s)
+{
+    if (!s)
+        return 0.0;
+    long total = atomic_load(&((rtl_scene *)s)->progress_total);
+    long done = atomic_load(&((rtl_scene *)s)->progress_done);
+    return total > 0 ? (double)done / (double)total : 0.0;
+}
+
+void rtl_scene_cancel(rtl_scene *s)
+{
+    if (s)
+        atomic_store(&s->cancel, 1);
+}
+
+/* The settings that decide what the accelerator looks like; a commit with
+ * the same key reuses the structure already built. */
+static void accel_key(const struct rtl_settings *st, char *key, size_t n) { snprintf(key, n, "%s", st->accel->name); }
+
+static rtl_error commit(rtl_scene *s, const struct rtl_settings *st)
+{
+    char key[sizeof s->accel_key];
+    accel_key(st, key, sizeof key);
+    if (s->accel && !strcmp(key, s->accel_key))
+        return RTL_ERROR_NONE;
+    rtl_accel_release(s->accel);
+    s->accel = NULL;
+    double t0 = rtl_now_ms();
+    if (!(s->accel = rtl_accel_build(st->accel, s)))
+        return rtl_get_error();
+    s->build_ms = rtl_now_ms() - t0;
+    snprintf(s->accel_key, sizeof s->accel_key, "%s", key);
+    return RTL_ERROR_NONE;
+}
+
+static const struct rtl_settings *settings_or_defaults(const rtl_settings *st, struct rtl_settings *local)
+{
+    if (st)
+        return st;
+    rtl_settings_init_defaults(local);
+    return local;
+}
+
+rtl_error rtl_scene_commit(rtl_scene *s, const rtl_settings *settings)
+{
+    rtl_error_clear();
+    if (!s)
+        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_scene_commit: NULL scene");
+    struct rtl_settings local;
+    return commit(s, settings_or_defaults(settings, &local));
+}
+
+rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
+{
+    rtl_error_clear();
+    if (!s || !camera_at(s, camera)) {
+        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_render: %s", s ? "camera index out of range" : "NULL scene");
+        return NULL;
+    }
+    struct rtl_settings local;
+    const struct rtl_settings *st = settings_or_defaults(settings, &local);
+    if (commit(s, st))
+        return NULL;
+    const rtl_camera *cam = &s->cameras[camera];
+    struct rtl_image *img = rtl_image_alloc(cam->width, cam->height);
+    if (!img)
+        return NULL;
+    double t0 = rtl_now_ms();
+    if (rtl_render_camera(s, s->accel, camera, st->threads, img)) {
+        rtl_image_release(img);
+        return NULL;
+    }
+    img->render_ms = rtl_now_ms() - t0;
+    return img;
+}

@@ -1,0 +1,94 @@
+/* Each setting is a key, a parser that validates a string into the
+ * struct, and a default; the CLI and the Python harness both pass strings
+ * through here, so validation lives in this one place. */
+#include "api/settings.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "util/error.h"
+
+static rtl_error set_accel(struct rtl_settings *s, const char *v)
+{
+    const rtl_accel_type *t = rtl_accel_find(v);
+    if (!t)
+        return RTL_ERROR_INVALID_ARGUMENT;
+    s->accel = t;
+    snprintf(s->accel_str, sizeof s->accel_str, "%s", t->name);
+    return RTL_ERROR_NONE;
+}
+
+static rtl_error set_threads(struct rtl_settings *s, const char *v)
+{
+    char *end;
+    long n = strtol(v, &end, 10);
+    if (end == v || *end || n < 0 || n > 1024)
+        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "threads: '%s' is not a thread count (0 = all cores, or 1..1024)",
+                        v);
+    s->threads = (int)n;
+    snprintf(s->threads_str, sizeof s->threads_str, "%ld", n);
+    return RTL_ERROR_NONE;
+}
+
+static const struct {
+    const char *key;
+    rtl_error (*set)(struct rtl_settings *, const char *);
+    size_t str_offset;
+    const char *dflt;
+} table[] = {
+    {"accel", set_accel, offsetof(struct rtl_settings, accel_str), "naive"},
+    {"threads", set_threads, offsetof(struct rtl_settings, threads_str), "0"},
+};
+enum { NKEYS = sizeof table / sizeof table[0] };
+
+void rtl_settings_init_defaults(struct rtl_settings *s)
+{
+    memset(s, 0, sizeof *s);
+    for (int i = 0; i < NKEYS; i++)
+        table[i].set(s, table[i].dflt);
+}
+
+rtl_settings *rtl_settings_new(void)
+{
+    rtl_error_clear();
+    struct rtl_settings *s = malloc(sizeof *s);
+    if (!s) {
+        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for settings");
+        return NULL;
+    }
+    rtl_settings_init_defaults(s);
+    return s;
+}
+
+rtl_error rtl_settings_set(rtl_settings *s, const char *key, const char *value)
+{
+    rtl_error_clear();
+    if (!s || !key || !value)
+        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_settings_set: NULL argument");
+    char valid[256] = "";
+    for (int i = 0; i < NKEYS; i++) {
+        if (!strcmp(key, table[i].key)) {
+            struct rtl_settings copy = *s;
+            rtl_error err = table[i].set(&copy, value);
+            if (!err)
+                *s = copy;
+            return err;
+        }
+        strncat(valid, i ? ", " : "", sizeof valid - strlen(valid) - 1);
+        strncat(valid, table[i].key, sizeof valid - strlen(valid) - 1);
+    }
+    return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "unknown setting '%s' (valid: %s)", key, valid);
+}
+
+const char *rtl_settings_get(const rtl_settings *s, const char *key)
+{
+    if (!s || !key)
+        return NULL;
+    for (int i = 0; i < NKEYS; i++)
+        if (!strcmp(key, table[i].key))
+            return (const char *)s + table[i].str_offset;
+    return NULL;
+}
+
+void rtl_settings_release(rtl_settings *s) { free(s); }

@@ -1,0 +1,19 @@
+/* Render settings behind the rtl_settings handle. */
+#ifndef RTL_SETTINGS_H
+#define RTL_SETTINGS_H
+
+#include "accel/accel.h"
+#include "rtlab.h"
+
+struct rtl_settings {
+    const rtl_accel_type *accel;
+    int threads; /* 0: all cores */
+    /* String forms, returned by rtl_settings_get(). */
+    char accel_str[64];
+    char threads_str[16];
+};
+
+/* Fills s with the defaults (what rtl_settings_new() returns). */
+void rtl_settings_init_defaults(struct rtl_settings *s);
+
+#endif

@@ -1,0 +1,34 @@
+/* The course camera: an eye, an orthonormal frame and a near-plane window
+ * (l r b t at distance d), one ray through each pixel centre. */
+#ifndef RTL_CAMERA_H
+#define RTL_CAMERA_H
+
+#include "geometry/ray.h"
+
+typedef struct rtl_camera {
+    char id[64];
+    char image_name[256]; /* base name only; see rtl_camera_set_image_name */
+    rtl_vec3 e;           /* position */
+    rtl_vec3 u, v, w;     /* right, up, backwards (w = -gaze), unit length */
+    float l, r, b, t, dist;
+    int width, height;
+} rtl_camera;
+
+/* The Gaze + Up + NearPlane form. Fails (returns 0) when gaze or up is zero
+ * or they are parallel, which would leave the frame undefined. */
+int rtl_camera_init_gaze(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze, rtl_vec3 up, const float near_lrbt[4],
+                         float near_dist, int width, int height);
+
+/* The lookAt form: the window follows from the vertical field of view
+ * (degrees) and the image's aspect ratio, centred on the gaze. */
+int rtl_camera_init_look_at(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze_point, rtl_vec3 up, float fovy_deg,
+                            float near_dist, int width, int height);
+
+/* The ray through the centre of pixel (i = column, j = row from the top). */
+rtl_ray rtl_camera_ray(const rtl_camera *cam, int i, int j);
+
+/* Stores the base name of name (what follows the last '/' or '\\');
+ * returns 0 when nothing usable is left ("", ".", ".."). */
+int rtl_camera_set_image_name(rtl_camera *cam, const char *name);
+
+#endif

@@ -1,0 +1,230 @@
+/* rtlab: render the cameras of a scene file. A thin client of librtlab:
+ * it maps options onto settings, shows progress and prints timings. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <getopt.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "rtlab.h"
+
+typedef struct options {
+    const char *scene;
+    const char *output_dir;
+    const char *camera;
+    int exr, quiet;
+} options;
+
+static rtl_scene *volatile current_scene;
+static volatile sig_atomic_t interrupted;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    interrupted = 1;
+    if (current_scene)
+        rtl_scene_cancel(current_scene);
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: rtlab [options] scene.json\n"
+               "Renders every camera of a METU CENG 795 scene to its ImageName.\n\n"
+               "  --accel NAME       acceleration structure (see --list-accels; default naive)\n"
+               "  -t, --threads N    render threads (default: all cores)\n"
+               "  -o, --output DIR   folder for the images (default: current folder)\n"
+               "  --camera ID        render only the camera with this _id\n"
+               "  --exr              write linear float OpenEXR instead of PNG\n"
+               "  --quiet            print errors only\n"
+               "  --list-accels      list the acceleration structures\n"
+               "  --version, --help\n");
+}
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+/* ---- progress bar: a thread that polls the library -------------------- */
+
+typedef struct progress {
+    rtl_scene *scene;
+    volatile int done;
+    int shown;
+} progress;
+
+static void *progress_main(void *arg)
+{
+    progress *p = arg;
+    double t0 = now_ms();
+    while (!p->done) {
+        struct timespec nap = {0, 100 * 1000 * 1000};
+        nanosleep(&nap, NULL);
+        double elapsed = (now_ms() - t0) / 1e3, f = rtl_scene_progress(p->scene);
+        if (elapsed < 1.0 || p->done)
+            continue; /* short renders get no bar */
+        int width = 40, filled = (int)(f * width);
+        double eta = f > 0 ? elapsed * (1 - f) / f : 0;
+        fprintf(stderr, "\r[%.*s%*s] %3.0f%%  %.0fs elapsed, ETA %.0fs ", filled,
+                "########################################", width - filled, "", f * 100, elapsed, eta);
+        p->shown = 1;
+    }
+    if (p->shown)
+        fprintf(stderr, "\r%*s\r", 80, "");
+    return NULL;
+}
+
+static rtl_image *render_with_progress(rtl_scene *scene, int cam, const rtl_settings *st, int quiet)
+{
+    progress p = {scene, 0, 0};
+    pthread_t th;
+    int bar = !quiet && isatty(STDERR_FILENO) && pthread_create(&th, NULL, progress_main, &p) == 0;
+    rtl_image *img = rtl_render(scene, cam, st);
+    if (bar) {
+        p.done = 1;
+        pthread_join(th, NULL);
+    }
+    return img;
+}
+
+/* ---- one camera ------------------------------------------------------- */
+
+static int output_path(const options *o, const char *image_name, char *out, size_t n)
+{
+    char name[512];
+    snprintf(name, sizeof name, "%s", image_name);
+    if (o->exr) {
+        char *dot = strrchr(name, '.');
+        if (dot)
+            *dot = '\0';
+        strncat(name, ".exr", sizeof name - strlen(name) - 1);
+    }
+    return snprintf(out, n, "%s/%s", o->output_dir, name) < (int)n;
+}
+
+static int render_camera(const options *o, rtl_scene *scene, int cam, const rtl_settings *st)
+{
+    char path[4096];
+    if (!output_path(o, rtl_scene_camera_image_name(scene, cam), path, sizeof path)) {
+        fprintf(stderr, "rtlab: output path too long\n");
+        return 1;
+    }
+    rtl_image *img = render_with_progress(scene, cam, st, o->quiet);
+    if (!img) {
+        fprintf(stderr, "rtlab: %s\n", interrupted ? "interrupted; no image written" : rtl_get_error_message());
+        return interrupted ? 130 : 1;
+    }
+    double t0 = now_ms();
+    rtl_error err = rtl_image_write(img, path);
+    double write_ms = now_ms() - t0;
+    if (err)
+        fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
+    else if (!o->quiet)
+        printf("%s: camera %s %dx%d, %lld primitives, parse %.1f ms, build %.1f ms, render %.1f ms, write %.1f ms\n",
+               path, rtl_scene_camera_id(scene, cam), rtl_image_width(img), rtl_image_height(img),
+               rtl_scene_primitive_count(scene), rtl_scene_parse_ms(scene), rtl_scene_build_ms(scene),
+               rtl_image_render_ms(img), write_ms);
+    rtl_image_release(img);
+    return err ? 1 : 0;
+}
+
+static int run(const options *o, const rtl_settings *st)
+{
+    struct stat sb;
+    if (stat(o->output_dir, &sb) != 0 && mkdir(o->output_dir, 0777) != 0) {
+        fprintf(stderr, "rtlab: %s: cannot create output folder: %s\n", o->output_dir, strerror(errno));
+        return 1;
+    }
+    rtl_scene *scene = rtl_scene_load(o->scene);
+    if (!scene) {
+        fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
+        return 1;
+    }
+    for (int i = 0; !o->quiet && i < rtl_scene_warning_count(scene); i++)
+        fprintf(stderr, "rtlab: warning: %s\n", rtl_scene_warning(scene, i));
+    int first = 0, last = rtl_scene_camera_count(scene) - 1;
+    if (o->camera) {
+        if ((first = last = rtl_scene_camera_find(scene, o->camera)) < 0) {
+            fprintf(stderr, "rtlab: %s: no camera with _id '%s'\n", o->scene, o->camera);
+            rtl_scene_release(scene);
+            return 1;
+        }
+    }
+    current_scene = scene;
+    int status = 0;
+    for (int c = first; c <= last && !status; c++)
+        status = render_camera(o, scene, c, st);
+    current_scene = NULL;
+    rtl_scene_release(scene);
+    return status;
+}
+
+static void list_accels(void)
+{
+    for (int i = 0; i < rtl_accel_count(); i++)
+        printf("%-12s %s\n", rtl_accel_name(i), rtl_accel_description(i));
+}
+
+static int set(rtl_settings *st, const char *key, const char *value)
+{
+    if (rtl_settings_set(st, key, value) == RTL_ERROR_NONE)
+        return 1;
+    fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    enum { OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP };
+    static const struct option longopts[] = {
+        {"accel", required_argument, NULL, OPT_ACCEL},   {"threads", required_argument, NULL, 't'},
+        {"output", required_argument, NULL, 'o'},        {"camera", required_argument, NULL, OPT_CAMERA},
+        {"exr", no_argument, NULL, OPT_EXR},             {"quiet", no_argument, NULL, OPT_QUIET},
+        {"list-accels", no_argument, NULL, OPT_LIST_ACCELS}, {"version", no_argument, NULL, OPT_VERSION},
+        {"help", no_argument, NULL, OPT_HELP},           {NULL, 0, NULL, 0},
+    };
+    options o = {.output_dir = "."};
+    rtl_settings *st = rtl_settings_new();
+    if (!st)
+        return 1;
+    int c, ok = 1;
+    while (ok && (c = getopt_long(argc, argv, "t:o:h", longopts, NULL)) != -1) {
+        switch (c) {
+        case OPT_ACCEL: ok = set(st, "accel", optarg); break;
+        case 't': ok = set(st, "threads", optarg); break;
+        case 'o': o.output_dir = optarg; break;
+        case OPT_CAMERA: o.camera = optarg; break;
+        case OPT_EXR: o.exr = 1; break;
+        case OPT_QUIET: o.quiet = 1; break;
+        case OPT_LIST_ACCELS: list_accels(); rtl_settings_release(st); return 0;
+        case OPT_VERSION: printf("rtlab %s\n", rtl_version()); rtl_settings_release(st); return 0;
+        case 'h':
+        case OPT_HELP: usage(stdout); rtl_settings_release(st); return 0;
+        default: ok = 0;
+        }
+    }
+    if (ok && optind != argc - 1) {
+        usage(stderr);
+        ok = 0;
+    }
+    int status = 1;
+    if (ok) {
+        o.scene = argv[optind];
+        struct sigaction sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_signal;
+        sigaction(SIGINT, &sa, NULL);
+        sigaction(SIGTERM, &sa, NULL);
+        status = run(&o, st);
+    }
+    rtl_settings_release(st);
+    return status;
+}

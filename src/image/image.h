@@ -1,0 +1,29 @@
+/* Rendered images and their file formats. */
+#ifndef RTL_IMAGE_H
+#define RTL_IMAGE_H
+
+#include "rtlab.h"
+
+struct rtl_image {
+    int width, height;
+    float *data; /* width*height*3, RGB, top row first, course 0..255 units */
+    double render_ms;
+};
+
+struct rtl_image *rtl_image_alloc(int width, int height);
+
+/* Encoders: write the image to the named file, which they create. */
+rtl_error rtl_png_write(const struct rtl_image *img, const char *path);
+rtl_error rtl_exr_write(const struct rtl_image *img, const char *path);
+
+/* 8-bit value of one channel: clamped to [0,255], rounded to nearest. */
+static inline unsigned char rtl_to_byte(float v)
+{
+    if (!(v > 0.0f)) /* also maps NaN to 0 */
+        return 0;
+    if (v >= 255.0f)
+        return 255;
+    return (unsigned char)(v + 0.5f);
+}
+
+#endif

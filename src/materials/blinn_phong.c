@@ -1,0 +1,28 @@
+/* Blinn-Phong with point lights and hard shadows: the course's local model,
+ * and the base term of every other material. */
+#include "materials/shading.h"
+
+rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)
+{
+    const struct rtl_scene *sc = tr->scene;
+    const rtl_material *m = s->material;
+    rtl_vec3 c = v3_mul(m->ambient, sc->ambient_light);
+    for (int i = 0; i < sc->nlights; i++) {
+        const rtl_point_light *l = &sc->lights[i];
+        rtl_vec3 to_light = v3_sub(l->position, s->p);
+        float d2 = v3_dot(to_light, to_light);
+        rtl_vec3 wi = v3_scale(to_light, 1.0f / sqrtf(d2));
+        float cos_theta = v3_dot(s->n, wi);
+        /* A light behind the surface lights neither term. */
+        if (cos_theta <= 0.0f)
+            continue;
+        rtl_ray shadow = rtl_spawn_ray(tr, s, wi);
+        if (rtl_occluded(tr, shadow.o, l->position))
+            continue;
+        rtl_vec3 e = v3_scale(l->intensity, 1.0f / d2);
+        rtl_vec3 h = v3_normalize(v3_add(wi, s->wo));
+        float spec = powf(fmaxf(0.0f, v3_dot(s->n, h)), m->phong_exponent);
+        c = v3_add(c, v3_mul(v3_add(v3_scale(m->diffuse, cos_theta), v3_scale(m->specular, spec)), e));
+    }
+    return c;
+}

@@ -1,0 +1,28 @@
+/* Shading entry points, one per material kind (one file each here). */
+#ifndef RTL_SHADING_H
+#define RTL_SHADING_H
+
+#include "render/trace.h"
+
+/* Ambient plus, per point light that the surface sees, Blinn-Phong diffuse
+ * and specular; what every kind adds its own term to. */
+rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s);
+rtl_vec3 rtl_shade_mirror(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
+rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
+rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
+
+/* Dispatches on s->material->kind. */
+rtl_vec3 rtl_shade(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
+
+/* Fresnel reflectance for unpolarised light, cos_i > 0 the cosine of the
+ * angle of incidence. Dielectric: eta_i to eta_t, 1 under total internal
+ * reflection. Conductor: complex index n + ik seen from air. */
+float rtl_fresnel_dielectric(float cos_i, float eta_i, float eta_t);
+float rtl_fresnel_conductor(float cos_i, float n, float k);
+
+/* Snell's law: the unit direction refracted from unit wo (pointing away
+ * from the surface, on n's side) with eta_ratio = eta_i / eta_t. Returns 0
+ * under total internal reflection. */
+int rtl_refract(rtl_vec3 wo, rtl_vec3 n, float eta_ratio, rtl_vec3 *dir);
+
+#endif

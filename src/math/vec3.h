@@ -1,0 +1,48 @@
+/* Three-component float vectors: the one vector type of rtlab.
+ * Everything is static inline because these sit on the per-ray path. */
+#ifndef RTL_VEC3_H
+#define RTL_VEC3_H
+
+#include <math.h>
+
+typedef struct rtl_vec3 {
+    float x, y, z;
+} rtl_vec3;
+
+static inline rtl_vec3 v3(float x, float y, float z) { return (rtl_vec3){x, y, z}; }
+static inline rtl_vec3 v3_add(rtl_vec3 a, rtl_vec3 b) { return v3(a.x + b.x, a.y + b.y, a.z + b.z); }
+static inline rtl_vec3 v3_sub(rtl_vec3 a, rtl_vec3 b) { return v3(a.x - b.x, a.y - b.y, a.z - b.z); }
+static inline rtl_vec3 v3_mul(rtl_vec3 a, rtl_vec3 b) { return v3(a.x * b.x, a.y * b.y, a.z * b.z); }
+static inline rtl_vec3 v3_scale(rtl_vec3 a, float s) { return v3(a.x * s, a.y * s, a.z * s); }
+static inline rtl_vec3 v3_neg(rtl_vec3 a) { return v3(-a.x, -a.y, -a.z); }
+static inline float v3_dot(rtl_vec3 a, rtl_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline float v3_len(rtl_vec3 a) { return sqrtf(v3_dot(a, a)); }
+static inline rtl_vec3 v3_cross(rtl_vec3 a, rtl_vec3 b)
+{
+    return v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+/* a + b * s, the shape of every ray-point and offset computation. */
+static inline rtl_vec3 v3_madd(rtl_vec3 a, rtl_vec3 b, float s)
+{
+    return v3(a.x + b.x * s, a.y + b.y * s, a.z + b.z * s);
+}
+/* A zero vector stays zero instead of turning into NaN. */
+static inline rtl_vec3 v3_normalize(rtl_vec3 a)
+{
+    float l = v3_len(a);
+    return l > 0.0f ? v3_scale(a, 1.0f / l) : a;
+}
+static inline rtl_vec3 v3_min(rtl_vec3 a, rtl_vec3 b)
+{
+    return v3(fminf(a.x, b.x), fminf(a.y, b.y), fminf(a.z, b.z));
+}
+static inline rtl_vec3 v3_max(rtl_vec3 a, rtl_vec3 b)
+{
+    return v3(fmaxf(a.x, b.x), fmaxf(a.y, b.y), fmaxf(a.z, b.z));
+}
+static inline float v3_comp(rtl_vec3 a, int axis) { return axis == 0 ? a.x : axis == 1 ? a.y : a.z; }
+static inline int v3_isfinite(rtl_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
+/* Mirror direction d about unit normal n. */
+static inline rtl_vec3 v3_reflect(rtl_vec3 d, rtl_vec3 n) { return v3_madd(d, n, -2.0f * v3_dot(d, n)); }
+
+#endif

@@ -1,0 +1,446 @@
+#include "parse/ply.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "util/error.h"
+#include "util/file.h"
+
+enum { MAX_ELEMENTS = 16, MAX_PROPS = 32, MAX_POLYGON = 1024 };
+#define MAX_PLY_BYTES ((size_t)4 << 30)
+
+typedef enum { T_NONE, T_I8, T_U8, T_I16, T_U16, T_I32, T_U32, T_F32, T_F64 } ply_type;
+typedef enum { FMT_ASCII, FMT_LE, FMT_BE } ply_format;
+
+typedef struct {
+    char name[64];
+    ply_type type;       /* scalar type, or the item type of a list */
+    ply_type count_type; /* T_NONE for scalars */
+} ply_prop;
+
+typedef struct {
+    char name[64];
+    unsigned long long count;
+    ply_prop props[MAX_PROPS];
+    int nprops;
+} ply_element;
+
+typedef struct {
+    const char *name;
+    const unsigned char *data, *p, *end;
+    ply_format format;
+    ply_element elems[MAX_ELEMENTS];
+    int nelems;
+} ply_reader;
+
+static const struct {
+    const char *name;
+    ply_type type;
+    int size;
+} type_names[] = {
+    {"char", T_I8, 1},   {"int8", T_I8, 1},     {"uchar", T_U8, 1},   {"uint8", T_U8, 1},
+    {"short", T_I16, 2}, {"int16", T_I16, 2},   {"ushort", T_U16, 2}, {"uint16", T_U16, 2},
+    {"int", T_I32, 4},   {"int32", T_I32, 4},   {"uint", T_U32, 4},   {"uint32", T_U32, 4},
+    {"float", T_F32, 4}, {"float32", T_F32, 4}, {"double", T_F64, 8}, {"float64", T_F64, 8},
+};
+
+static ply_type parse_type(const char *s)
+{
+    for (size_t i = 0; i < sizeof type_names / sizeof type_names[0]; i++)
+        if (!strcmp(s, type_names[i].name))
+            return type_names[i].type;
+    return T_NONE;
+}
+
+static int type_size(ply_type t)
+{
+    for (size_t i = 0; i < sizeof type_names / sizeof type_names[0]; i++)
+        if (type_names[i].type == t)
+            return type_names[i].size;
+    return 0;
+}
+
+static rtl_error fail_at(const ply_reader *r, const char *what)
+{
+    return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: byte %td: %s", r->name, r->p - r->data, what);
+}
+
+/* ---- header ---------------------------------------------------------- */
+
+/* Copies the next header line (without its line end) into buf. */
+static int next_line(ply_reader *r, char *buf, size_t cap)
+{
+    size_t n = 0;
+    while (r->p < r->end && *r->p != '\n') {
+        if (n + 1 >= cap)
+            return 0;
+        buf[n++] = (char)*r->p++;
+    }
+    if (r->p >= r->end)
+        return 0;
+    r->p++;
+    if (n && buf[n - 1] == '\r')
+        n--;
+    buf[n] = '\0';
+    return 1;
+}
+
+static rtl_error header_property(ply_reader *r, char *rest)
+{
+    if (!r->nelems)
+        return fail_at(r, "property before any element");
+    ply_element *e = &r->elems[r->nelems - 1];
+    if (e->nprops == MAX_PROPS)
+        return fail_at(r, "too many properties in one element");
+    ply_prop *pr = &e->props[e->nprops];
+    char a[32], b[32], c[64];
+    int n = sscanf(rest, "%31s %31s %63s", a, b, c);
+    if (n == 3 && !strcmp(a, "list")) {
+        char name[64];
+        if (sscanf(rest, " list %31s %31s %63s", a, b, name) != 3)
+            return fail_at(r, "malformed list property");
+        pr->count_type = parse_type(a);
+        pr->type = parse_type(b);
+        if (pr->count_type == T_NONE || pr->type == T_NONE || pr->count_type == T_F32 || pr->count_type == T_F64)
+            return fail_at(r, "unsupported list property types");
+        snprintf(pr->name, sizeof pr->name, "%s", name);
+    } else if (n == 2) {
+        pr->count_type = T_NONE;
+        if ((pr->type = parse_type(a)) == T_NONE)
+            return fail_at(r, "unknown property type");
+        snprintf(pr->name, sizeof pr->name, "%s", b);
+    } else {
+        return fail_at(r, "malformed property line");
+    }
+    e->nprops++;
+    return RTL_ERROR_NONE;
+}
+
+static rtl_error parse_header(ply_reader *r)
+{
+    char line[256];
+    if (!next_line(r, line, sizeof line) || strcmp(line, "ply"))
+        return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: byte 0: not a PLY file (no 'ply' magic line)", r->name);
+    int have_format = 0;
+    for (;;) {
+        if (!next_line(r, line, sizeof line))
+            return fail_at(r, "header ends before end_header");
+        char word[32] = "";
+        int off = 0;
+        sscanf(line, "%31s%n", word, &off);
+        char *rest = line + off;
+        if (!strcmp(word, "end_header"))
+            break;
+        if (!strcmp(word, "comment") || !strcmp(word, "obj_info") || !word[0])
+            continue;
+        if (!strcmp(word, "format")) {
+            char f[32], v[16];
+            if (sscanf(rest, "%31s %15s", f, v) != 2 || strcmp(v, "1.0"))
+                return fail_at(r, "malformed format line");
+            if (!strcmp(f, "ascii"))
+                r->format = FMT_ASCII;
+            else if (!strcmp(f, "binary_little_endian"))
+                r->format = FMT_LE;
+            else if (!strcmp(f, "binary_big_endian"))
+                r->format = FMT_BE;
+            else
+                return fail_at(r, "unknown format");
+            have_format = 1;
+        } else if (!strcmp(word, "element")) {
+            if (r->nelems == MAX_ELEMENTS)
+                return fail_at(r, "too many elements");
+            ply_element *e = &r->elems[r->nelems];
+            memset(e, 0, sizeof *e);
+            char name[64];
+            long long count;
+            if (sscanf(rest, "%63s %lld", name, &count) != 2 || count < 0)
+                return fail_at(r, "malformed element line");
+            snprintf(e->name, sizeof e->name, "%s", name);
+            e->count = (unsigned long long)count;
+            r->nelems++;
+        } else if (!strcmp(word, "property")) {
+            rtl_error err = header_property(r, rest);
+            if (err)
+                return err;
+        } else {
+            return fail_at(r, "unknown header line");
+        }
+    }
+    return have_format ? RTL_ERROR_NONE : fail_at(r, "no format line in header");
+}
+
+/* ---- values ---------------------------------------------------------- */
+
+static int read_binary(ply_reader *r, ply_type t, double *out)
+{
+    int n = type_size(t);
+    if (r->end - r->p < n)
+        return 0;
+    unsigned char b[8];
+    for (int i = 0; i < n; i++)
+        b[i] = r->p[r->format == FMT_BE ? n - 1 - i : i];
+    r->p += n;
+    /* b now holds the value little-endian; assemble it portably. */
+    uint64_t u = 0;
+    for (int i = n - 1; i >= 0; i--)
+        u = (u << 8) | b[i];
+    switch (t) {
+    case T_I8: *out = (int8_t)u; break;
+    case T_U8: *out = (uint8_t)u; break;
+    case T_I16: *out = (int16_t)u; break;
+    case T_U16: *out = (uint16_t)u; break;
+    case T_I32: *out = (int32_t)u; break;
+    case T_U32: *out = (uint32_t)u; break;
+    case T_F32: {
+        uint32_t w = (uint32_t)u;
+        float f;
+        memcpy(&f, &w, 4);
+        *out = f;
+        break;
+    }
+    case T_F64: {
+        double d;
+        memcpy(&d, &u, 8);
+        *out = d;
+        break;
+    }
+    default: return 0;
+    }
+    return 1;
+}
+
+static int read_ascii(ply_reader *r, double *out)
+{
+    while (r->p < r->end && (*r->p == ' ' || *r->p == '\t' || *r->p == '\n' || *r->p == '\r'))
+        r->p++;
+    char tok[64];
+    size_t n = 0;
+    while (r->p < r->end && *r->p > ' ' && n + 1 < sizeof tok)
+        tok[n++] = (char)*r->p++;
+    tok[n] = '\0';
+    if (!n)
+        return 0;
+    char *endp;
+    *out = strtod(tok, &endp);
+    return *endp == '\0';
+}
+
+static int read_value(ply_reader *r, ply_type t, double *out)
+{
+    return r->format == FMT_ASCII ? read_ascii(r, out) : read_binary(r, t, out);
+}
+
+/* ---- body ------------------------------------------------------------ */
+
+/* Smallest number of bytes one record of e can take, to reject declared
+ * counts the file cannot hold before allocating for them. */
+static size_t min_record_bytes(const ply_reader *r, const ply_element *e)
+{
+    size_t n = 0;
+    for (int i = 0; i < e->nprops; i++) {
+        ply_type t = e->props[i].count_type != T_NONE ? e->props[i].count_type : e->props[i].type;
+        n += r->format == FMT_ASCII ? 2 : (size_t)type_size(t);
+    }
+    return n;
+}
+
+static rtl_error read_vertices(ply_reader *r, const ply_element *e, rtl_ply_mesh *m)
+{
+    int ix[3] = {-1, -1, -1};
+    static const char *const axes[3] = {"x", "y", "z"};
+    for (int i = 0; i < e->nprops; i++)
+        for (int a = 0; a < 3; a++)
+            if (!strcmp(e->props[i].name, axes[a]) && e->props[i].count_type == T_NONE)
+                ix[a] = i;
+    if (ix[0] < 0 || ix[1] < 0 || ix[2] < 0)
+        return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: element vertex: needs scalar properties x, y and z", r->name);
+    if (!(m->xyz = malloc(e->count * 3 * sizeof *m->xyz)))
+        return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory for %llu vertices", r->name, e->count);
+    m->nvertices = (uint32_t)e->count;
+    for (unsigned long long v = 0; v < e->count; v++) {
+        for (int i = 0; i < e->nprops; i++) {
+            const ply_prop *pr = &e->props[i];
+            double val, cnt = 0;
+            if (pr->count_type != T_NONE && !read_value(r, pr->count_type, &cnt))
+                goto truncated;
+            for (long k = 0; k < (pr->count_type != T_NONE ? (long)cnt : 1); k++)
+                if (!read_value(r, pr->type, &val))
+                    goto truncated;
+            for (int a = 0; a < 3; a++)
+                if (i == ix[a]) {
+                    if (!isfinite(val))
+                        return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: vertex[%llu]: coordinate %s is not finite",
+                                        r->name, v, axes[a]);
+                    m->xyz[v * 3 + a] = (float)val;
+                }
+        }
+        continue;
+    truncated:
+        return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: vertex[%llu] at byte %td: file ends or value is malformed",
+                        r->name, v, r->p - r->data);
+    }
+    return RTL_ERROR_NONE;
+}
+
+static rtl_error push_tri(const ply_reader *r, rtl_ply_mesh *m, size_t *cap, const uint32_t idx[3])
+{
+    if (m->ntris == *cap) {
+        size_t ncap = *cap ? *cap * 2 : 1024;
+        uint32_t *g = realloc(m->tris, ncap * 3 * sizeof *g);
+        if (!g)
+            return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory for faces", r->name);
+        m->tris = g;
+        *cap = ncap;
+    }
+    memcpy(&m->tris[(size_t)m->ntris * 3], idx, 3 * sizeof *idx);
+    m->ntris++;
+    return RTL_ERROR_NONE;
+}
+
+static rtl_error read_face_list(ply_reader *r, const ply_prop *pr, unsigned long long f, rtl_ply_mesh *m,
+                                size_t *cap)
+{
+    double cnt;
+    if (!read_value(r, pr->count_type, &cnt))
+        return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: face[%llu] at byte %td: file ends or count is malformed",
+                        r->name, f, r->p - r->data);
+    if (cnt < 3 || cnt > MAX_POLYGON || cnt != floor(cnt))
+        return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: face[%llu]: %g vertices (expected 3..%d)", r->name, f, cnt,
+                        MAX_POLYGON);
+    uint32_t first = 0, prev = 0;
+    for (int k = 0; k < (int)cnt; k++) {
+        double d;
+        if (!read_value(r, pr->type, &d))
+            return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: face[%llu] at byte %td: file ends or index is malformed",
+                            r->name, f, r->p - r->data);
+        if (d < 0 || d >= m->nvertices || d != floor(d))
+            return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: face[%llu]: vertex index %g out of range (0..%ld)",
+                            r->name, f, d, (long)m->nvertices - 1);
+        uint32_t i = (uint32_t)d;
+        if (k == 0)
+            first = i;
+        else if (k >= 2) {
+            /* Fan triangulation keeps the polygon's winding. */
+            rtl_error err = push_tri(r, m, cap, (uint32_t[3]){first, prev, i});
+            if (err)
+                return err;
+        }
+        prev = i;
+    }
+    return RTL_ERROR_NONE;
+}
+
+static rtl_error read_faces(ply_reader *r, const ply_element *e, rtl_ply_mesh *m)
+{
+    int list = -1;
+    for (int i = 0; i < e->nprops; i++)
+        if (e->props[i].count_type != T_NONE &&
+            (!strcmp(e->props[i].name, "vertex_indices") || !strcmp(e->props[i].name, "vertex_index")))
+            list = i;
+    if (list < 0)
+        return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: element face: needs a list property vertex_indices",
+                        r->name);
+    if (e->props[list].type == T_F32 || e->props[list].type == T_F64)
+        return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: element face: vertex_indices must be integers", r->name);
+    size_t cap = 0;
+    for (unsigned long long f = 0; f < e->count; f++)
+        for (int i = 0; i < e->nprops; i++) {
+            const ply_prop *pr = &e->props[i];
+            rtl_error err = RTL_ERROR_NONE;
+            double val, cnt = 1;
+            if (i == list) {
+                err = read_face_list(r, pr, f, m, &cap);
+            } else {
+                int ok = pr->count_type == T_NONE || read_value(r, pr->count_type, &cnt);
+                for (long k = 0; ok && k < (long)cnt; k++)
+                    ok = read_value(r, pr->type, &val);
+                if (!ok)
+                    err = rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: face[%llu] at byte %td: file ends", r->name, f,
+                                   r->p - r->data);
+            }
+            if (err)
+                return err;
+        }
+    return RTL_ERROR_NONE;
+}
+
+static rtl_error skip_element(ply_reader *r, const ply_element *e)
+{
+    for (unsigned long long n = 0; n < e->count; n++)
+        for (int i = 0; i < e->nprops; i++) {
+            double v, cnt = 1;
+            int ok = e->props[i].count_type == T_NONE || read_value(r, e->props[i].count_type, &cnt);
+            for (long k = 0; ok && k < (long)cnt; k++)
+                ok = read_value(r, e->props[i].type, &v);
+            if (!ok)
+                return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: %s[%llu] at byte %td: file ends", r->name, e->name, n,
+                                r->p - r->data);
+        }
+    return RTL_ERROR_NONE;
+}
+
+static rtl_error read_body(ply_reader *r, rtl_ply_mesh *m)
+{
+    int have_vertex = 0, have_face = 0;
+    for (int i = 0; i < r->nelems; i++) {
+        const ply_element *e = &r->elems[i];
+        size_t rec = min_record_bytes(r, e);
+        if (rec && e->count > (unsigned long long)(r->end - r->p) / rec)
+            return rtl_fail(RTL_ERROR_INVALID_SCENE,
+                            "%s: element %s: header declares %llu records but only %td bytes follow", r->name,
+                            e->name, e->count, r->end - r->p);
+        rtl_error err;
+        if (!strcmp(e->name, "vertex") && !have_vertex) {
+            if (e->count > UINT32_MAX / 4)
+                return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: element vertex: too many vertices", r->name);
+            err = read_vertices(r, e, m);
+            have_vertex = 1;
+        } else if (!strcmp(e->name, "face") && !have_face) {
+            if (!have_vertex)
+                return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: element face comes before element vertex", r->name);
+            err = read_faces(r, e, m);
+            have_face = 1;
+        } else {
+            err = skip_element(r, e);
+        }
+        if (err)
+            return err;
+    }
+    if (!have_vertex || !have_face)
+        return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: needs elements vertex and face", r->name);
+    return RTL_ERROR_NONE;
+}
+
+rtl_error rtl_ply_parse(const char *name, const unsigned char *data, size_t size, rtl_ply_mesh *out)
+{
+    memset(out, 0, sizeof *out);
+    ply_reader r = {.name = name, .data = data, .p = data, .end = data + size};
+    rtl_error err = parse_header(&r);
+    if (!err)
+        err = read_body(&r, out);
+    if (err)
+        rtl_ply_free(out);
+    return err;
+}
+
+rtl_error rtl_ply_read(const char *path, rtl_ply_mesh *out)
+{
+    char *data;
+    size_t size;
+    memset(out, 0, sizeof *out);
+    rtl_error err = rtl_read_file(path, MAX_PLY_BYTES, &data, &size);
+    if (err)
+        return err;
+    err = rtl_ply_parse(path, (const unsigned char *)data, size, out);
+    free(data);
+    return err;
+}
+
+void rtl_ply_free(rtl_ply_mesh *m)
+{
+    free(m->xyz);
+    free(m->tris);
+    memset(m, 0, sizeof *m);
+}

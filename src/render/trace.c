@@ -1,0 +1,72 @@
+#include "render/trace.h"
+
+#include "materials/shading.h"
+
+/* Geometric and shading normals of the hit, both unit and outward as the
+ * geometry defines them (triangle winding, sphere outside, plane Normal). */
+static void hit_normals(const struct rtl_scene *sc, const rtl_ray *ray, const rtl_hit *h, rtl_vec3 p,
+                        rtl_vec3 *ng, rtl_vec3 *ns)
+{
+    (void)ray;
+    uint32_t prim = h->prim;
+    if (prim < sc->ntris) {
+        *ng = v3_normalize(rtl_tri_normal(&sc->tris[prim]));
+        *ns = *ng;
+        const rtl_tri_info *ti = &sc->tri_info[prim];
+        if (sc->objects[ti->object].smooth) {
+            rtl_vec3 n = v3_scale(sc->normals[ti->ni[0]], 1.0f - h->u - h->v);
+            n = v3_madd(n, sc->normals[ti->ni[1]], h->u);
+            n = v3_madd(n, sc->normals[ti->ni[2]], h->v);
+            if (v3_len(n) > 0.0f)
+                *ns = v3_normalize(n);
+        }
+    } else if (prim < sc->ntris + sc->nspheres) {
+        const rtl_sphere_geom *s = &sc->spheres[prim - sc->ntris];
+        *ng = *ns = v3_scale(v3_sub(p, s->c), 1.0f / s->r);
+    } else {
+        *ng = *ns = sc->planes[prim - sc->ntris - sc->nspheres].n;
+    }
+}
+
+static rtl_surface make_surface(const struct rtl_scene *sc, const rtl_ray *ray, const rtl_hit *h)
+{
+    rtl_surface s;
+    s.p = rtl_ray_at(ray, h->t);
+    s.wo = v3_normalize(v3_neg(ray->d));
+    rtl_vec3 ng, ns;
+    hit_normals(sc, ray, h, s.p, &ng, &ns);
+    /* Shade the side the ray came from: both normals turn towards it. */
+    s.front = v3_dot(ng, s.wo) >= 0.0f;
+    s.ng = s.front ? ng : v3_neg(ng);
+    s.n = s.front ? ns : v3_neg(ns);
+    s.material = &sc->materials[sc->objects[rtl_prim_object(sc, h->prim)].material];
+    return s;
+}
+
+rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, int depth, rtl_vec3 absorption)
+{
+    const struct rtl_scene *sc = tr->scene;
+    rtl_hit h;
+    if (!rtl_accel_closest(tr->accel, sc, ray, 0.0f, INFINITY, &h))
+        return sc->background;
+    rtl_surface s = make_surface(sc, ray, &h);
+    rtl_vec3 c = rtl_shade(tr, &s, depth, absorption);
+    if (absorption.x != 0.0f || absorption.y != 0.0f || absorption.z != 0.0f) {
+        /* Beer's law over the distance travelled inside the medium. */
+        float dist = h.t * v3_len(ray->d);
+        c = v3_mul(c, v3(expf(-absorption.x * dist), expf(-absorption.y * dist), expf(-absorption.z * dist)));
+    }
+    return c;
+}
+
+int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to)
+{
+    rtl_ray r = {from, v3_sub(to, from)};
+    return rtl_accel_any(tr->accel, tr->scene, &r, 0.0f, 1.0f);
+}
+
+rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)
+{
+    float side = v3_dot(dir, s->ng) >= 0.0f ? 1.0f : -1.0f;
+    return (rtl_ray){v3_madd(s->p, s->ng, side * tr->scene->shadow_eps), dir};
+}

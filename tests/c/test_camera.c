@@ -1,0 +1,109 @@
+/* Camera rays for both of the format's camera forms. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include "camera/camera.h"
+
+static void assert_dir(rtl_vec3 d, rtl_vec3 want)
+{
+    d = v3_normalize(d);
+    want = v3_normalize(want);
+    assert_float_equal(d.x, want.x, 1e-5f);
+    assert_float_equal(d.y, want.y, 1e-5f);
+    assert_float_equal(d.z, want.z, 1e-5f);
+}
+
+static rtl_camera gaze_camera(void)
+{
+    rtl_camera c;
+    const float lrbt[4] = {-1, 1, -1, 1};
+    assert_true(rtl_camera_init_gaze(&c, v3(0, 0, 0), v3(0, 0, -1), v3(0, 1, 0), lrbt, 1, 2, 2));
+    return c;
+}
+
+static void gaze_camera_rays_pass_through_pixel_centres(void **state)
+{
+    (void)state;
+    rtl_camera c = gaze_camera();
+    /* Pixel (0,0) is the top-left quarter; its centre is (-0.5, 0.5). */
+    assert_dir(rtl_camera_ray(&c, 0, 0).d, v3(-0.5f, 0.5f, -1));
+    assert_dir(rtl_camera_ray(&c, 1, 1).d, v3(0.5f, -0.5f, -1));
+}
+
+static void gaze_camera_rays_start_at_the_eye(void **state)
+{
+    (void)state;
+    rtl_camera c;
+    const float lrbt[4] = {-1, 1, -1, 1};
+    assert_true(rtl_camera_init_gaze(&c, v3(1, 2, 3), v3(0, 0, -1), v3(0, 1, 0), lrbt, 1, 4, 4));
+    rtl_ray r = rtl_camera_ray(&c, 2, 2);
+    assert_float_equal(r.o.x, 1, 0);
+    assert_float_equal(r.o.y, 2, 0);
+    assert_float_equal(r.o.z, 3, 0);
+}
+
+static void gaze_camera_orthogonalises_a_tilted_up(void **state)
+{
+    (void)state;
+    rtl_camera c;
+    const float lrbt[4] = {-1, 1, -1, 1};
+    assert_true(rtl_camera_init_gaze(&c, v3(0, 0, 0), v3(0, -0.2f, -1), v3(0, 1, 0), lrbt, 1, 2, 2));
+    assert_float_equal(v3_dot(c.u, c.v), 0, 1e-6f);
+    assert_float_equal(v3_dot(c.v, c.w), 0, 1e-6f);
+    assert_float_equal(v3_len(c.u), 1, 1e-6f);
+}
+
+static void gaze_parallel_to_up_is_rejected(void **state)
+{
+    (void)state;
+    rtl_camera c;
+    const float lrbt[4] = {-1, 1, -1, 1};
+    assert_false(rtl_camera_init_gaze(&c, v3(0, 0, 0), v3(0, 1, 0), v3(0, 1, 0), lrbt, 1, 2, 2));
+}
+
+static void look_at_camera_window_follows_fov_and_aspect(void **state)
+{
+    (void)state;
+    rtl_camera c;
+    assert_true(rtl_camera_init_look_at(&c, v3(0, 0, 5), v3(0, 0, 0), v3(0, 1, 0), 90, 2, 200, 100));
+    assert_float_equal(c.t, 2.0f, 1e-5f); /* d * tan(45 deg) */
+    assert_float_equal(c.b, -2.0f, 1e-5f);
+    assert_float_equal(c.r, 4.0f, 1e-5f); /* aspect 2 */
+    assert_float_equal(c.l, -4.0f, 1e-5f);
+}
+
+static void look_at_camera_centre_ray_hits_the_gaze_point(void **state)
+{
+    (void)state;
+    rtl_camera c;
+    assert_true(rtl_camera_init_look_at(&c, v3(3, 0, 0), v3(0, 0, 0), v3(0, 1, 0), 45, 1, 3, 3));
+    assert_dir(rtl_camera_ray(&c, 1, 1).d, v3(-1, 0, 0));
+}
+
+static void image_name_is_reduced_to_its_base_name(void **state)
+{
+    (void)state;
+    rtl_camera c;
+    assert_true(rtl_camera_set_image_name(&c, "../../etc/evil.png"));
+    assert_string_equal(c.image_name, "evil.png");
+    assert_true(rtl_camera_set_image_name(&c, "C:\\out\\a.png"));
+    assert_string_equal(c.image_name, "a.png");
+    assert_false(rtl_camera_set_image_name(&c, "dir/.."));
+    assert_false(rtl_camera_set_image_name(&c, "dir/"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(gaze_camera_rays_pass_through_pixel_centres),
+        cmocka_unit_test(gaze_camera_rays_start_at_the_eye),
+        cmocka_unit_test(gaze_camera_orthogonalises_a_tilted_up),
+        cmocka_unit_test(gaze_parallel_to_up_is_rejected),
+        cmocka_unit_test(look_at_camera_window_follows_fov_and_aspect),
+        cmocka_unit_test(look_at_camera_centre_ray_hits_the_gaze_point),
+        cmocka_unit_test(image_name_is_reduced_to_its_base_name),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
