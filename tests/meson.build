@@ -1,1 +1,21 @@
-# filled below
+cmocka_dep = dependency('cmocka')
+
+unit_tests = ['geometry', 'camera', 'materials', 'parse_scene', 'ply', 'render']
+foreach t : unit_tests
+  exe = executable('test_' + t, 'c/test_' + t + '.c', dependencies : [core_dep, cmocka_dep])
+  test(t, exe, suite : 'unit', timeout : 120)
+endforeach
+
+course_scenes = get_option('course_scenes')
+if course_scenes == ''
+  course_scenes = meson.project_source_root() / '..' / 'shared' / 'scenes' / 'course' / 'hw1'
+endif
+conformance = executable('conformance', 'c/conformance.c', dependencies : [core_dep])
+test('conformance', conformance, suite : 'conformance', timeout : 1800, is_parallel : false,
+  env : {'RTLAB_COURSE_SCENES_DEFAULT' : course_scenes,
+         'RTLAB_CONFORMANCE_OUT' : meson.current_build_dir()})
+
+
+bash = find_program('bash')
+test('cli', bash, args : [files('cli/cli_test.sh'), rtlab_exe, meson.project_source_root()],
+  suite : 'cli', timeout : 300, is_parallel : false)

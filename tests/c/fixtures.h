@@ -9,15 +9,17 @@
 #include <string.h>
 #include <unistd.h>
 
-#define CAMERA_OK                                                                                        \
-    "\"Camera\": {\"_id\": \"1\", \"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\", \"Up\": \"0 1 0\","    \
+#define CAMERA_BODY                                                                                      \
+    "{\"_id\": \"1\", \"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\", \"Up\": \"0 1 0\","                  \
     " \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\", \"ImageResolution\": \"8 8\","             \
     " \"ImageName\": \"t.png\"}"
+#define CAMERA_OK "\"Camera\": " CAMERA_BODY
 #define MATERIALS_OK                                                                                     \
     "\"Material\": {\"_id\": \"1\", \"AmbientReflectance\": \"1 1 1\", \"DiffuseReflectance\": \"1 1 1\"," \
     " \"SpecularReflectance\": \"1 1 1\", \"PhongExponent\": \"1\"}"
 #define VERTICES_OK "\"_data\": \"-1 -1 -2 1 -1 -2 0 1 -2 0 -5 0\""
-#define OBJECTS_OK "\"Mesh\": {\"Material\": \"1\", \"Faces\": {\"_data\": \"1 2 3\"}}"
+#define MESH_BODY "{\"Material\": \"1\", \"Faces\": {\"_data\": \"1 2 3\"}}"
+#define OBJECTS_OK "\"Mesh\": " MESH_BODY
 
 /* A fresh folder for one test's files. */
 static inline const char *fixture_dir(void)
@@ -40,18 +42,25 @@ static inline const char *fixture_write(const char *dir, const char *name, const
     return path;
 }
 
-/* Writes a scene from its four parts; returns its path (static buffer). */
-static inline const char *fixture_scene(const char *camera, const char *materials, const char *vertices,
-                                        const char *objects)
+#define LIGHTS_OK                                                                                        \
+    "\"AmbientLight\": \"25 25 25\", \"PointLight\": {\"Position\": \"0 0 0\", \"Intensity\": \"1000 1000 1000\"}"
+
+/* Writes a scene from its parts; returns its path (static buffer). */
+static inline const char *fixture_scene_lit(const char *camera, const char *lights, const char *materials,
+                                            const char *vertices, const char *objects)
 {
     static char text[16384];
     snprintf(text, sizeof text,
-             "{\"Scene\": {\"BackgroundColor\": \"0 0 0\", \"Cameras\": {%s},"
-             " \"Lights\": {\"AmbientLight\": \"25 25 25\", \"PointLight\": {\"Position\": \"0 0 0\","
-             " \"Intensity\": \"1000 1000 1000\"}},"
+             "{\"Scene\": {\"BackgroundColor\": \"10 20 30\", \"Cameras\": {%s}, \"Lights\": {%s},"
              " \"Materials\": {%s}, \"VertexData\": {%s}, \"Objects\": {%s}}}",
-             camera, materials, vertices, objects);
+             camera, lights, materials, vertices, objects);
     return fixture_write(fixture_dir(), "scene.json", text, strlen(text));
+}
+
+static inline const char *fixture_scene(const char *camera, const char *materials, const char *vertices,
+                                        const char *objects)
+{
+    return fixture_scene_lit(camera, LIGHTS_OK, materials, vertices, objects);
 }
 
 #endif

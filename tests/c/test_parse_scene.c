@@ -8,15 +8,20 @@
 #include "fixtures.h"
 #include "rtlab.h"
 
-/* Loads a scene that must fail; checks the message names the file and
- * contains `where` and `what`. */
-static void assert_load_fails(const char *path, const char *where, const char *what)
+/* Loads a scene that must fail with code; checks the message is one line
+ * that names the file and contains `where` and `what`. */
+static void assert_load_fails_with(rtl_error code, const char *path, const char *where, const char *what)
 {
     rtl_scene *s = rtl_scene_load(path);
     const char *msg = rtl_get_error_message();
     if (s || !strstr(msg, path) || !strstr(msg, where) || !strstr(msg, what) || strchr(msg, '\n'))
         fail_msg("for %s expected an error naming '%s' and '%s', got: %s", path, where, what, s ? "(loaded)" : msg);
-    assert_int_equal(rtl_get_error(), RTL_ERROR_INVALID_SCENE);
+    assert_int_equal(rtl_get_error(), code);
+}
+
+static void assert_load_fails(const char *path, const char *where, const char *what)
+{
+    assert_load_fails_with(RTL_ERROR_INVALID_SCENE, path, where, what);
 }
 
 static void valid_scene_loads_every_primitive_kind(void **state)
@@ -40,7 +45,7 @@ static void arrays_and_single_objects_are_both_accepted(void **state)
     (void)state;
     const char *objects = "\"Mesh\": [{\"Material\": \"1\", \"Faces\": {\"_data\": \"1 2 3\"}},"
                           " {\"Material\": \"1\", \"Faces\": {\"_data\": \"3 2 1 1 2 4\"}}]";
-    rtl_scene *s = rtl_scene_load(fixture_scene("\"Camera\": [" CAMERA_OK "]", MATERIALS_OK, VERTICES_OK, objects));
+    rtl_scene *s = rtl_scene_load(fixture_scene("\"Camera\": [" CAMERA_BODY "]", MATERIALS_OK, VERTICES_OK, objects));
     assert_non_null(s);
     assert_int_equal(rtl_scene_primitive_count(s), 3);
     rtl_scene_release(s);
@@ -119,7 +124,7 @@ static void wrong_count_of_numbers_is_rejected(void **state)
 static void face_vertex_index_out_of_range_is_rejected(void **state)
 {
     (void)state;
-    const char *objects = "\"Mesh\": [" OBJECTS_OK ", {\"Material\": \"1\", \"Faces\": {\"_data\": \"1 2 9\"}}]";
+    const char *objects = "\"Mesh\": [" MESH_BODY ", {\"Material\": \"1\", \"Faces\": {\"_data\": \"1 2 9\"}}]";
     assert_load_fails(fixture_scene(CAMERA_OK, MATERIALS_OK, VERTICES_OK, objects), "Scene.Objects.Mesh[1].Faces._data",
                       "vertex index 9 out of range (1..4)");
 }
@@ -224,7 +229,7 @@ static void missing_ply_file_is_reported(void **state)
     char ply[600];
     snprintf(ply, sizeof ply, "%s/m.ply", dir);
     unlink(ply);
-    assert_load_fails(path, "Scene.Objects.Mesh.Faces._plyFile", "cannot open");
+    assert_load_fails_with(RTL_ERROR_IO, path, "Scene.Objects.Mesh.Faces._plyFile", "cannot open");
 }
 
 static void truncated_ply_file_is_reported(void **state)

@@ -1,0 +1,52 @@
+# The two commands of the README:
+#   make demo   install what is missing, build, render the bundled scene
+#   make test   install what is missing, build, run every test
+PYTHON ?= /usr/bin/python3
+BUILD ?= build
+ASAN_BUILD ?= build-asan
+OUT ?= out
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+PACKAGES := $(shell grep -v '^\#' debian-packages.txt)
+# The course scenes, when present beside the checkout (as in CI).
+RTLAB_COURSE_SCENES ?= $(abspath ../shared/scenes/course/hw1)
+export RTLAB_COURSE_SCENES
+
+.PHONY: all deps build demo test test-unit test-sanitize clean
+
+all: build
+
+deps:
+	@missing=$$(for p in $(PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:" $$missing; \
+	  $(SUDO) apt-get update -q && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q $$missing; \
+	fi
+
+$(BUILD)/build.ninja:
+	meson setup $(BUILD)
+
+build: deps $(BUILD)/build.ninja
+	ninja -C $(BUILD)
+
+demo: build
+	$(BUILD)/rtlab -o $(OUT) experiments/scenes/demo.json
+	@echo "demo image: $(OUT)/demo.png"
+
+# Every test: unit (CMocka), the command line, conformance against the
+# course's reference images (skipped with a message when they are absent).
+test: build
+	meson test -C $(BUILD) --print-errorlogs; status=$$?; \
+	$(PYTHON) tests/summary.py $(BUILD)/meson-logs/testlog.json && exit $$status
+
+test-unit: build
+	meson test -C $(BUILD) --suite unit --print-errorlogs
+
+# The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+test-sanitize: deps
+	[ -f $(ASAN_BUILD)/build.ninja ] || meson setup $(ASAN_BUILD) -Dbuildtype=debugoptimized -Db_sanitize=address,undefined -Db_lundef=false
+	ninja -C $(ASAN_BUILD)
+	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 meson test -C $(ASAN_BUILD) --print-errorlogs --timeout-multiplier 4; status=$$?; \
+	$(PYTHON) tests/summary.py $(ASAN_BUILD)/meson-logs/testlog.json && exit $$status
+
+clean:
+	rm -rf $(BUILD) $(ASAN_BUILD) $(OUT)

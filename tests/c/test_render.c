@@ -1,0 +1,224 @@
+/* Rendering and image output through the public API. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <sys/stat.h>
+
+#include "fixtures.h"
+#include "rtlab.h"
+
+#define OBJECTS_ALL                                                                                      \
+    OBJECTS_OK ", \"Sphere\": {\"Material\": \"2\", \"Center\": \"3\", \"Radius\": \"0.5\"},"          \
+               " \"Plane\": {\"Material\": \"1\", \"Point\": \"4\", \"Normal\": \"0 1 0\"}"
+#define MATERIALS_TWO                                                                                    \
+    "\"Material\": [{\"_id\": \"1\", \"AmbientReflectance\": \"1 1 1\", \"DiffuseReflectance\": \"1 1 1\"," \
+    " \"SpecularReflectance\": \"1 1 1\", \"PhongExponent\": \"10\"}, {\"_id\": \"2\", \"_type\": \"dielectric\"," \
+    " \"MirrorReflectance\": \"1 1 1\", \"RefractionIndex\": \"1.5\", \"AbsorptionCoefficient\": \"0.1 0.2 0.3\"}]"
+
+static rtl_scene *load_fixture(void)
+{
+    rtl_scene *s = rtl_scene_load(fixture_scene(CAMERA_OK, MATERIALS_TWO, VERTICES_OK, OBJECTS_ALL));
+    assert_non_null(s);
+    return s;
+}
+
+static rtl_image *render_threads(rtl_scene *s, const char *threads)
+{
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, "threads", threads), RTL_ERROR_NONE);
+    rtl_image *img = rtl_render(s, 0, st);
+    rtl_settings_release(st);
+    assert_non_null(img);
+    return img;
+}
+
+static void image_is_identical_for_every_thread_count(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_image *one = render_threads(s, "1");
+    for (const char *const *t = (const char *const[]){"2", "3", "0", NULL}; *t; t++) {
+        rtl_image *many = render_threads(s, *t);
+        assert_memory_equal(rtl_image_data(one), rtl_image_data(many), 8 * 8 * 3 * sizeof(float));
+        rtl_image_release(many);
+    }
+    rtl_image_release(one);
+    rtl_scene_release(s);
+}
+
+static void unlit_surface_shows_ambient_reflectance_times_ambient_light(void **state)
+{
+    (void)state;
+    const char *mat = "\"Material\": {\"_id\": \"1\", \"AmbientReflectance\": \"0.5 0.2 1\","
+                      " \"DiffuseReflectance\": \"1 1 1\", \"SpecularReflectance\": \"1 1 1\"}";
+    const char *objects = "\"Triangle\": {\"Material\": \"1\", \"Indices\": \"1 2 3\"}";
+    const char *verts = "\"_data\": \"-9 -9 -2 9 -9 -2 0 9 -2\"";
+    rtl_scene *s = rtl_scene_load(fixture_scene_lit(CAMERA_OK, "\"AmbientLight\": \"25 25 25\"", mat, verts, objects));
+    assert_non_null(s);
+    rtl_image *img = rtl_render(s, 0, NULL);
+    const float *px = rtl_image_data(img) + (4 * 8 + 4) * 3;
+    assert_float_equal(px[0], 12.5f, 1e-5f);
+    assert_float_equal(px[1], 5.0f, 1e-5f);
+    assert_float_equal(px[2], 25.0f, 1e-5f);
+    rtl_image_release(img);
+    rtl_scene_release(s);
+}
+
+static void ray_that_hits_nothing_gets_the_background_color(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_image *img = rtl_render(s, 0, NULL);
+    const float *px = rtl_image_data(img); /* top-left: above the mesh and the floor's horizon */
+    assert_float_equal(px[0], 10.0f, 0);
+    assert_float_equal(px[1], 20.0f, 0);
+    assert_float_equal(px[2], 30.0f, 0);
+    rtl_image_release(img);
+    rtl_scene_release(s);
+}
+
+static void unknown_accelerator_lists_the_valid_ones(void **state)
+{
+    (void)state;
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, "accel", "kd-tree"), RTL_ERROR_INVALID_ARGUMENT);
+    assert_non_null(strstr(rtl_get_error_message(), "unknown accelerator 'kd-tree' (valid: naive"));
+    assert_string_equal(rtl_settings_get(st, "accel"), "naive");
+    rtl_settings_release(st);
+}
+
+static void unknown_setting_is_rejected(void **state)
+{
+    (void)state;
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, "speed", "max"), RTL_ERROR_INVALID_ARGUMENT);
+    assert_non_null(strstr(rtl_get_error_message(), "unknown setting 'speed'"));
+    rtl_settings_release(st);
+}
+
+static void invalid_thread_count_is_rejected(void **state)
+{
+    (void)state;
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, "threads", "-2"), RTL_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(rtl_settings_set(st, "threads", "two"), RTL_ERROR_INVALID_ARGUMENT);
+    assert_string_equal(rtl_settings_get(st, "threads"), "0");
+    rtl_settings_release(st);
+}
+
+static void camera_index_out_of_range_is_an_error(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    assert_null(rtl_render(s, 1, NULL));
+    assert_int_equal(rtl_get_error(), RTL_ERROR_INVALID_ARGUMENT);
+    rtl_scene_release(s);
+}
+
+static int file_starts_with(const char *path, const unsigned char *magic, size_t n)
+{
+    unsigned char buf[8] = {0};
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return 0;
+    size_t got = fread(buf, 1, n, f);
+    fclose(f);
+    return got == n && !memcmp(buf, magic, n);
+}
+
+static void png_and_exr_are_chosen_by_extension(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_image *img = rtl_render(s, 0, NULL);
+    const char *dir = fixture_dir();
+    char png[256], exr[256];
+    snprintf(png, sizeof png, "%s/a.png", dir);
+    snprintf(exr, sizeof exr, "%s/a.exr", dir);
+    assert_int_equal(rtl_image_write(img, png), RTL_ERROR_NONE);
+    assert_int_equal(rtl_image_write(img, exr), RTL_ERROR_NONE);
+    assert_true(file_starts_with(png, (const unsigned char *)"\x89PNG", 4));
+    assert_true(file_starts_with(exr, (const unsigned char[]){0x76, 0x2f, 0x31, 0x01}, 4));
+    rtl_image_release(img);
+    rtl_scene_release(s);
+}
+
+static int count_temporaries(const char *dir)
+{
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "ls -a %s | grep -c tmp-", dir);
+    FILE *p = popen(cmd, "r");
+    int n = -1;
+    if (p && fscanf(p, "%d", &n) != 1)
+        n = -1;
+    if (p)
+        pclose(p);
+    return n;
+}
+
+static void failed_write_leaves_the_target_and_no_temporary(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_image *img = rtl_render(s, 0, NULL);
+    const char *dir = fixture_dir();
+    char path[256], inner[300];
+    /* A non-empty folder where the image should go: the encoder succeeds,
+     * the final rename fails. */
+    snprintf(path, sizeof path, "%s/keep.png", dir);
+    assert_int_equal(mkdir(path, 0700), 0);
+    snprintf(inner, sizeof inner, "%s/keep.png/x", dir);
+    fclose(fopen(inner, "w"));
+    assert_int_equal(rtl_image_write(img, path), RTL_ERROR_IO);
+    assert_non_null(strstr(rtl_get_error_message(), "keep.png"));
+    struct stat st;
+    assert_int_equal(stat(inner, &st), 0);
+    assert_int_equal(count_temporaries(dir), 0);
+    rtl_image_release(img);
+    rtl_scene_release(s);
+}
+
+static void write_into_a_missing_folder_is_an_io_error(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_image *img = rtl_render(s, 0, NULL);
+    assert_int_equal(rtl_image_write(img, "/nonexistent-rtlab-dir/a.png"), RTL_ERROR_IO);
+    assert_non_null(strstr(rtl_get_error_message(), "/nonexistent-rtlab-dir/a.png"));
+    rtl_image_release(img);
+    rtl_scene_release(s);
+}
+
+static void write_replaces_an_existing_image_whole(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_image *img = rtl_render(s, 0, NULL);
+    const char *dir = fixture_dir();
+    char path[256];
+    snprintf(path, sizeof path, "%s/old.png", dir);
+    fixture_write(dir, "old.png", "not a png at all", 16);
+    assert_int_equal(rtl_image_write(img, path), RTL_ERROR_NONE);
+    assert_true(file_starts_with(path, (const unsigned char *)"\x89PNG", 4));
+    rtl_image_release(img);
+    rtl_scene_release(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(image_is_identical_for_every_thread_count),
+        cmocka_unit_test(unlit_surface_shows_ambient_reflectance_times_ambient_light),
+        cmocka_unit_test(ray_that_hits_nothing_gets_the_background_color),
+        cmocka_unit_test(unknown_accelerator_lists_the_valid_ones),
+        cmocka_unit_test(unknown_setting_is_rejected),
+        cmocka_unit_test(invalid_thread_count_is_rejected),
+        cmocka_unit_test(camera_index_out_of_range_is_an_error),
+        cmocka_unit_test(png_and_exr_are_chosen_by_extension),
+        cmocka_unit_test(failed_write_leaves_the_target_and_no_temporary),
+        cmocka_unit_test(write_into_a_missing_folder_is_an_io_error),
+        cmocka_unit_test(write_replaces_an_existing_image_whole),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# The rtlab command line as a user meets it: exit codes, the one-line errors
+# for bad input (tests/bad/), where images go, and what an interrupted run
+# leaves behind. Usage: cli_test.sh path/to/rtlab path/to/source-root
+set -u
+RTLAB=$1
+SRC=$2
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+passed=0 failed=0
+
+check() { # name, then a command that must succeed
+    local name=$1; shift
+    if ( "$@" ) >"$WORK/log" 2>&1; then
+        passed=$((passed + 1)); echo "ok   $name"
+    else
+        failed=$((failed + 1)); echo "FAIL $name"; sed 's/^/     /' "$WORK/log"
+    fi
+}
+
+# A render of a mesh big enough that naive takes seconds, for interrupting.
+slow_scene() {
+    /usr/bin/python3 - "$1" <<'PY'
+import json, sys
+n = 60
+verts, faces = [], []
+for i in range(n + 1):
+    for j in range(n + 1):
+        verts += [i / n * 2 - 1, j / n * 2 - 1, -2 - 0.1 * ((i * j) % 3)]
+for i in range(n):
+    for j in range(n):
+        a = i * (n + 1) + j + 1
+        faces += [a, a + n + 1, a + 1, a + 1, a + n + 1, a + n + 2]
+scene = {"Scene": {"Cameras": {"Camera": {"_id": "1", "Position": "0 0 0", "Gaze": "0 0 -1", "Up": "0 1 0",
+         "NearPlane": "-1 1 -1 1", "NearDistance": "1", "ImageResolution": "2000 2000", "ImageName": "slow.png"}},
+         "Lights": {"AmbientLight": "25 25 25"},
+         "Materials": {"Material": {"_id": "1", "AmbientReflectance": "1 1 1"}},
+         "VertexData": {"_data": " ".join(map(str, verts))},
+         "Objects": {"Mesh": {"Material": "1", "Faces": {"_data": " ".join(map(str, faces))}}}}}
+json.dump(scene, open(sys.argv[1], "w"))
+PY
+}
+
+t_version() { "$RTLAB" --version | grep -q '^rtlab [0-9]'; }
+t_help() { "$RTLAB" --help | grep -q -- '--accel'; }
+t_list_accels() { "$RTLAB" --list-accels | grep -q '^naive '; }
+t_no_scene_is_usage_error() { ! "$RTLAB" 2>/dev/null && "$RTLAB" 2>&1 | grep -q usage; }
+t_unknown_accel_lists_valid() {
+    out=$("$RTLAB" --accel kd-tree "$SRC/experiments/scenes/demo.json" 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -q "unknown accelerator 'kd-tree' (valid: naive" <<<"$out"
+}
+t_bad_thread_count() { ! "$RTLAB" -t many "$SRC/experiments/scenes/demo.json" 2>/dev/null; }
+
+t_renders_into_output_folder() {
+    out=$("$RTLAB" -o "$WORK/o1" "$SRC/tests/bad/../../experiments/scenes/demo.json") &&
+    [ -s "$WORK/o1/demo.png" ] && grep -q 'render .* ms, write' <<<"$out"
+}
+t_exr_output() {
+    "$RTLAB" --quiet --exr -o "$WORK/o2" "$SRC/experiments/scenes/demo.json" &&
+    [ "$(head -c 4 "$WORK/o2/demo.exr" | od -An -tx1 | tr -d ' ')" = 762f3101 ]
+}
+t_unknown_camera() { ! "$RTLAB" --camera 42 -o "$WORK/o3" "$SRC/experiments/scenes/demo.json" 2>/dev/null && [ ! -e "$WORK/o3/demo.png" ]; }
+t_image_name_cannot_escape_output_folder() {
+    mkdir -p "$WORK/o4/inner"
+    sed 's#"demo.png"#"../../escaped.png"#' "$SRC/experiments/scenes/demo.json" >"$WORK/escape.json"
+    cp "$SRC/experiments/scenes/torus.ply" "$WORK/"
+    "$RTLAB" --quiet -o "$WORK/o4/inner" "$WORK/escape.json" && [ -s "$WORK/o4/inner/escaped.png" ] &&
+    [ ! -e "$WORK/escaped.png" ] && [ ! -e "$WORK/o4/escaped.png" ]
+}
+
+# Every file of the bad corpus: exit 1, one line on stderr naming the file
+# and what is wrong, and no image.
+t_bad_corpus() {
+    local ok=0 n=0
+    while IFS=$'\t' read -r file expect; do
+        case $file in '#'*|'') continue ;; esac
+        n=$((n + 1))
+        out="$WORK/bad-$n"; mkdir -p "$out"
+        err=$("$RTLAB" -o "$out" "$SRC/tests/bad/$file" 2>&1 >/dev/null); rc=$?
+        lines=$(printf '%s\n' "$err" | wc -l)
+        if [ $rc -eq 1 ] && [ "$lines" -eq 1 ] && grep -qF "$SRC/tests/bad/$file: " <<<"$err" &&
+           grep -qF -- "$expect" <<<"$err" && [ -z "$(ls -A "$out")" ]; then
+            ok=$((ok + 1))
+        else
+            echo "$file: exit $rc, $lines line(s): $err (wanted: $expect)"
+        fi
+    done <"$SRC/tests/bad/expected.tsv"
+    echo "$ok of $n bad inputs rejected as specified"
+    [ $ok -eq $n ] && [ $n -gt 10 ]
+}
+
+t_interrupted_render_keeps_existing_image() {
+    slow_scene "$WORK/slow.json" || return 1
+    mkdir -p "$WORK/o5"; echo old >"$WORK/o5/slow.png"
+    "$RTLAB" --quiet -t 1 -o "$WORK/o5" "$WORK/slow.json" 2>"$WORK/int.err" & pid=$!
+    sleep 1.5; kill -INT $pid; wait $pid; rc=$?
+    [ $rc -eq 130 ] && [ "$(cat "$WORK/o5/slow.png")" = old ] && [ "$(ls -A "$WORK/o5")" = slow.png ] &&
+    grep -q interrupted "$WORK/int.err"
+}
+
+for t in $(declare -F | awk '{print $3}' | grep '^t_'); do check "${t#t_}" "$t"; done
+echo "cli: $passed passed, $failed failed"
+[ $failed -eq 0 ]
