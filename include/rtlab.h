@@ -67,9 +67,15 @@ RTL_API const char *rtl_accel_description(int index);
 
 /* A set of named render settings; a fresh one holds the defaults:
  *
- *   key       values                         default
- *   accel     a name from rtl_accel_name()   "naive"
- *   threads   0 (all cores) or a count       "0"
+ *   key         values                              default
+ *   accel       a name from rtl_accel_name()        "naive"
+ *   threads     0 (all cores) or a count            "0"
+ *   cull        none | primary | all: skip triangles
+ *               facing away from camera rays only,
+ *               or from every ray                   "none"
+ *   split-axis  longest | random (bvh-median)       "longest"
+ *   sah-bins    2..64 (bvh-sah)                     "16"
+ *   stats       off | on: count rays and tests      "off"
  *
  * Values are strings so the CLI and the Python harness pass options
  * through unchanged and so later settings do not change the ABI. */
@@ -124,6 +130,20 @@ RTL_API rtl_error rtl_scene_commit(rtl_scene *scene, const rtl_settings *setting
 /* Milliseconds the last real build of the accelerator took. */
 RTL_API double rtl_scene_build_ms(const rtl_scene *scene);
 
+/* A line about the committed accelerator's choice ("auto chose bvh-sah:
+ * ..."), "" when there is nothing to say. */
+RTL_API const char *rtl_scene_accel_note(const rtl_scene *scene);
+
+/* Statistics, as name/value pairs: "accel.*" describe the committed
+ * accelerator (build_ms, nodes, leaves, max_depth, mean_leaf_items,
+ * max_leaf_items, bytes, sah_cost); "render.*" the last render made with
+ * stats on (rays.primary, rays.shadow, rays.reflection, rays.refraction,
+ * box_tests, prim_tests, box_tests_per_ray, prim_tests_per_ray). Names
+ * are owned by the scene and valid until its next commit or render. */
+RTL_API int rtl_scene_stat_count(const rtl_scene *scene);
+RTL_API const char *rtl_scene_stat_name(const rtl_scene *scene, int index);
+RTL_API double rtl_scene_stat_value(const rtl_scene *scene, int index);
+
 /* Fraction in [0,1] of the render in progress (or the last one) done.
  * Safe to call from another thread while rtl_render() runs. */
 RTL_API double rtl_scene_progress(const rtl_scene *scene);
@@ -159,6 +179,31 @@ RTL_API double rtl_image_render_ms(const rtl_image *image);
 RTL_API rtl_error rtl_image_write(const rtl_image *image, const char *path);
 
 RTL_API void rtl_image_release(rtl_image *image);
+
+/* ---- benchmark -------------------------------------------------------- */
+
+/* What rtl_bench() measured: ray throughput without shading. hits counts
+ * camera rays that hit anything in one frame; checksum is the sum over
+ * those rays of (pixel index + 1) * (primitive id + 1), modulo 2^64, so two
+ * accelerators that agree on every hit give the same checksum. */
+typedef struct rtl_bench_result {
+    double build_ms;
+    double primary_mrays, shadow_mrays; /* millions of rays per second */
+    long long primary_rays, shadow_rays; /* per frame */
+    long long hits;
+    unsigned long long checksum;
+    int threads;    /* threads the frames ran on */
+    int frames;     /* timed frames, after one warm-up frame */
+    double seconds; /* time of the timed frames */
+} rtl_bench_result;
+
+/* Commits the settings' accelerator, then traces frames of one camera
+ * (camera >= 0) or of every camera (camera == -1): a closest-hit ray
+ * through each pixel centre, then from each hit one shadow ray to each
+ * point light (offset by ShadowRayEpsilon towards the side the ray came
+ * from). One warm-up frame, then frames until min_seconds have passed. */
+RTL_API rtl_error rtl_bench(rtl_scene *scene, int camera, const rtl_settings *settings, double min_seconds,
+                            rtl_bench_result *result);
 
 #ifdef __cplusplus
 }

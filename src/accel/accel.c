@@ -9,7 +9,11 @@
 #include "util/error.h"
 
 static const rtl_accel_type *const registry[] = {
-    &rtl_accel_naive,
+    &rtl_accel_naive, &rtl_accel_mesh_aabb, &rtl_accel_bvh_median, &rtl_accel_bvh_sah,
+#ifdef RTL_HAVE_EMBREE
+    &rtl_accel_embree,
+#endif
+    &rtl_accel_auto,
 };
 enum { NTYPES = sizeof registry / sizeof registry[0] };
 
@@ -30,15 +34,17 @@ const rtl_accel_type *rtl_accel_find(const char *name)
     return NULL;
 }
 
-rtl_accel *rtl_accel_build(const rtl_accel_type *type, const struct rtl_scene *scene)
+rtl_accel *rtl_accel_build(const rtl_accel_type *type, const struct rtl_scene *scene, const rtl_build_options *opt)
 {
-    rtl_accel *a = malloc(sizeof *a);
+    rtl_accel *a = calloc(1, sizeof *a);
     if (!a) {
         rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building accelerator %s", type->name);
         return NULL;
     }
+    if (type->choose)
+        type = type->choose(scene, a->note, sizeof a->note);
     a->type = type;
-    if (!(a->impl = type->build(scene))) {
+    if (!(a->impl = type->build(scene, opt))) {
         free(a);
         return NULL;
     }
@@ -53,29 +59,34 @@ void rtl_accel_release(rtl_accel *accel)
     free(accel);
 }
 
-int rtl_accel_closest(const rtl_accel *a, const struct rtl_scene *s, const rtl_ray *r, float tmin, float tmax,
+int rtl_accel_closest(const rtl_accel *a, const struct rtl_scene *s, const rtl_ray *r, const rtl_query *q,
                       rtl_hit *hit)
 {
-    int found = a->type->closest(a->impl, s, r, tmin, tmax, hit);
-    if (found)
-        tmax = hit->t;
+    int found = a->type->closest(a->impl, s, r, q, hit);
     uint32_t base = s->ntris + s->nspheres;
     for (uint32_t i = 0; i < s->nplanes; i++) {
         float t;
-        if (rtl_plane_intersect(&s->planes[i], r, tmin, tmax, &t)) {
+        /* Strictly closer only: on a tie the bounded primitive (lower id) wins. */
+        if (rtl_plane_intersect(&s->planes[i], r, q->tmin, found ? hit->t : q->tmax, &t)) {
             *hit = (rtl_hit){t, 0.0f, 0.0f, base + i};
-            tmax = t;
             found = 1;
         }
     }
+    if (q->counters)
+        q->counters->prim_tests += s->nplanes;
     return found;
 }
 
-int rtl_accel_any(const rtl_accel *a, const struct rtl_scene *s, const rtl_ray *r, float tmin, float tmax)
+int rtl_accel_any(const rtl_accel *a, const struct rtl_scene *s, const rtl_ray *r, const rtl_query *q)
 {
     float t;
     for (uint32_t i = 0; i < s->nplanes; i++)
-        if (rtl_plane_intersect(&s->planes[i], r, tmin, tmax, &t))
+        if (rtl_plane_intersect(&s->planes[i], r, q->tmin, q->tmax, &t)) {
+            if (q->counters)
+                q->counters->prim_tests += i + 1;
             return 1;
-    return a->type->any(a->impl, s, r, tmin, tmax);
+        }
+    if (q->counters)
+        q->counters->prim_tests += s->nplanes;
+    return a->type->any(a->impl, s, r, q);
 }

@@ -3,33 +3,84 @@
  *
  * An accelerator answers two queries over the scene's bounded primitives
  * (triangles and spheres): the closest hit, and whether anything is hit at
- * all (shadow rays). Planes are unbounded and stay outside every structure:
- * rtl_accel_closest() and rtl_accel_any() test them beside the accelerator,
- * so no implementation deals with them. */
+ * all (shadow rays, which may stop at the first hit). Planes are unbounded
+ * and stay outside every structure: rtl_accel_closest() and rtl_accel_any()
+ * test them beside the accelerator, so no implementation deals with them.
+ *
+ * Every implementation must return what naive returns: the same primitive
+ * and the same t, bit for bit, because all of them call the one routine in
+ * accel/prim.h and break ties between equal t by the lower primitive id. */
 #ifndef RTL_ACCEL_H
 #define RTL_ACCEL_H
+
+#include <stddef.h>
+#include <stdint.h>
 
 #include "geometry/ray.h"
 
 struct rtl_scene;
 
+typedef enum rtl_ray_kind {
+    RTL_RAY_PRIMARY,
+    RTL_RAY_SHADOW,
+    RTL_RAY_REFLECTION,
+    RTL_RAY_REFRACTION,
+    RTL_RAY_KINDS
+} rtl_ray_kind;
+
+/* Render statistics, one per thread, summed after the render. */
+typedef struct rtl_counters {
+    uint64_t rays[RTL_RAY_KINDS];
+    uint64_t box_tests;  /* ray-box slab tests */
+    uint64_t prim_tests; /* ray-triangle and ray-sphere tests */
+    char pad[64];        /* keeps two threads' counters off one cache line */
+} rtl_counters;
+
+/* One query's parameters. */
+typedef struct rtl_query {
+    float tmin, tmax;
+    int cull;               /* skip triangles whose geometric normal faces away from the ray */
+    rtl_counters *counters; /* NULL when statistics are off */
+} rtl_query;
+
+/* What a structure reports of itself (--stats). */
+typedef struct rtl_accel_stats {
+    double nodes, leaves, max_depth;
+    double mean_leaf_prims, max_leaf_prims;
+    double bytes;
+    double sah_cost; /* root-normalised, traversal and intersection cost 1 */
+} rtl_accel_stats;
+
+typedef enum rtl_split_axis { RTL_AXIS_LONGEST, RTL_AXIS_RANDOM } rtl_split_axis;
+
+typedef struct rtl_build_options {
+    rtl_split_axis split_axis; /* bvh-median */
+    int sah_bins;              /* bvh-sah */
+    int threads;               /* for builders that can use them */
+} rtl_build_options;
+
 typedef struct rtl_accel_type {
     const char *name;
     const char *description; /* one line, for --list-accels */
     /* Returns the structure, or NULL after rtl_fail(). */
-    void *(*build)(const struct rtl_scene *scene);
-    /* Closest bounded primitive with tmin < t < tmax; fills hit and
+    void *(*build)(const struct rtl_scene *scene, const rtl_build_options *opt);
+    /* Closest bounded primitive with q->tmin < t < q->tmax; fills hit and
      * returns 1, or returns 0 and leaves hit alone. */
-    int (*closest)(const void *impl, const struct rtl_scene *scene, const rtl_ray *ray, float tmin, float tmax,
+    int (*closest)(const void *impl, const struct rtl_scene *scene, const rtl_ray *ray, const rtl_query *q,
                    rtl_hit *hit);
-    /* 1 as soon as any bounded primitive has tmin < t < tmax. */
-    int (*any)(const void *impl, const struct rtl_scene *scene, const rtl_ray *ray, float tmin, float tmax);
+    /* 1 as soon as any bounded primitive has q->tmin < t < q->tmax. */
+    int (*any)(const void *impl, const struct rtl_scene *scene, const rtl_ray *ray, const rtl_query *q);
+    void (*stats)(const void *impl, const struct rtl_scene *scene, rtl_accel_stats *out);
     void (*release)(void *impl);
+    /* Set only by policies (auto): picks the structure to build instead,
+     * writing the reason into note. */
+    const struct rtl_accel_type *(*choose)(const struct rtl_scene *scene, char *note, size_t note_size);
 } rtl_accel_type;
 
 typedef struct rtl_accel {
     const rtl_accel_type *type;
     void *impl;
+    char note[160]; /* e.g. what auto chose and why */
 } rtl_accel;
 
 int rtl_accel_type_count(void);
@@ -39,12 +90,12 @@ const rtl_accel_type *rtl_accel_type_at(int index);
  * unknown name. */
 const rtl_accel_type *rtl_accel_find(const char *name);
 
-rtl_accel *rtl_accel_build(const rtl_accel_type *type, const struct rtl_scene *scene);
+rtl_accel *rtl_accel_build(const rtl_accel_type *type, const struct rtl_scene *scene, const rtl_build_options *opt);
 void rtl_accel_release(rtl_accel *accel);
 
 /* The queries the renderer uses: the accelerator plus the planes. */
-int rtl_accel_closest(const rtl_accel *accel, const struct rtl_scene *scene, const rtl_ray *ray, float tmin,
-                      float tmax, rtl_hit *hit);
-int rtl_accel_any(const rtl_accel *accel, const struct rtl_scene *scene, const rtl_ray *ray, float tmin, float tmax);
+int rtl_accel_closest(const rtl_accel *accel, const struct rtl_scene *scene, const rtl_ray *ray, const rtl_query *q,
+                      rtl_hit *hit);
+int rtl_accel_any(const rtl_accel *accel, const struct rtl_scene *scene, const rtl_ray *ray, const rtl_query *q);
 
 #endif

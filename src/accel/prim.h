@@ -3,18 +3,37 @@
 #ifndef RTL_PRIM_H
 #define RTL_PRIM_H
 
+#include "accel/accel.h"
 #include "scene/scene.h"
 
-/* Hit with tmin < t < tmax: fills hit, returns 1. */
-static inline int rtl_prim_intersect(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, float tmin,
-                                     float tmax, rtl_hit *hit)
+/* Whether a hit at t on prim should replace best (found or not): closer,
+ * or as close with a lower id, so that every traversal order agrees. */
+static inline int rtl_hit_better(float t, uint32_t prim, int found, const rtl_hit *best)
 {
+    return !found || t < best->t || (t == best->t && prim < best->prim);
+}
+
+/* Tests prim with tmin < t <= tmax and keeps it in best when it is better
+ * (rtl_hit_better). Returns 1 when best changed. */
+static inline int rtl_prim_closest(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q,
+                                   int found, rtl_hit *best)
+{
+    float tmax = found ? nextafterf(best->t, INFINITY) : q->tmax;
     float t, u = 0.0f, v = 0.0f;
-    int ok = prim < s->ntris ? rtl_tri_intersect(&s->tris[prim], r, tmin, tmax, s->isect_eps, &t, &u, &v)
-                             : rtl_sphere_intersect(&s->spheres[prim - s->ntris], r, tmin, tmax, &t);
-    if (ok)
-        *hit = (rtl_hit){t, u, v, prim};
-    return ok;
+    int ok = prim < s->ntris ? rtl_tri_intersect(&s->tris[prim], r, q->tmin, tmax, s->isect_eps, q->cull, &t, &u, &v)
+                             : rtl_sphere_intersect(&s->spheres[prim - s->ntris], r, q->tmin, tmax, &t);
+    if (!ok || !rtl_hit_better(t, prim, found, best))
+        return 0;
+    *best = (rtl_hit){t, u, v, prim};
+    return 1;
+}
+
+/* Any-hit test of one primitive in (tmin, tmax). */
+static inline int rtl_prim_any(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q)
+{
+    float t, u, v;
+    return prim < s->ntris ? rtl_tri_intersect(&s->tris[prim], r, q->tmin, q->tmax, s->isect_eps, q->cull, &t, &u, &v)
+                           : rtl_sphere_intersect(&s->spheres[prim - s->ntris], r, q->tmin, q->tmax, &t);
 }
 
 #endif

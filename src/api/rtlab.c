@@ -6,9 +6,10 @@
 
 #include "accel/accel.h"
 #include "api/settings.h"
+#include "api/stats.h"
 #include "image/image.h"
 #include "parse/scene_json.h"
-#include "render/render.h"
+#include "render/bench.h"
 #include "util/error.h"
 #include "util/timer.h"
 
@@ -117,7 +118,10 @@ void rtl_scene_cancel(rtl_scene *s)
 
 /* The settings that decide what the accelerator looks like; a commit with
  * the same key reuses the structure already built. */
-static void accel_key(const struct rtl_settings *st, char *key, size_t n) { snprintf(key, n, "%s", st->accel->name); }
+static void accel_key(const struct rtl_settings *st, char *key, size_t n)
+{
+    snprintf(key, n, "%s/%s/%d", st->accel->name, st->split_axis_str, st->sah_bins);
+}
 
 static rtl_error commit(rtl_scene *s, const struct rtl_settings *st)
 {
@@ -127,13 +131,19 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st)
         return RTL_ERROR_NONE;
     rtl_accel_release(s->accel);
     s->accel = NULL;
+    s->have_render_counters = 0;
+    const rtl_build_options opt = {st->split_axis, st->sah_bins, rtl_thread_count(st->threads)};
     double t0 = rtl_now_ms();
-    if (!(s->accel = rtl_accel_build(st->accel, s)))
-        return rtl_get_error();
+    s->accel = rtl_accel_build(st->accel, s, &opt);
     s->build_ms = rtl_now_ms() - t0;
+    rtl_stats_update(s);
+    if (!s->accel)
+        return rtl_get_error();
     snprintf(s->accel_key, sizeof s->accel_key, "%s", key);
     return RTL_ERROR_NONE;
 }
+
+const char *rtl_scene_accel_note(const rtl_scene *s) { return s && s->accel ? s->accel->note : ""; }
 
 static const struct rtl_settings *settings_or_defaults(const rtl_settings *st, struct rtl_settings *local)
 {
@@ -167,11 +177,36 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
     struct rtl_image *img = rtl_image_alloc(cam->width, cam->height);
     if (!img)
         return NULL;
+    const rtl_render_params p = {st->threads, st->cull, st->stats};
     double t0 = rtl_now_ms();
-    if (rtl_render_camera(s, s->accel, camera, st->threads, img)) {
+    rtl_counters counters = {0};
+    if (rtl_render_camera(s, camera, &p, img, &counters)) {
         rtl_image_release(img);
         return NULL;
     }
     img->render_ms = rtl_now_ms() - t0;
+    if (st->stats) {
+        s->render_counters = counters;
+        s->have_render_counters = 1;
+        rtl_stats_update(s);
+    }
     return img;
+}
+
+rtl_error rtl_bench(rtl_scene *s, int camera, const rtl_settings *settings, double min_seconds,
+                    rtl_bench_result *result)
+{
+    rtl_error_clear();
+    if (!s || !result || camera < -1 || camera >= s->ncameras)
+        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_bench: NULL argument or camera out of range");
+    struct rtl_settings local;
+    const struct rtl_settings *st = settings_or_defaults(settings, &local);
+    rtl_error err = commit(s, st);
+    if (err)
+        return err;
+    const rtl_render_params p = {st->threads, st->cull, 0};
+    *result = (rtl_bench_result){0};
+    result->build_ms = s->build_ms;
+    result->threads = rtl_thread_count(st->threads);
+    return rtl_bench_run(s, camera, &p, min_seconds, result);
 }

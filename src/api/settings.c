@@ -31,6 +31,59 @@ static rtl_error set_threads(struct rtl_settings *s, const char *v)
     return RTL_ERROR_NONE;
 }
 
+/* A value from a fixed list: stores its index and its name. */
+static rtl_error set_choice(const char *key, const char *const *names, const char *v, int *out, char *str, size_t n)
+{
+    char valid[128] = "";
+    for (int i = 0; names[i]; i++) {
+        if (!strcmp(v, names[i])) {
+            *out = i;
+            snprintf(str, n, "%s", v);
+            return RTL_ERROR_NONE;
+        }
+        strncat(valid, i ? ", " : "", sizeof valid - strlen(valid) - 1);
+        strncat(valid, names[i], sizeof valid - strlen(valid) - 1);
+    }
+    return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "%s: '%s' is not one of: %s", key, v, valid);
+}
+
+static rtl_error set_cull(struct rtl_settings *s, const char *v)
+{
+    static const char *const names[] = {"none", "primary", "all", NULL};
+    int i;
+    rtl_error err = set_choice("cull", names, v, &i, s->cull_str, sizeof s->cull_str);
+    if (!err)
+        s->cull = (rtl_cull_mode)i;
+    return err;
+}
+
+static rtl_error set_split_axis(struct rtl_settings *s, const char *v)
+{
+    static const char *const names[] = {"longest", "random", NULL};
+    int i;
+    rtl_error err = set_choice("split-axis", names, v, &i, s->split_axis_str, sizeof s->split_axis_str);
+    if (!err)
+        s->split_axis = (rtl_split_axis)i;
+    return err;
+}
+
+static rtl_error set_stats(struct rtl_settings *s, const char *v)
+{
+    static const char *const names[] = {"off", "on", NULL};
+    return set_choice("stats", names, v, &s->stats, s->stats_str, sizeof s->stats_str);
+}
+
+static rtl_error set_sah_bins(struct rtl_settings *s, const char *v)
+{
+    char *end;
+    long n = strtol(v, &end, 10);
+    if (end == v || *end || n < 2 || n > 64)
+        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "sah-bins: '%s' is not a bin count (2..64)", v);
+    s->sah_bins = (int)n;
+    snprintf(s->sah_bins_str, sizeof s->sah_bins_str, "%ld", n);
+    return RTL_ERROR_NONE;
+}
+
 static const struct {
     const char *key;
     rtl_error (*set)(struct rtl_settings *, const char *);
@@ -39,6 +92,10 @@ static const struct {
 } table[] = {
     {"accel", set_accel, offsetof(struct rtl_settings, accel_str), "naive"},
     {"threads", set_threads, offsetof(struct rtl_settings, threads_str), "0"},
+    {"cull", set_cull, offsetof(struct rtl_settings, cull_str), "none"},
+    {"split-axis", set_split_axis, offsetof(struct rtl_settings, split_axis_str), "longest"},
+    {"sah-bins", set_sah_bins, offsetof(struct rtl_settings, sah_bins_str), "16"},
+    {"stats", set_stats, offsetof(struct rtl_settings, stats_str), "off"},
 };
 enum { NKEYS = sizeof table / sizeof table[0] };
 

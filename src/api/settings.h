@@ -3,14 +3,23 @@
 #define RTL_SETTINGS_H
 
 #include "accel/accel.h"
+#include "render/trace.h"
 #include "rtlab.h"
 
 struct rtl_settings {
     const rtl_accel_type *accel;
     int threads; /* 0: all cores */
+    rtl_cull_mode cull;
+    rtl_split_axis split_axis;
+    int sah_bins;
+    int stats;
     /* String forms, returned by rtl_settings_get(). */
     char accel_str[64];
     char threads_str[16];
+    char cull_str[16];
+    char split_axis_str[16];
+    char sah_bins_str[16];
+    char stats_str[8];
 };
 
 /* Fills s with the defaults (what rtl_settings_new() returns). */

@@ -2,6 +2,7 @@
  * it maps options onto settings, shows progress and prints timings. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <getopt.h>
 #include <pthread.h>
 #include <signal.h>
@@ -18,7 +19,9 @@ typedef struct options {
     const char *scene;
     const char *output_dir;
     const char *camera;
-    int exr, quiet;
+    int exr, quiet, stats;
+    double bench_seconds;
+    int bench_all; /* bench --accel all */
 } options;
 
 static rtl_scene *volatile current_scene;
@@ -36,13 +39,20 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: rtlab [options] scene.json\n"
                "Renders every camera of a METU CENG 795 scene to its ImageName.\n\n"
+               "       rtlab bench [--accel NAME|all] [--threads N] [--cull MODE] [--seconds S] scene.json\n"
+               "Bench traces without shading and prints one line of ray throughput per accelerator.\n\n"
                "  --accel NAME       acceleration structure (see --list-accels; default naive)\n"
+               "  --cull MODE        back-face culling: none, primary (camera rays) or all (default none)\n"
+               "  --split-axis AXIS  bvh-median split axis: longest or random (default longest)\n"
+               "  --sah-bins N       bvh-sah bins per axis, 2..64 (default 16)\n"
+               "  --stats            print accelerator and ray statistics after each camera\n"
                "  -t, --threads N    render threads (default: all cores)\n"
                "  -o, --output DIR   folder for the images (default: current folder)\n"
                "  --camera ID        render only the camera with this _id\n"
                "  --exr              write linear float OpenEXR instead of PNG\n"
                "  --quiet            print errors only\n"
                "  --list-accels      list the acceleration structures\n"
+               "  --seconds S        bench: time at least S seconds per accelerator (default 1)\n"
                "  --version, --help\n");
 }
 
@@ -95,6 +105,32 @@ static rtl_image *render_with_progress(rtl_scene *scene, int cam, const rtl_sett
     return img;
 }
 
+/* ---- statistics, grouped like pbrt's --stats ------------------------- */
+
+static void print_stats(const rtl_scene *scene, const rtl_settings *st)
+{
+    printf("Statistics (%s, cull %s):\n", rtl_settings_get(st, "accel"), rtl_settings_get(st, "cull"));
+    char group[40] = "";
+    for (int i = 0; i < rtl_scene_stat_count(scene); i++) {
+        const char *name = rtl_scene_stat_name(scene, i), *dot = strchr(name, '.');
+        size_t glen = dot ? (size_t)(dot - name) : 0;
+        if (strncmp(group, name, glen) || group[glen]) {
+            snprintf(group, sizeof group, "%.*s", (int)glen, name);
+            printf("  %s\n", !strcmp(group, "accel") ? "Acceleration structure" : "Render");
+        }
+        char label[48];
+        snprintf(label, sizeof label, "%s", dot ? dot + 1 : name);
+        for (char *c = label; *c; c++)
+            if (*c == '_' || *c == '.')
+                *c = ' ';
+        double v = rtl_scene_stat_value(scene, i);
+        if (v == (double)(long long)v && fabs(v) < 1e15)
+            printf("    %-28s %14lld\n", label, (long long)v);
+        else
+            printf("    %-28s %14.3f\n", label, v);
+    }
+}
+
 /* ---- one camera ------------------------------------------------------- */
 
 static int output_path(const options *o, const char *image_name, char *out, size_t n)
@@ -132,6 +168,8 @@ static int render_camera(const options *o, rtl_scene *scene, int cam, const rtl_
                path, rtl_scene_camera_id(scene, cam), rtl_image_width(img), rtl_image_height(img),
                rtl_scene_primitive_count(scene), rtl_scene_parse_ms(scene), rtl_scene_build_ms(scene),
                rtl_image_render_ms(img), write_ms);
+    if (!err && o->stats)
+        print_stats(scene, st);
     rtl_image_release(img);
     return err ? 1 : 0;
 }
@@ -159,9 +197,59 @@ static int run(const options *o, const rtl_settings *st)
         }
     }
     current_scene = scene;
-    int status = 0;
+    int status = rtl_scene_commit(scene, st) ? 1 : 0;
+    if (status)
+        fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
+    else if (!o->quiet && *rtl_scene_accel_note(scene))
+        fprintf(stderr, "rtlab: %s\n", rtl_scene_accel_note(scene));
     for (int c = first; c <= last && !status; c++)
         status = render_camera(o, scene, c, st);
+    current_scene = NULL;
+    rtl_scene_release(scene);
+    return status;
+}
+
+/* ---- rtlab bench ------------------------------------------------------ */
+
+static int bench_one(const options *o, rtl_scene *scene, rtl_settings *st, const char *accel)
+{
+    if (rtl_settings_set(st, "accel", accel)) {
+        fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
+        return 1;
+    }
+    rtl_bench_result r;
+    if (rtl_bench(scene, -1, st, o->bench_seconds, &r)) {
+        fprintf(stderr, "rtlab: %s\n", interrupted ? "interrupted" : rtl_get_error_message());
+        return interrupted ? 130 : 1;
+    }
+    const char *base = strrchr(o->scene, '/') ? strrchr(o->scene, '/') + 1 : o->scene;
+    int len = strlen(base) > 5 && !strcmp(base + strlen(base) - 5, ".json") ? (int)strlen(base) - 5 : (int)strlen(base);
+    printf("bench scene=%.*s accel=%s threads=%d cull=%s prims=%lld build_ms=%.2f primary_mrays=%.3f "
+           "shadow_mrays=%.3f hits=%lld checksum=%llu\n",
+           len, base, accel, r.threads, rtl_settings_get(st, "cull"), rtl_scene_primitive_count(scene), r.build_ms,
+           r.primary_mrays, r.shadow_mrays, r.hits, r.checksum);
+    fflush(stdout);
+    return 0;
+}
+
+static int bench(const options *o, rtl_settings *st)
+{
+    rtl_scene *scene = rtl_scene_load(o->scene);
+    if (!scene) {
+        fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
+        return 1;
+    }
+    current_scene = scene;
+    int status = 0;
+    if (o->bench_all) {
+        for (int i = 0; i < rtl_accel_count() && !status; i++)
+            if (strcmp(rtl_accel_name(i), "auto"))
+                status = bench_one(o, scene, st, rtl_accel_name(i));
+    } else {
+        char accel[64];
+        snprintf(accel, sizeof accel, "%s", rtl_settings_get(st, "accel"));
+        status = bench_one(o, scene, st, accel);
+    }
     current_scene = NULL;
     rtl_scene_release(scene);
     return status;
@@ -183,22 +271,50 @@ static int set(rtl_settings *st, const char *key, const char *value)
 
 int main(int argc, char **argv)
 {
-    enum { OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP };
+    enum {
+        OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP,
+        OPT_CULL, OPT_SPLIT_AXIS, OPT_SAH_BINS, OPT_STATS, OPT_SECONDS
+    };
     static const struct option longopts[] = {
         {"accel", required_argument, NULL, OPT_ACCEL},   {"threads", required_argument, NULL, 't'},
         {"output", required_argument, NULL, 'o'},        {"camera", required_argument, NULL, OPT_CAMERA},
         {"exr", no_argument, NULL, OPT_EXR},             {"quiet", no_argument, NULL, OPT_QUIET},
         {"list-accels", no_argument, NULL, OPT_LIST_ACCELS}, {"version", no_argument, NULL, OPT_VERSION},
-        {"help", no_argument, NULL, OPT_HELP},           {NULL, 0, NULL, 0},
+        {"help", no_argument, NULL, OPT_HELP},           {"cull", required_argument, NULL, OPT_CULL},
+        {"split-axis", required_argument, NULL, OPT_SPLIT_AXIS}, {"sah-bins", required_argument, NULL, OPT_SAH_BINS},
+        {"stats", no_argument, NULL, OPT_STATS},         {"seconds", required_argument, NULL, OPT_SECONDS},
+        {NULL, 0, NULL, 0},
     };
-    options o = {.output_dir = "."};
+    options o = {.output_dir = ".", .bench_seconds = 1.0};
     rtl_settings *st = rtl_settings_new();
     if (!st)
         return 1;
+    int is_bench = argc > 1 && !strcmp(argv[1], "bench");
+    if (is_bench) {
+        argv[1] = argv[0];
+        argv++;
+        argc--;
+    }
     int c, ok = 1;
     while (ok && (c = getopt_long(argc, argv, "t:o:h", longopts, NULL)) != -1) {
         switch (c) {
-        case OPT_ACCEL: ok = set(st, "accel", optarg); break;
+        case OPT_ACCEL:
+            if (is_bench && !strcmp(optarg, "all"))
+                o.bench_all = 1;
+            else
+                ok = set(st, "accel", optarg);
+            break;
+        case OPT_CULL: ok = set(st, "cull", optarg); break;
+        case OPT_SPLIT_AXIS: ok = set(st, "split-axis", optarg); break;
+        case OPT_SAH_BINS: ok = set(st, "sah-bins", optarg); break;
+        case OPT_STATS: ok = set(st, "stats", "on"); o.stats = 1; break;
+        case OPT_SECONDS:
+            o.bench_seconds = atof(optarg);
+            if (!(o.bench_seconds >= 0 && o.bench_seconds < 1e6)) {
+                fprintf(stderr, "rtlab: --seconds: '%s' is not a duration\n", optarg);
+                ok = 0;
+            }
+            break;
         case 't': ok = set(st, "threads", optarg); break;
         case 'o': o.output_dir = optarg; break;
         case OPT_CAMERA: o.camera = optarg; break;
@@ -223,7 +339,7 @@ int main(int argc, char **argv)
         sa.sa_handler = on_signal;
         sigaction(SIGINT, &sa, NULL);
         sigaction(SIGTERM, &sa, NULL);
-        status = run(&o, st);
+        status = is_bench ? bench(&o, st) : run(&o, st);
     }
     rtl_settings_release(st);
     return status;

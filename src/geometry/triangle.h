@@ -18,13 +18,14 @@ static inline rtl_tri_geom rtl_tri_geom_make(rtl_vec3 a, rtl_vec3 b, rtl_vec3 c)
 /* Hit when tmin < t < tmax and the barycentrics are inside the triangle
  * widened by `eps` (the scene's IntersectionTestEpsilon), which closes
  * the hairline cracks between neighbouring triangles. A zero-area
- * triangle (det == 0) never hits. */
-static inline int rtl_tri_intersect(const rtl_tri_geom *g, const rtl_ray *r, float tmin, float tmax,
-                                    float eps, float *t_out, float *u_out, float *v_out)
+ * triangle (det == 0) never hits. With cull, neither does a triangle
+ * whose normal (e1 x e2) faces away from the ray: det = -d.(e1 x e2). */
+static inline int rtl_tri_intersect(const rtl_tri_geom *g, const rtl_ray *r, float tmin, float tmax, float eps,
+                                    int cull, float *t_out, float *u_out, float *v_out)
 {
     rtl_vec3 p = v3_cross(r->d, g->e2);
     float det = v3_dot(g->e1, p);
-    if (det == 0.0f)
+    if (det == 0.0f || (cull && det < 0.0f))
         return 0;
     float inv = 1.0f / det;
     rtl_vec3 s = v3_sub(r->o, g->v0);

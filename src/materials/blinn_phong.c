@@ -21,7 +21,7 @@ rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)
             continue;
         rtl_vec3 e = v3_scale(l->intensity, 1.0f / d2);
         rtl_vec3 h = v3_normalize(v3_add(wi, s->wo));
-        float spec = powf(fmaxf(0.0f, v3_dot(s->n, h)), m->phong_exponent);
+        float spec = powf(rtl_maxf(0.0f, v3_dot(s->n, h)), m->phong_exponent);
         c = v3_add(c, v3_mul(v3_add(v3_scale(m->diffuse, cos_theta), v3_scale(m->specular, spec)), e));
     }
     return c;

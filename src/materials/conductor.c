@@ -17,8 +17,8 @@ rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int dep
     rtl_vec3 c = rtl_shade_blinn_phong(tr, s);
     if (depth >= tr->scene->max_depth)
         return c;
-    float cos_i = fmaxf(0.0f, v3_dot(s->n, s->wo));
+    float cos_i = rtl_maxf(0.0f, v3_dot(s->n, s->wo));
     float fr = rtl_fresnel_conductor(cos_i, m->refraction_index, m->absorption_index);
     rtl_ray r = rtl_spawn_ray(tr, s, v3_reflect(v3_neg(s->wo), s->n));
-    return v3_add(c, v3_scale(v3_mul(m->mirror, rtl_trace(tr, &r, depth + 1, absorption)), fr));
+    return v3_add(c, v3_scale(v3_mul(m->mirror, rtl_trace(tr, &r, RTL_RAY_REFLECTION, depth + 1, absorption)), fr));
 }

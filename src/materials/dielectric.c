@@ -36,14 +36,14 @@ rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int de
     float eta_i = s->front ? 1.0f : m->refraction_index;
     float eta_t = s->front ? m->refraction_index : 1.0f;
     rtl_vec3 inside = s->front ? m->absorption : v3(0, 0, 0);
-    float cos_i = fminf(1.0f, fmaxf(0.0f, v3_dot(s->n, s->wo)));
+    float cos_i = rtl_minf(1.0f, rtl_maxf(0.0f, v3_dot(s->n, s->wo)));
     float fr = rtl_fresnel_dielectric(cos_i, eta_i, eta_t);
 
     rtl_ray refl = rtl_spawn_ray(tr, s, v3_reflect(v3_neg(s->wo), s->n));
-    c = v3_add(c, v3_scale(rtl_trace(tr, &refl, depth + 1, absorption), fr));
+    c = v3_add(c, v3_scale(rtl_trace(tr, &refl, RTL_RAY_REFLECTION, depth + 1, absorption), fr));
     rtl_vec3 dir;
     if (fr >= 1.0f || !rtl_refract(s->wo, s->n, eta_i / eta_t, &dir))
         return c;
     rtl_ray refr = rtl_spawn_ray(tr, s, dir);
-    return v3_add(c, v3_scale(rtl_trace(tr, &refr, depth + 1, inside), 1.0f - fr));
+    return v3_add(c, v3_scale(rtl_trace(tr, &refr, RTL_RAY_REFRACTION, depth + 1, inside), 1.0f - fr));
 }

@@ -7,5 +7,5 @@ rtl_vec3 rtl_shade_mirror(const rtl_tracer *tr, const rtl_surface *s, int depth,
     if (depth >= tr->scene->max_depth)
         return c;
     rtl_ray r = rtl_spawn_ray(tr, s, v3_reflect(v3_neg(s->wo), s->n));
-    return v3_add(c, v3_mul(s->material->mirror, rtl_trace(tr, &r, depth + 1, absorption)));
+    return v3_add(c, v3_mul(s->material->mirror, rtl_trace(tr, &r, RTL_RAY_REFLECTION, depth + 1, absorption)));
 }

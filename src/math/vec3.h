@@ -32,13 +32,18 @@ static inline rtl_vec3 v3_normalize(rtl_vec3 a)
     float l = v3_len(a);
     return l > 0.0f ? v3_scale(a, 1.0f / l) : a;
 }
+/* min and max as compare-and-select, which compile to single minss/maxss
+ * instructions (fminf/fmaxf are library calls without -ffast-math). When
+ * a is NaN the comparison is false and b is returned. */
+static inline float rtl_minf(float a, float b) { return a < b ? a : b; }
+static inline float rtl_maxf(float a, float b) { return a > b ? a : b; }
 static inline rtl_vec3 v3_min(rtl_vec3 a, rtl_vec3 b)
 {
-    return v3(fminf(a.x, b.x), fminf(a.y, b.y), fminf(a.z, b.z));
+    return v3(rtl_minf(a.x, b.x), rtl_minf(a.y, b.y), rtl_minf(a.z, b.z));
 }
 static inline rtl_vec3 v3_max(rtl_vec3 a, rtl_vec3 b)
 {
-    return v3(fmaxf(a.x, b.x), fmaxf(a.y, b.y), fmaxf(a.z, b.z));
+    return v3(rtl_maxf(a.x, b.x), rtl_maxf(a.y, b.y), rtl_maxf(a.z, b.z));
 }
 static inline float v3_comp(rtl_vec3 a, int axis) { return axis == 0 ? a.x : axis == 1 ? a.y : a.z; }
 static inline int v3_isfinite(rtl_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }

@@ -1,6 +1,8 @@
 #include "render/render.h"
 
 #include <omp.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "util/error.h"
 
@@ -13,7 +15,7 @@ static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, int tx, int
     for (int y = ty; y < y1; y++)
         for (int x = tx; x < x1; x++) {
             rtl_ray r = rtl_camera_ray(cam, x, y);
-            rtl_vec3 c = rtl_trace(tr, &r, 0, v3(0, 0, 0));
+            rtl_vec3 c = rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0));
             float *px = out + ((size_t)y * cam->width + x) * 3;
             px[0] = c.x;
             px[1] = c.y;
@@ -21,27 +23,47 @@ static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, int tx, int
         }
 }
 
-rtl_error rtl_render_camera(struct rtl_scene *scene, const rtl_accel *accel, int camera, int threads,
-                            struct rtl_image *img)
+int rtl_thread_count(int threads) { return threads > 0 ? threads : omp_get_num_procs(); }
+
+void rtl_counters_sum(rtl_counters *total, const rtl_counters *per_thread, int n)
+{
+    memset(total, 0, sizeof *total);
+    for (int t = 0; t < n; t++) {
+        for (int k = 0; k < RTL_RAY_KINDS; k++)
+            total->rays[k] += per_thread[t].rays[k];
+        total->box_tests += per_thread[t].box_tests;
+        total->prim_tests += per_thread[t].prim_tests;
+    }
+}
+
+rtl_error rtl_render_camera(struct rtl_scene *scene, int camera, const rtl_render_params *p, struct rtl_image *img,
+                            rtl_counters *counters)
 {
     const rtl_camera *cam = &scene->cameras[camera];
-    const rtl_tracer tr = {scene, accel};
     int tiles_x = (cam->width + TILE - 1) / TILE, tiles_y = (cam->height + TILE - 1) / TILE;
     long ntiles = (long)tiles_x * tiles_y;
+    int threads = rtl_thread_count(p->threads);
+    rtl_counters *per_thread = p->stats ? calloc((size_t)threads, sizeof *per_thread) : NULL;
+    if (p->stats && !per_thread)
+        return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for statistics");
     atomic_store(&scene->progress_done, 0);
     atomic_store(&scene->progress_total, ntiles);
-    atomic_store(&scene->cancel, 0);
-    if (threads <= 0)
-        threads = omp_get_num_procs();
-    /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (long t = 0; t < ntiles; t++) {
-        if (atomic_load_explicit(&scene->cancel, memory_order_relaxed))
-            continue;
-        render_tile(&tr, cam, (int)(t % tiles_x) * TILE, (int)(t / tiles_x) * TILE, img->data);
-        atomic_fetch_add_explicit(&scene->progress_done, 1, memory_order_relaxed);
+#pragma omp parallel num_threads(threads)
+    {
+        rtl_tracer tr = {scene, scene->accel, p->cull, per_thread ? &per_thread[omp_get_thread_num()] : NULL};
+        /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */
+#pragma omp for schedule(dynamic, 1)
+        for (long t = 0; t < ntiles; t++) {
+            if (atomic_load_explicit(&scene->cancel, memory_order_relaxed))
+                continue;
+            render_tile(&tr, cam, (int)(t % tiles_x) * TILE, (int)(t / tiles_x) * TILE, img->data);
+            atomic_fetch_add_explicit(&scene->progress_done, 1, memory_order_relaxed);
+        }
     }
-    if (atomic_load(&scene->cancel))
+    if (per_thread)
+        rtl_counters_sum(counters, per_thread, threads);
+    free(per_thread);
+    if (atomic_exchange(&scene->cancel, 0))
         return rtl_fail(RTL_ERROR_CANCELLED, "%s: render cancelled", scene->path);
     return RTL_ERROR_NONE;
 }

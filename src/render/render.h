@@ -5,11 +5,24 @@
 #include "image/image.h"
 #include "render/trace.h"
 
-/* Traces every pixel of the camera into img (sized to match). threads 0
- * means one per core. Every pixel is computed by the same code from the
- * same inputs whichever thread takes its tile, so the image does not
- * depend on the thread count. Fails only when cancelled. */
-rtl_error rtl_render_camera(struct rtl_scene *scene, const rtl_accel *accel, int camera, int threads,
-                            struct rtl_image *img);
+typedef struct rtl_render_params {
+    int threads; /* 0: one per core */
+    rtl_cull_mode cull;
+    int stats; /* count rays and tests */
+} rtl_render_params;
+
+/* Traces every pixel of the camera into img (sized to match). Every pixel
+ * is computed by the same code from the same inputs whichever thread takes
+ * its tile, so the image does not depend on the thread count. With
+ * p->stats, the threads' counters are summed into *counters. Fails only
+ * when cancelled. */
+rtl_error rtl_render_camera(struct rtl_scene *scene, int camera, const rtl_render_params *p, struct rtl_image *img,
+                            rtl_counters *counters);
+
+/* Threads a parallel region should use for a `threads` setting. */
+int rtl_thread_count(int threads);
+
+/* Sums per-thread counters into total. */
+void rtl_counters_sum(rtl_counters *total, const rtl_counters *per_thread, int n);
 
 #endif

@@ -28,7 +28,7 @@ static void hit_normals(const struct rtl_scene *sc, const rtl_ray *ray, const rt
     }
 }
 
-static rtl_surface make_surface(const struct rtl_scene *sc, const rtl_ray *ray, const rtl_hit *h)
+rtl_surface rtl_surface_at(const struct rtl_scene *sc, const rtl_ray *ray, const rtl_hit *h)
 {
     rtl_surface s;
     s.p = rtl_ray_at(ray, h->t);
@@ -43,13 +43,27 @@ static rtl_surface make_surface(const struct rtl_scene *sc, const rtl_ray *ray, 
     return s;
 }
 
-rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, int depth, rtl_vec3 absorption)
+static rtl_query query_for(const rtl_tracer *tr, rtl_ray_kind kind, float tmax)
+{
+    int cull = tr->cull == RTL_CULL_ALL || (tr->cull == RTL_CULL_PRIMARY && kind == RTL_RAY_PRIMARY);
+    if (tr->counters)
+        tr->counters->rays[kind]++;
+    return (rtl_query){0.0f, tmax, cull, tr->counters};
+}
+
+int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_hit *hit)
+{
+    rtl_query q = query_for(tr, kind, INFINITY);
+    return rtl_accel_closest(tr->accel, tr->scene, ray, &q, hit);
+}
+
+rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption)
 {
     const struct rtl_scene *sc = tr->scene;
     rtl_hit h;
-    if (!rtl_accel_closest(tr->accel, sc, ray, 0.0f, INFINITY, &h))
+    if (!rtl_closest_hit(tr, ray, kind, &h))
         return sc->background;
-    rtl_surface s = make_surface(sc, ray, &h);
+    rtl_surface s = rtl_surface_at(sc, ray, &h);
     rtl_vec3 c = rtl_shade(tr, &s, depth, absorption);
     if (absorption.x != 0.0f || absorption.y != 0.0f || absorption.z != 0.0f) {
         /* Beer's law over the distance travelled inside the medium. */
@@ -62,7 +76,8 @@ rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, int depth, rtl_vec3
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to)
 {
     rtl_ray r = {from, v3_sub(to, from)};
-    return rtl_accel_any(tr->accel, tr->scene, &r, 0.0f, 1.0f);
+    rtl_query q = query_for(tr, RTL_RAY_SHADOW, 1.0f);
+    return rtl_accel_any(tr->accel, tr->scene, &r, &q);
 }
 
 rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)

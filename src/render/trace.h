@@ -6,10 +6,15 @@
 #include "accel/accel.h"
 #include "scene/scene.h"
 
-/* What every ray of one render shares; read-only while rendering. */
+typedef enum rtl_cull_mode { RTL_CULL_NONE, RTL_CULL_PRIMARY, RTL_CULL_ALL } rtl_cull_mode;
+
+/* What the rays of one render share. Each thread has its own copy, which
+ * differs only in where its counters go. */
 typedef struct rtl_tracer {
     const struct rtl_scene *scene;
     const rtl_accel *accel;
+    rtl_cull_mode cull;
+    rtl_counters *counters; /* NULL: statistics off */
 } rtl_tracer;
 
 /* A hit, prepared for shading. */
@@ -25,7 +30,14 @@ typedef struct rtl_surface {
 /* Radiance arriving along ray. depth counts the bounces so far (0 for
  * camera rays). absorption is the Beer's law coefficient of the medium
  * the ray travels through (zero outside dielectrics). */
-rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, int depth, rtl_vec3 absorption);
+rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption);
+
+/* The closest hit along ray, with the culling and counting its kind gets. */
+int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_hit *hit);
+
+/* The hit prepared for shading: point, normals turned towards the ray,
+ * material. */
+rtl_surface rtl_surface_at(const struct rtl_scene *scene, const rtl_ray *ray, const rtl_hit *hit);
 
 /* Whether anything blocks the segment from `from` to `to`. */
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to);

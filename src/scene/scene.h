@@ -38,7 +38,12 @@ typedef struct rtl_point_light {
     rtl_vec3 position, intensity;
 } rtl_point_light;
 
-typedef struct rtl_accel rtl_accel; /* accel/accel.h */
+#include "accel/accel.h"
+
+typedef struct rtl_stat {
+    char name[40];
+    double value;
+} rtl_stat;
 
 struct rtl_scene {
     char path[4096];
@@ -84,6 +89,12 @@ struct rtl_scene {
     /* The committed accelerator and the settings it was built with. */
     rtl_accel *accel;
     char accel_key[128];
+
+    /* Statistics of the accelerator and of the last render with stats on. */
+    rtl_counters render_counters;
+    int have_render_counters;
+    rtl_stat stats[32];
+    int nstats;
 
     atomic_long progress_done, progress_total;
     atomic_int cancel;

@@ -69,7 +69,7 @@ static void triangle_hit_reports_t_and_barycentrics(void **state)
     rtl_tri_geom g = unit_tri();
     rtl_ray r = {{0.25f, 0.5f, 0}, {0, 0, -1}};
     float t, u, v;
-    assert_true(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, &t, &u, &v));
+    assert_true(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, 0, &t, &u, &v));
     assert_float_equal(t, 1.0f, 1e-6f);
     assert_float_equal(u, 0.25f, 1e-6f);
     assert_float_equal(v, 0.5f, 1e-6f);
@@ -81,7 +81,7 @@ static void triangle_missed_outside_its_edges(void **state)
     rtl_tri_geom g = unit_tri();
     rtl_ray r = {{0.75f, 0.75f, 0}, {0, 0, -1}};
     float t, u, v;
-    assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, &t, &u, &v));
+    assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, 0, &t, &u, &v));
 }
 
 static void triangle_epsilon_widens_edges(void **state)
@@ -90,8 +90,8 @@ static void triangle_epsilon_widens_edges(void **state)
     rtl_tri_geom g = unit_tri();
     rtl_ray r = {{-1e-4f, 0.5f, 0}, {0, 0, -1}};
     float t, u, v;
-    assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, &t, &u, &v));
-    assert_true(rtl_tri_intersect(&g, &r, 0, INFINITY, 1e-3f, &t, &u, &v));
+    assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, 0, &t, &u, &v));
+    assert_true(rtl_tri_intersect(&g, &r, 0, INFINITY, 1e-3f, 0, &t, &u, &v));
 }
 
 static void triangle_is_hit_from_its_back(void **state)
@@ -100,8 +100,18 @@ static void triangle_is_hit_from_its_back(void **state)
     rtl_tri_geom g = unit_tri();
     rtl_ray r = {{0.25f, 0.25f, -2}, {0, 0, 1}};
     float t, u, v;
-    assert_true(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, &t, &u, &v));
+    assert_true(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, 0, &t, &u, &v));
     assert_float_equal(t, 1.0f, 1e-6f);
+}
+
+static void culling_drops_a_triangle_seen_from_its_back(void **state)
+{
+    (void)state;
+    rtl_tri_geom g = unit_tri();
+    rtl_ray back = {{0.25f, 0.25f, -2}, {0, 0, 1}}, front = {{0.25f, 0.25f, 0}, {0, 0, -1}};
+    float t, u, v;
+    assert_false(rtl_tri_intersect(&g, &back, 0, INFINITY, 0, 1, &t, &u, &v));
+    assert_true(rtl_tri_intersect(&g, &front, 0, INFINITY, 0, 1, &t, &u, &v));
 }
 
 static void triangle_parallel_ray_misses(void **state)
@@ -110,7 +120,7 @@ static void triangle_parallel_ray_misses(void **state)
     rtl_tri_geom g = unit_tri();
     rtl_ray r = {{0.25f, 0.25f, -1}, {1, 0, 0}};
     float t, u, v;
-    assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, &t, &u, &v));
+    assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, 0, &t, &u, &v));
 }
 
 static void degenerate_triangle_never_hits(void **state)
@@ -119,7 +129,7 @@ static void degenerate_triangle_never_hits(void **state)
     rtl_tri_geom g = rtl_tri_geom_make(v3(0, 0, -1), v3(1, 0, -1), v3(2, 0, -1));
     rtl_ray r = {{0.5f, 0, 0}, {0, 0, -1}};
     float t, u, v;
-    assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 1e-6f, &t, &u, &v));
+    assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 1e-6f, 0, &t, &u, &v));
 }
 
 static void triangle_normal_follows_winding(void **state)
@@ -170,6 +180,7 @@ int main(void)
         cmocka_unit_test(triangle_missed_outside_its_edges),
         cmocka_unit_test(triangle_epsilon_widens_edges),
         cmocka_unit_test(triangle_is_hit_from_its_back),
+        cmocka_unit_test(culling_drops_a_triangle_seen_from_its_back),
         cmocka_unit_test(triangle_parallel_ray_misses),
         cmocka_unit_test(degenerate_triangle_never_hits),
         cmocka_unit_test(triangle_normal_follows_winding),

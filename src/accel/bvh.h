@@ -1,0 +1,59 @@
+/* The bounding volume hierarchy both bvh-median and bvh-sah build: a flat
+ * array of 32-byte nodes, root at 0, the two children of an interior node
+ * next to each other, built once over an array of item boxes. One builder;
+ * the split method is a parameter. */
+#ifndef RTL_BVH_H
+#define RTL_BVH_H
+
+#include <stdint.h>
+
+#include "accel/accel.h"
+#include "geometry/aabb.h"
+
+/* Leaf when count > 0: items [first, first + count) of rtl_bvh.items.
+ * Interior when count == 0: children at left and left + 1. lo and hi sit
+ * at float offsets 0 and 4, the layout rtl_slab() reads. */
+typedef struct rtl_bvh_node {
+    float lo[3];
+    uint32_t left_or_first;
+    float hi[3];
+    uint32_t count;
+} rtl_bvh_node;
+
+typedef enum rtl_split_method { RTL_SPLIT_MEDIAN, RTL_SPLIT_SAH } rtl_split_method;
+
+typedef struct rtl_bvh_params {
+    rtl_split_method method;
+    rtl_split_axis axis; /* median: the longest centroid axis, or a random one */
+    int bins;            /* SAH: bins per axis */
+    int max_leaf;        /* median: leaf size; SAH: largest leaf it may keep */
+    uint64_t seed;       /* RTL_AXIS_RANDOM; fixed so that builds repeat */
+} rtl_bvh_params;
+
+typedef struct rtl_bvh {
+    rtl_bvh_node *nodes;
+    uint32_t nnodes;
+    uint32_t *items; /* item indices in leaf order */
+    uint32_t nitems;
+    uint32_t depth;
+} rtl_bvh;
+
+/* Deepest tree the builder makes; traversal stacks are this deep. Below
+ * it, a subtree that would go deeper is split at the index median. */
+enum { RTL_BVH_MAX_DEPTH = 64 };
+
+/* Builds over n boxes (n may be 0: an empty tree). 0 on no memory. */
+int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh_params *p);
+void rtl_bvh_free(rtl_bvh *bvh);
+
+/* Adds this tree's nodes, leaves, depth and leaf sizes to out; SAH cost
+ * is added relative to root_half_area, with leaf_cost(item) the cost of
+ * intersecting one item (1 for a primitive). */
+void rtl_bvh_add_stats(const rtl_bvh *bvh, double root_half_area, rtl_accel_stats *out);
+
+static inline rtl_aabb rtl_bvh_node_box(const rtl_bvh_node *n)
+{
+    return (rtl_aabb){v3(n->lo[0], n->lo[1], n->lo[2]), v3(n->hi[0], n->hi[1], n->hi[2])};
+}
+
+#endif

@@ -1,0 +1,21 @@
+/* bvh-median: the two-level BVH split at the object median, on the longest
+ * centroid axis or (--split-axis random) a random one, as first attempts
+ * often do; leaves of up to 4 items. */
+#include "accel/registry.h"
+#include "accel/two_level.h"
+
+static void *median_build(const struct rtl_scene *scene, const rtl_build_options *opt)
+{
+    const rtl_bvh_params p = {RTL_SPLIT_MEDIAN, opt->split_axis, 0, 4, 0x5eed};
+    return rtl_two_level_build(scene, &p);
+}
+
+const rtl_accel_type rtl_accel_bvh_median = {
+    .name = "bvh-median",
+    .description = "two-level BVH (objects, then each mesh's triangles) split at the object median",
+    .build = median_build,
+    .closest = rtl_two_level_closest,
+    .any = rtl_two_level_any,
+    .stats = rtl_two_level_stats,
+    .release = rtl_two_level_release,
+};

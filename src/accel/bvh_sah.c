@@ -1,0 +1,22 @@
+/* bvh-sah: the two-level BVH built with binned SAH over all three axes;
+ * a node becomes a leaf when that is cheaper than its best split (up to 16
+ * items). The bin count is a build option (docs/accelerators.md says how
+ * the default was chosen). */
+#include "accel/registry.h"
+#include "accel/two_level.h"
+
+static void *sah_build(const struct rtl_scene *scene, const rtl_build_options *opt)
+{
+    const rtl_bvh_params p = {RTL_SPLIT_SAH, RTL_AXIS_LONGEST, opt->sah_bins, 16, 0};
+    return rtl_two_level_build(scene, &p);
+}
+
+const rtl_accel_type rtl_accel_bvh_sah = {
+    .name = "bvh-sah",
+    .description = "two-level BVH built with binned SAH; nearer child first, shadow rays stop at the first hit",
+    .build = sah_build,
+    .closest = rtl_two_level_closest,
+    .any = rtl_two_level_any,
+    .stats = rtl_two_level_stats,
+    .release = rtl_two_level_release,
+};

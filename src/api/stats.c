@@ -1,0 +1,49 @@
+#include "api/stats.h"
+
+#include <stdio.h>
+
+static void add(struct rtl_scene *s, const char *name, double value)
+{
+    if (s->nstats < (int)(sizeof s->stats / sizeof s->stats[0])) {
+        snprintf(s->stats[s->nstats].name, sizeof s->stats[0].name, "%s", name);
+        s->stats[s->nstats++].value = value;
+    }
+}
+
+void rtl_stats_update(struct rtl_scene *s)
+{
+    s->nstats = 0;
+    if (s->accel) {
+        rtl_accel_stats a = {0};
+        s->accel->type->stats(s->accel->impl, s, &a);
+        add(s, "accel.build_ms", s->build_ms);
+        add(s, "accel.nodes", a.nodes);
+        add(s, "accel.leaves", a.leaves);
+        add(s, "accel.max_depth", a.max_depth);
+        add(s, "accel.mean_leaf_items", a.mean_leaf_prims);
+        add(s, "accel.max_leaf_items", a.max_leaf_prims);
+        add(s, "accel.bytes", a.bytes);
+        add(s, "accel.sah_cost", a.sah_cost);
+    }
+    if (s->have_render_counters) {
+        const rtl_counters *c = &s->render_counters;
+        static const char *const kinds[RTL_RAY_KINDS] = {"primary", "shadow", "reflection", "refraction"};
+        double rays = 0;
+        char name[40];
+        for (int k = 0; k < RTL_RAY_KINDS; k++) {
+            snprintf(name, sizeof name, "render.rays.%s", kinds[k]);
+            add(s, name, (double)c->rays[k]);
+            rays += (double)c->rays[k];
+        }
+        add(s, "render.box_tests", (double)c->box_tests);
+        add(s, "render.prim_tests", (double)c->prim_tests);
+        add(s, "render.box_tests_per_ray", rays > 0 ? c->box_tests / rays : 0);
+        add(s, "render.prim_tests_per_ray", rays > 0 ? c->prim_tests / rays : 0);
+    }
+}
+
+int rtl_scene_stat_count(const rtl_scene *s) { return s ? s->nstats : 0; }
+
+const char *rtl_scene_stat_name(const rtl_scene *s, int i) { return s && i >= 0 && i < s->nstats ? s->stats[i].name : NULL; }
+
+double rtl_scene_stat_value(const rtl_scene *s, int i) { return s && i >= 0 && i < s->nstats ? s->stats[i].value : 0.0; }

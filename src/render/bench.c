@@ -1,0 +1,108 @@
+/* Two passes per frame, each timed on its own: every camera ray (closest
+ * hit), then a shadow ray from every hit to every light (any hit). */
+#include "render/bench.h"
+
+#include <omp.h>
+#include <stdlib.h>
+
+#include "util/error.h"
+#include "util/timer.h"
+
+typedef struct pass_result {
+    double primary_ms, shadow_ms;
+    long long primary, shadow, hits;
+    unsigned long long checksum;
+} pass_result;
+
+/* One frame of camera cam; hit points go to origins (NaN x: no hit). */
+static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_render_params *p, rtl_vec3 *origins,
+                  pass_result *r)
+{
+    long n = (long)cam->width * cam->height;
+    int threads = rtl_thread_count(p->threads);
+    long long hits = 0;
+    unsigned long long sum = 0;
+    double t0 = rtl_now_ms();
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads) reduction(+ : hits, sum)
+    for (long i = 0; i < n; i++) {
+        const rtl_tracer tr = {s, s->accel, p->cull, NULL};
+        rtl_ray ray = rtl_camera_ray(cam, (int)(i % cam->width), (int)(i / cam->width));
+        rtl_hit h;
+        if (rtl_closest_hit(&tr, &ray, RTL_RAY_PRIMARY, &h)) {
+            rtl_surface sf = rtl_surface_at(s, &ray, &h);
+            /* Towards the side the ray came from: ng faces the ray. */
+            origins[i] = v3_madd(sf.p, sf.ng, s->shadow_eps);
+            hits++;
+            sum += (unsigned long long)(i + 1) * (h.prim + 1ull);
+        } else {
+            origins[i].x = NAN;
+        }
+    }
+    double t1 = rtl_now_ms();
+    long long shadow = 0;
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads) reduction(+ : shadow)
+    for (long i = 0; i < n; i++) {
+        const rtl_tracer tr = {s, s->accel, p->cull, NULL};
+        if (isnan(origins[i].x))
+            continue;
+        for (int l = 0; l < s->nlights; l++) {
+            rtl_occluded(&tr, origins[i], s->lights[l].position);
+            shadow++;
+        }
+    }
+    double t2 = rtl_now_ms();
+    r->primary_ms += t1 - t0;
+    r->shadow_ms += t2 - t1;
+    r->primary += n;
+    r->shadow += shadow;
+    r->hits += hits;
+    r->checksum += sum;
+}
+
+static rtl_error all_cameras(const struct rtl_scene *s, int camera, const rtl_render_params *p, rtl_vec3 *origins,
+                             pass_result *r)
+{
+    *r = (pass_result){0};
+    for (int c = camera < 0 ? 0 : camera; c < (camera < 0 ? s->ncameras : camera + 1); c++) {
+        if (atomic_load(&((struct rtl_scene *)s)->cancel))
+            return rtl_fail(RTL_ERROR_CANCELLED, "%s: benchmark cancelled", s->path);
+        frame(s, &s->cameras[c], p, origins, r);
+    }
+    return RTL_ERROR_NONE;
+}
+
+rtl_error rtl_bench_run(struct rtl_scene *s, int camera, const rtl_render_params *p, double min_seconds,
+                        rtl_bench_result *out)
+{
+    long most = 0;
+    for (int c = 0; c < s->ncameras; c++)
+        if ((long)s->cameras[c].width * s->cameras[c].height > most)
+            most = (long)s->cameras[c].width * s->cameras[c].height;
+    rtl_vec3 *origins = malloc((size_t)most * sizeof *origins);
+    if (!origins)
+        return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for the benchmark");
+    pass_result warm, f, total = {0};
+    rtl_error err = all_cameras(s, camera, p, origins, &warm);
+    int frames = 0;
+    while (!err && (total.primary_ms + total.shadow_ms) < min_seconds * 1e3) {
+        if (!(err = all_cameras(s, camera, p, origins, &f))) {
+            total.primary_ms += f.primary_ms;
+            total.shadow_ms += f.shadow_ms;
+            total.primary += f.primary;
+            total.shadow += f.shadow;
+            frames++;
+        }
+    }
+    free(origins);
+    if (err)
+        return err;
+    out->primary_rays = warm.primary;
+    out->shadow_rays = warm.shadow;
+    out->hits = warm.hits;
+    out->checksum = warm.checksum;
+    out->frames = frames;
+    out->seconds = (total.primary_ms + total.shadow_ms) / 1e3;
+    out->primary_mrays = total.primary_ms > 0 ? total.primary / (total.primary_ms * 1e3) : 0;
+    out->shadow_mrays = total.shadow_ms > 0 ? total.shadow / (total.shadow_ms * 1e3) : 0;
+    return RTL_ERROR_NONE;
+}
