@@ -1,6 +1,6 @@
 cmocka_dep = dependency('cmocka')
 
-unit_tests = ['geometry', 'camera', 'materials', 'parse_scene', 'ply', 'render']
+unit_tests = ['geometry', 'camera', 'materials', 'parse_scene', 'ply', 'render', 'accel']
 foreach t : unit_tests
   exe = executable('test_' + t, 'c/test_' + t + '.c', dependencies : [core_dep, cmocka_dep])
   test(t, exe, suite : 'unit', timeout : 120)

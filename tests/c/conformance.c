@@ -5,13 +5,20 @@
  * whose largest channel difference exceeds 8, and PSNR; an image fails when
  * MAE > 1.0 or more than 1 % of its pixels are off by more than 8.
  *
+ * Then the accelerator gate on the same scenes: every other accelerator's
+ * image must be byte-identical to the reference accelerator's, and on a
+ * sample of camera rays and their shadow rays every accelerator must return
+ * naive's closest hit (same primitive, same t) and naive's any-hit answer.
+ *
  * Environment:
  *   RTLAB_COURSE_SCENES  the folder; else RTLAB_COURSE_SCENES_DEFAULT, which
  *                        meson sets (absent: the test is skipped, exit 77)
- *   RTLAB_ACCEL          accelerator to render with (default naive)
- *   RTLAB_MAX_COST       pixels x primitives above which a scene is listed
- *                        as pending rather than rendered (default 2e10 for
- *                        naive, unlimited otherwise)
+ *   RTLAB_ACCEL          accelerator whose renders are compared with the
+ *                        references (default bvh-sah)
+ *   RTLAB_GATE           1 (default) or 0: run the accelerator gate
+ *   RTLAB_MAX_COST       pixels x primitives above which naive and mesh-aabb,
+ *                        which test every triangle, render no full image of a
+ *                        scene (default 2e10); the ray sample still covers them
  *   RTLAB_CONFORMANCE_OUT  folder to write the renders to (optional)
  */
 #define _XOPEN_SOURCE 700
@@ -22,18 +29,28 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "accel/accel.h"
 #include "image/image.h"
+#include "render/trace.h"
 #include "rtlab.h"
 
-static const char *root;
-static const char *accel;
-static const char *out_dir;
-static double max_cost;
-static int failures, passes, pending;
+enum { RAY_SAMPLE = 20000 };
 
-typedef struct metrics {
-    double mae, off_pct, psnr;
-} metrics;
+static const char *root, *ref_accel, *out_dir;
+static double max_cost;
+static int gate, failures, passes, pending;
+
+static void report(int ok) { ok ? passes++ : failures++; }
+
+static rtl_settings *settings_for(const char *accel)
+{
+    rtl_settings *st = rtl_settings_new();
+    if (rtl_settings_set(st, "accel", accel)) {
+        fprintf(stderr, "conformance: %s\n", rtl_get_error_message());
+        exit(1);
+    }
+    return st;
+}
 
 static unsigned char *read_png(const char *path, int *w, int *h)
 {
@@ -54,54 +71,129 @@ static unsigned char *read_png(const char *path, int *w, int *h)
     return buf;
 }
 
-static metrics compare(const float *ours, const unsigned char *ref, size_t npixels)
+static void compare_with_reference(const char *name, const rtl_image *img, const unsigned char *ref)
 {
+    size_t npixels = (size_t)img->width * img->height, off = 0;
     double sum = 0, sq = 0;
-    size_t off = 0;
     for (size_t i = 0; i < npixels; i++) {
         int worst = 0;
         for (int c = 0; c < 3; c++) {
-            int d = abs((int)rtl_to_byte(ours[3 * i + c]) - (int)ref[3 * i + c]);
+            int d = abs((int)rtl_to_byte(img->data[3 * i + c]) - (int)ref[3 * i + c]);
             sum += d;
             sq += (double)d * d;
-            if (d > worst)
-                worst = d;
+            worst = d > worst ? d : worst;
         }
         off += worst > 8;
     }
-    double mse = sq / (3.0 * npixels);
-    return (metrics){sum / (3.0 * npixels), 100.0 * off / npixels,
-                     mse > 0 ? 10 * log10(255.0 * 255.0 / mse) : INFINITY};
+    double mae = sum / (3.0 * npixels), off_pct = 100.0 * off / npixels, mse = sq / (3.0 * npixels);
+    double psnr = mse > 0 ? 10 * log10(255.0 * 255.0 / mse) : INFINITY;
+    int ok = mae <= 1.0 && off_pct <= 1.0;
+    printf("%s  %-36s MAE %6.3f  off>8 %6.2f%%  PSNR %6.2f dB  %s render %8.1f ms\n", ok ? "ok  " : "FAIL", name, mae,
+           off_pct, psnr, ref_accel, img->render_ms);
+    report(ok);
 }
 
-static void check_camera(rtl_scene *s, int cam, const char *scene_path, const char *rel_dir, rtl_settings *st)
+/* Every other accelerator must produce the same bytes; the brute-force
+ * ones only where the scene is small enough to render that way. */
+static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
+{
+    const char *name = rtl_scene_camera_image_name(s, cam);
+    double cost = (double)want->width * want->height * (double)rtl_scene_primitive_count(s);
+    size_t n = (size_t)want->width * want->height * 3;
+    for (int a = 0; a < rtl_accel_count(); a++) {
+        const char *other = rtl_accel_name(a);
+        if (!strcmp(other, ref_accel) || !strcmp(other, "auto"))
+            continue;
+        if ((!strcmp(other, "naive") || !strcmp(other, "mesh-aabb")) && cost > max_cost) {
+            printf("pend  %-36s %-10s %.1e pixel-primitives is over RTLAB_MAX_COST (rays sampled below)\n", name,
+                   other, cost);
+            pending++;
+            continue;
+        }
+        rtl_settings *st = settings_for(other);
+        rtl_image *img = rtl_render(s, cam, st);
+        size_t differ = img ? 0 : n;
+        for (size_t i = 0; img && i < n; i++)
+            differ += rtl_to_byte(img->data[i]) != rtl_to_byte(want->data[i]);
+        printf("%s  %-36s %-10s %zu of %zu channel values differ from %s\n", differ ? "FAIL" : "same", name, other,
+               differ, n, ref_accel);
+        report(!differ);
+        rtl_image_release(img);
+        rtl_settings_release(st);
+    }
+}
+
+/* Camera rays through a grid of pixels, and a shadow ray from each hit to
+ * each light: every accelerator against naive, query by query. */
+static void gate_rays(rtl_scene *s, int cam)
+{
+    const rtl_camera *c = &s->cameras[cam];
+    rtl_build_options opt = {RTL_AXIS_LONGEST, 16, 1};
+    rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), s, &opt);
+    long npix = (long)c->width * c->height, step = npix / RAY_SAMPLE > 0 ? npix / RAY_SAMPLE : 1;
+    for (int a = 0; a < rtl_accel_type_count(); a++) {
+        const rtl_accel_type *t = rtl_accel_type_at(a);
+        if (!strcmp(t->name, "naive") || t->choose)
+            continue;
+        rtl_accel *acc = rtl_accel_build(t, s, &opt);
+        long rays = 0, bad = 0;
+        for (long p = 0; acc && p < npix; p += step) {
+            rtl_ray r = rtl_camera_ray(c, (int)(p % c->width), (int)(p / c->width));
+            rtl_query q = {0.0f, INFINITY, 0, NULL};
+            rtl_hit w, g;
+            int hw = rtl_accel_closest(naive, s, &r, &q, &w), hg = rtl_accel_closest(acc, s, &r, &q, &g);
+            rays++;
+            if (hw != hg || (hw && (w.prim != g.prim || w.t != g.t))) {
+                bad++;
+                continue;
+            }
+            if (!hw)
+                continue;
+            rtl_surface sf = rtl_surface_at(s, &r, &w);
+            rtl_vec3 o = v3_madd(sf.p, sf.ng, s->shadow_eps);
+            for (int l = 0; l < s->nlights; l++) {
+                rtl_ray sr = {o, v3_sub(s->lights[l].position, o)};
+                rtl_query sq = {0.0f, 1.0f, 0, NULL};
+                bad += rtl_accel_any(naive, s, &sr, &sq) != rtl_accel_any(acc, s, &sr, &sq);
+                rays++;
+            }
+        }
+        /* Embree has its own triangle test: it is held to agreement, not to
+         * the last bit (docs/accelerators.md). */
+        int exact = strcmp(t->name, "embree") != 0, ok = acc && (exact ? bad == 0 : bad <= rays / 1000);
+        printf("%s  %-36s %-10s %ld of %ld sampled rays disagree with naive\n", ok ? "rays" : "FAIL",
+               rtl_scene_camera_image_name(s, cam), t->name, bad, rays);
+        report(ok);
+        rtl_accel_release(acc);
+    }
+    rtl_accel_release(naive);
+}
+
+static void check_camera(rtl_scene *s, int cam, const char *rel_dir, const rtl_settings *st)
 {
     char ref[8192];
     const char *name = rtl_scene_camera_image_name(s, cam);
     snprintf(ref, sizeof ref, "%s/ref/%s%s%s", root, rel_dir, *rel_dir ? "/" : "", name);
     int w, h;
     unsigned char *want = read_png(ref, &w, &h);
-    if (!want) {
-        printf("FAIL  %-40s no reference image %s\n", scene_path + strlen(root) + 1, ref);
-        failures++;
-        return;
-    }
-    rtl_image *img = rtl_render(s, cam, st);
-    if (!img || w != rtl_image_width(img) || h != rtl_image_height(img)) {
-        printf("FAIL  %-40s %s\n", name, img ? "size differs from the reference" : rtl_get_error_message());
-        failures++;
+    rtl_image *img = want ? rtl_render(s, cam, st) : NULL;
+    if (!want || !img || w != img->width || h != img->height) {
+        printf("FAIL  %-36s %s\n", name,
+               !want ? "no reference image" : !img ? rtl_get_error_message() : "size differs from the reference");
+        report(0);
     } else {
-        metrics m = compare(rtl_image_data(img), want, (size_t)w * h);
-        int ok = m.mae <= 1.0 && m.off_pct <= 1.0;
-        printf("%s  %-40s MAE %6.3f  off>8 %6.2f%%  PSNR %6.2f dB  render %8.1f ms\n", ok ? "ok  " : "FAIL",
-               name, m.mae, m.off_pct, m.psnr, rtl_image_render_ms(img));
-        ok ? passes++ : failures++;
+        compare_with_reference(name, img, want);
         if (out_dir) {
-            char out[4096];
+            char out[8192];
             snprintf(out, sizeof out, "%s/%s", out_dir, name);
             rtl_image_write(img, out);
         }
+        if (gate) {
+            gate_images(s, cam, img);
+            gate_rays(s, cam);
+        }
     }
+    fflush(stdout);
     rtl_image_release(img);
     free(want);
 }
@@ -109,37 +201,21 @@ static void check_camera(rtl_scene *s, int cam, const char *scene_path, const ch
 static int visit(const char *path, const struct stat *sb, int type, struct FTW *ftw)
 {
     (void)sb;
-    size_t n = strlen(path);
-    if (type != FTW_F || n < 5 || strcmp(path + n - 5, ".json"))
-        return 0;
-    if (strstr(path + strlen(root), "/ref/"))
+    size_t n = strlen(path), nroot = strlen(root);
+    if (type != FTW_F || n < 5 || strcmp(path + n - 5, ".json") || strstr(path + nroot, "/ref/"))
         return 0;
     char rel_dir[4096];
-    snprintf(rel_dir, sizeof rel_dir, "%.*s", ftw->base > (int)strlen(root) + 1 ? ftw->base - (int)strlen(root) - 2 : 0,
-             path + strlen(root) + 1);
+    int rel_len = ftw->base > (int)nroot + 1 ? ftw->base - (int)nroot - 2 : 0;
+    snprintf(rel_dir, sizeof rel_dir, "%.*s", rel_len, path + nroot + 1);
     rtl_scene *s = rtl_scene_load(path);
     if (!s) {
-        printf("FAIL  %-40s %s\n", path + strlen(root) + 1, rtl_get_error_message());
-        failures++;
+        printf("FAIL  %-36s %s\n", path + nroot + 1, rtl_get_error_message());
+        report(0);
         return 0;
     }
-    rtl_settings *st = rtl_settings_new();
-    if (rtl_settings_set(st, "accel", accel)) {
-        fprintf(stderr, "conformance: %s\n", rtl_get_error_message());
-        exit(1);
-    }
-    for (int c = 0; c < rtl_scene_camera_count(s); c++) {
-        double cost = (double)rtl_scene_camera_width(s, c) * rtl_scene_camera_height(s, c) *
-                      (double)rtl_scene_primitive_count(s);
-        if (cost > max_cost) {
-            printf("pend  %-40s %.1e pixel-primitives is over RTLAB_MAX_COST for accel %s\n",
-                   rtl_scene_camera_image_name(s, c), cost, accel);
-            pending++;
-            continue;
-        }
-        check_camera(s, c, path, rel_dir, st);
-        fflush(stdout);
-    }
+    rtl_settings *st = settings_for(ref_accel);
+    for (int c = 0; c < rtl_scene_camera_count(s); c++)
+        check_camera(s, c, rel_dir, st);
     rtl_settings_release(st);
     rtl_scene_release(s);
     return 0;
@@ -150,20 +226,18 @@ int main(void)
     root = getenv("RTLAB_COURSE_SCENES");
     if (!root || !*root)
         root = getenv("RTLAB_COURSE_SCENES_DEFAULT");
-    if (!root || !*root) {
-        printf("SKIP: RTLAB_COURSE_SCENES is not set; point it at the course scenes (e.g. ../shared/scenes/course/hw1)\n");
-        return 77;
-    }
     struct stat sb;
-    if (stat(root, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
-        printf("SKIP: RTLAB_COURSE_SCENES=%s is not a folder; the course scenes are absent\n", root);
+    if (!root || !*root || stat(root, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        printf("SKIP: the course scenes are absent (RTLAB_COURSE_SCENES=%s); point RTLAB_COURSE_SCENES at a folder "
+               "such as ../shared/scenes/course/hw1\n",
+               root ? root : "");
         return 77;
     }
-    accel = getenv("RTLAB_ACCEL") ? getenv("RTLAB_ACCEL") : "naive";
+    ref_accel = getenv("RTLAB_ACCEL") ? getenv("RTLAB_ACCEL") : "bvh-sah";
     out_dir = getenv("RTLAB_CONFORMANCE_OUT");
-    const char *mc = getenv("RTLAB_MAX_COST");
-    max_cost = mc ? atof(mc) : !strcmp(accel, "naive") ? 2e10 : INFINITY;
-    printf("conformance: scenes under %s, accel %s\n", root, accel);
+    gate = !getenv("RTLAB_GATE") || strcmp(getenv("RTLAB_GATE"), "0");
+    max_cost = getenv("RTLAB_MAX_COST") ? atof(getenv("RTLAB_MAX_COST")) : 2e10;
+    printf("conformance: scenes under %s, reference accelerator %s, gate %s\n", root, ref_accel, gate ? "on" : "off");
     if (nftw(root, visit, 16, FTW_PHYS) != 0) {
         perror(root);
         return 1;

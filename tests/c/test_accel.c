@@ -1,0 +1,400 @@
+/* The accelerator correctness gate: every structure returns naive's
+ * closest hit (same primitive, same t) and naive's any-hit answer, on
+ * random rays against random scenes and on the builder's edge cases; and
+ * the slab test is right where IEEE arithmetic makes it easy to get wrong. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "accel/accel.h"
+#include "accel/bvh.h"
+#include "scene/scene.h"
+
+/* ---- scenes made in memory ------------------------------------------- */
+
+static uint64_t rng_state;
+static float frand(float lo, float hi)
+{
+    rng_state = rng_state * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * (float)((rng_state >> 40) & 0xffffff) / (float)0xffffff;
+}
+
+/* A scene of ntris triangles (the first ones in nmeshes meshes, the rest
+ * loose) and nspheres spheres; tri(i, v) gives vertex v of triangle i. */
+typedef void (*tri_fn)(uint32_t i, rtl_vec3 v[3]);
+
+static struct rtl_scene *make_scene(uint32_t ntris, uint32_t nmeshes, uint32_t nloose, uint32_t nspheres, tri_fn tri)
+{
+    struct rtl_scene *s = calloc(1, sizeof *s);
+    s->isect_eps = 1e-6f;
+    s->shadow_eps = 1e-3f;
+    s->nmaterials = 1;
+    s->materials = calloc(1, sizeof *s->materials);
+    s->nvertices = 3 * ntris;
+    s->vertices = malloc((s->nvertices ? s->nvertices : 1) * sizeof *s->vertices);
+    s->ntris = ntris;
+    s->tri_info = calloc(ntris ? ntris : 1, sizeof *s->tri_info);
+    s->tris = calloc(ntris ? ntris : 1, sizeof *s->tris);
+    s->nspheres = nspheres;
+    s->spheres = calloc(nspheres ? nspheres : 1, sizeof *s->spheres);
+    s->sphere_object = calloc(nspheres ? nspheres : 1, sizeof *s->sphere_object);
+    s->objects = calloc(nmeshes + nloose + nspheres + 1, sizeof *s->objects);
+    uint32_t meshed = ntris - nloose, per = nmeshes ? (meshed + nmeshes - 1) / nmeshes : 0;
+    for (uint32_t i = 0; i < ntris; i++) {
+        rtl_vec3 v[3];
+        tri(i, v);
+        for (int k = 0; k < 3; k++) {
+            s->vertices[3 * i + k] = v[k];
+            s->tri_info[i].vi[k] = 3 * i + k;
+        }
+        if (i < meshed) {
+            uint32_t m = i / per;
+            if (m == s->nobjects) /* first triangle of a new mesh */
+                s->objects[s->nobjects++] = (rtl_object){RTL_OBJ_MESH, 0, i, 0, 0};
+            s->objects[m].count++;
+            s->tri_info[i].object = m;
+        } else {
+            s->tri_info[i].object = s->nobjects;
+            s->objects[s->nobjects++] = (rtl_object){RTL_OBJ_TRIANGLE, 0, i, 1, 0};
+        }
+    }
+    for (uint32_t i = 0; i < nspheres; i++) {
+        s->spheres[i] = (rtl_sphere_geom){v3(frand(-4, 4), frand(-4, 4), frand(-4, 4)), frand(0.05f, 0.8f)};
+        s->sphere_object[i] = s->nobjects;
+        s->objects[s->nobjects++] = (rtl_object){RTL_OBJ_SPHERE, 0, i, 1, 0};
+    }
+    assert_true(rtl_scene_finish_geometry(s));
+    return s;
+}
+
+static void random_tri(uint32_t i, rtl_vec3 v[3])
+{
+    (void)i;
+    rtl_vec3 c = v3(frand(-5, 5), frand(-5, 5), frand(-5, 5));
+    for (int k = 0; k < 3; k++)
+        v[k] = v3_add(c, v3(frand(-1, 1), frand(-1, 1), frand(-1, 1)));
+}
+
+/* A closed-ish sheet of right triangles sharing edges: rays hit exactly on
+ * shared edges often, where ties between two triangles decide the hit. */
+static void grid_tri(uint32_t i, rtl_vec3 v[3])
+{
+    uint32_t cell = i / 2, x = cell % 20, y = cell / 20;
+    rtl_vec3 a = v3((float)x, (float)y, 0), b = v3(x + 1.0f, (float)y, 0), c = v3(x + 1.0f, y + 1.0f, 0),
+             d = v3((float)x, y + 1.0f, 0);
+    if (i % 2) {
+        v[0] = a, v[1] = b, v[2] = c;
+    } else {
+        v[0] = a, v[1] = c, v[2] = d;
+    }
+}
+
+static void same_tri(uint32_t i, rtl_vec3 v[3])
+{
+    (void)i;
+    v[0] = v3(-1, -1, 0), v[1] = v3(1, -1, 0), v[2] = v3(0, 1, 0);
+}
+
+static void flat_tri(uint32_t i, rtl_vec3 v[3])
+{
+    /* All in the plane z = 1: every box has zero extent in z. */
+    float x = (float)(i % 10), y = (float)(i / 10);
+    v[0] = v3(x, y, 1), v[1] = v3(x + 0.9f, y, 1), v[2] = v3(x, y + 0.9f, 1);
+}
+
+static void degenerate_tri(uint32_t i, rtl_vec3 v[3])
+{
+    random_tri(i, v);
+    if (i % 3 == 0) /* zero area: collinear */
+        v[2] = v3_add(v[0], v3_scale(v3_sub(v[1], v[0]), 2.0f));
+    if (i % 3 == 1) /* a point */
+        v[1] = v[2] = v[0];
+}
+
+/* ---- the gate --------------------------------------------------------- */
+
+static rtl_ray random_ray(void)
+{
+    rtl_vec3 o = v3(frand(-8, 8), frand(-8, 8), frand(-8, 8));
+    rtl_vec3 target = v3(frand(-5, 5), frand(-5, 5), frand(-5, 5));
+    return (rtl_ray){o, v3_sub(target, o)};
+}
+
+/* Rays aimed at grid vertices and edges from above. */
+static rtl_ray grid_ray(void)
+{
+    float x = (float)(int)frand(0, 20), y = (float)(int)frand(0, 20);
+    if (frand(0, 1) < 0.5f)
+        x += 0.5f; /* on an edge */
+    return (rtl_ray){v3(x + frand(-0.3f, 0.3f), y, 5), v3(frand(-0.3f, 0.3f) * 0, 0, -1)};
+}
+
+static const rtl_build_options opt_longest = {RTL_AXIS_LONGEST, 16, 1};
+static const rtl_build_options opt_random = {RTL_AXIS_RANDOM, 16, 1};
+
+/* Checks every registered accelerator but naive (and the auto policy)
+ * against naive on nrays rays; returns how many rays hit anything. */
+static int gate(struct rtl_scene *s, int nrays, rtl_ray (*ray)(void), int cull, const rtl_build_options *opt)
+{
+    rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), s, opt);
+    assert_non_null(naive);
+    int hits = 0;
+    for (int a = 0; a < rtl_accel_type_count(); a++) {
+        const rtl_accel_type *t = rtl_accel_type_at(a);
+        if (!strcmp(t->name, "naive") || t->choose || !strcmp(t->name, "embree"))
+            continue;
+        rtl_accel *acc = rtl_accel_build(t, s, opt);
+        assert_non_null(acc);
+        uint64_t saved = rng_state;
+        for (int i = 0; i < nrays; i++) {
+            rtl_ray r = ray();
+            float tmax = frand(0, 1) < 0.5f ? INFINITY : frand(0.1f, 20.0f);
+            rtl_query q = {0.0f, tmax, cull, NULL};
+            rtl_hit want = {0, 0, 0, RTL_NO_PRIM}, got = {0, 0, 0, RTL_NO_PRIM};
+            int w = rtl_accel_closest(naive, s, &r, &q, &want), g = rtl_accel_closest(acc, s, &r, &q, &got);
+            if (w != g || (w && (want.prim != got.prim || want.t != got.t)))
+                fail_msg("%s ray %d: naive %s prim %u t %.9g, %s %s prim %u t %.9g", t->name, i, w ? "hit" : "miss",
+                         want.prim, want.t, t->name, g ? "hit" : "miss", got.prim, got.t);
+            if (rtl_accel_any(naive, s, &r, &q) != rtl_accel_any(acc, s, &r, &q))
+                fail_msg("%s ray %d: any-hit differs from naive", t->name, i);
+            hits += w;
+        }
+        rng_state = saved;
+        rtl_accel_release(acc);
+    }
+    rtl_accel_release(naive);
+    return hits;
+}
+
+static void every_accelerator_matches_naive_on_random_soups(void **state)
+{
+    (void)state;
+    for (uint64_t seed = 1; seed <= 4; seed++) {
+        rng_state = seed;
+        struct rtl_scene *s = make_scene(600, 5, 40, 30, random_tri);
+        assert_true(gate(s, 4000, random_ray, 0, &opt_longest) > 500);
+        rtl_scene_destroy(s);
+    }
+}
+
+static void random_split_axis_matches_naive(void **state)
+{
+    (void)state;
+    rng_state = 99;
+    struct rtl_scene *s = make_scene(500, 3, 20, 10, random_tri);
+    gate(s, 3000, random_ray, 0, &opt_random);
+    rtl_scene_destroy(s);
+}
+
+static void culling_matches_naive_with_culling(void **state)
+{
+    (void)state;
+    rng_state = 7;
+    struct rtl_scene *s = make_scene(500, 4, 20, 10, random_tri);
+    gate(s, 3000, random_ray, 1, &opt_longest);
+    rtl_scene_destroy(s);
+}
+
+static void ties_on_shared_edges_resolve_like_naive(void **state)
+{
+    (void)state;
+    rng_state = 3;
+    struct rtl_scene *s = make_scene(800, 4, 0, 0, grid_tri);
+    assert_true(gate(s, 4000, grid_ray, 0, &opt_longest) > 3000);
+    rtl_scene_destroy(s);
+}
+
+static void builder_handles_all_centroids_equal(void **state)
+{
+    (void)state;
+    rng_state = 11;
+    struct rtl_scene *s = make_scene(200, 1, 50, 0, same_tri);
+    gate(s, 1000, random_ray, 0, &opt_longest);
+    rtl_scene_destroy(s);
+}
+
+static void builder_handles_zero_extent_boxes(void **state)
+{
+    (void)state;
+    rng_state = 12;
+    struct rtl_scene *s = make_scene(100, 2, 10, 0, flat_tri);
+    gate(s, 2000, random_ray, 0, &opt_longest);
+    rtl_scene_destroy(s);
+}
+
+static void builder_handles_degenerate_triangles(void **state)
+{
+    (void)state;
+    rng_state = 13;
+    struct rtl_scene *s = make_scene(300, 3, 30, 0, degenerate_tri);
+    gate(s, 2000, random_ray, 0, &opt_longest);
+    rtl_scene_destroy(s);
+}
+
+static void builder_handles_one_triangle(void **state)
+{
+    (void)state;
+    rng_state = 14;
+    struct rtl_scene *s = make_scene(1, 0, 1, 0, random_tri);
+    gate(s, 2000, random_ray, 0, &opt_longest);
+    rtl_scene_destroy(s);
+}
+
+static void builder_handles_one_triangle_meshes(void **state)
+{
+    (void)state;
+    rng_state = 15;
+    struct rtl_scene *s = make_scene(20, 20, 0, 3, random_tri);
+    gate(s, 2000, random_ray, 0, &opt_longest);
+    rtl_scene_destroy(s);
+}
+
+static void empty_scene_is_never_hit(void **state)
+{
+    (void)state;
+    rng_state = 16;
+    struct rtl_scene *s = make_scene(0, 0, 0, 0, random_tri);
+    assert_int_equal(gate(s, 100, random_ray, 0, &opt_longest), 0);
+    rtl_scene_destroy(s);
+}
+
+/* ---- the structure itself -------------------------------------------- */
+
+static void bvh_leaves_cover_every_item_once(void **state)
+{
+    (void)state;
+    rng_state = 21;
+    enum { N = 5000 };
+    rtl_aabb *boxes = malloc(N * sizeof *boxes);
+    for (int i = 0; i < N; i++) {
+        rtl_vec3 c = v3(frand(-10, 10), frand(-10, 10), frand(-10, 10));
+        boxes[i] = (rtl_aabb){v3_sub(c, v3(0.1f, 0.1f, 0.1f)), v3_add(c, v3(0.1f, 0.1f, 0.1f))};
+    }
+    for (int m = 0; m < 2; m++) {
+        rtl_bvh_params p = {m ? RTL_SPLIT_SAH : RTL_SPLIT_MEDIAN, RTL_AXIS_LONGEST, 16, m ? 16 : 4, 1};
+        rtl_bvh bvh;
+        assert_true(rtl_bvh_build(&bvh, boxes, N, &p));
+        char *seen = calloc(N, 1);
+        uint32_t leaves = 0;
+        for (uint32_t i = 0; i < bvh.nnodes; i++) {
+            const rtl_bvh_node *n = &bvh.nodes[i];
+            if (!n->count)
+                continue;
+            leaves++;
+            assert_true(n->count <= (uint32_t)p.max_leaf);
+            for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++) {
+                uint32_t it = bvh.items[k];
+                assert_false(seen[it]);
+                seen[it] = 1;
+                /* A leaf's box holds its items' boxes. */
+                assert_true(boxes[it].lo.x >= n->lo[0] && boxes[it].hi.z <= n->hi[2]);
+            }
+        }
+        assert_int_equal(bvh.nnodes, 2 * leaves - 1);
+        assert_true(bvh.depth <= RTL_BVH_MAX_DEPTH);
+        for (int i = 0; i < N; i++)
+            assert_true(seen[i]);
+        free(seen);
+        rtl_bvh_free(&bvh);
+    }
+    free(boxes);
+}
+
+static void sah_tree_costs_less_than_median_tree(void **state)
+{
+    (void)state;
+    rng_state = 22;
+    struct rtl_scene *s = make_scene(3000, 2, 0, 0, random_tri);
+    rtl_accel_stats med, sah;
+    rtl_accel *a = rtl_accel_build(rtl_accel_find("bvh-median"), s, &opt_longest);
+    rtl_accel *b = rtl_accel_build(rtl_accel_find("bvh-sah"), s, &opt_longest);
+    a->type->stats(a->impl, s, &med);
+    b->type->stats(b->impl, s, &sah);
+    assert_true(sah.sah_cost < med.sah_cost);
+    assert_true(sah.nodes > 0 && sah.leaves > 0 && sah.bytes > 0 && sah.max_depth > 1);
+    rtl_accel_release(a);
+    rtl_accel_release(b);
+    rtl_scene_destroy(s);
+}
+
+static void bvh_node_is_32_bytes(void **state)
+{
+    (void)state;
+    assert_int_equal(sizeof(rtl_bvh_node), 32);
+}
+
+/* ---- the slab test ---------------------------------------------------- */
+
+static const float unit_box[8] = {-1, -1, -1, 0, 1, 1, 1, 0};
+
+static float slab(rtl_vec3 o, rtl_vec3 d)
+{
+    rtl_ray r = {o, d};
+    rtl_ray_inv ri = rtl_ray_inv_make(&r);
+    return rtl_slab(unit_box, &ri, 0.0f, INFINITY);
+}
+
+static void slab_hits_along_an_axis_with_zero_components(void **state)
+{
+    (void)state;
+    assert_float_equal(slab(v3(0, 0, -5), v3(0, 0, 1)), 4.0f, 1e-6f);
+    assert_float_equal(slab(v3(0, 0, 5), v3(-0.0f, 0.0f, -1)), 4.0f, 1e-6f);
+}
+
+static void slab_misses_a_parallel_ray_outside_the_slab(void **state)
+{
+    (void)state;
+    assert_true(slab(v3(0, 2, -5), v3(0, 0, 1)) == INFINITY);
+    assert_true(slab(v3(-2, 0, -5), v3(-0.0f, 0, 1)) == INFINITY);
+}
+
+static void slab_ray_on_a_face_gives_no_nan(void **state)
+{
+    (void)state;
+    /* o.y is on the face y = 1 and d.y = 0: (1 - 1) * inf is NaN. */
+    float t = slab(v3(0, 1, -5), v3(0, 0, 1));
+    assert_false(isnan(t));
+    assert_float_equal(t, 4.0f, 1e-6f);
+}
+
+static void slab_origin_inside_enters_at_tmin(void **state)
+{
+    (void)state;
+    assert_float_equal(slab(v3(0.2f, 0.3f, 0.1f), v3(1, 2, 3)), 0.0f, 0);
+    assert_float_equal(slab(v3(0, 0, 0), v3(0, 0, 1)), 0.0f, 0);
+}
+
+static void slab_box_behind_the_ray_is_missed(void **state)
+{
+    (void)state;
+    assert_true(slab(v3(0, 0, 5), v3(0, 0, 1)) == INFINITY);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(every_accelerator_matches_naive_on_random_soups),
+        cmocka_unit_test(random_split_axis_matches_naive),
+        cmocka_unit_test(culling_matches_naive_with_culling),
+        cmocka_unit_test(ties_on_shared_edges_resolve_like_naive),
+        cmocka_unit_test(builder_handles_all_centroids_equal),
+        cmocka_unit_test(builder_handles_zero_extent_boxes),
+        cmocka_unit_test(builder_handles_degenerate_triangles),
+        cmocka_unit_test(builder_handles_one_triangle),
+        cmocka_unit_test(builder_handles_one_triangle_meshes),
+        cmocka_unit_test(empty_scene_is_never_hit),
+        cmocka_unit_test(bvh_leaves_cover_every_item_once),
+        cmocka_unit_test(sah_tree_costs_less_than_median_tree),
+        cmocka_unit_test(bvh_node_is_32_bytes),
+        cmocka_unit_test(slab_hits_along_an_axis_with_zero_components),
+        cmocka_unit_test(slab_misses_a_parallel_ray_outside_the_slab),
+        cmocka_unit_test(slab_ray_on_a_face_gives_no_nan),
+        cmocka_unit_test(slab_origin_inside_enters_at_tmin),
+        cmocka_unit_test(slab_box_behind_the_ray_is_missed),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
