@@ -18,6 +18,12 @@ exr_dep = declare_dependency(
   dependencies : [dependency('OpenEXR').partial_dependency(compile_args : true),
                   cc.find_library('OpenEXRCore-3_1')])
 
+embree_dep = cc.find_library('embree3', required : get_option('embree'),
+  has_headers : ['embree3/rtcore.h'])
+if get_option('native')
+  add_project_arguments('-march=native', language : 'c')
+endif
+
 inc = include_directories('include', 'src')
 
 core_sources = files(
@@ -47,11 +53,21 @@ core_sources = files(
   'src/render/render.c',
   'src/render/trace.c',
   'src/scene/scene.c',
+  'src/util/alloc.c',
   'src/util/error.c',
   'src/util/file.c',
 )
 
 core_deps = [m_dep, omp_dep, threads_dep, cjson_dep, png_dep, exr_dep]
+core_args = ['-DRTLAB_BUILDING_LIBRARY', '-DRTL_VERSION_STRING="@0@"'.format(meson.project_version())]
+if not get_option('stats')
+  core_args += '-DRTL_STATS=0'
+endif
+if embree_dep.found()
+  core_sources += files('src/accel/embree.c')
+  core_deps += embree_dep
+  core_args += '-DRTL_HAVE_EMBREE'
+endif
 
 # Everything is compiled once into a static archive: the shared library
 # exports only the RTL_API functions of rtlab.h, while the unit tests link
@@ -59,7 +75,7 @@ core_deps = [m_dep, omp_dep, threads_dep, cjson_dep, png_dep, exr_dep]
 core = static_library('rtlab_core', core_sources,
   include_directories : inc,
   dependencies : core_deps,
-  c_args : ['-DRTLAB_BUILDING_LIBRARY', '-DRTL_VERSION_STRING="@0@"'.format(meson.project_version())],
+  c_args : core_args,
   gnu_symbol_visibility : 'hidden',
   pic : true)
 
@@ -77,5 +93,8 @@ rtlab_exe = executable('rtlab', 'src/cli/main.c',
   dependencies : [rtlab_dep, threads_dep],
   install : true,
   install_rpath : get_option('prefix') / get_option('libdir'))
+
+summary({'embree accelerator' : embree_dep.found(), 'native CPU' : get_option('native'),
+         'statistics' : get_option('stats')}, section : 'rtlab')
 
 subdir('tests')

@@ -68,7 +68,7 @@ RTL_API const char *rtl_accel_description(int index);
 /* A set of named render settings; a fresh one holds the defaults:
  *
  *   key         values                              default
- *   accel       a name from rtl_accel_name()        "naive"
+ *   accel       a name from rtl_accel_name()        "auto"
  *   threads     0 (all cores) or a count            "0"
  *   cull        none | primary | all: skip triangles
  *               facing away from camera rays only,

@@ -72,8 +72,7 @@ int rtl_accel_closest(const rtl_accel *a, const struct rtl_scene *s, const rtl_r
             found = 1;
         }
     }
-    if (q->counters)
-        q->counters->prim_tests += s->nplanes;
+    RTL_COUNT(q->counters, prim_tests, s->nplanes);
     return found;
 }
 
@@ -82,11 +81,9 @@ int rtl_accel_any(const rtl_accel *a, const struct rtl_scene *s, const rtl_ray *
     float t;
     for (uint32_t i = 0; i < s->nplanes; i++)
         if (rtl_plane_intersect(&s->planes[i], r, q->tmin, q->tmax, &t)) {
-            if (q->counters)
-                q->counters->prim_tests += i + 1;
+            RTL_COUNT(q->counters, prim_tests, i + 1);
             return 1;
         }
-    if (q->counters)
-        q->counters->prim_tests += s->nplanes;
+    RTL_COUNT(q->counters, prim_tests, s->nplanes);
     return a->type->any(a->impl, s, r, q);
 }

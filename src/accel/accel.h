@@ -36,6 +36,22 @@ typedef struct rtl_counters {
     char pad[64];        /* keeps two threads' counters off one cache line */
 } rtl_counters;
 
+/* Adds n to a counter when statistics are on for this render. Built with
+ * -Dstats=false (RTL_STATS 0) the counting is compiled out altogether;
+ * docs/performance.md measures what the check costs when it is compiled in. */
+#ifndef RTL_STATS
+#define RTL_STATS 1
+#endif
+#if RTL_STATS
+#define RTL_COUNT(counters, field, n)                                                                                  \
+    do {                                                                                                               \
+        if (counters)                                                                                                  \
+            (counters)->field += (n);                                                                                  \
+    } while (0)
+#else
+#define RTL_COUNT(counters, field, n) ((void)(counters))
+#endif
+
 /* One query's parameters. */
 typedef struct rtl_query {
     float tmin, tmax;

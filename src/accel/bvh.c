@@ -5,15 +5,25 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { MAX_BINS = 64 };
+#include "util/alloc.h"
+
+enum { MAX_BINS = 64, WIDE_NODE = 4096 };
+
+/* The builder partitions these records in place, so that every pass over
+ * a node's items reads memory in order (items hold only indices). */
+typedef struct ref {
+    rtl_aabb box;
+    uint32_t item;
+} ref;
 
 typedef struct builder {
     rtl_bvh *bvh;
-    const rtl_aabb *boxes;
-    rtl_vec3 *centroids;
+    ref *refs;
     const rtl_bvh_params *p;
     uint64_t rng;
 } builder;
+
+static inline float centroid(const ref *r, int axis) { return 0.5f * (v3_comp(r->box.lo, axis) + v3_comp(r->box.hi, axis)); }
 
 typedef struct range {
     uint32_t first, count;
@@ -30,10 +40,16 @@ static void measure(const builder *b, range *r)
 {
     r->box = r->cbox = rtl_aabb_empty();
     for (uint32_t i = r->first; i < r->first + r->count; i++) {
-        uint32_t it = b->bvh->items[i];
-        r->box = rtl_aabb_union(r->box, b->boxes[it]);
-        r->cbox = rtl_aabb_grow(r->cbox, b->centroids[it]);
+        r->box = rtl_aabb_union(r->box, b->refs[i].box);
+        r->cbox = rtl_aabb_grow(r->cbox, rtl_aabb_centre(b->refs[i].box));
     }
+}
+
+static void swap_refs(ref *a, ref *b)
+{
+    ref t = *a;
+    *a = *b;
+    *b = t;
 }
 
 static int longest_axis(rtl_vec3 e) { return e.x >= e.y && e.x >= e.z ? 0 : e.y >= e.z ? 1 : 2; }
@@ -43,22 +59,18 @@ static int longest_axis(rtl_vec3 e) { return e.x >= e.y && e.x >= e.z ? 0 : e.y 
  * runs of equal keys (all centroids equal) end it at once. */
 static void select_kth(builder *b, uint32_t lo, uint32_t hi, uint32_t k, int axis)
 {
-    uint32_t *it = b->bvh->items;
+    ref *rf = b->refs;
     while (hi - lo > 1) {
-        float pivot = v3_comp(b->centroids[it[lo + (hi - lo) / 2]], axis);
+        float pivot = centroid(&rf[lo + (hi - lo) / 2], axis);
         uint32_t lt = lo, gt = hi, i = lo;
         while (i < gt) {
-            float c = v3_comp(b->centroids[it[i]], axis);
-            uint32_t t = it[i];
-            if (c < pivot) {
-                it[i++] = it[lt];
-                it[lt++] = t;
-            } else if (c > pivot) {
-                it[i] = it[--gt];
-                it[gt] = t;
-            } else {
+            float c = centroid(&rf[i], axis);
+            if (c < pivot)
+                swap_refs(&rf[i++], &rf[lt++]);
+            else if (c > pivot)
+                swap_refs(&rf[i], &rf[--gt]);
+            else
                 i++;
-            }
         }
         if (k < lt)
             hi = lt;
@@ -90,70 +102,78 @@ static int bin_of(float c, float lo, float scale, int nbins)
     return i < 0 ? 0 : i >= nbins ? nbins - 1 : i;
 }
 
-/* Binned SAH over all three axes. Returns the left count of the best split,
- * having partitioned the range, or 0 to make a leaf. Costs: traversal 1,
- * intersection 1 per item. */
+/* Binned SAH, binned in one pass over the items: on all three axes, but
+ * for nodes above WIDE_NODE items only on the longest centroid axis, which
+ * is nearly always where the best split of a big node lies and costs a
+ * third of the time (the top levels are most of a build). Returns the left
+ * count of the best split, having partitioned the range, or 0 to make a
+ * leaf. Costs: traversal 1, intersection 1 per item. */
 static uint32_t split_sah(builder *b, const range *r)
 {
     int nbins = b->p->bins < 2 ? 2 : b->p->bins > MAX_BINS ? MAX_BINS : b->p->bins;
+    /* A node of n items has at most n - 1 distinct splits: more bins than
+     * items only lengthen the sweep, which dominates the many small nodes. */
+    if ((uint32_t)nbins > r->count)
+        nbins = r->count < 2 ? 2 : (int)r->count;
+    float lo[3], scale[3];
+    rtl_aabb bb[3][MAX_BINS];
+    uint32_t cnt[3][MAX_BINS] = {{0}};
+    int only = r->count > WIDE_NODE ? longest_axis(v3_sub(r->cbox.hi, r->cbox.lo)) : -1;
+    for (int a = 0; a < 3; a++) {
+        float ext = v3_comp(r->cbox.hi, a) - (lo[a] = v3_comp(r->cbox.lo, a));
+        scale[a] = ext > 0 && (only < 0 || a == only) ? nbins / ext : 0.0f; /* 0: not binned */
+        for (int i = 0; i < nbins; i++)
+            bb[a][i] = rtl_aabb_empty();
+    }
+    for (uint32_t i = r->first; i < r->first + r->count; i++) {
+        const ref *rf = &b->refs[i];
+        for (int a = 0; a < 3; a++) {
+            if (scale[a] == 0.0f)
+                continue;
+            int k = bin_of(centroid(rf, a), lo[a], scale[a], nbins);
+            bb[a][k] = rtl_aabb_union(bb[a][k], rf->box);
+            cnt[a][k]++;
+        }
+    }
     float best_cost = INFINITY, parent = rtl_aabb_half_area(r->box);
     int best_axis = -1, best_plane = 0;
-    for (int axis = 0; axis < 3; axis++) {
-        float lo = v3_comp(r->cbox.lo, axis), ext = v3_comp(r->cbox.hi, axis) - lo;
-        if (!(ext > 0))
+    for (int a = 0; a < 3; a++) {
+        if (scale[a] == 0.0f)
             continue;
-        float scale = nbins / ext;
-        rtl_aabb bb[MAX_BINS];
-        uint32_t cnt[MAX_BINS] = {0};
-        for (int i = 0; i < nbins; i++)
-            bb[i] = rtl_aabb_empty();
-        for (uint32_t i = r->first; i < r->first + r->count; i++) {
-            uint32_t it = b->bvh->items[i];
-            int k = bin_of(v3_comp(b->centroids[it], axis), lo, scale, nbins);
-            bb[k] = rtl_aabb_union(bb[k], b->boxes[it]);
-            cnt[k]++;
-        }
         /* Sweep from the right for areas and counts, then from the left. */
         float right_area[MAX_BINS];
         uint32_t right_cnt[MAX_BINS];
         rtl_aabb acc = rtl_aabb_empty();
         uint32_t n = 0;
         for (int i = nbins - 1; i > 0; i--) {
-            acc = rtl_aabb_union(acc, bb[i]);
-            n += cnt[i];
+            acc = rtl_aabb_union(acc, bb[a][i]);
+            n += cnt[a][i];
             right_area[i] = rtl_aabb_half_area(acc);
             right_cnt[i] = n;
         }
         acc = rtl_aabb_empty();
         n = 0;
         for (int i = 0; i < nbins - 1; i++) {
-            acc = rtl_aabb_union(acc, bb[i]);
-            n += cnt[i];
+            acc = rtl_aabb_union(acc, bb[a][i]);
+            n += cnt[a][i];
             if (!n || !right_cnt[i + 1])
                 continue;
             float cost = 1.0f + (rtl_aabb_half_area(acc) * n + right_area[i + 1] * right_cnt[i + 1]) / parent;
             if (cost < best_cost) {
                 best_cost = cost;
-                best_axis = axis;
+                best_axis = a;
                 best_plane = i + 1;
             }
         }
     }
     if (best_axis < 0 || (best_cost >= (float)r->count && r->count <= (uint32_t)b->p->max_leaf))
-        return 0;
-    if (best_axis < 0)
-        return r->count / 2; /* all centroids equal: any order is as good */
-    float lo = v3_comp(r->cbox.lo, best_axis);
-    float scale = nbins / (v3_comp(r->cbox.hi, best_axis) - lo);
-    uint32_t *it = b->bvh->items, i = r->first, j = r->first + r->count;
+        return best_axis < 0 && r->count > (uint32_t)b->p->max_leaf ? r->count / 2 : 0;
+    uint32_t i = r->first, j = r->first + r->count;
     while (i < j) {
-        if (bin_of(v3_comp(b->centroids[it[i]], best_axis), lo, scale, nbins) < best_plane) {
+        if (bin_of(centroid(&b->refs[i], best_axis), lo[best_axis], scale[best_axis], nbins) < best_plane)
             i++;
-        } else {
-            uint32_t t = it[i];
-            it[i] = it[--j];
-            it[j] = t;
-        }
+        else
+            swap_refs(&b->refs[i], &b->refs[--j]);
     }
     return i - r->first;
 }
@@ -194,27 +214,24 @@ int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh
     memset(bvh, 0, sizeof *bvh);
     if (n == 0)
         return 1;
-    builder b = {bvh, boxes, malloc(n * sizeof(rtl_vec3)), p, p->seed};
-    bvh->items = malloc(n * sizeof *bvh->items);
-    bvh->nodes = malloc(2 * (size_t)n * sizeof *bvh->nodes);
-    if (!b.centroids || !bvh->items || !bvh->nodes) {
-        free(b.centroids);
+    builder b = {bvh, rtl_alloc_large(n * sizeof(ref)), p, p->seed};
+    bvh->items = rtl_alloc_large(n * sizeof *bvh->items);
+    bvh->nodes = rtl_alloc_large(2 * (size_t)n * sizeof *bvh->nodes);
+    if (!b.refs || !bvh->items || !bvh->nodes) {
+        free(b.refs);
         rtl_bvh_free(bvh);
         return 0;
     }
-    for (uint32_t i = 0; i < n; i++) {
-        bvh->items[i] = i;
-        b.centroids[i] = rtl_aabb_centre(boxes[i]);
-    }
+    for (uint32_t i = 0; i < n; i++)
+        b.refs[i] = (ref){boxes[i], i};
     bvh->nitems = n;
     bvh->nnodes = 1;
     range root = {.first = 0, .count = n};
     measure(&b, &root);
     build_node(&b, 0, root, 0);
-    free(b.centroids);
-    rtl_bvh_node *shrunk = realloc(bvh->nodes, bvh->nnodes * sizeof *bvh->nodes);
-    if (shrunk)
-        bvh->nodes = shrunk;
+    for (uint32_t i = 0; i < n; i++)
+        bvh->items[i] = b.refs[i].item;
+    free(b.refs);
     return 1;
 }
 

@@ -53,10 +53,8 @@ static int mesh_aabb_closest(const void *impl, const struct rtl_scene *s, const 
             found |= rtl_prim_closest(s, rtl_object_prim(s, obj, k), r, q, found, hit);
         prims += obj->count;
     }
-    if (q->counters) {
-        q->counters->box_tests += boxes;
-        q->counters->prim_tests += prims;
-    }
+    RTL_COUNT(q->counters, box_tests, boxes);
+    RTL_COUNT(q->counters, prim_tests, prims);
     return found;
 }
 
@@ -73,10 +71,8 @@ static int mesh_aabb_any(const void *impl, const struct rtl_scene *s, const rtl_
         for (uint32_t k = 0; k < obj->count && !hit; k++, prims++)
             hit = rtl_prim_any(s, rtl_object_prim(s, obj, k), r, q);
     }
-    if (q->counters) {
-        q->counters->box_tests += boxes;
-        q->counters->prim_tests += prims;
-    }
+    RTL_COUNT(q->counters, box_tests, boxes);
+    RTL_COUNT(q->counters, prim_tests, prims);
     return hit;
 }
 

@@ -19,8 +19,7 @@ static int naive_closest(const void *impl, const struct rtl_scene *s, const rtl_
     uint32_t n = s->ntris + s->nspheres;
     for (uint32_t p = 0; p < n; p++)
         found |= rtl_prim_closest(s, p, r, q, found, hit);
-    if (q->counters)
-        q->counters->prim_tests += n;
+    RTL_COUNT(q->counters, prim_tests, n);
     return found;
 }
 
@@ -30,8 +29,7 @@ static int naive_any(const void *impl, const struct rtl_scene *s, const rtl_ray 
     uint32_t n = s->ntris + s->nspheres, p = 0;
     while (p < n && !rtl_prim_any(s, p, r, q))
         p++;
-    if (q->counters)
-        q->counters->prim_tests += p < n ? p + 1 : n;
+    RTL_COUNT(q->counters, prim_tests, p < n ? p + 1 : n);
     return p < n;
 }
 

@@ -18,7 +18,7 @@ static inline int rtl_hit_better(float t, uint32_t prim, int found, const rtl_hi
 static inline int rtl_prim_closest(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q,
                                    int found, rtl_hit *best)
 {
-    float tmax = found ? nextafterf(best->t, INFINITY) : q->tmax;
+    float tmax = found ? rtl_next_up(best->t) : q->tmax;
     float t, u = 0.0f, v = 0.0f;
     int ok = prim < s->ntris ? rtl_tri_intersect(&s->tris[prim], r, q->tmin, tmax, s->isect_eps, q->cull, &t, &u, &v)
                              : rtl_sphere_intersect(&s->spheres[prim - s->ntris], r, q->tmin, tmax, &t);

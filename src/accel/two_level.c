@@ -5,6 +5,7 @@
 
 #include "accel/bounds.h"
 #include "accel/prim.h"
+#include "util/alloc.h"
 #include "util/error.h"
 
 /* A mesh's BVH with its triangles copied in leaf order, so that a leaf's
@@ -23,14 +24,15 @@ typedef struct two_level {
 
 static int build_mesh(const struct rtl_scene *s, const rtl_object *o, const rtl_bvh_params *p, mesh_bvh *m)
 {
-    rtl_aabb *boxes = malloc(o->count * sizeof *boxes);
+    rtl_aabb *boxes = rtl_alloc_large(o->count * sizeof *boxes);
     if (!boxes)
         return 0;
     for (uint32_t k = 0; k < o->count; k++)
         boxes[k] = rtl_prim_box(s, o->first + k);
     int ok = rtl_bvh_build(&m->bvh, boxes, o->count, p);
     free(boxes);
-    if (!ok || !(m->tris = malloc(o->count * sizeof *m->tris)) || !(m->prims = malloc(o->count * sizeof *m->prims)))
+    if (!ok || !(m->tris = rtl_alloc_large(o->count * sizeof *m->tris)) ||
+        !(m->prims = rtl_alloc_large(o->count * sizeof *m->prims)))
         return 0;
     for (uint32_t k = 0; k < o->count; k++) {
         m->prims[k] = o->first + m->bvh.items[k];
@@ -182,7 +184,7 @@ static inline void mesh_leaf_closest(closest_ctx *c, const mesh_bvh *m, const rt
     float eps = c->s->isect_eps;
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
         float t, u, v;
-        float tmax = c->found ? nextafterf(c->tmax, INFINITY) : c->tmax;
+        float tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
         if (rtl_tri_intersect(&m->tris[i], c->r, c->q->tmin, tmax, eps, c->q->cull, &t, &u, &v))
             keep(c, t, u, v, m->prims[i]);
     }
@@ -221,10 +223,8 @@ int rtl_two_level_closest(const void *impl, const struct rtl_scene *s, const rtl
 #define TOP_LEAF(node) top_leaf_closest(&c, (node))
     TRAVERSE(&c.tl->top, &c.ri, q->tmin, &c.tmax, c.boxes, TOP_LEAF);
 #undef TOP_LEAF
-    if (q->counters) {
-        q->counters->box_tests += c.boxes;
-        q->counters->prim_tests += c.prims;
-    }
+    RTL_COUNT(q->counters, box_tests, c.boxes);
+    RTL_COUNT(q->counters, prim_tests, c.prims);
     return c.found;
 }
 
@@ -277,10 +277,8 @@ int rtl_two_level_any(const void *impl, const struct rtl_scene *s, const rtl_ray
 #define TOP_LEAF(node) (hit = top_leaf_any(&c, (node)))
     TRAVERSE(&c.tl->top, &c.ri, q->tmin, &c.tmax, c.boxes, TOP_LEAF);
 #undef TOP_LEAF
-    if (q->counters) {
-        q->counters->box_tests += c.boxes;
-        q->counters->prim_tests += c.prims;
-    }
+    RTL_COUNT(q->counters, box_tests, c.boxes);
+    RTL_COUNT(q->counters, prim_tests, c.prims);
     return hit;
 }
 

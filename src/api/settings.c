@@ -90,7 +90,7 @@ static const struct {
     size_t str_offset;
     const char *dflt;
 } table[] = {
-    {"accel", set_accel, offsetof(struct rtl_settings, accel_str), "naive"},
+    {"accel", set_accel, offsetof(struct rtl_settings, accel_str), "auto"},
     {"threads", set_threads, offsetof(struct rtl_settings, threads_str), "0"},
     {"cull", set_cull, offsetof(struct rtl_settings, cull_str), "none"},
     {"split-axis", set_split_axis, offsetof(struct rtl_settings, split_axis_str), "longest"},

@@ -41,7 +41,7 @@ static void usage(FILE *f)
                "Renders every camera of a METU CENG 795 scene to its ImageName.\n\n"
                "       rtlab bench [--accel NAME|all] [--threads N] [--cull MODE] [--seconds S] scene.json\n"
                "Bench traces without shading and prints one line of ray throughput per accelerator.\n\n"
-               "  --accel NAME       acceleration structure (see --list-accels; default naive)\n"
+               "  --accel NAME       acceleration structure (see --list-accels; default auto)\n"
                "  --cull MODE        back-face culling: none, primary (camera rays) or all (default none)\n"
                "  --split-axis AXIS  bvh-median split axis: longest or random (default longest)\n"
                "  --sah-bins N       bvh-sah bins per axis, 2..64 (default 16)\n"

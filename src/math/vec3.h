@@ -47,6 +47,20 @@ static inline rtl_vec3 v3_max(rtl_vec3 a, rtl_vec3 b)
 }
 static inline float v3_comp(rtl_vec3 a, int axis) { return axis == 0 ? a.x : axis == 1 ? a.y : a.z; }
 static inline int v3_isfinite(rtl_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
+/* The next float above t >= 0 (nextafterf(t, INFINITY) without the libm
+ * call): lets "t <= best" be tested as "t < next_up(best)". */
+static inline float rtl_next_up(float t)
+{
+    union {
+        float f;
+        unsigned int u;
+    } b = {t};
+    if (!(t < INFINITY))
+        return t;
+    b.u = t == 0.0f ? 1u : b.u + 1u;
+    return b.f;
+}
+
 /* Mirror direction d about unit normal n. */
 static inline rtl_vec3 v3_reflect(rtl_vec3 d, rtl_vec3 n) { return v3_madd(d, n, -2.0f * v3_dot(d, n)); }
 

@@ -46,8 +46,7 @@ rtl_surface rtl_surface_at(const struct rtl_scene *sc, const rtl_ray *ray, const
 static rtl_query query_for(const rtl_tracer *tr, rtl_ray_kind kind, float tmax)
 {
     int cull = tr->cull == RTL_CULL_ALL || (tr->cull == RTL_CULL_PRIMARY && kind == RTL_RAY_PRIMARY);
-    if (tr->counters)
-        tr->counters->rays[kind]++;
+    RTL_COUNT(tr->counters, rays[kind], 1);
     return (rtl_query){0.0f, tmax, cull, tr->counters};
 }
 

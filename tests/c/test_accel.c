@@ -262,6 +262,39 @@ static void empty_scene_is_never_hit(void **state)
     rtl_scene_destroy(s);
 }
 
+/* Embree has its own (watertight) triangle test, so it is held to
+ * agreement with naive on nearly every ray, not to the last bit. */
+static void embree_agrees_with_naive(void **state)
+{
+    (void)state;
+    const rtl_accel_type *t = NULL;
+    for (int a = 0; a < rtl_accel_type_count(); a++)
+        if (!strcmp(rtl_accel_type_at(a)->name, "embree"))
+            t = rtl_accel_type_at(a);
+    if (!t)
+        skip(); /* built without Embree */
+    rng_state = 31;
+    struct rtl_scene *s = make_scene(2000, 4, 50, 20, random_tri);
+    rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), s, &opt_longest), *e = rtl_accel_build(t, s, &opt_longest);
+    assert_non_null(e);
+    int bad = 0, hits = 0, n = 5000;
+    for (int i = 0; i < n; i++) {
+        rtl_ray r = random_ray();
+        int cull = i % 2;
+        rtl_query q = {0.0f, INFINITY, cull, NULL};
+        rtl_hit w, g;
+        int hw = rtl_accel_closest(naive, s, &r, &q, &w), hg = rtl_accel_closest(e, s, &r, &q, &g);
+        bad += hw != hg || (hw && (w.prim != g.prim || fabsf(w.t - g.t) > 1e-6f * w.t));
+        bad += rtl_accel_any(naive, s, &r, &q) != rtl_accel_any(e, s, &r, &q);
+        hits += hw;
+    }
+    assert_true(hits > 1000);
+    assert_true(bad <= n / 1000);
+    rtl_accel_release(e);
+    rtl_accel_release(naive);
+    rtl_scene_destroy(s);
+}
+
 /* ---- the structure itself -------------------------------------------- */
 
 static void bvh_leaves_cover_every_item_once(void **state)
@@ -387,6 +420,7 @@ int main(void)
         cmocka_unit_test(builder_handles_one_triangle),
         cmocka_unit_test(builder_handles_one_triangle_meshes),
         cmocka_unit_test(empty_scene_is_never_hit),
+        cmocka_unit_test(embree_agrees_with_naive),
         cmocka_unit_test(bvh_leaves_cover_every_item_once),
         cmocka_unit_test(sah_tree_costs_less_than_median_tree),
         cmocka_unit_test(bvh_node_is_32_bytes),

@@ -84,7 +84,7 @@ static void unknown_accelerator_lists_the_valid_ones(void **state)
     rtl_settings *st = rtl_settings_new();
     assert_int_equal(rtl_settings_set(st, "accel", "kd-tree"), RTL_ERROR_INVALID_ARGUMENT);
     assert_non_null(strstr(rtl_get_error_message(), "unknown accelerator 'kd-tree' (valid: naive"));
-    assert_string_equal(rtl_settings_get(st, "accel"), "naive");
+    assert_string_equal(rtl_settings_get(st, "accel"), "auto");
     rtl_settings_release(st);
 }
 
@@ -205,6 +205,119 @@ static void write_replaces_an_existing_image_whole(void **state)
     rtl_scene_release(s);
 }
 
+static rtl_image *render_with(rtl_scene *s, const char *accel, const char *stats)
+{
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, "accel", accel), RTL_ERROR_NONE);
+    assert_int_equal(rtl_settings_set(st, "stats", stats), RTL_ERROR_NONE);
+    rtl_image *img = rtl_render(s, 0, st);
+    rtl_settings_release(st);
+    assert_non_null(img);
+    return img;
+}
+
+static double stat_of(const rtl_scene *s, const char *name)
+{
+    for (int i = 0; i < rtl_scene_stat_count(s); i++)
+        if (!strcmp(rtl_scene_stat_name(s, i), name))
+            return rtl_scene_stat_value(s, i);
+    return -1;
+}
+
+static void stats_count_one_primary_ray_per_pixel(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_image_release(render_with(s, "bvh-sah", "on"));
+    assert_true(stat_of(s, "render.rays.primary") == 64);
+    assert_true(stat_of(s, "render.rays.shadow") > 0);
+    assert_true(stat_of(s, "render.rays.refraction") > 0); /* the glass sphere */
+    assert_true(stat_of(s, "render.box_tests") > 0);
+    assert_true(stat_of(s, "accel.nodes") > 0);
+    rtl_scene_release(s);
+}
+
+static void render_stats_appear_only_after_a_render_with_stats_on(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_image_release(render_with(s, "bvh-sah", "off"));
+    assert_true(stat_of(s, "accel.sah_cost") > 0);
+    assert_true(stat_of(s, "render.rays.primary") == -1);
+    rtl_scene_release(s);
+}
+
+static void auto_names_its_choice_and_reason(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_settings *st = rtl_settings_new();
+    rtl_settings_set(st, "accel", "auto");
+    assert_int_equal(rtl_scene_commit(s, st), RTL_ERROR_NONE);
+    assert_non_null(strstr(rtl_scene_accel_note(s), "auto chose naive: 2 bounded primitives"));
+    rtl_settings_release(st);
+    rtl_scene_release(s);
+}
+
+static void bench_hits_and_checksum_agree_across_accelerators(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_bench_result want, got;
+    for (int a = 0; a < rtl_accel_count(); a++) {
+        rtl_settings *st = rtl_settings_new();
+        rtl_settings_set(st, "accel", rtl_accel_name(a));
+        rtl_settings_set(st, "threads", "2");
+        assert_int_equal(rtl_bench(s, -1, st, 0.01, a ? &got : &want), RTL_ERROR_NONE);
+        if (a && strcmp(rtl_accel_name(a), "embree")) {
+            assert_int_equal(got.hits, want.hits);
+            assert_true(got.checksum == want.checksum);
+        }
+        assert_int_equal((a ? got : want).primary_rays, 64);
+        assert_true((a ? got : want).frames >= 1);
+        assert_int_equal((a ? got : want).threads, 2);
+        rtl_settings_release(st);
+    }
+    assert_true(want.hits > 0 && want.shadow_rays == want.hits);
+    rtl_scene_release(s);
+}
+
+static void culling_and_build_settings_are_validated(void **state)
+{
+    (void)state;
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, "cull", "back"), RTL_ERROR_INVALID_ARGUMENT);
+    assert_non_null(strstr(rtl_get_error_message(), "none, primary, all"));
+    assert_int_equal(rtl_settings_set(st, "cull", "primary"), RTL_ERROR_NONE);
+    assert_int_equal(rtl_settings_set(st, "split-axis", "diagonal"), RTL_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(rtl_settings_set(st, "sah-bins", "1"), RTL_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(rtl_settings_set(st, "sah-bins", "32"), RTL_ERROR_NONE);
+    assert_int_equal(rtl_settings_set(st, "stats", "yes"), RTL_ERROR_INVALID_ARGUMENT);
+    assert_string_equal(rtl_settings_get(st, "cull"), "primary");
+    assert_string_equal(rtl_settings_get(st, "sah-bins"), "32");
+    rtl_settings_release(st);
+}
+
+static void culling_all_drops_a_triangle_seen_from_behind(void **state)
+{
+    (void)state;
+    /* The only triangle faces away from the camera (clockwise as seen). */
+    const char *objects = "\"Triangle\": {\"Material\": \"1\", \"Indices\": \"1 3 2\"}";
+    const char *verts = "\"_data\": \"-9 -9 -2 9 -9 -2 0 9 -2\"";
+    rtl_scene *s = rtl_scene_load(fixture_scene(CAMERA_OK, MATERIALS_OK, verts, objects));
+    rtl_settings *st = rtl_settings_new();
+    rtl_image *seen = rtl_render(s, 0, st);
+    rtl_settings_set(st, "cull", "primary");
+    rtl_image *culled = rtl_render(s, 0, st);
+    const float *a = rtl_image_data(seen) + (4 * 8 + 4) * 3, *b = rtl_image_data(culled) + (4 * 8 + 4) * 3;
+    assert_true(a[0] > 10.0f);  /* lit or ambient: the triangle is there */
+    assert_float_equal(b[0], 10.0f, 0); /* background: it is culled */
+    rtl_image_release(seen);
+    rtl_image_release(culled);
+    rtl_settings_release(st);
+    rtl_scene_release(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -219,6 +332,12 @@ int main(void)
         cmocka_unit_test(failed_write_leaves_the_target_and_no_temporary),
         cmocka_unit_test(write_into_a_missing_folder_is_an_io_error),
         cmocka_unit_test(write_replaces_an_existing_image_whole),
+        cmocka_unit_test(stats_count_one_primary_ray_per_pixel),
+        cmocka_unit_test(render_stats_appear_only_after_a_render_with_stats_on),
+        cmocka_unit_test(auto_names_its_choice_and_reason),
+        cmocka_unit_test(bench_hits_and_checksum_agree_across_accelerators),
+        cmocka_unit_test(culling_and_build_settings_are_validated),
+        cmocka_unit_test(culling_all_drops_a_triangle_seen_from_behind),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -43,7 +43,28 @@ PY
 
 t_version() { "$RTLAB" --version | grep -q '^rtlab [0-9]'; }
 t_help() { "$RTLAB" --help | grep -q -- '--accel'; }
-t_list_accels() { "$RTLAB" --list-accels | grep -q '^naive '; }
+t_list_accels() {
+    out=$("$RTLAB" --list-accels)
+    for a in naive mesh-aabb bvh-median bvh-sah auto; do grep -q "^$a " <<<"$out" || return 1; done
+}
+t_bench_prints_one_line_per_accelerator_with_equal_hits() {
+    out=$("$RTLAB" bench --accel all --seconds 0 "$SRC/experiments/scenes/demo.json") || return 1
+    re='^bench scene=demo accel=[a-z-]+ threads=[0-9]+ cull=none prims=1039 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ checksum=[0-9]+$'
+    [ "$(grep -cE "$re" <<<"$out")" -ge 4 ] || { echo "$out"; return 1; }
+    # Exact structures agree on every hit: one distinct hits/checksum pair.
+    [ "$(grep -v accel=embree <<<"$out" | grep -o 'hits=.*' | sort -u | wc -l)" -eq 1 ]
+}
+t_bench_rejects_unknown_accel() { ! "$RTLAB" bench --accel octree "$SRC/experiments/scenes/demo.json" 2>/dev/null; }
+t_stats_are_printed_grouped() {
+    out=$("$RTLAB" --stats --accel bvh-sah -o "$WORK/o6" "$SRC/experiments/scenes/demo.json") &&
+    grep -q 'Statistics (bvh-sah, cull none)' <<<"$out" && grep -q 'sah cost' <<<"$out" &&
+    grep -qE 'rays primary +172800' <<<"$out"
+}
+t_auto_says_what_it_chose() {
+    "$RTLAB" --accel auto -o "$WORK/o7" "$SRC/experiments/scenes/demo.json" 2>&1 >/dev/null |
+        grep -q 'auto chose bvh-sah: 1038 bounded primitives'
+}
+t_culling_option_is_validated() { ! "$RTLAB" --cull backwards "$SRC/experiments/scenes/demo.json" 2>/dev/null; }
 t_no_scene_is_usage_error() { ! "$RTLAB" 2>/dev/null && "$RTLAB" 2>&1 | grep -q usage; }
 t_unknown_accel_lists_valid() {
     out=$("$RTLAB" --accel kd-tree "$SRC/experiments/scenes/demo.json" 2>&1); rc=$?
@@ -92,7 +113,7 @@ t_bad_corpus() {
 t_interrupted_render_keeps_existing_image() {
     slow_scene "$WORK/slow.json" || return 1
     mkdir -p "$WORK/o5"; echo old >"$WORK/o5/slow.png"
-    "$RTLAB" --quiet -t 1 -o "$WORK/o5" "$WORK/slow.json" 2>"$WORK/int.err" & pid=$!
+    "$RTLAB" --quiet --accel naive -t 1 -o "$WORK/o5" "$WORK/slow.json" 2>"$WORK/int.err" & pid=$!
     sleep 1.5; kill -INT $pid; wait $pid; rc=$?
     [ $rc -eq 130 ] && [ "$(cat "$WORK/o5/slow.png")" = old ] && [ "$(ls -A "$WORK/o5")" = slow.png ] &&
     grep -q interrupted "$WORK/int.err"

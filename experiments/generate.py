@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Writes large, valid scenes in the course format, to measure scaling past
+the course scenes: a scene JSON plus its mesh as a binary little-endian PLY.
+
+    /usr/bin/python3 experiments/generate.py bumpy-sphere --triangles 1000000 -o build/generated
+    /usr/bin/python3 experiments/generate.py terrain --triangles 2000000 -o build/generated
+
+Standard library only; 1M triangles take a few seconds.
+"""
+import argparse
+import json
+import math
+import struct
+import sys
+from array import array
+from pathlib import Path
+
+
+def bumpy_sphere(triangles):
+    # A UV sphere of nu x nv quads whose radius ripples; 2 nu (nv - 1) triangles.
+    nv = max(4, int(math.sqrt(triangles / 4)))
+    nu = max(4, triangles // (2 * (nv - 1)))
+    xyz = array("f")
+    for j in range(nv + 1):
+        th = math.pi * j / nv
+        for i in range(nu):
+            ph = 2 * math.pi * i / nu
+            r = 1 + 0.05 * math.sin(9 * th) * math.cos(11 * ph) + 0.02 * math.sin(31 * ph + 17 * th)
+            xyz.extend((r * math.sin(th) * math.cos(ph), r * math.cos(th), r * math.sin(th) * math.sin(ph)))
+    faces = array("i")
+    for j in range(nv):
+        for i in range(nu):
+            a, b = j * nu + i, j * nu + (i + 1) % nu
+            c, d = a + nu, b + nu
+            if j > 0:
+                faces.extend((a, b, c))
+            if j < nv - 1:
+                faces.extend((b, d, c))
+    camera = {"Position": "0 0.3 3.2", "GazePoint": "0 0 0"}
+    return xyz, faces, camera
+
+
+def terrain(triangles):
+    # An n x n height field of summed sines; 2 (n - 1)^2 triangles.
+    n = max(3, int(math.sqrt(triangles / 2)) + 1)
+    xyz = array("f")
+    for j in range(n):
+        for i in range(n):
+            x, z = 4 * i / (n - 1) - 2, 4 * j / (n - 1) - 2
+            h = sum(0.3 / k * math.sin(k * 1.7 * x + k * k) * math.cos(k * 1.3 * z - k) for k in range(1, 7))
+            xyz.extend((x, h, z))
+    faces = array("i")
+    for j in range(n - 1):
+        for i in range(n - 1):
+            a = j * n + i
+            faces.extend((a, a + n, a + 1, a + 1, a + n, a + n + 1))
+    camera = {"Position": "0 2.2 3.6", "GazePoint": "0 -0.2 0"}
+    return xyz, faces, camera
+
+
+def write_ply(path, xyz, faces):
+    with open(path, "wb") as f:
+        f.write((f"ply\nformat binary_little_endian 1.0\ncomment rtlab experiments/generate.py\n"
+                 f"element vertex {len(xyz) // 3}\nproperty float x\nproperty float y\nproperty float z\n"
+                 f"element face {len(faces) // 3}\nproperty list uchar int vertex_indices\nend_header\n").encode())
+        if sys.byteorder != "little":
+            xyz.byteswap()
+            faces.byteswap()
+        xyz.tofile(f)
+        record = struct.Struct("<B3i")
+        buf = bytearray(record.size * (len(faces) // 3))
+        for t in range(len(faces) // 3):
+            record.pack_into(buf, t * record.size, 3, faces[3 * t], faces[3 * t + 1], faces[3 * t + 2])
+        f.write(buf)
+
+
+def scene_json(name, ply, camera, smooth):
+    return {"Scene": {
+        "MaxRecursionDepth": "2", "BackgroundColor": "20 30 50",
+        "ShadowRayEpsilon": "1e-4", "IntersectionTestEpsilon": "1e-6",
+        "Cameras": {"Camera": {"_id": "1", "_type": "lookAt", **camera, "Up": "0 1 0", "FovY": "40",
+                               "NearDistance": "1", "ImageResolution": "1024 768", "ImageName": name + ".png"}},
+        "Lights": {"AmbientLight": "20 20 20",
+                   "PointLight": {"_id": "1", "Position": "3 5 4", "Intensity": "30000 30000 30000"}},
+        "Materials": {"Material": {"_id": "1", "AmbientReflectance": "1 1 1", "DiffuseReflectance": "0.6 0.55 0.5",
+                                   "SpecularReflectance": "0.3 0.3 0.3", "PhongExponent": "20"}},
+        "VertexData": {"_data": "0 0 0", "_type": "xyz"},
+        "Objects": {"Mesh": {"_id": "1", "Material": "1", "_shadingMode": "smooth" if smooth else "flat",
+                             "Faces": {"_plyFile": ply}}}}}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("kind", choices=["bumpy-sphere", "terrain"])
+    ap.add_argument("--triangles", type=int, default=1_000_000)
+    ap.add_argument("--flat", action="store_true", help="flat shading (default smooth)")
+    ap.add_argument("-o", "--output", type=Path, default=Path("."))
+    args = ap.parse_args()
+    xyz, faces, camera = (bumpy_sphere if args.kind == "bumpy-sphere" else terrain)(args.triangles)
+    args.output.mkdir(parents=True, exist_ok=True)
+    name = f"{args.kind}-{len(faces) // 3}"
+    write_ply(args.output / (name + ".ply"), xyz, faces)
+    (args.output / (name + ".json")).write_text(
+        json.dumps(scene_json(name, name + ".ply", camera, not args.flat), indent=2) + "\n")
+    print(args.output / (name + ".json"))
+
+
+if __name__ == "__main__":
+    main()
