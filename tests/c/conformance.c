@@ -115,9 +115,12 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
         size_t differ = img ? 0 : n;
         for (size_t i = 0; img && i < n; i++)
             differ += rtl_to_byte(img->data[i]) != rtl_to_byte(want->data[i]);
-        printf("%s  %-36s %-10s %zu of %zu channel values differ from %s\n", differ ? "FAIL" : "same", name, other,
-               differ, n, ref_accel);
-        report(!differ);
+        /* Embree's own triangle and sphere tests may decide grazing rays
+         * and shared edges the other way: it is held to 0.1 %, not to 0. */
+        int exact = strcmp(other, "embree") != 0, ok = exact ? !differ : differ <= n / 1000;
+        printf("%s  %-36s %-10s %zu of %zu channel values differ from %s\n", !ok ? "FAIL" : differ ? "near" : "same",
+               name, other, differ, n, ref_accel);
+        report(ok);
         rtl_image_release(img);
         rtl_settings_release(st);
     }
