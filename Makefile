@@ -11,7 +11,7 @@ PACKAGES := $(shell grep -v '^\#' debian-packages.txt)
 RTLAB_COURSE_SCENES ?= $(abspath ../shared/scenes/course/hw1)
 export RTLAB_COURSE_SCENES
 
-.PHONY: all deps build demo test test-unit test-sanitize clean
+.PHONY: all deps build demo test test-unit test-python test-sanitize ablate clean
 
 all: build
 
@@ -32,11 +32,23 @@ demo: build
 	$(BUILD)/rtlab -o $(OUT) experiments/scenes/demo.json
 	@echo "demo image: $(OUT)/demo.png"
 
+PYTEST = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m pytest -q -p no:cacheprovider
+
 # Every test: unit (CMocka), the command line, conformance against the
-# course's reference images (skipped with a message when they are absent).
+# course's reference images (skipped with a message when they are absent),
+# then the Python harness (pytest; its exit 5, no tests, fails too).
 test: build
-	meson test -C $(BUILD) --print-errorlogs; status=$$?; \
-	$(PYTHON) tests/summary.py $(BUILD)/meson-logs/testlog.json && exit $$status
+	meson test -C $(BUILD) --print-errorlogs; m=$$?; \
+	$(PYTHON) tests/summary.py $(BUILD)/meson-logs/testlog.json; s=$$?; \
+	$(PYTEST) tests/python; p=$$?; \
+	[ $$m -eq 0 ] && [ $$s -eq 0 ] && [ $$p -eq 0 ]
+
+test-python: build
+	$(PYTEST) tests/python
+
+# An ablation by name: make ablate CONFIG=experiments/hw2-bvh.toml
+ablate: build
+	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate $(CONFIG)
 
 test-unit: build
 	meson test -C $(BUILD) --suite unit --print-errorlogs

@@ -63,6 +63,7 @@ core_args = ['-DRTLAB_BUILDING_LIBRARY', '-DRTL_VERSION_STRING="@0@"'.format(mes
 if not get_option('stats')
   core_args += '-DRTL_STATS=0'
 endif
+core_args += '-DRTL_BUILD_INFO="buildtype=@0@ native=@1@"'.format(get_option('buildtype'), get_option('native'))
 if embree_dep.found()
   core_sources += files('src/accel/embree.c')
   core_deps += embree_dep
@@ -94,7 +95,24 @@ rtlab_exe = executable('rtlab', 'src/cli/main.c',
   install : true,
   install_rpath : get_option('prefix') / get_option('libdir'))
 
-summary({'embree accelerator' : embree_dep.found(), 'native CPU' : get_option('native'),
+# The Python harness (python/rtlab) installs beside the library when
+# Debian's python3 has what it imports; `python3 -m rtlab.ablate` also runs
+# straight from the checkout (see README).
+py = import('python').find_installation('/usr/bin/python3', modules : ['numpy', 'OpenImageIO'], required : false)
+if py.found()
+  py.install_sources(files(
+    'python/rtlab/__init__.py', 'python/rtlab/_lib.py', 'python/rtlab/ablate.py', 'python/rtlab/compare.py',
+    'python/rtlab/config.py', 'python/rtlab/errors.py', 'python/rtlab/scene.py', 'python/rtlab/table.py'),
+    subdir : 'rtlab')
+  configure_file(input : 'python/rtlab/_installed.py.in', output : '_installed.py',
+    configuration : {'LIBDIR' : get_option('prefix') / get_option('libdir')},
+    install_dir : py.get_install_dir() / 'rtlab')
+  configure_file(input : 'python/rtlab-ablate.in', output : 'rtlab-ablate',
+    configuration : {'PYTHON' : py.full_path()},
+    install_dir : get_option('bindir'), install_mode : 'rwxr-xr-x')
+endif
+
+summary({'python harness' : py.found(), 'embree accelerator' : embree_dep.found(), 'native CPU' : get_option('native'),
          'statistics' : get_option('stats')}, section : 'rtlab')
 
 subdir('tests')

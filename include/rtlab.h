@@ -48,6 +48,10 @@ typedef enum rtl_error {
 /* "MAJOR.MINOR.PATCH" of the library actually loaded. */
 RTL_API const char *rtl_version(void);
 
+/* How this library was built, as "key=value" words: compiler, embree,
+ * stats, native (for results files that must say what was measured). */
+RTL_API const char *rtl_build_info(void);
+
 /* Code of the last failure on the calling thread (RTL_ERROR_NONE if none). */
 RTL_API rtl_error rtl_get_error(void);
 

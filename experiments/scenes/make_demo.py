@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes demo.json and torus.ply: rtlab's own showcase scene.
+"""Writes demo.json, demo_small.json and torus.ply: rtlab's own showcase scene.
 
 One of each thing the renderer models: a Blinn-Phong floor plane, a loose
 triangle, a flat mesh, a smooth PLY torus, and mirror, conductor and
@@ -101,3 +101,7 @@ if __name__ == "__main__":
              for x, y, z in verts]
     write_ply(HERE / "torus.ply", verts, quads)
     (HERE / "demo.json").write_text(json.dumps(scene(), indent=2) + "\n")
+    # The same scene small, for tests that render it with every structure.
+    small = scene()
+    small["Scene"]["Cameras"]["Camera"].update(ImageResolution="96 72", ImageName="demo_small.png")
+    (HERE / "demo_small.json").write_text(json.dumps(small, indent=2) + "\n")

@@ -13,11 +13,28 @@
 #include "util/error.h"
 #include "util/timer.h"
 
+#define RTL_STR_(x) #x
+#define RTL_STR(x) RTL_STR_(x)
+
 #ifndef RTL_VERSION_STRING
 #define RTL_VERSION_STRING "0.0.0"
 #endif
 
 const char *rtl_version(void) { return RTL_VERSION_STRING; }
+
+#ifndef RTL_BUILD_INFO
+#define RTL_BUILD_INFO ""
+#endif
+
+const char *rtl_build_info(void)
+{
+#ifdef RTL_HAVE_EMBREE
+#define RTL_EMBREE_WORD "embree=yes"
+#else
+#define RTL_EMBREE_WORD "embree=no"
+#endif
+    return "compiler=gcc-" __VERSION__ " " RTL_EMBREE_WORD " stats=" RTL_STR(RTL_STATS) " " RTL_BUILD_INFO;
+}
 
 int rtl_accel_count(void) { return rtl_accel_type_count(); }
 

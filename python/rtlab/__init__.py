@@ -1,0 +1,10 @@
+"""rtlab: Python access to librtlab (ctypes) and the ablation harness.
+
+    import rtlab
+    with rtlab.Scene.load("scene.json") as scene:
+        img = scene.render(accel="bvh-sah", threads=2)
+"""
+from .errors import RtlabError
+from .scene import Camera, Scene, accelerators, build_info, version
+
+__all__ = ["Camera", "RtlabError", "Scene", "accelerators", "build_info", "version"]

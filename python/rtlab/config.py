@@ -1,0 +1,151 @@
+"""Experiment configs (TOML): which scenes, which variants, how many runs,
+and what each image is checked against. experiments/*.toml are the
+course's milestones; docs/ablations.md describes the keys.
+
+    name = "hw2-bvh"
+    title = "..."
+    course_scenes = ["bunny.json"]     # relative to $RTLAB_COURSE_SCENES
+    scenes = ["demo.json"]             # relative to experiments/scenes
+    repetitions = 5
+    reference = "course"               # or "variant:NAME"
+    baseline = "mesh-aabb"             # speed-ups are against this variant
+    [[variant]]
+    name = "mesh-aabb"
+    accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins
+"""
+import os
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins"}
+OWN_SCENES = Path(__file__).resolve().parent.parent.parent / "experiments" / "scenes"
+
+
+class ConfigError(ValueError):
+    """A malformed config; the message names the file and the key."""
+
+
+@dataclass
+class Variant:
+    name: str
+    settings: dict
+    gate_pct: float = 0.0  # % of pixels allowed off against a variant reference
+    optional: bool = False  # skipped when its accelerator is not built in
+
+
+@dataclass
+class Config:
+    path: Path
+    name: str
+    title: str
+    course_scenes: list
+    scenes: list
+    variants: list
+    repetitions: int
+    reference: str
+    baseline: str
+    notes: str = ""
+    extra: dict = field(default_factory=dict)
+
+    def variant(self, name):
+        return next(v for v in self.variants if v.name == name)
+
+
+def _get(d, key, kind, where, path, default=None, required=False):
+    if key not in d:
+        if required:
+            raise ConfigError(f"{path}: {where}{key}: missing required key")
+        return default
+    value = d[key]
+    if not isinstance(value, kind) or (kind is int and isinstance(value, bool)):
+        names = kind.__name__ if isinstance(kind, type) else " or ".join(k.__name__ for k in kind)
+        raise ConfigError(f"{path}: {where}{key}: expected {names}, got {type(value).__name__} {value!r}")
+    return value
+
+
+def _variant(v, i, path):
+    where = f"variant[{i}]."
+    if not isinstance(v, dict):
+        raise ConfigError(f"{path}: variant[{i}]: expected a table")
+    name = _get(v, "name", str, where, path, required=True)
+    unknown = set(v) - SETTINGS - {"name", "gate_pct", "optional"}
+    if unknown:
+        raise ConfigError(f"{path}: {where}{sorted(unknown)[0]}: unknown key (valid: name, gate_pct, optional, "
+                          f"{', '.join(sorted(SETTINGS))})")
+    settings = {k: v[k] for k in SETTINGS if k in v}
+    for k, val in settings.items():
+        if not isinstance(val, (str, int)) or isinstance(val, bool):
+            raise ConfigError(f"{path}: {where}{k}: expected a string or an integer, got {val!r}")
+    gate = _get(v, "gate_pct", (int, float), where, path, default=0.0)
+    return Variant(name, settings, float(gate), _get(v, "optional", bool, where, path, default=False))
+
+
+def load(path):
+    path = Path(path)
+    try:
+        with open(path, "rb") as f:
+            data = tomllib.load(f)
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"{path}: {e}") from None
+    except OSError as e:
+        raise ConfigError(f"{path}: {e.strerror}") from None
+    known = {"name", "title", "course_scenes", "scenes", "variant", "repetitions", "reference", "baseline", "notes"}
+    unknown = set(data) - known
+    if unknown:
+        raise ConfigError(f"{path}: {sorted(unknown)[0]}: unknown key (valid: {', '.join(sorted(known))})")
+    variants = _get(data, "variant", list, "", path, required=True)
+    if not variants:
+        raise ConfigError(f"{path}: variant: needs at least one [[variant]]")
+    variants = [_variant(v, i, path) for i, v in enumerate(variants)]
+    names = [v.name for v in variants]
+    if len(set(names)) != len(names):
+        raise ConfigError(f"{path}: variant: names must be unique, got {names}")
+    course = _get(data, "course_scenes", list, "", path, default=[])
+    own = _get(data, "scenes", list, "", path, default=[])
+    for key, lst in (("course_scenes", course), ("scenes", own)):
+        for i, s in enumerate(lst):
+            if not isinstance(s, str):
+                raise ConfigError(f"{path}: {key}[{i}]: expected a path string, got {s!r}")
+    if not course and not own:
+        raise ConfigError(f"{path}: scenes: needs course_scenes or scenes")
+    reps = _get(data, "repetitions", int, "", path, default=3)
+    if reps < 1:
+        raise ConfigError(f"{path}: repetitions: must be at least 1, got {reps}")
+    reference = _get(data, "reference", str, "", path, required=True)
+    if reference != "course" and not (reference.startswith("variant:") and reference[8:] in names):
+        raise ConfigError(f"{path}: reference: expected \"course\" or \"variant:NAME\" with NAME one of {names}, "
+                          f"got {reference!r}")
+    if reference == "course" and own:
+        raise ConfigError(f"{path}: reference: \"course\" needs course references, but scenes lists own scenes")
+    baseline = _get(data, "baseline", str, "", path, default=names[0])
+    if baseline not in names:
+        raise ConfigError(f"{path}: baseline: {baseline!r} is not a variant (valid: {', '.join(names)})")
+    return Config(path, _get(data, "name", str, "", path, required=True),
+                  _get(data, "title", str, "", path, default=""), course, own, variants, reps, reference, baseline,
+                  _get(data, "notes", str, "", path, default=""))
+
+
+def course_dir(override=None):
+    d = override or os.environ.get("RTLAB_COURSE_SCENES")
+    if not d:
+        d = str(Path(__file__).resolve().parent.parent.parent.parent / "shared" / "scenes" / "course" / "hw1")
+    return Path(d)
+
+
+def scene_list(config, course_override=None):
+    """[(label, scene path, reference folder or None)] in config order."""
+    out = []
+    cdir = course_dir(course_override)
+    for s in config.course_scenes:
+        p = cdir / s
+        if not p.exists():
+            raise ConfigError(f"{config.path}: course_scenes: {s}: not found under {cdir} "
+                              f"(set RTLAB_COURSE_SCENES or --course-scenes)")
+        out.append((s.removesuffix(".json"), p, cdir / "ref" / Path(s).parent))
+    for s in config.scenes:
+        p = OWN_SCENES / s
+        if not p.exists():
+            raise ConfigError(f"{config.path}: scenes: {s}: not found under {OWN_SCENES}")
+        out.append((s.removesuffix(".json"), p, None))
+    return out

@@ -1,0 +1,198 @@
+"""Scenes: load, render, benchmark, statistics, through librtlab's C API."""
+import ctypes
+from collections import namedtuple
+
+import numpy as np
+
+from ._lib import BenchResult, lib
+from .errors import RtlabError
+
+Camera = namedtuple("Camera", "index id image_name width height")
+
+
+def _error():
+    return RtlabError(lib.rtl_get_error(), lib.rtl_get_error_message().decode())
+
+
+def _text(b):
+    return b.decode() if b is not None else None
+
+
+class _Settings:
+    """An rtl_settings handle for one call; keyword names use _ for - ."""
+
+    def __init__(self, options):
+        self.handle = lib.rtl_settings_new()
+        if not self.handle:
+            raise _error()
+        try:
+            for key, value in options.items():
+                if value is None:
+                    continue
+                if isinstance(value, bool):
+                    value = "on" if value else "off"
+                if lib.rtl_settings_set(self.handle, key.replace("_", "-").encode(), str(value).encode()):
+                    raise _error()
+        except Exception:
+            self.close()
+            raise
+
+    def close(self):
+        if self.handle:
+            lib.rtl_settings_release(self.handle)
+            self.handle = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+class _ImageOwner:
+    """Releases an rtl_image when the last numpy view of it goes away."""
+
+    def __init__(self, handle):
+        self.handle = handle
+
+    def __del__(self):
+        if self.handle:
+            lib.rtl_image_release(self.handle)
+            self.handle = None
+
+
+def accelerators():
+    """{name: description} of the structures this library was built with."""
+    return {lib.rtl_accel_name(i).decode(): lib.rtl_accel_description(i).decode()
+            for i in range(lib.rtl_accel_count())}
+
+
+class Scene:
+    """A loaded scene. Use as a context manager, or call close(): the C side
+    is freed then, not whenever the garbage collector runs.
+
+        with Scene.load("scene.json") as scene:
+            image = scene.render(accel="bvh-sah", threads=2)   # H x W x 3 float32
+    """
+
+    def __init__(self, handle, path):
+        self._handle = handle
+        self.path = str(path)
+        self.last_render_ms = None
+
+    @classmethod
+    def load(cls, path):
+        handle = lib.rtl_scene_load(str(path).encode())
+        if not handle:
+            raise _error()
+        return cls(handle, path)
+
+    def close(self):
+        if self._handle:
+            lib.rtl_scene_release(self._handle)
+            self._handle = None
+
+    @property
+    def closed(self):
+        return self._handle is None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        self.close()
+
+    def _h(self):
+        if not self._handle:
+            raise RtlabError(1, f"{self.path}: the scene is closed")
+        return self._handle
+
+    # ---- what the file holds --------------------------------------------
+    @property
+    def cameras(self):
+        h = self._h()
+        return [Camera(i, _text(lib.rtl_scene_camera_id(h, i)), _text(lib.rtl_scene_camera_image_name(h, i)),
+                       lib.rtl_scene_camera_width(h, i), lib.rtl_scene_camera_height(h, i))
+                for i in range(lib.rtl_scene_camera_count(h))]
+
+    @property
+    def warnings(self):
+        h = self._h()
+        return [lib.rtl_scene_warning(h, i).decode() for i in range(lib.rtl_scene_warning_count(h))]
+
+    @property
+    def primitive_count(self):
+        return lib.rtl_scene_primitive_count(self._h())
+
+    @property
+    def parse_ms(self):
+        return lib.rtl_scene_parse_ms(self._h())
+
+    @property
+    def build_ms(self):
+        return lib.rtl_scene_build_ms(self._h())
+
+    @property
+    def accel_note(self):
+        return lib.rtl_scene_accel_note(self._h()).decode()
+
+    def _camera_index(self, camera):
+        if isinstance(camera, str):
+            index = lib.rtl_scene_camera_find(self._h(), camera.encode())
+            if index < 0:
+                raise RtlabError(1, f"{self.path}: no camera with _id '{camera}'")
+            return index
+        return int(camera)
+
+    # ---- work -------------------------------------------------------------
+    def commit(self, **settings):
+        """Builds the accelerator the settings name; returns its build ms."""
+        with _Settings(settings) as st:
+            if lib.rtl_scene_commit(self._h(), st.handle):
+                raise _error()
+        return self.build_ms
+
+    def render(self, camera=0, **settings):
+        """Renders one camera (index or _id) with settings such as accel,
+        cull, threads, split_axis, sah_bins, stats. Returns an H x W x 3
+        float32 array of radiance (0..255 units) that is the library's own
+        buffer, not a copy; the buffer is freed with the last view of it."""
+        index = self._camera_index(camera)
+        with _Settings(settings) as st:
+            img = lib.rtl_render(self._h(), index, st.handle)
+        if not img:
+            raise _error()
+        owner = _ImageOwner(img)
+        w, h = lib.rtl_image_width(img), lib.rtl_image_height(img)
+        self.last_render_ms = lib.rtl_image_render_ms(img)
+        ptr = lib.rtl_image_data(img)
+        buf = (ctypes.c_float * (w * h * 3)).from_address(ctypes.addressof(ptr.contents))
+        buf._rtlab_owner = owner
+        return np.frombuffer(buf, dtype=np.float32).reshape(h, w, 3)
+
+    def bench(self, camera=-1, seconds=1.0, **settings):
+        """rtlab bench for one camera (-1: all) as a dict."""
+        index = -1 if camera == -1 else self._camera_index(camera)
+        result = BenchResult()
+        with _Settings(settings) as st:
+            if lib.rtl_bench(self._h(), index, st.handle, float(seconds), ctypes.byref(result)):
+                raise _error()
+        return {name: getattr(result, name) for name, _ in BenchResult._fields_}
+
+    def stats(self):
+        """{name: value}: "accel.*" of the committed structure, "render.*" of
+        the last render made with stats=True."""
+        h = self._h()
+        return {lib.rtl_scene_stat_name(h, i).decode(): lib.rtl_scene_stat_value(h, i)
+                for i in range(lib.rtl_scene_stat_count(h))}
+
+
+def version():
+    return lib.rtl_version().decode()
+
+
+def build_info():
+    return lib.rtl_build_info().decode()

@@ -1,0 +1,54 @@
+"""The markdown ablation table: one row per scene, a time column per
+variant, speed-ups against the baseline, the image error beside, and a
+mark on every variant whose image failed its gate."""
+import math
+import statistics
+
+
+def _ms(row):
+    t = row["render_ms"]
+    return f"{statistics.median(t):.1f} ({min(t):.1f}–{max(t):.1f})"
+
+
+def _err(row):
+    psnr = "∞" if math.isinf(row["psnr"]) else f"{row['psnr']:.1f}"
+    return f"{row['mae']:.2f} / {row['pct_off']:.2f} % / {psnr}"
+
+
+def markdown(rows, variants, baseline, reference):
+    """rows: dicts with scene, variant, render_ms (list), build_ms, mae,
+    pct_off, psnr, gate_ok; variants: names in column order."""
+    by = {(r["scene"], r["variant"]): r for r in rows}
+    scenes = list(dict.fromkeys(r["scene"] for r in rows))
+    others = [v for v in variants if v != baseline]
+    head = ["scene"] + [f"{v} ms" for v in variants] + [f"speed-up {v}" for v in others] + \
+           [f"{v} error" for v in variants]
+    lines = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
+    flagged = []
+    for s in scenes:
+        cells = [s]
+        for v in variants:
+            r = by.get((s, v))
+            if r is None:
+                cells.append("—")
+                continue
+            mark = "" if r["gate_ok"] else " ⚠"
+            if not r["gate_ok"]:
+                flagged.append(f"{s} / {v}")
+            cells.append(_ms(r) + mark)
+        base = by.get((s, baseline))
+        for v in others:
+            r = by.get((s, v))
+            ok = base and r and statistics.median(r["render_ms"]) > 0
+            cells.append(f"{statistics.median(base['render_ms']) / statistics.median(r['render_ms']):.2f}×"
+                         if ok else "—")
+        cells += [_err(by[(s, v)]) if (s, v) in by else "—" for v in variants]
+        lines.append("| " + " | ".join(cells) + " |")
+    ref = "the course reference image" if reference == "course" else f"the {reference[8:]} render"
+    lines.append("")
+    lines.append(f"Render phase in ms: median (min–max). Error against {ref}: MAE (0–255) / % of pixels off by "
+                 f"more than 8 / PSNR dB. Speed-up: {baseline} time ÷ variant time.")
+    if flagged:
+        lines.append("⚠ image differs from the reference beyond its gate, so its time is not comparable: "
+                     + ", ".join(flagged) + ".")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,73 @@
+"""End to end: a small ablation on rtlab's own scenes, locally and on an
+in-process Dask cluster."""
+import json
+
+import pytest
+
+from rtlab import ablate, config
+
+from conftest import ROOT
+
+CONFIG = """
+name = "tiny"
+title = "tiny ablation"
+scenes = ["demo_small.json"]
+repetitions = 2
+reference = "variant:naive"
+baseline = "naive"
+[[variant]]
+name = "naive"
+accel = "naive"
+[[variant]]
+name = "bvh-sah"
+accel = "bvh-sah"
+threads = 1
+[[variant]]
+name = "cull all"
+accel = "bvh-sah"
+cull = "all"
+[[variant]]
+name = "embree"
+accel = "embree"
+gate_pct = 0.5
+optional = true
+"""
+
+
+@pytest.fixture
+def conf_path(tmp_path):
+    p = tmp_path / "tiny.toml"
+    p.write_text(CONFIG)
+    return p
+
+
+def test_ablation_times_every_variant_and_writes_results(conf_path, tmp_path):
+    out = tmp_path / "out"
+    status = ablate.main([str(conf_path), "--out", str(out), "--quiet"])
+    rows = json.loads((out / "results.json").read_text())["rows"]
+    by = {r["variant"]: r for r in rows}
+    assert by["naive"]["identical_to_reference"] and by["bvh-sah"]["identical_to_reference"]
+    assert all(len(r["render_ms"]) == 2 for r in rows)
+    # Culling every ray changes the demo (open torus shadows): flagged.
+    assert not by["cull all"]["gate_ok"]
+    assert status == 2
+    table = (out / "table.md").read_text()
+    assert "| demo_small |" in table and "⚠" in table
+    csv = (out / "results.csv").read_text().splitlines()
+    assert csv[0].startswith("scene,variant,settings,threads,build_ms")
+    assert len(csv) == 1 + len(rows)
+    meta = json.loads((out / "results.json").read_text())["machine"]
+    assert meta["cpu"] and "stats=" in meta["build"] and meta["git_revision"]
+    assert (out / "images" / "bvh-sah" / "demo_small.png").exists()
+
+
+def test_dask_cluster_gives_the_local_results(conf_path):
+    distributed = pytest.importorskip("distributed")
+    conf = config.load(conf_path)
+    local = ablate.run(conf, ablate.local_runner, log=lambda *a: None)
+    with distributed.LocalCluster(processes=False, n_workers=1, threads_per_worker=1,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        remote = ablate.run(config.load(conf_path), ablate.dask_runner(client), log=lambda *a: None)
+    strip = lambda rows: [{k: v for k, v in r.items() if k not in ("render_ms", "render_ms_median", "build_ms")}
+                          for r in rows]
+    assert strip(remote) == strip(local)

@@ -1,0 +1,126 @@
+"""The ctypes binding: a Pythonic surface over librtlab."""
+import gc
+
+import numpy as np
+import pytest
+
+import rtlab
+from rtlab.scene import lib
+
+from conftest import ROOT
+
+DEMO = ROOT / "experiments" / "scenes" / "demo_small.json"
+
+
+def test_accelerators_lists_the_built_in_structures():
+    accels = rtlab.accelerators()
+    assert {"naive", "mesh-aabb", "bvh-median", "bvh-sah", "auto"} <= set(accels)
+    assert all(isinstance(d, str) and d for d in accels.values())
+
+
+def test_render_returns_an_image_array_of_the_camera_size():
+    with rtlab.Scene.load(DEMO) as scene:
+        img = scene.render(accel="bvh-sah", threads=2)
+        assert img.shape == (72, 96, 3) and img.dtype == np.float32
+        assert scene.last_render_ms > 0
+        assert img.max() > 0
+
+
+def test_render_is_the_same_for_every_structure():
+    with rtlab.Scene.load(DEMO) as scene:
+        ref = rtlab.compare.to_bytes(scene.render(accel="naive"))
+        for accel in ("mesh-aabb", "bvh-median", "bvh-sah"):
+            assert np.array_equal(rtlab.compare.to_bytes(scene.render(accel=accel)), ref), accel
+
+
+def test_camera_is_chosen_by_index_or_id():
+    with rtlab.Scene.load(DEMO) as scene:
+        assert scene.cameras[0].id == "1"
+        assert np.array_equal(scene.render("1", accel="bvh-sah"), scene.render(0, accel="bvh-sah"))
+        with pytest.raises(rtlab.RtlabError, match="no camera with _id '9'"):
+            scene.render("9")
+
+
+def test_bad_scene_path_raises_with_the_library_message():
+    with pytest.raises(rtlab.RtlabError, match="no_such.json: cannot open") as e:
+        rtlab.Scene.load("no_such.json")
+    assert e.value.kind == "i/o"
+
+
+def test_malformed_scene_raises_naming_the_place(tmp_path):
+    bad = ROOT / "tests" / "bad" / "vertex_out_of_range.json"
+    with pytest.raises(rtlab.RtlabError, match=r"Scene.Objects.Mesh\[0\].Faces._data: vertex index 4") as e:
+        rtlab.Scene.load(bad)
+    assert e.value.kind == "invalid scene"
+
+
+def test_invalid_setting_raises_listing_the_valid_values():
+    with rtlab.Scene.load(DEMO) as scene:
+        with pytest.raises(rtlab.RtlabError, match="unknown accelerator 'octree'"):
+            scene.render(accel="octree")
+        with pytest.raises(rtlab.RtlabError, match="cull: 'sometimes' is not one of"):
+            scene.render(cull="sometimes")
+
+
+def test_closed_scene_refuses_work_instead_of_crashing():
+    scene = rtlab.Scene.load(DEMO)
+    scene.close()
+    scene.close()  # twice is harmless
+    assert scene.closed
+    with pytest.raises(rtlab.RtlabError, match="closed"):
+        scene.render()
+
+
+def test_image_buffer_is_the_library_buffer_and_outlives_the_scene():
+    with rtlab.Scene.load(DEMO) as scene:
+        img = scene.render(accel="bvh-sah")
+    # The scene is gone; the image's own C buffer is still alive and ours.
+    assert not img.flags.owndata
+    total = float(img.sum())
+    gc.collect()
+    assert float(img.sum()) == total
+
+
+def test_image_is_freed_with_its_last_view(monkeypatch):
+    released = []
+    real = lib.rtl_image_release
+
+    def spy(handle):
+        released.append(handle)
+        real(handle)
+
+    monkeypatch.setattr(lib, "rtl_image_release", spy)
+    with rtlab.Scene.load(DEMO) as scene:
+        img = scene.render(accel="bvh-sah")
+        view = img[10:20]
+        del img
+        assert not released
+        del view
+        assert len(released) == 1
+
+
+def test_stats_report_the_structure_and_the_render():
+    with rtlab.Scene.load(DEMO) as scene:
+        scene.render(accel="bvh-sah", stats=True)
+        stats = scene.stats()
+    assert stats["render.rays.primary"] == 96 * 72
+    assert stats["accel.nodes"] > 0 and stats["accel.sah_cost"] > 0
+
+
+def test_bench_reports_throughput_and_hits():
+    with rtlab.Scene.load(DEMO) as scene:
+        a = scene.bench(seconds=0.01, accel="bvh-sah")
+        b = scene.bench(seconds=0.01, accel="bvh-median")
+    assert a["primary_rays"] == 96 * 72 and a["primary_mrays"] > 0
+    assert (a["hits"], a["checksum"]) == (b["hits"], b["checksum"])
+
+
+def test_auto_explains_its_choice():
+    with rtlab.Scene.load(DEMO) as scene:
+        scene.commit(accel="auto")
+        assert scene.accel_note.startswith("auto chose bvh-sah")
+
+
+def test_version_and_build_info():
+    assert rtlab.version().count(".") == 2
+    assert "stats=" in rtlab.build_info()
