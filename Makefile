@@ -36,12 +36,14 @@ PYTEST = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHO
 
 # Every test: unit (CMocka), the command line, conformance against the
 # course's reference images (skipped with a message when they are absent),
-# then the Python harness (pytest; its exit 5, no tests, fails too).
+# the same suite under AddressSanitizer + UBSan, then the Python harness
+# (pytest; its exit 5, no tests, fails too).
 test: build
 	meson test -C $(BUILD) --print-errorlogs; m=$$?; \
 	$(PYTHON) tests/summary.py $(BUILD)/meson-logs/testlog.json; s=$$?; \
+	$(MAKE) --no-print-directory test-sanitize; a=$$?; \
 	$(PYTEST) tests/python; p=$$?; \
-	[ $$m -eq 0 ] && [ $$s -eq 0 ] && [ $$p -eq 0 ]
+	[ $$m -eq 0 ] && [ $$s -eq 0 ] && [ $$a -eq 0 ] && [ $$p -eq 0 ]
 
 test-python: build
 	$(PYTEST) tests/python
@@ -54,10 +56,13 @@ test-unit: build
 	meson test -C $(BUILD) --suite unit --print-errorlogs
 
 # The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+# Sanitized code runs several times slower, so conformance renders naive
+# and mesh-aabb images only for the small scenes and samples fewer rays.
 test-sanitize: deps
 	[ -f $(ASAN_BUILD)/build.ninja ] || meson setup $(ASAN_BUILD) -Dbuildtype=debugoptimized -Db_sanitize=address,undefined -Db_lundef=false
 	ninja -C $(ASAN_BUILD)
-	UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 meson test -C $(ASAN_BUILD) --print-errorlogs --timeout-multiplier 4; status=$$?; \
+	RTLAB_MAX_COST=5e8 RTLAB_RAY_SAMPLE=2000 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  meson test -C $(ASAN_BUILD) --print-errorlogs --timeout-multiplier 4; status=$$?; \
 	$(PYTHON) tests/summary.py $(ASAN_BUILD)/meson-logs/testlog.json && exit $$status
 
 clean:

@@ -46,8 +46,9 @@ def markdown(rows, variants, baseline, reference):
         lines.append("| " + " | ".join(cells) + " |")
     ref = "the course reference image" if reference == "course" else f"the {reference[8:]} render"
     lines.append("")
+    speed = f" Speed-up: {baseline} time ÷ variant time." if others else ""
     lines.append(f"Render phase in ms: median (min–max). Error against {ref}: MAE (0–255) / % of pixels off by "
-                 f"more than 8 / PSNR dB. Speed-up: {baseline} time ÷ variant time.")
+                 f"more than 8 / PSNR dB.{speed}")
     if flagged:
         lines.append("⚠ image differs from the reference beyond its gate, so its time is not comparable: "
                      + ", ".join(flagged) + ".")

@@ -158,20 +158,26 @@ static int numbers(const parser *p, const cJSON *item, const char *path, double 
     return got == n ? 1 : fail(p, path, "expected %d number%s, found %d", n, n == 1 ? "" : "s", got);
 }
 
-static int get_vec3(const parser *p, const cJSON *obj, const char *base, const char *k, rtl_vec3 *out,
-                    const rtl_vec3 *dflt)
+/* n numbers at obj[k]; when the key is absent, dflt (NULL: it is required). */
+static int get_numbers(const parser *p, const cJSON *obj, const char *base, const char *k, double *out, int n,
+                       const double *dflt)
 {
     path_buf path;
     join(path, base, k);
     const cJSON *item = key(obj, k);
-    if (!item) {
-        if (!dflt)
-            return fail(p, path, "missing required key");
-        *out = *dflt;
-        return 1;
-    }
-    double d[3];
-    if (!numbers(p, item, path, d, 3))
+    if (item)
+        return numbers(p, item, path, out, n);
+    if (!dflt)
+        return fail(p, path, "missing required key");
+    memcpy(out, dflt, (size_t)n * sizeof *out);
+    return 1;
+}
+
+static int get_vec3(const parser *p, const cJSON *obj, const char *base, const char *k, rtl_vec3 *out,
+                    const rtl_vec3 *dflt)
+{
+    double d[3], def[3] = {dflt ? dflt->x : 0, dflt ? dflt->y : 0, dflt ? dflt->z : 0};
+    if (!get_numbers(p, obj, base, k, d, 3, dflt ? def : NULL))
         return 0;
     *out = v3((float)d[0], (float)d[1], (float)d[2]);
     return 1;
@@ -180,17 +186,8 @@ static int get_vec3(const parser *p, const cJSON *obj, const char *base, const c
 static int get_float(const parser *p, const cJSON *obj, const char *base, const char *k, float *out,
                      const float *dflt)
 {
-    path_buf path;
-    join(path, base, k);
-    const cJSON *item = key(obj, k);
-    if (!item) {
-        if (!dflt)
-            return fail(p, path, "missing required key");
-        *out = *dflt;
-        return 1;
-    }
-    double d;
-    if (!numbers(p, item, path, &d, 1))
+    double d, def = dflt ? *dflt : 0;
+    if (!get_numbers(p, obj, base, k, &d, 1, dflt ? &def : NULL))
         return 0;
     *out = (float)d;
     return 1;

@@ -19,6 +19,7 @@
  *   RTLAB_MAX_COST       pixels x primitives above which naive and mesh-aabb,
  *                        which test every triangle, render no full image of a
  *                        scene (default 2e10); the ray sample still covers them
+ *   RTLAB_RAY_SAMPLE     camera rays per image in the ray sample (default 20000)
  *   RTLAB_CONFORMANCE_OUT  folder to write the renders to (optional)
  */
 #define _XOPEN_SOURCE 700
@@ -34,10 +35,10 @@
 #include "render/trace.h"
 #include "rtlab.h"
 
-enum { RAY_SAMPLE = 20000 };
 
 static const char *root, *ref_accel, *out_dir;
 static double max_cost;
+static long ray_sample = 20000;
 static int gate, failures, passes, pending;
 
 static void report(int ok) { ok ? passes++ : failures++; }
@@ -133,7 +134,7 @@ static void gate_rays(rtl_scene *s, int cam)
     const rtl_camera *c = &s->cameras[cam];
     rtl_build_options opt = {RTL_AXIS_LONGEST, 16, 1};
     rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), s, &opt);
-    long npix = (long)c->width * c->height, step = npix / RAY_SAMPLE > 0 ? npix / RAY_SAMPLE : 1;
+    long npix = (long)c->width * c->height, step = npix / ray_sample > 0 ? npix / ray_sample : 1;
     for (int a = 0; a < rtl_accel_type_count(); a++) {
         const rtl_accel_type *t = rtl_accel_type_at(a);
         if (!strcmp(t->name, "naive") || t->choose)
@@ -240,6 +241,8 @@ int main(void)
     out_dir = getenv("RTLAB_CONFORMANCE_OUT");
     gate = !getenv("RTLAB_GATE") || strcmp(getenv("RTLAB_GATE"), "0");
     max_cost = getenv("RTLAB_MAX_COST") ? atof(getenv("RTLAB_MAX_COST")) : 2e10;
+    if (getenv("RTLAB_RAY_SAMPLE") && atol(getenv("RTLAB_RAY_SAMPLE")) > 0)
+        ray_sample = atol(getenv("RTLAB_RAY_SAMPLE"));
     printf("conformance: scenes under %s, reference accelerator %s, gate %s\n", root, ref_accel, gate ? "on" : "off");
     if (nftw(root, visit, 16, FTW_PHYS) != 0) {
         perror(root);
