@@ -110,6 +110,18 @@ t_bad_corpus() {
     [ $ok -eq $n ] && [ $n -gt 10 ]
 }
 
+# On a terminal a render over a second shows a bar with an ETA on stderr
+# (script(1) gives rtlab a terminal); the bar is gone when the line prints.
+t_progress_bar_on_a_terminal() {
+    command -v script >/dev/null || return 0
+    script -q -c "'$RTLAB' --accel naive -t 1 -o '$WORK/o8' '$SRC/experiments/scenes/demo.json'" /dev/null \
+        >"$WORK/tty.log" </dev/null || return 1
+    grep -q 'ETA' "$WORK/tty.log" && grep -q 'render .* ms' "$WORK/tty.log"
+}
+t_no_progress_bar_when_not_a_terminal() {
+    ! "$RTLAB" --accel naive -t 1 -o "$WORK/o9" "$SRC/experiments/scenes/demo_small.json" 2>&1 | grep -q ETA
+}
+
 t_interrupted_render_keeps_existing_image() {
     slow_scene "$WORK/slow.json" || return 1
     mkdir -p "$WORK/o5"; echo old >"$WORK/o5/slow.png"
