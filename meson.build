@@ -50,6 +50,8 @@ core_sources = files(
   'src/parse/ply.c',
   'src/parse/scene_json.c',
   'src/render/bench.c',
+  'src/render/heatmap.c',
+  'src/render/milestones.c',
   'src/render/render.c',
   'src/render/trace.c',
   'src/scene/scene.c',

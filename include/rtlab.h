@@ -67,6 +67,16 @@ RTL_API int rtl_accel_count(void);
 RTL_API const char *rtl_accel_name(int index);
 RTL_API const char *rtl_accel_description(int index);
 
+/* The course's milestones (the "stage" setting), in order, each adding to
+ * the one before, and the classic mistakes the "bug" setting reproduces;
+ * description is one line for --list-stages and --list-bugs. */
+RTL_API int rtl_stage_count(void);
+RTL_API const char *rtl_stage_name(int index);
+RTL_API const char *rtl_stage_description(int index);
+RTL_API int rtl_bug_count(void);
+RTL_API const char *rtl_bug_name(int index);
+RTL_API const char *rtl_bug_description(int index);
+
 /* ---- settings --------------------------------------------------------- */
 
 /* A set of named render settings; a fresh one holds the defaults:
@@ -80,6 +90,10 @@ RTL_API const char *rtl_accel_description(int index);
  *   split-axis  longest | random (bvh-median)       "longest"
  *   sah-bins    2..64 (bvh-sah)                     "16"
  *   stats       off | on: count rays and tests      "off"
+ *   stage       a name from rtl_stage_name(): stop
+ *               shading at that course milestone    "smooth" (all)
+ *   bug         none, or names from rtl_bug_name()
+ *               joined by commas: classic mistakes  "none"
  *
  * Values are strings so the CLI and the Python harness pass options
  * through unchanged and so later settings do not change the ABI. */
@@ -183,6 +197,14 @@ RTL_API double rtl_image_render_ms(const rtl_image *image);
 RTL_API rtl_error rtl_image_write(const rtl_image *image, const char *path);
 
 RTL_API void rtl_image_release(rtl_image *image);
+
+/* A false-colour image of what each camera ray's closest-hit query cost:
+ * what = "nodes" (ray-box tests: BVH nodes visited) or "tests" (ray-
+ * primitive tests), with a colour bar on the right labelled 0, half and
+ * *top, the count at its top (the most any ray cost). Values are 0..255
+ * colours; write it with rtl_image_write(). */
+RTL_API rtl_image *rtl_render_heatmap(rtl_scene *scene, int camera, const rtl_settings *settings, const char *what,
+                                      double *top);
 
 /* ---- benchmark -------------------------------------------------------- */
 

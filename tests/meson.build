@@ -1,8 +1,9 @@
 cmocka_dep = dependency('cmocka')
 
-unit_tests = ['geometry', 'camera', 'materials', 'parse_scene', 'ply', 'render', 'accel']
+unit_tests = ['geometry', 'camera', 'materials', 'parse_scene', 'ply', 'render', 'accel', 'milestones']
 foreach t : unit_tests
-  exe = executable('test_' + t, 'c/test_' + t + '.c', dependencies : [core_dep, cmocka_dep])
+  exe = executable('test_' + t, 'c/test_' + t + '.c', dependencies : [core_dep, cmocka_dep],
+    c_args : ['-DRTLAB_SOURCE_ROOT="@0@"'.format(meson.project_source_root())])
   test(t, exe, suite : 'unit', timeout : 120)
 endforeach
 

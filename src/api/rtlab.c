@@ -10,6 +10,7 @@
 #include "image/image.h"
 #include "parse/scene_json.h"
 #include "render/bench.h"
+#include "render/heatmap.h"
 #include "util/error.h"
 #include "util/timer.h"
 
@@ -49,6 +50,13 @@ const char *rtl_accel_description(int i)
     const rtl_accel_type *t = rtl_accel_type_at(i);
     return t ? t->description : NULL;
 }
+
+int rtl_stage_count(void) { return RTL_STAGE_COUNT; }
+const char *rtl_stage_name(int i) { return i >= 0 && i < RTL_STAGE_COUNT ? rtl_stages[i].name : NULL; }
+const char *rtl_stage_description(int i) { return i >= 0 && i < RTL_STAGE_COUNT ? rtl_stages[i].description : NULL; }
+int rtl_bug_count(void) { return RTL_BUG_KINDS; }
+const char *rtl_bug_name(int i) { return i >= 0 && i < RTL_BUG_KINDS ? rtl_bugs[i].name : NULL; }
+const char *rtl_bug_description(int i) { return i >= 0 && i < RTL_BUG_KINDS ? rtl_bugs[i].description : NULL; }
 
 rtl_scene *rtl_scene_load(const char *path)
 {
@@ -194,7 +202,12 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
     struct rtl_image *img = rtl_image_alloc(cam->width, cam->height);
     if (!img)
         return NULL;
-    const rtl_render_params p = {st->threads, st->cull, st->stats};
+    if ((st->bugs & RTL_BUG_CROSS_MESH_NORMALS) && !rtl_scene_cross_normals(s)) {
+        rtl_image_release(img);
+        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory for cross-mesh normals", s->path);
+        return NULL;
+    }
+    const rtl_render_params p = {st->threads, st->cull, st->stats, st->stage, st->bugs};
     double t0 = rtl_now_ms();
     rtl_counters counters = {0};
     if (rtl_render_camera(s, camera, &p, img, &counters)) {
@@ -210,6 +223,23 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
     return img;
 }
 
+rtl_image *rtl_render_heatmap(rtl_scene *s, int camera, const rtl_settings *settings, const char *what, double *top)
+{
+    rtl_error_clear();
+    int nodes = what && !strcmp(what, "nodes"), tests = what && !strcmp(what, "tests");
+    if (!s || !camera_at(s, camera) || !top || !(nodes || tests)) {
+        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_render_heatmap: %s",
+                 !(nodes || tests) ? "what must be nodes or tests" : "NULL argument or camera out of range");
+        return NULL;
+    }
+    struct rtl_settings local;
+    const struct rtl_settings *st = settings_or_defaults(settings, &local);
+    if (commit(s, st))
+        return NULL;
+    const rtl_render_params p = {st->threads, st->cull, 1, RTL_STAGE_SMOOTH, 0};
+    return rtl_heatmap_render(s, camera, &p, nodes ? RTL_HEAT_NODES : RTL_HEAT_TESTS, top);
+}
+
 rtl_error rtl_bench(rtl_scene *s, int camera, const rtl_settings *settings, double min_seconds,
                     rtl_bench_result *result)
 {
@@ -221,7 +251,7 @@ rtl_error rtl_bench(rtl_scene *s, int camera, const rtl_settings *settings, doub
     rtl_error err = commit(s, st);
     if (err)
         return err;
-    const rtl_render_params p = {st->threads, st->cull, 0};
+    const rtl_render_params p = {st->threads, st->cull, 0, RTL_STAGE_SMOOTH, 0};
     *result = (rtl_bench_result){0};
     result->build_ms = s->build_ms;
     result->threads = rtl_thread_count(st->threads);

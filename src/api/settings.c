@@ -73,6 +73,46 @@ static rtl_error set_stats(struct rtl_settings *s, const char *v)
     return set_choice("stats", names, v, &s->stats, s->stats_str, sizeof s->stats_str);
 }
 
+static rtl_error set_stage(struct rtl_settings *s, const char *v)
+{
+    const char *names[RTL_STAGE_COUNT + 1];
+    for (int i = 0; i < RTL_STAGE_COUNT; i++)
+        names[i] = rtl_stages[i].name;
+    names[RTL_STAGE_COUNT] = NULL;
+    int i;
+    rtl_error err = set_choice("stage", names, v, &i, s->stage_str, sizeof s->stage_str);
+    if (!err)
+        s->stage = (rtl_stage)i;
+    return err;
+}
+
+/* "none", or bug names separated by commas. */
+static rtl_error set_bugs(struct rtl_settings *s, const char *v)
+{
+    unsigned bugs = 0;
+    char list[96];
+    if (snprintf(list, sizeof list, "%s", v) >= (int)sizeof list)
+        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "bug: '%.40s...' is too long", v);
+    for (char *save, *name = strtok_r(list, ",", &save); name; name = strtok_r(NULL, ",", &save)) {
+        int found = -1;
+        for (int i = 0; i < RTL_BUG_KINDS && found < 0; i++)
+            found = !strcmp(name, rtl_bugs[i].name) ? i : -1;
+        if (found < 0 && strcmp(name, "none")) {
+            char valid[160] = "none";
+            for (int i = 0; i < RTL_BUG_KINDS; i++) {
+                strncat(valid, ", ", sizeof valid - strlen(valid) - 1);
+                strncat(valid, rtl_bugs[i].name, sizeof valid - strlen(valid) - 1);
+            }
+            return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "bug: '%s' is not one of: %s", name, valid);
+        }
+        if (found >= 0)
+            bugs |= 1u << found;
+    }
+    s->bugs = bugs;
+    snprintf(s->bugs_str, sizeof s->bugs_str, "%s", bugs ? v : "none");
+    return RTL_ERROR_NONE;
+}
+
 static rtl_error set_sah_bins(struct rtl_settings *s, const char *v)
 {
     char *end;
@@ -96,6 +136,8 @@ static const struct {
     {"split-axis", set_split_axis, offsetof(struct rtl_settings, split_axis_str), "longest"},
     {"sah-bins", set_sah_bins, offsetof(struct rtl_settings, sah_bins_str), "16"},
     {"stats", set_stats, offsetof(struct rtl_settings, stats_str), "off"},
+    {"stage", set_stage, offsetof(struct rtl_settings, stage_str), "smooth"},
+    {"bug", set_bugs, offsetof(struct rtl_settings, bugs_str), "none"},
 };
 enum { NKEYS = sizeof table / sizeof table[0] };
 

@@ -13,6 +13,8 @@ struct rtl_settings {
     rtl_split_axis split_axis;
     int sah_bins;
     int stats;
+    rtl_stage stage;
+    unsigned bugs;
     /* String forms, returned by rtl_settings_get(). */
     char accel_str[64];
     char threads_str[16];
@@ -20,6 +22,8 @@ struct rtl_settings {
     char split_axis_str[16];
     char sah_bins_str[16];
     char stats_str[8];
+    char stage_str[16];
+    char bugs_str[96];
 };
 
 /* Fills s with the defaults (what rtl_settings_new() returns). */

@@ -13,6 +13,7 @@ int rtl_camera_init_gaze(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze, rtl_vec3 
     cam->e = pos;
     cam->w = w;
     cam->u = v3_normalize(u);
+    cam->u_raw = u;
     cam->v = v3_cross(cam->w, cam->u);
     cam->l = near_lrbt[0];
     cam->r = near_lrbt[1];

@@ -10,6 +10,7 @@ typedef struct rtl_camera {
     char image_name[256]; /* base name only; see rtl_camera_set_image_name */
     rtl_vec3 e;           /* position */
     rtl_vec3 u, v, w;     /* right, up, backwards (w = -gaze), unit length */
+    rtl_vec3 u_raw;       /* up x w before normalising (the unnormalized-u bug) */
     float l, r, b, t, dist;
     int width, height;
 } rtl_camera;

@@ -20,6 +20,7 @@ typedef struct options {
     const char *output_dir;
     const char *camera;
     int exr, quiet, stats;
+    const char *heatmap; /* NULL, "nodes" or "tests" */
     double bench_seconds;
     int bench_all; /* bench --accel all */
 } options;
@@ -46,12 +47,18 @@ static void usage(FILE *f)
                "  --split-axis AXIS  bvh-median split axis: longest or random (default longest)\n"
                "  --sah-bins N       bvh-sah bins per axis, 2..64 (default 16)\n"
                "  --stats            print accelerator and ray statistics after each camera\n"
+               "  --stage NAME       stop shading at a course milestone (see --list-stages; default smooth)\n"
+               "  --bug NAMES        reproduce classic mistakes, comma-separated (see --list-bugs)\n"
+               "  --heatmap WHAT     write NAME-heatmap-WHAT.png instead: BVH nodes (nodes) or primitive\n"
+               "                     tests (tests) per camera ray, false colour with a scale\n"
                "  -t, --threads N    render threads (default: all cores)\n"
                "  -o, --output DIR   folder for the images (default: current folder)\n"
                "  --camera ID        render only the camera with this _id\n"
                "  --exr              write linear float OpenEXR instead of PNG\n"
                "  --quiet            print errors only\n"
                "  --list-accels      list the acceleration structures\n"
+               "  --list-stages      list the milestones --stage takes\n"
+               "  --list-bugs        list the mistakes --bug reproduces\n"
                "  --seconds S        bench: time at least S seconds per accelerator (default 1)\n"
                "  --version, --help\n");
 }
@@ -146,8 +153,36 @@ static int output_path(const options *o, const char *image_name, char *out, size
     return snprintf(out, n, "%s/%s", o->output_dir, name) < (int)n;
 }
 
+static int heatmap_camera(const options *o, rtl_scene *scene, int cam, const rtl_settings *st)
+{
+    char name[512], path[4096];
+    snprintf(name, sizeof name, "%s", rtl_scene_camera_image_name(scene, cam));
+    char *dot = strrchr(name, '.');
+    if (dot)
+        *dot = '\0';
+    if (snprintf(path, sizeof path, "%s/%s-heatmap-%s.png", o->output_dir, name, o->heatmap) >= (int)sizeof path) {
+        fprintf(stderr, "rtlab: output path too long\n");
+        return 1;
+    }
+    double top;
+    rtl_image *img = rtl_render_heatmap(scene, cam, st, o->heatmap, &top);
+    if (!img || rtl_image_write(img, path)) {
+        fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
+        rtl_image_release(img);
+        return 1;
+    }
+    if (!o->quiet)
+        printf("%s: %s per camera ray, colour bar 0..%.0f (%s)\n", path,
+               !strcmp(o->heatmap, "nodes") ? "ray-box tests" : "ray-primitive tests", top,
+               rtl_settings_get(st, "accel"));
+    rtl_image_release(img);
+    return 0;
+}
+
 static int render_camera(const options *o, rtl_scene *scene, int cam, const rtl_settings *st)
 {
+    if (o->heatmap)
+        return heatmap_camera(o, scene, cam, st);
     char path[4096];
     if (!output_path(o, rtl_scene_camera_image_name(scene, cam), path, sizeof path)) {
         fprintf(stderr, "rtlab: output path too long\n");
@@ -261,6 +296,18 @@ static void list_accels(void)
         printf("%-12s %s\n", rtl_accel_name(i), rtl_accel_description(i));
 }
 
+static void list_stages(void)
+{
+    for (int i = 0; i < rtl_stage_count(); i++)
+        printf("%-12s %s\n", rtl_stage_name(i), rtl_stage_description(i));
+}
+
+static void list_bugs(void)
+{
+    for (int i = 0; i < rtl_bug_count(); i++)
+        printf("%-20s %s\n", rtl_bug_name(i), rtl_bug_description(i));
+}
+
 static int set(rtl_settings *st, const char *key, const char *value)
 {
     if (rtl_settings_set(st, key, value) == RTL_ERROR_NONE)
@@ -273,7 +320,8 @@ int main(int argc, char **argv)
 {
     enum {
         OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP,
-        OPT_CULL, OPT_SPLIT_AXIS, OPT_SAH_BINS, OPT_STATS, OPT_SECONDS
+        OPT_CULL, OPT_SPLIT_AXIS, OPT_SAH_BINS, OPT_STATS, OPT_SECONDS,
+        OPT_STAGE, OPT_BUG, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS
     };
     static const struct option longopts[] = {
         {"accel", required_argument, NULL, OPT_ACCEL},   {"threads", required_argument, NULL, 't'},
@@ -283,6 +331,9 @@ int main(int argc, char **argv)
         {"help", no_argument, NULL, OPT_HELP},           {"cull", required_argument, NULL, OPT_CULL},
         {"split-axis", required_argument, NULL, OPT_SPLIT_AXIS}, {"sah-bins", required_argument, NULL, OPT_SAH_BINS},
         {"stats", no_argument, NULL, OPT_STATS},         {"seconds", required_argument, NULL, OPT_SECONDS},
+        {"stage", required_argument, NULL, OPT_STAGE},   {"bug", required_argument, NULL, OPT_BUG},
+        {"heatmap", required_argument, NULL, OPT_HEATMAP}, {"list-stages", no_argument, NULL, OPT_LIST_STAGES},
+        {"list-bugs", no_argument, NULL, OPT_LIST_BUGS},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0};
@@ -305,6 +356,17 @@ int main(int argc, char **argv)
                 ok = set(st, "accel", optarg);
             break;
         case OPT_CULL: ok = set(st, "cull", optarg); break;
+        case OPT_STAGE: ok = set(st, "stage", optarg); break;
+        case OPT_BUG: ok = set(st, "bug", optarg); break;
+        case OPT_HEATMAP:
+            o.heatmap = optarg;
+            if (strcmp(optarg, "nodes") && strcmp(optarg, "tests")) {
+                fprintf(stderr, "rtlab: --heatmap: '%s' is not one of: nodes, tests\n", optarg);
+                ok = 0;
+            }
+            break;
+        case OPT_LIST_STAGES: list_stages(); rtl_settings_release(st); return 0;
+        case OPT_LIST_BUGS: list_bugs(); rtl_settings_release(st); return 0;
         case OPT_SPLIT_AXIS: ok = set(st, "split-axis", optarg); break;
         case OPT_SAH_BINS: ok = set(st, "sah-bins", optarg); break;
         case OPT_STATS: ok = set(st, "stats", "on"); o.stats = 1; break;

@@ -7,6 +7,8 @@ rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)
     const struct rtl_scene *sc = tr->scene;
     const rtl_material *m = s->material;
     rtl_vec3 c = v3_mul(m->ambient, sc->ambient_light);
+    if (tr->stage < RTL_STAGE_DIFFUSE)
+        return c;
     for (int i = 0; i < sc->nlights; i++) {
         const rtl_point_light *l = &sc->lights[i];
         rtl_vec3 to_light = v3_sub(l->position, s->p);
@@ -16,12 +18,14 @@ rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)
         /* A light behind the surface lights neither term. */
         if (cos_theta <= 0.0f)
             continue;
-        rtl_ray shadow = rtl_spawn_ray(tr, s, wi);
-        if (rtl_occluded(tr, shadow.o, l->position))
-            continue;
+        if (tr->stage >= RTL_STAGE_SHADOWS) {
+            rtl_vec3 from = tr->bugs & RTL_BUG_NO_SHADOW_EPSILON ? s->p : rtl_spawn_ray(tr, s, wi).o;
+            if (rtl_occluded(tr, from, l->position))
+                continue;
+        }
         rtl_vec3 e = v3_scale(l->intensity, 1.0f / d2);
         rtl_vec3 h = v3_normalize(v3_add(wi, s->wo));
-        float spec = powf(rtl_maxf(0.0f, v3_dot(s->n, h)), m->phong_exponent);
+        float spec = tr->stage >= RTL_STAGE_SPECULAR ? powf(rtl_maxf(0.0f, v3_dot(s->n, h)), m->phong_exponent) : 0.0f;
         c = v3_add(c, v3_mul(v3_add(v3_scale(m->diffuse, cos_theta), v3_scale(m->specular, spec)), e));
     }
     return c;

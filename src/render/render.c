@@ -39,7 +39,10 @@ void rtl_counters_sum(rtl_counters *total, const rtl_counters *per_thread, int n
 rtl_error rtl_render_camera(struct rtl_scene *scene, int camera, const rtl_render_params *p, struct rtl_image *img,
                             rtl_counters *counters)
 {
-    const rtl_camera *cam = &scene->cameras[camera];
+    rtl_camera bugged = scene->cameras[camera];
+    if (p->bugs & RTL_BUG_UNNORMALIZED_U)
+        bugged.u = bugged.u_raw;
+    const rtl_camera *cam = &bugged;
     int tiles_x = (cam->width + TILE - 1) / TILE, tiles_y = (cam->height + TILE - 1) / TILE;
     long ntiles = (long)tiles_x * tiles_y;
     int threads = rtl_thread_count(p->threads);
@@ -50,7 +53,8 @@ rtl_error rtl_render_camera(struct rtl_scene *scene, int camera, const rtl_rende
     atomic_store(&scene->progress_total, ntiles);
 #pragma omp parallel num_threads(threads)
     {
-        rtl_tracer tr = {scene, scene->accel, p->cull, per_thread ? &per_thread[omp_get_thread_num()] : NULL};
+        rtl_tracer tr = {scene, scene->accel, p->cull, per_thread ? &per_thread[omp_get_thread_num()] : NULL,
+                         p->stage, p->bugs};
         /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */
 #pragma omp for schedule(dynamic, 1)
         for (long t = 0; t < ntiles; t++) {

@@ -9,6 +9,8 @@ typedef struct rtl_render_params {
     int threads; /* 0: one per core */
     rtl_cull_mode cull;
     int stats; /* count rays and tests */
+    rtl_stage stage;
+    unsigned bugs;
 } rtl_render_params;
 
 /* Traces every pixel of the camera into img (sized to match). Every pixel

@@ -4,19 +4,21 @@
 
 /* Geometric and shading normals of the hit, both unit and outward as the
  * geometry defines them (triangle winding, sphere outside, plane Normal). */
-static void hit_normals(const struct rtl_scene *sc, const rtl_ray *ray, const rtl_hit *h, rtl_vec3 p,
-                        rtl_vec3 *ng, rtl_vec3 *ns)
+static void hit_normals(const rtl_tracer *tr, const rtl_hit *h, rtl_vec3 p, rtl_vec3 *ng, rtl_vec3 *ns)
 {
-    (void)ray;
+    const struct rtl_scene *sc = tr->scene;
     uint32_t prim = h->prim;
     if (prim < sc->ntris) {
         *ng = v3_normalize(rtl_tri_normal(&sc->tris[prim]));
         *ns = *ng;
         const rtl_tri_info *ti = &sc->tri_info[prim];
-        if (sc->objects[ti->object].smooth) {
-            rtl_vec3 n = v3_scale(sc->normals[ti->ni[0]], 1.0f - h->u - h->v);
-            n = v3_madd(n, sc->normals[ti->ni[1]], h->u);
-            n = v3_madd(n, sc->normals[ti->ni[2]], h->v);
+        if (sc->objects[ti->object].smooth && tr->stage >= RTL_STAGE_SMOOTH) {
+            /* The cross-mesh bug reads one normal per vertex instead. */
+            const rtl_vec3 *nv = tr->bugs & RTL_BUG_CROSS_MESH_NORMALS ? sc->cross_normals : sc->normals;
+            const uint32_t *ix = tr->bugs & RTL_BUG_CROSS_MESH_NORMALS ? ti->vi : ti->ni;
+            rtl_vec3 n = v3_scale(nv[ix[0]], 1.0f - h->u - h->v);
+            n = v3_madd(n, nv[ix[1]], h->u);
+            n = v3_madd(n, nv[ix[2]], h->v);
             if (v3_len(n) > 0.0f)
                 *ns = v3_normalize(n);
         }
@@ -28,18 +30,21 @@ static void hit_normals(const struct rtl_scene *sc, const rtl_ray *ray, const rt
     }
 }
 
-rtl_surface rtl_surface_at(const struct rtl_scene *sc, const rtl_ray *ray, const rtl_hit *h)
+rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h)
 {
+    const struct rtl_scene *sc = tr->scene;
     rtl_surface s;
     s.p = rtl_ray_at(ray, h->t);
     s.wo = v3_normalize(v3_neg(ray->d));
     rtl_vec3 ng, ns;
-    hit_normals(sc, ray, h, s.p, &ng, &ns);
+    hit_normals(tr, h, s.p, &ng, &ns);
+    s.material = &sc->materials[sc->objects[rtl_prim_object(sc, h->prim)].material];
     /* Shade the side the ray came from: both normals turn towards it. */
     s.front = v3_dot(ng, s.wo) >= 0.0f;
+    if (!s.front && (tr->bugs & RTL_BUG_NO_NORMAL_FLIP) && s.material->kind == RTL_MAT_DIELECTRIC)
+        s.front = 1; /* the bug: a ray inside glass is treated as entering it */
     s.ng = s.front ? ng : v3_neg(ng);
     s.n = s.front ? ns : v3_neg(ns);
-    s.material = &sc->materials[sc->objects[rtl_prim_object(sc, h->prim)].material];
     return s;
 }
 
@@ -62,7 +67,9 @@ rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, 
     rtl_hit h;
     if (!rtl_closest_hit(tr, ray, kind, &h))
         return sc->background;
-    rtl_surface s = rtl_surface_at(sc, ray, &h);
+    if (tr->stage == RTL_STAGE_HIT)
+        return v3(255.0f, 255.0f, 255.0f);
+    rtl_surface s = rtl_surface_at(tr, ray, &h);
     rtl_vec3 c = rtl_shade(tr, &s, depth, absorption);
     if (absorption.x != 0.0f || absorption.y != 0.0f || absorption.z != 0.0f) {
         /* Beer's law over the distance travelled inside the medium. */

@@ -4,6 +4,7 @@
 #define RTL_TRACE_H
 
 #include "accel/accel.h"
+#include "render/milestones.h"
 #include "scene/scene.h"
 
 typedef enum rtl_cull_mode { RTL_CULL_NONE, RTL_CULL_PRIMARY, RTL_CULL_ALL } rtl_cull_mode;
@@ -15,6 +16,8 @@ typedef struct rtl_tracer {
     const rtl_accel *accel;
     rtl_cull_mode cull;
     rtl_counters *counters; /* NULL: statistics off */
+    rtl_stage stage;        /* RTL_STAGE_SMOOTH: the full renderer */
+    unsigned bugs;          /* rtl_bug bits; 0 normally */
 } rtl_tracer;
 
 /* A hit, prepared for shading. */
@@ -37,7 +40,7 @@ int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind,
 
 /* The hit prepared for shading: point, normals turned towards the ray,
  * material. */
-rtl_surface rtl_surface_at(const struct rtl_scene *scene, const rtl_ray *ray, const rtl_hit *hit);
+rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit);
 
 /* Whether anything blocks the segment from `from` to `to`. */
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to);

@@ -63,6 +63,25 @@ int rtl_scene_finish_geometry(struct rtl_scene *s)
     return 1;
 }
 
+int rtl_scene_cross_normals(struct rtl_scene *s)
+{
+    if (s->cross_normals || !s->nvertices)
+        return 1;
+    if (!(s->cross_normals = calloc(s->nvertices, sizeof *s->cross_normals)))
+        return 0;
+    for (uint32_t t = 0; t < s->ntris; t++) {
+        const rtl_tri_info *ti = &s->tri_info[t];
+        if (!s->objects[ti->object].smooth)
+            continue;
+        rtl_vec3 n = rtl_tri_normal(&s->tris[t]);
+        for (int k = 0; k < 3; k++)
+            s->cross_normals[ti->vi[k]] = v3_add(s->cross_normals[ti->vi[k]], n);
+    }
+    for (uint32_t v = 0; v < s->nvertices; v++)
+        s->cross_normals[v] = v3_normalize(s->cross_normals[v]);
+    return 1;
+}
+
 int rtl_scene_warn(struct rtl_scene *s, const char *fmt, ...)
 {
     char line[512];
@@ -93,6 +112,7 @@ void rtl_scene_destroy(struct rtl_scene *s)
     free(s->materials);
     free(s->vertices);
     free(s->normals);
+    free(s->cross_normals);
     free(s->objects);
     free(s->tris);
     free(s->tri_info);

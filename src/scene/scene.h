@@ -67,6 +67,7 @@ struct rtl_scene {
      * two meshes share gets a normal in each, from that mesh's faces. */
     rtl_vec3 *normals;
     uint32_t nnormals;
+    rtl_vec3 *cross_normals; /* one per vertex over all smooth meshes: the cross-mesh-normals bug; on demand */
 
     rtl_object *objects;
     uint32_t nobjects;
@@ -116,6 +117,10 @@ static inline uint32_t rtl_prim_object(const struct rtl_scene *s, uint32_t prim)
 /* Fills tris from tri_info and vertices, and the smooth vertex normals.
  * Called once by the parser when all geometry is in; 0 on no memory. */
 int rtl_scene_finish_geometry(struct rtl_scene *s);
+
+/* Fills cross_normals (once): each vertex's normal averaged over the faces
+ * of every smooth mesh that uses it. Returns 0 on no memory. */
+int rtl_scene_cross_normals(struct rtl_scene *s);
 
 /* Adds one line to the scene's warnings (copied). Returns 0 on no memory. */
 int rtl_scene_warn(struct rtl_scene *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));

@@ -153,7 +153,8 @@ static void gate_rays(rtl_scene *s, int cam)
             }
             if (!hw)
                 continue;
-            rtl_surface sf = rtl_surface_at(s, &r, &w);
+            const rtl_tracer tr = {s, naive, RTL_CULL_NONE, NULL, RTL_STAGE_SMOOTH, 0};
+            rtl_surface sf = rtl_surface_at(&tr, &r, &w);
             rtl_vec3 o = v3_madd(sf.p, sf.ng, s->shadow_eps);
             for (int l = 0; l < s->nlights; l++) {
                 rtl_ray sr = {o, v3_sub(s->lights[l].position, o)};
