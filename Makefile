@@ -11,7 +11,7 @@ PACKAGES := $(shell grep -v '^\#' debian-packages.txt)
 RTLAB_COURSE_SCENES ?= $(abspath ../shared/scenes/course/hw1)
 export RTLAB_COURSE_SCENES
 
-.PHONY: all deps build demo test test-unit test-python test-sanitize ablate clean
+.PHONY: all deps build demo test test-unit test-python test-sanitize ablate notebooks figures milestones clean
 
 all: build
 
@@ -36,17 +36,35 @@ PYTEST = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHO
 
 # Every test: unit (CMocka), the command line, conformance against the
 # course's reference images (skipped with a message when they are absent),
-# the same suite under AddressSanitizer + UBSan, then the Python harness
+# the same suite under AddressSanitizer + UBSan, the notebooks, then the Python harness
 # (pytest; its exit 5, no tests, fails too).
 test: build
 	meson test -C $(BUILD) --print-errorlogs; m=$$?; \
 	$(PYTHON) tests/summary.py $(BUILD)/meson-logs/testlog.json; s=$$?; \
 	$(MAKE) --no-print-directory test-sanitize; a=$$?; \
+	$(MAKE) --no-print-directory notebooks; n=$$?; \
 	$(PYTEST) tests/python; p=$$?; \
-	[ $$m -eq 0 ] && [ $$s -eq 0 ] && [ $$a -eq 0 ] && [ $$p -eq 0 ]
+	[ $$m -eq 0 ] && [ $$s -eq 0 ] && [ $$a -eq 0 ] && [ $$n -eq 0 ] && [ $$p -eq 0 ]
+
+# The notebooks, executed on the smoke ablation (seconds), outputs and
+# figures under build/: so they cannot rot. For the docs' figures run the
+# real experiments first, then: make figures
+NBCONVERT = PYTHONPATH=$(CURDIR)/python jupyter nbconvert --to notebook --execute
+notebooks: build
+	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke.toml \
+	  --out $(BUILD)/notebook-inputs/smoke --quiet > /dev/null; test $$? -le 2
+	cd notebooks && RTLAB_RESULTS=$(abspath $(BUILD))/notebook-inputs RTLAB_FIGURES=$(abspath $(BUILD))/notebook-figures \
+	  $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb
+
+figures: build
+	cd notebooks && $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb
 
 test-python: build
 	$(PYTEST) tests/python
+
+# The milestone contact sheet: make milestones (writes build/milestones/demo.png)
+milestones: build
+	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.milestones experiments/milestones/demo.toml
 
 # An ablation by name: make ablate CONFIG=experiments/hw2-bvh.toml
 ablate: build

@@ -104,7 +104,8 @@ py = import('python').find_installation('/usr/bin/python3', modules : ['numpy', 
 if py.found()
   py.install_sources(files(
     'python/rtlab/__init__.py', 'python/rtlab/_lib.py', 'python/rtlab/ablate.py', 'python/rtlab/compare.py',
-    'python/rtlab/config.py', 'python/rtlab/errors.py', 'python/rtlab/scene.py', 'python/rtlab/table.py'),
+    'python/rtlab/config.py', 'python/rtlab/errors.py', 'python/rtlab/milestones.py', 'python/rtlab/results.py',
+    'python/rtlab/scene.py', 'python/rtlab/table.py'),
     subdir : 'rtlab')
   configure_file(input : 'python/rtlab/_installed.py.in', output : '_installed.py',
     configuration : {'LIBDIR' : get_option('prefix') / get_option('libdir')},

@@ -28,6 +28,12 @@ _PROTOTYPES = {
     "rtl_accel_count": (c_int, []),
     "rtl_accel_name": (c_char_p, [c_int]),
     "rtl_accel_description": (c_char_p, [c_int]),
+    "rtl_stage_count": (c_int, []),
+    "rtl_stage_name": (c_char_p, [c_int]),
+    "rtl_stage_description": (c_char_p, [c_int]),
+    "rtl_bug_count": (c_int, []),
+    "rtl_bug_name": (c_char_p, [c_int]),
+    "rtl_bug_description": (c_char_p, [c_int]),
     "rtl_settings_new": (c_void_p, []),
     "rtl_settings_set": (c_int, [c_void_p, c_char_p, c_char_p]),
     "rtl_settings_get": (c_char_p, [c_void_p, c_char_p]),
@@ -59,6 +65,7 @@ _PROTOTYPES = {
     "rtl_image_render_ms": (c_double, [c_void_p]),
     "rtl_image_write": (c_int, [c_void_p, c_char_p]),
     "rtl_image_release": (None, [c_void_p]),
+    "rtl_render_heatmap": (c_void_p, [c_void_p, c_int, c_void_p, c_char_p, ctypes.POINTER(c_double)]),
     "rtl_bench": (c_int, [c_void_p, c_int, c_void_p, c_double, ctypes.POINTER(BenchResult)]),
 }
 

@@ -37,8 +37,10 @@ def run_cell(scene_path, settings, repetitions):
             for _ in range(repetitions):
                 img = compare.to_bytes(scene.render(cam.index, **settings))
                 times.append(scene.last_render_ms)
+            # One more render with the counters on, untimed, for the statistics.
+            scene.render(cam.index, stats=True, **settings)
             out.append({"camera": cam.image_name, "build_ms": build_ms, "render_ms": times,
-                        "shape": list(img.shape), "pixels": img.tobytes()})
+                        "shape": list(img.shape), "pixels": img.tobytes(), "stats": scene.stats()})
     return out
 
 
@@ -98,7 +100,7 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
                              "build_ms": cell["build_ms"], "render_ms": cell["render_ms"],
                              "render_ms_median": statistics.median(cell["render_ms"]), "mae": m["mae"],
                              "pct_off": m["pct_off"], "psnr": m["psnr"], "identical_to_reference": m["identical"],
-                             "gate_ok": _gate(conf, v.name, m)})
+                             "gate_ok": _gate(conf, v.name, m), "stats": cell["stats"]})
                 log(f"  {scene_label:32s} {v.name:14s} build {cell['build_ms']:8.1f} ms  render "
                     f"{statistics.median(cell['render_ms']):8.1f} ms  MAE {m['mae']:.3f}"
                     f"{'' if rows[-1]['gate_ok'] else '  DIFFERS FROM REFERENCE'}")

@@ -11,14 +11,14 @@ course's milestones; docs/ablations.md describes the keys.
     baseline = "mesh-aabb"             # speed-ups are against this variant
     [[variant]]
     name = "mesh-aabb"
-    accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins
+    accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, stage, bug
 """
 import os
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins"}
+SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "stage", "bug"}
 OWN_SCENES = Path(__file__).resolve().parent.parent.parent / "experiments" / "scenes"
 
 

@@ -61,6 +61,17 @@ class _ImageOwner:
             self.handle = None
 
 
+def _as_array(img):
+    """The rtl_image's own buffer as an H x W x 3 float32 array; the image
+    is released with the array's last view."""
+    owner = _ImageOwner(img)
+    w, h = lib.rtl_image_width(img), lib.rtl_image_height(img)
+    ptr = lib.rtl_image_data(img)
+    buf = (ctypes.c_float * (w * h * 3)).from_address(ctypes.addressof(ptr.contents))
+    buf._rtlab_owner = owner
+    return np.frombuffer(buf, dtype=np.float32).reshape(h, w, 3)
+
+
 def accelerators():
     """{name: description} of the structures this library was built with."""
     return {lib.rtl_accel_name(i).decode(): lib.rtl_accel_description(i).decode()
@@ -165,13 +176,20 @@ class Scene:
             img = lib.rtl_render(self._h(), index, st.handle)
         if not img:
             raise _error()
-        owner = _ImageOwner(img)
-        w, h = lib.rtl_image_width(img), lib.rtl_image_height(img)
         self.last_render_ms = lib.rtl_image_render_ms(img)
-        ptr = lib.rtl_image_data(img)
-        buf = (ctypes.c_float * (w * h * 3)).from_address(ctypes.addressof(ptr.contents))
-        buf._rtlab_owner = owner
-        return np.frombuffer(buf, dtype=np.float32).reshape(h, w, 3)
+        return _as_array(img)
+
+    def heatmap(self, what="nodes", camera=0, **settings):
+        """(image, top): the false-colour cost picture of rtlab --heatmap
+        (what = "nodes" or "tests"), H x W' x 3 float32 colours, and the
+        count at the top of its colour bar."""
+        index = self._camera_index(camera)
+        top = ctypes.c_double()
+        with _Settings(settings) as st:
+            img = lib.rtl_render_heatmap(self._h(), index, st.handle, what.encode(), ctypes.byref(top))
+        if not img:
+            raise _error()
+        return _as_array(img), top.value
 
     def bench(self, camera=-1, seconds=1.0, **settings):
         """rtlab bench for one camera (-1: all) as a dict."""

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "util/error.h"
@@ -45,6 +46,11 @@ rtl_error rtl_image_write(const rtl_image *img, const char *path)
     int fd = mkstemp(tmp);
     if (fd < 0)
         return rtl_fail(RTL_ERROR_IO, "%s: cannot create a file there: %s", path, strerror(errno));
+    /* mkstemp makes the file private (0600); the image should get the
+     * permissions any new file gets. */
+    mode_t mask = umask(0);
+    umask(mask);
+    fchmod(fd, 0666 & ~mask);
     close(fd);
     rtl_error err = ends_with(path, ".exr") ? rtl_exr_write(img, tmp) : rtl_png_write(img, tmp);
     if (!err && rename(tmp, path) != 0)

@@ -190,6 +190,23 @@ static void write_into_a_missing_folder_is_an_io_error(void **state)
     rtl_scene_release(s);
 }
 
+static void written_image_gets_the_usual_file_permissions(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_image *img = rtl_render(s, 0, NULL);
+    char path[256];
+    snprintf(path, sizeof path, "%s/perm.png", fixture_dir());
+    mode_t old = umask(022);
+    assert_int_equal(rtl_image_write(img, path), RTL_ERROR_NONE);
+    umask(old);
+    struct stat st;
+    assert_int_equal(stat(path, &st), 0);
+    assert_int_equal(st.st_mode & 0777, 0644);
+    rtl_image_release(img);
+    rtl_scene_release(s);
+}
+
 static void write_replaces_an_existing_image_whole(void **state)
 {
     (void)state;
@@ -332,6 +349,7 @@ int main(void)
         cmocka_unit_test(failed_write_leaves_the_target_and_no_temporary),
         cmocka_unit_test(write_into_a_missing_folder_is_an_io_error),
         cmocka_unit_test(write_replaces_an_existing_image_whole),
+        cmocka_unit_test(written_image_gets_the_usual_file_permissions),
         cmocka_unit_test(stats_count_one_primary_ray_per_pixel),
         cmocka_unit_test(render_stats_appear_only_after_a_render_with_stats_on),
         cmocka_unit_test(auto_names_its_choice_and_reason),

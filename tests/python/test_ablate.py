@@ -68,6 +68,7 @@ def test_dask_cluster_gives_the_local_results(conf_path):
     with distributed.LocalCluster(processes=False, n_workers=1, threads_per_worker=1,
                                   dashboard_address=None) as cluster, distributed.Client(cluster) as client:
         remote = ablate.run(config.load(conf_path), ablate.dask_runner(client), log=lambda *a: None)
-    strip = lambda rows: [{k: v for k, v in r.items() if k not in ("render_ms", "render_ms_median", "build_ms")}
-                          for r in rows]
+    timing = ("render_ms", "render_ms_median", "build_ms")
+    strip = lambda rows: [{**{k: v for k, v in r.items() if k not in timing},
+                           "stats": {k: v for k, v in r["stats"].items() if k != "accel.build_ms"}} for r in rows]
     assert strip(remote) == strip(local)

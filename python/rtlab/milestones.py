@@ -1,0 +1,104 @@
+"""Contact sheets: one scene rendered at every milestone stage (and, if
+asked, with each teaching bug), as one labelled PNG grid.
+
+    python3 -m rtlab.milestones experiments/milestones/demo.toml [--out sheet.png]
+
+Config keys: name, scene (relative to experiments/scenes) or course_scene
+(relative to $RTLAB_COURSE_SCENES), stages (default all), bugs (default
+none), columns (default 3), accel (default auto).
+"""
+import argparse
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import OpenImageIO as oiio
+
+from . import compare, config as cfg
+from .errors import RtlabError
+from .scene import Scene, lib
+
+FONT = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"  # Debian fonts-dejavu-core
+LABEL_H = 28
+
+
+def stages():
+    return [lib.rtl_stage_name(i).decode() for i in range(lib.rtl_stage_count())]
+
+
+def bugs():
+    return [lib.rtl_bug_name(i).decode() for i in range(lib.rtl_bug_count())]
+
+
+def _labelled(pixels, text):
+    """A tile: the image with a strip under it that names it (OIIO's
+    render_text; a plain strip if no font is found)."""
+    h, w = pixels.shape[:2]
+    buf = oiio.ImageBuf(oiio.ImageSpec(w, h + LABEL_H, 3, oiio.UINT8))
+    buf.set_pixels(oiio.ROI(0, w, 0, h), np.ascontiguousarray(pixels))
+    oiio.ImageBufAlgo.fill(buf, (0.12, 0.12, 0.12), oiio.ROI(0, w, h, h + LABEL_H))
+    if Path(FONT).exists():
+        oiio.ImageBufAlgo.render_text(buf, 6, h + LABEL_H - 8, text, 18, FONT, (1, 1, 1))
+    return buf.get_pixels(oiio.UINT8)[:, :, :3]
+
+
+def contact_sheet(scene_path, stage_list=None, bug_list=(), columns=3, accel="auto", camera=0):
+    """The grid as H x W x 3 uint8: one tile per stage, then one per bug."""
+    tiles = []
+    with Scene.load(scene_path) as scene:
+        for st in stage_list or stages():
+            tiles.append(_labelled(compare.to_bytes(scene.render(camera, accel=accel, stage=st)), st))
+        for bug in bug_list:
+            tiles.append(_labelled(compare.to_bytes(scene.render(camera, accel=accel, bug=bug)), "bug: " + bug))
+    th, tw = tiles[0].shape[:2]
+    rows = (len(tiles) + columns - 1) // columns
+    sheet = np.zeros((rows * th, columns * tw, 3), np.uint8)
+    for i, t in enumerate(tiles):
+        r, c = divmod(i, columns)
+        sheet[r * th:(r + 1) * th, c * tw:(c + 1) * tw] = t
+    return sheet
+
+
+def load(path):
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        raise cfg.ConfigError(f"{path}: {e}") from None
+    get = lambda k, kind, d=None, req=False: cfg._get(data, k, kind, "", path, default=d, required=req)
+    name = get("name", str, req=True)
+    if ("scene" in data) == ("course_scene" in data):
+        raise cfg.ConfigError(f"{path}: scene: give exactly one of scene and course_scene")
+    scene = cfg.OWN_SCENES / get("scene", str) if "scene" in data else cfg.course_dir() / get("course_scene", str)
+    st, bg = get("stages", list, stages()), get("bugs", list, [])
+    for key, lst, valid in (("stages", st, stages()), ("bugs", bg, bugs())):
+        for i, v in enumerate(lst):
+            if v not in valid:
+                raise cfg.ConfigError(f"{path}: {key}[{i}]: {v!r} is not one of: {', '.join(valid)}")
+    columns = get("columns", int, 3)
+    if columns < 1:
+        raise cfg.ConfigError(f"{path}: columns: must be at least 1")
+    return {"name": name, "scene": scene, "stages": st, "bugs": bg, "columns": columns,
+            "accel": get("accel", str, "auto")}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="rtlab-milestones", description=__doc__.splitlines()[0])
+    ap.add_argument("config", type=Path)
+    ap.add_argument("--out", type=Path, help="the sheet's PNG (default build/milestones/NAME.png)")
+    args = ap.parse_args(argv)
+    try:
+        c = load(args.config)
+        out = args.out or Path(__file__).resolve().parent.parent.parent / "build" / "milestones" / (c["name"] + ".png")
+        out.parent.mkdir(parents=True, exist_ok=True)
+        compare.write_image(out, contact_sheet(c["scene"], c["stages"], c["bugs"], c["columns"], c["accel"]))
+    except (cfg.ConfigError, RtlabError, OSError) as e:
+        print(f"rtlab-milestones: {e}", file=sys.stderr)
+        return 1
+    print(out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
