@@ -11,7 +11,7 @@ PACKAGES := $(shell grep -v '^\#' debian-packages.txt)
 RTLAB_COURSE_SCENES ?= $(abspath ../shared/scenes/course/hw1)
 export RTLAB_COURSE_SCENES
 
-.PHONY: all deps build demo test test-unit test-python test-sanitize ablate notebooks figures milestones clean
+.PHONY: all deps build demo test test-unit test-python test-sanitize ablate notebooks figures milestones fuzz clean
 
 all: build
 
@@ -36,15 +36,17 @@ PYTEST = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHO
 
 # Every test: unit (CMocka), the command line, conformance against the
 # course's reference images (skipped with a message when they are absent),
-# the same suite under AddressSanitizer + UBSan, the notebooks, then the Python harness
+# the same suite under AddressSanitizer + UBSan, the notebooks, a bounded
+# fuzz run of both parsers, then the Python harness
 # (pytest; its exit 5, no tests, fails too).
 test: build
 	meson test -C $(BUILD) --print-errorlogs; m=$$?; \
 	$(PYTHON) tests/summary.py $(BUILD)/meson-logs/testlog.json; s=$$?; \
 	$(MAKE) --no-print-directory test-sanitize; a=$$?; \
 	$(MAKE) --no-print-directory notebooks; n=$$?; \
+	$(MAKE) --no-print-directory fuzz; f=$$?; \
 	$(PYTEST) tests/python; p=$$?; \
-	[ $$m -eq 0 ] && [ $$s -eq 0 ] && [ $$a -eq 0 ] && [ $$n -eq 0 ] && [ $$p -eq 0 ]
+	[ $$m -eq 0 ] && [ $$s -eq 0 ] && [ $$a -eq 0 ] && [ $$n -eq 0 ] && [ $$f -eq 0 ] && [ $$p -eq 0 ]
 
 # The notebooks, executed on the smoke ablation (seconds), outputs and
 # figures under build/: so they cannot rot. For the docs' figures run the
@@ -61,6 +63,28 @@ figures: build
 
 test-python: build
 	$(PYTEST) tests/python
+
+# Fuzzing (libFuzzer, clang): each target FUZZ_SECONDS seconds, seeded with
+# the course scenes, tests/bad/ and rtlab's own scenes. A crash stops the
+# run with the input saved under $(FUZZ_BUILD)/crashes/: add it to tests/bad/.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	[ -f $(FUZZ_BUILD)/build.ninja ] || CC=clang meson setup $(FUZZ_BUILD) -Dfuzz=true -Dbuildtype=debugoptimized \
+	  -Db_sanitize=address,undefined -Db_lundef=false -Dembree=disabled
+	ninja -C $(FUZZ_BUILD) tests/fuzz/fuzz_scene tests/fuzz/fuzz_ply
+	mkdir -p $(FUZZ_BUILD)/corpus/scene $(FUZZ_BUILD)/corpus/ply $(FUZZ_BUILD)/crashes
+	cp -f tests/bad/*.json experiments/scenes/*.json $(FUZZ_BUILD)/corpus/scene/
+	[ ! -d "$(RTLAB_COURSE_SCENES)" ] || find "$(RTLAB_COURSE_SCENES)" -name '*.json' -size -300k -exec cp -f {} $(FUZZ_BUILD)/corpus/scene/ \;
+	cp -f tests/bad/*.ply experiments/scenes/*.ply $(FUZZ_BUILD)/corpus/ply/
+	[ ! -d "$(RTLAB_COURSE_SCENES)" ] || find "$(RTLAB_COURSE_SCENES)" -name '*.ply' -size -400k -exec cp -f {} $(FUZZ_BUILD)/corpus/ply/ \;
+	for t in scene ply; do \
+	  $(FUZZ_BUILD)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -rss_limit_mb=4096 -timeout=10 \
+	    -artifact_prefix=$(FUZZ_BUILD)/crashes/$$t- -print_final_stats=1 $(FUZZ_BUILD)/corpus/$$t \
+	    > $(FUZZ_BUILD)/fuzz-$$t.log 2>&1; status=$$?; \
+	  echo "fuzz_$$t: $$(grep -E '^#[0-9]+.*DONE' $(FUZZ_BUILD)/fuzz-$$t.log | tail -1)"; \
+	  [ $$status -eq 0 ] || { tail -30 $(FUZZ_BUILD)/fuzz-$$t.log; exit 1; }; \
+	done
 
 # The milestone contact sheet: make milestones (writes build/milestones/demo.png)
 milestones: build

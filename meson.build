@@ -23,6 +23,10 @@ embree_dep = cc.find_library('embree3', required : get_option('embree'),
 if get_option('native')
   add_project_arguments('-march=native', language : 'c')
 endif
+if get_option('fuzz')
+  # Coverage for libFuzzer in every object, so the parsers guide it.
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+endif
 
 inc = include_directories('include', 'src')
 

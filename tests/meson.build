@@ -20,3 +20,4 @@ test('conformance', conformance, suite : 'conformance', timeout : 1800, is_paral
 bash = find_program('bash')
 test('cli', bash, args : [files('cli/cli_test.sh'), rtlab_exe, meson.project_source_root()],
   suite : 'cli', timeout : 300, is_parallel : false)
+subdir('fuzz')

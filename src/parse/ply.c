@@ -368,6 +368,10 @@ static rtl_error read_faces(ply_reader *r, const ply_element *e, rtl_ply_mesh *m
 
 static rtl_error skip_element(ply_reader *r, const ply_element *e)
 {
+    /* An element without properties occupies no bytes, however many
+     * records it declares (fuzzing found 4e9 of them taking minutes). */
+    if (e->nprops == 0)
+        return RTL_ERROR_NONE;
     for (unsigned long long n = 0; n < e->count; n++)
         for (int i = 0; i < e->nprops; i++) {
             double v, cnt = 1;

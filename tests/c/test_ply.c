@@ -165,6 +165,20 @@ static void face_index_out_of_range_is_an_error(void **state)
     assert_error_contains("face[0]: vertex index 7 out of range (0..2)");
 }
 
+static void element_without_properties_is_skipped_at_once(void **state)
+{
+    (void)state;
+    char text[1024];
+    snprintf(text, sizeof text,
+             "ply\nformat ascii 1.0\nelement nothing 4000000000\n%selement face 1\n"
+             "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+             header_xyz);
+    rtl_ply_mesh m;
+    assert_int_equal(parse_text(text, &m), RTL_ERROR_NONE);
+    assert_int_equal(m.ntris, 1);
+    rtl_ply_free(&m);
+}
+
 static void missing_magic_is_an_error(void **state)
 {
     (void)state;
@@ -206,6 +220,7 @@ int main(void)
         cmocka_unit_test(truncated_binary_body_is_an_error),
         cmocka_unit_test(header_declaring_more_records_than_the_file_holds_is_an_error),
         cmocka_unit_test(face_index_out_of_range_is_an_error),
+        cmocka_unit_test(element_without_properties_is_skipped_at_once),
         cmocka_unit_test(missing_magic_is_an_error),
         cmocka_unit_test(header_without_end_is_an_error),
         cmocka_unit_test(non_numeric_ascii_value_is_an_error),
