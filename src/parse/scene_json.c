@@ -829,9 +829,10 @@ struct rtl_scene *rtl_scene_read_json(const char *path)
     size_t size;
     if (rtl_read_file(path, MAX_SCENE_BYTES, &text, &size))
         return NULL;
-    if (strlen(text) != size) {
+    size_t nul = strlen(text);
+    if (nul != size) {
         free(text);
-        rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: byte %zu: NUL byte in a JSON file", path, strlen(text));
+        rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: byte %zu: NUL byte in a JSON file", path, nul);
         return NULL;
     }
     char dir[4096];
