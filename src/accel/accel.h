@@ -72,7 +72,6 @@ typedef enum rtl_split_axis { RTL_AXIS_LONGEST, RTL_AXIS_RANDOM } rtl_split_axis
 typedef struct rtl_build_options {
     rtl_split_axis split_axis; /* bvh-median */
     int sah_bins;              /* bvh-sah */
-    int threads;               /* for builders that can use them */
 } rtl_build_options;
 
 typedef struct rtl_accel_type {

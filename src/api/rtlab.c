@@ -157,7 +157,7 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st)
     rtl_accel_release(s->accel);
     s->accel = NULL;
     s->have_render_counters = 0;
-    const rtl_build_options opt = {st->split_axis, st->sah_bins, rtl_thread_count(st->threads)};
+    const rtl_build_options opt = {st->split_axis, st->sah_bins};
     double t0 = rtl_now_ms();
     s->accel = rtl_accel_build(st->accel, s, &opt);
     s->build_ms = rtl_now_ms() - t0;

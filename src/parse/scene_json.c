@@ -127,7 +127,8 @@ static int next_number(const char **s, double *out)
     return ok && isfinite(*out) ? 1 : -1;
 }
 
-static const char *number_text(const parser *p, const cJSON *item, const char *path, char *buf, size_t cap)
+/* A string item, or a number item written into buf; NULL for anything else. */
+static const char *scalar_text(const cJSON *item, char *buf, size_t cap)
 {
     if (cJSON_IsString(item))
         return item->valuestring;
@@ -135,8 +136,15 @@ static const char *number_text(const parser *p, const cJSON *item, const char *p
         snprintf(buf, cap, "%.17g", item->valuedouble);
         return buf;
     }
-    fail(p, path, "expected a string of numbers");
     return NULL;
+}
+
+static const char *number_text(const parser *p, const cJSON *item, const char *path, char *buf, size_t cap)
+{
+    const char *s = scalar_text(item, buf, cap);
+    if (!s)
+        fail(p, path, "expected a string of numbers");
+    return s;
 }
 
 /* Exactly n finite numbers. */
@@ -460,13 +468,12 @@ static int material_ref(const parser *p, const cJSON *obj, const char *base, con
     if (!w)
         return 0;
     for (int i = 0; i < p->s->nmaterials; i++) {
-        const char *h = ids[i] ? number_text(p, ids[i], "", have, sizeof have) : NULL;
+        const char *h = ids[i] ? scalar_text(ids[i], have, sizeof have) : NULL;
         if (h && !strcmp(h, w)) {
             *out = (uint32_t)i;
             return 1;
         }
     }
-    rtl_error_clear();
     return fail(p, path, "material '%s' is not defined (the scene defines %d)", w, p->s->nmaterials);
 }
 
