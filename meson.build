@@ -6,6 +6,11 @@ project('rtlab', 'c',
 
 cc = meson.get_compiler('c')
 add_project_arguments('-D_GNU_SOURCE', language : 'c')
+# No fused multiply-add contraction (clang's default, GCC's outside ISO C):
+# the watertight triangle test needs the two triangles on either side of an
+# edge to round that edge's function identically, and results should not
+# change between compilers or with -march=native.
+add_project_arguments('-ffp-contract=off', language : 'c')
 
 m_dep = cc.find_library('m')
 omp_dep = dependency('openmp')

@@ -94,6 +94,15 @@ RTL_API const char *rtl_bug_description(int index);
  *               shading at that course milestone    "smooth" (all)
  *   bug         none, or names from rtl_bug_name()
  *               joined by commas: classic mistakes  "none"
+ *   tri-test    mt (Moller-Trumbore, edges widened by
+ *               IntersectionTestEpsilon) | watertight
+ *               (Woop, Benthin and Wald 2013: no ray
+ *               slips between triangles sharing an
+ *               edge, no epsilon)                   "mt"
+ *   offset      fixed: secondary rays start
+ *               ShadowRayEpsilon off the surface |
+ *               scaled: the hit point rebuilt on the
+ *               surface, moved by ulps of its size  "fixed"
  *
  * Values are strings so the CLI and the Python harness pass options
  * through unchanged and so later settings do not change the ABI. */

@@ -87,3 +87,11 @@ int rtl_accel_any(const rtl_accel *a, const struct rtl_scene *s, const rtl_ray *
     RTL_COUNT(q->counters, prim_tests, s->nplanes);
     return a->type->any(a->impl, s, r, q);
 }
+
+int rtl_prim_tri_watertight(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q, float tmax,
+                            float *t, float *u, float *v)
+{
+    const uint32_t *vi = s->tri_info[prim].vi;
+    return rtl_tri_intersect_watertight(s->vertices[vi[0]], s->vertices[vi[1]], s->vertices[vi[2]], r, &q->shear,
+                                        q->tmin, tmax, q->cull, t, u, v);
+}

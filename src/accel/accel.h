@@ -17,6 +17,7 @@
 #include <stdint.h>
 
 #include "geometry/ray.h"
+#include "geometry/triangle.h"
 
 struct rtl_scene;
 
@@ -57,6 +58,8 @@ typedef struct rtl_query {
     float tmin, tmax;
     int cull;               /* skip triangles whose geometric normal faces away from the ray */
     rtl_counters *counters; /* NULL when statistics are off */
+    int watertight;         /* the watertight triangle test (shear set) instead of Moller-Trumbore */
+    rtl_tri_shear shear;
 } rtl_query;
 
 /* What a structure reports of itself (--stats). */

@@ -3,11 +3,12 @@
  * when meson finds libembree3 (option `embree`).
  *
  * Embree finds the primitive; its t, u and v are then recomputed with
- * rtlab's own triangle test, so that shading sees the same numbers as with
- * the other structures. Embree's test is watertight and rtlab's widens
- * edges by IntersectionTestEpsilon, so on shared edges the two can pick
- * different neighbours: embree is held to agreement with naive, not to the
- * last bit (docs/accelerators.md). */
+ * rtlab's own triangle test (the one the query asks for), so that shading
+ * sees the same numbers as with the other structures. Embree's test is
+ * watertight and rtlab's Moller-Trumbore widens edges by
+ * IntersectionTestEpsilon, so on shared edges the two can pick different
+ * neighbours: embree is held to agreement with naive, not to the last bit
+ * (docs/accelerators.md). */
 #include <embree3/rtcore.h>
 #include <stdlib.h>
 #include <string.h>
@@ -163,7 +164,8 @@ static int embree_closest(const void *impl, const struct rtl_scene *s, const rtl
         return 0;
     uint32_t prim = e->geom_first[rh.hit.geomID] + rh.hit.primID;
     /* Recompute with rtlab's test so shading sees identical numbers. */
-    rtl_query exact = {q->tmin, INFINITY, 0, NULL};
+    rtl_query exact = *q;
+    exact.tmax = INFINITY, exact.cull = 0, exact.counters = NULL;
     if (!rtl_prim_closest(s, prim, r, &exact, 0, hit))
         *hit = (rtl_hit){rh.ray.tfar, rh.hit.u, rh.hit.v, prim};
     RTL_COUNT(q->counters, prim_tests, 1);

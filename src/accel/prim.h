@@ -13,6 +13,24 @@ static inline int rtl_hit_better(float t, uint32_t prim, int found, const rtl_hi
     return !found || t < best->t || (t == best->t && prim < best->prim);
 }
 
+/* The watertight test of triangle prim, on its exact vertices, read by
+ * index as pbrt's triangles do: rebuilding them from an rtl_tri_geom's
+ * edges would round them differently in each triangle that shares them.
+ * Out of line (accel.c), so that it does not crowd the inlined
+ * Moller-Trumbore loop of the default. */
+int rtl_prim_tri_watertight(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q, float tmax,
+                            float *t, float *u, float *v);
+
+/* The triangle test the query asks for on triangle prim, whose
+ * Moller-Trumbore form is g (the scene's, or an accelerator's copy). */
+static inline int rtl_prim_tri(const struct rtl_scene *s, const rtl_tri_geom *g, uint32_t prim, const rtl_ray *r,
+                               const rtl_query *q, float tmax, float *t, float *u, float *v)
+{
+    if (q->watertight)
+        return rtl_prim_tri_watertight(s, prim, r, q, tmax, t, u, v);
+    return rtl_tri_intersect(g, r, q->tmin, tmax, s->isect_eps, q->cull, t, u, v);
+}
+
 /* Tests prim with tmin < t <= tmax and keeps it in best when it is better
  * (rtl_hit_better). Returns 1 when best changed. */
 static inline int rtl_prim_closest(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q,
@@ -20,7 +38,7 @@ static inline int rtl_prim_closest(const struct rtl_scene *s, uint32_t prim, con
 {
     float tmax = found ? rtl_next_up(best->t) : q->tmax;
     float t, u = 0.0f, v = 0.0f;
-    int ok = prim < s->ntris ? rtl_tri_intersect(&s->tris[prim], r, q->tmin, tmax, s->isect_eps, q->cull, &t, &u, &v)
+    int ok = prim < s->ntris ? rtl_prim_tri(s, &s->tris[prim], prim, r, q, tmax, &t, &u, &v)
                              : rtl_sphere_intersect(&s->spheres[prim - s->ntris], r, q->tmin, tmax, &t);
     if (!ok || !rtl_hit_better(t, prim, found, best))
         return 0;
@@ -32,7 +50,7 @@ static inline int rtl_prim_closest(const struct rtl_scene *s, uint32_t prim, con
 static inline int rtl_prim_any(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q)
 {
     float t, u, v;
-    return prim < s->ntris ? rtl_tri_intersect(&s->tris[prim], r, q->tmin, q->tmax, s->isect_eps, q->cull, &t, &u, &v)
+    return prim < s->ntris ? rtl_prim_tri(s, &s->tris[prim], prim, r, q, q->tmax, &t, &u, &v)
                            : rtl_sphere_intersect(&s->spheres[prim - s->ntris], r, q->tmin, q->tmax, &t);
 }
 

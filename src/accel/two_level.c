@@ -179,16 +179,32 @@ static inline void keep(closest_ctx *c, float t, float u, float v, uint32_t prim
     }
 }
 
-static inline void mesh_leaf_closest(closest_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n)
+/* One triangle of a leaf with the test wt names. Leaves call it with a
+ * constant, once per test, so that each loop compiles without the choice. */
+static inline int leaf_tri(const mesh_bvh *m, uint32_t i, const struct rtl_scene *s, const rtl_ray *r,
+                           const rtl_query *q, float tmax, const int wt, float *t, float *u, float *v)
 {
-    float eps = c->s->isect_eps;
+    return wt ? rtl_prim_tri_watertight(s, m->prims[i], r, q, tmax, t, u, v)
+              : rtl_tri_intersect(&m->tris[i], r, q->tmin, tmax, s->isect_eps, q->cull, t, u, v);
+}
+
+static inline void leaf_closest(closest_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n, const int wt)
+{
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
         float t, u, v;
         float tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
-        if (rtl_tri_intersect(&m->tris[i], c->r, c->q->tmin, tmax, eps, c->q->cull, &t, &u, &v))
+        if (leaf_tri(m, i, c->s, c->r, c->q, tmax, wt, &t, &u, &v))
             keep(c, t, u, v, m->prims[i]);
     }
     c->prims += n->count;
+}
+
+static inline void mesh_leaf_closest(closest_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n)
+{
+    if (c->q->watertight)
+        leaf_closest(c, m, n, 1);
+    else
+        leaf_closest(c, m, n, 0);
 }
 
 static void mesh_closest(closest_ctx *c, const mesh_bvh *m)
@@ -238,15 +254,20 @@ typedef struct any_ctx {
     uint64_t boxes, prims;
 } any_ctx;
 
-static inline int mesh_leaf_any(any_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n)
+static inline int leaf_any(any_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n, const int wt)
 {
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
         float t, u, v;
         c->prims++;
-        if (rtl_tri_intersect(&m->tris[i], c->r, c->q->tmin, c->tmax, c->s->isect_eps, c->q->cull, &t, &u, &v))
+        if (leaf_tri(m, i, c->s, c->r, c->q, c->tmax, wt, &t, &u, &v))
             return 1;
     }
     return 0;
+}
+
+static inline int mesh_leaf_any(any_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n)
+{
+    return c->q->watertight ? leaf_any(c, m, n, 1) : leaf_any(c, m, n, 0);
 }
 
 static int mesh_any(any_ctx *c, const mesh_bvh *m)

@@ -207,7 +207,7 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
         rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory for cross-mesh normals", s->path);
         return NULL;
     }
-    const rtl_render_params p = {st->threads, st->cull, st->stats, st->stage, st->bugs};
+    const rtl_render_params p = {st->threads, st->cull, st->stats, st->stage, st->bugs, st->tri_test, st->offset};
     double t0 = rtl_now_ms();
     rtl_counters counters = {0};
     if (rtl_render_camera(s, camera, &p, img, &counters)) {
@@ -236,7 +236,7 @@ rtl_image *rtl_render_heatmap(rtl_scene *s, int camera, const rtl_settings *sett
     const struct rtl_settings *st = settings_or_defaults(settings, &local);
     if (commit(s, st))
         return NULL;
-    const rtl_render_params p = {st->threads, st->cull, 1, RTL_STAGE_SMOOTH, 0};
+    const rtl_render_params p = {st->threads, st->cull, 1, RTL_STAGE_SMOOTH, 0, st->tri_test, st->offset};
     return rtl_heatmap_render(s, camera, &p, nodes ? RTL_HEAT_NODES : RTL_HEAT_TESTS, top);
 }
 
@@ -251,7 +251,7 @@ rtl_error rtl_bench(rtl_scene *s, int camera, const rtl_settings *settings, doub
     rtl_error err = commit(s, st);
     if (err)
         return err;
-    const rtl_render_params p = {st->threads, st->cull, 0, RTL_STAGE_SMOOTH, 0};
+    const rtl_render_params p = {st->threads, st->cull, 0, RTL_STAGE_SMOOTH, 0, st->tri_test, st->offset};
     *result = (rtl_bench_result){0};
     result->build_ms = s->build_ms;
     result->threads = rtl_thread_count(st->threads);

@@ -67,6 +67,26 @@ static rtl_error set_split_axis(struct rtl_settings *s, const char *v)
     return err;
 }
 
+static rtl_error set_tri_test(struct rtl_settings *s, const char *v)
+{
+    static const char *const names[] = {"mt", "watertight", NULL};
+    int i;
+    rtl_error err = set_choice("tri-test", names, v, &i, s->tri_test_str, sizeof s->tri_test_str);
+    if (!err)
+        s->tri_test = (rtl_tri_test)i;
+    return err;
+}
+
+static rtl_error set_offset(struct rtl_settings *s, const char *v)
+{
+    static const char *const names[] = {"fixed", "scaled", NULL};
+    int i;
+    rtl_error err = set_choice("offset", names, v, &i, s->offset_str, sizeof s->offset_str);
+    if (!err)
+        s->offset = (rtl_offset_mode)i;
+    return err;
+}
+
 static rtl_error set_stats(struct rtl_settings *s, const char *v)
 {
     static const char *const names[] = {"off", "on", NULL};
@@ -138,6 +158,8 @@ static const struct {
     {"stats", set_stats, offsetof(struct rtl_settings, stats_str), "off"},
     {"stage", set_stage, offsetof(struct rtl_settings, stage_str), "smooth"},
     {"bug", set_bugs, offsetof(struct rtl_settings, bugs_str), "none"},
+    {"tri-test", set_tri_test, offsetof(struct rtl_settings, tri_test_str), "mt"},
+    {"offset", set_offset, offsetof(struct rtl_settings, offset_str), "fixed"},
 };
 enum { NKEYS = sizeof table / sizeof table[0] };
 

@@ -15,6 +15,8 @@ struct rtl_settings {
     int stats;
     rtl_stage stage;
     unsigned bugs;
+    rtl_tri_test tri_test;
+    rtl_offset_mode offset;
     /* String forms, returned by rtl_settings_get(). */
     char accel_str[64];
     char threads_str[16];
@@ -24,6 +26,8 @@ struct rtl_settings {
     char stats_str[8];
     char stage_str[16];
     char bugs_str[96];
+    char tri_test_str[16];
+    char offset_str[16];
 };
 
 /* Fills s with the defaults (what rtl_settings_new() returns). */

@@ -40,12 +40,16 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: rtlab [options] scene.json\n"
                "Renders every camera of a METU CENG 795 scene to its ImageName.\n\n"
-               "       rtlab bench [--accel NAME|all] [--threads N] [--cull MODE] [--seconds S] scene.json\n"
+               "       rtlab bench [--accel NAME|all] [--threads N] [--cull MODE] [--tri-test TEST]\n"
+               "                   [--seconds S] scene.json\n"
                "Bench traces without shading and prints one line of ray throughput per accelerator.\n\n"
                "  --accel NAME       acceleration structure (see --list-accels; default auto)\n"
                "  --cull MODE        back-face culling: none, primary (camera rays) or all (default none)\n"
                "  --split-axis AXIS  bvh-median split axis: longest or random (default longest)\n"
                "  --sah-bins N       bvh-sah bins per axis, 2..64 (default 16)\n"
+               "  --tri-test TEST    ray-triangle test: mt (Moller-Trumbore, default) or watertight\n"
+               "  --offset MODE      secondary-ray origins: fixed (ShadowRayEpsilon, default) or scaled\n"
+               "                     (a few ulps of the hit point: holds at any scene scale)\n"
                "  --stats            print accelerator and ray statistics after each camera\n"
                "  --stage NAME       stop shading at a course milestone (see --list-stages; default smooth)\n"
                "  --bug NAMES        reproduce classic mistakes, comma-separated (see --list-bugs)\n"
@@ -321,7 +325,7 @@ int main(int argc, char **argv)
     enum {
         OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP,
         OPT_CULL, OPT_SPLIT_AXIS, OPT_SAH_BINS, OPT_STATS, OPT_SECONDS,
-        OPT_STAGE, OPT_BUG, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS
+        OPT_STAGE, OPT_BUG, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS, OPT_TRI_TEST, OPT_OFFSET
     };
     static const struct option longopts[] = {
         {"accel", required_argument, NULL, OPT_ACCEL},   {"threads", required_argument, NULL, 't'},
@@ -333,7 +337,8 @@ int main(int argc, char **argv)
         {"stats", no_argument, NULL, OPT_STATS},         {"seconds", required_argument, NULL, OPT_SECONDS},
         {"stage", required_argument, NULL, OPT_STAGE},   {"bug", required_argument, NULL, OPT_BUG},
         {"heatmap", required_argument, NULL, OPT_HEATMAP}, {"list-stages", no_argument, NULL, OPT_LIST_STAGES},
-        {"list-bugs", no_argument, NULL, OPT_LIST_BUGS},
+        {"list-bugs", no_argument, NULL, OPT_LIST_BUGS}, {"tri-test", required_argument, NULL, OPT_TRI_TEST},
+        {"offset", required_argument, NULL, OPT_OFFSET},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0};
@@ -369,6 +374,8 @@ int main(int argc, char **argv)
         case OPT_LIST_BUGS: list_bugs(); rtl_settings_release(st); return 0;
         case OPT_SPLIT_AXIS: ok = set(st, "split-axis", optarg); break;
         case OPT_SAH_BINS: ok = set(st, "sah-bins", optarg); break;
+        case OPT_TRI_TEST: ok = set(st, "tri-test", optarg); break;
+        case OPT_OFFSET: ok = set(st, "offset", optarg); break;
         case OPT_STATS: ok = set(st, "stats", "on"); o.stats = 1; break;
         case OPT_SECONDS:
             o.bench_seconds = atof(optarg);

@@ -22,4 +22,29 @@ typedef struct rtl_hit {
 
 static inline rtl_vec3 rtl_ray_at(const rtl_ray *r, float t) { return v3_madd(r->o, r->d, t); }
 
+/* One coordinate of rtl_offset_scaled(): moved by k units in the last
+ * place, away from the surface, or by a fixed step near zero, where ulps
+ * shrink faster than the error of the point does. */
+static inline float rtl_offset_coord(float p, float n)
+{
+    union {
+        float f;
+        uint32_t u;
+    } b = {p};
+    int32_t k = (int32_t)(256.0f * n);
+    b.u += (uint32_t)(p < 0.0f ? -k : k); /* the float's bits, as an ordered integer */
+    return fabsf(p) < 1.0f / 32.0f ? p + n / 65536.0f : b.f;
+}
+
+/* p moved off its surface along the unit normal n (pointing to the side
+ * the new ray leaves on) by an amount that scales with p's magnitude:
+ * Waechter and Binder, "A Fast and Robust Method for Avoiding
+ * Self-Intersection" (Ray Tracing Gems, 2019). It assumes p was computed
+ * on the surface (barycentrics, not o + t d) so that its error is a few
+ * ulps of p itself. */
+static inline rtl_vec3 rtl_offset_scaled(rtl_vec3 p, rtl_vec3 n)
+{
+    return v3(rtl_offset_coord(p.x, n.x), rtl_offset_coord(p.y, n.y), rtl_offset_coord(p.z, n.z));
+}
+
 #endif

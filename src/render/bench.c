@@ -25,13 +25,13 @@ static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_re
     double t0 = rtl_now_ms();
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads) reduction(+ : hits, sum)
     for (long i = 0; i < n; i++) {
-        const rtl_tracer tr = {s, s->accel, p->cull, NULL, RTL_STAGE_SMOOTH, 0};
+        const rtl_tracer tr = rtl_tracer_make(s, p, NULL);
         rtl_ray ray = rtl_camera_ray(cam, (int)(i % cam->width), (int)(i / cam->width));
         rtl_hit h;
         if (rtl_closest_hit(&tr, &ray, RTL_RAY_PRIMARY, &h)) {
             rtl_surface sf = rtl_surface_at(&tr, &ray, &h);
             /* Towards the side the ray came from: ng faces the ray. */
-            origins[i] = v3_madd(sf.p, sf.ng, s->shadow_eps);
+            origins[i] = rtl_spawn_ray(&tr, &sf, sf.ng).o;
             hits++;
             sum += (unsigned long long)(i + 1) * (h.prim + 1ull);
         } else {
@@ -42,7 +42,7 @@ static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_re
     long long shadow = 0;
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads) reduction(+ : shadow)
     for (long i = 0; i < n; i++) {
-        const rtl_tracer tr = {s, s->accel, p->cull, NULL, RTL_STAGE_SMOOTH, 0};
+        const rtl_tracer tr = rtl_tracer_make(s, p, NULL);
         if (isnan(origins[i].x))
             continue;
         for (int l = 0; l < s->nlights; l++) {

@@ -84,7 +84,7 @@ struct rtl_image *rtl_heatmap_render(struct rtl_scene *s, int camera, const rtl_
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
             rtl_counters c = {0};
-            const rtl_tracer tr = {s, s->accel, p->cull, &c, RTL_STAGE_SMOOTH, 0};
+            const rtl_tracer tr = rtl_tracer_make(s, p, &c);
             rtl_ray r = rtl_camera_ray(cam, x, y);
             rtl_hit hit;
             rtl_closest_hit(&tr, &r, RTL_RAY_PRIMARY, &hit);

@@ -25,6 +25,18 @@ static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, int tx, int
 
 int rtl_thread_count(int threads) { return threads > 0 ? threads : omp_get_num_procs(); }
 
+rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_render_params *p, rtl_counters *counters)
+{
+    return (rtl_tracer){.scene = scene,
+                        .accel = scene->accel,
+                        .cull = p->cull,
+                        .counters = counters,
+                        .stage = p->stage,
+                        .bugs = p->bugs,
+                        .tri_test = p->tri_test,
+                        .offset = p->offset};
+}
+
 void rtl_counters_sum(rtl_counters *total, const rtl_counters *per_thread, int n)
 {
     memset(total, 0, sizeof *total);
@@ -53,8 +65,7 @@ rtl_error rtl_render_camera(struct rtl_scene *scene, int camera, const rtl_rende
     atomic_store(&scene->progress_total, ntiles);
 #pragma omp parallel num_threads(threads)
     {
-        rtl_tracer tr = {scene, scene->accel, p->cull, per_thread ? &per_thread[omp_get_thread_num()] : NULL,
-                         p->stage, p->bugs};
+        rtl_tracer tr = rtl_tracer_make(scene, p, per_thread ? &per_thread[omp_get_thread_num()] : NULL);
         /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */
 #pragma omp for schedule(dynamic, 1)
         for (long t = 0; t < ntiles; t++) {

@@ -11,7 +11,12 @@ typedef struct rtl_render_params {
     int stats; /* count rays and tests */
     rtl_stage stage;
     unsigned bugs;
+    rtl_tri_test tri_test;
+    rtl_offset_mode offset;
 } rtl_render_params;
+
+/* The tracer a thread of a render with these parameters uses. */
+rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_render_params *p, rtl_counters *counters);
 
 /* Traces every pixel of the camera into img (sized to match). Every pixel
  * is computed by the same code from the same inputs whichever thread takes

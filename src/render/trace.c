@@ -30,11 +30,38 @@ static void hit_normals(const rtl_tracer *tr, const rtl_hit *h, rtl_vec3 p, rtl_
     }
 }
 
+/* The hit point. o + t d carries the rounding of t times |d| and of |o|,
+ * which a far camera makes larger than a small object; the scaled offset
+ * needs a point whose error is a few ulps of itself, so it gets one
+ * rebuilt from the primitive, as pbrt does. */
+static rtl_vec3 hit_point(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h)
+{
+    const struct rtl_scene *sc = tr->scene;
+    rtl_vec3 p = rtl_ray_at(ray, h->t);
+    if (tr->offset != RTL_OFFSET_SCALED)
+        return p;
+    uint32_t prim = h->prim;
+    if (prim < sc->ntris) {
+        const uint32_t *vi = sc->tri_info[prim].vi;
+        rtl_vec3 q = v3_scale(sc->vertices[vi[0]], 1.0f - h->u - h->v);
+        q = v3_madd(q, sc->vertices[vi[1]], h->u);
+        return v3_madd(q, sc->vertices[vi[2]], h->v);
+    }
+    if (prim < sc->ntris + sc->nspheres) {
+        const rtl_sphere_geom *s = &sc->spheres[prim - sc->ntris];
+        rtl_vec3 r = v3_sub(p, s->c);
+        float l = v3_len(r);
+        return l > 0.0f ? v3_madd(s->c, r, s->r / l) : p;
+    }
+    const rtl_plane_geom *pl = &sc->planes[prim - sc->ntris - sc->nspheres];
+    return v3_madd(p, pl->n, -v3_dot(v3_sub(p, pl->p), pl->n));
+}
+
 rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h)
 {
     const struct rtl_scene *sc = tr->scene;
     rtl_surface s;
-    s.p = rtl_ray_at(ray, h->t);
+    s.p = hit_point(tr, ray, h);
     s.wo = v3_normalize(v3_neg(ray->d));
     rtl_vec3 ng, ns;
     hit_normals(tr, h, s.p, &ng, &ns);
@@ -48,16 +75,21 @@ rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_h
     return s;
 }
 
-static rtl_query query_for(const rtl_tracer *tr, rtl_ray_kind kind, float tmax)
+static rtl_query query_for(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, float tmax)
 {
     int cull = tr->cull == RTL_CULL_ALL || (tr->cull == RTL_CULL_PRIMARY && kind == RTL_RAY_PRIMARY);
     RTL_COUNT(tr->counters, rays[kind], 1);
-    return (rtl_query){0.0f, tmax, cull, tr->counters};
+    rtl_query q;
+    q.tmin = 0.0f, q.tmax = tmax, q.cull = cull, q.counters = tr->counters;
+    /* The shear is left unset unless it is used: this runs for every ray. */
+    if ((q.watertight = tr->tri_test == RTL_TRI_WATERTIGHT))
+        q.shear = rtl_tri_shear_make(ray);
+    return q;
 }
 
 int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_hit *hit)
 {
-    rtl_query q = query_for(tr, kind, INFINITY);
+    rtl_query q = query_for(tr, ray, kind, INFINITY);
     return rtl_accel_closest(tr->accel, tr->scene, ray, &q, hit);
 }
 
@@ -82,12 +114,14 @@ rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, 
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to)
 {
     rtl_ray r = {from, v3_sub(to, from)};
-    rtl_query q = query_for(tr, RTL_RAY_SHADOW, 1.0f);
+    rtl_query q = query_for(tr, &r, RTL_RAY_SHADOW, 1.0f);
     return rtl_accel_any(tr->accel, tr->scene, &r, &q);
 }
 
 rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)
 {
     float side = v3_dot(dir, s->ng) >= 0.0f ? 1.0f : -1.0f;
+    if (tr->offset == RTL_OFFSET_SCALED)
+        return (rtl_ray){rtl_offset_scaled(s->p, v3_scale(s->ng, side)), dir};
     return (rtl_ray){v3_madd(s->p, s->ng, side * tr->scene->shadow_eps), dir};
 }

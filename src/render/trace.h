@@ -9,6 +9,16 @@
 
 typedef enum rtl_cull_mode { RTL_CULL_NONE, RTL_CULL_PRIMARY, RTL_CULL_ALL } rtl_cull_mode;
 
+/* The "tri-test" setting. */
+typedef enum rtl_tri_test { RTL_TRI_MT, RTL_TRI_WATERTIGHT } rtl_tri_test;
+
+/* The "offset" setting: where secondary rays start. FIXED moves the hit
+ * point o + t d by the scene's ShadowRayEpsilon along the normal (the
+ * course's rule); SCALED puts the point back on the surface and moves it
+ * by a few ulps of its own magnitude (rtl_offset_scaled), which holds at
+ * any scene scale. */
+typedef enum rtl_offset_mode { RTL_OFFSET_FIXED, RTL_OFFSET_SCALED } rtl_offset_mode;
+
 /* What the rays of one render share. Each thread has its own copy, which
  * differs only in where its counters go. */
 typedef struct rtl_tracer {
@@ -18,6 +28,8 @@ typedef struct rtl_tracer {
     rtl_counters *counters; /* NULL: statistics off */
     rtl_stage stage;        /* RTL_STAGE_SMOOTH: the full renderer */
     unsigned bugs;          /* rtl_bug bits; 0 normally */
+    rtl_tri_test tri_test;
+    rtl_offset_mode offset;
 } rtl_tracer;
 
 /* A hit, prepared for shading. */
@@ -45,8 +57,8 @@ rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_h
 /* Whether anything blocks the segment from `from` to `to`. */
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to);
 
-/* A secondary ray leaving the surface along dir, its origin moved by the
- * scene's ShadowRayEpsilon to the side of the normal dir points to. */
+/* A secondary ray leaving the surface along dir, its origin moved to the
+ * side of the geometric normal that dir points to, as tr->offset says. */
 rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir);
 
 #endif

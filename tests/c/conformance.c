@@ -143,7 +143,7 @@ static void gate_rays(rtl_scene *s, int cam)
         long rays = 0, bad = 0;
         for (long p = 0; acc && p < npix; p += step) {
             rtl_ray r = rtl_camera_ray(c, (int)(p % c->width), (int)(p / c->width));
-            rtl_query q = {0.0f, INFINITY, 0, NULL};
+            rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
             rtl_hit w, g;
             int hw = rtl_accel_closest(naive, s, &r, &q, &w), hg = rtl_accel_closest(acc, s, &r, &q, &g);
             rays++;
@@ -153,12 +153,12 @@ static void gate_rays(rtl_scene *s, int cam)
             }
             if (!hw)
                 continue;
-            const rtl_tracer tr = {s, naive, RTL_CULL_NONE, NULL, RTL_STAGE_SMOOTH, 0};
+            const rtl_tracer tr = {.scene = s, .accel = naive, .stage = RTL_STAGE_SMOOTH};
             rtl_surface sf = rtl_surface_at(&tr, &r, &w);
-            rtl_vec3 o = v3_madd(sf.p, sf.ng, s->shadow_eps);
+            rtl_vec3 o = rtl_spawn_ray(&tr, &sf, sf.ng).o;
             for (int l = 0; l < s->nlights; l++) {
                 rtl_ray sr = {o, v3_sub(s->lights[l].position, o)};
-                rtl_query sq = {0.0f, 1.0f, 0, NULL};
+                rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
                 bad += rtl_accel_any(naive, s, &sr, &sq) != rtl_accel_any(acc, s, &sr, &sq);
                 rays++;
             }

@@ -153,15 +153,21 @@ static int gate(struct rtl_scene *s, int nrays, rtl_ray (*ray)(void), int cull, 
         for (int i = 0; i < nrays; i++) {
             rtl_ray r = ray();
             float tmax = frand(0, 1) < 0.5f ? INFINITY : frand(0.1f, 20.0f);
-            rtl_query q = {0.0f, tmax, cull, NULL};
-            rtl_hit want = {0, 0, 0, RTL_NO_PRIM}, got = {0, 0, 0, RTL_NO_PRIM};
-            int w = rtl_accel_closest(naive, s, &r, &q, &want), g = rtl_accel_closest(acc, s, &r, &q, &got);
-            if (w != g || (w && (want.prim != got.prim || want.t != got.t)))
-                fail_msg("%s ray %d: naive %s prim %u t %.9g, %s %s prim %u t %.9g", t->name, i, w ? "hit" : "miss",
-                         want.prim, want.t, t->name, g ? "hit" : "miss", got.prim, got.t);
-            if (rtl_accel_any(naive, s, &r, &q) != rtl_accel_any(acc, s, &r, &q))
-                fail_msg("%s ray %d: any-hit differs from naive", t->name, i);
-            hits += w;
+            /* Both triangle tests: every structure must match naive with either. */
+            for (int wt = 0; wt < 2; wt++) {
+                rtl_query q = {.tmin = 0.0f, .tmax = tmax, .cull = cull, .watertight = wt};
+                if (wt)
+                    q.shear = rtl_tri_shear_make(&r);
+                rtl_hit want = {0, 0, 0, RTL_NO_PRIM}, got = {0, 0, 0, RTL_NO_PRIM};
+                int w = rtl_accel_closest(naive, s, &r, &q, &want), g = rtl_accel_closest(acc, s, &r, &q, &got);
+                if (w != g || (w && (want.prim != got.prim || want.t != got.t)))
+                    fail_msg("%s%s ray %d: naive %s prim %u t %.9g, %s %s prim %u t %.9g", t->name,
+                             wt ? " watertight" : "", i, w ? "hit" : "miss", want.prim, want.t, t->name,
+                             g ? "hit" : "miss", got.prim, got.t);
+                if (rtl_accel_any(naive, s, &r, &q) != rtl_accel_any(acc, s, &r, &q))
+                    fail_msg("%s ray %d: any-hit differs from naive", t->name, i);
+                hits += w && !wt;
+            }
         }
         rng_state = saved;
         rtl_accel_release(acc);
@@ -281,7 +287,7 @@ static void embree_agrees_with_naive(void **state)
     for (int i = 0; i < n; i++) {
         rtl_ray r = random_ray();
         int cull = i % 2;
-        rtl_query q = {0.0f, INFINITY, cull, NULL};
+        rtl_query q = {.tmin = 0.0f, .tmax = INFINITY, .cull = cull};
         rtl_hit w, g;
         int hw = rtl_accel_closest(naive, s, &r, &q, &w), hg = rtl_accel_closest(e, s, &r, &q, &g);
         bad += hw != hg || (hw && (w.prim != g.prim || fabsf(w.t - g.t) > 1e-6f * w.t));

@@ -8,6 +8,8 @@
 #include "geometry/sphere.h"
 #include "geometry/triangle.h"
 
+#include <stdint.h>
+
 static const rtl_sphere_geom unit_sphere = {{0, 0, -5}, 1};
 
 static void sphere_hit_from_outside_returns_near_root(void **state)
@@ -140,6 +142,169 @@ static void triangle_normal_follows_winding(void **state)
     assert_float_equal(n.z, 1.0f, 1e-6f);
 }
 
+/* ---- the watertight test ---- */
+
+static int watertight(rtl_vec3 a, rtl_vec3 b, rtl_vec3 c, const rtl_ray *r, int cull, float *t, float *u, float *v)
+{
+    rtl_tri_shear sh = rtl_tri_shear_make(r);
+    return rtl_tri_intersect_watertight(a, b, c, r, &sh, 0, INFINITY, cull, t, u, v);
+}
+
+static const rtl_vec3 ua = {0, 0, -1}, ub = {1, 0, -1}, uc = {0, 1, -1};
+
+static void watertight_hit_reports_t_and_barycentrics(void **state)
+{
+    (void)state;
+    rtl_ray r = {{0.25f, 0.5f, 0}, {0, 0, -1}};
+    float t, u, v;
+    assert_true(watertight(ua, ub, uc, &r, 0, &t, &u, &v));
+    assert_float_equal(t, 1.0f, 1e-6f);
+    assert_float_equal(u, 0.25f, 1e-6f);
+    assert_float_equal(v, 0.5f, 1e-6f);
+}
+
+static void watertight_missed_outside_its_edges_whatever_the_epsilon(void **state)
+{
+    (void)state;
+    rtl_ray outside = {{0.75f, 0.75f, 0}, {0, 0, -1}}, just_outside = {{-1e-4f, 0.5f, 0}, {0, 0, -1}};
+    float t, u, v;
+    assert_false(watertight(ua, ub, uc, &outside, 0, &t, &u, &v));
+    assert_false(watertight(ua, ub, uc, &just_outside, 0, &t, &u, &v));
+}
+
+static void watertight_hits_any_ray_direction_axis(void **state)
+{
+    (void)state;
+    /* The largest direction component on each axis and of each sign picks
+     * a different shear; each must find the same triangle. */
+    rtl_vec3 a = v3(1, 0, 0), b = v3(0, 1, 0), c = v3(0, 0, 1), centre = v3(1 / 3.0f, 1 / 3.0f, 1 / 3.0f);
+    rtl_vec3 dirs[] = {{1, 0.2f, 0.1f}, {0.2f, 1, 0.1f}, {0.1f, 0.2f, 1}};
+    for (int i = 0; i < 3; i++)
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+            rtl_vec3 d = v3_scale(dirs[i], (float)sgn);
+            rtl_ray r = {v3_madd(centre, d, -2.0f), d};
+            float t, u, v;
+            assert_true(watertight(a, b, c, &r, 0, &t, &u, &v));
+            assert_float_equal(t, 2.0f, 1e-5f);
+            assert_float_equal(u, 1 / 3.0f, 1e-5f);
+            assert_float_equal(v, 1 / 3.0f, 1e-5f);
+        }
+}
+
+static void watertight_culling_drops_only_the_back(void **state)
+{
+    (void)state;
+    rtl_ray back = {{0.25f, 0.25f, -2}, {0, 0, 1}}, front = {{0.25f, 0.25f, 0}, {0, 0, -1}};
+    float t, u, v;
+    assert_true(watertight(ua, ub, uc, &back, 0, &t, &u, &v));
+    assert_false(watertight(ua, ub, uc, &back, 1, &t, &u, &v));
+    assert_true(watertight(ua, ub, uc, &front, 1, &t, &u, &v));
+}
+
+static void watertight_degenerate_triangle_never_hits(void **state)
+{
+    (void)state;
+    rtl_ray r = {{0.5f, 0, 0}, {0, 0, -1}};
+    float t, u, v;
+    assert_false(watertight(v3(0, 0, -1), v3(1, 0, -1), v3(2, 0, -1), &r, 0, &t, &u, &v));
+    assert_false(watertight(ua, ua, ua, &r, 0, &t, &u, &v));
+}
+
+static uint64_t rng = 7;
+static float frand(float lo, float hi)
+{
+    rng = rng * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * (float)((rng >> 40) / 16777216.0);
+}
+static rtl_vec3 vrand(void) { return v3(frand(-1, 1), frand(-1, 1), frand(-5, -3)); }
+
+/* Rays aimed at random points of the edge a-c that two random triangles
+ * (a, b, c) and (a, c, d) share, seen from the side both face: how many
+ * slip between them. A ray through an edge of a closed surface must not. */
+static int shared_edge_leaks(int use_watertight, float eps, int n)
+{
+    int leaks = 0;
+    rng = 7;
+    for (int i = 0; i < n;) {
+        rtl_vec3 a = vrand(), b = vrand(), c = vrand(), d = vrand();
+        rtl_vec3 p = v3_madd(a, v3_sub(c, a), frand(0, 1));
+        rtl_ray r = {v3(frand(-2, 2), frand(-2, 2), frand(0, 3)), {0, 0, 0}};
+        r.d = v3_sub(p, r.o);
+        rtl_vec3 n1 = v3_cross(v3_sub(b, a), v3_sub(c, a)), n2 = v3_cross(v3_sub(c, a), v3_sub(d, a));
+        if (v3_dot(n1, r.d) * v3_dot(n2, r.d) <= 0.0f)
+            continue; /* the edge is a silhouette from here: a miss is right */
+        float t, u, v;
+        rtl_tri_geom g1 = rtl_tri_geom_make(a, b, c), g2 = rtl_tri_geom_make(a, c, d);
+        int hit = use_watertight ? watertight(a, b, c, &r, 0, &t, &u, &v) || watertight(a, c, d, &r, 0, &t, &u, &v)
+                                 : rtl_tri_intersect(&g1, &r, 0, INFINITY, eps, 0, &t, &u, &v) ||
+                                       rtl_tri_intersect(&g2, &r, 0, INFINITY, eps, 0, &t, &u, &v);
+        leaks += !hit;
+        i++;
+    }
+    return leaks;
+}
+
+static void watertight_no_ray_slips_through_a_shared_edge(void **state)
+{
+    (void)state;
+    assert_int_equal(shared_edge_leaks(1, 0, 50000), 0);
+}
+
+static void moller_trumbore_without_epsilon_leaks_through_shared_edges(void **state)
+{
+    (void)state;
+    /* What the watertight test is for (measured: ~7 % of these rays at eps 0). */
+    assert_true(shared_edge_leaks(0, 0, 50000) > 1000);
+}
+
+static void watertight_no_ray_slips_through_a_shared_vertex(void **state)
+{
+    (void)state;
+    /* A fan of triangles around one vertex, rays aimed at the vertex. */
+    rng = 11;
+    enum { SPOKES = 9 };
+    rtl_vec3 centre = v3(0.1f, -0.2f, -4), rim[SPOKES];
+    for (int k = 0; k < SPOKES; k++) {
+        float phi = 6.2831853f * (k + frand(0, 0.5f)) / SPOKES;
+        rim[k] = v3(0.1f + cosf(phi), -0.2f + sinf(phi), -4 + frand(-0.3f, 0.3f));
+    }
+    for (int i = 0; i < 20000; i++) {
+        rtl_ray r = {v3(frand(-1, 1), frand(-1, 1), frand(0, 2)), {0, 0, 0}};
+        r.d = v3_sub(centre, r.o);
+        int hit = 0;
+        for (int k = 0; k < SPOKES && !hit; k++) {
+            float t, u, v;
+            hit = watertight(centre, rim[k], rim[(k + 1) % SPOKES], &r, 0, &t, &u, &v);
+        }
+        assert_true(hit);
+    }
+}
+
+/* ---- scaled offsets ---- */
+
+static void scaled_offset_moves_a_point_by_ulps_of_its_size(void **state)
+{
+    (void)state;
+    float scales[] = {1.0f, 1e5f, -1e5f, 5e-2f};
+    for (int i = 0; i < 4; i++) {
+        rtl_vec3 p = v3(scales[i], 0.5f * scales[i], 0), n = v3(1, 0, 0);
+        rtl_vec3 q = rtl_offset_scaled(p, n);
+        float step = q.x - p.x, ulp = nextafterf(fabsf(p.x), INFINITY) - fabsf(p.x);
+        assert_true(step > 0.0f); /* along n, whatever the sign of p */
+        assert_float_equal(step / ulp, 256.0f, 1.0f);
+        assert_true(q.y == p.y); /* nothing moves where n is zero */
+    }
+}
+
+static void scaled_offset_near_zero_is_a_fixed_step(void **state)
+{
+    (void)state;
+    /* Ulps of a coordinate near 0 are far smaller than the error of the
+     * point, so there the step does not shrink further. */
+    rtl_vec3 q = rtl_offset_scaled(v3(0, 1e-20f, 0), v3(0, -1, 0));
+    assert_float_equal(q.y, -1.0f / 65536.0f, 1e-9f);
+}
+
 static const rtl_plane_geom floor_plane = {{0, -1, 0}, {0, 1, 0}};
 
 static void plane_hit_from_above(void **state)
@@ -184,6 +349,16 @@ int main(void)
         cmocka_unit_test(triangle_parallel_ray_misses),
         cmocka_unit_test(degenerate_triangle_never_hits),
         cmocka_unit_test(triangle_normal_follows_winding),
+        cmocka_unit_test(watertight_hit_reports_t_and_barycentrics),
+        cmocka_unit_test(watertight_missed_outside_its_edges_whatever_the_epsilon),
+        cmocka_unit_test(watertight_hits_any_ray_direction_axis),
+        cmocka_unit_test(watertight_culling_drops_only_the_back),
+        cmocka_unit_test(watertight_degenerate_triangle_never_hits),
+        cmocka_unit_test(watertight_no_ray_slips_through_a_shared_edge),
+        cmocka_unit_test(moller_trumbore_without_epsilon_leaks_through_shared_edges),
+        cmocka_unit_test(watertight_no_ray_slips_through_a_shared_vertex),
+        cmocka_unit_test(scaled_offset_moves_a_point_by_ulps_of_its_size),
+        cmocka_unit_test(scaled_offset_near_zero_is_a_fixed_step),
         cmocka_unit_test(plane_hit_from_above),
         cmocka_unit_test(plane_parallel_ray_misses),
         cmocka_unit_test(plane_behind_origin_is_not_hit),

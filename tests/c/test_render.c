@@ -3,6 +3,7 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <math.h>
 #include <sys/stat.h>
 
 #include "fixtures.h"
@@ -335,6 +336,76 @@ static void culling_all_drops_a_triangle_seen_from_behind(void **state)
     rtl_scene_release(s);
 }
 
+static void robustness_settings_default_to_the_course_rules(void **state)
+{
+    (void)state;
+    rtl_settings *st = rtl_settings_new();
+    assert_string_equal(rtl_settings_get(st, "tri-test"), "mt");
+    assert_string_equal(rtl_settings_get(st, "offset"), "fixed");
+    assert_int_equal(rtl_settings_set(st, "tri-test", "woop"), RTL_ERROR_INVALID_ARGUMENT);
+    assert_non_null(strstr(rtl_get_error_message(), "mt, watertight"));
+    assert_int_equal(rtl_settings_set(st, "offset", "none"), RTL_ERROR_INVALID_ARGUMENT);
+    assert_non_null(strstr(rtl_get_error_message(), "fixed, scaled"));
+    assert_int_equal(rtl_settings_set(st, "tri-test", "watertight"), RTL_ERROR_NONE);
+    assert_int_equal(rtl_settings_set(st, "offset", "scaled"), RTL_ERROR_NONE);
+    assert_string_equal(rtl_settings_get(st, "tri-test"), "watertight");
+    assert_string_equal(rtl_settings_get(st, "offset"), "scaled");
+    rtl_settings_release(st);
+}
+
+static rtl_image *render_setting(rtl_scene *s, const char *key, const char *value)
+{
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, key, value), RTL_ERROR_NONE);
+    rtl_image *img = rtl_render(s, 0, st);
+    rtl_settings_release(st);
+    assert_non_null(img);
+    return img;
+}
+
+static void watertight_renders_what_moller_trumbore_renders_away_from_edges(void **state)
+{
+    (void)state;
+    rtl_scene *s = load_fixture();
+    rtl_image *mt = render_setting(s, "tri-test", "mt"), *wt = render_setting(s, "tri-test", "watertight");
+    const float *a = rtl_image_data(mt), *b = rtl_image_data(wt);
+    int same = 0;
+    for (int i = 0; i < 8 * 8 * 3; i++)
+        same += fabsf(a[i] - b[i]) <= 1e-3f * (1.0f + fabsf(a[i]));
+    assert_true(same >= 8 * 8 * 3 - 3);
+    rtl_image_release(mt);
+    rtl_image_release(wt);
+    rtl_scene_release(s);
+}
+
+/* A lit, tilted floor 1e5 units from the origin, where a float's ulp is 0.008 and
+ * the default ShadowRayEpsilon of 1e-3 is smaller than the hit point's
+ * error: the fixed offset puts shadow rays under the floor. */
+static void scaled_offset_keeps_a_far_floor_free_of_shadow_acne(void **state)
+{
+    (void)state;
+    const char *cam = "\"Camera\": {\"_id\": \"1\", \"Position\": \"100000 100000 100010\", \"Gaze\": \"0 0 -1\","
+                      " \"Up\": \"0 1 0\", \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\","
+                      " \"ImageResolution\": \"8 8\", \"ImageName\": \"t.png\"}";
+    const char *lights = "\"AmbientLight\": \"0 0 0\", \"PointLight\": {\"Position\": \"100000 100000 100005\","
+                         " \"Intensity\": \"1000 1000 1000\"}";
+    const char *verts = "\"_data\": \"99950 99950 99997.3 100050 99950 100001.9 100000 100050 100003.1\"";
+    const char *objects = "\"Triangle\": {\"Material\": \"1\", \"Indices\": \"1 2 3\"}";
+    rtl_scene *s = rtl_scene_load(fixture_scene_lit(cam, lights, MATERIALS_OK, verts, objects));
+    assert_non_null(s);
+    rtl_image *fixed = render_setting(s, "offset", "fixed"), *scaled = render_setting(s, "offset", "scaled");
+    int dark_fixed = 0, dark_scaled = 0;
+    for (int i = 0; i < 8 * 8; i++) {
+        dark_fixed += rtl_image_data(fixed)[3 * i] == 0.0f;
+        dark_scaled += rtl_image_data(scaled)[3 * i] == 0.0f;
+    }
+    assert_true(dark_fixed > 8); /* the acne the stability table counts */
+    assert_int_equal(dark_scaled, 0);
+    rtl_image_release(fixed);
+    rtl_image_release(scaled);
+    rtl_scene_release(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -356,6 +427,9 @@ int main(void)
         cmocka_unit_test(bench_hits_and_checksum_agree_across_accelerators),
         cmocka_unit_test(culling_and_build_settings_are_validated),
         cmocka_unit_test(culling_all_drops_a_triangle_seen_from_behind),
+        cmocka_unit_test(robustness_settings_default_to_the_course_rules),
+        cmocka_unit_test(watertight_renders_what_moller_trumbore_renders_away_from_edges),
+        cmocka_unit_test(scaled_offset_keeps_a_far_floor_free_of_shadow_acne),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
