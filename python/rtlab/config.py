@@ -11,14 +11,14 @@ course's milestones; docs/ablations.md describes the keys.
     baseline = "mesh-aabb"             # speed-ups are against this variant
     [[variant]]
     name = "mesh-aabb"
-    accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, stage, bug
+    accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, stage, bug, tri_test, offset
 """
 import os
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "stage", "bug"}
+SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "stage", "bug", "tri_test", "offset"}
 OWN_SCENES = Path(__file__).resolve().parent.parent.parent / "experiments" / "scenes"
 
 

@@ -1,0 +1,285 @@
+"""The stability table: every adversarial scene of experiments/stability,
+rendered with every method (accelerator x culling x triangle test x ray
+offset), judged for what breaks where (docs/stability.md).
+
+    /usr/bin/python3 -m rtlab.stability                   # all of it, ~10 min on 2 cores
+    /usr/bin/python3 -m rtlab.stability --accel bvh-sah --cull none   # the 4 robustness methods
+
+Writes results.csv, results.json and table.md into --out and prints the
+table. Columns, per method:
+
+  cracks   pixels of the closed-mesh scenes whose ray must meet the
+           visible (green) side of a closed surface but shows something
+           else: the ray slipped through an edge or vertex
+  acne %   of the pixels the reference shows lit, those rendered at less
+           than half its brightness (self-shadowing)
+  leaks %  of the pixels the reference shows in shadow, those rendered lit
+  off %    pixels with a channel more than 8/255 off the reference (every
+           scene): the agreement scenes' only measure
+  NaN      pixels with a NaN or infinite channel
+  crashes  renders that killed their process (each scene renders in a
+           child process, so a crash costs only that render)
+  ms       render time summed over the scenes (tracing and shading)
+
+References: a crack scene's mask (written by the generator, in double
+precision); a lighting scene's reference scene when it names one (the
+same room at scale 1, a plane for a huge floor), else the scene itself
+rendered with the robust method naive / watertight / scaled.
+"""
+import argparse
+import csv
+import importlib.util
+import itertools
+import json
+import multiprocessing
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .errors import RtlabError
+from .scene import Scene, accelerators
+
+ROOT = Path(__file__).resolve().parent.parent.parent
+GENERATOR = ROOT / "experiments" / "stability" / "generate.py"
+ROBUST = {"accel": "naive", "cull": "none", "tri_test": "watertight", "offset": "scaled"}
+AXES = ("accel", "cull", "tri_test", "offset")
+OFF_BY = 8 / 255.0
+
+
+def methods(accels, culls, tri_tests, offsets):
+    return [dict(zip(AXES, m)) for m in itertools.product(accels, culls, tri_tests, offsets)]
+
+
+def method_name(m):
+    return " / ".join(m[a] for a in AXES)
+
+
+# ---- rendering, one child process per scene ------------------------------------
+
+def _worker(conn, scene_path, todo, threads):
+    try:
+        scene = Scene.load(scene_path)
+    except RtlabError as e:
+        for i, _ in todo:
+            conn.send(("error", i, str(e)))
+        conn.send(("end",))
+        return
+    with scene:
+        for i, m in todo:
+            conn.send(("start", i))
+            try:
+                img = scene.render(0, threads=threads, **m)
+                conn.send(("done", i, np.array(img, dtype=np.float32), scene.last_render_ms))
+            except RtlabError as e:
+                conn.send(("error", i, str(e)))
+    conn.send(("end",))
+
+
+def render_methods(scene_path, method_list, threads=0):
+    """{index: result} for each method: {"image": H x W x 3 float32 in 0..1
+    (radiance / 255), "ms"}, or {"error": message}, or {"crash": exit code}.
+    A crash ends the child; a fresh one carries on after the method that
+    crashed."""
+    # spawn, not fork: a parent that has rendered holds OpenMP threads,
+    # which a forked child would inherit broken.
+    ctx = multiprocessing.get_context("spawn")
+    results, todo = {}, list(enumerate(method_list))
+    while todo:
+        parent, child = ctx.Pipe(duplex=False)
+        proc = ctx.Process(target=_worker, args=(child, str(scene_path), todo, threads))
+        proc.start()
+        child.close()
+        current, ended = None, False
+        while not ended:
+            try:
+                msg = parent.recv()
+            except EOFError:
+                break
+            if msg[0] == "start":
+                current = msg[1]
+            elif msg[0] == "done":
+                results[msg[1]] = {"image": msg[2] / 255.0, "ms": msg[3]}
+                current = None
+            elif msg[0] == "error":
+                results[msg[1]] = {"error": msg[2]}
+                current = None
+            else:
+                ended = True
+        proc.join()
+        if ended:
+            break
+        if current is None:  # died between renders: blame the next one
+            current = next(i for i, _ in todo if i not in results)
+        results[current] = {"crash": proc.exitcode}
+        todo = [(i, m) for i, m in todo if i not in results]
+    return results
+
+
+# ---- measures ------------------------------------------------------------------
+
+def read_mask(path):
+    """A binary PGM (P5) as an H x W bool array."""
+    data = Path(path).read_bytes()
+    magic, w, h, maxval, rest = data.split(maxsplit=4)
+    if magic != b"P5" or maxval != b"255":
+        raise ValueError(f"{path}: not an 8-bit binary PGM")
+    return np.frombuffer(rest[: int(w) * int(h)], dtype=np.uint8).reshape(int(h), int(w)) > 0
+
+
+def cracks(image, mask):
+    """Masked pixels that are not the closed surface's green."""
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    green = np.isfinite(g) & (g > 2 * r) & (g > 2 * b) & (g > 0.05)
+    return int(np.count_nonzero(mask & ~green))
+
+
+def lighting(image, ref):
+    """(acne %, leaks %): lit pixels of ref rendered dark, dark ones lit.
+    The lighting scenes have no ambient light and a blue background, so a
+    surface pixel in shadow is exactly black."""
+    background = (ref[..., 0] == 0) & (ref[..., 1] == 0) & (ref[..., 2] == 1)
+    lum, ref_lum = image.sum(axis=2), ref.sum(axis=2)
+    lit, dark = (ref_lum > 2 / 255) & ~background, (ref_lum == 0)
+    acne = np.count_nonzero(lit & ~(lum >= 0.5 * ref_lum))
+    leaks = np.count_nonzero(dark & ~(lum <= 2 / 255))
+    return 100.0 * acne / max(1, np.count_nonzero(lit)), 100.0 * leaks / max(1, np.count_nonzero(dark))
+
+
+def off_pct(image, ref):
+    with np.errstate(invalid="ignore"):
+        off = ~(np.abs(np.clip(image, 0, 1) - np.clip(ref, 0, 1)) <= OFF_BY)
+    return 100.0 * np.count_nonzero(off.any(axis=2)) / (image.shape[0] * image.shape[1])
+
+
+def nonfinite(image):
+    return int(np.count_nonzero(~np.isfinite(image).all(axis=2)))
+
+
+# ---- the run -------------------------------------------------------------------
+
+def generate(folder):
+    spec = importlib.util.spec_from_file_location("rtlab_stability_scenes", GENERATOR)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    mod.generate(folder)
+
+
+def run(scene_dir, method_list, threads=0, only=None, log=print):
+    """Rows of measures, one per (scene, method)."""
+    scene_dir = Path(scene_dir)
+    manifest = json.loads((scene_dir / "manifest.json").read_text())["scenes"]
+    rows = []
+    for entry in manifest:
+        name = entry["scene"][:-5]
+        if only and name not in only:
+            continue
+        ref_scene = scene_dir / entry.get("reference", entry["scene"])
+        ref = render_methods(ref_scene, [ROBUST], threads)[0]
+        if "image" not in ref:
+            raise RuntimeError(f"{ref_scene}: the robust reference did not render: {ref}")
+        mask = read_mask(scene_dir / entry["mask"]) if "mask" in entry else None
+        results = render_methods(scene_dir / entry["scene"], method_list, threads)
+        for i, m in enumerate(method_list):
+            r = results[i]
+            row = dict(m, scene=name, kind=entry["kind"], crashed=int("crash" in r), error=r.get("error", ""),
+                       cracks=None, acne_pct=None, leaks_pct=None, off_pct=None, nan=None, ms=None)
+            if "image" in r:
+                img = r["image"]
+                row.update(nan=nonfinite(img), off_pct=off_pct(img, ref["image"]), ms=r["ms"])
+                if mask is not None:
+                    row["cracks"] = cracks(img, mask)
+                if entry["kind"] == "lighting":
+                    row["acne_pct"], row["leaks_pct"] = lighting(img, ref["image"])
+            rows.append(row)
+        log(f"{name}: {len(method_list)} methods")
+    return rows
+
+
+def summary(rows):
+    """One row per method: the measures over every scene."""
+    out = {}
+    for r in rows:
+        key = method_name(r)
+        s = out.setdefault(key, dict({a: r[a] for a in AXES}, cracks=0, acne=[], leaks=[], off=[], nan=0, crashes=0,
+                                     errors=0, ms=0.0))
+        s["cracks"] += r["cracks"] or 0
+        s["nan"] += r["nan"] or 0
+        s["crashes"] += r["crashed"]
+        s["errors"] += bool(r["error"])
+        s["ms"] += r["ms"] or 0.0
+        for k, col in (("acne", "acne_pct"), ("leaks", "leaks_pct"), ("off", "off_pct")):
+            if r[col] is not None:
+                s[k].append(r[col])
+    return list(out.values())
+
+
+def _mean(xs):
+    return f"{sum(xs) / len(xs):.2f}" if xs else "—"
+
+
+def markdown(rows):
+    """The summary table, then the per-scene detail."""
+    lines = ["| accel | cull | tri-test | offset | cracks | acne % | leaks % | off % | NaN | crashes | ms |",
+             "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for s in summary(rows):
+        crashes = str(s["crashes"]) + (f" (+{s['errors']} errors)" if s["errors"] else "")
+        lines.append(f"| {s['accel']} | {s['cull']} | {s['tri_test']} | {s['offset']} | {s['cracks']} | "
+                     f"{_mean(s['acne'])} | {_mean(s['leaks'])} | {_mean(s['off'])} | {s['nan']} | {crashes} | "
+                     f"{s['ms']:.0f} |")
+    lines += ["", "acne, leaks and off: means over the scenes that measure them.", "",
+              "| scene | method | cracks | acne % | leaks % | off % | NaN | ms |", "|---|---|---:|---:|---:|---:|---:|---:|"]
+
+    def cell(v, fmt="{:.2f}"):
+        return "—" if v is None else fmt.format(v)
+
+    for r in rows:
+        if r["crashed"] or r["error"]:
+            lines.append(f"| {r['scene']} | {method_name(r)} | {'crash' if r['crashed'] else r['error']} |||||")
+            continue
+        lines.append(f"| {r['scene']} | {method_name(r)} | {cell(r['cracks'], '{}')} | {cell(r['acne_pct'])} | "
+                     f"{cell(r['leaks_pct'])} | {cell(r['off_pct'])} | {r['nan']} | {r['ms']:.1f} |")
+    return "\n".join(lines) + "\n"
+
+
+def write(out_dir, rows):
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    fields = ["scene", "kind", *AXES, "cracks", "acne_pct", "leaks_pct", "off_pct", "nan", "crashed", "error", "ms"]
+    with open(out_dir / "results.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        w.writerows(rows)
+    (out_dir / "results.json").write_text(json.dumps(rows, indent=1) + "\n")
+    table = markdown(rows)
+    (out_dir / "table.md").write_text(table)
+    return table
+
+
+def main(argv=None):
+    built = [a for a in accelerators() if a != "auto"]
+    ap = argparse.ArgumentParser(prog="rtlab-stability", description=__doc__.splitlines()[0])
+    ap.add_argument("--scenes", help="folder of generated scenes (default: generate them into OUT/scenes)")
+    ap.add_argument("--out", default="build/stability", help="folder for results and scenes")
+    ap.add_argument("--accel", default=",".join(built), help="accelerators, comma-separated (default: all)")
+    ap.add_argument("--cull", default="none,all", help="culling modes (default: none,all)")
+    ap.add_argument("--tri-test", default="mt,watertight", help="triangle tests (default: both)")
+    ap.add_argument("--offset", default="fixed,scaled", help="ray offsets (default: both)")
+    ap.add_argument("--only", help="scene names, comma-separated (default: all)")
+    ap.add_argument("-t", "--threads", type=int, default=0, help="render threads (default: all cores)")
+    args = ap.parse_args(argv)
+    scene_dir = Path(args.scenes) if args.scenes else Path(args.out) / "scenes"
+    if not args.scenes:
+        generate(scene_dir)
+    for name in args.accel.split(","):
+        if name not in built:
+            ap.error(f"--accel: '{name}' is not one of: {', '.join(built)}")
+    ms = methods(args.accel.split(","), args.cull.split(","), args.tri_test.split(","), args.offset.split(","))
+    rows = run(scene_dir, ms, args.threads, args.only.split(",") if args.only else None,
+               log=lambda s: print(s, file=sys.stderr))
+    print(write(args.out, rows), end="")
+    return 1 if any(r["crashed"] for r in rows) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
