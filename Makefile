@@ -11,7 +11,7 @@ PACKAGES := $(shell grep -v '^\#' debian-packages.txt)
 RTLAB_COURSE_SCENES ?= $(abspath ../shared/scenes/course/hw1)
 export RTLAB_COURSE_SCENES
 
-.PHONY: all deps build demo test test-unit test-python test-sanitize ablate notebooks figures milestones fuzz clean
+.PHONY: all deps build demo test test-unit test-python test-sanitize ablate notebooks figures milestones fuzz stability clean
 
 all: build
 
@@ -89,6 +89,13 @@ fuzz: deps
 # The milestone contact sheet: make milestones (writes build/milestones/demo.png)
 milestones: build
 	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.milestones experiments/milestones/demo.toml
+
+# The stability table (docs/stability.md): every adversarial scene of
+# experiments/stability with every method; STABILITY_ARGS narrows it, e.g.
+# make stability STABILITY_ARGS="--accel bvh-sah --cull none"
+stability: build
+	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.stability \
+	  --out $(BUILD)/stability $(STABILITY_ARGS)
 
 # An ablation by name: make ablate CONFIG=experiments/hw2-bvh.toml
 ablate: build

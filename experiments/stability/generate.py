@@ -444,7 +444,7 @@ def mixed_magnitudes(out):
         t = {(dx, dy, dz): sc.vertex((-3e4 + 2e4 * dx, 6e4 * dy, -1e5 + 2e4 * dz))
              for dx in (0, 1) for dy in (0, 1) for dz in (0, 1)}
         sc.mesh(tower, box_faces(t))
-        sc.lights.append(((0.002, 0.004, 0.003), (0.0003, 0.0003, 0.0003)))
+        sc.lights.append(((0.002, 0.004, 0.003), (0.002, 0.002, 0.002)))
         sc.camera((0.0, 0.0012, 0.004), (0, -0.25, -1), (0, 1, 0), (-0.5, 0.5, -0.375, 0.375), 160, 120)
         write_scene(out, sc)
         if not plane:

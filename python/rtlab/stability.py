@@ -218,8 +218,40 @@ def _mean(xs):
     return f"{sum(xs) / len(xs):.2f}" if xs else "—"
 
 
+def headline(r):
+    """The one measure a scene is about, for the per-scene table."""
+    if r["crashed"]:
+        return "crash"
+    if r["error"]:
+        return "error"
+    nan = f", NaN {r['nan']}" if r["nan"] else ""
+    if r["kind"] == "cracks":
+        return f"{r['cracks']}{nan}"
+    if r["kind"] == "lighting":
+        return f"{r['acne_pct']:.1f} / {r['leaks_pct']:.1f}{nan}"
+    return f"{r['off_pct']:.2f}{nan}"
+
+
+def pivot(rows, accel, cull="none"):
+    """Scenes down, the triangle-test x offset methods across, for one
+    accelerator and culling mode: cracks (pixels), acne % / leaks %, or
+    off % by what the scene measures."""
+    sel = [r for r in rows if r["accel"] == accel and r["cull"] == cull]
+    cols = list(dict.fromkeys((r["tri_test"], r["offset"]) for r in sel))
+    by = {(r["scene"], r["tri_test"], r["offset"]): r for r in sel}
+    lines = ["| scene | measure | " + " | ".join(f"{t} / {o}" for t, o in cols) + " |",
+             "|---|---|" + "---:|" * len(cols)]
+    measure = {"cracks": "cracks (px)", "lighting": "acne % / leaks %", "agreement": "off %"}
+    for scene in dict.fromkeys(r["scene"] for r in sel):
+        kind = next(r["kind"] for r in sel if r["scene"] == scene)
+        cells = [headline(by[(scene, t, o)]) if (scene, t, o) in by else "—" for t, o in cols]
+        lines.append(f"| {scene} | {measure[kind]} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def markdown(rows):
-    """The summary table, then the per-scene detail."""
+    """The summary table, the per-scene table of the first accelerator,
+    then every cell."""
     lines = ["| accel | cull | tri-test | offset | cracks | acne % | leaks % | off % | NaN | crashes | ms |",
              "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|"]
     for s in summary(rows):
@@ -227,7 +259,10 @@ def markdown(rows):
         lines.append(f"| {s['accel']} | {s['cull']} | {s['tri_test']} | {s['offset']} | {s['cracks']} | "
                      f"{_mean(s['acne'])} | {_mean(s['leaks'])} | {_mean(s['off'])} | {s['nan']} | {crashes} | "
                      f"{s['ms']:.0f} |")
+    accel = "bvh-sah" if any(r["accel"] == "bvh-sah" for r in rows) else rows[0]["accel"]
+    cull = "none" if any(r["cull"] == "none" for r in rows) else rows[0]["cull"]
     lines += ["", "acne, leaks and off: means over the scenes that measure them.", "",
+              f"Per scene, {accel} / cull {cull}:", "", pivot(rows, accel, cull),
               "| scene | method | cracks | acne % | leaks % | off % | NaN | ms |", "|---|---|---:|---:|---:|---:|---:|---:|"]
 
     def cell(v, fmt="{:.2f}"):

@@ -22,10 +22,10 @@ typedef struct rtl_hit {
 
 static inline rtl_vec3 rtl_ray_at(const rtl_ray *r, float t) { return v3_madd(r->o, r->d, t); }
 
-/* One coordinate of rtl_offset_scaled(): moved by k units in the last
- * place, away from the surface, or by a fixed step near zero, where ulps
- * shrink faster than the error of the point does. */
-static inline float rtl_offset_coord(float p, float n)
+/* One coordinate of rtl_offset_scaled(): moved by 256 units in the last
+ * place, away from the surface; within size/32 of zero, where ulps shrink
+ * faster than the point's error does, by a fixed size/65536 instead. */
+static inline float rtl_offset_coord(float p, float n, float size)
 {
     union {
         float f;
@@ -33,18 +33,20 @@ static inline float rtl_offset_coord(float p, float n)
     } b = {p};
     int32_t k = (int32_t)(256.0f * n);
     b.u += (uint32_t)(p < 0.0f ? -k : k); /* the float's bits, as an ordered integer */
-    return fabsf(p) < 1.0f / 32.0f ? p + n / 65536.0f : b.f;
+    return fabsf(p) < size * (1.0f / 32.0f) ? p + n * size * (1.0f / 65536.0f) : b.f;
 }
 
 /* p moved off its surface along the unit normal n (pointing to the side
- * the new ray leaves on) by an amount that scales with p's magnitude:
- * Waechter and Binder, "A Fast and Robust Method for Avoiding
- * Self-Intersection" (Ray Tracing Gems, 2019). It assumes p was computed
- * on the surface (barycentrics, not o + t d) so that its error is a few
- * ulps of p itself. */
-static inline rtl_vec3 rtl_offset_scaled(rtl_vec3 p, rtl_vec3 n)
+ * the new ray leaves on) by an amount that scales with p: Waechter and
+ * Binder, "A Fast and Robust Method for Avoiding Self-Intersection" (Ray
+ * Tracing Gems, 2019). Their constants assume a primitive of about unit
+ * size; `size` (the largest coordinate magnitude of the primitive hit)
+ * scales the near-zero band, so that the offset holds at any scene scale.
+ * It assumes p was computed on the surface (barycentrics, not o + t d), so
+ * that its error is a few ulps of the primitive's coordinates. */
+static inline rtl_vec3 rtl_offset_scaled(rtl_vec3 p, rtl_vec3 n, float size)
 {
-    return v3(rtl_offset_coord(p.x, n.x), rtl_offset_coord(p.y, n.y), rtl_offset_coord(p.z, n.z));
+    return v3(rtl_offset_coord(p.x, n.x, size), rtl_offset_coord(p.y, n.y, size), rtl_offset_coord(p.z, n.z, size));
 }
 
 #endif

@@ -30,38 +30,45 @@ static void hit_normals(const rtl_tracer *tr, const rtl_hit *h, rtl_vec3 p, rtl_
     }
 }
 
+static float max_abs(rtl_vec3 a) { return rtl_maxf(fabsf(a.x), rtl_maxf(fabsf(a.y), fabsf(a.z))); }
+
 /* The hit point. o + t d carries the rounding of t times |d| and of |o|,
  * which a far camera makes larger than a small object; the scaled offset
- * needs a point whose error is a few ulps of itself, so it gets one
- * rebuilt from the primitive, as pbrt does. */
-static rtl_vec3 hit_point(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h)
+ * needs a point whose error is a few ulps of the primitive's coordinates,
+ * so it gets one rebuilt from the primitive, as pbrt does, and *size, the
+ * magnitude of those coordinates. */
+static rtl_vec3 hit_point(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, float *size)
 {
     const struct rtl_scene *sc = tr->scene;
     rtl_vec3 p = rtl_ray_at(ray, h->t);
+    *size = 0.0f;
     if (tr->offset != RTL_OFFSET_SCALED)
         return p;
     uint32_t prim = h->prim;
     if (prim < sc->ntris) {
         const uint32_t *vi = sc->tri_info[prim].vi;
-        rtl_vec3 q = v3_scale(sc->vertices[vi[0]], 1.0f - h->u - h->v);
-        q = v3_madd(q, sc->vertices[vi[1]], h->u);
-        return v3_madd(q, sc->vertices[vi[2]], h->v);
+        rtl_vec3 a = sc->vertices[vi[0]], b = sc->vertices[vi[1]], c = sc->vertices[vi[2]];
+        *size = rtl_maxf(max_abs(a), rtl_maxf(max_abs(b), max_abs(c)));
+        return v3_madd(v3_madd(v3_scale(a, 1.0f - h->u - h->v), b, h->u), c, h->v);
     }
     if (prim < sc->ntris + sc->nspheres) {
         const rtl_sphere_geom *s = &sc->spheres[prim - sc->ntris];
         rtl_vec3 r = v3_sub(p, s->c);
         float l = v3_len(r);
+        *size = max_abs(s->c) + s->r;
         return l > 0.0f ? v3_madd(s->c, r, s->r / l) : p;
     }
     const rtl_plane_geom *pl = &sc->planes[prim - sc->ntris - sc->nspheres];
-    return v3_madd(p, pl->n, -v3_dot(v3_sub(p, pl->p), pl->n));
+    p = v3_madd(p, pl->n, -v3_dot(v3_sub(p, pl->p), pl->n));
+    *size = rtl_maxf(max_abs(pl->p), max_abs(p));
+    return p;
 }
 
 rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h)
 {
     const struct rtl_scene *sc = tr->scene;
     rtl_surface s;
-    s.p = hit_point(tr, ray, h);
+    s.p = hit_point(tr, ray, h, &s.size);
     s.wo = v3_normalize(v3_neg(ray->d));
     rtl_vec3 ng, ns;
     hit_normals(tr, h, s.p, &ng, &ns);
@@ -122,6 +129,6 @@ rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)
 {
     float side = v3_dot(dir, s->ng) >= 0.0f ? 1.0f : -1.0f;
     if (tr->offset == RTL_OFFSET_SCALED)
-        return (rtl_ray){rtl_offset_scaled(s->p, v3_scale(s->ng, side)), dir};
+        return (rtl_ray){rtl_offset_scaled(s->p, v3_scale(s->ng, side), s->size), dir};
     return (rtl_ray){v3_madd(s->p, s->ng, side * tr->scene->shadow_eps), dir};
 }

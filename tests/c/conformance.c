@@ -72,9 +72,22 @@ static unsigned char *read_png(const char *path, int *w, int *h)
     return buf;
 }
 
-static void compare_with_reference(const char *name, const rtl_image *img, const unsigned char *ref)
+/* Pixels with a NaN or infinite channel: what an 8-bit PNG would hide. */
+static size_t nonfinite_pixels(const rtl_image *img)
 {
-    size_t npixels = (size_t)img->width * img->height, off = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < (size_t)img->width * img->height; i++)
+        n += !(isfinite(img->data[3 * i]) && isfinite(img->data[3 * i + 1]) && isfinite(img->data[3 * i + 2]));
+    return n;
+}
+
+/* With gate_accuracy 0 only NaN fails: the references were made with the
+ * course's fixed ShadowRayEpsilon, and the scaled offset moves reflections
+ * and shadow edges by a pixel where that epsilon had (docs/stability.md). */
+static void compare_with_reference(const char *name, const char *method, const rtl_image *img,
+                                   const unsigned char *ref, int gate_accuracy)
+{
+    size_t npixels = (size_t)img->width * img->height, off = 0, nan = nonfinite_pixels(img);
     double sum = 0, sq = 0;
     for (size_t i = 0; i < npixels; i++) {
         int worst = 0;
@@ -88,9 +101,9 @@ static void compare_with_reference(const char *name, const rtl_image *img, const
     }
     double mae = sum / (3.0 * npixels), off_pct = 100.0 * off / npixels, mse = sq / (3.0 * npixels);
     double psnr = mse > 0 ? 10 * log10(255.0 * 255.0 / mse) : INFINITY;
-    int ok = mae <= 1.0 && off_pct <= 1.0;
-    printf("%s  %-36s MAE %6.3f  off>8 %6.2f%%  PSNR %6.2f dB  %s render %8.1f ms\n", ok ? "ok  " : "FAIL", name, mae,
-           off_pct, psnr, ref_accel, img->render_ms);
+    int ok = (!gate_accuracy || (mae <= 1.0 && off_pct <= 1.0)) && nan == 0;
+    printf("%s  %-36s MAE %6.3f  off>8 %6.2f%%  PSNR %6.2f dB  NaN %zu  %s%s render %8.1f ms\n", !ok ? "FAIL" : gate_accuracy ? "ok  " : "nan0",
+           name, mae, off_pct, psnr, nan, ref_accel, method, img->render_ms);
     report(ok);
 }
 
@@ -187,7 +200,18 @@ static void check_camera(rtl_scene *s, int cam, const char *rel_dir, const rtl_s
                !want ? "no reference image" : !img ? rtl_get_error_message() : "size differs from the reference");
         report(0);
     } else {
-        compare_with_reference(name, img, want);
+        compare_with_reference(name, "", img, want, 1);
+        /* The robust methods of the stability study: no NaN pixel either. */
+        rtl_settings *robust = settings_for(ref_accel);
+        rtl_settings_set(robust, "tri-test", "watertight");
+        rtl_settings_set(robust, "offset", "scaled");
+        rtl_image *img2 = rtl_render(s, cam, robust);
+        if (img2)
+            compare_with_reference(name, " watertight scaled", img2, want, 0);
+        else
+            report(0);
+        rtl_image_release(img2);
+        rtl_settings_release(robust);
         if (out_dir) {
             char out[8192];
             snprintf(out, sizeof out, "%s/%s", out_dir, name);

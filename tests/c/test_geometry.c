@@ -288,7 +288,7 @@ static void scaled_offset_moves_a_point_by_ulps_of_its_size(void **state)
     float scales[] = {1.0f, 1e5f, -1e5f, 5e-2f};
     for (int i = 0; i < 4; i++) {
         rtl_vec3 p = v3(scales[i], 0.5f * scales[i], 0), n = v3(1, 0, 0);
-        rtl_vec3 q = rtl_offset_scaled(p, n);
+        rtl_vec3 q = rtl_offset_scaled(p, n, 1.0f);
         float step = q.x - p.x, ulp = nextafterf(fabsf(p.x), INFINITY) - fabsf(p.x);
         assert_true(step > 0.0f); /* along n, whatever the sign of p */
         assert_float_equal(step / ulp, 256.0f, 1.0f);
@@ -296,13 +296,16 @@ static void scaled_offset_moves_a_point_by_ulps_of_its_size(void **state)
     }
 }
 
-static void scaled_offset_near_zero_is_a_fixed_step(void **state)
+static void scaled_offset_near_zero_is_a_step_in_proportion_to_the_primitive(void **state)
 {
     (void)state;
     /* Ulps of a coordinate near 0 are far smaller than the error of the
-     * point, so there the step does not shrink further. */
-    rtl_vec3 q = rtl_offset_scaled(v3(0, 1e-20f, 0), v3(0, -1, 0));
-    assert_float_equal(q.y, -1.0f / 65536.0f, 1e-9f);
+     * point, which follows the primitive's coordinates: there the step is
+     * size / 65536, whatever the scene's scale. */
+    for (float size = 1e-4f; size <= 1e5f; size *= 10.0f) {
+        rtl_vec3 q = rtl_offset_scaled(v3(0, 1e-3f * size, 0), v3(0, -1, 0), size);
+        assert_float_equal(q.y, 1e-3f * size - size / 65536.0f, 1e-6f * size);
+    }
 }
 
 static const rtl_plane_geom floor_plane = {{0, -1, 0}, {0, 1, 0}};
@@ -358,7 +361,7 @@ int main(void)
         cmocka_unit_test(moller_trumbore_without_epsilon_leaks_through_shared_edges),
         cmocka_unit_test(watertight_no_ray_slips_through_a_shared_vertex),
         cmocka_unit_test(scaled_offset_moves_a_point_by_ulps_of_its_size),
-        cmocka_unit_test(scaled_offset_near_zero_is_a_fixed_step),
+        cmocka_unit_test(scaled_offset_near_zero_is_a_step_in_proportion_to_the_primitive),
         cmocka_unit_test(plane_hit_from_above),
         cmocka_unit_test(plane_parallel_ray_misses),
         cmocka_unit_test(plane_behind_origin_is_not_hit),

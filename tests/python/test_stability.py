@@ -1,0 +1,89 @@
+"""The stability study: its measures, and what it finds on a few of the
+adversarial scenes (the whole table is `make stability`)."""
+import numpy as np
+import pytest
+
+from rtlab import stability
+
+
+@pytest.fixture(scope="module")
+def scenes(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("stability")
+    stability.generate(folder)
+    return folder
+
+
+@pytest.fixture(scope="module")
+def rows(scenes):
+    ms = stability.methods(["bvh-sah"], ["none"], ["mt", "watertight"], ["fixed", "scaled"])
+    return stability.run(scenes, ms, threads=2, only=["closed-grid", "axis-boxes", "scale-1e5", "scale-1e-4"],
+                         log=lambda s: None)
+
+
+def pick(rows, scene, tri_test, offset):
+    return next(r for r in rows if r["scene"] == scene and r["tri_test"] == tri_test and r["offset"] == offset)
+
+
+def test_green_pixels_inside_the_mask_are_not_cracks():
+    img = np.zeros((2, 2, 3), np.float32)
+    img[..., 1] = 1.0
+    img[0, 0] = (1.0, 0, 0)  # the red inside seen through a crack
+    img[1, 1] = (0, 0, 1.0)  # the background seen through two
+    mask = np.array([[True, True], [False, True]])
+    assert stability.cracks(img, mask) == 2
+
+
+def test_acne_is_lit_gone_dark_and_leaks_are_dark_gone_lit():
+    ref = np.array([[[0.5, 0.5, 0.5], [0.5, 0.5, 0.5], [0, 0, 0], [0, 0, 1]]], np.float32)
+    img = np.array([[[0.0, 0.0, 0.0], [0.5, 0.5, 0.5], [0.3, 0.3, 0.3], [0, 0, 1]]], np.float32)
+    acne, leaks = stability.lighting(img, ref)
+    assert acne == 50.0 and leaks == 100.0  # the background pixel counts as neither
+
+
+def test_nan_and_infinite_pixels_are_counted():
+    img = np.zeros((1, 3, 3), np.float32)
+    img[0, 0, 2], img[0, 1, 0] = np.nan, np.inf
+    assert stability.nonfinite(img) == 2
+
+
+def test_mask_written_by_the_generator_reads_back(scenes):
+    mask = stability.read_mask(scenes / "axis-boxes.mask.pgm")
+    assert mask.shape == (129, 129) and mask[64, 64] and not mask[0, 0]
+
+
+def test_watertight_leaves_no_crack_where_moller_trumbore_leaks(rows):
+    for scene in ("closed-grid", "axis-boxes"):
+        assert pick(rows, scene, "watertight", "fixed")["cracks"] == 0
+    assert pick(rows, "closed-grid", "mt", "fixed")["cracks"] > 100
+
+
+def test_scaled_offset_removes_the_acne_of_a_far_scene(rows):
+    assert pick(rows, "scale-1e5", "mt", "fixed")["acne_pct"] > 10
+    assert pick(rows, "scale-1e5", "mt", "scaled")["acne_pct"] < 0.5
+
+
+def test_fixed_epsilon_leaks_light_in_a_tiny_scene(rows):
+    assert pick(rows, "scale-1e-4", "mt", "fixed")["leaks_pct"] > 30
+
+
+def test_watertight_and_scaled_offset_light_the_room_alike_at_every_scale(rows):
+    for scene in ("scale-1e-4", "scale-1e5"):
+        r = pick(rows, scene, "watertight", "scaled")
+        assert r["acne_pct"] < 0.1 and r["leaks_pct"] < 0.1
+
+
+def test_no_method_crashes_or_makes_nan_pixels(rows):
+    assert all(r["crashed"] == 0 and not r["error"] and r["nan"] == 0 for r in rows)
+
+
+def test_a_scene_that_fails_to_load_is_an_error_not_a_crash(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{")
+    r = stability.render_methods(bad, [stability.ROBUST])[0]
+    assert "error" in r and "bad.json" in r["error"]
+
+
+def test_table_has_a_row_per_method_and_per_cell(rows):
+    table = stability.markdown(rows)
+    assert table.count("| bvh-sah | none |") == 4
+    assert table.count("| closed-grid | bvh-sah / none /") == 4
