@@ -165,8 +165,33 @@ def generate(folder):
     mod.generate(folder)
 
 
-def run(scene_dir, method_list, threads=0, only=None, log=print):
-    """Rows of measures, one per (scene, method)."""
+def save_image(folder, scene, method, image):
+    """A render as the 8-bit PNG a user would look at: OUT/images/scene/method.png."""
+    from . import compare
+    path = Path(folder) / scene / (method_name(method).replace(" / ", "-") + ".png")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    compare.write_image(path, compare.to_bytes(np.nan_to_num(image) * 255.0))
+
+
+FIGURE = [("closed-grid", "bvh-sah-none-mt-fixed"), ("closed-grid", "bvh-sah-none-watertight-fixed"),
+          ("scale-1e5", "bvh-sah-none-mt-fixed"), ("scale-1e5", "bvh-sah-none-watertight-scaled"),
+          ("scale-1e-4", "bvh-sah-none-mt-fixed"), ("scale-1e-4", "bvh-sah-none-watertight-scaled")]
+
+
+def figure(image_dir, path):
+    """The docs' figure: the default method beside the robust one on a crack
+    scene and on both scaled rooms, from the images of an --images run."""
+    from . import compare
+    tiles = [compare.read_image(Path(image_dir) / scene / f"{m}.png") for scene, m in FIGURE]
+    h, w = max(t.shape[0] for t in tiles), max(t.shape[1] for t in tiles)
+    tiles = [np.pad(t, ((0, h - t.shape[0]), (0, w - t.shape[1]), (0, 0)), constant_values=255) for t in tiles]
+    rows = [np.concatenate(tiles[k:k + 2], axis=1) for k in range(0, len(tiles), 2)]
+    compare.write_image(path, np.concatenate(rows, axis=0))
+
+
+def run(scene_dir, method_list, threads=0, only=None, log=print, image_dir=None):
+    """Rows of measures, one per (scene, method); with image_dir, every
+    render is saved there as a PNG too."""
     scene_dir = Path(scene_dir)
     manifest = json.loads((scene_dir / "manifest.json").read_text())["scenes"]
     rows = []
@@ -186,6 +211,8 @@ def run(scene_dir, method_list, threads=0, only=None, log=print):
                        cracks=None, acne_pct=None, leaks_pct=None, off_pct=None, nan=None, ms=None)
             if "image" in r:
                 img = r["image"]
+                if image_dir:
+                    save_image(image_dir, name, m, img)
                 row.update(nan=nonfinite(img), off_pct=off_pct(img, ref["image"]), ms=r["ms"])
                 if mask is not None:
                     row["cracks"] = cracks(img, mask)
@@ -302,6 +329,8 @@ def main(argv=None):
     ap.add_argument("--offset", default="fixed,scaled", help="ray offsets (default: both)")
     ap.add_argument("--only", help="scene names, comma-separated (default: all)")
     ap.add_argument("-t", "--threads", type=int, default=0, help="render threads (default: all cores)")
+    ap.add_argument("--images", action="store_true", help="also save every render as OUT/images/SCENE/METHOD.png")
+    ap.add_argument("--figure", help="with --images: write the docs' side-by-side figure to this PNG")
     args = ap.parse_args(argv)
     scene_dir = Path(args.scenes) if args.scenes else Path(args.out) / "scenes"
     if not args.scenes:
@@ -311,8 +340,10 @@ def main(argv=None):
             ap.error(f"--accel: '{name}' is not one of: {', '.join(built)}")
     ms = methods(args.accel.split(","), args.cull.split(","), args.tri_test.split(","), args.offset.split(","))
     rows = run(scene_dir, ms, args.threads, args.only.split(",") if args.only else None,
-               log=lambda s: print(s, file=sys.stderr))
+               log=lambda s: print(s, file=sys.stderr), image_dir=Path(args.out) / "images" if args.images else None)
     print(write(args.out, rows), end="")
+    if args.figure and args.images:
+        figure(Path(args.out) / "images", args.figure)
     return 1 if any(r["crashed"] for r in rows) else 0
 
 

@@ -75,6 +75,7 @@ typedef enum rtl_split_axis { RTL_AXIS_LONGEST, RTL_AXIS_RANDOM } rtl_split_axis
 typedef struct rtl_build_options {
     rtl_split_axis split_axis; /* bvh-median */
     int sah_bins;              /* bvh-sah */
+    int robust;                /* embree: its robust (watertight) mode, for tri-test watertight */
 } rtl_build_options;
 
 typedef struct rtl_accel_type {

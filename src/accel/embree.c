@@ -4,11 +4,12 @@
  *
  * Embree finds the primitive; its t, u and v are then recomputed with
  * rtlab's own triangle test (the one the query asks for), so that shading
- * sees the same numbers as with the other structures. Embree's test is
- * watertight and rtlab's Moller-Trumbore widens edges by
+ * sees the same numbers as with the other structures. Embree's own test
+ * differs from rtlab's Moller-Trumbore, which widens edges by
  * IntersectionTestEpsilon, so on shared edges the two can pick different
  * neighbours: embree is held to agreement with naive, not to the last bit
- * (docs/accelerators.md). */
+ * (docs/accelerators.md). Embree is watertight only in its robust mode,
+ * which tri-test watertight turns on (docs/stability.md). */
 #include <embree3/rtcore.h>
 #include <stdlib.h>
 #include <string.h>
@@ -82,7 +83,6 @@ static void add_triangles(embree_accel *e, const struct rtl_scene *s, uint32_t f
 
 static void *embree_build(const struct rtl_scene *s, const rtl_build_options *opt)
 {
-    (void)opt;
     embree_accel *e = calloc(1, sizeof *e);
     int ok = e && (e->vertices = malloc(((size_t)s->nvertices * 3 + 4) * sizeof(float))) &&
              (e->spheres = malloc(((size_t)s->nspheres * 4 + 4) * sizeof(float))) &&
@@ -96,7 +96,8 @@ static void *embree_build(const struct rtl_scene *s, const rtl_build_options *op
     }
     memcpy(e->vertices, s->vertices, (size_t)s->nvertices * sizeof(rtl_vec3));
     e->scene = rtcNewScene(e->device);
-    rtcSetSceneFlags(e->scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+    rtcSetSceneFlags(e->scene, (enum RTCSceneFlags)(RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION |
+                                                    (opt->robust ? RTC_SCENE_FLAG_ROBUST : 0)));
     /* Meshes one geometry each; loose triangles (after the meshes) together. */
     uint32_t loose = s->ntris;
     for (uint32_t o = 0; o < s->nobjects; o++) {

@@ -145,7 +145,7 @@ void rtl_scene_cancel(rtl_scene *s)
  * the same key reuses the structure already built. */
 static void accel_key(const struct rtl_settings *st, char *key, size_t n)
 {
-    snprintf(key, n, "%s/%s/%d", st->accel->name, st->split_axis_str, st->sah_bins);
+    snprintf(key, n, "%s/%s/%d/%s", st->accel->name, st->split_axis_str, st->sah_bins, st->tri_test_str);
 }
 
 static rtl_error commit(rtl_scene *s, const struct rtl_settings *st)
@@ -157,7 +157,7 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st)
     rtl_accel_release(s->accel);
     s->accel = NULL;
     s->have_render_counters = 0;
-    const rtl_build_options opt = {st->split_axis, st->sah_bins};
+    const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT};
     double t0 = rtl_now_ms();
     s->accel = rtl_accel_build(st->accel, s, &opt);
     s->build_ms = rtl_now_ms() - t0;

@@ -263,9 +263,10 @@ static int bench_one(const options *o, rtl_scene *scene, rtl_settings *st, const
     }
     const char *base = strrchr(o->scene, '/') ? strrchr(o->scene, '/') + 1 : o->scene;
     int len = strlen(base) > 5 && !strcmp(base + strlen(base) - 5, ".json") ? (int)strlen(base) - 5 : (int)strlen(base);
-    printf("bench scene=%.*s accel=%s threads=%d cull=%s prims=%lld build_ms=%.2f primary_mrays=%.3f "
+    printf("bench scene=%.*s accel=%s threads=%d cull=%s tri_test=%s prims=%lld build_ms=%.2f primary_mrays=%.3f "
            "shadow_mrays=%.3f hits=%lld checksum=%llu\n",
-           len, base, accel, r.threads, rtl_settings_get(st, "cull"), rtl_scene_primitive_count(scene), r.build_ms,
+           len, base, accel, r.threads, rtl_settings_get(st, "cull"), rtl_settings_get(st, "tri-test"),
+           rtl_scene_primitive_count(scene), r.build_ms,
            r.primary_mrays, r.shadow_mrays, r.hits, r.checksum);
     fflush(stdout);
     return 0;

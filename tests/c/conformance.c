@@ -145,7 +145,7 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
 static void gate_rays(rtl_scene *s, int cam)
 {
     const rtl_camera *c = &s->cameras[cam];
-    rtl_build_options opt = {RTL_AXIS_LONGEST, 16};
+    rtl_build_options opt = {RTL_AXIS_LONGEST, 16, 0};
     rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), s, &opt);
     long npix = (long)c->width * c->height, step = npix / ray_sample > 0 ? npix / ray_sample : 1;
     for (int a = 0; a < rtl_accel_type_count(); a++) {

@@ -133,8 +133,8 @@ static rtl_ray grid_ray(void)
     return (rtl_ray){v3(x + frand(-0.3f, 0.3f), y, 5), v3(frand(-0.3f, 0.3f) * 0, 0, -1)};
 }
 
-static const rtl_build_options opt_longest = {RTL_AXIS_LONGEST, 16};
-static const rtl_build_options opt_random = {RTL_AXIS_RANDOM, 16};
+static const rtl_build_options opt_longest = {RTL_AXIS_LONGEST, 16, 0};
+static const rtl_build_options opt_random = {RTL_AXIS_RANDOM, 16, 0};
 
 /* Checks every registered accelerator but naive (and the auto policy)
  * against naive on nrays rays; returns how many rays hit anything. */

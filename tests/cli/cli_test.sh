@@ -49,7 +49,7 @@ t_list_accels() {
 }
 t_bench_prints_one_line_per_accelerator_with_equal_hits() {
     out=$("$RTLAB" bench --accel all --seconds 0 "$SRC/experiments/scenes/demo.json") || return 1
-    re='^bench scene=demo accel=[a-z-]+ threads=[0-9]+ cull=none prims=1039 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ checksum=[0-9]+$'
+    re='^bench scene=demo accel=[a-z-]+ threads=[0-9]+ cull=none tri_test=mt prims=1039 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ checksum=[0-9]+$'
     [ "$(grep -cE "$re" <<<"$out")" -ge 4 ] || { echo "$out"; return 1; }
     # Exact structures agree on every hit: one distinct hits/checksum pair.
     [ "$(grep -v accel=embree <<<"$out" | grep -o 'hits=.*' | sort -u | wc -l)" -eq 1 ]
@@ -65,6 +65,15 @@ t_auto_says_what_it_chose() {
         grep -q 'auto chose bvh-sah: 1038 bounded primitives'
 }
 t_culling_option_is_validated() { ! "$RTLAB" --cull backwards "$SRC/experiments/scenes/demo.json" 2>/dev/null; }
+t_robustness_options_are_validated_in_one_line() {
+    ! "$RTLAB" --tri-test exact "$SRC/experiments/scenes/demo.json" 2>"$WORK/tt.err" &&
+    [ "$(wc -l <"$WORK/tt.err")" -eq 1 ] && grep -q 'mt, watertight' "$WORK/tt.err" &&
+    ! "$RTLAB" --offset huge "$SRC/experiments/scenes/demo.json" 2>/dev/null
+}
+t_watertight_scaled_render_writes_the_image() {
+    "$RTLAB" --quiet --tri-test watertight --offset scaled -o "$WORK/o6" "$SRC/experiments/scenes/demo_small.json" &&
+    [ -s "$WORK/o6/demo_small.png" ]
+}
 t_no_scene_is_usage_error() { ! "$RTLAB" 2>/dev/null && "$RTLAB" 2>&1 | grep -q usage; }
 t_unknown_accel_lists_valid() {
     out=$("$RTLAB" --accel kd-tree "$SRC/experiments/scenes/demo.json" 2>&1); rc=$?

@@ -87,3 +87,19 @@ def test_table_has_a_row_per_method_and_per_cell(rows):
     table = stability.markdown(rows)
     assert table.count("| bvh-sah | none |") == 4
     assert table.count("| closed-grid | bvh-sah / none /") == 4
+
+
+def test_renders_are_saved_as_pngs_when_asked(scenes, tmp_path):
+    ms = stability.methods(["bvh-sah"], ["none"], ["watertight"], ["scaled"])
+    stability.run(scenes, ms, threads=2, only=["axis-boxes"], log=lambda s: None, image_dir=tmp_path)
+    assert (tmp_path / "axis-boxes" / "bvh-sah-none-watertight-scaled.png").stat().st_size > 0
+
+
+def test_only_watertight_makes_naive_and_a_hierarchy_agree_on_slivers(scenes):
+    # Moller-Trumbore reports hits off near-degenerate triangles, which
+    # naive shows and a BVH's box tests hide (docs/stability.md).
+    ms = stability.methods(["naive", "bvh-sah"], ["none"], ["mt", "watertight"], ["fixed"])
+    rows = stability.run(scenes, ms, threads=2, only=["degenerate"], log=lambda s: None)
+    cracks = {(r["accel"], r["tri_test"]): r["cracks"] for r in rows}
+    assert cracks[("naive", "mt")] != cracks[("bvh-sah", "mt")]
+    assert cracks[("naive", "watertight")] == cracks[("bvh-sah", "watertight")] == 0
