@@ -20,7 +20,7 @@ Each scene aims at one known failure of ray tracers:
                     IntersectionTestEpsilon of 1e-6 (they have 0)
   grazing           a camera a hair above a floor plane and mesh, spheres
                     lit from low down (acne, NaN)
-  coplanar          two meshes overlapping in one plane (agreement)
+  coplanar          two meshes overlapping in the plane z = 0 (flicker)
   scale-1e-4,
   scale-1e5         one lit room at two extreme scales with the course's
                     fixed epsilons; judged against the room at scale 1
@@ -386,9 +386,34 @@ def coplanar(out):
     q = [sc.vertex((x, y, 0)) for x, y in ((-0.5, -0.5), (1, -0.5), (1, 1), (-0.5, 1))]
     sc.mesh(a, [(p[0], p[1], p[2]), (p[0], p[2], p[3])])
     sc.mesh(b, [(q[0], q[2], q[3]), (q[0], q[1], q[2])])
-    sc.camera((0.13, -0.07, 3), (0.02, 0.01, -1), (0, 1, 0), (-0.5, 0.5, -0.5, 0.5), 128, 128)
+    eye, gaze, size = (0.13, -0.07, 3.0), (0.02, 0.01, -1.0), 128
+    sc.camera(eye, gaze, (0, 1, 0), (-0.5, 0.5, -0.5, 0.5), size, size)
     write_scene(out, sc)
-    return entry(sc, "agreement")
+    # The overlap, less a margin: there exactly one of the two colours
+    # should show, whichever a renderer's tie rule picks.
+    w = normalize(tuple(-g for g in gaze))
+    u = normalize(cross((0, 1, 0), w))
+    v = cross(w, u)
+    dirs = {(i, j): d for i, j, d in pixel_rays(size, size, 0.5, 0.5)}
+
+    def inside(i, j):
+        su, sv, _ = dirs[(i, j)]
+        d = [-w[k] + u[k] * su + v[k] * sv for k in range(3)]
+        t = -eye[2] / d[2]
+        x, y = eye[0] + t * d[0], eye[1] + t * d[1]
+        return abs(x) < 0.48 and abs(y) < 0.48
+
+    write_mask(out / "coplanar.mask.pgm", size, size, inside)
+    return entry(sc, "coplanar", mask="coplanar.mask.pgm")
+
+
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def normalize(a):
+    n = math.sqrt(sum(x * x for x in a))
+    return tuple(x / n for x in a)
 
 
 def inside_glass(out):
@@ -460,8 +485,9 @@ def write_scene(out, sc):
 
 def entry(sc, kind, reference=None, mask=None):
     """What the stability run measures on a scene: kind is cracks (mask of
-    must-hit pixels), lighting (acne and leaks against the reference) or
-    agreement; every scene is checked for NaN and for crashes."""
+    must-hit pixels), lighting (acne and leaks against the reference),
+    coplanar (flicker in the masked overlap) or agreement; every scene is
+    checked for NaN and crashes and compared with its reference."""
     e = {"scene": f"{sc.name}.json", "image": f"{sc.name}.exr", "kind": kind,
          "triangles": sum(len(m[1]) for m in sc.meshes)}
     if reference:

@@ -14,6 +14,8 @@ table. Columns, per method:
   acne %   of the pixels the reference shows lit, those rendered at less
            than half its brightness (self-shadowing)
   leaks %  of the pixels the reference shows in shadow, those rendered lit
+  flicker %  of the overlap of two coplanar meshes, the pixels showing the
+           colour seen less there: 0 when one tie rule holds throughout
   off %    pixels with a channel more than 8/255 off the reference (every
            scene): the agreement scenes' only measure
   NaN      pixels with a NaN or infinite channel
@@ -129,9 +131,19 @@ def read_mask(path):
 
 def cracks(image, mask):
     """Masked pixels that are not the closed surface's green."""
+    return int(np.count_nonzero(mask & ~_green(image)))
+
+
+def _green(image):
     r, g, b = image[..., 0], image[..., 1], image[..., 2]
-    green = np.isfinite(g) & (g > 2 * r) & (g > 2 * b) & (g > 0.05)
-    return int(np.count_nonzero(mask & ~green))
+    return np.isfinite(g) & (g > 2 * r) & (g > 2 * b) & (g > 0.05)
+
+
+def flicker(image, mask):
+    """% of the masked overlap showing the minority of its two colours."""
+    green = np.count_nonzero(mask & _green(image))
+    red = np.count_nonzero(mask & (image[..., 0] > 2 * image[..., 1]) & (image[..., 0] > 0.05))
+    return 100.0 * min(green, red) / max(1, np.count_nonzero(mask))
 
 
 def lighting(image, ref):
@@ -208,14 +220,17 @@ def run(scene_dir, method_list, threads=0, only=None, log=print, image_dir=None)
         for i, m in enumerate(method_list):
             r = results[i]
             row = dict(m, scene=name, kind=entry["kind"], crashed=int("crash" in r), error=r.get("error", ""),
-                       cracks=None, acne_pct=None, leaks_pct=None, off_pct=None, nan=None, ms=None)
+                       cracks=None, acne_pct=None, leaks_pct=None, flicker_pct=None, off_pct=None, nan=None,
+                       ms=None)
             if "image" in r:
                 img = r["image"]
                 if image_dir:
                     save_image(image_dir, name, m, img)
                 row.update(nan=nonfinite(img), off_pct=off_pct(img, ref["image"]), ms=r["ms"])
-                if mask is not None:
+                if entry["kind"] == "cracks":
                     row["cracks"] = cracks(img, mask)
+                if entry["kind"] == "coplanar":
+                    row["flicker_pct"] = flicker(img, mask)
                 if entry["kind"] == "lighting":
                     row["acne_pct"], row["leaks_pct"] = lighting(img, ref["image"])
             rows.append(row)
@@ -228,14 +243,14 @@ def summary(rows):
     out = {}
     for r in rows:
         key = method_name(r)
-        s = out.setdefault(key, dict({a: r[a] for a in AXES}, cracks=0, acne=[], leaks=[], off=[], nan=0, crashes=0,
-                                     errors=0, ms=0.0))
+        s = out.setdefault(key, dict({a: r[a] for a in AXES}, cracks=0, acne=[], leaks=[], flicker=[], off=[], nan=0,
+                                     crashes=0, errors=0, ms=0.0))
         s["cracks"] += r["cracks"] or 0
         s["nan"] += r["nan"] or 0
         s["crashes"] += r["crashed"]
         s["errors"] += bool(r["error"])
         s["ms"] += r["ms"] or 0.0
-        for k, col in (("acne", "acne_pct"), ("leaks", "leaks_pct"), ("off", "off_pct")):
+        for k, col in (("acne", "acne_pct"), ("leaks", "leaks_pct"), ("flicker", "flicker_pct"), ("off", "off_pct")):
             if r[col] is not None:
                 s[k].append(r[col])
     return list(out.values())
@@ -256,6 +271,8 @@ def headline(r):
         return f"{r['cracks']}{nan}"
     if r["kind"] == "lighting":
         return f"{r['acne_pct']:.1f} / {r['leaks_pct']:.1f}{nan}"
+    if r["kind"] == "coplanar":
+        return f"{r['flicker_pct']:.2f}{nan}"
     return f"{r['off_pct']:.2f}{nan}"
 
 
@@ -268,7 +285,8 @@ def pivot(rows, accel, cull="none"):
     by = {(r["scene"], r["tri_test"], r["offset"]): r for r in sel}
     lines = ["| scene | measure | " + " | ".join(f"{t} / {o}" for t, o in cols) + " |",
              "|---|---|" + "---:|" * len(cols)]
-    measure = {"cracks": "cracks (px)", "lighting": "acne % / leaks %", "agreement": "off %"}
+    measure = {"cracks": "cracks (px)", "lighting": "acne % / leaks %", "coplanar": "flicker %",
+               "agreement": "off %"}
     for scene in dict.fromkeys(r["scene"] for r in sel):
         kind = next(r["kind"] for r in sel if r["scene"] == scene)
         cells = [headline(by[(scene, t, o)]) if (scene, t, o) in by else "—" for t, o in cols]
@@ -279,35 +297,39 @@ def pivot(rows, accel, cull="none"):
 def markdown(rows):
     """The summary table, the per-scene table of the first accelerator,
     then every cell."""
-    lines = ["| accel | cull | tri-test | offset | cracks | acne % | leaks % | off % | NaN | crashes | ms |",
-             "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+    lines = ["| accel | cull | tri-test | offset | cracks | acne % | leaks % | flicker % | off % | NaN | crashes | ms |",
+             "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for s in summary(rows):
         crashes = str(s["crashes"]) + (f" (+{s['errors']} errors)" if s["errors"] else "")
         lines.append(f"| {s['accel']} | {s['cull']} | {s['tri_test']} | {s['offset']} | {s['cracks']} | "
-                     f"{_mean(s['acne'])} | {_mean(s['leaks'])} | {_mean(s['off'])} | {s['nan']} | {crashes} | "
+                     f"{_mean(s['acne'])} | {_mean(s['leaks'])} | {_mean(s['flicker'])} | {_mean(s['off'])} | "
+                     f"{s['nan']} | {crashes} | "
                      f"{s['ms']:.0f} |")
     accel = "bvh-sah" if any(r["accel"] == "bvh-sah" for r in rows) else rows[0]["accel"]
     cull = "none" if any(r["cull"] == "none" for r in rows) else rows[0]["cull"]
-    lines += ["", "acne, leaks and off: means over the scenes that measure them.", "",
+    lines += ["", "acne, leaks, flicker and off: means over the scenes that measure them.", "",
               f"Per scene, {accel} / cull {cull}:", "", pivot(rows, accel, cull),
-              "| scene | method | cracks | acne % | leaks % | off % | NaN | ms |", "|---|---|---:|---:|---:|---:|---:|---:|"]
+              "| scene | method | cracks | acne % | leaks % | flicker % | off % | NaN | ms |",
+              "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
 
     def cell(v, fmt="{:.2f}"):
         return "—" if v is None else fmt.format(v)
 
     for r in rows:
         if r["crashed"] or r["error"]:
-            lines.append(f"| {r['scene']} | {method_name(r)} | {'crash' if r['crashed'] else r['error']} |||||")
+            lines.append(f"| {r['scene']} | {method_name(r)} | {'crash' if r['crashed'] else r['error']} ||||||")
             continue
         lines.append(f"| {r['scene']} | {method_name(r)} | {cell(r['cracks'], '{}')} | {cell(r['acne_pct'])} | "
-                     f"{cell(r['leaks_pct'])} | {cell(r['off_pct'])} | {r['nan']} | {r['ms']:.1f} |")
+                     f"{cell(r['leaks_pct'])} | {cell(r['flicker_pct'])} | {cell(r['off_pct'])} | {r['nan']} | "
+                     f"{r['ms']:.1f} |")
     return "\n".join(lines) + "\n"
 
 
 def write(out_dir, rows):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    fields = ["scene", "kind", *AXES, "cracks", "acne_pct", "leaks_pct", "off_pct", "nan", "crashed", "error", "ms"]
+    fields = ["scene", "kind", *AXES, "cracks", "acne_pct", "leaks_pct", "flicker_pct", "off_pct", "nan", "crashed",
+              "error", "ms"]
     with open(out_dir / "results.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()

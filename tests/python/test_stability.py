@@ -85,7 +85,7 @@ def test_a_scene_that_fails_to_load_is_an_error_not_a_crash(tmp_path):
 
 def test_table_has_a_row_per_method_and_per_cell(rows):
     table = stability.markdown(rows)
-    assert table.count("| bvh-sah | none |") == 4
+    assert table.count("| bvh-sah | none |") == 4 and "flicker %" in table
     assert table.count("| closed-grid | bvh-sah / none /") == 4
 
 
@@ -103,3 +103,19 @@ def test_only_watertight_makes_naive_and_a_hierarchy_agree_on_slivers(scenes):
     cracks = {(r["accel"], r["tri_test"]): r["cracks"] for r in rows}
     assert cracks[("naive", "mt")] != cracks[("bvh-sah", "mt")]
     assert cracks[("naive", "watertight")] == cracks[("bvh-sah", "watertight")] == 0
+
+
+def test_flicker_is_the_minority_colour_of_the_overlap():
+    img = np.zeros((1, 4, 3), np.float32)
+    img[0, :3, 1] = 1.0  # three green
+    img[0, 3, 0] = 1.0   # one red
+    assert stability.flicker(img, np.ones((1, 4), bool)) == 25.0
+
+
+def test_moller_trumbore_holds_one_tie_rule_on_exact_coplanar_overlaps(scenes):
+    # Both triangles get the same t from MT on z = 0, so the lower id wins
+    # throughout; the watertight test's sheared t rounds per triangle.
+    ms = stability.methods(["bvh-sah"], ["none"], ["mt", "watertight"], ["fixed"])
+    rows = stability.run(scenes, ms, threads=2, only=["coplanar"], log=lambda s: None)
+    flicker = {r["tri_test"]: r["flicker_pct"] for r in rows}
+    assert flicker["mt"] == 0.0 and flicker["watertight"] > 5.0
