@@ -47,52 +47,6 @@ static rtl_error set_choice(const char *key, const char *const *names, const cha
     return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "%s: '%s' is not one of: %s", key, v, valid);
 }
 
-static rtl_error set_cull(struct rtl_settings *s, const char *v)
-{
-    static const char *const names[] = {"none", "primary", "all", NULL};
-    int i;
-    rtl_error err = set_choice("cull", names, v, &i, s->cull_str, sizeof s->cull_str);
-    if (!err)
-        s->cull = (rtl_cull_mode)i;
-    return err;
-}
-
-static rtl_error set_split_axis(struct rtl_settings *s, const char *v)
-{
-    static const char *const names[] = {"longest", "random", NULL};
-    int i;
-    rtl_error err = set_choice("split-axis", names, v, &i, s->split_axis_str, sizeof s->split_axis_str);
-    if (!err)
-        s->split_axis = (rtl_split_axis)i;
-    return err;
-}
-
-static rtl_error set_tri_test(struct rtl_settings *s, const char *v)
-{
-    static const char *const names[] = {"mt", "watertight", NULL};
-    int i;
-    rtl_error err = set_choice("tri-test", names, v, &i, s->tri_test_str, sizeof s->tri_test_str);
-    if (!err)
-        s->tri_test = (rtl_tri_test)i;
-    return err;
-}
-
-static rtl_error set_offset(struct rtl_settings *s, const char *v)
-{
-    static const char *const names[] = {"fixed", "scaled", NULL};
-    int i;
-    rtl_error err = set_choice("offset", names, v, &i, s->offset_str, sizeof s->offset_str);
-    if (!err)
-        s->offset = (rtl_offset_mode)i;
-    return err;
-}
-
-static rtl_error set_stats(struct rtl_settings *s, const char *v)
-{
-    static const char *const names[] = {"off", "on", NULL};
-    return set_choice("stats", names, v, &s->stats, s->stats_str, sizeof s->stats_str);
-}
-
 static rtl_error set_stage(struct rtl_settings *s, const char *v)
 {
     const char *names[RTL_STAGE_COUNT + 1];
@@ -144,30 +98,56 @@ static rtl_error set_sah_bins(struct rtl_settings *s, const char *v)
     return RTL_ERROR_NONE;
 }
 
-static const struct {
+/* Lists for the settings that take one of a few names, in enum order. */
+static const char *const cull_names[] = {"none", "primary", "all", NULL};
+static const char *const split_axis_names[] = {"longest", "random", NULL};
+static const char *const stats_names[] = {"off", "on", NULL};
+static const char *const tri_test_names[] = {"mt", "watertight", NULL};
+static const char *const offset_names[] = {"fixed", "scaled", NULL};
+
+#define FIELD(name) offsetof(struct rtl_settings, name)
+#define CHOICE(key, names, field, dflt) {key, NULL, names, FIELD(field), FIELD(field##_str), dflt}
+
+static const struct setting {
     const char *key;
-    rtl_error (*set)(struct rtl_settings *, const char *);
-    size_t str_offset;
+    rtl_error (*set)(struct rtl_settings *, const char *); /* NULL: one of choices */
+    const char *const *choices;
+    size_t value_offset, str_offset;
     const char *dflt;
 } table[] = {
-    {"accel", set_accel, offsetof(struct rtl_settings, accel_str), "auto"},
-    {"threads", set_threads, offsetof(struct rtl_settings, threads_str), "0"},
-    {"cull", set_cull, offsetof(struct rtl_settings, cull_str), "none"},
-    {"split-axis", set_split_axis, offsetof(struct rtl_settings, split_axis_str), "longest"},
-    {"sah-bins", set_sah_bins, offsetof(struct rtl_settings, sah_bins_str), "16"},
-    {"stats", set_stats, offsetof(struct rtl_settings, stats_str), "off"},
-    {"stage", set_stage, offsetof(struct rtl_settings, stage_str), "smooth"},
-    {"bug", set_bugs, offsetof(struct rtl_settings, bugs_str), "none"},
-    {"tri-test", set_tri_test, offsetof(struct rtl_settings, tri_test_str), "mt"},
-    {"offset", set_offset, offsetof(struct rtl_settings, offset_str), "fixed"},
+    {"accel", set_accel, NULL, 0, FIELD(accel_str), "auto"},
+    {"threads", set_threads, NULL, 0, FIELD(threads_str), "0"},
+    CHOICE("cull", cull_names, cull, "none"),
+    CHOICE("split-axis", split_axis_names, split_axis, "longest"),
+    {"sah-bins", set_sah_bins, NULL, 0, FIELD(sah_bins_str), "16"},
+    CHOICE("stats", stats_names, stats, "off"),
+    {"stage", set_stage, NULL, 0, FIELD(stage_str), "smooth"},
+    {"bug", set_bugs, NULL, 0, FIELD(bugs_str), "none"},
+    CHOICE("tri-test", tri_test_names, tri_test, "mt"),
+    CHOICE("offset", offset_names, offset, "fixed"),
 };
+#define CHOICE_STR_IS_16(field) _Static_assert(sizeof(((struct rtl_settings *)0)->field) == 16, #field " size")
+CHOICE_STR_IS_16(cull_str);
+CHOICE_STR_IS_16(split_axis_str);
+CHOICE_STR_IS_16(stats_str);
+CHOICE_STR_IS_16(tri_test_str);
+CHOICE_STR_IS_16(offset_str);
+
 enum { NKEYS = sizeof table / sizeof table[0] };
+
+static rtl_error set_one(struct rtl_settings *s, const struct setting *t, const char *v)
+{
+    if (t->set)
+        return t->set(s, v);
+    /* Every choice's string field is 16 bytes (settings.h). */
+    return set_choice(t->key, t->choices, v, (int *)((char *)s + t->value_offset), (char *)s + t->str_offset, 16);
+}
 
 void rtl_settings_init_defaults(struct rtl_settings *s)
 {
     memset(s, 0, sizeof *s);
     for (int i = 0; i < NKEYS; i++)
-        table[i].set(s, table[i].dflt);
+        set_one(s, &table[i], table[i].dflt);
 }
 
 rtl_settings *rtl_settings_new(void)
@@ -191,7 +171,7 @@ rtl_error rtl_settings_set(rtl_settings *s, const char *key, const char *value)
     for (int i = 0; i < NKEYS; i++) {
         if (!strcmp(key, table[i].key)) {
             struct rtl_settings copy = *s;
-            rtl_error err = table[i].set(&copy, value);
+            rtl_error err = set_one(&copy, &table[i], value);
             if (!err)
                 *s = copy;
             return err;

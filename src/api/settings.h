@@ -9,21 +9,23 @@
 struct rtl_settings {
     const rtl_accel_type *accel;
     int threads; /* 0: all cores */
-    rtl_cull_mode cull;
-    rtl_split_axis split_axis;
+    /* Settings chosen from a list hold the index of their value, which is
+     * the enum named in the comment. */
+    int cull;       /* rtl_cull_mode */
+    int split_axis; /* rtl_split_axis */
     int sah_bins;
-    int stats;
+    int stats;      /* 0 off, 1 on */
     rtl_stage stage;
     unsigned bugs;
-    rtl_tri_test tri_test;
-    rtl_offset_mode offset;
+    int tri_test;   /* rtl_tri_test */
+    int offset;     /* rtl_offset_mode */
     /* String forms, returned by rtl_settings_get(). */
     char accel_str[64];
     char threads_str[16];
     char cull_str[16];
     char split_axis_str[16];
     char sah_bins_str[16];
-    char stats_str[8];
+    char stats_str[16];
     char stage_str[16];
     char bugs_str[96];
     char tri_test_str[16];
