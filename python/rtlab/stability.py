@@ -2,7 +2,7 @@
 rendered with every method (accelerator x culling x triangle test x ray
 offset), judged for what breaks where (docs/stability.md).
 
-    /usr/bin/python3 -m rtlab.stability                   # all of it, ~10 min on 2 cores
+    /usr/bin/python3 -m rtlab.stability                   # all of it, ~2 min on 2 cores
     /usr/bin/python3 -m rtlab.stability --accel bvh-sah --cull none   # the 4 robustness methods
 
 Writes results.csv, results.json and table.md into --out and prints the
@@ -346,7 +346,7 @@ def main(argv=None):
     ap.add_argument("--scenes", help="folder of generated scenes (default: generate them into OUT/scenes)")
     ap.add_argument("--out", default="build/stability", help="folder for results and scenes")
     ap.add_argument("--accel", default=",".join(built), help="accelerators, comma-separated (default: all)")
-    ap.add_argument("--cull", default="none,all", help="culling modes (default: none,all)")
+    ap.add_argument("--cull", default="none,primary,all", help="culling modes (default: all three)")
     ap.add_argument("--tri-test", default="mt,watertight", help="triangle tests (default: both)")
     ap.add_argument("--offset", default="fixed,scaled", help="ray offsets (default: both)")
     ap.add_argument("--only", help="scene names, comma-separated (default: all)")
