@@ -70,21 +70,10 @@ test-python: build
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 fuzz: deps
-	[ -f $(FUZZ_BUILD)/build.ninja ] || CC=clang meson setup $(FUZZ_BUILD) -Dfuzz=true -Dbuildtype=debugoptimized \
-	  -Db_sanitize=address,undefined -Db_lundef=false -Dembree=disabled
-	ninja -C $(FUZZ_BUILD) tests/fuzz/fuzz_scene tests/fuzz/fuzz_ply
-	mkdir -p $(FUZZ_BUILD)/corpus/scene $(FUZZ_BUILD)/corpus/ply $(FUZZ_BUILD)/crashes
-	cp -f tests/bad/*.json experiments/scenes/*.json $(FUZZ_BUILD)/corpus/scene/
-	[ ! -d "$(RTLAB_COURSE_SCENES)" ] || find "$(RTLAB_COURSE_SCENES)" -name '*.json' -size -300k -exec cp -f {} $(FUZZ_BUILD)/corpus/scene/ \;
-	cp -f tests/bad/*.ply experiments/scenes/*.ply $(FUZZ_BUILD)/corpus/ply/
-	[ ! -d "$(RTLAB_COURSE_SCENES)" ] || find "$(RTLAB_COURSE_SCENES)" -name '*.ply' -size -400k -exec cp -f {} $(FUZZ_BUILD)/corpus/ply/ \;
-	for t in scene ply; do \
-	  $(FUZZ_BUILD)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -rss_limit_mb=4096 -timeout=10 \
-	    -artifact_prefix=$(FUZZ_BUILD)/crashes/$$t- -print_final_stats=1 $(FUZZ_BUILD)/corpus/$$t \
-	    > $(FUZZ_BUILD)/fuzz-$$t.log 2>&1; status=$$?; \
-	  echo "fuzz_$$t: $$(grep -E '^#[0-9]+.*DONE' $(FUZZ_BUILD)/fuzz-$$t.log | tail -1)"; \
-	  [ $$status -eq 0 ] || { tail -30 $(FUZZ_BUILD)/fuzz-$$t.log; exit 1; }; \
-	done
+	CC=clang meson setup $$([ -f $(FUZZ_BUILD)/build.ninja ] && echo --reconfigure) $(FUZZ_BUILD) -Dfuzz=true \
+	  -Dbuildtype=debugoptimized -Db_sanitize=address,undefined -Db_lundef=false -Dembree=disabled \
+	  -Dfuzz_seconds=$(FUZZ_SECONDS) -Dcourse_scenes="$(RTLAB_COURSE_SCENES)"
+	ninja -C $(FUZZ_BUILD) fuzz
 
 # The milestone contact sheet: make milestones (writes build/milestones/demo.png)
 milestones: build
