@@ -6,9 +6,9 @@ into a folder, with manifest.json saying what each one measures:
 
 Each scene aims at one known failure of ray tracers:
 
-  closed-grid       a closed box whose front is a fine grid; every camera ray
-                    passes exactly through a grid vertex, an edge or a
-                    diagonal (cracks)
+  closed-grid       a closed box whose front is a fine, tilted grid; every
+                    camera ray passes through a grid vertex, an edge or a
+                    diagonal to within rounding (cracks)
   closed-sphere     a closed UV sphere, pole towards the camera, where 128
                     triangles meet under the centre pixel (cracks)
   axis-boxes        four boxes meeting on the camera's axis, seen face on:
@@ -28,8 +28,8 @@ Each scene aims at one known failure of ray tracers:
   inside-glass      the camera inside a dielectric sphere (NaN, agreement)
   total-internal    a glass block seen at grazing angles: total internal
                     reflection chains (NaN, agreement)
-  mixed-magnitudes  a floor 1e6 wide, a sphere 1e-3 across, a tower 1e5 away
-                    (acne, leaks)
+  mixed-magnitudes  a floor 2e6 wide, a sphere 1e-3 across, a tower 1e5 away
+                    (acne, leaks, against the floor as a Plane)
 
 The crack scenes colour the closed surface's visible part green and its
 hidden part red, and record the pixels whose rays must hit the green part
