@@ -43,6 +43,18 @@ def _labelled(pixels, text):
     return buf.get_pixels(oiio.UINT8)[:, :, :3]
 
 
+def grid(tiles, columns, fill=0):
+    """H x W x 3 uint8 tiles in rows of `columns`, each cell the size of the
+    largest tile; the rest of a cell, and empty cells, are `fill`."""
+    th, tw = max(t.shape[0] for t in tiles), max(t.shape[1] for t in tiles)
+    rows = (len(tiles) + columns - 1) // columns
+    sheet = np.full((rows * th, columns * tw, 3), fill, np.uint8)
+    for i, t in enumerate(tiles):
+        r, c = divmod(i, columns)
+        sheet[r * th:r * th + t.shape[0], c * tw:c * tw + t.shape[1]] = t
+    return sheet
+
+
 def contact_sheet(scene_path, stage_list=None, bug_list=(), columns=3, accel="auto", camera=0):
     """The grid as H x W x 3 uint8: one tile per stage, then one per bug."""
     tiles = []
@@ -51,13 +63,7 @@ def contact_sheet(scene_path, stage_list=None, bug_list=(), columns=3, accel="au
             tiles.append(_labelled(compare.to_bytes(scene.render(camera, accel=accel, stage=st)), st))
         for bug in bug_list:
             tiles.append(_labelled(compare.to_bytes(scene.render(camera, accel=accel, bug=bug)), "bug: " + bug))
-    th, tw = tiles[0].shape[:2]
-    rows = (len(tiles) + columns - 1) // columns
-    sheet = np.zeros((rows * th, columns * tw, 3), np.uint8)
-    for i, t in enumerate(tiles):
-        r, c = divmod(i, columns)
-        sheet[r * th:(r + 1) * th, c * tw:(c + 1) * tw] = t
-    return sheet
+    return grid(tiles, columns)
 
 
 def load(path):

@@ -193,12 +193,9 @@ FIGURE = [("closed-grid", "bvh-sah-none-mt-fixed"), ("closed-grid", "bvh-sah-non
 def figure(image_dir, path):
     """The docs' figure: the default method beside the robust one on a crack
     scene and on both scaled rooms, from the images of an --images run."""
-    from . import compare
+    from . import compare, milestones
     tiles = [compare.read_image(Path(image_dir) / scene / f"{m}.png") for scene, m in FIGURE]
-    h, w = max(t.shape[0] for t in tiles), max(t.shape[1] for t in tiles)
-    tiles = [np.pad(t, ((0, h - t.shape[0]), (0, w - t.shape[1]), (0, 0)), constant_values=255) for t in tiles]
-    rows = [np.concatenate(tiles[k:k + 2], axis=1) for k in range(0, len(tiles), 2)]
-    compare.write_image(path, np.concatenate(rows, axis=0))
+    compare.write_image(path, milestones.grid(tiles, 2, fill=255))
 
 
 def run(scene_dir, method_list, threads=0, only=None, log=print, image_dir=None):

@@ -23,7 +23,11 @@ typedef struct builder {
     uint64_t rng;
 } builder;
 
-static inline float centroid(const ref *r, int axis) { return 0.5f * (v3_comp(r->box.lo, axis) + v3_comp(r->box.hi, axis)); }
+/* One coordinate of rtl_aabb_centre(r->box), without the other two. */
+static inline float centroid(const ref *r, int axis)
+{
+    return 0.5f * (v3_comp(r->box.lo, axis) + v3_comp(r->box.hi, axis));
+}
 
 typedef struct range {
     uint32_t first, count;

@@ -25,7 +25,6 @@ typedef struct embree_accel {
     float *vertices;     /* the scene's vertices, padded as Embree requires */
     float *spheres;      /* x y z r per sphere */
     uint32_t *geom_first; /* geometry id -> scene-wide id of its primitive 0 */
-    uint32_t ngeoms;
 } embree_accel;
 
 /* The context of one query: Embree's, then what the filter needs. */

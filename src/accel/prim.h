@@ -21,12 +21,13 @@ static inline int rtl_hit_better(float t, uint32_t prim, int found, const rtl_hi
 int rtl_prim_tri_watertight(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q, float tmax,
                             float *t, float *u, float *v);
 
-/* The triangle test the query asks for on triangle prim, whose
+/* The triangle test watertight names (q->watertight, or a constant where
+ * a caller has branched once for a whole leaf) on triangle prim, whose
  * Moller-Trumbore form is g (the scene's, or an accelerator's copy). */
 static inline int rtl_prim_tri(const struct rtl_scene *s, const rtl_tri_geom *g, uint32_t prim, const rtl_ray *r,
-                               const rtl_query *q, float tmax, float *t, float *u, float *v)
+                               const rtl_query *q, float tmax, const int watertight, float *t, float *u, float *v)
 {
-    if (q->watertight)
+    if (watertight)
         return rtl_prim_tri_watertight(s, prim, r, q, tmax, t, u, v);
     return rtl_tri_intersect(g, r, q->tmin, tmax, s->isect_eps, q->cull, t, u, v);
 }
@@ -38,7 +39,7 @@ static inline int rtl_prim_closest(const struct rtl_scene *s, uint32_t prim, con
 {
     float tmax = found ? rtl_next_up(best->t) : q->tmax;
     float t, u = 0.0f, v = 0.0f;
-    int ok = prim < s->ntris ? rtl_prim_tri(s, &s->tris[prim], prim, r, q, tmax, &t, &u, &v)
+    int ok = prim < s->ntris ? rtl_prim_tri(s, &s->tris[prim], prim, r, q, tmax, q->watertight, &t, &u, &v)
                              : rtl_sphere_intersect(&s->spheres[prim - s->ntris], r, q->tmin, tmax, &t);
     if (!ok || !rtl_hit_better(t, prim, found, best))
         return 0;
@@ -50,7 +51,7 @@ static inline int rtl_prim_closest(const struct rtl_scene *s, uint32_t prim, con
 static inline int rtl_prim_any(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q)
 {
     float t, u, v;
-    return prim < s->ntris ? rtl_prim_tri(s, &s->tris[prim], prim, r, q, q->tmax, &t, &u, &v)
+    return prim < s->ntris ? rtl_prim_tri(s, &s->tris[prim], prim, r, q, q->tmax, q->watertight, &t, &u, &v)
                            : rtl_sphere_intersect(&s->spheres[prim - s->ntris], r, q->tmin, q->tmax, &t);
 }
 

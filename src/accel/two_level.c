@@ -179,21 +179,14 @@ static inline void keep(closest_ctx *c, float t, float u, float v, uint32_t prim
     }
 }
 
-/* One triangle of a leaf with the test wt names. Leaves call it with a
- * constant, once per test, so that each loop compiles without the choice. */
-static inline int leaf_tri(const mesh_bvh *m, uint32_t i, const struct rtl_scene *s, const rtl_ray *r,
-                           const rtl_query *q, float tmax, const int wt, float *t, float *u, float *v)
-{
-    return wt ? rtl_prim_tri_watertight(s, m->prims[i], r, q, tmax, t, u, v)
-              : rtl_tri_intersect(&m->tris[i], r, q->tmin, tmax, s->isect_eps, q->cull, t, u, v);
-}
-
+/* The leaf loops take the triangle test as a constant (wt), branched on
+ * once per leaf, so that each loop compiles without the choice. */
 static inline void leaf_closest(closest_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n, const int wt)
 {
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
         float t, u, v;
         float tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
-        if (leaf_tri(m, i, c->s, c->r, c->q, tmax, wt, &t, &u, &v))
+        if (rtl_prim_tri(c->s, &m->tris[i], m->prims[i], c->r, c->q, tmax, wt, &t, &u, &v))
             keep(c, t, u, v, m->prims[i]);
     }
     c->prims += n->count;
@@ -259,7 +252,7 @@ static inline int leaf_any(any_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n,
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
         float t, u, v;
         c->prims++;
-        if (leaf_tri(m, i, c->s, c->r, c->q, c->tmax, wt, &t, &u, &v))
+        if (rtl_prim_tri(c->s, &m->tris[i], m->prims[i], c->r, c->q, c->tmax, wt, &t, &u, &v))
             return 1;
     }
     return 0;

@@ -178,6 +178,26 @@ static const struct rtl_settings *settings_or_defaults(const rtl_settings *st, s
     return local;
 }
 
+static rtl_render_params render_params(const struct rtl_settings *st)
+{
+    return (rtl_render_params){.threads = st->threads,
+                               .cull = st->cull,
+                               .stats = st->stats,
+                               .stage = st->stage,
+                               .bugs = st->bugs,
+                               .tri_test = st->tri_test,
+                               .offset = st->offset};
+}
+
+/* Ray queries without a picture (heatmap, bench) follow the full
+ * renderer's rules: no milestone stage or teaching bug applies. */
+static rtl_render_params query_params(const struct rtl_settings *st, int stats)
+{
+    rtl_render_params p = render_params(st);
+    p.stats = stats, p.stage = RTL_STAGE_SMOOTH, p.bugs = 0;
+    return p;
+}
+
 rtl_error rtl_scene_commit(rtl_scene *s, const rtl_settings *settings)
 {
     rtl_error_clear();
@@ -207,7 +227,7 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
         rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory for cross-mesh normals", s->path);
         return NULL;
     }
-    const rtl_render_params p = {st->threads, st->cull, st->stats, st->stage, st->bugs, st->tri_test, st->offset};
+    const rtl_render_params p = render_params(st);
     double t0 = rtl_now_ms();
     rtl_counters counters = {0};
     if (rtl_render_camera(s, camera, &p, img, &counters)) {
@@ -236,7 +256,7 @@ rtl_image *rtl_render_heatmap(rtl_scene *s, int camera, const rtl_settings *sett
     const struct rtl_settings *st = settings_or_defaults(settings, &local);
     if (commit(s, st))
         return NULL;
-    const rtl_render_params p = {st->threads, st->cull, 1, RTL_STAGE_SMOOTH, 0, st->tri_test, st->offset};
+    const rtl_render_params p = query_params(st, 1);
     return rtl_heatmap_render(s, camera, &p, nodes ? RTL_HEAT_NODES : RTL_HEAT_TESTS, top);
 }
 
@@ -251,7 +271,7 @@ rtl_error rtl_bench(rtl_scene *s, int camera, const rtl_settings *settings, doub
     rtl_error err = commit(s, st);
     if (err)
         return err;
-    const rtl_render_params p = {st->threads, st->cull, 0, RTL_STAGE_SMOOTH, 0, st->tri_test, st->offset};
+    const rtl_render_params p = query_params(st, 0);
     *result = (rtl_bench_result){0};
     result->build_ms = s->build_ms;
     result->threads = rtl_thread_count(st->threads);

@@ -295,22 +295,12 @@ static int bench(const options *o, rtl_settings *st)
     return status;
 }
 
-static void list_accels(void)
+/* --list-accels, --list-stages, --list-bugs: one line of name and
+ * description per entry of one of the library's lists. */
+static void list(int (*count)(void), const char *(*name)(int), const char *(*description)(int), int width)
 {
-    for (int i = 0; i < rtl_accel_count(); i++)
-        printf("%-12s %s\n", rtl_accel_name(i), rtl_accel_description(i));
-}
-
-static void list_stages(void)
-{
-    for (int i = 0; i < rtl_stage_count(); i++)
-        printf("%-12s %s\n", rtl_stage_name(i), rtl_stage_description(i));
-}
-
-static void list_bugs(void)
-{
-    for (int i = 0; i < rtl_bug_count(); i++)
-        printf("%-20s %s\n", rtl_bug_name(i), rtl_bug_description(i));
+    for (int i = 0; i < count(); i++)
+        printf("%-*s %s\n", width, name(i), description(i));
 }
 
 static int set(rtl_settings *st, const char *key, const char *value)
@@ -371,8 +361,14 @@ int main(int argc, char **argv)
                 ok = 0;
             }
             break;
-        case OPT_LIST_STAGES: list_stages(); rtl_settings_release(st); return 0;
-        case OPT_LIST_BUGS: list_bugs(); rtl_settings_release(st); return 0;
+        case OPT_LIST_STAGES:
+            list(rtl_stage_count, rtl_stage_name, rtl_stage_description, 12);
+            rtl_settings_release(st);
+            return 0;
+        case OPT_LIST_BUGS:
+            list(rtl_bug_count, rtl_bug_name, rtl_bug_description, 20);
+            rtl_settings_release(st);
+            return 0;
         case OPT_SPLIT_AXIS: ok = set(st, "split-axis", optarg); break;
         case OPT_SAH_BINS: ok = set(st, "sah-bins", optarg); break;
         case OPT_TRI_TEST: ok = set(st, "tri-test", optarg); break;
@@ -390,7 +386,10 @@ int main(int argc, char **argv)
         case OPT_CAMERA: o.camera = optarg; break;
         case OPT_EXR: o.exr = 1; break;
         case OPT_QUIET: o.quiet = 1; break;
-        case OPT_LIST_ACCELS: list_accels(); rtl_settings_release(st); return 0;
+        case OPT_LIST_ACCELS:
+            list(rtl_accel_count, rtl_accel_name, rtl_accel_description, 12);
+            rtl_settings_release(st);
+            return 0;
         case OPT_VERSION: printf("rtlab %s\n", rtl_version()); rtl_settings_release(st); return 0;
         case 'h':
         case OPT_HELP: usage(stdout); rtl_settings_release(st); return 0;

@@ -27,13 +27,9 @@ static inline rtl_vec3 rtl_ray_at(const rtl_ray *r, float t) { return v3_madd(r-
  * faster than the point's error does, by a fixed size/65536 instead. */
 static inline float rtl_offset_coord(float p, float n, float size)
 {
-    union {
-        float f;
-        uint32_t u;
-    } b = {p};
     int32_t k = (int32_t)(256.0f * n);
-    b.u += (uint32_t)(p < 0.0f ? -k : k); /* the float's bits, as an ordered integer */
-    return fabsf(p) < size * (1.0f / 32.0f) ? p + n * size * (1.0f / 65536.0f) : b.f;
+    float stepped = rtl_bits_float(rtl_float_bits(p) + (uint32_t)(p < 0.0f ? -k : k));
+    return fabsf(p) < size * (1.0f / 32.0f) ? p + n * size * (1.0f / 65536.0f) : stepped;
 }
 
 /* p moved off its surface along the unit normal n (pointing to the side

@@ -4,6 +4,7 @@
 #define RTL_VEC3_H
 
 #include <math.h>
+#include <stdint.h>
 
 typedef struct rtl_vec3 {
     float x, y, z;
@@ -47,18 +48,31 @@ static inline rtl_vec3 v3_max(rtl_vec3 a, rtl_vec3 b)
 }
 static inline float v3_comp(rtl_vec3 a, int axis) { return axis == 0 ? a.x : axis == 1 ? a.y : a.z; }
 static inline int v3_isfinite(rtl_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
+/* A float's bits as an integer and back: floats of one sign are ordered
+ * as their bits are, so adding k to the bits steps k floats away from 0. */
+static inline uint32_t rtl_float_bits(float f)
+{
+    union {
+        float f;
+        uint32_t u;
+    } b = {f};
+    return b.u;
+}
+static inline float rtl_bits_float(uint32_t u)
+{
+    union {
+        uint32_t u;
+        float f;
+    } b = {u};
+    return b.f;
+}
 /* The next float above t >= 0 (nextafterf(t, INFINITY) without the libm
  * call): lets "t <= best" be tested as "t < next_up(best)". */
 static inline float rtl_next_up(float t)
 {
-    union {
-        float f;
-        unsigned int u;
-    } b = {t};
     if (!(t < INFINITY))
         return t;
-    b.u = t == 0.0f ? 1u : b.u + 1u;
-    return b.f;
+    return t == 0.0f ? rtl_bits_float(1u) : rtl_bits_float(rtl_float_bits(t) + 1u);
 }
 
 /* Mirror direction d about unit normal n. */

@@ -15,8 +15,8 @@ typedef enum rtl_tri_test { RTL_TRI_MT, RTL_TRI_WATERTIGHT } rtl_tri_test;
 /* The "offset" setting: where secondary rays start. FIXED moves the hit
  * point o + t d by the scene's ShadowRayEpsilon along the normal (the
  * course's rule); SCALED puts the point back on the surface and moves it
- * by a few ulps of its own magnitude (rtl_offset_scaled), which holds at
- * any scene scale. */
+ * by a few ulps, in proportion to the primitive's coordinates
+ * (rtl_offset_scaled), which holds at any scene scale. */
 typedef enum rtl_offset_mode { RTL_OFFSET_FIXED, RTL_OFFSET_SCALED } rtl_offset_mode;
 
 /* What the rays of one render share. Each thread has its own copy, which
