@@ -34,7 +34,15 @@ const char *rtl_build_info(void)
 #else
 #define RTL_EMBREE_WORD "embree=no"
 #endif
-    return "compiler=gcc-" __VERSION__ " " RTL_EMBREE_WORD " stats=" RTL_STR(RTL_STATS) " " RTL_BUILD_INFO;
+/* Numeric version macros: __VERSION__ has spaces under clang, and says gcc
+ * for neither compiler. */
+#ifdef __clang__
+#define RTL_COMPILER_WORD                                                                                              \
+    "compiler=clang-" RTL_STR(__clang_major__) "." RTL_STR(__clang_minor__) "." RTL_STR(__clang_patchlevel__)
+#else
+#define RTL_COMPILER_WORD "compiler=gcc-" RTL_STR(__GNUC__) "." RTL_STR(__GNUC_MINOR__) "." RTL_STR(__GNUC_PATCHLEVEL__)
+#endif
+    return RTL_COMPILER_WORD " " RTL_EMBREE_WORD " stats=" RTL_STR(RTL_STATS) " " RTL_BUILD_INFO;
 }
 
 int rtl_accel_count(void) { return rtl_accel_type_count(); }
