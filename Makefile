@@ -9,7 +9,8 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 PACKAGES := $(shell grep -v '^\#' debian-packages.txt)
 # The course scenes, when present beside the checkout (as in CI).
 RTLAB_COURSE_SCENES ?= $(abspath ../shared/scenes/course/hw1)
-export RTLAB_COURSE_SCENES
+RTLAB_COURSE_SCENES_HW2 ?= $(abspath ../shared/scenes/course/hw2)
+export RTLAB_COURSE_SCENES RTLAB_COURSE_SCENES_HW2
 
 .PHONY: all deps build demo test test-unit test-python test-sanitize ablate notebooks figures milestones fuzz stability clean
 
@@ -72,7 +73,8 @@ FUZZ_SECONDS ?= 60
 fuzz: deps
 	CC=clang meson setup $$([ -f $(FUZZ_BUILD)/build.ninja ] && echo --reconfigure) $(FUZZ_BUILD) -Dfuzz=true \
 	  -Dbuildtype=debugoptimized -Db_sanitize=address,undefined -Db_lundef=false -Dembree=disabled \
-	  -Dfuzz_seconds=$(FUZZ_SECONDS) -Dcourse_scenes="$(RTLAB_COURSE_SCENES)"
+	  -Dfuzz_seconds=$(FUZZ_SECONDS) -Dcourse_scenes="$(RTLAB_COURSE_SCENES)" \
+	  -Dcourse_scenes_hw2="$(RTLAB_COURSE_SCENES_HW2)"
 	ninja -C $(FUZZ_BUILD) fuzz
 
 # The milestone contact sheet: make milestones (writes build/milestones/demo.png)

@@ -40,7 +40,8 @@ typedef enum rtl_error {
     RTL_ERROR_INVALID_SCENE = 2,    /* the scene or a PLY file it names is malformed */
     RTL_ERROR_IO = 3,               /* a file could not be opened, read or written */
     RTL_ERROR_OUT_OF_MEMORY = 4,
-    RTL_ERROR_CANCELLED = 5         /* rtl_scene_cancel() stopped a render */
+    RTL_ERROR_CANCELLED = 5,        /* rtl_scene_cancel() stopped a render */
+    RTL_ERROR_UNSUPPORTED = 6       /* the scene uses what rtlab does not implement (rtl_scene_unsupported) */
 } rtl_error;
 
 /* ---- library ---------------------------------------------------------- */
@@ -57,7 +58,7 @@ RTL_API rtl_error rtl_get_error(void);
 
 /* Message of the last failure on the calling thread, "" if none. For scene
  * errors it names the file and the place in it, e.g.
- * "scene.json: Scene.Objects.Mesh[3].Faces: vertex index 91 out of range (1..90)". */
+ * "scene.json: Scene.Objects.Mesh[3].Faces._data: vertex index 91 out of range (1..90)". */
 RTL_API const char *rtl_get_error_message(void);
 
 /* Accelerators compiled into this library, in registry order. name is what
@@ -103,6 +104,14 @@ RTL_API const char *rtl_bug_description(int index);
  *               ShadowRayEpsilon off the surface |
  *               scaled: the hit point rebuilt on the
  *               surface, moved by ulps of its size  "fixed"
+ *   instances   shared: a mesh that MeshInstances
+ *               draw is stored once, and rays enter
+ *               each instance's space | flatten:
+ *               every instance baked into world-
+ *               space triangles                     "shared"
+ *   allow-unsupported  off | on: render a scene
+ *               that uses elements rtlab does not
+ *               implement, without them             "off"
  *
  * Values are strings so the CLI and the Python harness pass options
  * through unchanged and so later settings do not change the ABI. */
@@ -124,17 +133,23 @@ RTL_API void rtl_settings_release(rtl_settings *settings);
 
 typedef struct rtl_scene rtl_scene;
 
-/* Parses a scene file and the PLY files it names. NULL on failure. Keys the
- * renderer does not use are kept as warnings (below), not errors. */
+/* Parses a scene file and the PLY files it names. NULL on failure. An
+ * element or attribute the renderer does not implement (or does not know:
+ * a misspelt key) is not a load error: it is listed below, and commits and
+ * renders fail with RTL_ERROR_UNSUPPORTED naming it unless the
+ * allow-unsupported setting is on. A key whose value cannot change the
+ * image (NumSamples 1) is accepted. */
 RTL_API rtl_scene *rtl_scene_load(const char *path);
 
 RTL_API void rtl_scene_release(rtl_scene *scene);
 
-/* Warnings found while loading (e.g. an ignored key), one line each. */
-RTL_API int rtl_scene_warning_count(const rtl_scene *scene);
-RTL_API const char *rtl_scene_warning(const rtl_scene *scene, int index);
+/* What the scene uses that rtlab does not implement, one line each, e.g.
+ * "scene.json: Scene.Lights.AreaLight: not supported (area lights)". */
+RTL_API int rtl_scene_unsupported_count(const rtl_scene *scene);
+RTL_API const char *rtl_scene_unsupported(const rtl_scene *scene, int index);
 
-/* Primitives: triangles (in meshes or loose), spheres and planes. */
+/* Primitives: triangles (of meshes, loose triangles and mesh instances),
+ * spheres and planes. */
 RTL_API long long rtl_scene_primitive_count(const rtl_scene *scene);
 
 /* Wall-clock milliseconds spent in rtl_scene_load (JSON and PLY). */
@@ -149,9 +164,10 @@ RTL_API const char *rtl_scene_camera_image_name(const rtl_scene *scene, int came
 RTL_API int rtl_scene_camera_width(const rtl_scene *scene, int camera);
 RTL_API int rtl_scene_camera_height(const rtl_scene *scene, int camera);
 
-/* Builds the accelerator the settings name (a no-op when it is already built
- * with the same settings). rtl_render() commits on its own; call this to
- * time the build apart from the render. */
+/* Lays out the geometry (instances shared or flattened, transformation
+ * bugs) and builds the accelerator the settings name over it (a no-op when
+ * both are already built with the same settings). rtl_render() commits on
+ * its own; call this to time the build apart from the render. */
 RTL_API rtl_error rtl_scene_commit(rtl_scene *scene, const rtl_settings *settings);
 
 /* Milliseconds the last real build of the accelerator took. */
@@ -163,10 +179,13 @@ RTL_API const char *rtl_scene_accel_note(const rtl_scene *scene);
 
 /* Statistics, as name/value pairs: "accel.*" describe the committed
  * accelerator (build_ms, nodes, leaves, max_depth, mean_leaf_items,
- * max_leaf_items, bytes, sah_cost); "render.*" the last render made with
- * stats on (rays.primary, rays.shadow, rays.reflection, rays.refraction,
- * box_tests, prim_tests, box_tests_per_ray, prim_tests_per_ray). Names
- * are owned by the scene and valid until its next commit or render. */
+ * max_leaf_items, bytes, sah_cost; a mesh's tree counts once however many
+ * instances share it); "geometry.*" the committed layout (triangles,
+ * stored_triangles, meshes, transformed_instances, bytes); "render.*" the
+ * last render made with stats on (rays.primary, rays.shadow,
+ * rays.reflection, rays.refraction, box_tests, prim_tests,
+ * box_tests_per_ray, prim_tests_per_ray). Names are owned by the scene and
+ * valid until its next commit or render. */
 RTL_API int rtl_scene_stat_count(const rtl_scene *scene);
 RTL_API const char *rtl_scene_stat_name(const rtl_scene *scene, int index);
 RTL_API double rtl_scene_stat_value(const rtl_scene *scene, int index);

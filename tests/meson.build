@@ -1,6 +1,6 @@
 cmocka_dep = dependency('cmocka')
 
-unit_tests = ['geometry', 'camera', 'materials', 'parse_scene', 'ply', 'render', 'accel', 'milestones']
+unit_tests = ['geometry', 'camera', 'materials', 'parse_scene', 'transforms', 'ply', 'render', 'accel', 'milestones']
 foreach t : unit_tests
   exe = executable('test_' + t, 'c/test_' + t + '.c', dependencies : [core_dep, cmocka_dep],
     c_args : ['-DRTLAB_SOURCE_ROOT="@0@"'.format(meson.project_source_root())])
@@ -11,9 +11,14 @@ course_scenes = get_option('course_scenes')
 if course_scenes == ''
   course_scenes = meson.project_source_root() / '..' / 'shared' / 'scenes' / 'course' / 'hw1'
 endif
+course_scenes_hw2 = get_option('course_scenes_hw2')
+if course_scenes_hw2 == ''
+  course_scenes_hw2 = meson.project_source_root() / '..' / 'shared' / 'scenes' / 'course' / 'hw2'
+endif
 conformance = executable('conformance', 'c/conformance.c', dependencies : [core_dep])
 test('conformance', conformance, suite : 'conformance', timeout : 1800, is_parallel : false,
   env : {'RTLAB_COURSE_SCENES_DEFAULT' : course_scenes,
+         'RTLAB_COURSE_SCENES_HW2_DEFAULT' : course_scenes_hw2,
          'RTLAB_CONFORMANCE_OUT' : meson.current_build_dir()})
 
 

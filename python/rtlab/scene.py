@@ -130,9 +130,11 @@ class Scene:
                 for i in range(lib.rtl_scene_camera_count(h))]
 
     @property
-    def warnings(self):
+    def unsupported(self):
+        """What the scene uses that rtlab does not implement, one line each;
+        rendering it needs allow_unsupported=True."""
         h = self._h()
-        return [lib.rtl_scene_warning(h, i).decode() for i in range(lib.rtl_scene_warning_count(h))]
+        return [lib.rtl_scene_unsupported(h, i).decode() for i in range(lib.rtl_scene_unsupported_count(h))]
 
     @property
     def primitive_count(self):
@@ -168,7 +170,8 @@ class Scene:
 
     def render(self, camera=0, **settings):
         """Renders one camera (index or _id) with settings such as accel,
-        cull, threads, split_axis, sah_bins, stats. Returns an H x W x 3
+        cull, threads, split_axis, sah_bins, stats, instances,
+        allow_unsupported. Returns an H x W x 3
         float32 array of radiance (0..255 units) that is the library's own
         buffer, not a copy; the buffer is freed with the last view of it."""
         index = self._camera_index(camera)

@@ -4,8 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "accel/prim.h"
 #include "accel/registry.h"
-#include "scene/scene.h"
 #include "util/error.h"
 
 static const rtl_accel_type *const registry[] = {
@@ -34,7 +34,7 @@ const rtl_accel_type *rtl_accel_find(const char *name)
     return NULL;
 }
 
-rtl_accel *rtl_accel_build(const rtl_accel_type *type, const struct rtl_scene *scene, const rtl_build_options *opt)
+rtl_accel *rtl_accel_build(const rtl_accel_type *type, const rtl_geometry *g, const rtl_build_options *opt)
 {
     rtl_accel *a = calloc(1, sizeof *a);
     if (!a) {
@@ -42,9 +42,10 @@ rtl_accel *rtl_accel_build(const rtl_accel_type *type, const struct rtl_scene *s
         return NULL;
     }
     if (type->choose)
-        type = type->choose(scene, a->note, sizeof a->note);
+        type = type->choose(g, a->note, sizeof a->note);
     a->type = type;
-    if (!(a->impl = type->build(scene, opt))) {
+    a->geom = g;
+    if (!(a->impl = type->build(g, opt))) {
         free(a);
         return NULL;
     }
@@ -59,39 +60,51 @@ void rtl_accel_release(rtl_accel *accel)
     free(accel);
 }
 
-int rtl_accel_closest(const rtl_accel *a, const struct rtl_scene *s, const rtl_ray *r, const rtl_query *q,
-                      rtl_hit *hit)
+int rtl_accel_closest(const rtl_accel *a, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
 {
-    int found = a->type->closest(a->impl, s, r, q, hit);
-    uint32_t base = s->ntris + s->nspheres;
-    for (uint32_t i = 0; i < s->nplanes; i++) {
+    const rtl_geometry *g = a->geom;
+    int found = a->type->closest(a->impl, g, r, q, hit);
+    uint32_t base = g->ntris + g->nspheres;
+    for (uint32_t i = 0; i < g->nplanes; i++) {
         float t;
         /* Strictly closer only: on a tie the bounded primitive (lower id) wins. */
-        if (rtl_plane_intersect(&s->planes[i], r, q->tmin, found ? hit->t : q->tmax, &t)) {
+        if (rtl_plane_intersect(&g->planes[i], r, q->tmin, found ? hit->t : q->tmax, &t)) {
             *hit = (rtl_hit){t, 0.0f, 0.0f, base + i};
             found = 1;
         }
     }
-    RTL_COUNT(q->counters, prim_tests, s->nplanes);
+    RTL_COUNT(q->counters, prim_tests, g->nplanes);
     return found;
 }
 
-int rtl_accel_any(const rtl_accel *a, const struct rtl_scene *s, const rtl_ray *r, const rtl_query *q)
+int rtl_accel_any(const rtl_accel *a, const rtl_ray *r, const rtl_query *q)
 {
+    const rtl_geometry *g = a->geom;
     float t;
-    for (uint32_t i = 0; i < s->nplanes; i++)
-        if (rtl_plane_intersect(&s->planes[i], r, q->tmin, q->tmax, &t)) {
+    for (uint32_t i = 0; i < g->nplanes; i++)
+        if (rtl_plane_intersect(&g->planes[i], r, q->tmin, q->tmax, &t)) {
             RTL_COUNT(q->counters, prim_tests, i + 1);
             return 1;
         }
-    RTL_COUNT(q->counters, prim_tests, s->nplanes);
-    return a->type->any(a->impl, s, r, q);
+    RTL_COUNT(q->counters, prim_tests, g->nplanes);
+    return a->type->any(a->impl, g, r, q);
 }
 
-int rtl_prim_tri_watertight(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q, float tmax,
-                            float *t, float *u, float *v)
+int rtl_prim_tri_watertight(const rtl_geometry *g, uint32_t t, const rtl_ray *r, const rtl_query *q, float tmax,
+                            float *t_out, float *u, float *v)
 {
-    const uint32_t *vi = s->tri_info[prim].vi;
-    return rtl_tri_intersect_watertight(s->vertices[vi[0]], s->vertices[vi[1]], s->vertices[vi[2]], r, &q->shear,
-                                        q->tmin, tmax, q->cull, t, u, v);
+    const uint32_t *vi = g->tri_info[t].vi;
+    return rtl_tri_intersect_watertight(g->vertices[vi[0]], g->vertices[vi[1]], g->vertices[vi[2]], r, &q->shear,
+                                        q->tmin, tmax, q->cull, t_out, u, v);
+}
+
+int rtl_prim_closest(const rtl_geometry *g, uint32_t id, const rtl_ray *r, const rtl_query *q, int found,
+                     rtl_hit *best)
+{
+    if (id >= g->ntris)
+        return rtl_sphere_closest(g, id - g->ntris, r, q, found, best);
+    const rtl_instance *in = &g->instances[rtl_geometry_instance_of(g, id)];
+    rtl_local l;
+    rtl_instance_space(g, in->xform, &r, &q, &l);
+    return rtl_tri_closest(g, rtl_instance_stored(g, in, id), id, r, q, found, best);
 }

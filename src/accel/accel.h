@@ -1,15 +1,18 @@
 /* Accelerators: one table of function pointers per structure (one file
  * each in this folder), registered by name in accel.c.
  *
- * An accelerator answers two queries over the scene's bounded primitives
- * (triangles and spheres): the closest hit, and whether anything is hit at
- * all (shadow rays, which may stop at the first hit). Planes are unbounded
- * and stay outside every structure: rtl_accel_closest() and rtl_accel_any()
- * test them beside the accelerator, so no implementation deals with them.
+ * An accelerator is built over a geometry (scene/geometry.h: meshes drawn
+ * by instances, some under a transform, and spheres) and answers two
+ * queries over its bounded primitives (triangles and spheres): the closest
+ * hit, and whether anything is hit at all (shadow rays, which may stop at
+ * the first hit). Planes are unbounded and stay outside every structure:
+ * rtl_accel_closest() and rtl_accel_any() test them beside the
+ * accelerator, so no implementation deals with them.
  *
  * Every implementation must return what naive returns: the same primitive
- * and the same t, bit for bit, because all of them call the one routine in
- * accel/prim.h and break ties between equal t by the lower primitive id. */
+ * and the same t, bit for bit, because all of them call the routines in
+ * accel/prim.h (which also carry rays into instances) and break ties
+ * between equal t by the lower primitive id. */
 #ifndef RTL_ACCEL_H
 #define RTL_ACCEL_H
 
@@ -18,8 +21,7 @@
 
 #include "geometry/ray.h"
 #include "geometry/triangle.h"
-
-struct rtl_scene;
+#include "scene/geometry.h"
 
 typedef enum rtl_ray_kind {
     RTL_RAY_PRIMARY,
@@ -82,24 +84,24 @@ typedef struct rtl_accel_type {
     const char *name;
     const char *description; /* one line, for --list-accels */
     /* Returns the structure, or NULL after rtl_fail(). */
-    void *(*build)(const struct rtl_scene *scene, const rtl_build_options *opt);
+    void *(*build)(const rtl_geometry *g, const rtl_build_options *opt);
     /* Closest bounded primitive with q->tmin < t < q->tmax; fills hit and
      * returns 1, or returns 0 and leaves hit alone. */
-    int (*closest)(const void *impl, const struct rtl_scene *scene, const rtl_ray *ray, const rtl_query *q,
-                   rtl_hit *hit);
+    int (*closest)(const void *impl, const rtl_geometry *g, const rtl_ray *ray, const rtl_query *q, rtl_hit *hit);
     /* 1 as soon as any bounded primitive has q->tmin < t < q->tmax. */
-    int (*any)(const void *impl, const struct rtl_scene *scene, const rtl_ray *ray, const rtl_query *q);
-    void (*stats)(const void *impl, const struct rtl_scene *scene, rtl_accel_stats *out);
+    int (*any)(const void *impl, const rtl_geometry *g, const rtl_ray *ray, const rtl_query *q);
+    void (*stats)(const void *impl, const rtl_geometry *g, rtl_accel_stats *out);
     void (*release)(void *impl);
     /* Set only by policies (auto): picks the structure to build instead,
      * writing the reason into note. */
-    const struct rtl_accel_type *(*choose)(const struct rtl_scene *scene, char *note, size_t note_size);
+    const struct rtl_accel_type *(*choose)(const rtl_geometry *g, char *note, size_t note_size);
 } rtl_accel_type;
 
 typedef struct rtl_accel {
     const rtl_accel_type *type;
     void *impl;
-    char note[160]; /* e.g. what auto chose and why */
+    const rtl_geometry *geom; /* what it was built over; must outlive it */
+    char note[160];           /* e.g. what auto chose and why */
 } rtl_accel;
 
 int rtl_accel_type_count(void);
@@ -109,12 +111,11 @@ const rtl_accel_type *rtl_accel_type_at(int index);
  * unknown name. */
 const rtl_accel_type *rtl_accel_find(const char *name);
 
-rtl_accel *rtl_accel_build(const rtl_accel_type *type, const struct rtl_scene *scene, const rtl_build_options *opt);
+rtl_accel *rtl_accel_build(const rtl_accel_type *type, const rtl_geometry *g, const rtl_build_options *opt);
 void rtl_accel_release(rtl_accel *accel);
 
 /* The queries the renderer uses: the accelerator plus the planes. */
-int rtl_accel_closest(const rtl_accel *accel, const struct rtl_scene *scene, const rtl_ray *ray, const rtl_query *q,
-                      rtl_hit *hit);
-int rtl_accel_any(const rtl_accel *accel, const struct rtl_scene *scene, const rtl_ray *ray, const rtl_query *q);
+int rtl_accel_closest(const rtl_accel *accel, const rtl_ray *ray, const rtl_query *q, rtl_hit *hit);
+int rtl_accel_any(const rtl_accel *accel, const rtl_ray *ray, const rtl_query *q);
 
 #endif

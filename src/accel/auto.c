@@ -4,13 +4,12 @@
 #include <stdio.h>
 
 #include "accel/registry.h"
-#include "scene/scene.h"
 
 enum { NAIVE_MAX_PRIMS = 16 };
 
-static const rtl_accel_type *auto_choose(const struct rtl_scene *s, char *note, size_t n)
+static const rtl_accel_type *auto_choose(const rtl_geometry *g, char *note, size_t n)
 {
-    uint32_t bounded = s->ntris + s->nspheres;
+    uint32_t bounded = g->ntris + g->nspheres;
     const rtl_accel_type *t = bounded <= NAIVE_MAX_PRIMS ? &rtl_accel_naive : &rtl_accel_bvh_sah;
     snprintf(note, n, "auto chose %s: %u bounded primitives (%s %d)", t->name, bounded,
              t == &rtl_accel_naive ? "at most" : "more than", NAIVE_MAX_PRIMS);

@@ -1,51 +1,78 @@
-/* Boxes around primitives and objects, padded so that no hit the exact
- * intersection routine reports can fall outside the box that contains it. */
+/* Boxes around primitives, meshes and instances, padded so that no hit the
+ * exact intersection routine reports can fall outside the box that
+ * contains it. */
 #ifndef RTL_BOUNDS_H
 #define RTL_BOUNDS_H
 
 #include "geometry/aabb.h"
-#include "scene/scene.h"
+#include "scene/geometry.h"
 
 /* Moller-Trumbore accepts points up to IntersectionTestEpsilon times an
  * edge outside a triangle, and float rounding moves t a little; the pad
- * covers both, relative to the triangle's size and to its distance from
- * the origin. */
-static inline rtl_aabb rtl_pad_box(rtl_aabb b, float rel)
+ * covers both, relative to the box's size and to its distance from the
+ * origin, plus `abs` (an instance's transform error). */
+static inline rtl_aabb rtl_pad_box(rtl_aabb b, float rel, float abs)
 {
     rtl_vec3 ext = v3_sub(b.hi, b.lo);
     float size = rtl_maxf(ext.x, rtl_maxf(ext.y, ext.z));
     rtl_vec3 mag = v3_max(v3(fabsf(b.lo.x), fabsf(b.lo.y), fabsf(b.lo.z)), v3(fabsf(b.hi.x), fabsf(b.hi.y), fabsf(b.hi.z)));
     float m = rtl_maxf(mag.x, rtl_maxf(mag.y, mag.z));
-    float pad = size * rel + m * 1e-6f + 1e-30f;
+    float pad = size * rel + m * 1e-6f + abs + 1e-30f;
     return (rtl_aabb){v3_sub(b.lo, v3(pad, pad, pad)), v3_add(b.hi, v3(pad, pad, pad))};
 }
 
-static inline rtl_aabb rtl_prim_box(const struct rtl_scene *s, uint32_t prim)
+/* Stored triangle t, in its mesh's space. */
+static inline rtl_aabb rtl_tri_box(const rtl_geometry *g, uint32_t t)
 {
-    rtl_aabb b;
-    if (prim < s->ntris) {
-        const rtl_tri_geom *g = &s->tris[prim];
-        b = rtl_aabb_grow(rtl_aabb_grow((rtl_aabb){g->v0, g->v0}, v3_add(g->v0, g->e1)), v3_add(g->v0, g->e2));
-        return rtl_pad_box(b, 2.0f * s->isect_eps + 1e-5f);
-    }
-    const rtl_sphere_geom *sp = &s->spheres[prim - s->ntris];
-    rtl_vec3 r = v3(sp->r, sp->r, sp->r);
-    return rtl_pad_box((rtl_aabb){v3_sub(sp->c, r), v3_add(sp->c, r)}, 1e-5f);
+    const rtl_tri_geom *tg = &g->tris[t];
+    rtl_aabb b = rtl_aabb_grow(rtl_aabb_grow((rtl_aabb){tg->v0, tg->v0}, v3_add(tg->v0, tg->e1)), v3_add(tg->v0, tg->e2));
+    return rtl_pad_box(b, 2.0f * g->isect_eps + 1e-5f, 0.0f);
 }
 
-/* The scene-wide primitive id of an object's k-th primitive (triangle
- * objects and meshes count in triangles, spheres in spheres). */
-static inline uint32_t rtl_object_prim(const struct rtl_scene *s, const rtl_object *o, uint32_t k)
-{
-    return o->kind == RTL_OBJ_SPHERE ? s->ntris + o->first + k : o->first + k;
-}
-
-static inline rtl_aabb rtl_object_box(const struct rtl_scene *s, const rtl_object *o)
+/* The world box of m's image under x (a mesh box carried to the world):
+ * its eight corners, padded by the transform's error. */
+static inline rtl_aabb rtl_xform_box(const rtl_xform *x, rtl_aabb m)
 {
     rtl_aabb b = rtl_aabb_empty();
-    for (uint32_t k = 0; k < o->count; k++)
-        b = rtl_aabb_union(b, rtl_prim_box(s, rtl_object_prim(s, o, k)));
+    for (int c = 0; c < 8; c++)
+        b = rtl_aabb_grow(b, rtl_affine_point(&x->to_world, v3(c & 1 ? m.hi.x : m.lo.x, c & 2 ? m.hi.y : m.lo.y,
+                                                                c & 4 ? m.hi.z : m.lo.z)));
+    return rtl_pad_box(b, 1e-5f, x->error);
+}
+
+/* Sphere i in world space; an ellipsoid's box from its matrix: the centre
+ * moved by M, each half-extent r times the length of a row of M's linear
+ * part (the tight box of a transformed sphere). */
+static inline rtl_aabb rtl_sphere_box(const rtl_geometry *g, uint32_t i)
+{
+    const rtl_sphere_geom *sp = &g->spheres[i];
+    if (g->sphere_xform[i] < 0) {
+        rtl_vec3 r = v3(sp->r, sp->r, sp->r);
+        return rtl_pad_box((rtl_aabb){v3_sub(sp->c, r), v3_add(sp->c, r)}, 1e-5f, 0.0f);
+    }
+    const rtl_xform *x = &g->xforms[g->sphere_xform[i]];
+    const float(*m)[4] = x->to_world.m;
+    rtl_vec3 c = rtl_affine_point(&x->to_world, sp->c);
+    rtl_vec3 h = v3(sp->r * sqrtf(m[0][0] * m[0][0] + m[0][1] * m[0][1] + m[0][2] * m[0][2]),
+                    sp->r * sqrtf(m[1][0] * m[1][0] + m[1][1] * m[1][1] + m[1][2] * m[1][2]),
+                    sp->r * sqrtf(m[2][0] * m[2][0] + m[2][1] * m[2][1] + m[2][2] * m[2][2]));
+    return rtl_pad_box((rtl_aabb){v3_sub(c, h), v3_add(c, h)}, 1e-5f, x->error);
+}
+
+/* Mesh m's box in its own space. */
+static inline rtl_aabb rtl_mesh_box(const rtl_geometry *g, const rtl_mesh *m)
+{
+    rtl_aabb b = rtl_aabb_empty();
+    for (uint32_t t = m->first; t < m->first + m->count; t++)
+        b = rtl_aabb_union(b, rtl_tri_box(g, t));
     return b;
+}
+
+/* Instance in's world box, given its mesh's box (from rtl_mesh_box, or a
+ * tree's root). */
+static inline rtl_aabb rtl_instance_box(const rtl_geometry *g, const rtl_instance *in, rtl_aabb mesh_box)
+{
+    return in->xform < 0 ? mesh_box : rtl_xform_box(&g->xforms[in->xform], mesh_box);
 }
 
 #endif

@@ -4,15 +4,15 @@
 #include "accel/registry.h"
 #include "accel/two_level.h"
 
-static void *median_build(const struct rtl_scene *scene, const rtl_build_options *opt)
+static void *median_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
     const rtl_bvh_params p = {RTL_SPLIT_MEDIAN, opt->split_axis, 0, 4, 0x5eed};
-    return rtl_two_level_build(scene, &p);
+    return rtl_two_level_build(g, &p);
 }
 
 const rtl_accel_type rtl_accel_bvh_median = {
     .name = "bvh-median",
-    .description = "two-level BVH (objects, then each mesh's triangles) split at the object median",
+    .description = "two-level BVH (instances, then each mesh's triangles) split at the object median",
     .build = median_build,
     .closest = rtl_two_level_closest,
     .any = rtl_two_level_any,

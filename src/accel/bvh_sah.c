@@ -5,10 +5,10 @@
 #include "accel/registry.h"
 #include "accel/two_level.h"
 
-static void *sah_build(const struct rtl_scene *scene, const rtl_build_options *opt)
+static void *sah_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
     const rtl_bvh_params p = {RTL_SPLIT_SAH, RTL_AXIS_LONGEST, opt->sah_bins, 16, 0};
-    return rtl_two_level_build(scene, &p);
+    return rtl_two_level_build(g, &p);
 }
 
 const rtl_accel_type rtl_accel_bvh_sah = {

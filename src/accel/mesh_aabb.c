@@ -1,5 +1,6 @@
 /* mesh-aabb: naive, except that a mesh's triangles are tested only when the
- * ray hits the mesh's bounding box: the first optimisation of the course. */
+ * ray hits the world box of the instance that draws them: the first
+ * optimisation of the course. */
 #include <stdlib.h>
 
 #include "accel/bounds.h"
@@ -8,14 +9,14 @@
 #include "util/error.h"
 
 typedef struct mesh_aabb {
-    rtl_aabb *boxes; /* per object; only meshes' are used */
+    rtl_aabb *boxes; /* per instance, world space; only meshes' are used */
 } mesh_aabb;
 
-static void *mesh_aabb_build(const struct rtl_scene *s, const rtl_build_options *opt)
+static void *mesh_aabb_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
     (void)opt;
     mesh_aabb *m = calloc(1, sizeof *m);
-    if (m && s->nobjects && !(m->boxes = malloc(s->nobjects * sizeof *m->boxes))) {
+    if (m && !(m->boxes = malloc((g->ninstances ? g->ninstances : 1) * sizeof *m->boxes))) {
         free(m);
         m = NULL;
     }
@@ -23,88 +24,104 @@ static void *mesh_aabb_build(const struct rtl_scene *s, const rtl_build_options 
         rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building mesh-aabb");
         return NULL;
     }
-    for (uint32_t o = 0; o < s->nobjects; o++)
-        m->boxes[o] = rtl_object_box(s, &s->objects[o]);
+    for (uint32_t i = 0; i < g->ninstances; i++) {
+        const rtl_instance *in = &g->instances[i];
+        m->boxes[i] = rtl_instance_box(g, in, rtl_mesh_box(g, &g->meshes[in->mesh]));
+    }
     return m;
 }
 
-/* Whether the ray can meet object o: only meshes are culled by their box. */
-static int may_hit(const mesh_aabb *m, const struct rtl_scene *s, uint32_t o, const rtl_ray_inv *ri, float tmin,
+/* Whether the ray can meet instance i: only meshes are culled by their box. */
+static int may_hit(const mesh_aabb *m, const rtl_geometry *g, uint32_t i, const rtl_ray_inv *ri, float tmin,
                    float tmax, uint64_t *boxes)
 {
-    if (s->objects[o].kind != RTL_OBJ_MESH)
+    if (g->meshes[g->instances[i].mesh].loose)
         return 1;
     (*boxes)++;
-    return rtl_aabb_slab(&m->boxes[o], ri, tmin, tmax) != INFINITY;
+    return rtl_aabb_slab(&m->boxes[i], ri, tmin, tmax) != INFINITY;
 }
 
-static int mesh_aabb_closest(const void *impl, const struct rtl_scene *s, const rtl_ray *r, const rtl_query *q,
+static int mesh_aabb_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q,
                              rtl_hit *hit)
 {
     const mesh_aabb *m = impl;
     rtl_ray_inv ri = rtl_ray_inv_make(r);
-    uint64_t boxes = 0, prims = 0;
+    uint64_t boxes = 0, prims = g->nspheres;
     int found = 0;
-    for (uint32_t o = 0; o < s->nobjects; o++) {
-        const rtl_object *obj = &s->objects[o];
-        if (obj->kind == RTL_OBJ_PLANE || !may_hit(m, s, o, &ri, q->tmin, found ? hit->t : q->tmax, &boxes))
+    for (uint32_t i = 0; i < g->ninstances; i++) {
+        const rtl_instance *in = &g->instances[i];
+        const rtl_mesh *mesh = &g->meshes[in->mesh];
+        if (!may_hit(m, g, i, &ri, q->tmin, found ? hit->t : q->tmax, &boxes))
             continue;
-        for (uint32_t k = 0; k < obj->count; k++)
-            found |= rtl_prim_closest(s, rtl_object_prim(s, obj, k), r, q, found, hit);
-        prims += obj->count;
+        const rtl_ray *rr = r;
+        const rtl_query *qq = q;
+        rtl_local l;
+        rtl_instance_space(g, in->xform, &rr, &qq, &l);
+        for (uint32_t k = 0; k < mesh->count; k++)
+            found |= rtl_tri_closest(g, mesh->first + k, in->first + k, rr, qq, found, hit);
+        prims += mesh->count;
     }
+    for (uint32_t i = 0; i < g->nspheres; i++)
+        found |= rtl_sphere_closest(g, i, r, q, found, hit);
     RTL_COUNT(q->counters, box_tests, boxes);
     RTL_COUNT(q->counters, prim_tests, prims);
     return found;
 }
 
-static int mesh_aabb_any(const void *impl, const struct rtl_scene *s, const rtl_ray *r, const rtl_query *q)
+static int mesh_aabb_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
 {
     const mesh_aabb *m = impl;
     rtl_ray_inv ri = rtl_ray_inv_make(r);
     uint64_t boxes = 0, prims = 0;
     int hit = 0;
-    for (uint32_t o = 0; o < s->nobjects && !hit; o++) {
-        const rtl_object *obj = &s->objects[o];
-        if (obj->kind == RTL_OBJ_PLANE || !may_hit(m, s, o, &ri, q->tmin, q->tmax, &boxes))
+    for (uint32_t i = 0; i < g->ninstances && !hit; i++) {
+        const rtl_instance *in = &g->instances[i];
+        const rtl_mesh *mesh = &g->meshes[in->mesh];
+        if (!may_hit(m, g, i, &ri, q->tmin, q->tmax, &boxes))
             continue;
-        for (uint32_t k = 0; k < obj->count && !hit; k++, prims++)
-            hit = rtl_prim_any(s, rtl_object_prim(s, obj, k), r, q);
+        const rtl_ray *rr = r;
+        const rtl_query *qq = q;
+        rtl_local l;
+        rtl_instance_space(g, in->xform, &rr, &qq, &l);
+        for (uint32_t k = 0; k < mesh->count && !hit; k++, prims++)
+            hit = rtl_tri_any(g, mesh->first + k, rr, qq);
     }
+    for (uint32_t i = 0; i < g->nspheres && !hit; i++, prims++)
+        hit = rtl_sphere_any(g, i, r, q);
     RTL_COUNT(q->counters, box_tests, boxes);
     RTL_COUNT(q->counters, prim_tests, prims);
     return hit;
 }
 
-static void mesh_aabb_stats(const void *impl, const struct rtl_scene *s, rtl_accel_stats *out)
+static void mesh_aabb_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats *out)
 {
     const mesh_aabb *m = impl;
     *out = (rtl_accel_stats){0};
     rtl_aabb all = rtl_aabb_empty();
-    for (uint32_t o = 0; o < s->nobjects; o++)
-        if (s->objects[o].kind != RTL_OBJ_PLANE)
-            all = rtl_aabb_union(all, m->boxes[o]);
+    for (uint32_t i = 0; i < g->ninstances; i++)
+        all = rtl_aabb_union(all, m->boxes[i]);
+    for (uint32_t i = 0; i < g->nspheres; i++)
+        all = rtl_aabb_union(all, rtl_sphere_box(g, i));
     /* Each mesh is a node over one leaf of its triangles; loose primitives
      * are tested by every ray. */
     double root = rtl_aabb_half_area(all);
-    for (uint32_t o = 0; o < s->nobjects; o++) {
-        const rtl_object *obj = &s->objects[o];
-        if (obj->kind == RTL_OBJ_PLANE)
-            continue;
-        if (obj->kind == RTL_OBJ_MESH) {
-            double a = root > 0 ? rtl_aabb_half_area(m->boxes[o]) / root : 1;
+    for (uint32_t i = 0; i < g->ninstances; i++) {
+        const rtl_mesh *mesh = &g->meshes[g->instances[i].mesh];
+        if (!mesh->loose) {
+            double a = root > 0 ? rtl_aabb_half_area(m->boxes[i]) / root : 1;
             out->nodes++;
             out->leaves++;
-            out->sah_cost += 1 + a * obj->count;
-            out->max_leaf_prims = obj->count > out->max_leaf_prims ? obj->count : out->max_leaf_prims;
-            out->mean_leaf_prims += obj->count;
+            out->sah_cost += 1 + a * mesh->count;
+            out->max_leaf_prims = mesh->count > out->max_leaf_prims ? mesh->count : out->max_leaf_prims;
+            out->mean_leaf_prims += mesh->count;
         } else {
-            out->sah_cost += obj->count;
+            out->sah_cost += mesh->count;
         }
     }
+    out->sah_cost += g->nspheres;
     out->mean_leaf_prims = out->leaves ? out->mean_leaf_prims / out->leaves : 0;
     out->max_depth = out->nodes ? 1 : 0;
-    out->bytes = (double)s->nobjects * sizeof(rtl_aabb);
+    out->bytes = (double)g->ninstances * sizeof(rtl_aabb);
 }
 
 static void mesh_aabb_release(void *impl)

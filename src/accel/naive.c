@@ -1,43 +1,63 @@
-/* naive: every ray against every primitive. The reference the others are
- * checked against, and the baseline of every ablation table. */
+/* naive: every ray against every primitive, carried into each instance's
+ * space in turn. The reference the others are checked against, and the
+ * baseline of every ablation table. */
 #include "accel/prim.h"
 #include "accel/registry.h"
 
-static void *naive_build(const struct rtl_scene *scene, const rtl_build_options *opt)
+static void *naive_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
-    (void)scene;
+    (void)g;
     (void)opt;
     static const char nothing_to_build;
     return (void *)&nothing_to_build;
 }
 
-static int naive_closest(const void *impl, const struct rtl_scene *s, const rtl_ray *r, const rtl_query *q,
-                         rtl_hit *hit)
+static int naive_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
 {
     (void)impl;
     int found = 0;
-    uint32_t n = s->ntris + s->nspheres;
-    for (uint32_t p = 0; p < n; p++)
-        found |= rtl_prim_closest(s, p, r, q, found, hit);
-    RTL_COUNT(q->counters, prim_tests, n);
+    for (uint32_t i = 0; i < g->ninstances; i++) {
+        const rtl_instance *in = &g->instances[i];
+        const rtl_mesh *m = &g->meshes[in->mesh];
+        const rtl_ray *rr = r;
+        const rtl_query *qq = q;
+        rtl_local l;
+        rtl_instance_space(g, in->xform, &rr, &qq, &l);
+        for (uint32_t k = 0; k < m->count; k++)
+            found |= rtl_tri_closest(g, m->first + k, in->first + k, rr, qq, found, hit);
+    }
+    for (uint32_t i = 0; i < g->nspheres; i++)
+        found |= rtl_sphere_closest(g, i, r, q, found, hit);
+    RTL_COUNT(q->counters, prim_tests, g->ntris + g->nspheres);
     return found;
 }
 
-static int naive_any(const void *impl, const struct rtl_scene *s, const rtl_ray *r, const rtl_query *q)
+static int naive_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
 {
     (void)impl;
-    uint32_t n = s->ntris + s->nspheres, p = 0;
-    while (p < n && !rtl_prim_any(s, p, r, q))
-        p++;
-    RTL_COUNT(q->counters, prim_tests, p < n ? p + 1 : n);
-    return p < n;
+    uint64_t tests = 0;
+    int hit = 0;
+    for (uint32_t i = 0; i < g->ninstances && !hit; i++) {
+        const rtl_instance *in = &g->instances[i];
+        const rtl_mesh *m = &g->meshes[in->mesh];
+        const rtl_ray *rr = r;
+        const rtl_query *qq = q;
+        rtl_local l;
+        rtl_instance_space(g, in->xform, &rr, &qq, &l);
+        for (uint32_t k = 0; k < m->count && !hit; k++, tests++)
+            hit = rtl_tri_any(g, m->first + k, rr, qq);
+    }
+    for (uint32_t i = 0; i < g->nspheres && !hit; i++, tests++)
+        hit = rtl_sphere_any(g, i, r, q);
+    RTL_COUNT(q->counters, prim_tests, tests);
+    return hit;
 }
 
-static void naive_stats(const void *impl, const struct rtl_scene *s, rtl_accel_stats *out)
+static void naive_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats *out)
 {
     (void)impl;
     /* One "leaf" holding everything: every ray tests every primitive. */
-    double n = s->ntris + s->nspheres;
+    double n = g->ntris + g->nspheres;
     *out = (rtl_accel_stats){0, 1, 0, n, n, 0, n};
 }
 

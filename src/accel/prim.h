@@ -1,10 +1,11 @@
-/* One bounded primitive against a ray, by scene-wide id: what every
- * accelerator's innermost loop (or leaf) calls. */
+/* One bounded primitive against a ray, and the step of a ray into an
+ * instance's space: what every accelerator's innermost loop (or leaf)
+ * calls, so that all of them compute the same numbers. */
 #ifndef RTL_PRIM_H
 #define RTL_PRIM_H
 
 #include "accel/accel.h"
-#include "scene/scene.h"
+#include "scene/geometry.h"
 
 /* Whether a hit at t on prim should replace best (found or not): closer,
  * or as close with a lower id, so that every traversal order agrees. */
@@ -13,46 +14,93 @@ static inline int rtl_hit_better(float t, uint32_t prim, int found, const rtl_hi
     return !found || t < best->t || (t == best->t && prim < best->prim);
 }
 
-/* The watertight test of triangle prim, on its exact vertices, read by
+/* The ray and query of one instance space. */
+typedef struct rtl_local {
+    rtl_ray ray;
+    rtl_query q;
+} rtl_local;
+
+/* Points *r and *q at the ray and query that instance space x (an index
+ * into g->xforms; -1: none, nothing changes) is tested with, kept in l:
+ * the ray carried by M^-1 and, for the watertight test, its shear. */
+static inline void rtl_instance_space(const rtl_geometry *g, int32_t x, const rtl_ray **r, const rtl_query **q,
+                                      rtl_local *l)
+{
+    if (x < 0)
+        return;
+    l->ray = rtl_xform_ray(&g->xforms[x], *r);
+    l->q = **q;
+    if (l->q.watertight)
+        l->q.shear = rtl_tri_shear_make(&l->ray);
+    *r = &l->ray;
+    *q = &l->q;
+}
+
+/* The watertight test of stored triangle t, on its exact vertices, read by
  * index as pbrt's triangles do: rebuilding them from an rtl_tri_geom's
  * edges would round them differently in each triangle that shares them.
  * Out of line (accel.c), so that it does not crowd the inlined
  * Moller-Trumbore loop of the default. */
-int rtl_prim_tri_watertight(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q, float tmax,
-                            float *t, float *u, float *v);
+int rtl_prim_tri_watertight(const rtl_geometry *g, uint32_t t, const rtl_ray *r, const rtl_query *q, float tmax,
+                            float *t_out, float *u, float *v);
 
 /* The triangle test watertight names (q->watertight, or a constant where
- * a caller has branched once for a whole leaf) on triangle prim, whose
- * Moller-Trumbore form is g (the scene's, or an accelerator's copy). */
-static inline int rtl_prim_tri(const struct rtl_scene *s, const rtl_tri_geom *g, uint32_t prim, const rtl_ray *r,
-                               const rtl_query *q, float tmax, const int watertight, float *t, float *u, float *v)
+ * a caller has branched once for a whole leaf) on stored triangle t, whose
+ * Moller-Trumbore form is tg (the geometry's, or an accelerator's copy). */
+static inline int rtl_prim_tri(const rtl_geometry *g, const rtl_tri_geom *tg, uint32_t t, const rtl_ray *r,
+                               const rtl_query *q, float tmax, const int watertight, float *t_out, float *u, float *v)
 {
     if (watertight)
-        return rtl_prim_tri_watertight(s, prim, r, q, tmax, t, u, v);
-    return rtl_tri_intersect(g, r, q->tmin, tmax, s->isect_eps, q->cull, t, u, v);
+        return rtl_prim_tri_watertight(g, t, r, q, tmax, t_out, u, v);
+    return rtl_tri_intersect(tg, r, q->tmin, tmax, g->isect_eps, q->cull, t_out, u, v);
 }
 
-/* Tests prim with tmin < t <= tmax and keeps it in best when it is better
+/* Tests stored triangle t (r in its mesh's space) with tmin < t <= best,
+ * reporting a hit as primitive id; keeps it in best when it is better
  * (rtl_hit_better). Returns 1 when best changed. */
-static inline int rtl_prim_closest(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q,
-                                   int found, rtl_hit *best)
+static inline int rtl_tri_closest(const rtl_geometry *g, uint32_t t, uint32_t id, const rtl_ray *r, const rtl_query *q,
+                                  int found, rtl_hit *best)
 {
-    float tmax = found ? rtl_next_up(best->t) : q->tmax;
-    float t, u = 0.0f, v = 0.0f;
-    int ok = prim < s->ntris ? rtl_prim_tri(s, &s->tris[prim], prim, r, q, tmax, q->watertight, &t, &u, &v)
-                             : rtl_sphere_intersect(&s->spheres[prim - s->ntris], r, q->tmin, tmax, &t);
-    if (!ok || !rtl_hit_better(t, prim, found, best))
+    float tmax = found ? rtl_next_up(best->t) : q->tmax, th, u = 0.0f, v = 0.0f;
+    if (!rtl_prim_tri(g, &g->tris[t], t, r, q, tmax, q->watertight, &th, &u, &v) || !rtl_hit_better(th, id, found, best))
         return 0;
-    *best = (rtl_hit){t, u, v, prim};
+    *best = (rtl_hit){th, u, v, id};
     return 1;
 }
 
-/* Any-hit test of one primitive in (tmin, tmax). */
-static inline int rtl_prim_any(const struct rtl_scene *s, uint32_t prim, const rtl_ray *r, const rtl_query *q)
+static inline int rtl_tri_any(const rtl_geometry *g, uint32_t t, const rtl_ray *r, const rtl_query *q)
 {
-    float t, u, v;
-    return prim < s->ntris ? rtl_prim_tri(s, &s->tris[prim], prim, r, q, q->tmax, q->watertight, &t, &u, &v)
-                           : rtl_sphere_intersect(&s->spheres[prim - s->ntris], r, q->tmin, q->tmax, &t);
+    float th, u, v;
+    return rtl_prim_tri(g, &g->tris[t], t, r, q, q->tmax, q->watertight, &th, &u, &v);
 }
+
+/* Sphere i (primitive id ntris + i), an ellipsoid intersected in its own
+ * space when it has a transform; same contract as rtl_tri_closest. */
+static inline int rtl_sphere_closest(const rtl_geometry *g, uint32_t i, const rtl_ray *r, const rtl_query *q,
+                                     int found, rtl_hit *best)
+{
+    rtl_local l;
+    rtl_instance_space(g, g->sphere_xform[i], &r, &q, &l);
+    float tmax = found ? rtl_next_up(best->t) : q->tmax, t;
+    uint32_t id = g->ntris + i;
+    if (!rtl_sphere_intersect(&g->spheres[i], r, q->tmin, tmax, &t) || !rtl_hit_better(t, id, found, best))
+        return 0;
+    *best = (rtl_hit){t, 0.0f, 0.0f, id};
+    return 1;
+}
+
+static inline int rtl_sphere_any(const rtl_geometry *g, uint32_t i, const rtl_ray *r, const rtl_query *q)
+{
+    rtl_local l;
+    rtl_instance_space(g, g->sphere_xform[i], &r, &q, &l);
+    float t;
+    return rtl_sphere_intersect(&g->spheres[i], r, q->tmin, q->tmax, &t);
+}
+
+/* Any bounded primitive by id, r in world space: the slow general path
+ * (it looks the instance up), for accelerators that find the primitive by
+ * other means and recompute the hit with rtlab's arithmetic (embree). */
+int rtl_prim_closest(const rtl_geometry *g, uint32_t id, const rtl_ray *r, const rtl_query *q, int found,
+                     rtl_hit *best);
 
 #endif

@@ -9,34 +9,36 @@
 #include "util/error.h"
 
 /* A mesh's BVH with its triangles copied in leaf order, so that a leaf's
- * triangles are adjacent in memory. */
+ * triangles are adjacent in memory. Built once per mesh, however many
+ * instances draw it. */
 typedef struct mesh_bvh {
     rtl_bvh bvh;
     rtl_tri_geom *tris;
-    uint32_t *prims; /* scene-wide id of each copied triangle */
+    uint32_t *prims; /* stored index of each copied triangle */
 } mesh_bvh;
 
+/* The top tree's items are instances [0, ninstances), then spheres. */
 typedef struct two_level {
     rtl_bvh top;
-    uint32_t *objects; /* top item -> object index */
-    mesh_bvh *meshes;  /* per object index; empty for non-meshes */
+    mesh_bvh *meshes; /* per geometry mesh; empty for loose triangles */
+    uint32_t nmeshes;
 } two_level;
 
-static int build_mesh(const struct rtl_scene *s, const rtl_object *o, const rtl_bvh_params *p, mesh_bvh *m)
+static int build_mesh(const rtl_geometry *g, const rtl_mesh *mesh, const rtl_bvh_params *p, mesh_bvh *m)
 {
-    rtl_aabb *boxes = rtl_alloc_large(o->count * sizeof *boxes);
+    rtl_aabb *boxes = rtl_alloc_large(mesh->count * sizeof *boxes);
     if (!boxes)
         return 0;
-    for (uint32_t k = 0; k < o->count; k++)
-        boxes[k] = rtl_prim_box(s, o->first + k);
-    int ok = rtl_bvh_build(&m->bvh, boxes, o->count, p);
+    for (uint32_t k = 0; k < mesh->count; k++)
+        boxes[k] = rtl_tri_box(g, mesh->first + k);
+    int ok = rtl_bvh_build(&m->bvh, boxes, mesh->count, p);
     free(boxes);
-    if (!ok || !(m->tris = rtl_alloc_large(o->count * sizeof *m->tris)) ||
-        !(m->prims = rtl_alloc_large(o->count * sizeof *m->prims)))
+    if (!ok || !(m->tris = rtl_alloc_large(mesh->count * sizeof *m->tris)) ||
+        !(m->prims = rtl_alloc_large(mesh->count * sizeof *m->prims)))
         return 0;
-    for (uint32_t k = 0; k < o->count; k++) {
-        m->prims[k] = o->first + m->bvh.items[k];
-        m->tris[k] = s->tris[m->prims[k]];
+    for (uint32_t k = 0; k < mesh->count; k++) {
+        m->prims[k] = mesh->first + m->bvh.items[k];
+        m->tris[k] = g->tris[m->prims[k]];
     }
     return 1;
 }
@@ -46,56 +48,48 @@ void rtl_two_level_release(void *impl)
     two_level *tl = impl;
     if (!tl)
         return;
-    if (tl->meshes)
-        for (uint32_t o = 0; o < tl->top.nitems; o++) {
-            mesh_bvh *m = &tl->meshes[tl->objects[o]];
-            rtl_bvh_free(&m->bvh);
-            free(m->tris);
-            free(m->prims);
-        }
+    for (uint32_t i = 0; tl->meshes && i < tl->nmeshes; i++) {
+        rtl_bvh_free(&tl->meshes[i].bvh);
+        free(tl->meshes[i].tris);
+        free(tl->meshes[i].prims);
+    }
     rtl_bvh_free(&tl->top);
-    free(tl->objects);
     free(tl->meshes);
     free(tl);
 }
 
-void *rtl_two_level_build(const struct rtl_scene *s, const rtl_bvh_params *p)
+/* The world box of top item i, building its instance's mesh tree first
+ * when no instance has yet. */
+static int item_box(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, uint32_t i, rtl_aabb *box)
+{
+    if (i >= g->ninstances) {
+        *box = rtl_sphere_box(g, i - g->ninstances);
+        return 1;
+    }
+    const rtl_instance *in = &g->instances[i];
+    const rtl_mesh *mesh = &g->meshes[in->mesh];
+    if (mesh->loose) {
+        *box = rtl_instance_box(g, in, rtl_mesh_box(g, mesh));
+        return 1;
+    }
+    mesh_bvh *m = &tl->meshes[in->mesh];
+    if (!m->bvh.nnodes && !build_mesh(g, mesh, p, m))
+        return 0;
+    *box = rtl_instance_box(g, in, rtl_bvh_node_box(&m->bvh.nodes[0]));
+    return 1;
+}
+
+void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p)
 {
     two_level *tl = calloc(1, sizeof *tl);
-    uint32_t n = 0;
-    for (uint32_t o = 0; o < s->nobjects; o++)
-        n += s->objects[o].kind != RTL_OBJ_PLANE && s->objects[o].count > 0;
+    uint32_t n = g->ninstances + g->nspheres;
     rtl_aabb *boxes = malloc((n ? n : 1) * sizeof *boxes);
-    int ok = tl && boxes && (tl->objects = malloc((n ? n : 1) * sizeof *tl->objects)) &&
-             (tl->meshes = calloc(s->nobjects ? s->nobjects : 1, sizeof *tl->meshes));
-    uint32_t k = 0;
-    for (uint32_t o = 0; ok && o < s->nobjects; o++) {
-        const rtl_object *obj = &s->objects[o];
-        if (obj->kind == RTL_OBJ_PLANE || obj->count == 0)
-            continue;
-        tl->objects[k] = o;
-        tl->top.nitems = k + 1; /* so that release frees what was built */
-        if (obj->kind == RTL_OBJ_MESH) {
-            ok = build_mesh(s, obj, p, &tl->meshes[o]);
-            boxes[k] = ok ? rtl_bvh_node_box(&tl->meshes[o].bvh.nodes[0]) : rtl_aabb_empty();
-        } else {
-            boxes[k] = rtl_object_box(s, obj);
-        }
-        k++;
-    }
-    uint32_t *objects = tl ? tl->objects : NULL;
-    /* The top tree reorders its items; keep the object table in its order. */
-    if (ok && (ok = rtl_bvh_build(&tl->top, boxes, n, p)) && n) {
-        uint32_t *sorted = malloc(n * sizeof *sorted);
-        if ((ok = sorted != NULL)) {
-            for (uint32_t i = 0; i < n; i++)
-                sorted[i] = objects[tl->top.items[i]];
-            free(objects);
-            tl->objects = sorted;
-        }
-    } else if (tl) {
-        tl->top.nitems = k;
-    }
+    int ok = tl && boxes && (tl->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *tl->meshes));
+    if (tl)
+        tl->nmeshes = g->nmeshes;
+    for (uint32_t i = 0; ok && i < n; i++)
+        ok = item_box(tl, g, p, i, &boxes[i]);
+    ok = ok && rtl_bvh_build(&tl->top, boxes, n, p);
     free(boxes);
     if (!ok) {
         rtl_two_level_release(tl);
@@ -159,9 +153,9 @@ typedef struct stack_entry {
     } while (0)
 
 typedef struct closest_ctx {
-    const struct rtl_scene *s;
+    const rtl_geometry *g;
     const two_level *tl;
-    const rtl_ray *r;
+    const rtl_ray *r; /* world space */
     rtl_ray_inv ri;
     const rtl_query *q;
     rtl_hit *hit;
@@ -179,56 +173,81 @@ static inline void keep(closest_ctx *c, float t, float u, float v, uint32_t prim
     }
 }
 
+/* A mesh walked for one instance: the ray in the mesh's space, and what
+ * turns a stored index into the instance's primitive id. */
+typedef struct walk {
+    const mesh_bvh *m;
+    const rtl_ray *r;
+    const rtl_query *q;
+    rtl_ray_inv ri;
+    uint32_t id_delta; /* instance first - mesh first, modulo 2^32 */
+} walk;
+
+static walk walk_make(const rtl_geometry *g, const mesh_bvh *m, const rtl_instance *in, const rtl_ray *r,
+                      const rtl_query *q, rtl_local *l)
+{
+    rtl_instance_space(g, in->xform, &r, &q, l);
+    return (walk){m, r, q, rtl_ray_inv_make(r), in->first - g->meshes[in->mesh].first};
+}
+
 /* The leaf loops take the triangle test as a constant (wt), branched on
  * once per leaf, so that each loop compiles without the choice. */
-static inline void leaf_closest(closest_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n, const int wt)
+static inline void leaf_closest(closest_ctx *c, const walk *w, const rtl_bvh_node *n, const int wt)
 {
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
         float t, u, v;
         float tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
-        if (rtl_prim_tri(c->s, &m->tris[i], m->prims[i], c->r, c->q, tmax, wt, &t, &u, &v))
-            keep(c, t, u, v, m->prims[i]);
+        if (rtl_prim_tri(c->g, &w->m->tris[i], w->m->prims[i], w->r, w->q, tmax, wt, &t, &u, &v))
+            keep(c, t, u, v, w->m->prims[i] + w->id_delta);
     }
     c->prims += n->count;
 }
 
-static inline void mesh_leaf_closest(closest_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n)
+static inline void mesh_leaf_closest(closest_ctx *c, const walk *w, const rtl_bvh_node *n)
 {
-    if (c->q->watertight)
-        leaf_closest(c, m, n, 1);
+    if (w->q->watertight)
+        leaf_closest(c, w, n, 1);
     else
-        leaf_closest(c, m, n, 0);
+        leaf_closest(c, w, n, 0);
 }
 
-static void mesh_closest(closest_ctx *c, const mesh_bvh *m)
+static void mesh_closest(closest_ctx *c, const walk *w)
 {
-#define MESH_LEAF(node) (mesh_leaf_closest(c, m, (node)), 0)
-    TRAVERSE(&m->bvh, &c->ri, c->q->tmin, &c->tmax, c->boxes, MESH_LEAF);
+#define MESH_LEAF(node) (mesh_leaf_closest(c, w, (node)), 0)
+    TRAVERSE(&w->m->bvh, &w->ri, w->q->tmin, &c->tmax, c->boxes, MESH_LEAF);
 #undef MESH_LEAF
 }
 
 static int top_leaf_closest(closest_ctx *c, const rtl_bvh_node *n)
 {
+    const rtl_geometry *g = c->g;
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
-        uint32_t o = c->tl->objects[i];
-        const rtl_object *obj = &c->s->objects[o];
-        if (obj->kind == RTL_OBJ_MESH) {
-            mesh_closest(c, &c->tl->meshes[o]);
-        } else {
-            if (rtl_prim_closest(c->s, rtl_object_prim(c->s, obj, 0), c->r, c->q, c->found, c->hit)) {
-                c->found = 1;
-                c->tmax = c->hit->t;
-            }
+        uint32_t item = c->tl->top.items[i];
+        if (item >= g->ninstances) {
+            if (rtl_sphere_closest(g, item - g->ninstances, c->r, c->q, c->found, c->hit))
+                c->found = 1, c->tmax = c->hit->t;
             c->prims++;
+            continue;
+        }
+        const rtl_instance *in = &g->instances[item];
+        const rtl_mesh *mesh = &g->meshes[in->mesh];
+        if (mesh->loose) {
+            if (rtl_tri_closest(g, mesh->first, in->first, c->r, c->q, c->found, c->hit))
+                c->found = 1, c->tmax = c->hit->t;
+            c->prims++;
+        } else {
+            rtl_local l;
+            walk w = walk_make(g, &c->tl->meshes[in->mesh], in, c->r, c->q, &l);
+            mesh_closest(c, &w);
         }
     }
     return 0;
 }
 
-int rtl_two_level_closest(const void *impl, const struct rtl_scene *s, const rtl_ray *r, const rtl_query *q,
+int rtl_two_level_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q,
                           rtl_hit *hit)
 {
-    closest_ctx c = {s, impl, r, rtl_ray_inv_make(r), q, hit, 0, q->tmax, 0, 0};
+    closest_ctx c = {g, impl, r, rtl_ray_inv_make(r), q, hit, 0, q->tmax, 0, 0};
 #define TOP_LEAF(node) top_leaf_closest(&c, (node))
     TRAVERSE(&c.tl->top, &c.ri, q->tmin, &c.tmax, c.boxes, TOP_LEAF);
 #undef TOP_LEAF
@@ -238,7 +257,7 @@ int rtl_two_level_closest(const void *impl, const struct rtl_scene *s, const rtl
 }
 
 typedef struct any_ctx {
-    const struct rtl_scene *s;
+    const rtl_geometry *g;
     const two_level *tl;
     const rtl_ray *r;
     rtl_ray_inv ri;
@@ -247,46 +266,56 @@ typedef struct any_ctx {
     uint64_t boxes, prims;
 } any_ctx;
 
-static inline int leaf_any(any_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n, const int wt)
+static inline int leaf_any(any_ctx *c, const walk *w, const rtl_bvh_node *n, const int wt)
 {
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
         float t, u, v;
         c->prims++;
-        if (rtl_prim_tri(c->s, &m->tris[i], m->prims[i], c->r, c->q, c->tmax, wt, &t, &u, &v))
+        if (rtl_prim_tri(c->g, &w->m->tris[i], w->m->prims[i], w->r, w->q, c->tmax, wt, &t, &u, &v))
             return 1;
     }
     return 0;
 }
 
-static inline int mesh_leaf_any(any_ctx *c, const mesh_bvh *m, const rtl_bvh_node *n)
+static inline int mesh_leaf_any(any_ctx *c, const walk *w, const rtl_bvh_node *n)
 {
-    return c->q->watertight ? leaf_any(c, m, n, 1) : leaf_any(c, m, n, 0);
+    return w->q->watertight ? leaf_any(c, w, n, 1) : leaf_any(c, w, n, 0);
 }
 
-static int mesh_any(any_ctx *c, const mesh_bvh *m)
+static int mesh_any(any_ctx *c, const walk *w)
 {
     int hit = 0;
-#define MESH_LEAF(node) (hit = mesh_leaf_any(c, m, (node)))
-    TRAVERSE(&m->bvh, &c->ri, c->q->tmin, &c->tmax, c->boxes, MESH_LEAF);
+#define MESH_LEAF(node) (hit = mesh_leaf_any(c, w, (node)))
+    TRAVERSE(&w->m->bvh, &w->ri, w->q->tmin, &c->tmax, c->boxes, MESH_LEAF);
 #undef MESH_LEAF
     return hit;
 }
 
+static int top_item_any(any_ctx *c, uint32_t item)
+{
+    const rtl_geometry *g = c->g;
+    if (item >= g->ninstances)
+        return c->prims++, rtl_sphere_any(g, item - g->ninstances, c->r, c->q);
+    const rtl_instance *in = &g->instances[item];
+    const rtl_mesh *mesh = &g->meshes[in->mesh];
+    if (mesh->loose)
+        return c->prims++, rtl_tri_any(g, mesh->first, c->r, c->q);
+    rtl_local l;
+    walk w = walk_make(g, &c->tl->meshes[in->mesh], in, c->r, c->q, &l);
+    return mesh_any(c, &w);
+}
+
 static int top_leaf_any(any_ctx *c, const rtl_bvh_node *n)
 {
-    for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
-        uint32_t o = c->tl->objects[i];
-        const rtl_object *obj = &c->s->objects[o];
-        if (obj->kind == RTL_OBJ_MESH ? mesh_any(c, &c->tl->meshes[o])
-                                      : (c->prims++, rtl_prim_any(c->s, rtl_object_prim(c->s, obj, 0), c->r, c->q)))
+    for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++)
+        if (top_item_any(c, c->tl->top.items[i]))
             return 1;
-    }
     return 0;
 }
 
-int rtl_two_level_any(const void *impl, const struct rtl_scene *s, const rtl_ray *r, const rtl_query *q)
+int rtl_two_level_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
 {
-    any_ctx c = {s, impl, r, rtl_ray_inv_make(r), q, q->tmax, 0, 0};
+    any_ctx c = {g, impl, r, rtl_ray_inv_make(r), q, q->tmax, 0, 0};
     int hit = 0;
 #define TOP_LEAF(node) (hit = top_leaf_any(&c, (node)))
     TRAVERSE(&c.tl->top, &c.ri, q->tmin, &c.tmax, c.boxes, TOP_LEAF);
@@ -298,29 +327,45 @@ int rtl_two_level_any(const void *impl, const struct rtl_scene *s, const rtl_ray
 
 /* ---- statistics ------------------------------------------------------- */
 
-void rtl_two_level_stats(const void *impl, const struct rtl_scene *s, rtl_accel_stats *out)
+void rtl_two_level_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats *out)
 {
     const two_level *tl = impl;
     *out = (rtl_accel_stats){0};
     if (!tl->top.nnodes)
         return;
     double root = rtl_aabb_half_area(rtl_bvh_node_box(&tl->top.nodes[0]));
-    /* Top leaves count each object as one item (for a mesh: the test of its
-     * root box); each mesh's own tree is added on top, relative to the
-     * same root, so the cost is that of the whole two-level structure. */
+    /* Top leaves count each item as one (for an instance: the test of its
+     * mesh's root box). Each mesh tree's cost is added once per instance
+     * that walks it, scaled from its own root to the instance's world box
+     * relative to the top root, so the cost is that of the whole two-level
+     * structure; its nodes and bytes count once, however many instances
+     * share it. */
     rtl_bvh_add_stats(&tl->top, root, out);
-    uint32_t top_depth = tl->top.depth, deepest = 0;
-    for (uint32_t i = 0; i < tl->top.nitems; i++) {
-        uint32_t o = tl->objects[i];
-        if (s->objects[o].kind != RTL_OBJ_MESH)
+    uint32_t deepest = 0;
+    for (uint32_t i = 0; i < g->ninstances; i++) {
+        const rtl_instance *in = &g->instances[i];
+        const mesh_bvh *m = &tl->meshes[in->mesh];
+        if (g->meshes[in->mesh].loose || !m->bvh.nnodes)
             continue;
-        const mesh_bvh *m = &tl->meshes[o];
-        rtl_bvh_add_stats(&m->bvh, root, out);
-        if (m->bvh.depth > deepest)
-            deepest = m->bvh.depth;
-        out->bytes += m->bvh.nitems * (double)(sizeof *m->tris + sizeof *m->prims);
+        rtl_accel_stats sub = {0};
+        double own = rtl_aabb_half_area(rtl_bvh_node_box(&m->bvh.nodes[0]));
+        rtl_aabb world = rtl_instance_box(g, in, rtl_bvh_node_box(&m->bvh.nodes[0]));
+        rtl_bvh_add_stats(&m->bvh, own, &sub);
+        out->sah_cost += (root > 0 ? rtl_aabb_half_area(world) / root : 1.0) * sub.sah_cost;
+        deepest = m->bvh.depth > deepest ? m->bvh.depth : deepest;
     }
-    out->max_depth = top_depth + deepest;
-    out->bytes += tl->top.nitems * (double)sizeof *tl->objects;
+    for (uint32_t k = 0; k < tl->nmeshes; k++) {
+        const mesh_bvh *m = &tl->meshes[k];
+        if (!m->bvh.nnodes)
+            continue;
+        rtl_accel_stats sub = {0};
+        rtl_bvh_add_stats(&m->bvh, 1.0, &sub);
+        out->nodes += sub.nodes;
+        out->leaves += sub.leaves;
+        out->mean_leaf_prims += sub.mean_leaf_prims;
+        out->max_leaf_prims = sub.max_leaf_prims > out->max_leaf_prims ? sub.max_leaf_prims : out->max_leaf_prims;
+        out->bytes += sub.bytes + m->bvh.nitems * (double)(sizeof *m->tris + sizeof *m->prims);
+    }
+    out->max_depth = tl->top.depth + deepest;
     out->mean_leaf_prims = out->leaves ? out->mean_leaf_prims / out->leaves : 0;
 }

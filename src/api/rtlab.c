@@ -82,11 +82,11 @@ rtl_scene *rtl_scene_load(const char *path)
 
 void rtl_scene_release(rtl_scene *s) { rtl_scene_destroy(s); }
 
-int rtl_scene_warning_count(const rtl_scene *s) { return s ? s->nwarnings : 0; }
+int rtl_scene_unsupported_count(const rtl_scene *s) { return s ? s->nunsupported : 0; }
 
-const char *rtl_scene_warning(const rtl_scene *s, int i)
+const char *rtl_scene_unsupported(const rtl_scene *s, int i)
 {
-    return s && i >= 0 && i < s->nwarnings ? s->warnings[i] : NULL;
+    return s && i >= 0 && i < s->nunsupported ? s->unsupported[i] : NULL;
 }
 
 long long rtl_scene_primitive_count(const rtl_scene *s) { return s ? (long long)rtl_scene_nprims(s) : 0; }
@@ -149,17 +149,49 @@ void rtl_scene_cancel(rtl_scene *s)
         atomic_store(&s->cancel, 1);
 }
 
-/* The settings that decide what the accelerator looks like; a commit with
- * the same key reuses the structure already built. */
-static void accel_key(const struct rtl_settings *st, char *key, size_t n)
+/* A scene with elements rtlab does not implement renders only when the
+ * settings allow it (the CLI then prints each as a warning). */
+static rtl_error check_supported(const rtl_scene *s, const struct rtl_settings *st)
 {
-    snprintf(key, n, "%s/%s/%d/%s", st->accel->name, st->split_axis_str, st->sah_bins, st->tri_test_str);
+    if (!s->nunsupported || st->allow_unsupported)
+        return RTL_ERROR_NONE;
+    if (s->nunsupported == 1)
+        return rtl_fail(RTL_ERROR_UNSUPPORTED, "%s; allow-unsupported renders without it", s->unsupported[0]);
+    return rtl_fail(RTL_ERROR_UNSUPPORTED, "%s (and %d more unsupported); allow-unsupported renders without them",
+                    s->unsupported[0], s->nunsupported - 1);
 }
 
-static rtl_error commit(rtl_scene *s, const struct rtl_settings *st)
+/* The layout the settings ask for (bugs: those that apply, which ray
+ * queries without a picture leave out); rebuilt only when it changes,
+ * with the accelerator over it. */
+static rtl_error commit_geometry(rtl_scene *s, const struct rtl_settings *st, unsigned bugs)
 {
+    const rtl_geometry_options opt = {st->instances, bugs & RTL_BUGS_GEOMETRY};
+    char key[sizeof s->geom_key];
+    snprintf(key, sizeof key, "%d/%u", opt.flatten, opt.bugs);
+    if (s->geom && !strcmp(key, s->geom_key))
+        return RTL_ERROR_NONE;
+    rtl_accel_release(s->accel);
+    rtl_geometry_free(s->geom);
+    s->accel = NULL;
+    s->have_render_counters = 0;
+    s->accel_key[0] = '\0';
+    if (!(s->geom = rtl_geometry_build(s, &opt)))
+        return rtl_get_error();
+    snprintf(s->geom_key, sizeof s->geom_key, "%s", key);
+    return RTL_ERROR_NONE;
+}
+
+/* The settings that decide what the accelerator looks like; a commit with
+ * the same key reuses the structure already built. */
+static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bugs)
+{
+    rtl_error err = check_supported(s, st);
+    if (err || (err = commit_geometry(s, st, bugs)))
+        return err;
     char key[sizeof s->accel_key];
-    accel_key(st, key, sizeof key);
+    snprintf(key, sizeof key, "%s/%s/%d/%s/%s", st->accel->name, st->split_axis_str, st->sah_bins, st->tri_test_str,
+             s->geom_key);
     if (s->accel && !strcmp(key, s->accel_key))
         return RTL_ERROR_NONE;
     rtl_accel_release(s->accel);
@@ -167,7 +199,7 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st)
     s->have_render_counters = 0;
     const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT};
     double t0 = rtl_now_ms();
-    s->accel = rtl_accel_build(st->accel, s, &opt);
+    s->accel = rtl_accel_build(st->accel, s->geom, &opt);
     s->build_ms = rtl_now_ms() - t0;
     rtl_stats_update(s);
     if (!s->accel)
@@ -212,7 +244,8 @@ rtl_error rtl_scene_commit(rtl_scene *s, const rtl_settings *settings)
     if (!s)
         return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_scene_commit: NULL scene");
     struct rtl_settings local;
-    return commit(s, settings_or_defaults(settings, &local));
+    const struct rtl_settings *st = settings_or_defaults(settings, &local);
+    return commit(s, st, st->bugs);
 }
 
 rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
@@ -224,17 +257,12 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
     }
     struct rtl_settings local;
     const struct rtl_settings *st = settings_or_defaults(settings, &local);
-    if (commit(s, st))
+    if (commit(s, st, st->bugs))
         return NULL;
     const rtl_camera *cam = &s->cameras[camera];
     struct rtl_image *img = rtl_image_alloc(cam->width, cam->height);
     if (!img)
         return NULL;
-    if ((st->bugs & RTL_BUG_CROSS_MESH_NORMALS) && !rtl_scene_cross_normals(s)) {
-        rtl_image_release(img);
-        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory for cross-mesh normals", s->path);
-        return NULL;
-    }
     const rtl_render_params p = render_params(st);
     double t0 = rtl_now_ms();
     rtl_counters counters = {0};
@@ -262,7 +290,7 @@ rtl_image *rtl_render_heatmap(rtl_scene *s, int camera, const rtl_settings *sett
     }
     struct rtl_settings local;
     const struct rtl_settings *st = settings_or_defaults(settings, &local);
-    if (commit(s, st))
+    if (commit(s, st, 0))
         return NULL;
     const rtl_render_params p = query_params(st, 1);
     return rtl_heatmap_render(s, camera, &p, nodes ? RTL_HEAT_NODES : RTL_HEAT_TESTS, top);
@@ -276,7 +304,7 @@ rtl_error rtl_bench(rtl_scene *s, int camera, const rtl_settings *settings, doub
         return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_bench: NULL argument or camera out of range");
     struct rtl_settings local;
     const struct rtl_settings *st = settings_or_defaults(settings, &local);
-    rtl_error err = commit(s, st);
+    rtl_error err = commit(s, st, 0);
     if (err)
         return err;
     const rtl_render_params p = query_params(st, 0);

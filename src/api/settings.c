@@ -64,7 +64,7 @@ static rtl_error set_stage(struct rtl_settings *s, const char *v)
 static rtl_error set_bugs(struct rtl_settings *s, const char *v)
 {
     unsigned bugs = 0;
-    char list[96];
+    char list[192];
     if (snprintf(list, sizeof list, "%s", v) >= (int)sizeof list)
         return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "bug: '%.40s...' is too long", v);
     for (char *save, *name = strtok_r(list, ",", &save); name; name = strtok_r(NULL, ",", &save)) {
@@ -72,7 +72,7 @@ static rtl_error set_bugs(struct rtl_settings *s, const char *v)
         for (int i = 0; i < RTL_BUG_KINDS && found < 0; i++)
             found = !strcmp(name, rtl_bugs[i].name) ? i : -1;
         if (found < 0 && strcmp(name, "none")) {
-            char valid[160] = "none";
+            char valid[256] = "none";
             for (int i = 0; i < RTL_BUG_KINDS; i++) {
                 strncat(valid, ", ", sizeof valid - strlen(valid) - 1);
                 strncat(valid, rtl_bugs[i].name, sizeof valid - strlen(valid) - 1);
@@ -101,9 +101,10 @@ static rtl_error set_sah_bins(struct rtl_settings *s, const char *v)
 /* Lists for the settings that take one of a few names, in enum order. */
 static const char *const cull_names[] = {"none", "primary", "all", NULL};
 static const char *const split_axis_names[] = {"longest", "random", NULL};
-static const char *const stats_names[] = {"off", "on", NULL};
+static const char *const off_on_names[] = {"off", "on", NULL};
 static const char *const tri_test_names[] = {"mt", "watertight", NULL};
 static const char *const offset_names[] = {"fixed", "scaled", NULL};
+static const char *const instances_names[] = {"shared", "flatten", NULL};
 
 #define FIELD(name) offsetof(struct rtl_settings, name)
 #define CHOICE(key, names, field, dflt) {key, NULL, names, FIELD(field), FIELD(field##_str), dflt}
@@ -120,11 +121,13 @@ static const struct setting {
     CHOICE("cull", cull_names, cull, "none"),
     CHOICE("split-axis", split_axis_names, split_axis, "longest"),
     {"sah-bins", set_sah_bins, NULL, 0, FIELD(sah_bins_str), "16"},
-    CHOICE("stats", stats_names, stats, "off"),
+    CHOICE("stats", off_on_names, stats, "off"),
     {"stage", set_stage, NULL, 0, FIELD(stage_str), "smooth"},
     {"bug", set_bugs, NULL, 0, FIELD(bugs_str), "none"},
     CHOICE("tri-test", tri_test_names, tri_test, "mt"),
     CHOICE("offset", offset_names, offset, "fixed"),
+    CHOICE("instances", instances_names, instances, "shared"),
+    CHOICE("allow-unsupported", off_on_names, allow_unsupported, "off"),
 };
 #define CHOICE_STR_IS_16(field) _Static_assert(sizeof(((struct rtl_settings *)0)->field) == 16, #field " size")
 CHOICE_STR_IS_16(cull_str);
@@ -132,6 +135,8 @@ CHOICE_STR_IS_16(split_axis_str);
 CHOICE_STR_IS_16(stats_str);
 CHOICE_STR_IS_16(tri_test_str);
 CHOICE_STR_IS_16(offset_str);
+CHOICE_STR_IS_16(instances_str);
+CHOICE_STR_IS_16(allow_unsupported_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };
 

@@ -19,6 +19,8 @@ struct rtl_settings {
     unsigned bugs;
     int tri_test;   /* rtl_tri_test */
     int offset;     /* rtl_offset_mode */
+    int instances;  /* 0 shared, 1 flatten */
+    int allow_unsupported; /* 0 off, 1 on */
     /* String forms, returned by rtl_settings_get(). */
     char accel_str[64];
     char threads_str[16];
@@ -27,9 +29,11 @@ struct rtl_settings {
     char sah_bins_str[16];
     char stats_str[16];
     char stage_str[16];
-    char bugs_str[96];
+    char bugs_str[192];
     char tri_test_str[16];
     char offset_str[16];
+    char instances_str[16];
+    char allow_unsupported_str[16];
 };
 
 /* Fills s with the defaults (what rtl_settings_new() returns). */

@@ -15,7 +15,7 @@ void rtl_stats_update(struct rtl_scene *s)
     s->nstats = 0;
     if (s->accel) {
         rtl_accel_stats a = {0};
-        s->accel->type->stats(s->accel->impl, s, &a);
+        s->accel->type->stats(s->accel->impl, s->geom, &a);
         add(s, "accel.build_ms", s->build_ms);
         add(s, "accel.nodes", a.nodes);
         add(s, "accel.leaves", a.leaves);
@@ -24,6 +24,17 @@ void rtl_stats_update(struct rtl_scene *s)
         add(s, "accel.max_leaf_items", a.max_leaf_prims);
         add(s, "accel.bytes", a.bytes);
         add(s, "accel.sah_cost", a.sah_cost);
+    }
+    if (s->geom) {
+        const rtl_geometry *g = s->geom;
+        uint32_t transformed = 0;
+        for (uint32_t i = 0; i < g->ninstances; i++)
+            transformed += g->instances[i].xform >= 0;
+        add(s, "geometry.triangles", g->ntris);
+        add(s, "geometry.stored_triangles", g->nstored);
+        add(s, "geometry.meshes", g->nmeshes);
+        add(s, "geometry.transformed_instances", transformed);
+        add(s, "geometry.bytes", rtl_geometry_bytes(g));
     }
     if (s->have_render_counters) {
         const rtl_counters *c = &s->render_counters;

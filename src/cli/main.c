@@ -41,7 +41,7 @@ static void usage(FILE *f)
     fprintf(f, "usage: rtlab [options] scene.json\n"
                "Renders every camera of a METU CENG 795 scene to its ImageName.\n\n"
                "       rtlab bench [--accel NAME|all] [--threads N] [--cull MODE] [--tri-test TEST]\n"
-               "                   [--seconds S] scene.json\n"
+               "                   [--instances MODE] [--seconds S] scene.json\n"
                "Bench traces without shading and prints one line of ray throughput per accelerator.\n\n"
                "  --accel NAME       acceleration structure (see --list-accels; default auto)\n"
                "  --cull MODE        back-face culling: none, primary (camera rays) or all (default none)\n"
@@ -50,6 +50,10 @@ static void usage(FILE *f)
                "  --tri-test TEST    ray-triangle test: mt (Moller-Trumbore, default) or watertight\n"
                "  --offset MODE      secondary-ray origins: fixed (ShadowRayEpsilon, default) or scaled\n"
                "                     (a few ulps of the hit point: holds at any scene scale)\n"
+               "  --instances MODE   shared (a mesh stored once, rays enter each instance; default) or\n"
+               "                     flatten (every instance baked into world-space triangles)\n"
+               "  --allow-unsupported  render a scene that uses what rtlab does not implement, without\n"
+               "                     it, with a warning for each such element\n"
                "  --stats            print accelerator and ray statistics after each camera\n"
                "  --stage NAME       stop shading at a course milestone (see --list-stages; default smooth)\n"
                "  --bug NAMES        reproduce classic mistakes, comma-separated (see --list-bugs)\n"
@@ -127,7 +131,9 @@ static void print_stats(const rtl_scene *scene, const rtl_settings *st)
         size_t glen = dot ? (size_t)(dot - name) : 0;
         if (strncmp(group, name, glen) || group[glen]) {
             snprintf(group, sizeof group, "%.*s", (int)glen, name);
-            printf("  %s\n", !strcmp(group, "accel") ? "Acceleration structure" : "Render");
+            printf("  %s\n", !strcmp(group, "accel")      ? "Acceleration structure"
+                              : !strcmp(group, "geometry") ? "Geometry"
+                                                           : "Render");
         }
         char label[48];
         snprintf(label, sizeof label, "%s", dot ? dot + 1 : name);
@@ -225,8 +231,12 @@ static int run(const options *o, const rtl_settings *st)
         fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
         return 1;
     }
-    for (int i = 0; !o->quiet && i < rtl_scene_warning_count(scene); i++)
-        fprintf(stderr, "rtlab: warning: %s\n", rtl_scene_warning(scene, i));
+    /* Unsupported elements stop the commit below, unless allowed: then each
+     * is a warning, printed even under --quiet, since the image is not
+     * what the scene says. */
+    int allowed = !strcmp(rtl_settings_get(st, "allow-unsupported"), "on");
+    for (int i = 0; allowed && i < rtl_scene_unsupported_count(scene); i++)
+        fprintf(stderr, "rtlab: warning: %s; rendered without it\n", rtl_scene_unsupported(scene, i));
     int first = 0, last = rtl_scene_camera_count(scene) - 1;
     if (o->camera) {
         if ((first = last = rtl_scene_camera_find(scene, o->camera)) < 0) {
@@ -263,10 +273,10 @@ static int bench_one(const options *o, rtl_scene *scene, rtl_settings *st, const
     }
     const char *base = strrchr(o->scene, '/') ? strrchr(o->scene, '/') + 1 : o->scene;
     int len = strlen(base) > 5 && !strcmp(base + strlen(base) - 5, ".json") ? (int)strlen(base) - 5 : (int)strlen(base);
-    printf("bench scene=%.*s accel=%s threads=%d cull=%s tri_test=%s prims=%lld build_ms=%.2f primary_mrays=%.3f "
-           "shadow_mrays=%.3f hits=%lld checksum=%llu\n",
+    printf("bench scene=%.*s accel=%s threads=%d cull=%s tri_test=%s instances=%s prims=%lld build_ms=%.2f "
+           "primary_mrays=%.3f shadow_mrays=%.3f hits=%lld checksum=%llu\n",
            len, base, accel, r.threads, rtl_settings_get(st, "cull"), rtl_settings_get(st, "tri-test"),
-           rtl_scene_primitive_count(scene), r.build_ms,
+           rtl_settings_get(st, "instances"), rtl_scene_primitive_count(scene), r.build_ms,
            r.primary_mrays, r.shadow_mrays, r.hits, r.checksum);
     fflush(stdout);
     return 0;
@@ -316,7 +326,8 @@ int main(int argc, char **argv)
     enum {
         OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP,
         OPT_CULL, OPT_SPLIT_AXIS, OPT_SAH_BINS, OPT_STATS, OPT_SECONDS,
-        OPT_STAGE, OPT_BUG, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS, OPT_TRI_TEST, OPT_OFFSET
+        OPT_STAGE, OPT_BUG, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS, OPT_TRI_TEST, OPT_OFFSET,
+        OPT_INSTANCES, OPT_ALLOW_UNSUPPORTED
     };
     static const struct option longopts[] = {
         {"accel", required_argument, NULL, OPT_ACCEL},   {"threads", required_argument, NULL, 't'},
@@ -329,7 +340,8 @@ int main(int argc, char **argv)
         {"stage", required_argument, NULL, OPT_STAGE},   {"bug", required_argument, NULL, OPT_BUG},
         {"heatmap", required_argument, NULL, OPT_HEATMAP}, {"list-stages", no_argument, NULL, OPT_LIST_STAGES},
         {"list-bugs", no_argument, NULL, OPT_LIST_BUGS}, {"tri-test", required_argument, NULL, OPT_TRI_TEST},
-        {"offset", required_argument, NULL, OPT_OFFSET},
+        {"offset", required_argument, NULL, OPT_OFFSET}, {"instances", required_argument, NULL, OPT_INSTANCES},
+        {"allow-unsupported", no_argument, NULL, OPT_ALLOW_UNSUPPORTED},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0};
@@ -373,6 +385,8 @@ int main(int argc, char **argv)
         case OPT_SAH_BINS: ok = set(st, "sah-bins", optarg); break;
         case OPT_TRI_TEST: ok = set(st, "tri-test", optarg); break;
         case OPT_OFFSET: ok = set(st, "offset", optarg); break;
+        case OPT_INSTANCES: ok = set(st, "instances", optarg); break;
+        case OPT_ALLOW_UNSUPPORTED: ok = set(st, "allow-unsupported", "on"); break;
         case OPT_STATS: ok = set(st, "stats", "on"); o.stats = 1; break;
         case OPT_SECONDS:
             o.bench_seconds = atof(optarg);

@@ -1,6 +1,9 @@
 /* Dielectric: Fresnel-weighted reflection and refraction, total internal
  * reflection, and Beer's law absorption along paths inside the object
- * (applied by rtl_trace() to rays that carry the absorption). */
+ * (applied by rtl_trace() to rays that carry the absorption). Local
+ * (Blinn-Phong) light is added only where a ray enters the object: the
+ * course's renders add none at hits met from inside, which shows on a
+ * glass mesh with ambient or diffuse reflectance (tests/c/test_render.c). */
 #include "materials/shading.h"
 
 float rtl_fresnel_dielectric(float cos_i, float eta_i, float eta_t)
@@ -28,7 +31,7 @@ int rtl_refract(rtl_vec3 wo, rtl_vec3 n, float eta_ratio, rtl_vec3 *dir)
 rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption)
 {
     const rtl_material *m = s->material;
-    rtl_vec3 c = rtl_shade_blinn_phong(tr, s);
+    rtl_vec3 c = s->front ? rtl_shade_blinn_phong(tr, s) : v3(0, 0, 0);
     if (depth >= tr->scene->max_depth)
         return c;
     /* s->n faces the incoming ray, so a ray that met the back face is

@@ -17,4 +17,7 @@ const rtl_switch_info rtl_bugs[RTL_BUG_KINDS] = {
     {"no-normal-flip", "normals not flipped for rays inside a dielectric: wrong refraction, dark glass"},
     {"cross-mesh-normals", "vertex normals averaged over every mesh sharing the vertex, not per mesh as the references"},
     {"no-shadow-epsilon", "shadow rays start on the surface: shadow acne"},
+    {"normals-by-m", "normals transformed by M, not by its inverse transpose: wrong shading on scaled objects"},
+    {"reversed-transforms", "an object's Transformations applied last first: \"t1 r1\" rotates, then translates"},
+    {"ignore-reset", "_resetTransform ignored: a MeshInstance always applies its base's transform first"},
 };

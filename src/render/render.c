@@ -28,6 +28,7 @@ int rtl_thread_count(int threads) { return threads > 0 ? threads : omp_get_num_p
 rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_render_params *p, rtl_counters *counters)
 {
     return (rtl_tracer){.scene = scene,
+                        .geom = scene->geom,
                         .accel = scene->accel,
                         .cull = p->cull,
                         .counters = counters,

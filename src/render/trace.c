@@ -2,77 +2,123 @@
 
 #include "materials/shading.h"
 
-/* Geometric and shading normals of the hit, both unit and outward as the
- * geometry defines them (triangle winding, sphere outside, plane Normal). */
-static void hit_normals(const rtl_tracer *tr, const rtl_hit *h, rtl_vec3 p, rtl_vec3 *ng, rtl_vec3 *ns)
+/* What a hit is on: for a triangle, its instance and stored triangle. */
+typedef struct hit_on {
+    const rtl_instance *inst; /* NULL for spheres and planes */
+    uint32_t stored;
+    const rtl_xform *xform;   /* NULL: none */
+} hit_on;
+
+static hit_on hit_target(const rtl_geometry *g, uint32_t prim)
 {
-    const struct rtl_scene *sc = tr->scene;
+    hit_on h = {NULL, 0, NULL};
+    if (prim < g->ntris) {
+        h.inst = &g->instances[rtl_geometry_instance_of(g, prim)];
+        h.stored = rtl_instance_stored(g, h.inst, prim);
+        h.xform = h.inst->xform >= 0 ? &g->xforms[h.inst->xform] : NULL;
+    } else if (prim < g->ntris + g->nspheres && g->sphere_xform[prim - g->ntris] >= 0) {
+        h.xform = &g->xforms[g->sphere_xform[prim - g->ntris]];
+    }
+    return h;
+}
+
+/* A normal from the primitive's own space to the world (unit). */
+static rtl_vec3 world_normal(const hit_on *h, rtl_vec3 n)
+{
+    return v3_normalize(h->xform ? rtl_affine_dir(&h->xform->normals, n) : n);
+}
+
+/* Geometric and shading normals of the hit, both unit and outward as the
+ * geometry defines them (triangle winding in the mesh's space, sphere
+ * outside, plane Normal), carried to the world by M^-T. */
+static void hit_normals(const rtl_tracer *tr, const rtl_hit *h, const hit_on *on, rtl_vec3 p, rtl_vec3 *ng,
+                        rtl_vec3 *ns)
+{
+    const rtl_geometry *g = tr->geom;
     uint32_t prim = h->prim;
-    if (prim < sc->ntris) {
-        *ng = v3_normalize(rtl_tri_normal(&sc->tris[prim]));
+    if (prim < g->ntris) {
+        *ng = world_normal(on, rtl_tri_normal(&g->tris[on->stored]));
         *ns = *ng;
-        const rtl_tri_info *ti = &sc->tri_info[prim];
-        if (sc->objects[ti->object].smooth && tr->stage >= RTL_STAGE_SMOOTH) {
-            /* The cross-mesh bug reads one normal per vertex instead. */
-            const rtl_vec3 *nv = tr->bugs & RTL_BUG_CROSS_MESH_NORMALS ? sc->cross_normals : sc->normals;
-            const uint32_t *ix = tr->bugs & RTL_BUG_CROSS_MESH_NORMALS ? ti->vi : ti->ni;
-            rtl_vec3 n = v3_scale(nv[ix[0]], 1.0f - h->u - h->v);
-            n = v3_madd(n, nv[ix[1]], h->u);
-            n = v3_madd(n, nv[ix[2]], h->v);
+        const rtl_tri_info *ti = &g->tri_info[on->stored];
+        if (g->meshes[on->inst->mesh].smooth && tr->stage >= RTL_STAGE_SMOOTH) {
+            const rtl_vec3 *nv = g->normals;
+            rtl_vec3 n = v3_scale(nv[ti->ni[0]], 1.0f - h->u - h->v);
+            n = v3_madd(n, nv[ti->ni[1]], h->u);
+            n = v3_madd(n, nv[ti->ni[2]], h->v);
             if (v3_len(n) > 0.0f)
-                *ns = v3_normalize(n);
+                *ns = world_normal(on, n);
         }
-    } else if (prim < sc->ntris + sc->nspheres) {
-        const rtl_sphere_geom *s = &sc->spheres[prim - sc->ntris];
-        *ng = *ns = v3_scale(v3_sub(p, s->c), 1.0f / s->r);
+    } else if (prim < g->ntris + g->nspheres) {
+        const rtl_sphere_geom *s = &g->spheres[prim - g->ntris];
+        rtl_vec3 local = on->xform ? rtl_affine_point(&on->xform->to_object, p) : p;
+        *ng = *ns = on->xform ? world_normal(on, v3_sub(local, s->c)) : v3_scale(v3_sub(p, s->c), 1.0f / s->r);
     } else {
-        *ng = *ns = sc->planes[prim - sc->ntris - sc->nspheres].n;
+        *ng = *ns = g->planes[prim - g->ntris - g->nspheres].n;
     }
 }
 
 static float max_abs(rtl_vec3 a) { return rtl_maxf(fabsf(a.x), rtl_maxf(fabsf(a.y), fabsf(a.z))); }
 
+static rtl_vec3 to_world(const hit_on *on, rtl_vec3 p)
+{
+    return on->xform ? rtl_affine_point(&on->xform->to_world, p) : p;
+}
+
 /* The hit point. o + t d carries the rounding of t times |d| and of |o|,
  * which a far camera makes larger than a small object; the scaled offset
  * needs a point whose error is a few ulps of the primitive's coordinates,
  * so it gets one rebuilt from the primitive, as pbrt does, and *size, the
- * magnitude of those coordinates. */
-static rtl_vec3 hit_point(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, float *size)
+ * magnitude of those coordinates (in the world). */
+static rtl_vec3 hit_point(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, const hit_on *on, float *size)
 {
-    const struct rtl_scene *sc = tr->scene;
+    const rtl_geometry *g = tr->geom;
     rtl_vec3 p = rtl_ray_at(ray, h->t);
     *size = 0.0f;
     if (tr->offset != RTL_OFFSET_SCALED)
         return p;
     uint32_t prim = h->prim;
-    if (prim < sc->ntris) {
-        const uint32_t *vi = sc->tri_info[prim].vi;
-        rtl_vec3 a = sc->vertices[vi[0]], b = sc->vertices[vi[1]], c = sc->vertices[vi[2]];
+    if (prim < g->ntris) {
+        const uint32_t *vi = g->tri_info[on->stored].vi;
+        rtl_vec3 a = g->vertices[vi[0]], b = g->vertices[vi[1]], c = g->vertices[vi[2]];
+        rtl_vec3 q = v3_madd(v3_madd(v3_scale(a, 1.0f - h->u - h->v), b, h->u), c, h->v);
+        a = to_world(on, a), b = to_world(on, b), c = to_world(on, c);
         *size = rtl_maxf(max_abs(a), rtl_maxf(max_abs(b), max_abs(c)));
-        return v3_madd(v3_madd(v3_scale(a, 1.0f - h->u - h->v), b, h->u), c, h->v);
+        return to_world(on, q);
     }
-    if (prim < sc->ntris + sc->nspheres) {
-        const rtl_sphere_geom *s = &sc->spheres[prim - sc->ntris];
-        rtl_vec3 r = v3_sub(p, s->c);
+    if (prim < g->ntris + g->nspheres) {
+        const rtl_sphere_geom *s = &g->spheres[prim - g->ntris];
+        rtl_vec3 local = on->xform ? rtl_affine_point(&on->xform->to_object, p) : p;
+        rtl_vec3 r = v3_sub(local, s->c);
         float l = v3_len(r);
-        *size = max_abs(s->c) + s->r;
-        return l > 0.0f ? v3_madd(s->c, r, s->r / l) : p;
+        rtl_vec3 c = to_world(on, s->c), top = to_world(on, v3_add(s->c, v3(s->r, s->r, s->r)));
+        *size = rtl_maxf(max_abs(c), max_abs(top)) + (on->xform ? max_abs(v3_sub(top, c)) : s->r);
+        return l > 0.0f ? to_world(on, v3_madd(s->c, r, s->r / l)) : p;
     }
-    const rtl_plane_geom *pl = &sc->planes[prim - sc->ntris - sc->nspheres];
+    const rtl_plane_geom *pl = &g->planes[prim - g->ntris - g->nspheres];
     p = v3_madd(p, pl->n, -v3_dot(v3_sub(p, pl->p), pl->n));
     *size = rtl_maxf(max_abs(pl->p), max_abs(p));
     return p;
 }
 
+/* The material of primitive prim. */
+static const rtl_material *hit_material(const rtl_tracer *tr, const hit_on *on, uint32_t prim)
+{
+    const rtl_geometry *g = tr->geom;
+    uint32_t m = prim < g->ntris                 ? on->inst->material
+                 : prim < g->ntris + g->nspheres ? g->sphere_material[prim - g->ntris]
+                                                 : g->plane_material[prim - g->ntris - g->nspheres];
+    return &tr->scene->materials[m];
+}
+
 rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h)
 {
-    const struct rtl_scene *sc = tr->scene;
     rtl_surface s;
-    s.p = hit_point(tr, ray, h, &s.size);
+    hit_on on = hit_target(tr->geom, h->prim);
+    s.p = hit_point(tr, ray, h, &on, &s.size);
     s.wo = v3_normalize(v3_neg(ray->d));
     rtl_vec3 ng, ns;
-    hit_normals(tr, h, s.p, &ng, &ns);
-    s.material = &sc->materials[sc->objects[rtl_prim_object(sc, h->prim)].material];
+    hit_normals(tr, h, &on, s.p, &ng, &ns);
+    s.material = hit_material(tr, &on, h->prim);
     /* Shade the side the ray came from: both normals turn towards it. */
     s.front = v3_dot(ng, s.wo) >= 0.0f;
     if (!s.front && (tr->bugs & RTL_BUG_NO_NORMAL_FLIP) && s.material->kind == RTL_MAT_DIELECTRIC)
@@ -97,7 +143,7 @@ static rtl_query query_for(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kin
 int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_hit *hit)
 {
     rtl_query q = query_for(tr, ray, kind, INFINITY);
-    return rtl_accel_closest(tr->accel, tr->scene, ray, &q, hit);
+    return rtl_accel_closest(tr->accel, ray, &q, hit);
 }
 
 rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption)
@@ -121,8 +167,11 @@ rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, 
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to)
 {
     rtl_ray r = {from, v3_sub(to, from)};
-    rtl_query q = query_for(tr, &r, RTL_RAY_SHADOW, 1.0f);
-    return rtl_accel_any(tr->accel, tr->scene, &r, &q);
+    /* The segment is closed at the light: a surface through the light
+     * blocks it, as in the course's renders (hw2 mirror_room has a light
+     * on its ceiling plane, and its reference shows no light from it). */
+    rtl_query q = query_for(tr, &r, RTL_RAY_SHADOW, rtl_next_up(1.0f));
+    return rtl_accel_any(tr->accel, &r, &q);
 }
 
 rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)

@@ -22,7 +22,8 @@ typedef enum rtl_offset_mode { RTL_OFFSET_FIXED, RTL_OFFSET_SCALED } rtl_offset_
 /* What the rays of one render share. Each thread has its own copy, which
  * differs only in where its counters go. */
 typedef struct rtl_tracer {
-    const struct rtl_scene *scene;
+    const struct rtl_scene *scene; /* lights, materials, epsilons */
+    const rtl_geometry *geom;      /* what the rays meet (scene->geom) */
     const rtl_accel *accel;
     rtl_cull_mode cull;
     rtl_counters *counters; /* NULL: statistics off */
@@ -55,7 +56,7 @@ int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind,
  * material. */
 rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit);
 
-/* Whether anything blocks the segment from `from` to `to`. */
+/* Whether anything blocks the segment from `from` to `to`, `to` included. */
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to);
 
 /* A secondary ray leaving the surface along dir, its origin moved to the

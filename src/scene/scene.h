@@ -1,11 +1,9 @@
-/* The loaded scene: what the parser produces and every later stage reads.
- *
- * Primitive ids are one number space, so hit records and accelerator
- * statistics need no tagged unions:
- *   [0, ntris)                          triangles (of meshes, then loose ones)
- *   [ntris, ntris + nspheres)           spheres
- *   [ntris + nspheres, nprims)          planes
- * Each primitive knows its object; the object knows its material. */
+/* The loaded scene: what the file describes, resolved (ids to indices,
+ * PLY files read, instances to their meshes), each object in its own space
+ * with its transformations still a list; plus the state of the renders
+ * made of it. The layout a render traces is built from this at commit
+ * (scene/geometry.h), so that settings which change it (instances
+ * flatten, the transformation bugs) need no reload. */
 #ifndef RTL_SCENE_H
 #define RTL_SCENE_H
 
@@ -13,26 +11,32 @@
 #include <stdint.h>
 
 #include "camera/camera.h"
-#include "geometry/plane.h"
-#include "geometry/sphere.h"
-#include "geometry/triangle.h"
 #include "materials/material.h"
+#include "math/mat4.h"
+#include "scene/geometry.h"
 
-typedef enum rtl_object_kind { RTL_OBJ_MESH, RTL_OBJ_TRIANGLE, RTL_OBJ_SPHERE, RTL_OBJ_PLANE } rtl_object_kind;
+typedef enum rtl_object_kind {
+    RTL_OBJ_MESH,
+    RTL_OBJ_TRIANGLE,
+    RTL_OBJ_INSTANCE, /* a MeshInstance */
+    RTL_OBJ_SPHERE,
+    RTL_OBJ_PLANE
+} rtl_object_kind;
 
+/* One object of the file, in primitive id order: meshes, triangles,
+ * mesh instances, spheres, planes. */
 typedef struct rtl_object {
     rtl_object_kind kind;
-    uint32_t material; /* index into materials */
-    uint32_t first;    /* first primitive id */
-    uint32_t count;    /* primitives */
-    int smooth;        /* meshes: interpolate vertex normals */
+    uint32_t material;
+    /* MESH, TRIANGLE, INSTANCE: the mesh it draws (an instance's: its
+     * base's, followed to a Mesh); SPHERE, PLANE: index into spheres,
+     * planes. */
+    uint32_t shape;
+    uint32_t first;             /* MESH, TRIANGLE, INSTANCE: primitive id of its first triangle */
+    uint32_t xf_first, xf_count; /* its Transformations: xf_list[xf_first ..], first applied first */
+    int32_t base;               /* INSTANCE: the object it instances; -1 otherwise */
+    uint8_t reset;              /* INSTANCE: _resetTransform */
 } rtl_object;
-
-typedef struct rtl_tri_info {
-    uint32_t vi[3];  /* vertex indices (0-based) */
-    uint32_t ni[3];  /* smooth meshes: indices into normals */
-    uint32_t object; /* index into objects */
-} rtl_tri_info;
 
 typedef struct rtl_point_light {
     rtl_vec3 position, intensity;
@@ -54,47 +58,55 @@ struct rtl_scene {
     float shadow_eps, isect_eps;
     rtl_vec3 ambient_light;
 
-    rtl_camera *cameras;
+    rtl_camera *cameras; /* in world space: their transformations applied */
     int ncameras;
-    rtl_point_light *lights;
+    rtl_point_light *lights; /* likewise */
     int nlights;
     rtl_material *materials;
     int nmaterials;
 
+    /* The objects as the file has them, each in its own space. */
     rtl_vec3 *vertices;
     uint32_t nvertices;
-    /* Smooth-mesh vertex normals, one per (mesh, vertex) pair: a vertex
+    rtl_tri_info *tri_info; /* the meshes' triangles (vi into vertices, ni into normals) */
+    uint32_t nstored;
+    /* Smooth meshes' vertex normals, one per (mesh, vertex) pair: a vertex
      * two meshes share gets a normal in each, from that mesh's faces. */
     rtl_vec3 *normals;
     uint32_t nnormals;
-    rtl_vec3 *cross_normals; /* one per vertex over all smooth meshes: the cross-mesh-normals bug; on demand */
-
-    rtl_object *objects;
-    uint32_t nobjects;
-
-    rtl_tri_geom *tris;
-    rtl_tri_info *tri_info;
-    uint32_t ntris;
+    rtl_mesh *meshes;
+    uint32_t nmeshes;
     rtl_sphere_geom *spheres;
-    uint32_t *sphere_object;
     uint32_t nspheres;
     rtl_plane_geom *planes;
-    uint32_t *plane_object;
     uint32_t nplanes;
+    rtl_object *objects;
+    uint32_t nobjects;
+    rtl_mat4 *transforms; /* Scene.Transformations, each a matrix */
+    uint32_t ntransforms;
+    uint32_t *xf_list; /* the objects' Transformations lists, as indices into transforms */
+    uint32_t nxf_list;
+    uint32_t ntris; /* triangle ids: every Mesh, Triangle and MeshInstance's triangles */
 
-    char **warnings;
-    int nwarnings;
+    /* Elements and attributes the renderer does not implement, one line
+     * each; a render refuses the scene while there are any, unless the
+     * allow-unsupported setting is on. */
+    char **unsupported;
+    int nunsupported;
 
     double parse_ms, build_ms;
 
-    /* The committed accelerator and the settings it was built with. */
+    /* The committed layout and accelerator, and the settings they were
+     * built with. */
+    rtl_geometry *geom;
+    char geom_key[64];
     rtl_accel *accel;
-    char accel_key[128];
+    char accel_key[192];
 
     /* Statistics of the accelerator and of the last render with stats on. */
     rtl_counters render_counters;
     int have_render_counters;
-    rtl_stat stats[32];
+    rtl_stat stats[40];
     int nstats;
 
     atomic_long progress_done, progress_total;
@@ -103,29 +115,24 @@ struct rtl_scene {
 
 static inline uint32_t rtl_scene_nprims(const struct rtl_scene *s) { return s->ntris + s->nspheres + s->nplanes; }
 
-/* The object (hence material and shading mode) a primitive belongs to. */
-static inline uint32_t rtl_prim_object(const struct rtl_scene *s, uint32_t prim)
-{
-    if (prim < s->ntris)
-        return s->tri_info[prim].object;
-    prim -= s->ntris;
-    if (prim < s->nspheres)
-        return s->sphere_object[prim];
-    return s->plane_object[prim - s->nspheres];
-}
+/* The matrix that takes object o (a mesh, triangle, instance, sphere or
+ * plane) from its own space to the world: its Transformations composed,
+ * first applied first, then for an instance its base's unless
+ * _resetTransform. bugs (rtl_bug bits) may compose it the wrong way. */
+rtl_mat4 rtl_scene_object_matrix(const struct rtl_scene *s, uint32_t o, unsigned bugs);
 
-/* Fills tris from tri_info and vertices, and the smooth vertex normals.
- * Called once by the parser when all geometry is in; 0 on no memory. */
-int rtl_scene_finish_geometry(struct rtl_scene *s);
+/* Computes the smooth meshes' vertex normals (once, by the parser when
+ * all geometry is in); 0 on no memory. */
+int rtl_scene_smooth_normals(struct rtl_scene *s);
 
-/* Fills cross_normals (once): each vertex's normal averaged over the faces
- * of every smooth mesh that uses it. Returns 0 on no memory. */
-int rtl_scene_cross_normals(struct rtl_scene *s);
+/* One normal per vertex over the faces of every smooth mesh that uses it
+ * (the cross-mesh-normals bug); malloc'ed, NULL on no memory. */
+rtl_vec3 *rtl_scene_cross_normals(const struct rtl_scene *s);
 
-/* Adds one line to the scene's warnings (copied). Returns 0 on no memory. */
-int rtl_scene_warn(struct rtl_scene *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Adds one line to the scene's unsupported list (copied). 0 on no memory. */
+int rtl_scene_unsupported_add(struct rtl_scene *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* Frees everything the scene owns, including its accelerator. */
+/* Frees everything the scene owns, including its geometry and accelerator. */
 void rtl_scene_destroy(struct rtl_scene *s);
 
 #endif

@@ -1,5 +1,6 @@
-/* Conformance: renders every scene under $RTLAB_COURSE_SCENES (recursively)
- * and compares each camera's image with ref/<same sub-folder>/<ImageName>.
+/* Conformance: renders every scene under the course folders (hw1:
+ * $RTLAB_COURSE_SCENES, hw2: $RTLAB_COURSE_SCENES_HW2; recursively) and
+ * compares each camera's image with ref/<same sub-folder>/<ImageName>.
  *
  * Per image it prints MAE (0-255 units, all channels), the share of pixels
  * whose largest channel difference exceeds 8, and PSNR; an image fails when
@@ -9,10 +10,16 @@
  * image must be byte-identical to the reference accelerator's, and on a
  * sample of camera rays and their shadow rays every accelerator must return
  * naive's closest hit (same primitive, same t) and naive's any-hit answer.
+ * A scene with transformed or shared instances is also rendered with
+ * instances flattened, which must pass the same accuracy gate; and each of
+ * the transformation bugs must change at least one hw2 image.
  *
  * Environment:
- *   RTLAB_COURSE_SCENES  the folder; else RTLAB_COURSE_SCENES_DEFAULT, which
- *                        meson sets (absent: the test is skipped, exit 77)
+ *   RTLAB_COURSE_SCENES  the hw1 folder; else RTLAB_COURSE_SCENES_DEFAULT,
+ *                        which meson sets
+ *   RTLAB_COURSE_SCENES_HW2  likewise the hw2 folder (..._HW2_DEFAULT); a
+ *                        folder that is absent is skipped with a message, and
+ *                        the test is skipped (exit 77) when both are
  *   RTLAB_ACCEL          accelerator whose renders are compared with the
  *                        references (default bvh-sah)
  *   RTLAB_GATE           1 (default) or 0: run the accelerator gate
@@ -40,6 +47,10 @@ static const char *root, *ref_accel, *out_dir;
 static double max_cost;
 static long ray_sample = 20000;
 static int gate, failures, passes, pending;
+/* How many hw2 images each transformation bug changed. */
+static const char *const hw2_bugs[] = {"normals-by-m", "reversed-transforms", "ignore-reset"};
+enum { NBUGS = sizeof hw2_bugs / sizeof hw2_bugs[0] };
+static int bug_changed[NBUGS], hw2_images, in_hw2;
 
 static void report(int ok) { ok ? passes++ : failures++; }
 
@@ -145,34 +156,35 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
 static void gate_rays(rtl_scene *s, int cam)
 {
     const rtl_camera *c = &s->cameras[cam];
+    const rtl_geometry *g = s->geom;
     rtl_build_options opt = {RTL_AXIS_LONGEST, 16, 0};
-    rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), s, &opt);
+    rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g, &opt);
     long npix = (long)c->width * c->height, step = npix / ray_sample > 0 ? npix / ray_sample : 1;
     for (int a = 0; a < rtl_accel_type_count(); a++) {
         const rtl_accel_type *t = rtl_accel_type_at(a);
         if (!strcmp(t->name, "naive") || t->choose)
             continue;
-        rtl_accel *acc = rtl_accel_build(t, s, &opt);
+        rtl_accel *acc = rtl_accel_build(t, g, &opt);
         long rays = 0, bad = 0;
         for (long p = 0; acc && p < npix; p += step) {
             rtl_ray r = rtl_camera_ray(c, (int)(p % c->width), (int)(p / c->width));
             rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
-            rtl_hit w, g;
-            int hw = rtl_accel_closest(naive, s, &r, &q, &w), hg = rtl_accel_closest(acc, s, &r, &q, &g);
+            rtl_hit w, got;
+            int hw = rtl_accel_closest(naive, &r, &q, &w), hg = rtl_accel_closest(acc, &r, &q, &got);
             rays++;
-            if (hw != hg || (hw && (w.prim != g.prim || w.t != g.t))) {
+            if (hw != hg || (hw && (w.prim != got.prim || w.t != got.t))) {
                 bad++;
                 continue;
             }
             if (!hw)
                 continue;
-            const rtl_tracer tr = {.scene = s, .accel = naive, .stage = RTL_STAGE_SMOOTH};
+            const rtl_tracer tr = {.scene = s, .geom = g, .accel = naive, .stage = RTL_STAGE_SMOOTH};
             rtl_surface sf = rtl_surface_at(&tr, &r, &w);
             rtl_vec3 o = rtl_spawn_ray(&tr, &sf, sf.ng).o;
             for (int l = 0; l < s->nlights; l++) {
                 rtl_ray sr = {o, v3_sub(s->lights[l].position, o)};
                 rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
-                bad += rtl_accel_any(naive, s, &sr, &sq) != rtl_accel_any(acc, s, &sr, &sq);
+                bad += rtl_accel_any(naive, &sr, &sq) != rtl_accel_any(acc, &sr, &sq);
                 rays++;
             }
         }
@@ -185,6 +197,55 @@ static void gate_rays(rtl_scene *s, int cam)
         rtl_accel_release(acc);
     }
     rtl_accel_release(naive);
+}
+
+/* Channel values of a and b that round to different bytes. */
+static size_t bytes_differ(const rtl_image *a, const rtl_image *b)
+{
+    size_t n = (size_t)a->width * a->height * 3, d = 0;
+    for (size_t i = 0; i < n; i++)
+        d += rtl_to_byte(a->data[i]) != rtl_to_byte(b->data[i]);
+    return d;
+}
+
+/* Instances flattened into world-space triangles: the same image to within
+ * the rounding of the two ways of intersecting, so the same accuracy gate. */
+static void check_flatten(rtl_scene *s, int cam, const rtl_image *shared, const unsigned char *ref)
+{
+    const rtl_geometry *g = s->geom;
+    int instanced = g->nmeshes != g->ninstances;
+    for (uint32_t i = 0; i < g->ninstances; i++)
+        instanced |= g->instances[i].xform >= 0;
+    if (!instanced)
+        return; /* flatten would lay out the same geometry */
+    rtl_settings *st = settings_for(ref_accel);
+    rtl_settings_set(st, "instances", "flatten");
+    rtl_image *img = rtl_render(s, cam, st);
+    if (img) {
+        compare_with_reference(rtl_scene_camera_image_name(s, cam), " instances flatten", img, ref, 1);
+        printf("      %-36s instances flatten: %zu of %zu channel values differ from shared\n",
+               rtl_scene_camera_image_name(s, cam), bytes_differ(img, shared), (size_t)img->width * img->height * 3);
+    } else {
+        report(0);
+    }
+    rtl_image_release(img);
+    rtl_settings_release(st);
+}
+
+/* Which of the transformation bugs change this (hw2) image. */
+static void check_bugs(rtl_scene *s, int cam, const rtl_image *good)
+{
+    hw2_images++;
+    for (int b = 0; b < NBUGS; b++) {
+        rtl_settings *st = settings_for(ref_accel);
+        rtl_settings_set(st, "bug", hw2_bugs[b]);
+        rtl_image *img = rtl_render(s, cam, st);
+        size_t d = img ? bytes_differ(img, good) : 0;
+        printf("bug   %-36s %-20s %zu channel values change\n", rtl_scene_camera_image_name(s, cam), hw2_bugs[b], d);
+        bug_changed[b] += d > 0;
+        rtl_image_release(img);
+        rtl_settings_release(st);
+    }
 }
 
 static void check_camera(rtl_scene *s, int cam, const char *rel_dir, const rtl_settings *st)
@@ -221,6 +282,9 @@ static void check_camera(rtl_scene *s, int cam, const char *rel_dir, const rtl_s
             gate_images(s, cam, img);
             gate_rays(s, cam);
         }
+        check_flatten(s, cam, img, want);
+        if (in_hw2)
+            check_bugs(s, cam, img);
     }
     fflush(stdout);
     rtl_image_release(img);
@@ -250,28 +314,51 @@ static int visit(const char *path, const struct stat *sb, int type, struct FTW *
     return 0;
 }
 
+/* The folder the environment names for one homework, or NULL. */
+static const char *course_folder(const char *var, const char *fallback)
+{
+    const char *dir = getenv(var);
+    if (!dir || !*dir)
+        dir = getenv(fallback);
+    struct stat sb;
+    if (!dir || !*dir || stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        printf("SKIP: %s: the course scenes are absent (%s=%s); point it at a folder such as "
+               "../shared/scenes/course/%s\n",
+               var, var, dir ? dir : "", strstr(var, "HW2") ? "hw2" : "hw1");
+        return NULL;
+    }
+    return dir;
+}
+
 int main(void)
 {
-    root = getenv("RTLAB_COURSE_SCENES");
-    if (!root || !*root)
-        root = getenv("RTLAB_COURSE_SCENES_DEFAULT");
-    struct stat sb;
-    if (!root || !*root || stat(root, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
-        printf("SKIP: the course scenes are absent (RTLAB_COURSE_SCENES=%s); point RTLAB_COURSE_SCENES at a folder "
-               "such as ../shared/scenes/course/hw1\n",
-               root ? root : "");
+    const char *hw1 = course_folder("RTLAB_COURSE_SCENES", "RTLAB_COURSE_SCENES_DEFAULT");
+    const char *hw2 = course_folder("RTLAB_COURSE_SCENES_HW2", "RTLAB_COURSE_SCENES_HW2_DEFAULT");
+    if (!hw1 && !hw2)
         return 77;
-    }
     ref_accel = getenv("RTLAB_ACCEL") ? getenv("RTLAB_ACCEL") : "bvh-sah";
     out_dir = getenv("RTLAB_CONFORMANCE_OUT");
     gate = !getenv("RTLAB_GATE") || strcmp(getenv("RTLAB_GATE"), "0");
     max_cost = getenv("RTLAB_MAX_COST") ? atof(getenv("RTLAB_MAX_COST")) : 2e10;
     if (getenv("RTLAB_RAY_SAMPLE") && atol(getenv("RTLAB_RAY_SAMPLE")) > 0)
         ray_sample = atol(getenv("RTLAB_RAY_SAMPLE"));
-    printf("conformance: scenes under %s, reference accelerator %s, gate %s\n", root, ref_accel, gate ? "on" : "off");
-    if (nftw(root, visit, 16, FTW_PHYS) != 0) {
-        perror(root);
-        return 1;
+    const char *roots[2] = {hw1, hw2};
+    for (int r = 0; r < 2; r++) {
+        if (!(root = roots[r]))
+            continue;
+        in_hw2 = r == 1;
+        printf("conformance: scenes under %s, reference accelerator %s, gate %s\n", root, ref_accel,
+               gate ? "on" : "off");
+        if (nftw(root, visit, 16, FTW_PHYS) != 0) {
+            perror(root);
+            return 1;
+        }
+    }
+    /* Each classic HW2 mistake shows on some hw2 course image. */
+    for (int b = 0; hw2 && b < NBUGS; b++) {
+        printf("%s  bug %-20s changes %d of %d hw2 images\n", bug_changed[b] ? "ok  " : "FAIL", hw2_bugs[b],
+               bug_changed[b], hw2_images);
+        report(bug_changed[b] > 0);
     }
     printf("conformance: %d passed, %d failed, %d pending\n", passes, failures, pending);
     return failures ? 1 : 0;

@@ -12,6 +12,7 @@
 
 #include "accel/accel.h"
 #include "accel/bvh.h"
+#include "math/mat4.h"
 #include "scene/scene.h"
 
 /* ---- scenes made in memory ------------------------------------------- */
@@ -23,51 +24,152 @@ static float frand(float lo, float hi)
     return lo + (hi - lo) * (float)((rng_state >> 40) & 0xffffff) / (float)0xffffff;
 }
 
-/* A scene of ntris triangles (the first ones in nmeshes meshes, the rest
- * loose) and nspheres spheres; tri(i, v) gives vertex v of triangle i. */
 typedef void (*tri_fn)(uint32_t i, rtl_vec3 v[3]);
 
-static struct rtl_scene *make_scene(uint32_t ntris, uint32_t nmeshes, uint32_t nloose, uint32_t nspheres, tri_fn tri)
+/* Scenes are built as the parser would leave them (objects in their own
+ * space, transformation lists), then laid out by rtl_geometry_build(), so
+ * the gate runs on the real layout. Capacities are fixed and generous. */
+enum { CAP_TRIS = 4096, CAP_OBJECTS = 512, CAP_XF = 1024 };
+
+static struct rtl_scene *scene_new(void)
 {
     struct rtl_scene *s = calloc(1, sizeof *s);
     s->isect_eps = 1e-6f;
     s->shadow_eps = 1e-3f;
     s->nmaterials = 1;
     s->materials = calloc(1, sizeof *s->materials);
-    s->nvertices = 3 * ntris;
-    s->vertices = malloc((s->nvertices ? s->nvertices : 1) * sizeof *s->vertices);
-    s->ntris = ntris;
-    s->tri_info = calloc(ntris ? ntris : 1, sizeof *s->tri_info);
-    s->tris = calloc(ntris ? ntris : 1, sizeof *s->tris);
-    s->nspheres = nspheres;
-    s->spheres = calloc(nspheres ? nspheres : 1, sizeof *s->spheres);
-    s->sphere_object = calloc(nspheres ? nspheres : 1, sizeof *s->sphere_object);
-    s->objects = calloc(nmeshes + nloose + nspheres + 1, sizeof *s->objects);
-    uint32_t meshed = ntris - nloose, per = nmeshes ? (meshed + nmeshes - 1) / nmeshes : 0;
-    for (uint32_t i = 0; i < ntris; i++) {
+    s->vertices = malloc(3 * CAP_TRIS * sizeof *s->vertices);
+    s->tri_info = calloc(CAP_TRIS, sizeof *s->tri_info);
+    s->meshes = calloc(CAP_OBJECTS, sizeof *s->meshes);
+    s->objects = calloc(CAP_OBJECTS, sizeof *s->objects);
+    s->spheres = calloc(CAP_OBJECTS, sizeof *s->spheres);
+    s->transforms = malloc(CAP_XF * sizeof *s->transforms);
+    s->xf_list = malloc(CAP_XF * sizeof *s->xf_list);
+    return s;
+}
+
+static rtl_object *add_object(struct rtl_scene *s, rtl_object_kind kind, uint32_t shape)
+{
+    assert_true(s->nobjects < CAP_OBJECTS);
+    rtl_object *o = &s->objects[s->nobjects++];
+    *o = (rtl_object){kind, 0, shape, 0, s->nxf_list, 0, -1, 0};
+    return o;
+}
+
+/* A mesh (or, loose, a Triangle) of n triangles from tri(first + i, v). */
+static uint32_t add_mesh(struct rtl_scene *s, uint32_t first, uint32_t n, int loose, tri_fn tri)
+{
+    assert_true(s->nstored + n <= CAP_TRIS);
+    rtl_mesh *m = &s->meshes[s->nmeshes];
+    *m = (rtl_mesh){s->nstored, n, 0, (uint8_t)loose};
+    for (uint32_t i = 0; i < n; i++) {
         rtl_vec3 v[3];
-        tri(i, v);
+        tri(first + i, v);
+        rtl_tri_info *ti = &s->tri_info[s->nstored++];
         for (int k = 0; k < 3; k++) {
-            s->vertices[3 * i + k] = v[k];
-            s->tri_info[i].vi[k] = 3 * i + k;
+            s->vertices[s->nvertices] = v[k];
+            ti->vi[k] = s->nvertices++;
         }
-        if (i < meshed) {
-            uint32_t m = i / per;
-            if (m == s->nobjects) /* first triangle of a new mesh */
-                s->objects[s->nobjects++] = (rtl_object){RTL_OBJ_MESH, 0, i, 0, 0};
-            s->objects[m].count++;
-            s->tri_info[i].object = m;
+        ti->mesh = s->nmeshes;
+    }
+    add_object(s, loose ? RTL_OBJ_TRIANGLE : RTL_OBJ_MESH, s->nmeshes);
+    return s->nmeshes++;
+}
+
+/* Appends m to the last object's transformation list. */
+static void add_transform(struct rtl_scene *s, rtl_mat4 m)
+{
+    assert_true(s->ntransforms < CAP_XF);
+    s->transforms[s->ntransforms] = m;
+    s->xf_list[s->nxf_list++] = s->ntransforms++;
+    s->objects[s->nobjects - 1].xf_count++;
+}
+
+static void add_sphere(struct rtl_scene *s, rtl_vec3 c, float r)
+{
+    s->spheres[s->nspheres] = (rtl_sphere_geom){c, r};
+    add_object(s, RTL_OBJ_SPHERE, s->nspheres++);
+}
+
+/* Primitive ids in object order, as the parser numbers them. */
+static rtl_geometry *lay_out(struct rtl_scene *s, int flatten)
+{
+    s->ntris = 0;
+    for (uint32_t o = 0; o < s->nobjects; o++)
+        if (s->objects[o].kind <= RTL_OBJ_INSTANCE) {
+            s->objects[o].first = s->ntris;
+            s->ntris += s->meshes[s->objects[o].shape].count;
+        }
+    assert_true(rtl_scene_smooth_normals(s));
+    const rtl_geometry_options opt = {flatten, 0};
+    rtl_geometry *g = rtl_geometry_build(s, &opt);
+    assert_non_null(g);
+    return g;
+}
+
+/* A scene of ntris triangles (the first ones in nmeshes meshes, the rest
+ * loose) and nspheres spheres, none transformed; tri(i, v) gives vertex v
+ * of triangle i. */
+static struct rtl_scene *make_scene(uint32_t ntris, uint32_t nmeshes, uint32_t nloose, uint32_t nspheres, tri_fn tri)
+{
+    struct rtl_scene *s = scene_new();
+    uint32_t meshed = ntris - nloose, per = nmeshes ? (meshed + nmeshes - 1) / nmeshes : 0;
+    for (uint32_t i = 0; i < meshed; i += per)
+        add_mesh(s, i, meshed - i < per ? meshed - i : per, 0, tri);
+    for (uint32_t i = meshed; i < ntris; i++)
+        add_mesh(s, i, 1, 1, tri);
+    for (uint32_t i = 0; i < nspheres; i++)
+        add_sphere(s, v3(frand(-4, 4), frand(-4, 4), frand(-4, 4)), frand(0.05f, 0.8f));
+    return s;
+}
+
+/* A random affine transform: a rotation, a scale of 0.3..2 per axis that
+ * may mirror, and a translation. */
+static void add_random_transform(struct rtl_scene *s)
+{
+    add_transform(s, rtl_mat4_rotate(frand(-180, 180), frand(-1, 1), frand(-1, 1), frand(0.1f, 1)));
+    float sx = frand(0.3f, 2), sy = frand(0.3f, 2), sz = frand(0.3f, 2);
+    add_transform(s, rtl_mat4_scale(frand(0, 1) < 0.25f ? -sx : sx, sy, sz));
+    add_transform(s, rtl_mat4_translate(frand(-3, 3), frand(-3, 3), frand(-3, 3)));
+}
+
+static void add_instance(struct rtl_scene *s, uint32_t base_object, int reset)
+{
+    rtl_object *o = add_object(s, RTL_OBJ_INSTANCE, s->objects[base_object].shape);
+    o->base = (int32_t)base_object;
+    o->reset = (uint8_t)reset;
+    add_random_transform(s);
+}
+
+static void random_tri(uint32_t i, rtl_vec3 v[3]);
+
+/* nmeshes meshes of per triangles, each transformed and drawn again by
+ * ncopies instances (some resetting, some of another instance); loose
+ * transformed triangles; spheres under random transforms (ellipsoids) and
+ * under uniform scales (spheres again). */
+static struct rtl_scene *make_instanced_scene(uint32_t nmeshes, uint32_t per, uint32_t ncopies)
+{
+    struct rtl_scene *s = scene_new();
+    for (uint32_t m = 0; m < nmeshes; m++) {
+        add_mesh(s, m * per, per, 0, random_tri);
+        add_random_transform(s);
+    }
+    for (uint32_t i = 0; i < 10; i++) {
+        add_mesh(s, 0, 1, 1, random_tri);
+        add_random_transform(s);
+    }
+    for (uint32_t m = 0; m < nmeshes; m++)
+        for (uint32_t c = 0; c < ncopies; c++)
+            add_instance(s, c % 3 == 2 ? s->nobjects - 1 : m, c % 2);
+    for (uint32_t i = 0; i < 12; i++) {
+        add_sphere(s, v3(frand(-2, 2), frand(-2, 2), frand(-2, 2)), frand(0.2f, 0.8f));
+        if (i % 2) {
+            add_random_transform(s);
         } else {
-            s->tri_info[i].object = s->nobjects;
-            s->objects[s->nobjects++] = (rtl_object){RTL_OBJ_TRIANGLE, 0, i, 1, 0};
+            float k = frand(0.5f, 2);
+            add_transform(s, rtl_mat4_scale(k, k, k));
         }
     }
-    for (uint32_t i = 0; i < nspheres; i++) {
-        s->spheres[i] = (rtl_sphere_geom){v3(frand(-4, 4), frand(-4, 4), frand(-4, 4)), frand(0.05f, 0.8f)};
-        s->sphere_object[i] = s->nobjects;
-        s->objects[s->nobjects++] = (rtl_object){RTL_OBJ_SPHERE, 0, i, 1, 0};
-    }
-    assert_true(rtl_scene_finish_geometry(s));
     return s;
 }
 
@@ -138,16 +240,16 @@ static const rtl_build_options opt_random = {RTL_AXIS_RANDOM, 16, 0};
 
 /* Checks every registered accelerator but naive (and the auto policy)
  * against naive on nrays rays; returns how many rays hit anything. */
-static int gate(struct rtl_scene *s, int nrays, rtl_ray (*ray)(void), int cull, const rtl_build_options *opt)
+static int gate(const rtl_geometry *g, int nrays, rtl_ray (*ray)(void), int cull, const rtl_build_options *opt)
 {
-    rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), s, opt);
+    rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g, opt);
     assert_non_null(naive);
     int hits = 0;
     for (int a = 0; a < rtl_accel_type_count(); a++) {
         const rtl_accel_type *t = rtl_accel_type_at(a);
         if (!strcmp(t->name, "naive") || t->choose || !strcmp(t->name, "embree"))
             continue;
-        rtl_accel *acc = rtl_accel_build(t, s, opt);
+        rtl_accel *acc = rtl_accel_build(t, g, opt);
         assert_non_null(acc);
         uint64_t saved = rng_state;
         for (int i = 0; i < nrays; i++) {
@@ -159,12 +261,12 @@ static int gate(struct rtl_scene *s, int nrays, rtl_ray (*ray)(void), int cull, 
                 if (wt)
                     q.shear = rtl_tri_shear_make(&r);
                 rtl_hit want = {0, 0, 0, RTL_NO_PRIM}, got = {0, 0, 0, RTL_NO_PRIM};
-                int w = rtl_accel_closest(naive, s, &r, &q, &want), g = rtl_accel_closest(acc, s, &r, &q, &got);
-                if (w != g || (w && (want.prim != got.prim || want.t != got.t)))
+                int w = rtl_accel_closest(naive, &r, &q, &want), h = rtl_accel_closest(acc, &r, &q, &got);
+                if (w != h || (w && (want.prim != got.prim || want.t != got.t)))
                     fail_msg("%s%s ray %d: naive %s prim %u t %.9g, %s %s prim %u t %.9g", t->name,
                              wt ? " watertight" : "", i, w ? "hit" : "miss", want.prim, want.t, t->name,
-                             g ? "hit" : "miss", got.prim, got.t);
-                if (rtl_accel_any(naive, s, &r, &q) != rtl_accel_any(acc, s, &r, &q))
+                             h ? "hit" : "miss", got.prim, got.t);
+                if (rtl_accel_any(naive, &r, &q) != rtl_accel_any(acc, &r, &q))
                     fail_msg("%s ray %d: any-hit differs from naive", t->name, i);
                 hits += w && !wt;
             }
@@ -176,13 +278,22 @@ static int gate(struct rtl_scene *s, int nrays, rtl_ray (*ray)(void), int cull, 
     return hits;
 }
 
+/* The gate on s as rtl_geometry_build lays it out. */
+static int gate_scene(struct rtl_scene *s, int nrays, rtl_ray (*ray)(void), int cull, const rtl_build_options *opt)
+{
+    rtl_geometry *g = lay_out(s, 0);
+    int hits = gate(g, nrays, ray, cull, opt);
+    rtl_geometry_free(g);
+    return hits;
+}
+
 static void every_accelerator_matches_naive_on_random_soups(void **state)
 {
     (void)state;
     for (uint64_t seed = 1; seed <= 4; seed++) {
         rng_state = seed;
         struct rtl_scene *s = make_scene(600, 5, 40, 30, random_tri);
-        assert_true(gate(s, 4000, random_ray, 0, &opt_longest) > 500);
+        assert_true(gate_scene(s, 4000, random_ray, 0, &opt_longest) > 500);
         rtl_scene_destroy(s);
     }
 }
@@ -192,7 +303,7 @@ static void random_split_axis_matches_naive(void **state)
     (void)state;
     rng_state = 99;
     struct rtl_scene *s = make_scene(500, 3, 20, 10, random_tri);
-    gate(s, 3000, random_ray, 0, &opt_random);
+    gate_scene(s, 3000, random_ray, 0, &opt_random);
     rtl_scene_destroy(s);
 }
 
@@ -201,7 +312,7 @@ static void culling_matches_naive_with_culling(void **state)
     (void)state;
     rng_state = 7;
     struct rtl_scene *s = make_scene(500, 4, 20, 10, random_tri);
-    gate(s, 3000, random_ray, 1, &opt_longest);
+    gate_scene(s, 3000, random_ray, 1, &opt_longest);
     rtl_scene_destroy(s);
 }
 
@@ -210,7 +321,7 @@ static void ties_on_shared_edges_resolve_like_naive(void **state)
     (void)state;
     rng_state = 3;
     struct rtl_scene *s = make_scene(800, 4, 0, 0, grid_tri);
-    assert_true(gate(s, 4000, grid_ray, 0, &opt_longest) > 3000);
+    assert_true(gate_scene(s, 4000, grid_ray, 0, &opt_longest) > 3000);
     rtl_scene_destroy(s);
 }
 
@@ -219,7 +330,7 @@ static void builder_handles_all_centroids_equal(void **state)
     (void)state;
     rng_state = 11;
     struct rtl_scene *s = make_scene(200, 1, 50, 0, same_tri);
-    gate(s, 1000, random_ray, 0, &opt_longest);
+    gate_scene(s, 1000, random_ray, 0, &opt_longest);
     rtl_scene_destroy(s);
 }
 
@@ -228,7 +339,7 @@ static void builder_handles_zero_extent_boxes(void **state)
     (void)state;
     rng_state = 12;
     struct rtl_scene *s = make_scene(100, 2, 10, 0, flat_tri);
-    gate(s, 2000, random_ray, 0, &opt_longest);
+    gate_scene(s, 2000, random_ray, 0, &opt_longest);
     rtl_scene_destroy(s);
 }
 
@@ -237,7 +348,7 @@ static void builder_handles_degenerate_triangles(void **state)
     (void)state;
     rng_state = 13;
     struct rtl_scene *s = make_scene(300, 3, 30, 0, degenerate_tri);
-    gate(s, 2000, random_ray, 0, &opt_longest);
+    gate_scene(s, 2000, random_ray, 0, &opt_longest);
     rtl_scene_destroy(s);
 }
 
@@ -246,7 +357,7 @@ static void builder_handles_one_triangle(void **state)
     (void)state;
     rng_state = 14;
     struct rtl_scene *s = make_scene(1, 0, 1, 0, random_tri);
-    gate(s, 2000, random_ray, 0, &opt_longest);
+    gate_scene(s, 2000, random_ray, 0, &opt_longest);
     rtl_scene_destroy(s);
 }
 
@@ -255,7 +366,7 @@ static void builder_handles_one_triangle_meshes(void **state)
     (void)state;
     rng_state = 15;
     struct rtl_scene *s = make_scene(20, 20, 0, 3, random_tri);
-    gate(s, 2000, random_ray, 0, &opt_longest);
+    gate_scene(s, 2000, random_ray, 0, &opt_longest);
     rtl_scene_destroy(s);
 }
 
@@ -264,7 +375,61 @@ static void empty_scene_is_never_hit(void **state)
     (void)state;
     rng_state = 16;
     struct rtl_scene *s = make_scene(0, 0, 0, 0, random_tri);
-    assert_int_equal(gate(s, 100, random_ray, 0, &opt_longest), 0);
+    assert_int_equal(gate_scene(s, 100, random_ray, 0, &opt_longest), 0);
+    rtl_scene_destroy(s);
+}
+
+static void every_accelerator_matches_naive_through_transformed_instances(void **state)
+{
+    (void)state;
+    for (uint64_t seed = 41; seed <= 43; seed++) {
+        rng_state = seed;
+        struct rtl_scene *s = make_instanced_scene(4, 60, 5);
+        rtl_geometry *g = lay_out(s, 0);
+        assert_true(g->nxforms > 20 && g->nstored < g->ntris);
+        assert_true(gate(g, 3000, random_ray, 0, &opt_longest) > 500);
+        rtl_geometry_free(g);
+        rtl_scene_destroy(s);
+    }
+}
+
+static void culling_through_instances_matches_naive(void **state)
+{
+    (void)state;
+    rng_state = 44;
+    struct rtl_scene *s = make_instanced_scene(3, 50, 4);
+    rtl_geometry *g = lay_out(s, 0);
+    gate(g, 3000, random_ray, 1, &opt_longest);
+    rtl_geometry_free(g);
+    rtl_scene_destroy(s);
+}
+
+static void flattened_instances_agree_with_shared_ones(void **state)
+{
+    (void)state;
+    rng_state = 45;
+    struct rtl_scene *s = make_instanced_scene(4, 60, 5);
+    rtl_geometry *shared = lay_out(s, 0), *flat = lay_out(s, 1);
+    assert_int_equal(flat->nxforms, 12 / 2); /* only the ellipsoids keep a transform */
+    rtl_accel *a = rtl_accel_build(rtl_accel_find("bvh-sah"), shared, &opt_longest);
+    rtl_accel *b = rtl_accel_build(rtl_accel_find("bvh-sah"), flat, &opt_longest);
+    int hits = 0, differ = 0;
+    for (int i = 0; i < 4000; i++) {
+        rtl_ray r = random_ray();
+        rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
+        rtl_hit x, y;
+        int hx = rtl_accel_closest(a, &r, &q, &x), hy = rtl_accel_closest(b, &r, &q, &y);
+        hits += hx;
+        /* The same primitive id in both layouts, t to within rounding:
+         * baking changes the arithmetic, not the answer. */
+        differ += hx != hy || (hx && (x.prim != y.prim || fabsf(x.t - y.t) > 1e-4f * x.t));
+    }
+    assert_true(hits > 1000);
+    assert_true(differ <= 4000 / 500);
+    rtl_accel_release(a);
+    rtl_accel_release(b);
+    rtl_geometry_free(shared);
+    rtl_geometry_free(flat);
     rtl_scene_destroy(s);
 }
 
@@ -281,23 +446,25 @@ static void embree_agrees_with_naive(void **state)
         skip(); /* built without Embree */
     rng_state = 31;
     struct rtl_scene *s = make_scene(2000, 4, 50, 20, random_tri);
-    rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), s, &opt_longest), *e = rtl_accel_build(t, s, &opt_longest);
+    rtl_geometry *g = lay_out(s, 0);
+    rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g, &opt_longest), *e = rtl_accel_build(t, g, &opt_longest);
     assert_non_null(e);
     int bad = 0, hits = 0, n = 5000;
     for (int i = 0; i < n; i++) {
         rtl_ray r = random_ray();
         int cull = i % 2;
         rtl_query q = {.tmin = 0.0f, .tmax = INFINITY, .cull = cull};
-        rtl_hit w, g;
-        int hw = rtl_accel_closest(naive, s, &r, &q, &w), hg = rtl_accel_closest(e, s, &r, &q, &g);
-        bad += hw != hg || (hw && (w.prim != g.prim || fabsf(w.t - g.t) > 1e-6f * w.t));
-        bad += rtl_accel_any(naive, s, &r, &q) != rtl_accel_any(e, s, &r, &q);
+        rtl_hit w, h;
+        int hw = rtl_accel_closest(naive, &r, &q, &w), hg = rtl_accel_closest(e, &r, &q, &h);
+        bad += hw != hg || (hw && (w.prim != h.prim || fabsf(w.t - h.t) > 1e-6f * w.t));
+        bad += rtl_accel_any(naive, &r, &q) != rtl_accel_any(e, &r, &q);
         hits += hw;
     }
     assert_true(hits > 1000);
     assert_true(bad <= n / 1000);
     rtl_accel_release(e);
     rtl_accel_release(naive);
+    rtl_geometry_free(g);
     rtl_scene_destroy(s);
 }
 
@@ -348,15 +515,17 @@ static void sah_tree_costs_less_than_median_tree(void **state)
     (void)state;
     rng_state = 22;
     struct rtl_scene *s = make_scene(3000, 2, 0, 0, random_tri);
+    rtl_geometry *g = lay_out(s, 0);
     rtl_accel_stats med, sah;
-    rtl_accel *a = rtl_accel_build(rtl_accel_find("bvh-median"), s, &opt_longest);
-    rtl_accel *b = rtl_accel_build(rtl_accel_find("bvh-sah"), s, &opt_longest);
-    a->type->stats(a->impl, s, &med);
-    b->type->stats(b->impl, s, &sah);
+    rtl_accel *a = rtl_accel_build(rtl_accel_find("bvh-median"), g, &opt_longest);
+    rtl_accel *b = rtl_accel_build(rtl_accel_find("bvh-sah"), g, &opt_longest);
+    a->type->stats(a->impl, g, &med);
+    b->type->stats(b->impl, g, &sah);
     assert_true(sah.sah_cost < med.sah_cost);
     assert_true(sah.nodes > 0 && sah.leaves > 0 && sah.bytes > 0 && sah.max_depth > 1);
     rtl_accel_release(a);
     rtl_accel_release(b);
+    rtl_geometry_free(g);
     rtl_scene_destroy(s);
 }
 
@@ -426,6 +595,9 @@ int main(void)
         cmocka_unit_test(builder_handles_one_triangle),
         cmocka_unit_test(builder_handles_one_triangle_meshes),
         cmocka_unit_test(empty_scene_is_never_hit),
+        cmocka_unit_test(every_accelerator_matches_naive_through_transformed_instances),
+        cmocka_unit_test(culling_through_instances_matches_naive),
+        cmocka_unit_test(flattened_instances_agree_with_shared_ones),
         cmocka_unit_test(embree_agrees_with_naive),
         cmocka_unit_test(bvh_leaves_cover_every_item_once),
         cmocka_unit_test(sah_tree_costs_less_than_median_tree),

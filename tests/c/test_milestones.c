@@ -218,6 +218,68 @@ static void cross_mesh_normals_change_meshes_that_share_vertices(void **state)
     rtl_scene_release(s);
 }
 
+/* The HW2 kind of scene: a sphere scaled into an ellipsoid, a triangle
+ * moved by two transformations, and an instance of it that resets them,
+ * seen from the light. */
+static rtl_scene *transformed(void)
+{
+    static const char text[] =
+        "{\"Scene\": {\"Cameras\": {\"Camera\": {\"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\", \"Up\": \"0 1 0\","
+        " \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\", \"ImageResolution\": \"32 32\", \"ImageName\": \"m.png\"}},"
+        " \"Lights\": {" LIGHTS_OK "}, \"Materials\": {" MATERIALS_OK "},"
+        " \"Transformations\": {\"Translation\": {\"_id\": \"1\", \"_data\": \"1 0 0\"},"
+        " \"Rotation\": {\"_id\": \"1\", \"_data\": \"90 0 0 1\"}, \"Scaling\": {\"_id\": \"1\", \"_data\": \"1.5 0.6 1\"}},"
+        " \"VertexData\": {\"_data\": \"-1 -1 -4  1 -1 -4  0 1 -4  -1.2 -1.2 -3\"},"
+        " \"Objects\": {\"Mesh\": {\"_id\": \"1\", \"Material\": \"1\", \"Transformations\": \"t1 r1\","
+        " \"Faces\": {\"_data\": \"1 2 3\"}}, \"MeshInstance\": {\"_baseMeshId\": \"1\", \"_resetTransform\": \"true\","
+        " \"Transformations\": \"s1\"}, \"Sphere\": {\"Material\": \"1\", \"Center\": \"4\", \"Radius\": \"0.8\","
+        " \"Transformations\": \"s1\"}}}}";
+    rtl_scene *s = rtl_scene_load(fixture_write(fixture_dir(), "hw2.json", text, strlen(text)));
+    assert_non_null(s);
+    return s;
+}
+
+static void transformation_bug_changes_the_image(const char *bug)
+{
+    rtl_scene *s = transformed();
+    rtl_image *good = render(s, "smooth", "none"), *bad = render(s, "smooth", bug);
+    if (!(differing(good, bad) > 0))
+        fail_msg("--bug %s changed nothing", bug);
+    rtl_image_release(good);
+    rtl_image_release(bad);
+    rtl_scene_release(s);
+}
+
+static void normals_by_m_shades_an_ellipsoid_wrongly(void **state)
+{
+    (void)state;
+    transformation_bug_changes_the_image("normals-by-m");
+}
+
+static void reversed_transforms_moves_an_object_with_two_of_them(void **state)
+{
+    (void)state;
+    transformation_bug_changes_the_image("reversed-transforms");
+}
+
+static void ignore_reset_moves_an_instance_that_resets(void **state)
+{
+    (void)state;
+    transformation_bug_changes_the_image("ignore-reset");
+}
+
+static void every_bug_can_be_on_at_once(void **state)
+{
+    (void)state;
+    char all[256] = "";
+    for (int i = 0; i < rtl_bug_count(); i++)
+        snprintf(all + strlen(all), sizeof all - strlen(all), "%s%s", i ? "," : "", rtl_bug_name(i));
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, "bug", all), RTL_ERROR_NONE);
+    assert_string_equal(rtl_settings_get(st, "bug"), all);
+    rtl_settings_release(st);
+}
+
 static void unknown_stage_and_bug_list_the_valid_ones(void **state)
 {
     (void)state;
@@ -262,6 +324,10 @@ int main(void)
         cmocka_unit_test(no_normal_flip_changes_only_what_glass_shows),
         cmocka_unit_test(unnormalized_u_stretches_when_up_is_tilted),
         cmocka_unit_test(cross_mesh_normals_change_meshes_that_share_vertices),
+        cmocka_unit_test(normals_by_m_shades_an_ellipsoid_wrongly),
+        cmocka_unit_test(reversed_transforms_moves_an_object_with_two_of_them),
+        cmocka_unit_test(ignore_reset_moves_an_instance_that_resets),
+        cmocka_unit_test(every_bug_can_be_on_at_once),
         cmocka_unit_test(unknown_stage_and_bug_list_the_valid_ones),
         cmocka_unit_test(heatmap_counts_more_where_the_geometry_is),
     };

@@ -36,7 +36,7 @@ static void valid_scene_loads_every_primitive_kind(void **state)
     assert_int_equal(rtl_scene_camera_count(s), 1);
     assert_string_equal(rtl_scene_camera_image_name(s, 0), "t.png");
     assert_int_equal(rtl_scene_camera_width(s, 0), 8);
-    assert_int_equal(rtl_scene_warning_count(s), 0);
+    assert_int_equal(rtl_scene_unsupported_count(s), 0);
     rtl_scene_release(s);
 }
 
@@ -63,20 +63,71 @@ static void look_at_camera_is_accepted(void **state)
     rtl_scene_release(s);
 }
 
-static void unused_key_is_one_warning_not_an_error(void **state)
+/* Two cameras with NumSamples n. */
+static const char *two_cameras(const char *n)
+{
+    static char c2[1024];
+    snprintf(c2, sizeof c2,
+             "\"Camera\": [{\"NumSamples\": \"%s\", \"_id\": \"1\", \"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\","
+             " \"Up\": \"0 1 0\", \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\","
+             " \"ImageResolution\": \"8 8\", \"ImageName\": \"a.png\"},"
+             " {\"NumSamples\": \"%s\", \"_id\": \"2\", \"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\","
+             " \"Up\": \"0 1 0\", \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\","
+             " \"ImageResolution\": \"8 8\", \"ImageName\": \"b.png\"}]",
+             n, n);
+    return c2;
+}
+
+static void unsupported_key_is_listed_once_per_key_not_a_load_error(void **state)
 {
     (void)state;
-    /* NumSamples in both cameras: one warning, since it is the same key. */
-    const char *c2 = "\"Camera\": [{\"NumSamples\": \"4\", \"_id\": \"1\", \"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\","
-                     " \"Up\": \"0 1 0\", \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\","
-                     " \"ImageResolution\": \"8 8\", \"ImageName\": \"a.png\"},"
-                     " {\"NumSamples\": \"4\", \"_id\": \"2\", \"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\","
-                     " \"Up\": \"0 1 0\", \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\","
-                     " \"ImageResolution\": \"8 8\", \"ImageName\": \"b.png\"}]";
-    rtl_scene *s = rtl_scene_load(fixture_scene(c2, MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
+    rtl_scene *s = rtl_scene_load(fixture_scene(two_cameras("4"), MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
     assert_non_null(s);
-    assert_int_equal(rtl_scene_warning_count(s), 1);
-    assert_non_null(strstr(rtl_scene_warning(s, 0), "Scene.Cameras.Camera[0].NumSamples"));
+    assert_int_equal(rtl_scene_unsupported_count(s), 1);
+    const char *line = rtl_scene_unsupported(s, 0);
+    assert_non_null(strstr(line, "Scene.Cameras.Camera[0].NumSamples: not supported: samples per pixel"));
+    assert_non_null(strstr(line, "(2 times)"));
+    rtl_scene_release(s);
+}
+
+static void key_whose_value_cannot_change_the_image_is_accepted(void **state)
+{
+    (void)state;
+    rtl_scene *s = rtl_scene_load(fixture_scene(two_cameras("1"), MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
+    assert_non_null(s);
+    assert_int_equal(rtl_scene_unsupported_count(s), 0);
+    rtl_scene_release(s);
+}
+
+static void misspelt_key_is_unsupported_by_name(void **state)
+{
+    (void)state;
+    const char *objects = "\"Mesh\": {\"Materail\": \"1\", \"Material\": \"1\", \"Faces\": {\"_data\": \"1 2 3\"}}";
+    rtl_scene *s = rtl_scene_load(fixture_scene(CAMERA_OK, MATERIALS_OK, VERTICES_OK, objects));
+    assert_non_null(s);
+    assert_int_equal(rtl_scene_unsupported_count(s), 1);
+    assert_non_null(strstr(rtl_scene_unsupported(s, 0), "Scene.Objects.Mesh.Materail: unknown key, not supported"));
+    rtl_scene_release(s);
+}
+
+static void later_homework_light_is_unsupported_by_name(void **state)
+{
+    (void)state;
+    const char *lights = "\"AmbientLight\": \"25 25 25\", \"AreaLight\": {\"Position\": \"0 1 0\"}";
+    rtl_scene *s = rtl_scene_load(fixture_scene_lit(CAMERA_OK, lights, MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
+    assert_non_null(s);
+    assert_int_equal(rtl_scene_unsupported_count(s), 1);
+    assert_non_null(strstr(rtl_scene_unsupported(s, 0), "Scene.Lights.AreaLight: not supported: area lights"));
+    rtl_scene_release(s);
+}
+
+static void null_key_counts_as_absent(void **state)
+{
+    (void)state;
+    const char *objects = OBJECTS_OK ", \"LightMesh\": null";
+    rtl_scene *s = rtl_scene_load(fixture_scene(CAMERA_OK, MATERIALS_OK, VERTICES_OK, objects));
+    assert_non_null(s);
+    assert_int_equal(rtl_scene_unsupported_count(s), 0);
     rtl_scene_release(s);
 }
 
@@ -245,7 +296,11 @@ int main(void)
         cmocka_unit_test(valid_scene_loads_every_primitive_kind),
         cmocka_unit_test(arrays_and_single_objects_are_both_accepted),
         cmocka_unit_test(look_at_camera_is_accepted),
-        cmocka_unit_test(unused_key_is_one_warning_not_an_error),
+        cmocka_unit_test(unsupported_key_is_listed_once_per_key_not_a_load_error),
+        cmocka_unit_test(key_whose_value_cannot_change_the_image_is_accepted),
+        cmocka_unit_test(misspelt_key_is_unsupported_by_name),
+        cmocka_unit_test(later_homework_light_is_unsupported_by_name),
+        cmocka_unit_test(null_key_counts_as_absent),
         cmocka_unit_test(invalid_json_names_line_and_column),
         cmocka_unit_test(missing_required_key_is_named_by_its_path),
         cmocka_unit_test(scene_without_camera_is_rejected),

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 
 #include "fixtures.h"
+#include "image/image.h"
 #include "rtlab.h"
 
 #define OBJECTS_ALL                                                                                      \
@@ -406,6 +407,108 @@ static void scaled_offset_keeps_a_far_floor_free_of_shadow_acne(void **state)
     rtl_scene_release(s);
 }
 
+/* A glass box seen face on, lit by ambient light alone over a black
+ * background: every path through it ends in the background or at a hit
+ * from inside, so the pixel is the front face's ambient term exactly,
+ * unless inside hits add local light (they must not: the course's renders
+ * add none there). */
+static void glass_mesh_adds_no_local_light_at_hits_met_from_inside(void **state)
+{
+    (void)state;
+    const char *mat = "\"Material\": {\"_id\": \"1\", \"_type\": \"dielectric\", \"AmbientReflectance\": \"1 1 1\","
+                      " \"DiffuseReflectance\": \"1 1 1\", \"RefractionIndex\": \"1.5\"}";
+    const char *verts = "\"_data\": \"-1 -1 -2  1 -1 -2  1 1 -2  -1 1 -2  -1 -1 -3  1 -1 -3  1 1 -3  -1 1 -3\"";
+    const char *box = "\"Mesh\": {\"Material\": \"1\", \"Faces\": {\"_data\": \"1 2 3 1 3 4  6 5 8 6 8 7"
+                      "  5 1 4 5 4 8  2 6 7 2 7 3  4 3 7 4 7 8  5 6 2 5 2 1\"}}";
+    char text[4096];
+    snprintf(text, sizeof text,
+             "{\"Scene\": {\"BackgroundColor\": \"0 0 0\", \"Cameras\": {" CAMERA_OK "},"
+             " \"Lights\": {\"AmbientLight\": \"10 10 10\"}, \"Materials\": {%s}, \"VertexData\": {%s},"
+             " \"Objects\": {%s}}}",
+             mat, verts, box);
+    rtl_scene *s = rtl_scene_load(fixture_write(fixture_dir(), "glass.json", text, strlen(text)));
+    assert_non_null(s);
+    rtl_image *img = rtl_render(s, 0, NULL);
+    assert_non_null(img);
+    const float *px = rtl_image_data(img) + (4 * 8 + 4) * 3;
+    assert_float_equal(px[0], 10.0f, 1e-4f);
+    rtl_image_release(img);
+    rtl_scene_release(s);
+}
+
+static void unsupported_element_stops_the_render_unless_allowed(void **state)
+{
+    (void)state;
+    const char *lights = LIGHTS_OK ", \"SpotLight\": {\"Position\": \"0 0 0\"}";
+    rtl_scene *s = rtl_scene_load(fixture_scene_lit(CAMERA_OK, lights, MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
+    assert_non_null(s);
+    assert_null(rtl_render(s, 0, NULL));
+    assert_int_equal(rtl_get_error(), RTL_ERROR_UNSUPPORTED);
+    assert_non_null(strstr(rtl_get_error_message(), "Scene.Lights.SpotLight: not supported: spot lights"));
+    assert_int_equal(rtl_scene_commit(s, NULL), RTL_ERROR_UNSUPPORTED);
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, "allow-unsupported", "on"), RTL_ERROR_NONE);
+    rtl_image *img = rtl_render(s, 0, st);
+    assert_non_null(img);
+    rtl_image_release(img);
+    rtl_settings_release(st);
+    rtl_scene_release(s);
+}
+
+/* A mesh drawn three times: itself, rotated, and mirrored and scaled. */
+static rtl_scene *instanced_fixture(void)
+{
+    static const char text[] =
+        "{\"Scene\": {\"Cameras\": {\"Camera\": {\"Position\": \"0 0 4\", \"Gaze\": \"0 0 -1\", \"Up\": \"0 1 0\","
+        " \"NearPlane\": \"-0.5 0.7 -0.6 0.6\", \"NearDistance\": \"1\", \"ImageResolution\": \"48 48\", \"ImageName\": \"i.png\"}},"
+        " \"Lights\": {\"AmbientLight\": \"25 25 25\", \"PointLight\": {\"Position\": \"2 3 5\","
+        " \"Intensity\": \"4000 4000 4000\"}}, \"Materials\": {" MATERIALS_OK "},"
+        " \"Transformations\": {\"Rotation\": {\"_id\": \"1\", \"_data\": \"40 1 1 0\"},"
+        " \"Scaling\": {\"_id\": \"1\", \"_data\": \"-0.5 1.5 1\"}, \"Translation\": {\"_id\": \"1\", \"_data\": \"1.5 0 0\"}},"
+        " \"VertexData\": {\"_data\": \"-1 -1 0  1 -1 0  0 1 0.5  0 0 -1\"},"
+        " \"Objects\": {\"Mesh\": {\"_id\": \"1\", \"Material\": \"1\", \"_shadingMode\": \"smooth\","
+        " \"Faces\": {\"_data\": \"1 2 3 1 4 2 2 4 3 3 4 1\"}},"
+        " \"MeshInstance\": [{\"_baseMeshId\": \"1\", \"Transformations\": \"r1 t1\"},"
+        " {\"_baseMeshId\": \"1\", \"Transformations\": \"s1\", \"_resetTransform\": \"true\"}]}}}";
+    rtl_scene *s = rtl_scene_load(fixture_write(fixture_dir(), "inst.json", text, strlen(text)));
+    assert_non_null(s);
+    return s;
+}
+
+static void shared_and_flattened_instances_render_the_same_image(void **state)
+{
+    (void)state;
+    rtl_scene *s = instanced_fixture();
+    rtl_image *shared = render_setting(s, "instances", "shared"), *flat = render_setting(s, "instances", "flatten");
+    size_t n = 48 * 48 * 3, differ = 0, lit = 0;
+    for (size_t i = 0; i < n; i++) {
+        differ += rtl_to_byte(rtl_image_data(shared)[i]) != rtl_to_byte(rtl_image_data(flat)[i]);
+        lit += rtl_image_data(shared)[i] > 30.0f;
+    }
+    assert_true(lit > n / 8);
+    assert_true(differ <= n / 200); /* rounding of the two ways of intersecting, at edges */
+    rtl_image_release(shared);
+    rtl_image_release(flat);
+    rtl_scene_release(s);
+}
+
+static void stats_show_what_sharing_a_mesh_saves(void **state)
+{
+    (void)state;
+    rtl_scene *s = instanced_fixture();
+    rtl_settings *st = rtl_settings_new();
+    rtl_settings_set(st, "accel", "bvh-sah");
+    assert_int_equal(rtl_scene_commit(s, st), RTL_ERROR_NONE);
+    double stored = stat_of(s, "geometry.stored_triangles"), bytes = stat_of(s, "accel.bytes");
+    assert_true(stat_of(s, "geometry.triangles") == 12 && stored == 4);
+    rtl_settings_set(st, "instances", "flatten");
+    assert_int_equal(rtl_scene_commit(s, st), RTL_ERROR_NONE);
+    assert_true(stat_of(s, "geometry.stored_triangles") == 12);
+    assert_true(stat_of(s, "accel.bytes") > bytes);
+    rtl_settings_release(st);
+    rtl_scene_release(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -430,6 +533,10 @@ int main(void)
         cmocka_unit_test(robustness_settings_default_to_the_course_rules),
         cmocka_unit_test(watertight_renders_what_moller_trumbore_renders_away_from_edges),
         cmocka_unit_test(scaled_offset_keeps_a_far_floor_free_of_shadow_acne),
+        cmocka_unit_test(glass_mesh_adds_no_local_light_at_hits_met_from_inside),
+        cmocka_unit_test(unsupported_element_stops_the_render_unless_allowed),
+        cmocka_unit_test(shared_and_flattened_instances_render_the_same_image),
+        cmocka_unit_test(stats_show_what_sharing_a_mesh_saves),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

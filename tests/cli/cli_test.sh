@@ -49,7 +49,7 @@ t_list_accels() {
 }
 t_bench_prints_one_line_per_accelerator_with_equal_hits() {
     out=$("$RTLAB" bench --accel all --seconds 0 "$SRC/experiments/scenes/demo.json") || return 1
-    re='^bench scene=demo accel=[a-z-]+ threads=[0-9]+ cull=none tri_test=mt prims=1039 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ checksum=[0-9]+$'
+    re='^bench scene=demo accel=[a-z-]+ threads=[0-9]+ cull=none tri_test=mt instances=shared prims=1039 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ checksum=[0-9]+$'
     [ "$(grep -cE "$re" <<<"$out")" -ge 4 ] || { echo "$out"; return 1; }
     # Exact structures agree on every hit: one distinct hits/checksum pair.
     [ "$(grep -v accel=embree <<<"$out" | grep -o 'hits=.*' | sort -u | wc -l)" -eq 1 ]
@@ -73,6 +73,21 @@ t_robustness_options_are_validated_in_one_line() {
 t_watertight_scaled_render_writes_the_image() {
     "$RTLAB" --quiet --tri-test watertight --offset scaled -o "$WORK/o6" "$SRC/experiments/scenes/demo_small.json" &&
     [ -s "$WORK/o6/demo_small.png" ]
+}
+t_allow_unsupported_renders_with_a_warning_even_when_quiet() {
+    "$RTLAB" --quiet --allow-unsupported -o "$WORK/o10" "$SRC/tests/bad/unsupported_area_light.json" 2>"$WORK/au.err" &&
+    [ -s "$WORK/o10/bad.png" ] && [ "$(wc -l <"$WORK/au.err")" -eq 1 ] &&
+    grep -q 'warning: .*Scene.Lights.AreaLight: not supported: area lights.*; rendered without it' "$WORK/au.err"
+}
+t_instances_flatten_renders_and_a_bad_mode_is_one_line() {
+    "$RTLAB" --quiet --instances flatten -o "$WORK/o11" "$SRC/experiments/scenes/demo_small.json" &&
+    [ -s "$WORK/o11/demo_small.png" ] &&
+    ! "$RTLAB" --instances copy "$SRC/experiments/scenes/demo_small.json" 2>"$WORK/in.err" &&
+    [ "$(wc -l <"$WORK/in.err")" -eq 1 ] && grep -q 'shared, flatten' "$WORK/in.err"
+}
+t_stats_show_the_geometry() {
+    "$RTLAB" --stats -o "$WORK/o12" "$SRC/experiments/scenes/demo_small.json" | grep -A3 '^  Geometry' |
+        grep -qE 'stored triangles +[0-9]+'
 }
 t_no_scene_is_usage_error() { ! "$RTLAB" 2>/dev/null && "$RTLAB" 2>&1 | grep -q usage; }
 t_unknown_accel_lists_valid() {

@@ -4,17 +4,19 @@
 # the run with the input saved under BUILD/crashes/: add it to tests/bad/
 # with its expected error.
 #
-#   tests/fuzz/run.sh BUILD SECONDS SOURCE [COURSE_SCENES]
+#   tests/fuzz/run.sh BUILD SECONDS SOURCE [COURSE_SCENES...]
 # (meson: ninja -C build-fuzz fuzz, -Dfuzz_seconds=N; make fuzz FUZZ_SECONDS=N)
 set -u
-build=$1 seconds=$2 src=$3 course=${4:-}
+build=$1 seconds=$2 src=$3
+shift 3
 mkdir -p "$build/corpus/scene" "$build/corpus/ply" "$build/crashes"
 cp -f "$src"/tests/bad/*.json "$src"/experiments/scenes/*.json "$build/corpus/scene/"
 cp -f "$src"/tests/bad/*.ply "$src"/experiments/scenes/*.ply "$build/corpus/ply/"
-if [ -n "$course" ] && [ -d "$course" ]; then
+for course in "$@"; do
+    [ -d "$course" ] || continue
     find "$course" -name '*.json' -size -300k -exec cp -f {} "$build/corpus/scene/" \;
     find "$course" -name '*.ply' -size -400k -exec cp -f {} "$build/corpus/ply/" \;
-fi
+done
 for t in scene ply; do
     "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=4096 -timeout=10 \
         -artifact_prefix="$build/crashes/$t-" -print_final_stats=1 "$build/corpus/$t" >"$build/fuzz-$t.log" 2>&1
