@@ -69,7 +69,7 @@ int rtl_accel_closest(const rtl_accel *a, const rtl_ray *r, const rtl_query *q, 
         float t;
         /* Strictly closer only: on a tie the bounded primitive (lower id) wins. */
         if (rtl_plane_intersect(&g->planes[i], r, q->tmin, found ? hit->t : q->tmax, &t)) {
-            *hit = (rtl_hit){t, 0.0f, 0.0f, base + i};
+            *hit = (rtl_hit){t, 0.0f, 0.0f, base + i, RTL_NO_INST};
             found = 1;
         }
     }
@@ -103,8 +103,9 @@ int rtl_prim_closest(const rtl_geometry *g, uint32_t id, const rtl_ray *r, const
 {
     if (id >= g->ntris)
         return rtl_sphere_closest(g, id - g->ntris, r, q, found, best);
-    const rtl_instance *in = &g->instances[rtl_geometry_instance_of(g, id)];
+    uint32_t i = rtl_geometry_instance_of(g, id);
+    const rtl_instance *in = &g->instances[i];
     rtl_local l;
     rtl_instance_space(g, in->xform, &r, &q, &l);
-    return rtl_tri_closest(g, rtl_instance_stored(g, in, id), id, r, q, found, best);
+    return rtl_tri_closest(g, rtl_instance_stored(g, in, id), id, i, r, q, found, best);
 }

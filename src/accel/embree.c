@@ -278,7 +278,8 @@ static int embree_closest(const void *impl, const rtl_geometry *g, const rtl_ray
     rtl_query exact = *q;
     exact.tmax = INFINITY, exact.cull = 0, exact.counters = NULL;
     if (!rtl_prim_closest(g, id, r, &exact, 0, hit))
-        *hit = (rtl_hit){rh.ray.tfar, rh.hit.u, rh.hit.v, id};
+        *hit = (rtl_hit){rh.ray.tfar, rh.hit.u, rh.hit.v, id,
+                         id < g->ntris ? rtl_geometry_instance_of(g, id) : RTL_NO_INST};
     RTL_COUNT(q->counters, prim_tests, 1);
     return 1;
 }

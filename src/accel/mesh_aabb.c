@@ -58,7 +58,7 @@ static int mesh_aabb_closest(const void *impl, const rtl_geometry *g, const rtl_
         rtl_local l;
         rtl_instance_space(g, in->xform, &rr, &qq, &l);
         for (uint32_t k = 0; k < mesh->count; k++)
-            found |= rtl_tri_closest(g, mesh->first + k, in->first + k, rr, qq, found, hit);
+            found |= rtl_tri_closest(g, mesh->first + k, in->first + k, i, rr, qq, found, hit);
         prims += mesh->count;
     }
     for (uint32_t i = 0; i < g->nspheres; i++)

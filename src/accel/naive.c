@@ -24,7 +24,7 @@ static int naive_closest(const void *impl, const rtl_geometry *g, const rtl_ray 
         rtl_local l;
         rtl_instance_space(g, in->xform, &rr, &qq, &l);
         for (uint32_t k = 0; k < m->count; k++)
-            found |= rtl_tri_closest(g, m->first + k, in->first + k, rr, qq, found, hit);
+            found |= rtl_tri_closest(g, m->first + k, in->first + k, i, rr, qq, found, hit);
     }
     for (uint32_t i = 0; i < g->nspheres; i++)
         found |= rtl_sphere_closest(g, i, r, q, found, hit);

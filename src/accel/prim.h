@@ -56,15 +56,15 @@ static inline int rtl_prim_tri(const rtl_geometry *g, const rtl_tri_geom *tg, ui
 }
 
 /* Tests stored triangle t (r in its mesh's space) with tmin < t <= best,
- * reporting a hit as primitive id; keeps it in best when it is better
- * (rtl_hit_better). Returns 1 when best changed. */
-static inline int rtl_tri_closest(const rtl_geometry *g, uint32_t t, uint32_t id, const rtl_ray *r, const rtl_query *q,
-                                  int found, rtl_hit *best)
+ * reporting a hit as primitive id of instance inst; keeps it in best when
+ * it is better (rtl_hit_better). Returns 1 when best changed. */
+static inline int rtl_tri_closest(const rtl_geometry *g, uint32_t t, uint32_t id, uint32_t inst, const rtl_ray *r,
+                                  const rtl_query *q, int found, rtl_hit *best)
 {
     float tmax = found ? rtl_next_up(best->t) : q->tmax, th, u = 0.0f, v = 0.0f;
     if (!rtl_prim_tri(g, &g->tris[t], t, r, q, tmax, q->watertight, &th, &u, &v) || !rtl_hit_better(th, id, found, best))
         return 0;
-    *best = (rtl_hit){th, u, v, id};
+    *best = (rtl_hit){th, u, v, id, inst};
     return 1;
 }
 
@@ -85,7 +85,7 @@ static inline int rtl_sphere_closest(const rtl_geometry *g, uint32_t i, const rt
     uint32_t id = g->ntris + i;
     if (!rtl_sphere_intersect(&g->spheres[i], r, q->tmin, tmax, &t) || !rtl_hit_better(t, id, found, best))
         return 0;
-    *best = (rtl_hit){t, 0.0f, 0.0f, id};
+    *best = (rtl_hit){t, 0.0f, 0.0f, id, RTL_NO_INST};
     return 1;
 }
 

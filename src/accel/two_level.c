@@ -17,9 +17,21 @@ typedef struct mesh_bvh {
     uint32_t *prims; /* stored index of each copied triangle */
 } mesh_bvh;
 
-/* The top tree's items are instances [0, ninstances), then spheres. */
+/* What one slot of the top tree's leaves holds, laid out in leaf order
+ * so that a top leaf reads its items in one run: an instance of a mesh
+ * (m set), a loose triangle or a sphere. */
+typedef struct top_item {
+    const mesh_bvh *m; /* NULL: a loose triangle or a sphere */
+    int32_t xform;     /* instance of a mesh: its transform, or -1 */
+    uint32_t inst;     /* mesh or loose triangle: its instance; sphere: RTL_NO_INST */
+    uint32_t index;    /* mesh: first id - mesh first (mod 2^32); loose: its stored triangle; sphere: its index */
+    uint32_t id;       /* loose triangle: its primitive id */
+} top_item;
+
+/* The top tree is built over instances [0, ninstances), then spheres. */
 typedef struct two_level {
     rtl_bvh top;
+    top_item *items; /* per top leaf slot */
     mesh_bvh *meshes; /* per geometry mesh; empty for loose triangles */
     uint32_t nmeshes;
 } two_level;
@@ -54,27 +66,32 @@ void rtl_two_level_release(void *impl)
         free(tl->meshes[i].prims);
     }
     rtl_bvh_free(&tl->top);
+    free(tl->items);
     free(tl->meshes);
     free(tl);
 }
 
-/* The world box of top item i, building its instance's mesh tree first
- * when no instance has yet. */
-static int item_box(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, uint32_t i, rtl_aabb *box)
+/* Top item i's record and world box, building its instance's mesh tree
+ * first when no instance has yet. */
+static int make_item(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, uint32_t i, top_item *it,
+                     rtl_aabb *box)
 {
     if (i >= g->ninstances) {
+        *it = (top_item){NULL, -1, RTL_NO_INST, i - g->ninstances, 0};
         *box = rtl_sphere_box(g, i - g->ninstances);
         return 1;
     }
     const rtl_instance *in = &g->instances[i];
     const rtl_mesh *mesh = &g->meshes[in->mesh];
     if (mesh->loose) {
+        *it = (top_item){NULL, -1, i, mesh->first, in->first};
         *box = rtl_instance_box(g, in, rtl_mesh_box(g, mesh));
         return 1;
     }
     mesh_bvh *m = &tl->meshes[in->mesh];
     if (!m->bvh.nnodes && !build_mesh(g, mesh, p, m))
         return 0;
+    *it = (top_item){m, in->xform, i, in->first - mesh->first, 0};
     *box = rtl_instance_box(g, in, rtl_bvh_node_box(&m->bvh.nodes[0]));
     return 1;
 }
@@ -84,13 +101,18 @@ void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p)
     two_level *tl = calloc(1, sizeof *tl);
     uint32_t n = g->ninstances + g->nspheres;
     rtl_aabb *boxes = malloc((n ? n : 1) * sizeof *boxes);
-    int ok = tl && boxes && (tl->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *tl->meshes));
+    top_item *items = malloc((n ? n : 1) * sizeof *items);
+    int ok = tl && boxes && items && (tl->items = malloc((n ? n : 1) * sizeof *tl->items)) &&
+             (tl->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *tl->meshes));
     if (tl)
         tl->nmeshes = g->nmeshes;
     for (uint32_t i = 0; ok && i < n; i++)
-        ok = item_box(tl, g, p, i, &boxes[i]);
-    ok = ok && rtl_bvh_build(&tl->top, boxes, n, p);
+        ok = make_item(tl, g, p, i, &items[i], &boxes[i]);
+    if (ok && (ok = rtl_bvh_build(&tl->top, boxes, n, p)))
+        for (uint32_t k = 0; k < n; k++)
+            tl->items[k] = items[tl->top.items[k]];
     free(boxes);
+    free(items);
     if (!ok) {
         rtl_two_level_release(tl);
         rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building the BVH");
@@ -152,6 +174,36 @@ typedef struct stack_entry {
     done_:;                                                                                                  \
     } while (0)
 
+
+/* A mesh walked for one instance: the ray in the mesh's space (with its
+ * slab form), and what turns a stored index into the instance's id. */
+typedef struct walk {
+    const mesh_bvh *m;
+    const rtl_ray *r;
+    const rtl_query *q;
+    const rtl_ray_inv *ri;
+    uint32_t id_delta, inst;
+} walk;
+
+/* The ray carried into an instance's space, and its slab form. */
+typedef struct local_ray {
+    rtl_local l;
+    rtl_ray_inv ri;
+} local_ray;
+
+/* The world ray (r, ri, q) walks an instance without a transform as it
+ * is; otherwise the carried ray is made in lr. */
+static inline walk walk_make(const rtl_geometry *g, const top_item *it, const rtl_ray *r, const rtl_ray_inv *ri,
+                             const rtl_query *q, local_ray *lr)
+{
+    if (it->xform >= 0) {
+        rtl_instance_space(g, it->xform, &r, &q, &lr->l);
+        lr->ri = rtl_ray_inv_make(r);
+        ri = &lr->ri;
+    }
+    return (walk){it->m, r, q, ri, it->index, it->inst};
+}
+
 typedef struct closest_ctx {
     const rtl_geometry *g;
     const two_level *tl;
@@ -164,41 +216,30 @@ typedef struct closest_ctx {
     uint64_t boxes, prims;
 } closest_ctx;
 
-static inline void keep(closest_ctx *c, float t, float u, float v, uint32_t prim)
+static inline void keep(closest_ctx *c, float t, float u, float v, uint32_t prim, uint32_t inst)
 {
     if (rtl_hit_better(t, prim, c->found, c->hit)) {
-        *c->hit = (rtl_hit){t, u, v, prim};
+        *c->hit = (rtl_hit){t, u, v, prim, inst};
         c->found = 1;
         c->tmax = t;
     }
 }
 
-/* A mesh walked for one instance: the ray in the mesh's space, and what
- * turns a stored index into the instance's primitive id. */
-typedef struct walk {
-    const mesh_bvh *m;
-    const rtl_ray *r;
-    const rtl_query *q;
-    rtl_ray_inv ri;
-    uint32_t id_delta; /* instance first - mesh first, modulo 2^32 */
-} walk;
-
-static walk walk_make(const rtl_geometry *g, const mesh_bvh *m, const rtl_instance *in, const rtl_ray *r,
-                      const rtl_query *q, rtl_local *l)
-{
-    rtl_instance_space(g, in->xform, &r, &q, l);
-    return (walk){m, r, q, rtl_ray_inv_make(r), in->first - g->meshes[in->mesh].first};
-}
-
 /* The leaf loops take the triangle test as a constant (wt), branched on
- * once per leaf, so that each loop compiles without the choice. */
+ * once per leaf, so that each loop compiles without the choice. The walk's
+ * fields are read into locals first: a store into the hit could otherwise
+ * alias them and reload them for every triangle. */
 static inline void leaf_closest(closest_ctx *c, const walk *w, const rtl_bvh_node *n, const int wt)
 {
+    const rtl_tri_geom *tris = w->m->tris;
+    const uint32_t *prims = w->m->prims, delta = w->id_delta, inst = w->inst;
+    const rtl_ray *r = w->r;
+    const rtl_query *q = w->q;
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
         float t, u, v;
         float tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
-        if (rtl_prim_tri(c->g, &w->m->tris[i], w->m->prims[i], w->r, w->q, tmax, wt, &t, &u, &v))
-            keep(c, t, u, v, w->m->prims[i] + w->id_delta);
+        if (rtl_prim_tri(c->g, &tris[i], prims[i], r, q, tmax, wt, &t, &u, &v))
+            keep(c, t, u, v, prims[i] + delta, inst);
     }
     c->prims += n->count;
 }
@@ -213,8 +254,9 @@ static inline void mesh_leaf_closest(closest_ctx *c, const walk *w, const rtl_bv
 
 static void mesh_closest(closest_ctx *c, const walk *w)
 {
+    const rtl_ray_inv *ri = w->ri;
 #define MESH_LEAF(node) (mesh_leaf_closest(c, w, (node)), 0)
-    TRAVERSE(&w->m->bvh, &w->ri, w->q->tmin, &c->tmax, c->boxes, MESH_LEAF);
+    TRAVERSE(&w->m->bvh, ri, w->q->tmin, &c->tmax, c->boxes, MESH_LEAF);
 #undef MESH_LEAF
 }
 
@@ -222,24 +264,19 @@ static int top_leaf_closest(closest_ctx *c, const rtl_bvh_node *n)
 {
     const rtl_geometry *g = c->g;
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
-        uint32_t item = c->tl->top.items[i];
-        if (item >= g->ninstances) {
-            if (rtl_sphere_closest(g, item - g->ninstances, c->r, c->q, c->found, c->hit))
-                c->found = 1, c->tmax = c->hit->t;
-            c->prims++;
+        const top_item *it = &c->tl->items[i];
+        if (it->m) {
+            local_ray lr;
+            walk w = walk_make(g, it, c->r, &c->ri, c->q, &lr);
+            mesh_closest(c, &w);
             continue;
         }
-        const rtl_instance *in = &g->instances[item];
-        const rtl_mesh *mesh = &g->meshes[in->mesh];
-        if (mesh->loose) {
-            if (rtl_tri_closest(g, mesh->first, in->first, c->r, c->q, c->found, c->hit))
-                c->found = 1, c->tmax = c->hit->t;
-            c->prims++;
-        } else {
-            rtl_local l;
-            walk w = walk_make(g, &c->tl->meshes[in->mesh], in, c->r, c->q, &l);
-            mesh_closest(c, &w);
-        }
+        int better = it->inst == RTL_NO_INST ? rtl_sphere_closest(g, it->index, c->r, c->q, c->found, c->hit)
+                                             : rtl_tri_closest(g, it->index, it->id, it->inst, c->r, c->q, c->found,
+                                                               c->hit);
+        if (better)
+            c->found = 1, c->tmax = c->hit->t;
+        c->prims++;
     }
     return 0;
 }
@@ -268,10 +305,14 @@ typedef struct any_ctx {
 
 static inline int leaf_any(any_ctx *c, const walk *w, const rtl_bvh_node *n, const int wt)
 {
+    const rtl_tri_geom *tris = w->m->tris;
+    const uint32_t *prims = w->m->prims;
+    const rtl_ray *r = w->r;
+    const rtl_query *q = w->q;
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
         float t, u, v;
         c->prims++;
-        if (rtl_prim_tri(c->g, &w->m->tris[i], w->m->prims[i], w->r, w->q, c->tmax, wt, &t, &u, &v))
+        if (rtl_prim_tri(c->g, &tris[i], prims[i], r, q, c->tmax, wt, &t, &u, &v))
             return 1;
     }
     return 0;
@@ -285,31 +326,31 @@ static inline int mesh_leaf_any(any_ctx *c, const walk *w, const rtl_bvh_node *n
 static int mesh_any(any_ctx *c, const walk *w)
 {
     int hit = 0;
+    const rtl_ray_inv *ri = w->ri;
 #define MESH_LEAF(node) (hit = mesh_leaf_any(c, w, (node)))
-    TRAVERSE(&w->m->bvh, &w->ri, w->q->tmin, &c->tmax, c->boxes, MESH_LEAF);
+    TRAVERSE(&w->m->bvh, ri, w->q->tmin, &c->tmax, c->boxes, MESH_LEAF);
 #undef MESH_LEAF
     return hit;
 }
 
-static int top_item_any(any_ctx *c, uint32_t item)
-{
-    const rtl_geometry *g = c->g;
-    if (item >= g->ninstances)
-        return c->prims++, rtl_sphere_any(g, item - g->ninstances, c->r, c->q);
-    const rtl_instance *in = &g->instances[item];
-    const rtl_mesh *mesh = &g->meshes[in->mesh];
-    if (mesh->loose)
-        return c->prims++, rtl_tri_any(g, mesh->first, c->r, c->q);
-    rtl_local l;
-    walk w = walk_make(g, &c->tl->meshes[in->mesh], in, c->r, c->q, &l);
-    return mesh_any(c, &w);
-}
-
 static int top_leaf_any(any_ctx *c, const rtl_bvh_node *n)
 {
-    for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++)
-        if (top_item_any(c, c->tl->top.items[i]))
+    const rtl_geometry *g = c->g;
+    for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
+        const top_item *it = &c->tl->items[i];
+        int hit;
+        if (it->m) {
+            local_ray lr;
+            walk w = walk_make(g, it, c->r, &c->ri, c->q, &lr);
+            hit = mesh_any(c, &w);
+        } else {
+            c->prims++;
+            hit = it->inst == RTL_NO_INST ? rtl_sphere_any(g, it->index, c->r, c->q)
+                                          : rtl_tri_any(g, it->index, c->r, c->q);
+        }
+        if (hit)
             return 1;
+    }
     return 0;
 }
 

@@ -11,14 +11,18 @@ typedef struct rtl_ray {
     rtl_vec3 d; /* direction, not necessarily unit length */
 } rtl_ray;
 
-/* prim is a scene-wide primitive id (see scene/scene.h); u, v are the
- * barycentric coordinates of v1 and v2 for triangles, unused otherwise. */
+/* prim is a scene-wide primitive id (see scene/geometry.h); u, v are the
+ * barycentric coordinates of v1 and v2 for triangles, unused otherwise;
+ * inst is the instance that drew a triangle (which the structure knows when
+ * it finds the hit, as Embree reports instID), RTL_NO_INST otherwise. */
 typedef struct rtl_hit {
     float t, u, v;
     uint32_t prim;
+    uint32_t inst;
 } rtl_hit;
 
 #define RTL_NO_PRIM UINT32_MAX
+#define RTL_NO_INST UINT32_MAX
 
 static inline rtl_vec3 rtl_ray_at(const rtl_ray *r, float t) { return v3_madd(r->o, r->d, t); }
 

@@ -9,11 +9,12 @@ typedef struct hit_on {
     const rtl_xform *xform;   /* NULL: none */
 } hit_on;
 
-static hit_on hit_target(const rtl_geometry *g, uint32_t prim)
+static hit_on hit_target(const rtl_geometry *g, const rtl_hit *hit)
 {
     hit_on h = {NULL, 0, NULL};
+    uint32_t prim = hit->prim;
     if (prim < g->ntris) {
-        h.inst = &g->instances[rtl_geometry_instance_of(g, prim)];
+        h.inst = &g->instances[hit->inst];
         h.stored = rtl_instance_stored(g, h.inst, prim);
         h.xform = h.inst->xform >= 0 ? &g->xforms[h.inst->xform] : NULL;
     } else if (prim < g->ntris + g->nspheres && g->sphere_xform[prim - g->ntris] >= 0) {
@@ -113,7 +114,7 @@ static const rtl_material *hit_material(const rtl_tracer *tr, const hit_on *on, 
 rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h)
 {
     rtl_surface s;
-    hit_on on = hit_target(tr->geom, h->prim);
+    hit_on on = hit_target(tr->geom, h);
     s.p = hit_point(tr, ray, h, &on, &s.size);
     s.wo = v3_normalize(v3_neg(ray->d));
     rtl_vec3 ng, ns;

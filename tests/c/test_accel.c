@@ -260,7 +260,7 @@ static int gate(const rtl_geometry *g, int nrays, rtl_ray (*ray)(void), int cull
                 rtl_query q = {.tmin = 0.0f, .tmax = tmax, .cull = cull, .watertight = wt};
                 if (wt)
                     q.shear = rtl_tri_shear_make(&r);
-                rtl_hit want = {0, 0, 0, RTL_NO_PRIM}, got = {0, 0, 0, RTL_NO_PRIM};
+                rtl_hit want = {0, 0, 0, RTL_NO_PRIM, RTL_NO_INST}, got = {0, 0, 0, RTL_NO_PRIM, RTL_NO_INST};
                 int w = rtl_accel_closest(naive, &r, &q, &want), h = rtl_accel_closest(acc, &r, &q, &got);
                 if (w != h || (w && (want.prim != got.prim || want.t != got.t)))
                     fail_msg("%s%s ray %d: naive %s prim %u t %.9g, %s %s prim %u t %.9g", t->name,
