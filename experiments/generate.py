@@ -4,8 +4,12 @@ the course scenes: a scene JSON plus its mesh as a binary little-endian PLY.
 
     /usr/bin/python3 experiments/generate.py bumpy-sphere --triangles 1000000 -o build/generated
     /usr/bin/python3 experiments/generate.py terrain --triangles 2000000 -o build/generated
+    /usr/bin/python3 experiments/generate.py instances --copies 1000 --triangles 5000 -o build/generated
 
-Standard library only; 1M triangles take a few seconds.
+instances: one bumpy-sphere mesh drawn by --copies MeshInstances on a grid,
+each turned, scaled and moved (what instancing is for: flattened, it is
+copies x triangles). --name-only prints the scene's file name and writes
+nothing. Standard library only; 1M triangles take a few seconds.
 """
 import argparse
 import json
@@ -89,19 +93,55 @@ def scene_json(name, ply, camera, smooth):
                              "Faces": {"_plyFile": ply}}}}}
 
 
+def instanced(scene, copies):
+    """Draws the scene's mesh again as `copies` MeshInstances on a square
+    grid in x-z, each turned about y, scaled and moved; a floor under them;
+    the camera over the field."""
+    side = math.ceil(math.sqrt(copies))
+    xf = {"Rotation": [], "Scaling": [], "Translation": []}
+    instances = []
+    for k in range(copies):
+        i, j = k % side, k // side
+        scale = 0.6 + 0.4 * ((k * 7) % 11) / 10
+        xf["Rotation"].append({"_id": str(k + 1), "_data": f"{(k * 37) % 360} 0 1 0"})
+        xf["Scaling"].append({"_id": str(k + 1), "_data": f"{scale:g} {scale:g} {scale:g}"})
+        xf["Translation"].append({"_id": str(k + 1), "_data": f"{2.5 * (i - side / 2):g} 0 {-2.5 * j:g}"})
+        instances.append({"_id": str(k + 2), "_baseMeshId": "1", "Transformations": f"r{k + 1} s{k + 1} t{k + 1}"})
+    sc = scene["Scene"]
+    sc["Transformations"] = xf
+    sc["Objects"]["MeshInstance"] = instances
+    sc["VertexData"]["_data"] = "0 -1 0"
+    sc["Objects"]["Plane"] = {"_id": "1", "Material": "1", "Point": "1", "Normal": "0 1 0"}
+    far = 2.5 * side
+    cam = sc["Cameras"]["Camera"]
+    cam.update({"Position": f"0 {0.45 * far:g} {0.35 * far + 3:g}", "GazePoint": f"0 0 {-0.45 * far:g}",
+                "ImageResolution": "640 480"})
+    sc["Lights"]["PointLight"]["Position"] = f"{far:g} {far:g} {far:g}"
+    sc["Lights"]["PointLight"]["Intensity"] = f"{3000 * far * far:g} {3000 * far * far:g} {3000 * far * far:g}"
+    return scene
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("kind", choices=["bumpy-sphere", "terrain"])
-    ap.add_argument("--triangles", type=int, default=1_000_000)
+    ap.add_argument("kind", choices=["bumpy-sphere", "terrain", "instances"])
+    ap.add_argument("--triangles", type=int, help="of the mesh (default 1000000; instances: 5000)")
+    ap.add_argument("--copies", type=int, default=1000, help="instances: MeshInstances of the mesh")
     ap.add_argument("--flat", action="store_true", help="flat shading (default smooth)")
+    ap.add_argument("--name-only", action="store_true", help="print the scene's file name, write nothing")
     ap.add_argument("-o", "--output", type=Path, default=Path("."))
     args = ap.parse_args()
-    xyz, faces, camera = (bumpy_sphere if args.kind == "bumpy-sphere" else terrain)(args.triangles)
+    triangles = args.triangles or (5000 if args.kind == "instances" else 1_000_000)
+    xyz, faces, camera = (terrain if args.kind == "terrain" else bumpy_sphere)(triangles)
+    name = f"{args.kind}-{len(faces) // 3}" + (f"x{args.copies}" if args.kind == "instances" else "")
+    if args.name_only:
+        print(name + ".json")
+        return
     args.output.mkdir(parents=True, exist_ok=True)
-    name = f"{args.kind}-{len(faces) // 3}"
     write_ply(args.output / (name + ".ply"), xyz, faces)
-    (args.output / (name + ".json")).write_text(
-        json.dumps(scene_json(name, name + ".ply", camera, not args.flat), indent=2) + "\n")
+    scene = scene_json(name, name + ".ply", camera, not args.flat)
+    if args.kind == "instances":
+        scene = instanced(scene, args.copies)
+    (args.output / (name + ".json")).write_text(json.dumps(scene, indent=2) + "\n")
     print(args.output / (name + ".json"))
 
 

@@ -25,6 +25,15 @@ Each scene aims at one known failure of ray tracers:
   scale-1e5         one lit room at two extreme scales with the course's
                     fixed epsilons; judged against the room at scale 1
                     (acne, light leaks)
+  translated-1e5    the room at scale 1, a second box drawn as a
+                    MeshInstance, everything (camera and light too) moved
+                    1e5 away by Transformations (acne, leaks)
+  stretched-1000    the same room with its meshes written 1000 times
+                    narrower in x and stretched back by a Scaling 1000 1 1:
+                    a condition number of 1000 (acne, leaks); both judged
+                    against the untransformed room, transformed-ref
+  ellipsoid-1000    a sphere scaled 1000:1:1 into a long thin ellipsoid on
+                    a floor, lit from low down (NaN, agreement)
   inside-glass      the camera inside a dielectric sphere (NaN, agreement)
   total-internal    a glass block seen at grazing angles: total internal
                     reflection chains (NaN, agreement)
@@ -364,6 +373,67 @@ def scaled_rooms(out):
     return entries
 
 
+def room_with_instance(tweak):
+    """The room at scale 1, its box (mesh 2) drawn again by a MeshInstance
+    1.6 units to the left; tweak(sc, js) transforms the scene's JSON."""
+    sc = Scene("room")
+    room(sc, 1.0)
+    js = sc.json()
+    js["Scene"]["Transformations"] = {"Translation": [{"_id": "2", "_data": "-1.6 0 -0.8"}]}
+    js["Scene"]["Objects"]["MeshInstance"] = {"_id": "9", "_baseMeshId": "2", "Transformations": "t2"}
+    tweak(sc, js)
+    return js
+
+
+def transformed_rooms(out):
+    def far(sc, js):
+        scene = js["Scene"]
+        scene["Transformations"]["Translation"].append({"_id": "1", "_data": "1e5 1e5 1e5"})
+        for kind in ("Mesh", "Sphere"):
+            for o in scene["Objects"][kind]:
+                o["Transformations"] = "t1"
+        for c in scene["Cameras"]["Camera"]:
+            c["Transformations"] = "t1"
+        for light in scene["Lights"]["PointLight"]:
+            light["Transformations"] = "t1"
+
+    def stretched(sc, js):
+        scene = js["Scene"]
+        scene["Transformations"]["Scaling"] = {"_id": "1", "_data": "1000 1 1"}
+        used = {int(i) for m in scene["Objects"]["Mesh"] for i in m["Faces"]["_data"].split()}
+        xyz = [float(v) for v in scene["VertexData"]["_data"].split()]
+        for i in used:
+            xyz[3 * (i - 1)] /= 1000.0
+        scene["VertexData"]["_data"] = " ".join(num(v) for v in xyz)
+        for m in scene["Objects"]["Mesh"]:
+            m["Transformations"] = "s1"
+
+    entries = []
+    for name, tweak in (("transformed-ref", lambda sc, js: None), ("translated-1e5", far), ("stretched-1000", stretched)):
+        js = room_with_instance(tweak)
+        for c in js["Scene"]["Cameras"]["Camera"]:
+            c["ImageName"] = f"{name}.exr"
+        (out / f"{name}.json").write_text(json.dumps(js, indent=1) + "\n")
+        if name != "transformed-ref":
+            entries.append({"scene": f"{name}.json", "image": f"{name}.exr", "kind": "lighting", "triangles": 36,
+                            "reference": "transformed-ref.json"})
+    return entries
+
+
+def ellipsoid_1000(out):
+    sc = Scene("ellipsoid-1000")
+    floor, sph = lit(sc, 0.8, 0.8, 0.8), lit(sc, 0.9, 0.5, 0.2)
+    sc.planes.append((floor, sc.vertex((0, 0, 0)), (0, 1, 0)))
+    sc.spheres.append((sph, sc.vertex((0, 0.0012, 0)), 0.001))
+    sc.lights.append(((-0.5, 0.25, 1.0), (300, 300, 300)))
+    sc.camera((0.0, 0.4, 2.0), (0, -0.2, -1), (0, 1, 0), (-0.5, 0.5, -0.375, 0.375), 160, 120)
+    js = sc.json()
+    js["Scene"]["Transformations"] = {"Scaling": {"_id": "1", "_data": "1000 1 1"}}
+    js["Scene"]["Objects"]["Sphere"][0]["Transformations"] = "s1"
+    (out / f"{sc.name}.json").write_text(json.dumps(js, indent=1) + "\n")
+    return entry(sc, "agreement")
+
+
 def grazing(out):
     sc = Scene("grazing")
     floor, sph = lit(sc, 0.8, 0.8, 0.8), lit(sc, 0.9, 0.9, 0.3)
@@ -509,6 +579,8 @@ SCENES = {
     "grazing": grazing,
     "coplanar": coplanar,
     "scaled-rooms": scaled_rooms,
+    "transformed-rooms": transformed_rooms,
+    "ellipsoid-1000": ellipsoid_1000,
     "inside-glass": inside_glass,
     "total-internal": total_internal,
     "mixed-magnitudes": mixed_magnitudes,

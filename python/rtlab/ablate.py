@@ -62,8 +62,8 @@ def _pixels(cell):
     return np.frombuffer(cell["pixels"], dtype=np.uint8).reshape(cell["shape"])
 
 
-def _gate(conf, variant, metrics):
-    if conf.reference == "course":
+def _gate(conf, variant, metrics, reference):
+    if reference == "course":
         return metrics["mae"] <= 1.0 and metrics["pct_off"] <= 1.0
     return metrics["identical"] or metrics["pct_off"] <= conf.variant(variant).gate_pct
 
@@ -74,7 +74,7 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
     for v in [v for v in conf.variants if v.optional and v.settings.get("accel") not in built]:
         log(f"{conf.name}: skipping variant {v.name}: accelerator {v.settings.get('accel')} is not built in")
         conf.variants.remove(v)
-    scenes = cfg.scene_list(conf, course_override)
+    scenes = cfg.scene_list(conf, course_override, log)
     jobs = [(str(path), v.settings, conf.repetitions) for _, path, _ in scenes for v in conf.variants]
     log(f"{conf.name}: {len(scenes)} scene(s) x {len(conf.variants)} variant(s), {conf.repetitions} timed run(s) each")
     cells = iter(runner(jobs))
@@ -84,10 +84,11 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
         for i, first in enumerate(results[conf.variants[0].name]):
             name = first["camera"]
             scene_label = label if len(results[conf.variants[0].name]) == 1 else f"{label}/{name}"
-            if conf.reference == "course":
+            reference = conf.reference_for(ref_dir is not None)
+            if reference == "course":
                 ref = compare.read_image(ref_dir / name)
             else:
-                ref = _pixels(results[conf.reference[8:]][i])
+                ref = _pixels(results[reference[8:]][i])
             for v in conf.variants:
                 cell = results[v.name][i]
                 img = _pixels(cell)
@@ -100,7 +101,7 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
                              "build_ms": cell["build_ms"], "render_ms": cell["render_ms"],
                              "render_ms_median": statistics.median(cell["render_ms"]), "mae": m["mae"],
                              "pct_off": m["pct_off"], "psnr": m["psnr"], "identical_to_reference": m["identical"],
-                             "gate_ok": _gate(conf, v.name, m), "stats": cell["stats"]})
+                             "gate_ok": _gate(conf, v.name, m, reference), "stats": cell["stats"]})
                 log(f"  {scene_label:32s} {v.name:14s} build {cell['build_ms']:8.1f} ms  render "
                     f"{statistics.median(cell['render_ms']):8.1f} ms  MAE {m['mae']:.3f}"
                     f"{'' if rows[-1]['gate_ok'] else '  DIFFERS FROM REFERENCE'}")
@@ -166,7 +167,8 @@ def main(argv=None):
     except (cfg.ConfigError, RtlabError, OSError, ValueError) as e:
         print(f"rtlab-ablate: {e}", file=sys.stderr)
         return 1
-    table = markdown(rows, [v.name for v in conf.variants], conf.baseline, conf.reference)
+    table = markdown(rows, [v.name for v in conf.variants], conf.baseline, conf.reference, conf.columns,
+                     conf.own_reference)
     write_results(out, conf, rows, table)
     print(f"\n## {conf.title or conf.name}\n\n{table}\nresults: {out}/results.csv, results.json, table.md")
     return 0 if all(r["gate_ok"] for r in rows) else 2

@@ -4,22 +4,35 @@ course's milestones; docs/ablations.md describes the keys.
 
     name = "hw2-bvh"
     title = "..."
-    course_scenes = ["bunny.json"]     # relative to $RTLAB_COURSE_SCENES
+    course = "hw1"                     # which homework's folder course_scenes are in: hw1 or hw2
+    course_scenes = ["bunny.json"]     # relative to $RTLAB_COURSE_SCENES (hw2: $RTLAB_COURSE_SCENES_HW2)
     scenes = ["demo.json"]             # relative to experiments/scenes
+    generated = ["instances --copies 1000"]   # experiments/generate.py arguments, written under build/generated
     repetitions = 5
     reference = "course"               # or "variant:NAME"
+    own_reference = "variant:NAME"     # with reference = "course": what own and generated scenes are checked against
+    columns = ["build_ms", "accel.bytes"]   # more table columns per variant: build_ms or --stats names
     baseline = "mesh-aabb"             # speed-ups are against this variant
     [[variant]]
     name = "mesh-aabb"
-    accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, stage, bug, tri_test, offset
+    accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, stage, bug,
+                                       # tri_test, offset, instances
 """
 import os
+import shlex
+import subprocess
+import sys
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "stage", "bug", "tri_test", "offset"}
-OWN_SCENES = Path(__file__).resolve().parent.parent.parent / "experiments" / "scenes"
+SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "stage", "bug", "tri_test", "offset", "instances"}
+ROOT = Path(__file__).resolve().parent.parent.parent
+OWN_SCENES = ROOT / "experiments" / "scenes"
+GENERATED = ROOT / "build" / "generated"
+# The course's homework folders: the environment variable, and the default
+# beside the checkout.
+COURSES = {"hw1": "RTLAB_COURSE_SCENES", "hw2": "RTLAB_COURSE_SCENES_HW2"}
 
 
 class ConfigError(ValueError):
@@ -46,7 +59,16 @@ class Config:
     reference: str
     baseline: str
     notes: str = ""
+    course: str = "hw1"
+    generated: list = field(default_factory=list)
+    own_reference: str = ""
+    columns: list = field(default_factory=list)
     extra: dict = field(default_factory=dict)
+
+    def reference_for(self, scene_is_course):
+        """What a scene's images are checked against: the course's image,
+        or a variant's render."""
+        return self.reference if scene_is_course or self.reference != "course" else self.own_reference
 
     def variant(self, name):
         return next(v for v in self.variants if v.name == name)
@@ -90,7 +112,8 @@ def load(path):
         raise ConfigError(f"{path}: {e}") from None
     except OSError as e:
         raise ConfigError(f"{path}: {e.strerror}") from None
-    known = {"name", "title", "course_scenes", "scenes", "variant", "repetitions", "reference", "baseline", "notes"}
+    known = {"name", "title", "course", "course_scenes", "scenes", "generated", "variant", "repetitions", "reference",
+             "own_reference", "baseline", "notes", "columns"}
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{path}: {sorted(unknown)[0]}: unknown key (valid: {', '.join(sorted(known))})")
@@ -103,12 +126,20 @@ def load(path):
         raise ConfigError(f"{path}: variant: names must be unique, got {names}")
     course = _get(data, "course_scenes", list, "", path, default=[])
     own = _get(data, "scenes", list, "", path, default=[])
-    for key, lst in (("course_scenes", course), ("scenes", own)):
+    generated = _get(data, "generated", list, "", path, default=[])
+    for key, lst in (("course_scenes", course), ("scenes", own), ("generated", generated)):
         for i, s in enumerate(lst):
             if not isinstance(s, str):
-                raise ConfigError(f"{path}: {key}[{i}]: expected a path string, got {s!r}")
-    if not course and not own:
-        raise ConfigError(f"{path}: scenes: needs course_scenes or scenes")
+                raise ConfigError(f"{path}: {key}[{i}]: expected a string, got {s!r}")
+    if not course and not own and not generated:
+        raise ConfigError(f"{path}: scenes: needs course_scenes, scenes or generated")
+    columns = _get(data, "columns", list, "", path, default=[])
+    for i, c in enumerate(columns):
+        if not isinstance(c, str):
+            raise ConfigError(f"{path}: columns[{i}]: expected a string, got {c!r}")
+    homework = _get(data, "course", str, "", path, default="hw1")
+    if homework not in COURSES:
+        raise ConfigError(f"{path}: course: expected one of {', '.join(COURSES)}, got {homework!r}")
     reps = _get(data, "repetitions", int, "", path, default=3)
     if reps < 1:
         raise ConfigError(f"{path}: repetitions: must be at least 1, got {reps}")
@@ -116,36 +147,59 @@ def load(path):
     if reference != "course" and not (reference.startswith("variant:") and reference[8:] in names):
         raise ConfigError(f"{path}: reference: expected \"course\" or \"variant:NAME\" with NAME one of {names}, "
                           f"got {reference!r}")
-    if reference == "course" and own:
-        raise ConfigError(f"{path}: reference: \"course\" needs course references, but scenes lists own scenes")
+    own_reference = _get(data, "own_reference", str, "", path, default="")
+    if own_reference and not (own_reference.startswith("variant:") and own_reference[8:] in names):
+        raise ConfigError(f"{path}: own_reference: expected \"variant:NAME\" with NAME one of {names}, "
+                          f"got {own_reference!r}")
+    if reference == "course" and (own or generated) and not own_reference:
+        raise ConfigError(f"{path}: reference: \"course\" needs course references, but scenes or generated lists "
+                          f"other scenes (give own_reference)")
     baseline = _get(data, "baseline", str, "", path, default=names[0])
     if baseline not in names:
         raise ConfigError(f"{path}: baseline: {baseline!r} is not a variant (valid: {', '.join(names)})")
     return Config(path, _get(data, "name", str, "", path, required=True),
                   _get(data, "title", str, "", path, default=""), course, own, variants, reps, reference, baseline,
-                  _get(data, "notes", str, "", path, default=""))
+                  _get(data, "notes", str, "", path, default=""), homework, generated, own_reference, columns)
 
 
-def course_dir(override=None):
-    d = override or os.environ.get("RTLAB_COURSE_SCENES")
-    if not d:
-        d = str(Path(__file__).resolve().parent.parent.parent.parent / "shared" / "scenes" / "course" / "hw1")
-    return Path(d)
+def course_dir(override=None, homework="hw1"):
+    """A homework's course folder: override, its environment variable, or
+    ../shared/scenes/course/HW beside the checkout."""
+    d = override or os.environ.get(COURSES[homework])
+    return Path(d) if d else ROOT.parent / "shared" / "scenes" / "course" / homework
 
 
-def scene_list(config, course_override=None):
+def generate(args, log=print):
+    """Runs experiments/generate.py with args (a string) into build/generated,
+    unless its scene is there already; returns the scene's path."""
+    argv = [sys.executable, str(ROOT / "experiments" / "generate.py"), *shlex.split(args), "-o", str(GENERATED)]
+    name = subprocess.run(argv + ["--name-only"], capture_output=True, text=True, check=True).stdout.strip()
+    path = GENERATED / name
+    if not path.exists():
+        log(f"generating {args} -> {path}")
+        subprocess.run(argv, capture_output=True, text=True, check=True)
+    return path
+
+
+def scene_list(config, course_override=None, log=print):
     """[(label, scene path, reference folder or None)] in config order."""
     out = []
-    cdir = course_dir(course_override)
+    cdir = course_dir(course_override, config.course)
     for s in config.course_scenes:
         p = cdir / s
         if not p.exists():
             raise ConfigError(f"{config.path}: course_scenes: {s}: not found under {cdir} "
-                              f"(set RTLAB_COURSE_SCENES or --course-scenes)")
+                              f"(set {COURSES[config.course]} or --course-scenes)")
         out.append((s.removesuffix(".json"), p, cdir / "ref" / Path(s).parent))
     for s in config.scenes:
         p = OWN_SCENES / s
         if not p.exists():
             raise ConfigError(f"{config.path}: scenes: {s}: not found under {OWN_SCENES}")
         out.append((s.removesuffix(".json"), p, None))
+    for g in config.generated:
+        try:
+            p = generate(g, log)
+        except subprocess.CalledProcessError as e:
+            raise ConfigError(f"{config.path}: generated: {g!r}: {e.stderr.strip().splitlines()[-1:]}") from None
+        out.append((p.stem, p, None))
     return out

@@ -15,14 +15,28 @@ def _err(row):
     return f"{row['mae']:.2f} / {row['pct_off']:.2f} % / {psnr}"
 
 
-def markdown(rows, variants, baseline, reference):
+def _column(row, name):
+    """A build_ms or statistics column of a row, formatted; bytes in MiB."""
+    value = row["build_ms"] if name == "build_ms" else row["stats"].get(name)
+    if value is None:
+        return "—"
+    return f"{value / 2**20:.2f}" if name.endswith("bytes") else f"{value:.1f}" if name.endswith("_ms") else f"{value:g}"
+
+
+def _label(name):
+    return {"build_ms": "build ms"}.get(name, name.replace("_", " ") + (" MiB" if name.endswith("bytes") else ""))
+
+
+def markdown(rows, variants, baseline, reference, columns=(), own_reference=""):
     """rows: dicts with scene, variant, render_ms (list), build_ms, mae,
-    pct_off, psnr, gate_ok; variants: names in column order."""
+    pct_off, psnr, gate_ok, stats; variants: names in column order;
+    columns: build_ms or statistics names shown per variant after the
+    times (e.g. accel.bytes)."""
     by = {(r["scene"], r["variant"]): r for r in rows}
     scenes = list(dict.fromkeys(r["scene"] for r in rows))
     others = [v for v in variants if v != baseline]
-    head = ["scene"] + [f"{v} ms" for v in variants] + [f"speed-up {v}" for v in others] + \
-           [f"{v} error" for v in variants]
+    head = ["scene"] + [f"{v} ms" for v in variants] + [f"{v} {_label(c)}" for c in columns for v in variants] + \
+           [f"speed-up {v}" for v in others] + [f"{v} error" for v in variants]
     lines = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
     flagged = []
     for s in scenes:
@@ -36,6 +50,7 @@ def markdown(rows, variants, baseline, reference):
             if not r["gate_ok"]:
                 flagged.append(f"{s} / {v}")
             cells.append(_ms(r) + mark)
+        cells += [_column(by[(s, v)], c) if (s, v) in by else "—" for c in columns for v in variants]
         base = by.get((s, baseline))
         for v in others:
             r = by.get((s, v))
@@ -45,6 +60,8 @@ def markdown(rows, variants, baseline, reference):
         cells += [_err(by[(s, v)]) if (s, v) in by else "—" for v in variants]
         lines.append("| " + " | ".join(cells) + " |")
     ref = "the course reference image" if reference == "course" else f"the {reference[8:]} render"
+    if reference == "course" and own_reference:
+        ref += f" (other scenes: the {own_reference[8:]} render)"
     lines.append("")
     speed = f" Speed-up: {baseline} time ÷ variant time." if others else ""
     lines.append(f"Render phase in ms: median (min–max). Error against {ref}: MAE (0–255) / % of pixels off by "

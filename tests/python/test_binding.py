@@ -54,6 +54,21 @@ def test_malformed_scene_raises_naming_the_place(tmp_path):
     assert e.value.kind == "invalid scene"
 
 
+def test_unsupported_element_is_listed_and_refused_unless_allowed():
+    with rtlab.Scene.load(ROOT / "tests" / "bad" / "unsupported_area_light.json") as scene:
+        assert len(scene.unsupported) == 1 and "Scene.Lights.AreaLight" in scene.unsupported[0]
+        with pytest.raises(rtlab.RtlabError, match="AreaLight: not supported") as e:
+            scene.render()
+        assert e.value.kind == "unsupported"
+        assert scene.render(allow_unsupported=True).shape == (16, 16, 3)
+
+
+def test_instances_setting_renders_the_same_image_flattened():
+    with rtlab.Scene.load(DEMO) as scene:
+        shared = rtlab.compare.to_bytes(scene.render(accel="bvh-sah", instances="shared"))
+        assert np.array_equal(rtlab.compare.to_bytes(scene.render(accel="bvh-sah", instances="flatten")), shared)
+
+
 def test_invalid_setting_raises_listing_the_valid_values():
     with rtlab.Scene.load(DEMO) as scene:
         with pytest.raises(rtlab.RtlabError, match="unknown accelerator 'octree'"):

@@ -32,7 +32,7 @@ def test_good_config_is_read_with_defaults(tmp_path):
 
 def test_every_milestone_config_in_experiments_is_valid():
     names = {p.stem for p in (ROOT / "experiments").glob("*.toml")}
-    assert {"hw1", "hw2-threads", "hw2-culling", "hw2-mesh-aabb", "hw2-bvh"} <= names
+    assert {"hw1", "hw2", "hw2-threads", "hw2-culling", "hw2-mesh-aabb", "hw2-bvh", "hw2-instancing"} <= names
     for p in (ROOT / "experiments").glob("*.toml"):
         c = config.load(p)
         assert c.name == p.stem
@@ -48,11 +48,39 @@ def test_every_milestone_config_in_experiments_is_valid():
     (lambda t: t.replace('reference = "variant:a"', 'reference = "course"'), "reference: \"course\" needs"),
     (lambda t: t.replace('name = "t"', 'name = "t"\nbaseline = "c"'), "baseline: 'c' is not a variant"),
     (lambda t: t.replace('accel = "naive"', "accel = true"), "variant[0].accel: expected a string"),
+    (lambda t: t.replace('name = "t"', 'name = "t"\ncourse = "hw3"'), "course: expected one of hw1, hw2"),
+    (lambda t: t.replace('name = "t"', 'name = "t"\nown_reference = "variant:z"'), "own_reference: expected"),
+    (lambda t: t.replace('name = "t"', 'name = "t"\ncolumns = [3]'), "columns[0]: expected a string"),
 ])
 def test_malformed_config_names_the_key(tmp_path, edit, key):
     with pytest.raises(config.ConfigError) as e:
         config.load(write(tmp_path, edit(GOOD)))
     assert "c.toml: " + key in str(e.value)
+
+
+def test_course_names_the_homework_folder(tmp_path, monkeypatch):
+    monkeypatch.setenv("RTLAB_COURSE_SCENES_HW2", str(tmp_path / "hw2"))
+    monkeypatch.delenv("RTLAB_COURSE_SCENES", raising=False)
+    assert config.course_dir(homework="hw2") == tmp_path / "hw2"
+    assert config.course_dir(homework="hw1") == ROOT.parent / "shared" / "scenes" / "course" / "hw1"
+
+
+def test_course_reference_with_other_scenes_needs_own_reference(tmp_path):
+    text = GOOD.replace('scenes = ["demo_small.json"]', 'course_scenes = ["simple.json"]\nscenes = ["demo_small.json"]')
+    with pytest.raises(config.ConfigError, match="give own_reference"):
+        config.load(write(tmp_path, text.replace('reference = "variant:a"', 'reference = "course"')))
+    c = config.load(write(tmp_path, text.replace('reference = "variant:a"',
+                                                 'reference = "course"\nown_reference = "variant:b"')))
+    assert c.reference_for(True) == "course" and c.reference_for(False) == "variant:b"
+
+
+def test_generated_scene_is_made_once_under_build(tmp_path, monkeypatch):
+    monkeypatch.setattr(config, "GENERATED", tmp_path)
+    first = config.generate("instances --copies 3 --triangles 200", log=lambda *a: None)
+    assert first.exists() and first.name == "instances-192x3.json"
+    stamp = first.stat().st_mtime_ns
+    assert config.generate("instances --copies 3 --triangles 200", log=lambda *a: None) == first
+    assert first.stat().st_mtime_ns == stamp
 
 
 def test_invalid_toml_names_the_file_and_line(tmp_path):
