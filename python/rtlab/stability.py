@@ -149,10 +149,12 @@ def flicker(image, mask):
 def lighting(image, ref):
     """(acne %, leaks %): lit pixels of ref rendered dark, dark ones lit.
     The lighting scenes have no ambient light and a blue background, so a
-    surface pixel in shadow is exactly black."""
+    surface pixel in shadow is black: dark means it writes as black in
+    8 bits, not exactly 0, since a far surface can get 1e-16 of light or
+    none depending on how a shadow ray rounds at the light."""
     background = (ref[..., 0] == 0) & (ref[..., 1] == 0) & (ref[..., 2] == 1)
     lum, ref_lum = image.sum(axis=2), ref.sum(axis=2)
-    lit, dark = (ref_lum > 2 / 255) & ~background, (ref_lum == 0)
+    lit, dark = (ref_lum > 2 / 255) & ~background, (ref_lum < 0.5 / 255)
     acne = np.count_nonzero(lit & ~(lum >= 0.5 * ref_lum))
     leaks = np.count_nonzero(dark & ~(lum <= 2 / 255))
     return 100.0 * acne / max(1, np.count_nonzero(lit)), 100.0 * leaks / max(1, np.count_nonzero(dark))

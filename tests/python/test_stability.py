@@ -16,7 +16,8 @@ def scenes(tmp_path_factory):
 @pytest.fixture(scope="module")
 def rows(scenes):
     ms = stability.methods(["bvh-sah"], ["none"], ["mt", "watertight"], ["fixed", "scaled"])
-    return stability.run(scenes, ms, threads=2, only=["closed-grid", "axis-boxes", "scale-1e5", "scale-1e-4"],
+    return stability.run(scenes, ms, threads=2, only=["closed-grid", "axis-boxes", "scale-1e5", "scale-1e-4",
+                                                      "translated-1e5", "stretched-1000", "ellipsoid-1000"],
                          log=lambda s: None)
 
 
@@ -70,6 +71,21 @@ def test_watertight_and_scaled_offset_light_the_room_alike_at_every_scale(rows):
     for scene in ("scale-1e-4", "scale-1e5"):
         r = pick(rows, scene, "watertight", "scaled")
         assert r["acne_pct"] < 0.1 and r["leaks_pct"] < 0.1
+
+
+def test_a_small_room_moved_1e5_away_defeats_both_offsets(rows):
+    # Ulps of 0.008 there: the fixed epsilon is under the hit point's error
+    # (acne), and the scaled offset's 256 ulps, 2 units, overshoot a room of
+    # unit objects (shadow rays start past their occluders: leaks).
+    assert pick(rows, "translated-1e5", "mt", "fixed")["acne_pct"] > 3
+    assert pick(rows, "translated-1e5", "watertight", "scaled")["leaks_pct"] > 30
+
+
+def test_a_1000_to_1_stretch_and_ellipsoid_are_handled(rows):
+    for tri_test in ("mt", "watertight"):
+        r = pick(rows, "stretched-1000", tri_test, "scaled")
+        assert r["acne_pct"] < 0.5 and r["leaks_pct"] < 0.5
+        assert pick(rows, "ellipsoid-1000", tri_test, "fixed")["off_pct"] < 0.1
 
 
 def test_no_method_crashes_or_makes_nan_pixels(rows):
