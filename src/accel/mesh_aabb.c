@@ -49,17 +49,10 @@ static int mesh_aabb_closest(const void *impl, const rtl_geometry *g, const rtl_
     uint64_t boxes = 0, prims = g->nspheres;
     int found = 0;
     for (uint32_t i = 0; i < g->ninstances; i++) {
-        const rtl_instance *in = &g->instances[i];
-        const rtl_mesh *mesh = &g->meshes[in->mesh];
         if (!may_hit(m, g, i, &ri, q->tmin, found ? hit->t : q->tmax, &boxes))
             continue;
-        const rtl_ray *rr = r;
-        const rtl_query *qq = q;
-        rtl_local l;
-        rtl_instance_space(g, in->xform, &rr, &qq, &l);
-        for (uint32_t k = 0; k < mesh->count; k++)
-            found |= rtl_tri_closest(g, mesh->first + k, in->first + k, i, rr, qq, found, hit);
-        prims += mesh->count;
+        found = rtl_instance_closest(g, i, r, q, found, hit);
+        prims += g->meshes[g->instances[i].mesh].count;
     }
     for (uint32_t i = 0; i < g->nspheres; i++)
         found |= rtl_sphere_closest(g, i, r, q, found, hit);
@@ -74,18 +67,9 @@ static int mesh_aabb_any(const void *impl, const rtl_geometry *g, const rtl_ray 
     rtl_ray_inv ri = rtl_ray_inv_make(r);
     uint64_t boxes = 0, prims = 0;
     int hit = 0;
-    for (uint32_t i = 0; i < g->ninstances && !hit; i++) {
-        const rtl_instance *in = &g->instances[i];
-        const rtl_mesh *mesh = &g->meshes[in->mesh];
-        if (!may_hit(m, g, i, &ri, q->tmin, q->tmax, &boxes))
-            continue;
-        const rtl_ray *rr = r;
-        const rtl_query *qq = q;
-        rtl_local l;
-        rtl_instance_space(g, in->xform, &rr, &qq, &l);
-        for (uint32_t k = 0; k < mesh->count && !hit; k++, prims++)
-            hit = rtl_tri_any(g, mesh->first + k, rr, qq);
-    }
+    for (uint32_t i = 0; i < g->ninstances && !hit; i++)
+        if (may_hit(m, g, i, &ri, q->tmin, q->tmax, &boxes))
+            hit = rtl_instance_any(g, i, r, q, &prims);
     for (uint32_t i = 0; i < g->nspheres && !hit; i++, prims++)
         hit = rtl_sphere_any(g, i, r, q);
     RTL_COUNT(q->counters, box_tests, boxes);

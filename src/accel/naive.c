@@ -16,16 +16,8 @@ static int naive_closest(const void *impl, const rtl_geometry *g, const rtl_ray 
 {
     (void)impl;
     int found = 0;
-    for (uint32_t i = 0; i < g->ninstances; i++) {
-        const rtl_instance *in = &g->instances[i];
-        const rtl_mesh *m = &g->meshes[in->mesh];
-        const rtl_ray *rr = r;
-        const rtl_query *qq = q;
-        rtl_local l;
-        rtl_instance_space(g, in->xform, &rr, &qq, &l);
-        for (uint32_t k = 0; k < m->count; k++)
-            found |= rtl_tri_closest(g, m->first + k, in->first + k, i, rr, qq, found, hit);
-    }
+    for (uint32_t i = 0; i < g->ninstances; i++)
+        found = rtl_instance_closest(g, i, r, q, found, hit);
     for (uint32_t i = 0; i < g->nspheres; i++)
         found |= rtl_sphere_closest(g, i, r, q, found, hit);
     RTL_COUNT(q->counters, prim_tests, g->ntris + g->nspheres);
@@ -37,16 +29,8 @@ static int naive_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, 
     (void)impl;
     uint64_t tests = 0;
     int hit = 0;
-    for (uint32_t i = 0; i < g->ninstances && !hit; i++) {
-        const rtl_instance *in = &g->instances[i];
-        const rtl_mesh *m = &g->meshes[in->mesh];
-        const rtl_ray *rr = r;
-        const rtl_query *qq = q;
-        rtl_local l;
-        rtl_instance_space(g, in->xform, &rr, &qq, &l);
-        for (uint32_t k = 0; k < m->count && !hit; k++, tests++)
-            hit = rtl_tri_any(g, m->first + k, rr, qq);
-    }
+    for (uint32_t i = 0; i < g->ninstances && !hit; i++)
+        hit = rtl_instance_any(g, i, r, q, &tests);
     for (uint32_t i = 0; i < g->nspheres && !hit; i++, tests++)
         hit = rtl_sphere_any(g, i, r, q);
     RTL_COUNT(q->counters, prim_tests, tests);

@@ -97,6 +97,36 @@ static inline int rtl_sphere_any(const rtl_geometry *g, uint32_t i, const rtl_ra
     return rtl_sphere_intersect(&g->spheres[i], r, q->tmin, q->tmax, &t);
 }
 
+/* Every triangle of instance i against world ray r, carried into the
+ * instance's space once: the inner loops of naive and mesh-aabb. */
+static inline int rtl_instance_closest(const rtl_geometry *g, uint32_t i, const rtl_ray *r, const rtl_query *q,
+                                       int found, rtl_hit *best)
+{
+    const rtl_instance *in = &g->instances[i];
+    const rtl_mesh *m = &g->meshes[in->mesh];
+    rtl_local l;
+    rtl_instance_space(g, in->xform, &r, &q, &l);
+    for (uint32_t k = 0; k < m->count; k++)
+        found |= rtl_tri_closest(g, m->first + k, in->first + k, i, r, q, found, best);
+    return found;
+}
+
+/* 1 at the first triangle of instance i hit; *tests counts those tested. */
+static inline int rtl_instance_any(const rtl_geometry *g, uint32_t i, const rtl_ray *r, const rtl_query *q,
+                                   uint64_t *tests)
+{
+    const rtl_instance *in = &g->instances[i];
+    const rtl_mesh *m = &g->meshes[in->mesh];
+    rtl_local l;
+    rtl_instance_space(g, in->xform, &r, &q, &l);
+    for (uint32_t k = 0; k < m->count; k++) {
+        ++*tests;
+        if (rtl_tri_any(g, m->first + k, r, q))
+            return 1;
+    }
+    return 0;
+}
+
 /* Any bounded primitive by id, r in world space: the slow general path
  * (it looks the instance up), for accelerators that find the primitive by
  * other means and recompute the hit with rtlab's arithmetic (embree). */

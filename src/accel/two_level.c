@@ -100,7 +100,7 @@ void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p)
 {
     two_level *tl = calloc(1, sizeof *tl);
     uint32_t n = g->ninstances + g->nspheres;
-    rtl_aabb *boxes = malloc((n ? n : 1) * sizeof *boxes);
+    rtl_aabb *boxes = calloc(n ? n : 1, sizeof *boxes); /* calloc: GCC cannot see the loop fill it */
     top_item *items = malloc((n ? n : 1) * sizeof *items);
     int ok = tl && boxes && items && (tl->items = malloc((n ? n : 1) * sizeof *tl->items)) &&
              (tl->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *tl->meshes));

@@ -68,7 +68,7 @@ static int push_tri(rtl_json *p, const char *path, uint32_t a, uint32_t b, uint3
     return 1;
 }
 
-static int faces_inline(rtl_json *p, const cJSON *faces, const char *path, uint32_t object)
+static int faces_inline(rtl_json *p, const cJSON *faces, const char *path, uint32_t mesh)
 {
     rtl_json_path sub;
     rtl_json_join(sub, path, "_data");
@@ -87,7 +87,7 @@ static int faces_inline(rtl_json *p, const cJSON *faces, const char *path, uint3
             return rtl_json_fail(p, sub, "vertex index %g out of range (1..%u)", d, p->s->nvertices);
         idx[k++] = (long long)d;
         if (k == 3) {
-            if (!push_tri(p, sub, (uint32_t)idx[0] - 1, (uint32_t)idx[1] - 1, (uint32_t)idx[2] - 1, object))
+            if (!push_tri(p, sub, (uint32_t)idx[0] - 1, (uint32_t)idx[1] - 1, (uint32_t)idx[2] - 1, mesh))
                 return 0;
             k = 0;
         }
@@ -111,7 +111,7 @@ static int append_vertices(rtl_json *p, const char *path, const float *xyz, uint
     return 1;
 }
 
-static int faces_ply(rtl_json *p, const char *file, const char *path, uint32_t object)
+static int faces_ply(rtl_json *p, const char *file, const char *path, uint32_t mesh)
 {
     char full[8192];
     if (file[0] == '/')
@@ -129,7 +129,7 @@ static int faces_ply(rtl_json *p, const char *file, const char *path, uint32_t o
     uint32_t base = p->s->nvertices;
     int ok = append_vertices(p, path, m.xyz, m.nvertices);
     for (uint32_t t = 0; ok && t < m.ntris; t++)
-        ok = push_tri(p, path, base + m.tris[3 * t], base + m.tris[3 * t + 1], base + m.tris[3 * t + 2], object);
+        ok = push_tri(p, path, base + m.tris[3 * t], base + m.tris[3 * t + 1], base + m.tris[3 * t + 2], mesh);
     rtl_ply_free(&m);
     return ok;
 }

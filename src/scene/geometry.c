@@ -192,77 +192,106 @@ static int plan(builder *b, const uint32_t *users, uint8_t *baked, uint32_t *nst
     return 1;
 }
 
-/* 0 on no memory; -1 (after rtl_fail) when an object's matrix is singular. */
-static int lay_out(builder *b, const rtl_mat4 *mats, const rtl_aabb *mesh_box)
+/* How many Mesh and MeshInstance objects draw each scene mesh, and the
+ * largest world coordinate of the objects and cameras (for xform errors). */
+static void survey(builder *b, const rtl_mat4 *mats, const rtl_aabb *mesh_box, uint32_t *users)
 {
     const struct rtl_scene *s = b->s;
-    rtl_geometry *g = b->g;
-    uint32_t *users = calloc(s->nmeshes ? s->nmeshes : 1, sizeof *users);
-    uint32_t *shared = malloc((s->nmeshes ? s->nmeshes : 1) * sizeof *shared);
-    uint8_t *baked = calloc(s->nobjects ? s->nobjects : 1, 1);
-    int ok = users && shared && baked;
-    for (uint32_t o = 0; ok && o < s->nobjects; o++) {
+    for (uint32_t o = 0; o < s->nobjects; o++) {
         const rtl_object *obj = &s->objects[o];
         if (obj->kind == RTL_OBJ_MESH || obj->kind == RTL_OBJ_INSTANCE)
             users[obj->shape]++;
         b->world_size = fmax(b->world_size, shape_size(s, obj, &mats[o], mesh_box));
     }
-    for (int c = 0; ok && c < s->ncameras; c++) {
+    for (int c = 0; c < s->ncameras; c++) {
         rtl_vec3 e = s->cameras[c].e;
         b->world_size = fmax(b->world_size, fmax(fabs(e.x), fmax(fabs(e.y), fabs(e.z))));
     }
-    uint32_t nstored = 0, nmeshes = 0;
-    if (ok && (ok = plan(b, users, baked, &nstored, &nmeshes))) {
-        memset(shared, 0xff, (s->nmeshes ? s->nmeshes : 1) * sizeof *shared);
-        ok = alloc_arrays(g, s, nstored, nmeshes);
+}
+
+/* A Mesh, Triangle or MeshInstance: an instance of its own baked copy, or
+ * of the mesh it shares (stored once: shared[mesh] is its geometry mesh). */
+static int place_triangles(builder *b, const rtl_object *obj, const rtl_mat4 *m, const rtl_mat4 *inv, int baked,
+                           uint32_t *shared)
+{
+    rtl_geometry *g = b->g;
+    const rtl_mesh *sm = &b->s->meshes[obj->shape];
+    int identity = rtl_mat4_is_identity(m), ok = 1;
+    if (!sm->count)
+        return 1;
+    rtl_instance in = {0, obj->material, obj->first, -1};
+    if (baked) {
+        in.mesh = g->nmeshes;
+        ok = add_mesh(b, sm, identity ? NULL : m, inv);
+    } else {
+        if (shared[obj->shape] == UINT32_MAX) {
+            shared[obj->shape] = g->nmeshes;
+            ok = add_mesh(b, sm, NULL, NULL);
+        }
+        in.mesh = shared[obj->shape];
+        in.xform = identity ? -1 : (int32_t)add_xform(b, m, inv);
+    }
+    g->instances[g->ninstances++] = in;
+    return ok;
+}
+
+/* A sphere under a similarity stays a sphere; under anything else it is an
+ * ellipsoid, kept in its own space with its transform. */
+static void place_sphere(builder *b, const rtl_object *obj, const rtl_mat4 *m, const rtl_mat4 *inv)
+{
+    rtl_geometry *g = b->g;
+    rtl_sphere_geom sp = b->s->spheres[obj->shape];
+    int32_t x = -1;
+    if (!rtl_mat4_is_identity(m)) {
+        double scale = rtl_mat4_similarity_scale(m);
+        if (scale > 0.0)
+            sp = (rtl_sphere_geom){rtl_mat4_point(m, sp.c), (float)(scale * sp.r)};
+        else
+            x = (int32_t)add_xform(b, m, inv);
+    }
+    g->spheres[g->nspheres] = sp;
+    g->sphere_xform[g->nspheres] = x;
+    g->sphere_material[g->nspheres++] = obj->material;
+}
+
+static void place_plane(builder *b, const rtl_object *obj, const rtl_mat4 *m, const rtl_mat4 *inv)
+{
+    rtl_geometry *g = b->g;
+    rtl_plane_geom pl = b->s->planes[obj->shape];
+    if (!rtl_mat4_is_identity(m)) {
+        rtl_mat4 nm = normal_matrix(m, inv, b->opt->bugs);
+        pl = (rtl_plane_geom){rtl_mat4_point(m, pl.p), v3_normalize(rtl_mat4_dir(&nm, pl.n))};
+    }
+    g->planes[g->nplanes] = pl;
+    g->plane_material[g->nplanes++] = obj->material;
+}
+
+/* 0 on no memory; -1 (after rtl_fail) when an object's matrix is singular. */
+static int lay_out(builder *b, const rtl_mat4 *mats, const rtl_aabb *mesh_box)
+{
+    const struct rtl_scene *s = b->s;
+    size_t nm = s->nmeshes ? s->nmeshes : 1;
+    uint32_t *users = calloc(nm, sizeof *users), *shared = malloc(nm * sizeof *shared), nstored, nmeshes;
+    uint8_t *baked = calloc(s->nobjects ? s->nobjects : 1, 1);
+    int ok = users && shared && baked;
+    if (ok) {
+        survey(b, mats, mesh_box, users);
+        memset(shared, 0xff, nm * sizeof *shared);
+        ok = plan(b, users, baked, &nstored, &nmeshes) && alloc_arrays(b->g, s, nstored, nmeshes);
     }
     for (uint32_t o = 0; ok > 0 && o < s->nobjects; o++) {
         const rtl_object *obj = &s->objects[o];
-        const rtl_mat4 *m = &mats[o];
-        rtl_mat4 inv;
-        int identity = rtl_mat4_is_identity(m);
-        if (!identity && !rtl_mat4_invert(m, &inv)) {
+        rtl_mat4 inv = rtl_mat4_identity();
+        if (!rtl_mat4_is_identity(&mats[o]) && !rtl_mat4_invert(&mats[o], &inv)) {
             rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: object %u: its transformations compose into a singular matrix",
                      s->path, o);
             ok = -1;
-            break;
-        }
-        if (obj->kind <= RTL_OBJ_INSTANCE) {
-            const rtl_mesh *sm = &s->meshes[obj->shape];
-            if (!sm->count)
-                continue;
-            rtl_instance in = {0, obj->material, obj->first, -1};
-            if (baked[o]) {
-                in.mesh = g->nmeshes;
-                ok = add_mesh(b, sm, identity ? NULL : m, &inv);
-            } else {
-                if (shared[obj->shape] == UINT32_MAX) {
-                    shared[obj->shape] = g->nmeshes;
-                    ok = add_mesh(b, sm, NULL, NULL);
-                }
-                in.mesh = shared[obj->shape];
-                in.xform = identity ? -1 : (int32_t)add_xform(b, m, &inv);
-            }
-            g->instances[g->ninstances++] = in;
+        } else if (obj->kind <= RTL_OBJ_INSTANCE) {
+            ok = place_triangles(b, obj, &mats[o], &inv, baked[o], shared);
         } else if (obj->kind == RTL_OBJ_SPHERE) {
-            rtl_sphere_geom sp = s->spheres[obj->shape];
-            double scale = identity ? 1.0 : rtl_mat4_similarity_scale(m);
-            int32_t x = -1;
-            if (!identity && scale > 0.0)
-                sp = (rtl_sphere_geom){rtl_mat4_point(m, sp.c), (float)(scale * sp.r)};
-            else if (!identity)
-                x = (int32_t)add_xform(b, m, &inv);
-            g->spheres[g->nspheres] = sp;
-            g->sphere_xform[g->nspheres] = x;
-            g->sphere_material[g->nspheres++] = obj->material;
+            place_sphere(b, obj, &mats[o], &inv);
         } else {
-            rtl_plane_geom pl = s->planes[obj->shape];
-            if (!identity) {
-                rtl_mat4 nm = normal_matrix(m, &inv, b->opt->bugs);
-                pl = (rtl_plane_geom){rtl_mat4_point(m, pl.p), v3_normalize(rtl_mat4_dir(&nm, pl.n))};
-            }
-            g->planes[g->nplanes] = pl;
-            g->plane_material[g->nplanes++] = obj->material;
+            place_plane(b, obj, &mats[o], &inv);
         }
     }
     free(users);
