@@ -144,7 +144,7 @@ RTL_API rtl_scene *rtl_scene_load(const char *path);
 RTL_API void rtl_scene_release(rtl_scene *scene);
 
 /* What the scene uses that rtlab does not implement, one line each, e.g.
- * "scene.json: Scene.Lights.AreaLight: not supported (area lights)". */
+ * "scene.json: Scene.Lights.AreaLight: not supported: area lights (AreaLight)". */
 RTL_API int rtl_scene_unsupported_count(const rtl_scene *scene);
 RTL_API const char *rtl_scene_unsupported(const rtl_scene *scene, int index);
 
