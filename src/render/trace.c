@@ -14,7 +14,13 @@ static hit_on hit_target(const rtl_geometry *g, const rtl_hit *hit)
     hit_on h = {NULL, 0, NULL};
     uint32_t prim = hit->prim;
     if (prim < g->ntris) {
-        h.inst = &g->instances[hit->inst];
+        /* A structure that left inst unset or zero (a student's new one)
+         * costs a lookup, not a wrong instance. */
+        uint32_t i = hit->inst;
+        if (!(i < g->ninstances && g->instances[i].first <= prim &&
+              prim - g->instances[i].first < g->meshes[g->instances[i].mesh].count))
+            i = rtl_geometry_instance_of(g, prim);
+        h.inst = &g->instances[i];
         h.stored = rtl_instance_stored(g, h.inst, prim);
         h.xform = h.inst->xform >= 0 ? &g->xforms[h.inst->xform] : NULL;
     } else if (prim < g->ntris + g->nspheres && g->sphere_xform[prim - g->ntris] >= 0) {
