@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# rtlab's structures against Embree 3 at its best (../shared/tools/embree-bench:
+# one BVH over every triangle, its single-ray API), on the same scenes, the
+# same primary rays and the same light, in one run and alternately, so that
+# this machine's drift hits both alike. Prints a markdown table of medians
+# over the rounds and the ratio rtlab / Embree; docs/performance.md shows it.
+#
+#   experiments/bench_vs_embree.sh [ROUNDS]     (default 3)
+#   ACCELS="bvh-sah bvh-wide" SCENES="bunny scienceTree" experiments/bench_vs_embree.sh 1
+#
+# SCENES are hw1 course scenes (default: bunny scienceTree akif_uslu/low_poly_smooth
+# akif_uslu/ton_Roosendaal_smooth) plus sphere1m, experiments/generate.py's
+# 1M-triangle bumpy sphere (written under build/generated). A scene with
+# several lights is benchmarked with its first light only, by both.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROUNDS=${1:-3}
+ACCELS=${ACCELS:-"bvh-sah bvh-wide"}
+SCENES=${SCENES:-"bunny scienceTree akif_uslu/low_poly_smooth akif_uslu/ton_Roosendaal_smooth sphere1m"}
+COURSE=${RTLAB_COURSE_SCENES:-../shared/scenes/course/hw1}
+BENCH=../shared/tools/embree-bench/run.sh
+RTLAB=${RTLAB:-build/rtlab}
+SECONDS_PER=${SECONDS_PER:-1}
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+[ -x "$BENCH" ] || { echo "bench_vs_embree: $BENCH not found" >&2; exit 1; }
+for a in $ACCELS; do
+    "$RTLAB" --list-accels | grep -q "^$a " || { echo "bench_vs_embree: $RTLAB has no accelerator $a" >&2; exit 1; }
+done
+
+# One light, PLY paths made absolute: the scene both tools are given.
+prepare() {
+    local src=$1 out=$2
+    /usr/bin/python3 - "$src" "$out" <<'PY'
+import json, os, sys
+src, out = sys.argv[1], sys.argv[2]
+d = json.load(open(src))
+sc = d["Scene"]
+lights = sc["Lights"].get("PointLight", [])
+lights = lights if isinstance(lights, list) else [lights]
+sc["Lights"]["PointLight"] = lights[0]
+meshes = sc["Objects"].get("Mesh", [])
+for m in meshes if isinstance(meshes, list) else [meshes]:
+    if "_plyFile" in m["Faces"]:
+        m["Faces"]["_plyFile"] = os.path.join(os.path.dirname(os.path.abspath(src)), m["Faces"]["_plyFile"])
+json.dump(d, open(out, "w"))
+print(lights[0]["Position"])
+PY
+}
+
+rows=$WORK/rows.tsv
+for s in $SCENES; do
+    name=$(basename "$s")
+    if [ "$s" = sphere1m ]; then
+        src=$(/usr/bin/python3 experiments/generate.py bumpy-sphere --triangles 1000000 --name-only)
+        src=build/generated/$src
+        [ -f "$src" ] || /usr/bin/python3 experiments/generate.py bumpy-sphere --triangles 1000000 -o build/generated >/dev/null
+    else
+        src=$COURSE/$s.json
+    fi
+    light=$(prepare "$src" "$WORK/$name.json")
+    for r in $(seq "$ROUNDS"); do
+        line=$(RUNS=1 EMBREE_BENCH_ARGS="--light $light --min-time $SECONDS_PER" "$BENCH" "$WORK/$name.json" 2>/dev/null |
+               grep '^embree ')
+        for t in 1 2; do
+            p=$(sed -n "s/.* primary_mrays_${t}t=\([0-9.]*\).*/\1/p" <<<"$line")
+            sh=$(sed -n "s/.* shadow_mrays_${t}t=\([0-9.]*\).*/\1/p" <<<"$line")
+            printf '%s\tembree\t%s\t%s\t%s\n' "$name" "$t" "$p" "$sh" >>"$rows"
+            for a in $ACCELS; do
+                out=$("$RTLAB" bench --accel "$a" -t "$t" --seconds "$SECONDS_PER" "$WORK/$name.json")
+                printf '%s\t%s\t%s\t%s\t%s\n' "$name" "$a" "$t" "$(sed -n 's/.* primary_mrays=\([0-9.]*\).*/\1/p' <<<"$out")" \
+                    "$(sed -n 's/.* shadow_mrays=\([0-9.]*\).*/\1/p' <<<"$out")" >>"$rows"
+            done
+        done
+    done
+done
+
+/usr/bin/python3 - "$rows" "$ROUNDS" $ACCELS <<'PY'
+import statistics, sys
+from collections import defaultdict
+path, rounds, accels = sys.argv[1], sys.argv[2], sys.argv[3:]
+runs = defaultdict(list)
+scenes = []
+for line in open(path):
+    scene, impl, t, p, s = line.split("\t")
+    runs[scene, impl, t].append((float(p), float(s)))
+    scenes.append(scene) if scene not in scenes else None
+med = {k: (statistics.median(p for p, _ in v), statistics.median(s for _, s in v)) for k, v in runs.items()}
+head = ["scene", "threads", "embree primary"] + [f"{a} primary (×)" for a in accels] + ["embree shadow"] + \
+       [f"{a} shadow (×)" for a in accels]
+print("| " + " | ".join(head) + " |")
+print("|---|---:|" + "---:|" * (len(head) - 2))
+for scene in scenes:
+    for t in ("1", "2"):
+        e = med[scene, "embree", t]
+        cells = [scene, t, f"{e[0]:.2f}"]
+        cells += [f"{med[scene, a, t][0]:.2f} ({med[scene, a, t][0] / e[0]:.2f})" for a in accels]
+        cells += [f"{e[1]:.2f}"] + [f"{med[scene, a, t][1]:.2f} ({med[scene, a, t][1] / e[1]:.2f})" for a in accels]
+        print("| " + " | ".join(cells) + " |")
+print(f"\nMillions of rays per second, medians of {rounds} alternating rounds; (×) is rtlab / Embree.")
+PY
