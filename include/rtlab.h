@@ -50,7 +50,9 @@ typedef enum rtl_error {
 RTL_API const char *rtl_version(void);
 
 /* How this library was built, as "key=value" words: compiler, embree,
- * stats, native (for results files that must say what was measured). */
+ * stats, buildtype, native, and simd (the widest vector instructions of
+ * this CPU that bvh-wide's kernels use: avx512, avx2, sse, or none off
+ * x86-64), for results files that must say what was measured. */
 RTL_API const char *rtl_build_info(void);
 
 /* Code of the last failure on the calling thread (RTL_ERROR_NONE if none). */
@@ -255,7 +257,9 @@ typedef struct rtl_bench_result {
  * (camera >= 0) or of every camera (camera == -1): a closest-hit ray
  * through each pixel centre, then from each hit one shadow ray to each
  * point light (offset by ShadowRayEpsilon towards the side the ray came
- * from). One warm-up frame, then frames until min_seconds have passed. */
+ * from). Only the rays are timed, as in Embree's own benchmark: the
+ * shadow-ray origins are computed between the two timed passes. One
+ * warm-up frame, then frames until min_seconds have passed. */
 RTL_API rtl_error rtl_bench(rtl_scene *scene, int camera, const rtl_settings *settings, double min_seconds,
                             rtl_bench_result *result);
 

@@ -14,45 +14,64 @@ typedef struct pass_result {
     unsigned long long checksum;
 } pass_result;
 
-/* One frame of camera cam; hit points go to origins (NaN x: no hit). */
+/* One frame of camera cam, in the passes Embree's benchmark times
+ * (../shared/tools/embree-bench): camera rays to their closest hits; then,
+ * untimed, a shadow-ray origin at each hit (NaN x: none); then a shadow
+ * ray from each origin to each light. hits[] holds the primary hits. */
 static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_render_params *p, rtl_vec3 *origins,
-                  pass_result *r)
+                  rtl_hit *hit, pass_result *r)
 {
     long n = (long)cam->width * cam->height;
     int threads = rtl_thread_count(p->threads);
-    long long hits = 0;
+    long long hits = 0, shadow = 0;
     unsigned long long sum = 0;
     double t0 = rtl_now_ms();
-#pragma omp parallel for schedule(dynamic, 64) num_threads(threads) reduction(+ : hits, sum)
-    for (long i = 0; i < n; i++) {
+#pragma omp parallel num_threads(threads) reduction(+ : hits, sum)
+    {
         const rtl_tracer tr = rtl_tracer_make(s, p, NULL);
-        rtl_ray ray = rtl_camera_ray(cam, (int)(i % cam->width), (int)(i / cam->width));
-        rtl_hit h;
-        if (rtl_closest_hit(&tr, &ray, RTL_RAY_PRIMARY, &h)) {
-            rtl_surface sf = rtl_surface_at(&tr, &ray, &h);
-            /* Towards the side the ray came from: ng faces the ray. */
-            origins[i] = rtl_spawn_ray(&tr, &sf, sf.ng).o;
-            hits++;
-            sum += (unsigned long long)(i + 1) * (h.prim + 1ull);
-        } else {
-            origins[i].x = NAN;
+#pragma omp for schedule(dynamic, 64)
+        for (long i = 0; i < n; i++) {
+            rtl_ray ray = rtl_camera_ray(cam, (int)(i % cam->width), (int)(i / cam->width));
+            if (rtl_closest_hit(&tr, &ray, RTL_RAY_PRIMARY, &hit[i])) {
+                hits++;
+                sum += (unsigned long long)(i + 1) * (hit[i].prim + 1ull);
+            } else {
+                hit[i].prim = RTL_NO_PRIM;
+            }
         }
     }
     double t1 = rtl_now_ms();
-    long long shadow = 0;
-#pragma omp parallel for schedule(dynamic, 64) num_threads(threads) reduction(+ : shadow)
-    for (long i = 0; i < n; i++) {
+#pragma omp parallel num_threads(threads)
+    {
         const rtl_tracer tr = rtl_tracer_make(s, p, NULL);
-        if (isnan(origins[i].x))
-            continue;
-        for (int l = 0; l < s->nlights; l++) {
-            rtl_occluded(&tr, origins[i], s->lights[l].position);
-            shadow++;
+#pragma omp for schedule(static)
+        for (long i = 0; i < n; i++) {
+            origins[i].x = NAN;
+            if (hit[i].prim == RTL_NO_PRIM)
+                continue;
+            rtl_ray ray = rtl_camera_ray(cam, (int)(i % cam->width), (int)(i / cam->width));
+            rtl_surface sf = rtl_surface_at(&tr, &ray, &hit[i]);
+            /* Towards the side the ray came from: ng faces the ray. */
+            origins[i] = rtl_spawn_ray(&tr, &sf, sf.ng).o;
         }
     }
     double t2 = rtl_now_ms();
+#pragma omp parallel num_threads(threads) reduction(+ : shadow)
+    {
+        const rtl_tracer tr = rtl_tracer_make(s, p, NULL);
+#pragma omp for schedule(dynamic, 64)
+        for (long i = 0; i < n; i++) {
+            if (isnan(origins[i].x))
+                continue;
+            for (int l = 0; l < s->nlights; l++) {
+                rtl_occluded(&tr, origins[i], s->lights[l].position);
+                shadow++;
+            }
+        }
+    }
+    double t3 = rtl_now_ms();
     r->primary_ms += t1 - t0;
-    r->shadow_ms += t2 - t1;
+    r->shadow_ms += t3 - t2;
     r->primary += n;
     r->shadow += shadow;
     r->hits += hits;
@@ -60,13 +79,13 @@ static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_re
 }
 
 static rtl_error all_cameras(const struct rtl_scene *s, int camera, const rtl_render_params *p, rtl_vec3 *origins,
-                             pass_result *r)
+                             rtl_hit *hits, pass_result *r)
 {
     *r = (pass_result){0};
     for (int c = camera < 0 ? 0 : camera; c < (camera < 0 ? s->ncameras : camera + 1); c++) {
         if (atomic_load(&((struct rtl_scene *)s)->cancel))
             return rtl_fail(RTL_ERROR_CANCELLED, "%s: benchmark cancelled", s->path);
-        frame(s, &s->cameras[c], p, origins, r);
+        frame(s, &s->cameras[c], p, origins, hits, r);
     }
     return RTL_ERROR_NONE;
 }
@@ -79,13 +98,17 @@ rtl_error rtl_bench_run(struct rtl_scene *s, int camera, const rtl_render_params
         if ((long)s->cameras[c].width * s->cameras[c].height > most)
             most = (long)s->cameras[c].width * s->cameras[c].height;
     rtl_vec3 *origins = malloc((size_t)most * sizeof *origins);
-    if (!origins)
+    rtl_hit *hits = malloc((size_t)most * sizeof *hits);
+    if (!origins || !hits) {
+        free(origins);
+        free(hits);
         return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for the benchmark");
+    }
     pass_result warm, f, total = {0};
-    rtl_error err = all_cameras(s, camera, p, origins, &warm);
+    rtl_error err = all_cameras(s, camera, p, origins, hits, &warm);
     int frames = 0;
     while (!err && (total.primary_ms + total.shadow_ms) < min_seconds * 1e3) {
-        if (!(err = all_cameras(s, camera, p, origins, &f))) {
+        if (!(err = all_cameras(s, camera, p, origins, hits, &f))) {
             total.primary_ms += f.primary_ms;
             total.shadow_ms += f.shadow_ms;
             total.primary += f.primary;
@@ -94,6 +117,7 @@ rtl_error rtl_bench_run(struct rtl_scene *s, int camera, const rtl_render_params
         }
     }
     free(origins);
+    free(hits);
     if (err)
         return err;
     out->primary_rays = warm.primary;
