@@ -71,6 +71,7 @@ core_sources = files(
   'src/scene/geometry.c',
   'src/scene/scene.c',
   'src/util/alloc.c',
+  'src/util/cpu.c',
   'src/util/error.c',
   'src/util/file.c',
 )
@@ -81,6 +82,11 @@ if not get_option('stats')
   core_args += '-DRTL_STATS=0'
 endif
 core_args += '-DRTL_BUILD_INFO="buildtype=@0@ native=@1@"'.format(get_option('buildtype'), get_option('native'))
+# bvh-wide's kernels are x86-64 SIMD, chosen at run time from the CPU.
+if host_machine.cpu_family() == 'x86_64'
+  core_sources += files('src/accel/bvh_wide.c', 'src/accel/bvh_wide_kernels.c')
+  core_args += '-DRTL_HAVE_WIDE'
+endif
 if embree_dep.found()
   core_sources += files('src/accel/embree.c')
   core_deps += embree_dep

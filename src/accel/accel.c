@@ -10,6 +10,9 @@
 
 static const rtl_accel_type *const registry[] = {
     &rtl_accel_naive, &rtl_accel_mesh_aabb, &rtl_accel_bvh_median, &rtl_accel_bvh_sah,
+#ifdef RTL_HAVE_WIDE
+    &rtl_accel_bvh_wide,
+#endif
 #ifdef RTL_HAVE_EMBREE
     &rtl_accel_embree,
 #endif

@@ -69,16 +69,27 @@ typedef struct rtl_accel_stats {
     double nodes, leaves, max_depth;
     double mean_leaf_prims, max_leaf_prims;
     double bytes;
-    double sah_cost; /* root-normalised, traversal and intersection cost 1 */
+    double sah_cost;  /* root-normalised, traversal and intersection cost 1 */
+    double simd_bits; /* width of the vectors the traversal runs on; 0: scalar */
 } rtl_accel_stats;
 
 typedef enum rtl_split_axis { RTL_AXIS_LONGEST, RTL_AXIS_RANDOM } rtl_split_axis;
 
+/* The "levels" setting: one tree over every world-space triangle, with a
+ * tree per mesh only for instances under a transform (auto), or one tree
+ * per mesh under a tree of instances (2). 1 is auto over a flattened
+ * geometry (instances baked), which the commit lays out. */
+typedef enum rtl_levels { RTL_LEVELS_AUTO, RTL_LEVELS_1, RTL_LEVELS_2 } rtl_levels;
+
 typedef struct rtl_build_options {
     rtl_split_axis split_axis; /* bvh-median */
-    int sah_bins;              /* bvh-sah */
+    int sah_bins;              /* bvh-sah, bvh-wide */
     int robust;                /* embree: its robust (watertight) mode, for tri-test watertight */
+    rtl_levels levels;         /* the hierarchies */
+    int simd;                  /* bvh-wide: 0 the best the CPU has, else 1 + an rtl_isa */
 } rtl_build_options;
+
+enum { RTL_USES_LEVELS = 1, RTL_USES_SIMD = 2 };
 
 typedef struct rtl_accel_type {
     const char *name;
@@ -92,6 +103,9 @@ typedef struct rtl_accel_type {
     int (*any)(const void *impl, const rtl_geometry *g, const rtl_ray *ray, const rtl_query *q);
     void (*stats)(const void *impl, const rtl_geometry *g, rtl_accel_stats *out);
     void (*release)(void *impl);
+    /* The build options that select different code in it (RTL_USES_*),
+     * each of which the correctness gate checks. */
+    unsigned uses;
     /* Set only by policies (auto): picks the structure to build instead,
      * writing the reason into note. */
     const struct rtl_accel_type *(*choose)(const rtl_geometry *g, char *note, size_t note_size);

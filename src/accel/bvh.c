@@ -106,6 +106,12 @@ static int bin_of(float c, float lo, float scale, int nbins)
     return i < 0 ? 0 : i >= nbins ? nbins - 1 : i;
 }
 
+/* The SAH cost of intersecting n items: n, or by blocks. */
+static inline float items_cost(const rtl_bvh_params *p, uint32_t n)
+{
+    return p->block > 1 ? (float)((n + (uint32_t)p->block - 1) / (uint32_t)p->block) * p->block_cost : (float)n;
+}
+
 /* Binned SAH, binned in one pass over the items: on all three axes, but
  * for nodes above WIDE_NODE items only on the longest centroid axis, which
  * is nearly always where the best split of a big node lies and costs a
@@ -162,7 +168,8 @@ static uint32_t split_sah(builder *b, const range *r)
             n += cnt[a][i];
             if (!n || !right_cnt[i + 1])
                 continue;
-            float cost = 1.0f + (rtl_aabb_half_area(acc) * n + right_area[i + 1] * right_cnt[i + 1]) / parent;
+            float cost = 1.0f + (rtl_aabb_half_area(acc) * items_cost(b->p, n) +
+                                 right_area[i + 1] * items_cost(b->p, right_cnt[i + 1])) / parent;
             if (cost < best_cost) {
                 best_cost = cost;
                 best_axis = a;
@@ -170,7 +177,7 @@ static uint32_t split_sah(builder *b, const range *r)
             }
         }
     }
-    if (best_axis < 0 || (best_cost >= (float)r->count && r->count <= (uint32_t)b->p->max_leaf))
+    if (best_axis < 0 || (best_cost >= items_cost(b->p, r->count) && r->count <= (uint32_t)b->p->max_leaf))
         return best_axis < 0 && r->count > (uint32_t)b->p->max_leaf ? r->count / 2 : 0;
     uint32_t i = r->first, j = r->first + r->count;
     while (i < j) {

@@ -28,6 +28,10 @@ typedef struct rtl_bvh_params {
     int bins;            /* SAH: bins per axis */
     int max_leaf;        /* median: leaf size; SAH: largest leaf it may keep */
     uint64_t seed;       /* RTL_AXIS_RANDOM; fixed so that builds repeat */
+    /* SAH: items are intersected in blocks of `block` at `block_cost` a
+     * block (bvh-wide's packets); 0: one at a time at cost 1. */
+    int block;
+    float block_cost;
 } rtl_bvh_params;
 
 typedef struct rtl_bvh {

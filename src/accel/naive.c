@@ -42,7 +42,7 @@ static void naive_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats
     (void)impl;
     /* One "leaf" holding everything: every ray tests every primitive. */
     double n = g->ntris + g->nspheres;
-    *out = (rtl_accel_stats){0, 1, 0, n, n, 0, n};
+    *out = (rtl_accel_stats){.leaves = 1, .mean_leaf_prims = n, .max_leaf_prims = n, .sah_cost = n};
 }
 
 static void naive_release(void *impl) { (void)impl; }

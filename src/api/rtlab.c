@@ -1,5 +1,6 @@
 /* The public API (include/rtlab.h): argument checks, error records and
  * timings around the modules that do the work. */
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +12,7 @@
 #include "parse/scene_json.h"
 #include "render/bench.h"
 #include "render/heatmap.h"
+#include "util/cpu.h"
 #include "util/error.h"
 #include "util/timer.h"
 
@@ -27,7 +29,10 @@ const char *rtl_version(void) { return RTL_VERSION_STRING; }
 #define RTL_BUILD_INFO ""
 #endif
 
-const char *rtl_build_info(void)
+static char build_info[256];
+
+/* The SIMD word is the CPU's, so the text is made once at run time. */
+static void make_build_info(void)
 {
 #ifdef RTL_HAVE_EMBREE
 #define RTL_EMBREE_WORD "embree=yes"
@@ -42,7 +47,20 @@ const char *rtl_build_info(void)
 #else
 #define RTL_COMPILER_WORD "compiler=gcc-" RTL_STR(__GNUC__) "." RTL_STR(__GNUC_MINOR__) "." RTL_STR(__GNUC_PATCHLEVEL__)
 #endif
-    return RTL_COMPILER_WORD " " RTL_EMBREE_WORD " stats=" RTL_STR(RTL_STATS) " " RTL_BUILD_INFO;
+#ifdef RTL_HAVE_WIDE
+    const char *simd = rtl_isa_name((rtl_isa)rtl_cpu_best());
+#else
+    const char *simd = "none";
+#endif
+    snprintf(build_info, sizeof build_info, "%s simd=%s", RTL_COMPILER_WORD " " RTL_EMBREE_WORD
+             " stats=" RTL_STR(RTL_STATS) " " RTL_BUILD_INFO, simd);
+}
+
+const char *rtl_build_info(void)
+{
+    static pthread_once_t once = PTHREAD_ONCE_INIT;
+    pthread_once(&once, make_build_info);
+    return build_info;
 }
 
 int rtl_accel_count(void) { return rtl_accel_type_count(); }
@@ -166,7 +184,8 @@ static rtl_error check_supported(const rtl_scene *s, const struct rtl_settings *
  * with the accelerator over it. */
 static rtl_error commit_geometry(rtl_scene *s, const struct rtl_settings *st, unsigned bugs)
 {
-    const rtl_geometry_options opt = {st->instances, bugs & RTL_BUGS_GEOMETRY};
+    /* One level over everything means instances baked: one mechanism. */
+    const rtl_geometry_options opt = {st->instances || st->levels == RTL_LEVELS_1, bugs & RTL_BUGS_GEOMETRY};
     char key[sizeof s->geom_key];
     snprintf(key, sizeof key, "%d/%u", opt.flatten, opt.bugs);
     if (s->geom && !strcmp(key, s->geom_key))
@@ -190,14 +209,15 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     if (err || (err = commit_geometry(s, st, bugs)))
         return err;
     char key[sizeof s->accel_key];
-    snprintf(key, sizeof key, "%s/%s/%d/%s/%s", st->accel->name, st->split_axis_str, st->sah_bins, st->tri_test_str,
-             s->geom_key);
+    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s", st->accel->name, st->split_axis_str, st->sah_bins,
+             st->tri_test_str, st->levels_str, st->simd_str, s->geom_key);
     if (s->accel && !strcmp(key, s->accel_key))
         return RTL_ERROR_NONE;
     rtl_accel_release(s->accel);
     s->accel = NULL;
     s->have_render_counters = 0;
-    const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT};
+    const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT, st->levels,
+                                   st->simd};
     double t0 = rtl_now_ms();
     s->accel = rtl_accel_build(st->accel, s->geom, &opt);
     s->build_ms = rtl_now_ms() - t0;

@@ -105,6 +105,8 @@ static const char *const off_on_names[] = {"off", "on", NULL};
 static const char *const tri_test_names[] = {"mt", "watertight", NULL};
 static const char *const offset_names[] = {"fixed", "scaled", NULL};
 static const char *const instances_names[] = {"shared", "flatten", NULL};
+static const char *const levels_names[] = {"auto", "1", "2", NULL};
+static const char *const simd_names[] = {"auto", "sse", "avx2", "avx512", NULL};
 
 #define FIELD(name) offsetof(struct rtl_settings, name)
 #define CHOICE(key, names, field, dflt) {key, NULL, names, FIELD(field), FIELD(field##_str), dflt}
@@ -127,6 +129,8 @@ static const struct setting {
     CHOICE("tri-test", tri_test_names, tri_test, "mt"),
     CHOICE("offset", offset_names, offset, "fixed"),
     CHOICE("instances", instances_names, instances, "shared"),
+    CHOICE("levels", levels_names, levels, "auto"),
+    CHOICE("simd", simd_names, simd, "auto"),
     CHOICE("allow-unsupported", off_on_names, allow_unsupported, "off"),
 };
 #define CHOICE_STR_IS_16(field) _Static_assert(sizeof(((struct rtl_settings *)0)->field) == 16, #field " size")
@@ -136,6 +140,8 @@ CHOICE_STR_IS_16(stats_str);
 CHOICE_STR_IS_16(tri_test_str);
 CHOICE_STR_IS_16(offset_str);
 CHOICE_STR_IS_16(instances_str);
+CHOICE_STR_IS_16(levels_str);
+CHOICE_STR_IS_16(simd_str);
 CHOICE_STR_IS_16(allow_unsupported_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };

@@ -20,6 +20,8 @@ struct rtl_settings {
     int tri_test;   /* rtl_tri_test */
     int offset;     /* rtl_offset_mode */
     int instances;  /* 0 shared, 1 flatten */
+    int levels;     /* rtl_levels */
+    int simd;       /* 0 auto, else 1 + rtl_isa */
     int allow_unsupported; /* 0 off, 1 on */
     /* String forms, returned by rtl_settings_get(). */
     char accel_str[64];
@@ -33,6 +35,8 @@ struct rtl_settings {
     char tri_test_str[16];
     char offset_str[16];
     char instances_str[16];
+    char levels_str[16];
+    char simd_str[16];
     char allow_unsupported_str[16];
 };
 

@@ -24,6 +24,8 @@ void rtl_stats_update(struct rtl_scene *s)
         add(s, "accel.max_leaf_items", a.max_leaf_prims);
         add(s, "accel.bytes", a.bytes);
         add(s, "accel.sah_cost", a.sah_cost);
+        if (a.simd_bits > 0)
+            add(s, "accel.simd_bits", a.simd_bits);
     }
     if (s->geom) {
         const rtl_geometry *g = s->geom;

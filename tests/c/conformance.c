@@ -41,6 +41,7 @@
 #include "image/image.h"
 #include "render/trace.h"
 #include "rtlab.h"
+#include "variants.h"
 
 
 static const char *root, *ref_accel, *out_dir;
@@ -153,48 +154,57 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
 
 /* Camera rays through a grid of pixels, and a shadow ray from each hit to
  * each light: every accelerator against naive, query by query. */
-static void gate_rays(rtl_scene *s, int cam)
+static long gate_variant_rays(rtl_scene *s, int cam, const rtl_accel *naive, const rtl_accel *acc, long *rays)
 {
     const rtl_camera *c = &s->cameras[cam];
     const rtl_geometry *g = s->geom;
-    rtl_build_options opt = {RTL_AXIS_LONGEST, 16, 0};
+    long npix = (long)c->width * c->height, step = npix / ray_sample > 0 ? npix / ray_sample : 1, bad = 0;
+    for (long p = 0; p < npix; p += step) {
+        rtl_ray r = rtl_camera_ray(c, (int)(p % c->width), (int)(p / c->width));
+        rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
+        rtl_hit w, got;
+        int hw = rtl_accel_closest(naive, &r, &q, &w), hg = rtl_accel_closest(acc, &r, &q, &got);
+        ++*rays;
+        if (hw != hg || (hw && (w.prim != got.prim || w.t != got.t))) {
+            bad++;
+            continue;
+        }
+        if (!hw)
+            continue;
+        const rtl_tracer tr = {.scene = s, .geom = g, .accel = naive, .stage = RTL_STAGE_SMOOTH};
+        rtl_surface sf = rtl_surface_at(&tr, &r, &w);
+        rtl_vec3 o = rtl_spawn_ray(&tr, &sf, sf.ng).o;
+        for (int l = 0; l < s->nlights; l++) {
+            rtl_ray sr = {o, v3_sub(s->lights[l].position, o)};
+            rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
+            bad += rtl_accel_any(naive, &sr, &sq) != rtl_accel_any(acc, &sr, &sq);
+            ++*rays;
+        }
+    }
+    return bad;
+}
+
+static void gate_rays(rtl_scene *s, int cam)
+{
+    const rtl_geometry *g = s->geom;
+    const rtl_build_options opt = {.split_axis = RTL_AXIS_LONGEST, .sah_bins = 16};
     rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g, &opt);
-    long npix = (long)c->width * c->height, step = npix / ray_sample > 0 ? npix / ray_sample : 1;
     for (int a = 0; a < rtl_accel_type_count(); a++) {
         const rtl_accel_type *t = rtl_accel_type_at(a);
         if (!strcmp(t->name, "naive") || t->choose)
             continue;
-        rtl_accel *acc = rtl_accel_build(t, g, &opt);
-        long rays = 0, bad = 0;
-        for (long p = 0; acc && p < npix; p += step) {
-            rtl_ray r = rtl_camera_ray(c, (int)(p % c->width), (int)(p / c->width));
-            rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
-            rtl_hit w, got;
-            int hw = rtl_accel_closest(naive, &r, &q, &w), hg = rtl_accel_closest(acc, &r, &q, &got);
-            rays++;
-            if (hw != hg || (hw && (w.prim != got.prim || w.t != got.t))) {
-                bad++;
-                continue;
-            }
-            if (!hw)
-                continue;
-            const rtl_tracer tr = {.scene = s, .geom = g, .accel = naive, .stage = RTL_STAGE_SMOOTH};
-            rtl_surface sf = rtl_surface_at(&tr, &r, &w);
-            rtl_vec3 o = rtl_spawn_ray(&tr, &sf, sf.ng).o;
-            for (int l = 0; l < s->nlights; l++) {
-                rtl_ray sr = {o, v3_sub(s->lights[l].position, o)};
-                rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
-                bad += rtl_accel_any(naive, &sr, &sq) != rtl_accel_any(acc, &sr, &sq);
-                rays++;
-            }
+        gate_variant v[GATE_MAX_VARIANTS];
+        for (int k = 0, n = gate_variants(t, opt, v); k < n; k++) {
+            rtl_accel *acc = rtl_accel_build(t, g, &v[k].opt);
+            long rays = 0, bad = acc ? gate_variant_rays(s, cam, naive, acc, &rays) : 0;
+            /* Embree has its own triangle test: it is held to agreement, not to
+             * the last bit (docs/accelerators.md). */
+            int exact = strcmp(t->name, "embree") != 0, ok = acc && (exact ? bad == 0 : bad <= rays / 1000);
+            printf("%s  %-36s %-26s %ld of %ld sampled rays disagree with naive\n", ok ? "rays" : "FAIL",
+                   rtl_scene_camera_image_name(s, cam), v[k].label, bad, rays);
+            report(ok);
+            rtl_accel_release(acc);
         }
-        /* Embree has its own triangle test: it is held to agreement, not to
-         * the last bit (docs/accelerators.md). */
-        int exact = strcmp(t->name, "embree") != 0, ok = acc && (exact ? bad == 0 : bad <= rays / 1000);
-        printf("%s  %-36s %-10s %ld of %ld sampled rays disagree with naive\n", ok ? "rays" : "FAIL",
-               rtl_scene_camera_image_name(s, cam), t->name, bad, rays);
-        report(ok);
-        rtl_accel_release(acc);
     }
     rtl_accel_release(naive);
 }

@@ -13,6 +13,8 @@
 #include "accel/accel.h"
 #include "accel/bvh.h"
 #include "math/mat4.h"
+#include "variants.h"
+#include "rtlab.h"
 #include "scene/scene.h"
 
 /* ---- scenes made in memory ------------------------------------------- */
@@ -235,44 +237,59 @@ static rtl_ray grid_ray(void)
     return (rtl_ray){v3(x + frand(-0.3f, 0.3f), y, 5), v3(frand(-0.3f, 0.3f) * 0, 0, -1)};
 }
 
-static const rtl_build_options opt_longest = {RTL_AXIS_LONGEST, 16, 0};
-static const rtl_build_options opt_random = {RTL_AXIS_RANDOM, 16, 0};
+static const rtl_build_options opt_longest = {.split_axis = RTL_AXIS_LONGEST, .sah_bins = 16};
+static const rtl_build_options opt_random = {.split_axis = RTL_AXIS_RANDOM, .sah_bins = 16};
 
-/* Checks every registered accelerator but naive (and the auto policy)
- * against naive on nrays rays; returns how many rays hit anything. */
+/* Checks one accelerator against naive on nrays rays; returns how many
+ * rays hit anything. */
+static int gate_one(const rtl_geometry *g, const rtl_accel *naive, const gate_variant *v, const rtl_accel_type *t,
+                    int nrays, rtl_ray (*ray)(void), int cull)
+{
+    rtl_accel *acc = rtl_accel_build(t, g, &v->opt);
+    if (!acc)
+        fail_msg("%s: %s", v->label, rtl_get_error_message());
+    int hits = 0;
+    for (int i = 0; i < nrays; i++) {
+        rtl_ray r = ray();
+        float tmax = frand(0, 1) < 0.5f ? INFINITY : frand(0.1f, 20.0f);
+        /* Both triangle tests: every structure must match naive with either. */
+        for (int wt = 0; wt < 2; wt++) {
+            rtl_query q = {.tmin = 0.0f, .tmax = tmax, .cull = cull, .watertight = wt};
+            if (wt)
+                q.shear = rtl_tri_shear_make(&r);
+            rtl_hit want = {0, 0, 0, RTL_NO_PRIM, RTL_NO_INST}, got = {0, 0, 0, RTL_NO_PRIM, RTL_NO_INST};
+            int w = rtl_accel_closest(naive, &r, &q, &want), h = rtl_accel_closest(acc, &r, &q, &got);
+            if (w != h || (w && (want.prim != got.prim || want.t != got.t)))
+                fail_msg("%s%s ray %d: naive %s prim %u t %.9g, got %s prim %u t %.9g", v->label,
+                         wt ? " watertight" : "", i, w ? "hit" : "miss", want.prim, want.t, h ? "hit" : "miss",
+                         got.prim, got.t);
+            if (rtl_accel_any(naive, &r, &q) != rtl_accel_any(acc, &r, &q))
+                fail_msg("%s%s ray %d: any-hit differs from naive", v->label, wt ? " watertight" : "", i);
+            hits += w && !wt;
+        }
+    }
+    rtl_accel_release(acc);
+    return hits;
+}
+
+/* Checks every registered accelerator but naive (and the auto policy),
+ * under every variant of its options, against naive on the same nrays
+ * rays; returns how many of them hit anything. */
 static int gate(const rtl_geometry *g, int nrays, rtl_ray (*ray)(void), int cull, const rtl_build_options *opt)
 {
     rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g, opt);
     assert_non_null(naive);
     int hits = 0;
+    uint64_t saved = rng_state;
     for (int a = 0; a < rtl_accel_type_count(); a++) {
         const rtl_accel_type *t = rtl_accel_type_at(a);
         if (!strcmp(t->name, "naive") || t->choose || !strcmp(t->name, "embree"))
             continue;
-        rtl_accel *acc = rtl_accel_build(t, g, opt);
-        assert_non_null(acc);
-        uint64_t saved = rng_state;
-        for (int i = 0; i < nrays; i++) {
-            rtl_ray r = ray();
-            float tmax = frand(0, 1) < 0.5f ? INFINITY : frand(0.1f, 20.0f);
-            /* Both triangle tests: every structure must match naive with either. */
-            for (int wt = 0; wt < 2; wt++) {
-                rtl_query q = {.tmin = 0.0f, .tmax = tmax, .cull = cull, .watertight = wt};
-                if (wt)
-                    q.shear = rtl_tri_shear_make(&r);
-                rtl_hit want = {0, 0, 0, RTL_NO_PRIM, RTL_NO_INST}, got = {0, 0, 0, RTL_NO_PRIM, RTL_NO_INST};
-                int w = rtl_accel_closest(naive, &r, &q, &want), h = rtl_accel_closest(acc, &r, &q, &got);
-                if (w != h || (w && (want.prim != got.prim || want.t != got.t)))
-                    fail_msg("%s%s ray %d: naive %s prim %u t %.9g, %s %s prim %u t %.9g", t->name,
-                             wt ? " watertight" : "", i, w ? "hit" : "miss", want.prim, want.t, t->name,
-                             h ? "hit" : "miss", got.prim, got.t);
-                if (rtl_accel_any(naive, &r, &q) != rtl_accel_any(acc, &r, &q))
-                    fail_msg("%s ray %d: any-hit differs from naive", t->name, i);
-                hits += w && !wt;
-            }
+        gate_variant v[GATE_MAX_VARIANTS];
+        for (int k = 0, n = gate_variants(t, *opt, v); k < n; k++) {
+            rng_state = saved;
+            hits = gate_one(g, naive, &v[k], t, nrays, ray, cull);
         }
-        rng_state = saved;
-        rtl_accel_release(acc);
     }
     rtl_accel_release(naive);
     return hits;
@@ -481,7 +498,8 @@ static void bvh_leaves_cover_every_item_once(void **state)
         boxes[i] = (rtl_aabb){v3_sub(c, v3(0.1f, 0.1f, 0.1f)), v3_add(c, v3(0.1f, 0.1f, 0.1f))};
     }
     for (int m = 0; m < 2; m++) {
-        rtl_bvh_params p = {m ? RTL_SPLIT_SAH : RTL_SPLIT_MEDIAN, RTL_AXIS_LONGEST, 16, m ? 16 : 4, 1};
+        rtl_bvh_params p = {.method = m ? RTL_SPLIT_SAH : RTL_SPLIT_MEDIAN, .axis = RTL_AXIS_LONGEST, .bins = 16,
+                             .max_leaf = m ? 16 : 4, .seed = 1};
         rtl_bvh bvh;
         assert_true(rtl_bvh_build(&bvh, boxes, N, &p));
         char *seen = calloc(N, 1);

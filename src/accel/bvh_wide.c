@@ -1,0 +1,364 @@
+/* bvh-wide: 8-wide nodes collapsed from the binary SAH tree (the one
+ * builder, bvh.c), traversed with SIMD kernels chosen at run time from the
+ * CPU (bvh_wide_kernels.c). One tree holds every world-space triangle and
+ * every sphere (levels auto: the meshes of a scene are not kept apart);
+ * an instance under a transform is an object in a leaf, whose mesh has a
+ * tree of its own, shared by all its instances. With levels 2 every
+ * instance is such an object, as in bvh-sah's two levels. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "accel/bounds.h"
+#include "accel/bvh.h"
+#include "accel/bvh_wide.h"
+#include "accel/prim.h"
+#include "accel/registry.h"
+#include "util/alloc.h"
+#include "util/error.h"
+
+/* A tree's items before the build: a triangle (stored index, id,
+ * instance), a sphere, or an instance whose mesh tree is tree. */
+typedef enum item_kind { ITEM_TRI, ITEM_SPHERE, ITEM_INSTANCE } item_kind;
+
+typedef struct item {
+    item_kind kind;
+    uint32_t index; /* TRI: stored triangle; SPHERE: sphere; INSTANCE: instance */
+    uint32_t id;    /* TRI: primitive id (a mesh tree: the stored index) */
+    uint32_t inst;  /* TRI: its instance (RTL_NO_INST in a mesh tree); INSTANCE: its mesh tree */
+} item;
+
+typedef struct item_list {
+    item *items;
+    rtl_aabb *boxes;
+    uint32_t n, cap;
+} item_list;
+
+static int add_item(item_list *l, item it, rtl_aabb box)
+{
+    if (l->n == l->cap) {
+        uint32_t cap = l->cap ? 2 * l->cap : 1024;
+        item *items = realloc(l->items, cap * sizeof *items);
+        rtl_aabb *boxes = items ? realloc(l->boxes, cap * sizeof *boxes) : NULL;
+        if (items)
+            l->items = items;
+        if (!boxes)
+            return 0;
+        l->boxes = boxes, l->cap = cap;
+    }
+    l->items[l->n] = it;
+    l->boxes[l->n++] = box;
+    return 1;
+}
+
+/* ---- collapsing the binary tree ---------------------------------------- */
+
+typedef struct collapser {
+    const rtl_geometry *g;
+    const rtl_bvh *bin;
+    const item *items;
+    rtl_wide_tree *t;
+} collapser;
+
+static void set_packet_lane(rtl_wide_packet *pk, uint32_t k, const rtl_tri_geom *tg, const item *it)
+{
+    const float v0[3] = {tg->v0.x, tg->v0.y, tg->v0.z}, e1[3] = {tg->e1.x, tg->e1.y, tg->e1.z},
+                e2[3] = {tg->e2.x, tg->e2.y, tg->e2.z};
+    for (int a = 0; a < 3; a++)
+        pk->v0[a][k] = v0[a], pk->e1[a][k] = e1[a], pk->e2[a][k] = e2[a];
+    pk->id[k] = it->id;
+    pk->inst[k] = it->inst;
+    pk->stored[k] = it->index;
+}
+
+/* A binary leaf becomes a leaf of packets and objects. */
+static uint32_t make_leaf(collapser *c, const rtl_bvh_node *n)
+{
+    rtl_wide_tree *t = c->t;
+    rtl_wide_leaf *lf = &t->leaves[t->nleaves];
+    *lf = (rtl_wide_leaf){t->npackets, 0, t->nobjects, 0};
+    rtl_wide_packet *pk = NULL;
+    for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++) {
+        const item *it = &c->items[c->bin->items[k]];
+        if (it->kind != ITEM_TRI) {
+            t->objects[t->nobjects++] = (rtl_wide_object){it->index, it->kind == ITEM_INSTANCE ? (int32_t)it->inst : -1};
+            continue;
+        }
+        if (!pk || pk->count == RTL_PACKET) {
+            pk = &t->packets[t->npackets++];
+            memset(pk, 0, sizeof *pk);
+        }
+        set_packet_lane(pk, pk->count++, &c->g->tris[it->index], it);
+    }
+    lf->npackets = t->npackets - lf->first_packet;
+    lf->nobjects = t->nobjects - lf->first_object;
+    return RTL_WIDE_LEAF | t->nleaves++;
+}
+
+static void set_child_box(rtl_wide_node *w, int k, rtl_aabb b)
+{
+    w->b[0][k] = b.lo.x, w->b[1][k] = b.hi.x, w->b[2][k] = b.lo.y;
+    w->b[3][k] = b.hi.y, w->b[4][k] = b.lo.z, w->b[5][k] = b.hi.z;
+}
+
+/* Opens the binary subtree at bn into up to 8 children (the largest first,
+ * as Embree's collapse does), recursively; returns its child reference. */
+static uint32_t collapse(collapser *c, uint32_t bn, uint32_t depth)
+{
+    const rtl_bvh_node *nodes = c->bin->nodes, *n = &nodes[bn];
+    if (depth + 1 > c->t->depth)
+        c->t->depth = depth + 1;
+    if (n->count)
+        return make_leaf(c, n);
+    uint32_t kids[RTL_WIDE] = {n->left_or_first, n->left_or_first + 1}, nk = 2;
+    while (nk < RTL_WIDE) {
+        int best = -1;
+        float most = -1.0f;
+        for (uint32_t i = 0; i < nk; i++) {
+            float a = rtl_aabb_half_area(rtl_bvh_node_box(&nodes[kids[i]]));
+            if (!nodes[kids[i]].count && a > most)
+                most = a, best = (int)i;
+        }
+        if (best < 0)
+            break;
+        uint32_t l = nodes[kids[best]].left_or_first;
+        kids[best] = l, kids[nk++] = l + 1;
+    }
+    uint32_t index = c->t->nnodes++;
+    rtl_wide_node *w = &c->t->nodes[index];
+    for (uint32_t k = 0; k < RTL_WIDE; k++) {
+        if (k < nk) {
+            set_child_box(w, (int)k, rtl_bvh_node_box(&nodes[kids[k]]));
+            w->child[k] = collapse(c, kids[k], depth + 1);
+        } else {
+            set_child_box(w, (int)k, rtl_aabb_empty());
+            w->child[k] = RTL_WIDE_EMPTY;
+        }
+    }
+    return index;
+}
+
+/* How many leaves, packets and objects the collapse will make. */
+static void count_leaves(const rtl_bvh *bin, const item *items, uint32_t *leaves, uint32_t *packets, uint32_t *objects)
+{
+    *leaves = *packets = *objects = 0;
+    for (uint32_t i = 0; i < bin->nnodes; i++) {
+        const rtl_bvh_node *n = &bin->nodes[i];
+        if (!n->count)
+            continue;
+        uint32_t tris = 0;
+        for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++)
+            tris += items[bin->items[k]].kind == ITEM_TRI;
+        (*leaves)++;
+        *packets += (tris + RTL_PACKET - 1) / RTL_PACKET;
+        *objects += n->count - tris;
+    }
+}
+
+static void free_tree(rtl_wide_tree *t)
+{
+    free(t->nodes);
+    free(t->leaves);
+    free(t->packets);
+    free(t->objects);
+    memset(t, 0, sizeof *t);
+}
+
+static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_params *p, rtl_wide_tree *t)
+{
+    rtl_bvh bin;
+    memset(t, 0, sizeof *t);
+    t->root = RTL_WIDE_EMPTY;
+    if (!l->n)
+        return 1;
+    if (!rtl_bvh_build(&bin, l->boxes, l->n, p))
+        return 0;
+    uint32_t nleaves, npackets, nobjects;
+    count_leaves(&bin, l->items, &nleaves, &npackets, &nobjects);
+    t->nodes = rtl_alloc_large((size_t)(bin.nnodes / 2 + 1) * sizeof *t->nodes);
+    t->leaves = rtl_alloc_large((size_t)nleaves * sizeof *t->leaves);
+    t->packets = rtl_alloc_large((size_t)(npackets ? npackets : 1) * sizeof *t->packets);
+    t->objects = malloc((size_t)(nobjects ? nobjects : 1) * sizeof *t->objects);
+    int ok = t->nodes && t->leaves && t->packets && t->objects;
+    if (ok) {
+        collapser c = {g, &bin, l->items, t};
+        t->root = collapse(&c, 0, 0);
+    }
+    rtl_bvh_free(&bin);
+    if (!ok)
+        free_tree(t);
+    return ok;
+}
+
+/* ---- the structure ----------------------------------------------------- */
+
+static const rtl_wide_kernels *const kernels[RTL_ISA_COUNT] = {&rtl_wide_sse, &rtl_wide_avx2, &rtl_wide_avx512};
+
+typedef struct wide_accel {
+    rtl_wide w;
+    const rtl_wide_kernels *k;
+} wide_accel;
+
+static void wide_release(void *impl)
+{
+    wide_accel *a = impl;
+    if (!a)
+        return;
+    free_tree(&a->w.world);
+    for (uint32_t i = 0; a->w.meshes && i < a->w.nmeshes; i++)
+        free_tree(&a->w.meshes[i]);
+    free(a->w.meshes);
+    free(a);
+}
+
+/* The mesh tree of a transformed (or, with levels 2, any) instance's mesh,
+ * built the first time an instance needs it; *box its mesh-space bounds. */
+static int mesh_tree(wide_accel *a, const rtl_geometry *g, uint32_t mesh, const rtl_bvh_params *p, rtl_aabb *box)
+{
+    const rtl_mesh *m = &g->meshes[mesh];
+    rtl_wide_tree *t = &a->w.meshes[mesh];
+    *box = rtl_mesh_box(g, m);
+    if (t->root != RTL_WIDE_EMPTY)
+        return 1; /* another instance built it */
+    item_list l = {0};
+    int ok = 1;
+    for (uint32_t k = 0; ok && k < m->count; k++)
+        ok = add_item(&l, (item){ITEM_TRI, m->first + k, m->first + k, RTL_NO_INST}, rtl_tri_box(g, m->first + k));
+    ok = ok && build_tree(g, &l, p, t);
+    free(l.items);
+    free(l.boxes);
+    return ok;
+}
+
+/* The world tree's items: triangles drawn without a transform (levels
+ * auto), instances under one, spheres. */
+static int world_items(wide_accel *a, const rtl_geometry *g, const rtl_build_options *opt, const rtl_bvh_params *p,
+                       item_list *l)
+{
+    int ok = 1;
+    for (uint32_t i = 0; ok && i < g->ninstances; i++) {
+        const rtl_instance *in = &g->instances[i];
+        const rtl_mesh *m = &g->meshes[in->mesh];
+        if (in->xform < 0 && (opt->levels != RTL_LEVELS_2 || m->loose)) {
+            for (uint32_t k = 0; ok && k < m->count; k++)
+                ok = add_item(l, (item){ITEM_TRI, m->first + k, in->first + k, i}, rtl_tri_box(g, m->first + k));
+            continue;
+        }
+        rtl_aabb box;
+        ok = mesh_tree(a, g, in->mesh, p, &box) &&
+             add_item(l, (item){ITEM_INSTANCE, i, 0, in->mesh}, rtl_instance_box(g, in, box));
+    }
+    for (uint32_t i = 0; ok && i < g->nspheres; i++)
+        ok = add_item(l, (item){ITEM_SPHERE, i, 0, 0}, rtl_sphere_box(g, i));
+    return ok;
+}
+
+/* Leaves of up to 8 triangles, priced as packets of 4 tested at the cost
+ * of 2 single tests (docs/accelerators.md has the measurement). */
+static void *wide_build(const rtl_geometry *g, const rtl_build_options *opt)
+{
+    rtl_isa isa = opt->simd ? (rtl_isa)(opt->simd - 1) : (rtl_isa)rtl_cpu_best();
+    if (!rtl_cpu_has(isa)) {
+        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "bvh-wide: this CPU has no %s (simd: use auto or sse)", rtl_isa_name(isa));
+        return NULL;
+    }
+    const rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .axis = RTL_AXIS_LONGEST, .bins = opt->sah_bins, .max_leaf = 8,
+                               .block = RTL_PACKET, .block_cost = 2.0f};
+    wide_accel *a = calloc(1, sizeof *a);
+    item_list l = {0};
+    int ok = a && (a->w.meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *a->w.meshes));
+    for (uint32_t m = 0; ok && m < g->nmeshes; m++)
+        a->w.meshes[m].root = RTL_WIDE_EMPTY;
+    if (a)
+        a->w.nmeshes = g->nmeshes, a->w.isa = isa, a->k = kernels[isa];
+    ok = ok && world_items(a, g, opt, &p, &l) && build_tree(g, &l, &p, &a->w.world);
+    free(l.items);
+    free(l.boxes);
+    if (!ok) {
+        wide_release(a);
+        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building bvh-wide");
+        return NULL;
+    }
+    return a;
+}
+
+static int wide_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
+{
+    const wide_accel *a = impl;
+    return a->k->closest(&a->w, g, r, q, hit);
+}
+
+static int wide_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
+{
+    const wide_accel *a = impl;
+    return a->k->any(&a->w, g, r, q);
+}
+
+/* Adds a tree's counts to out, and with root > 0 its SAH cost relative to
+ * root: a node's children's boxes tested at once cost 1, a packet or an
+ * object 1. (A mesh tree's cost is its instance's object, counted once.) */
+static void tree_stats(const rtl_wide_tree *t, double root, rtl_accel_stats *out)
+{
+    for (uint32_t i = 0; root > 0 && i < t->nnodes; i++) {
+        const rtl_wide_node *n = &t->nodes[i];
+        for (int k = 0; k < RTL_WIDE; k++) {
+            if (n->child[k] == RTL_WIDE_EMPTY)
+                continue;
+            rtl_aabb b = {v3(n->b[0][k], n->b[2][k], n->b[4][k]), v3(n->b[1][k], n->b[3][k], n->b[5][k])};
+            double area = root > 0 ? rtl_aabb_half_area(b) / root : 1.0;
+            if (n->child[k] & RTL_WIDE_LEAF) {
+                const rtl_wide_leaf *lf = &t->leaves[n->child[k] & ~RTL_WIDE_LEAF];
+                out->sah_cost += area * (lf->npackets + lf->nobjects);
+            } else {
+                out->sah_cost += area;
+            }
+        }
+    }
+    uint32_t tris = 0;
+    for (uint32_t p = 0; p < t->npackets; p++)
+        tris += t->packets[p].count;
+    out->nodes += t->nnodes;
+    out->leaves += t->nleaves;
+    out->mean_leaf_prims += tris + t->nobjects;
+    for (uint32_t i = 0; i < t->nleaves; i++) {
+        double n = t->leaves[i].nobjects;
+        for (uint32_t p = 0; p < t->leaves[i].npackets; p++)
+            n += t->packets[t->leaves[i].first_packet + p].count;
+        out->max_leaf_prims = n > out->max_leaf_prims ? n : out->max_leaf_prims;
+    }
+    out->max_depth = t->depth > out->max_depth ? t->depth : out->max_depth;
+    out->bytes += (double)t->nnodes * sizeof *t->nodes + (double)t->nleaves * sizeof *t->leaves +
+                  (double)t->npackets * sizeof *t->packets + (double)t->nobjects * sizeof *t->objects;
+}
+
+static void wide_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats *out)
+{
+    (void)g;
+    const wide_accel *a = impl;
+    *out = (rtl_accel_stats){0};
+    const rtl_wide_tree *w = &a->w.world;
+    double root = 0;
+    if (w->nnodes) {
+        const rtl_wide_node *n = &w->nodes[0];
+        rtl_aabb b = rtl_aabb_empty();
+        for (int k = 0; k < RTL_WIDE; k++)
+            if (n->child[k] != RTL_WIDE_EMPTY)
+                b = rtl_aabb_union(b, (rtl_aabb){v3(n->b[0][k], n->b[2][k], n->b[4][k]), v3(n->b[1][k], n->b[3][k], n->b[5][k])});
+        root = rtl_aabb_half_area(b);
+    }
+    tree_stats(w, root, out);
+    for (uint32_t m = 0; m < a->w.nmeshes; m++)
+        tree_stats(&a->w.meshes[m], 0, out);
+    out->mean_leaf_prims = out->leaves ? out->mean_leaf_prims / out->leaves : 0;
+    out->simd_bits = a->w.isa == RTL_ISA_SSE ? 128 : a->w.isa == RTL_ISA_AVX2 ? 256 : 512;
+}
+
+const rtl_accel_type rtl_accel_bvh_wide = {
+    .name = "bvh-wide",
+    .description = "8-wide BVH collapsed from the SAH tree, SIMD box and triangle tests (AVX-512, AVX2 or SSE)",
+    .build = wide_build,
+    .closest = wide_closest,
+    .any = wide_any,
+    .stats = wide_stats,
+    .release = wide_release,
+    .uses = RTL_USES_LEVELS | RTL_USES_SIMD,
+};

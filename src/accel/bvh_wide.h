@@ -1,0 +1,114 @@
+/* bvh-wide's layout, shared by its builder (bvh_wide.c) and its traversal
+ * kernels (bvh_wide_kernels.c, compiled once per instruction set).
+ *
+ * Nodes have 8 children whose boxes are stored as structure-of-arrays, so
+ * that one ray is tested against all eight at once; triangles sit in
+ * leaves as packets of 4, also structure-of-arrays, tested 4 at a time
+ * with the same Moller-Trumbore arithmetic as the scalar test (lane for
+ * lane, so hits are bit-identical). Packets of 4 rather than 8 keep the
+ * lanes of small leaves from going empty. A leaf may also hold objects that are
+ * not triangles of the world: spheres, and instances under a transform,
+ * whose mesh has a tree of its own. */
+#ifndef RTL_BVH_WIDE_H
+#define RTL_BVH_WIDE_H
+
+#include <stdint.h>
+
+#include <math.h>
+
+#include "accel/accel.h"
+#include "accel/bvh.h"
+#include "util/cpu.h"
+
+enum { RTL_WIDE = 8, RTL_PACKET = 4 };
+
+/* child[i]: an inner node's index; or RTL_WIDE_LEAF | index into leaves;
+ * or RTL_WIDE_EMPTY (its box is empty: lo +inf, hi -inf, never hit). */
+#define RTL_WIDE_LEAF 0x80000000u
+#define RTL_WIDE_EMPTY 0xffffffffu
+
+typedef struct rtl_wide_node {
+    /* b[0] lo x, b[1] hi x, b[2] lo y, b[3] hi y, b[4] lo z, b[5] hi z: the
+     * near plane of an axis is b[2 axis + sign of the ray's direction]. */
+    float b[6][RTL_WIDE];
+    uint32_t child[RTL_WIDE];
+} __attribute__((aligned(32))) rtl_wide_node;
+
+/* 4 triangles in Moller-Trumbore form; unused lanes are degenerate (all
+ * zero: det 0, never hit). */
+typedef struct rtl_wide_packet {
+    float v0[3][RTL_PACKET], e1[3][RTL_PACKET], e2[3][RTL_PACKET];
+    uint32_t id[RTL_PACKET];     /* primitive id (in a mesh's tree: the stored index, + the walk's delta) */
+    uint32_t inst[RTL_PACKET];   /* the instance that draws it (world tree only) */
+    uint32_t stored[RTL_PACKET]; /* stored triangle, for the watertight test */
+    uint32_t count;              /* lanes in use */
+} __attribute__((aligned(16))) rtl_wide_packet;
+
+/* An object in a leaf: a sphere, or an instance under a transform. */
+typedef struct rtl_wide_object {
+    uint32_t index;  /* sphere index, or instance index */
+    int32_t tree;    /* instance: index of its mesh's tree; sphere: -1 */
+} rtl_wide_object;
+
+typedef struct rtl_wide_leaf {
+    uint32_t first_packet, npackets;
+    uint32_t first_object, nobjects;
+} rtl_wide_leaf;
+
+typedef struct rtl_wide_tree {
+    rtl_wide_node *nodes; /* root at 0 */
+    uint32_t nnodes;
+    rtl_wide_leaf *leaves;
+    uint32_t nleaves;
+    rtl_wide_packet *packets;
+    uint32_t npackets;
+    rtl_wide_object *objects;
+    uint32_t nobjects;
+    uint32_t depth;
+    uint32_t root; /* child reference of the root: node 0, a single leaf, or empty */
+} rtl_wide_tree;
+
+/* The whole structure: the world's tree, and one tree per mesh that a
+ * transformed instance draws. */
+typedef struct rtl_wide {
+    rtl_wide_tree world;
+    rtl_wide_tree *meshes;
+    uint32_t nmeshes; /* geometry meshes */
+    int isa;          /* RTL_ISA_* its kernels were chosen for */
+} rtl_wide;
+
+/* What the ray of one query needs, in the space of the tree it walks. */
+typedef struct rtl_wide_ray {
+    const rtl_ray *r;
+    const rtl_query *q;
+    float o[3], inv[3];
+    int neg[3];          /* sign of each direction component */
+    uint32_t id_delta;   /* added to a packet's ids (a mesh tree walked for an instance) */
+    uint32_t inst;       /* RTL_NO_INST: the packet's own */
+} rtl_wide_ray;
+
+static inline rtl_wide_ray rtl_wide_ray_make(const rtl_ray *r, const rtl_query *q, uint32_t id_delta, uint32_t inst)
+{
+    rtl_wide_ray w = {r, q, {r->o.x, r->o.y, r->o.z}, {1.0f / r->d.x, 1.0f / r->d.y, 1.0f / r->d.z},
+                      {signbit(r->d.x) != 0, signbit(r->d.y) != 0, signbit(r->d.z) != 0}, id_delta, inst};
+    return w;
+}
+
+/* A closest-hit query's state across the trees it walks. */
+typedef struct rtl_wide_closest {
+    rtl_hit *hit;
+    int found;
+    float tmax; /* the closest hit so far, or the query's tmax */
+    uint64_t boxes, prims;
+} rtl_wide_closest;
+
+/* The kernels of one instruction set. */
+typedef struct rtl_wide_kernels {
+    const char *name;
+    int (*closest)(const rtl_wide *w, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit);
+    int (*any)(const rtl_wide *w, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q);
+} rtl_wide_kernels;
+
+extern const rtl_wide_kernels rtl_wide_sse, rtl_wide_avx2, rtl_wide_avx512;
+
+#endif

@@ -1,0 +1,53 @@
+/* bvh-wide's traversal kernels, compiled three times from one source
+ * (bvh_wide_kernel.h): for SSE2, which every x86-64 has, and for AVX2 and
+ * AVX-512, which the build does not assume; bvh_wide.c picks one at run
+ * time from what the CPU reports. */
+#include <immintrin.h>
+
+#include "accel/bvh_wide.h"
+#include "accel/prim.h"
+
+#define WIDE_AVX 0
+#define KERNEL(name) name##_sse
+#include "accel/bvh_wide_kernel.h"
+#undef KERNEL
+#undef WIDE_AVX
+const rtl_wide_kernels rtl_wide_sse = {"sse", closest_sse, any_sse};
+
+#ifdef __clang__
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#endif
+#define WIDE_AVX 1
+#define KERNEL(name) name##_avx2
+#include "accel/bvh_wide_kernel.h"
+#undef KERNEL
+#undef WIDE_AVX
+#ifdef __clang__
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+const rtl_wide_kernels rtl_wide_avx2 = {"avx2", closest_avx2, any_avx2};
+
+/* The AVX2 kernels again with AVX-512's encoding: 32 vector registers and
+ * masked compares for the compiler to use. */
+#ifdef __clang__
+#pragma clang attribute push(__attribute__((target("avx2,avx512f,avx512vl"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2,avx512f,avx512vl")
+#endif
+#define WIDE_AVX 1
+#define KERNEL(name) name##_avx512
+#include "accel/bvh_wide_kernel.h"
+#undef KERNEL
+#undef WIDE_AVX
+#ifdef __clang__
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+const rtl_wide_kernels rtl_wide_avx512 = {"avx512", closest_avx512, any_avx512};
