@@ -261,8 +261,10 @@ static void *wide_build(const rtl_geometry *g, const rtl_build_options *opt)
         rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "bvh-wide: this CPU has no %s (simd: use auto or sse)", rtl_isa_name(isa));
         return NULL;
     }
-    const rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .axis = RTL_AXIS_LONGEST, .bins = opt->sah_bins, .max_leaf = 8,
+    rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .axis = RTL_AXIS_LONGEST, .bins = opt->sah_bins, .max_leaf = 8,
                                .block = RTL_PACKET, .block_cost = 2.0f};
+    if (getenv("WL")) p.max_leaf = atoi(getenv("WL"));
+    if (getenv("WC")) p.block_cost = atof(getenv("WC"));
     wide_accel *a = calloc(1, sizeof *a);
     item_list l = {0};
     int ok = a && (a->w.meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *a->w.meshes));

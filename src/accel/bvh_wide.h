@@ -77,22 +77,13 @@ typedef struct rtl_wide {
     int isa;          /* RTL_ISA_* its kernels were chosen for */
 } rtl_wide;
 
-/* What the ray of one query needs, in the space of the tree it walks. */
+/* The ray of one query in the space of the tree it walks. */
 typedef struct rtl_wide_ray {
     const rtl_ray *r;
     const rtl_query *q;
-    float o[3], inv[3];
-    int neg[3];          /* sign of each direction component */
-    uint32_t id_delta;   /* added to a packet's ids (a mesh tree walked for an instance) */
-    uint32_t inst;       /* RTL_NO_INST: the packet's own */
+    uint32_t id_delta; /* added to a packet's ids (a mesh tree walked for an instance) */
+    uint32_t inst;     /* RTL_NO_INST: the packet's own */
 } rtl_wide_ray;
-
-static inline rtl_wide_ray rtl_wide_ray_make(const rtl_ray *r, const rtl_query *q, uint32_t id_delta, uint32_t inst)
-{
-    rtl_wide_ray w = {r, q, {r->o.x, r->o.y, r->o.z}, {1.0f / r->d.x, 1.0f / r->d.y, 1.0f / r->d.z},
-                      {signbit(r->d.x) != 0, signbit(r->d.y) != 0, signbit(r->d.z) != 0}, id_delta, inst};
-    return w;
-}
 
 /* A closest-hit query's state across the trees it walks. */
 typedef struct rtl_wide_closest {

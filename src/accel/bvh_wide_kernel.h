@@ -1,52 +1,97 @@
 /* bvh-wide's traversal, included by bvh_wide_kernels.c once per
  * instruction set under its `#pragma GCC target`, with
  *   KERNEL(name)   this set's name for a function (name_sse, name_avx2, ...)
- *   WIDE_AVX       1: a node's 8 boxes in one 256-bit vector; 0: two SSE halves
+ *   WIDE_AVX       1: a node's 8 boxes in one 256-bit vector, with FMA;
+ *                  0: two SSE halves
  * No include guard: it is meant to be included more than once. */
+
+#if WIDE_AVX
+#define VEC __m256
+#define VSET1 _mm256_set1_ps
+#define VLOAD _mm256_load_ps
+#define VMAX _mm256_max_ps
+#define VMIN _mm256_min_ps
+#define VMUL _mm256_mul_ps
+#define VPLANE(b, inv, oi) _mm256_fmsub_ps(b, inv, oi)
+#define VHITS(t0, t1) (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(t0, t1, _CMP_LE_OQ))
+#define VSTORE _mm256_storeu_ps
+#define LANES 8
+#else
+#define VEC __m128
+#define VSET1 _mm_set1_ps
+#define VLOAD _mm_load_ps
+#define VMAX _mm_max_ps
+#define VMIN _mm_min_ps
+#define VMUL _mm_mul_ps
+#define VPLANE(b, inv, oi) _mm_sub_ps(_mm_mul_ps(b, inv), oi)
+#define VHITS(t0, t1) (unsigned)_mm_movemask_ps(_mm_cmple_ps(t0, t1))
+#define VSTORE _mm_storeu_ps
+#define LANES 4
+#endif
 
 /* ---- one node: the entry distance of each child box ------------------- */
 
-/* Entry distances into t (INFINITY-free: only the mask says which hit) and
- * a bit per child whose box the ray meets within [tmin, tmax]. The
- * arithmetic is rtl_slab()'s, lane for lane: (plane - o) * inv, and
- * max/min in the order that skips a NaN (MAXPS returns its second operand
- * then, as rtl_maxf does). */
-static inline unsigned KERNEL(node_hits)(const rtl_wide_node *n, const rtl_wide_ray *w, float tmin, float tmax,
+/* The ray as the box test wants it, made once per tree walked and kept in
+ * registers: a plane's distance is plane * inv - o * inv, one fused
+ * multiply-subtract. A direction component under 1e-18 is taken as 1e-18
+ * (as Embree does) so that inv stays finite and an axis-parallel ray is
+ * still bounded on that axis. */
+typedef struct KERNEL(box_ray) {
+    VEC inv[3], oi[3];
+    int near[3]; /* b[] row of each axis's near plane; the far one is near ^ 1 */
+} KERNEL(box_ray);
+
+static inline KERNEL(box_ray) KERNEL(box_ray_make)(const rtl_ray *r)
+{
+    const __m128 d = _mm_setr_ps(r->d.x, r->d.y, r->d.z, 1.0f), o = _mm_setr_ps(r->o.x, r->o.y, r->o.z, 0.0f);
+    const __m128 sign = _mm_set1_ps(-0.0f), tiny = _mm_set1_ps(1e-18f);
+    const __m128 small = _mm_cmplt_ps(_mm_andnot_ps(sign, d), tiny);
+    const __m128 dd = _mm_or_ps(_mm_andnot_ps(small, d), _mm_and_ps(small, _mm_or_ps(_mm_and_ps(sign, d), tiny)));
+    const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), dd), oi = _mm_mul_ps(o, inv);
+    const int neg = _mm_movemask_ps(d);
+    KERNEL(box_ray) br;
+#if WIDE_AVX
+    br.inv[0] = _mm256_broadcastss_ps(inv);
+    br.inv[1] = _mm256_broadcastss_ps(_mm_shuffle_ps(inv, inv, 0x55));
+    br.inv[2] = _mm256_broadcastss_ps(_mm_shuffle_ps(inv, inv, 0xaa));
+    br.oi[0] = _mm256_broadcastss_ps(oi);
+    br.oi[1] = _mm256_broadcastss_ps(_mm_shuffle_ps(oi, oi, 0x55));
+    br.oi[2] = _mm256_broadcastss_ps(_mm_shuffle_ps(oi, oi, 0xaa));
+#else
+    br.inv[0] = _mm_shuffle_ps(inv, inv, 0x00);
+    br.inv[1] = _mm_shuffle_ps(inv, inv, 0x55);
+    br.inv[2] = _mm_shuffle_ps(inv, inv, 0xaa);
+    br.oi[0] = _mm_shuffle_ps(oi, oi, 0x00);
+    br.oi[1] = _mm_shuffle_ps(oi, oi, 0x55);
+    br.oi[2] = _mm_shuffle_ps(oi, oi, 0xaa);
+#endif
+    for (int a = 0; a < 3; a++)
+        br.near[a] = 2 * a + (neg >> a & 1);
+    return br;
+}
+
+/* A bit per child whose box the ray meets within [tmin, tmax], and their
+ * entry distances in t. Rounding can move a computed distance by a few
+ * ulps of itself, or (where the origin lies near a plane) by a few ulps of
+ * o * inv: the far distance is widened by 2^-20 of itself, and the boxes
+ * are padded by far more than the rest (accel/bounds.h), so that a box is
+ * never missed where its primitive would be hit. */
+static inline unsigned KERNEL(node_hits)(const rtl_wide_node *n, const KERNEL(box_ray) *br, VEC tmin, VEC tmax,
                                          float *t)
 {
-#if WIDE_AVX
-    __m256 nx = _mm256_load_ps(n->b[0 + w->neg[0]]), fx = _mm256_load_ps(n->b[1 - w->neg[0]]);
-    __m256 ny = _mm256_load_ps(n->b[2 + w->neg[1]]), fy = _mm256_load_ps(n->b[3 - w->neg[1]]);
-    __m256 nz = _mm256_load_ps(n->b[4 + w->neg[2]]), fz = _mm256_load_ps(n->b[5 - w->neg[2]]);
-    __m256 ox = _mm256_set1_ps(w->o[0]), oy = _mm256_set1_ps(w->o[1]), oz = _mm256_set1_ps(w->o[2]);
-    __m256 ix = _mm256_set1_ps(w->inv[0]), iy = _mm256_set1_ps(w->inv[1]), iz = _mm256_set1_ps(w->inv[2]);
-    __m256 t0 = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(nx, ox), ix), _mm256_set1_ps(tmin));
-    t0 = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(ny, oy), iy), t0);
-    t0 = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(nz, oz), iz), t0);
-    __m256 t1 = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(fx, ox), ix), _mm256_set1_ps(tmax));
-    t1 = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(fy, oy), iy), t1);
-    t1 = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(fz, oz), iz), t1);
-    _mm256_storeu_ps(t, t0);
-    return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(t0, t1, _CMP_LE_OQ));
-#else
+    const VEC widen = VSET1(1.0f + 0x1p-20f);
     unsigned mask = 0;
-    for (int h = 0; h < RTL_WIDE; h += 4) {
-        __m128 nx = _mm_load_ps(n->b[0 + w->neg[0]] + h), fx = _mm_load_ps(n->b[1 - w->neg[0]] + h);
-        __m128 ny = _mm_load_ps(n->b[2 + w->neg[1]] + h), fy = _mm_load_ps(n->b[3 - w->neg[1]] + h);
-        __m128 nz = _mm_load_ps(n->b[4 + w->neg[2]] + h), fz = _mm_load_ps(n->b[5 - w->neg[2]] + h);
-        __m128 ox = _mm_set1_ps(w->o[0]), oy = _mm_set1_ps(w->o[1]), oz = _mm_set1_ps(w->o[2]);
-        __m128 ix = _mm_set1_ps(w->inv[0]), iy = _mm_set1_ps(w->inv[1]), iz = _mm_set1_ps(w->inv[2]);
-        __m128 t0 = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(nx, ox), ix), _mm_set1_ps(tmin));
-        t0 = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(ny, oy), iy), t0);
-        t0 = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(nz, oz), iz), t0);
-        __m128 t1 = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(fx, ox), ix), _mm_set1_ps(tmax));
-        t1 = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(fy, oy), iy), t1);
-        t1 = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(fz, oz), iz), t1);
-        _mm_storeu_ps(t + h, t0);
-        mask |= (unsigned)_mm_movemask_ps(_mm_cmple_ps(t0, t1)) << h;
+    for (int h = 0; h < RTL_WIDE; h += LANES) {
+        VEC t0 = VMAX(VPLANE(VLOAD(n->b[br->near[0]] + h), br->inv[0], br->oi[0]), tmin);
+        t0 = VMAX(VPLANE(VLOAD(n->b[br->near[1]] + h), br->inv[1], br->oi[1]), t0);
+        t0 = VMAX(VPLANE(VLOAD(n->b[br->near[2]] + h), br->inv[2], br->oi[2]), t0);
+        VEC t1 = VMIN(VPLANE(VLOAD(n->b[br->near[0] ^ 1] + h), br->inv[0], br->oi[0]), tmax);
+        t1 = VMIN(VPLANE(VLOAD(n->b[br->near[1] ^ 1] + h), br->inv[1], br->oi[1]), t1);
+        t1 = VMIN(VPLANE(VLOAD(n->b[br->near[2] ^ 1] + h), br->inv[2], br->oi[2]), t1);
+        VSTORE(t + h, t0);
+        mask |= VHITS(t0, VMUL(t1, widen)) << h;
     }
     return mask;
-#endif
 }
 
 /* ---- one packet: Moller-Trumbore on 4 triangles ----------------------- */
@@ -94,7 +139,7 @@ static inline unsigned KERNEL(packet_mt)(const rtl_wide_packet *pk, const rtl_ra
 
 /* ---- closest hit ------------------------------------------------------ */
 
-static void KERNEL(walk_closest)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+static void KERNEL(mesh_closest)(const rtl_wide *wd, const rtl_geometry *g, const rtl_wide_object *ob,
                                  const rtl_wide_ray *w, rtl_wide_closest *c);
 
 static inline void KERNEL(keep)(rtl_wide_closest *c, float t, float u, float v, uint32_t id, uint32_t inst)
@@ -106,8 +151,8 @@ static inline void KERNEL(keep)(rtl_wide_closest *c, float t, float u, float v, 
     }
 }
 
-static void KERNEL(packet_closest)(const rtl_wide_packet *pk, const rtl_geometry *g, const rtl_wide_ray *w,
-                                   rtl_wide_closest *c)
+static inline void KERNEL(packet_closest)(const rtl_wide_packet *pk, const rtl_geometry *g, const rtl_wide_ray *w,
+                                          rtl_wide_closest *c)
 {
     float tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
     c->prims += pk->count;
@@ -127,27 +172,20 @@ static void KERNEL(packet_closest)(const rtl_wide_packet *pk, const rtl_geometry
     }
 }
 
-static void KERNEL(leaf_closest)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
-                                 const rtl_wide_ray *w, const rtl_wide_leaf *lf, rtl_wide_closest *c)
+static inline void KERNEL(leaf_closest)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                        const rtl_wide_ray *w, const rtl_wide_leaf *lf, rtl_wide_closest *c)
 {
     for (uint32_t p = lf->first_packet; p < lf->first_packet + lf->npackets; p++)
         KERNEL(packet_closest)(&t->packets[p], g, w, c);
     for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects; o++) {
         const rtl_wide_object *ob = &t->objects[o];
-        if (ob->tree < 0) {
+        if (ob->tree >= 0) {
+            KERNEL(mesh_closest)(wd, g, ob, w, c);
+        } else {
             c->prims++;
             if (rtl_sphere_closest(g, ob->index, w->r, w->q, c->found, c->hit))
                 c->found = 1, c->tmax = c->hit->t;
-            continue;
         }
-        /* An instance under a transform: its mesh's tree, in its space. */
-        const rtl_instance *in = &g->instances[ob->index];
-        const rtl_ray *r = w->r;
-        const rtl_query *q = w->q;
-        rtl_local l;
-        rtl_instance_space(g, in->xform, &r, &q, &l);
-        rtl_wide_ray mw = rtl_wide_ray_make(r, q, in->first - g->meshes[in->mesh].first, ob->index);
-        KERNEL(walk_closest)(wd, &wd->meshes[ob->tree], g, &mw, c);
     }
 }
 
@@ -156,39 +194,59 @@ typedef struct KERNEL(entry) {
     float t;
 } KERNEL(entry);
 
-/* Nearest child first: the hit children sorted by entry distance, the
- * nearest taken, the others pushed farthest first; entries that lie
- * beyond the closest hit when popped are skipped. */
-static void KERNEL(walk_closest)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
-                                 const rtl_wide_ray *w, rtl_wide_closest *c)
+/* Pushes the hit children of a node but the nearest, farthest first, and
+ * returns the nearest: the common cases of one and two children without
+ * a sort (a mispredicted branch costs more than the test of a node). */
+static inline uint32_t KERNEL(order)(const rtl_wide_node *n, unsigned hits, const float *tn, KERNEL(entry) *stack,
+                                     int *sp)
 {
+    int a = __builtin_ctz(hits);
+    hits &= hits - 1;
+    if (!hits)
+        return n->child[a];
+    int b = __builtin_ctz(hits);
+    hits &= hits - 1;
+    if (!hits) {
+        int near = tn[a] <= tn[b] ? a : b, far = a + b - near;
+        stack[(*sp)++] = (KERNEL(entry)){n->child[far], tn[far]};
+        return n->child[near];
+    }
+    KERNEL(entry) e[RTL_WIDE];
+    int ne = 0;
+    for (hits |= 1u << a | 1u << b; hits; hits &= hits - 1) {
+        int k = __builtin_ctz(hits), j = ne++;
+        for (; j > 0 && e[j - 1].t > tn[k]; j--)
+            e[j] = e[j - 1];
+        e[j] = (KERNEL(entry)){n->child[k], tn[k]};
+    }
+    for (int i = ne - 1; i > 0; i--)
+        stack[(*sp)++] = e[i];
+    return e[0].ref;
+}
+
+/* Nearest child first; entries that lie beyond the closest hit when
+ * popped are skipped. Inline: the world's walk is one per query, and its
+ * call would cost as much as a node. */
+static inline void KERNEL(walk_closest)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                        const rtl_wide_ray *w, rtl_wide_closest *c)
+{
+    const KERNEL(box_ray) br = KERNEL(box_ray_make)(w->r);
+    const VEC tmin = VSET1(w->q->tmin);
     KERNEL(entry) stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1];
     int sp = 0;
     uint32_t ref = t->root;
-    float tmin = w->q->tmin;
     for (;;) {
-        if (ref == RTL_WIDE_EMPTY) {
-        } else if (ref & RTL_WIDE_LEAF) {
-            KERNEL(leaf_closest)(wd, t, g, w, &t->leaves[ref & ~RTL_WIDE_LEAF], c);
-        } else {
+        if (!(ref & RTL_WIDE_LEAF)) {
             const rtl_wide_node *n = &t->nodes[ref];
             float tn[RTL_WIDE];
-            unsigned hits = KERNEL(node_hits)(n, w, tmin, c->tmax, tn);
+            unsigned hits = KERNEL(node_hits)(n, &br, tmin, VSET1(c->tmax), tn);
             c->boxes += RTL_WIDE;
             if (hits) {
-                KERNEL(entry) e[RTL_WIDE];
-                int ne = 0;
-                for (; hits; hits &= hits - 1) {
-                    int k = __builtin_ctz(hits), j = ne++;
-                    for (; j > 0 && e[j - 1].t > tn[k]; j--)
-                        e[j] = e[j - 1];
-                    e[j] = (KERNEL(entry)){n->child[k], tn[k]};
-                }
-                for (int i = ne - 1; i > 0; i--)
-                    stack[sp++] = e[i];
-                ref = e[0].ref;
+                ref = KERNEL(order)(n, hits, tn, stack, &sp);
                 continue;
             }
+        } else if (ref != RTL_WIDE_EMPTY) {
+            KERNEL(leaf_closest)(wd, t, g, w, &t->leaves[ref & ~RTL_WIDE_LEAF], c);
         }
         do {
             if (sp == 0)
@@ -199,11 +257,26 @@ static void KERNEL(walk_closest)(const rtl_wide *wd, const rtl_wide_tree *t, con
     }
 }
 
+/* An instance under a transform: its mesh's tree, in its space. Out of
+ * line, so that the world's walk keeps its registers. */
+static __attribute__((noinline)) void KERNEL(mesh_closest)(const rtl_wide *wd, const rtl_geometry *g,
+                                                           const rtl_wide_object *ob, const rtl_wide_ray *w,
+                                                           rtl_wide_closest *c)
+{
+    const rtl_instance *in = &g->instances[ob->index];
+    const rtl_ray *r = w->r;
+    const rtl_query *q = w->q;
+    rtl_local l;
+    rtl_instance_space(g, in->xform, &r, &q, &l);
+    const rtl_wide_ray mw = {r, q, in->first - g->meshes[in->mesh].first, ob->index};
+    KERNEL(walk_closest)(wd, &wd->meshes[ob->tree], g, &mw, c);
+}
+
 static int KERNEL(closest)(const rtl_wide *wd, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q,
                            rtl_hit *hit)
 {
     rtl_wide_closest c = {hit, 0, q->tmax, 0, 0};
-    rtl_wide_ray w = rtl_wide_ray_make(r, q, 0, RTL_NO_INST);
+    const rtl_wide_ray w = {r, q, 0, RTL_NO_INST};
     KERNEL(walk_closest)(wd, &wd->world, g, &w, &c);
     RTL_COUNT(q->counters, box_tests, c.boxes);
     RTL_COUNT(q->counters, prim_tests, c.prims);
@@ -212,10 +285,10 @@ static int KERNEL(closest)(const rtl_wide *wd, const rtl_geometry *g, const rtl_
 
 /* ---- any hit: no order, the first hit ends it ---------------------------- */
 
-static int KERNEL(walk_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g, const rtl_wide_ray *w,
-                            uint64_t *boxes, uint64_t *prims);
+static int KERNEL(mesh_any)(const rtl_wide *wd, const rtl_geometry *g, const rtl_wide_object *ob,
+                            const rtl_wide_ray *w, uint64_t *boxes, uint64_t *prims);
 
-static int KERNEL(packet_any)(const rtl_wide_packet *pk, const rtl_geometry *g, const rtl_wide_ray *w)
+static inline int KERNEL(packet_any)(const rtl_wide_packet *pk, const rtl_geometry *g, const rtl_wide_ray *w)
 {
     if (w->q->watertight) {
         for (uint32_t k = 0; k < pk->count; k++) {
@@ -229,8 +302,8 @@ static int KERNEL(packet_any)(const rtl_wide_packet *pk, const rtl_geometry *g, 
     return KERNEL(packet_mt)(pk, w->r, w->q->tmin, w->q->tmax, g->isect_eps, w->q->cull, th, u, v) != 0;
 }
 
-static int KERNEL(leaf_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g, const rtl_wide_ray *w,
-                            const rtl_wide_leaf *lf, uint64_t *boxes, uint64_t *prims)
+static inline int KERNEL(leaf_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                   const rtl_wide_ray *w, const rtl_wide_leaf *lf, uint64_t *boxes, uint64_t *prims)
 {
     for (uint32_t p = lf->first_packet; p < lf->first_packet + lf->npackets; p++) {
         *prims += t->packets[p].count;
@@ -239,40 +312,31 @@ static int KERNEL(leaf_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rt
     }
     for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects; o++) {
         const rtl_wide_object *ob = &t->objects[o];
-        if (ob->tree < 0) {
+        if (ob->tree >= 0) {
+            if (KERNEL(mesh_any)(wd, g, ob, w, boxes, prims))
+                return 1;
+        } else {
             ++*prims;
             if (rtl_sphere_any(g, ob->index, w->r, w->q))
                 return 1;
-            continue;
         }
-        const rtl_instance *in = &g->instances[ob->index];
-        const rtl_ray *r = w->r;
-        const rtl_query *q = w->q;
-        rtl_local l;
-        rtl_instance_space(g, in->xform, &r, &q, &l);
-        rtl_wide_ray mw = rtl_wide_ray_make(r, q, 0, ob->index);
-        if (KERNEL(walk_any)(wd, &wd->meshes[ob->tree], g, &mw, boxes, prims))
-            return 1;
     }
     return 0;
 }
 
-static int KERNEL(walk_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g, const rtl_wide_ray *w,
-                            uint64_t *boxes, uint64_t *prims)
+static inline int KERNEL(walk_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                   const rtl_wide_ray *w, uint64_t *boxes, uint64_t *prims)
 {
+    const KERNEL(box_ray) br = KERNEL(box_ray_make)(w->r);
+    const VEC tmin = VSET1(w->q->tmin), tmax = VSET1(w->q->tmax);
     uint32_t stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1];
     int sp = 0;
     uint32_t ref = t->root;
-    float tmin = w->q->tmin, tmax = w->q->tmax;
     for (;;) {
-        if (ref == RTL_WIDE_EMPTY) {
-        } else if (ref & RTL_WIDE_LEAF) {
-            if (KERNEL(leaf_any)(wd, t, g, w, &t->leaves[ref & ~RTL_WIDE_LEAF], boxes, prims))
-                return 1;
-        } else {
+        if (!(ref & RTL_WIDE_LEAF)) {
             const rtl_wide_node *n = &t->nodes[ref];
             float tn[RTL_WIDE];
-            unsigned hits = KERNEL(node_hits)(n, w, tmin, tmax, tn);
+            unsigned hits = KERNEL(node_hits)(n, &br, tmin, tmax, tn);
             *boxes += RTL_WIDE;
             if (hits) {
                 ref = n->child[__builtin_ctz(hits)];
@@ -280,6 +344,9 @@ static int KERNEL(walk_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rt
                     stack[sp++] = n->child[__builtin_ctz(hits)];
                 continue;
             }
+        } else if (ref != RTL_WIDE_EMPTY) {
+            if (KERNEL(leaf_any)(wd, t, g, w, &t->leaves[ref & ~RTL_WIDE_LEAF], boxes, prims))
+                return 1;
         }
         if (sp == 0)
             return 0;
@@ -287,12 +354,36 @@ static int KERNEL(walk_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rt
     }
 }
 
+static __attribute__((noinline)) int KERNEL(mesh_any)(const rtl_wide *wd, const rtl_geometry *g,
+                                                      const rtl_wide_object *ob, const rtl_wide_ray *w,
+                                                      uint64_t *boxes, uint64_t *prims)
+{
+    const rtl_instance *in = &g->instances[ob->index];
+    const rtl_ray *r = w->r;
+    const rtl_query *q = w->q;
+    rtl_local l;
+    rtl_instance_space(g, in->xform, &r, &q, &l);
+    const rtl_wide_ray mw = {r, q, 0, ob->index};
+    return KERNEL(walk_any)(wd, &wd->meshes[ob->tree], g, &mw, boxes, prims);
+}
+
 static int KERNEL(any)(const rtl_wide *wd, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
 {
     uint64_t boxes = 0, prims = 0;
-    rtl_wide_ray w = rtl_wide_ray_make(r, q, 0, RTL_NO_INST);
+    const rtl_wide_ray w = {r, q, 0, RTL_NO_INST};
     int hit = KERNEL(walk_any)(wd, &wd->world, g, &w, &boxes, &prims);
     RTL_COUNT(q->counters, box_tests, boxes);
     RTL_COUNT(q->counters, prim_tests, prims);
     return hit;
 }
+
+#undef VEC
+#undef VSET1
+#undef VLOAD
+#undef VMAX
+#undef VMIN
+#undef VMUL
+#undef VPLANE
+#undef VHITS
+#undef VSTORE
+#undef LANES

@@ -15,10 +15,10 @@
 const rtl_wide_kernels rtl_wide_sse = {"sse", closest_sse, any_sse};
 
 #ifdef __clang__
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#pragma clang attribute push(__attribute__((target("avx2,fma"))), apply_to = function)
 #else
 #pragma GCC push_options
-#pragma GCC target("avx2")
+#pragma GCC target("avx2,fma")
 #endif
 #define WIDE_AVX 1
 #define KERNEL(name) name##_avx2
@@ -35,10 +35,10 @@ const rtl_wide_kernels rtl_wide_avx2 = {"avx2", closest_avx2, any_avx2};
 /* The AVX2 kernels again with AVX-512's encoding: 32 vector registers and
  * masked compares for the compiler to use. */
 #ifdef __clang__
-#pragma clang attribute push(__attribute__((target("avx2,avx512f,avx512vl"))), apply_to = function)
+#pragma clang attribute push(__attribute__((target("avx2,fma,avx512f,avx512vl"))), apply_to = function)
 #else
 #pragma GCC push_options
-#pragma GCC target("avx2,avx512f,avx512vl")
+#pragma GCC target("avx2,fma,avx512f,avx512vl")
 #endif
 #define WIDE_AVX 1
 #define KERNEL(name) name##_avx512
