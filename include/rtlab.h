@@ -91,7 +91,7 @@ RTL_API const char *rtl_bug_description(int index);
  *               facing away from camera rays only,
  *               or from every ray                   "none"
  *   split-axis  longest | random (bvh-median)       "longest"
- *   sah-bins    2..64 (bvh-sah)                     "16"
+ *   sah-bins    2..64 (bvh-sah, bvh-wide)           "16"
  *   stats       off | on: count rays and tests      "off"
  *   stage       a name from rtl_stage_name(): stop
  *               shading at that course milestone    "smooth" (all)
@@ -111,6 +111,16 @@ RTL_API const char *rtl_bug_description(int index);
  *               each instance's space | flatten:
  *               every instance baked into world-
  *               space triangles                     "shared"
+ *   levels      auto: one tree over the world's
+ *               triangles, a tree per mesh only for
+ *               instances under a transform | 1: the
+ *               instances baked (as flatten), one tree
+ *               | 2: a tree per mesh under a tree of
+ *               instances (bvh-median, bvh-sah,
+ *               bvh-wide)                           "auto"
+ *   simd        auto (the widest the CPU has) | sse |
+ *               avx2 | avx512: bvh-wide's kernels; one
+ *               the CPU lacks fails the commit      "auto"
  *   allow-unsupported  off | on: render a scene
  *               that uses elements rtlab does not
  *               implement, without them             "off"
@@ -181,8 +191,9 @@ RTL_API const char *rtl_scene_accel_note(const rtl_scene *scene);
 
 /* Statistics, as name/value pairs: "accel.*" describe the committed
  * accelerator (build_ms, nodes, leaves, max_depth, mean_leaf_items,
- * max_leaf_items, bytes, sah_cost; a mesh's tree counts once however many
- * instances share it); "geometry.*" the committed layout (triangles,
+ * max_leaf_items, bytes, sah_cost, and simd_bits where its kernels are
+ * vector code: 128 sse, 256 avx2, 512 avx512; a mesh's tree counts once
+ * however many instances share it); "geometry.*" the committed layout (triangles,
  * stored_triangles, meshes, transformed_instances, bytes); "render.*" the
  * last render made with stats on (rays.primary, rays.shadow,
  * rays.reflection, rays.refraction, box_tests, prim_tests,

@@ -37,6 +37,46 @@ const rtl_accel_type *rtl_accel_find(const char *name)
     return NULL;
 }
 
+/* Meshes that a one-level tree would merge: those drawn without a
+ * transform (a file's loose triangles are in the top tree either way). */
+static uint32_t world_meshes(const rtl_geometry *g)
+{
+    uint32_t n = 0;
+    for (uint32_t i = 0; i < g->ninstances; i++)
+        n += g->instances[i].xform < 0 && !g->meshes[g->instances[i].mesh].loose;
+    return n;
+}
+
+/* levels auto: one tree over the world's triangles, or a tree per mesh
+ * under a tree of instances, whichever costs less by the SAH. One tree
+ * usually does where meshes overlap (low_poly_smooth); where a mesh of a
+ * few large triangles surrounds the others (scienceTree's ground), no
+ * split of their centroids separates them and two levels do. Both are
+ * built, only where there are meshes to merge. */
+static void *build_levels(const rtl_accel_type *type, const rtl_geometry *g, const rtl_build_options *opt,
+                          char *note, size_t note_size)
+{
+    rtl_build_options one = *opt, two = *opt;
+    one.levels = RTL_LEVELS_1, two.levels = RTL_LEVELS_2;
+    if (opt->levels != RTL_LEVELS_AUTO || !(type->uses & RTL_USES_LEVELS) || world_meshes(g) < 2)
+        return type->build(g, opt->levels == RTL_LEVELS_2 ? &two : &one);
+    void *a = type->build(g, &one), *b = a ? type->build(g, &two) : NULL;
+    if (!b) {
+        type->release(a);
+        return NULL;
+    }
+    rtl_accel_stats sa, sb;
+    type->stats(a, g, &sa);
+    type->stats(b, g, &sb);
+    int keep_two = sb.sah_cost < sa.sah_cost;
+    type->release(keep_two ? a : b);
+    size_t len = strlen(note);
+    snprintf(note + len, note_size - len, "%s%s levels auto: %s (SAH cost %.3g, against %.3g for %s)",
+             len ? "; " : "", type->name, keep_two ? "2" : "1", keep_two ? sb.sah_cost : sa.sah_cost,
+             keep_two ? sa.sah_cost : sb.sah_cost, keep_two ? "one tree" : "two levels");
+    return keep_two ? b : a;
+}
+
 rtl_accel *rtl_accel_build(const rtl_accel_type *type, const rtl_geometry *g, const rtl_build_options *opt)
 {
     rtl_accel *a = calloc(1, sizeof *a);
@@ -48,7 +88,7 @@ rtl_accel *rtl_accel_build(const rtl_accel_type *type, const rtl_geometry *g, co
         type = type->choose(g, a->note, sizeof a->note);
     a->type = type;
     a->geom = g;
-    if (!(a->impl = type->build(g, opt))) {
+    if (!(a->impl = build_levels(type, g, opt, a->note, sizeof a->note))) {
         free(a);
         return NULL;
     }

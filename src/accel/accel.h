@@ -75,10 +75,12 @@ typedef struct rtl_accel_stats {
 
 typedef enum rtl_split_axis { RTL_AXIS_LONGEST, RTL_AXIS_RANDOM } rtl_split_axis;
 
-/* The "levels" setting: one tree over every world-space triangle, with a
- * tree per mesh only for instances under a transform (auto), or one tree
- * per mesh under a tree of instances (2). 1 is auto over a flattened
- * geometry (instances baked), which the commit lays out. */
+/* The "levels" setting. A builder sees 1: one tree over every world-space
+ * triangle, with a tree per mesh only for instances under a transform; or
+ * 2: one tree per mesh under a tree of instances. rtl_accel_build turns
+ * auto into whichever costs less; the setting's 1 also bakes the
+ * instances (the commit flattens the geometry), so that one tree holds
+ * every triangle. */
 typedef enum rtl_levels { RTL_LEVELS_AUTO, RTL_LEVELS_1, RTL_LEVELS_2 } rtl_levels;
 
 typedef struct rtl_build_options {
@@ -115,7 +117,7 @@ typedef struct rtl_accel {
     const rtl_accel_type *type;
     void *impl;
     const rtl_geometry *geom; /* what it was built over; must outlive it */
-    char note[160];           /* e.g. what auto chose and why */
+    char note[320];           /* e.g. what auto chose and why */
 } rtl_accel;
 
 int rtl_accel_type_count(void);

@@ -7,7 +7,7 @@
 static void *median_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
     const rtl_bvh_params p = {.method = RTL_SPLIT_MEDIAN, .axis = opt->split_axis, .max_leaf = 4, .seed = 0x5eed};
-    return rtl_two_level_build(g, &p);
+    return rtl_two_level_build(g, &p, opt->levels);
 }
 
 const rtl_accel_type rtl_accel_bvh_median = {
@@ -18,4 +18,5 @@ const rtl_accel_type rtl_accel_bvh_median = {
     .any = rtl_two_level_any,
     .stats = rtl_two_level_stats,
     .release = rtl_two_level_release,
+    .uses = RTL_USES_LEVELS,
 };

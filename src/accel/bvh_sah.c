@@ -8,7 +8,7 @@
 static void *sah_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
     const rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .axis = RTL_AXIS_LONGEST, .bins = opt->sah_bins, .max_leaf = 16};
-    return rtl_two_level_build(g, &p);
+    return rtl_two_level_build(g, &p, opt->levels);
 }
 
 const rtl_accel_type rtl_accel_bvh_sah = {
@@ -19,4 +19,5 @@ const rtl_accel_type rtl_accel_bvh_sah = {
     .any = rtl_two_level_any,
     .stats = rtl_two_level_stats,
     .release = rtl_two_level_release,
+    .uses = RTL_USES_LEVELS,
 };

@@ -19,21 +19,24 @@ typedef struct mesh_bvh {
 
 /* What one slot of the top tree's leaves holds, laid out in leaf order
  * so that a top leaf reads its items in one run: an instance of a mesh
- * (m set), a loose triangle or a sphere. */
+ * (m set), a world-space triangle or a sphere. */
 typedef struct top_item {
-    const mesh_bvh *m; /* NULL: a loose triangle or a sphere */
+    const mesh_bvh *m; /* NULL: a triangle or a sphere */
     int32_t xform;     /* instance of a mesh: its transform, or -1 */
-    uint32_t inst;     /* mesh or loose triangle: its instance; sphere: RTL_NO_INST */
-    uint32_t index;    /* mesh: first id - mesh first (mod 2^32); loose: its stored triangle; sphere: its index */
-    uint32_t id;       /* loose triangle: its primitive id */
+    uint32_t inst;     /* mesh or triangle: its instance; sphere: RTL_NO_INST */
+    uint32_t index;    /* mesh: first id - mesh first (mod 2^32); triangle: its stored index; sphere: its index */
+    uint32_t id;       /* triangle: its primitive id */
 } top_item;
 
-/* The top tree is built over instances [0, ninstances), then spheres. */
+/* The top tree's leaves: items, and for a triangle item its copy, so that
+ * a leaf's triangles are adjacent in memory as in a mesh's tree. */
 typedef struct two_level {
     rtl_bvh top;
-    top_item *items; /* per top leaf slot */
-    mesh_bvh *meshes; /* per geometry mesh; empty for loose triangles */
+    top_item *items;   /* per top leaf slot */
+    rtl_tri_geom *tris; /* per top leaf slot; set for triangle items */
+    mesh_bvh *meshes;  /* per geometry mesh; empty for meshes whose triangles are top items */
     uint32_t nmeshes;
+    rtl_levels levels;
 } two_level;
 
 static int build_mesh(const rtl_geometry *g, const rtl_mesh *mesh, const rtl_bvh_params *p, mesh_bvh *m)
@@ -67,50 +70,81 @@ void rtl_two_level_release(void *impl)
     }
     rtl_bvh_free(&tl->top);
     free(tl->items);
+    free(tl->tris);
     free(tl->meshes);
     free(tl);
 }
 
-/* Top item i's record and world box, building its instance's mesh tree
- * first when no instance has yet. */
-static int make_item(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, uint32_t i, top_item *it,
-                     rtl_aabb *box)
+/* Whether instance i's triangles are items of the top tree themselves: a
+ * file's loose Triangle always; any instance without a transform unless
+ * the levels are 2 (one tree over the world's triangles, which the SAH
+ * may still split by mesh where that is cheaper). */
+static int in_top(const rtl_geometry *g, uint32_t i, rtl_levels levels)
 {
-    if (i >= g->ninstances) {
-        *it = (top_item){NULL, -1, RTL_NO_INST, i - g->ninstances, 0};
-        *box = rtl_sphere_box(g, i - g->ninstances);
-        return 1;
-    }
+    const rtl_instance *in = &g->instances[i];
+    return in->xform < 0 && (levels != RTL_LEVELS_2 || g->meshes[in->mesh].loose);
+}
+
+static uint32_t count_items(const rtl_geometry *g, rtl_levels levels)
+{
+    uint32_t n = g->nspheres;
+    for (uint32_t i = 0; i < g->ninstances; i++)
+        n += in_top(g, i, levels) ? g->meshes[g->instances[i].mesh].count : 1;
+    return n;
+}
+
+/* The top items of instance i (its triangles, or the instance of its
+ * mesh, whose tree is built when no instance has yet) from items[*n]. */
+static int add_instance(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, rtl_levels levels, uint32_t i,
+                        top_item *items, rtl_aabb *boxes, uint32_t *n)
+{
     const rtl_instance *in = &g->instances[i];
     const rtl_mesh *mesh = &g->meshes[in->mesh];
-    if (mesh->loose) {
-        *it = (top_item){NULL, -1, i, mesh->first, in->first};
-        *box = rtl_instance_box(g, in, rtl_mesh_box(g, mesh));
+    if (in_top(g, i, levels)) {
+        for (uint32_t k = 0; k < mesh->count; k++, ++*n) {
+            items[*n] = (top_item){NULL, -1, i, mesh->first + k, in->first + k};
+            boxes[*n] = rtl_tri_box(g, mesh->first + k);
+        }
         return 1;
     }
     mesh_bvh *m = &tl->meshes[in->mesh];
     if (!m->bvh.nnodes && !build_mesh(g, mesh, p, m))
         return 0;
-    *it = (top_item){m, in->xform, i, in->first - mesh->first, 0};
-    *box = rtl_instance_box(g, in, rtl_bvh_node_box(&m->bvh.nodes[0]));
+    items[*n] = (top_item){m, in->xform, i, in->first - mesh->first, 0};
+    boxes[(*n)++] = rtl_instance_box(g, in, rtl_bvh_node_box(&m->bvh.nodes[0]));
     return 1;
 }
 
-void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p)
+/* The top tree's leaf slots in leaf order, with their triangles' copies. */
+static int lay_out_top(two_level *tl, const rtl_geometry *g, const top_item *items, uint32_t n)
+{
+    if (!(tl->items = rtl_alloc_large((n ? n : 1) * sizeof *tl->items)) ||
+        !(tl->tris = rtl_alloc_large((n ? n : 1) * sizeof *tl->tris)))
+        return 0;
+    for (uint32_t k = 0; k < n; k++) {
+        tl->items[k] = items[tl->top.items[k]];
+        if (!tl->items[k].m && tl->items[k].inst != RTL_NO_INST)
+            tl->tris[k] = g->tris[tl->items[k].index];
+    }
+    return 1;
+}
+
+void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p, rtl_levels levels)
 {
     two_level *tl = calloc(1, sizeof *tl);
-    uint32_t n = g->ninstances + g->nspheres;
-    rtl_aabb *boxes = calloc(n ? n : 1, sizeof *boxes); /* calloc: GCC cannot see the loop fill it */
-    top_item *items = malloc((n ? n : 1) * sizeof *items);
-    int ok = tl && boxes && items && (tl->items = malloc((n ? n : 1) * sizeof *tl->items)) &&
-             (tl->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *tl->meshes));
+    uint32_t n = count_items(g, levels), added = 0;
+    rtl_aabb *boxes = rtl_alloc_large((n ? n : 1) * sizeof *boxes);
+    top_item *items = rtl_alloc_large((n ? n : 1) * sizeof *items);
+    int ok = tl && boxes && items && (tl->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *tl->meshes));
     if (tl)
-        tl->nmeshes = g->nmeshes;
-    for (uint32_t i = 0; ok && i < n; i++)
-        ok = make_item(tl, g, p, i, &items[i], &boxes[i]);
-    if (ok && (ok = rtl_bvh_build(&tl->top, boxes, n, p)))
-        for (uint32_t k = 0; k < n; k++)
-            tl->items[k] = items[tl->top.items[k]];
+        tl->nmeshes = g->nmeshes, tl->levels = levels;
+    for (uint32_t i = 0; ok && i < g->ninstances; i++)
+        ok = add_instance(tl, g, p, levels, i, items, boxes, &added);
+    for (uint32_t i = 0; ok && i < g->nspheres; i++, added++) {
+        items[added] = (top_item){NULL, -1, RTL_NO_INST, i, 0};
+        boxes[added] = rtl_sphere_box(g, i);
+    }
+    ok = ok && rtl_bvh_build(&tl->top, boxes, n, p) && lay_out_top(tl, g, items, n);
     free(boxes);
     free(items);
     if (!ok) {
@@ -260,24 +294,35 @@ static void mesh_closest(closest_ctx *c, const walk *w)
 #undef MESH_LEAF
 }
 
-static int top_leaf_closest(closest_ctx *c, const rtl_bvh_node *n)
+/* As leaf_closest, for the top tree's mixed items. */
+static inline void top_items_closest(closest_ctx *c, const rtl_bvh_node *n, const int wt)
 {
     const rtl_geometry *g = c->g;
+    const rtl_query *q = c->q;
+    const rtl_ray *r = c->r;
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
         const top_item *it = &c->tl->items[i];
+        c->prims += !it->m;
         if (it->m) {
             local_ray lr;
-            walk w = walk_make(g, it, c->r, &c->ri, c->q, &lr);
+            walk w = walk_make(g, it, r, &c->ri, q, &lr);
             mesh_closest(c, &w);
-            continue;
-        }
-        int better = it->inst == RTL_NO_INST ? rtl_sphere_closest(g, it->index, c->r, c->q, c->found, c->hit)
-                                             : rtl_tri_closest(g, it->index, it->id, it->inst, c->r, c->q, c->found,
-                                                               c->hit);
-        if (better)
+        } else if (it->inst != RTL_NO_INST) {
+            float t, u, v, tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
+            if (rtl_prim_tri(g, &c->tl->tris[i], it->index, r, q, tmax, wt, &t, &u, &v))
+                keep(c, t, u, v, it->id, it->inst);
+        } else if (rtl_sphere_closest(g, it->index, r, q, c->found, c->hit)) {
             c->found = 1, c->tmax = c->hit->t;
-        c->prims++;
+        }
     }
+}
+
+static int top_leaf_closest(closest_ctx *c, const rtl_bvh_node *n)
+{
+    if (c->q->watertight)
+        top_items_closest(c, n, 1);
+    else
+        top_items_closest(c, n, 0);
     return 0;
 }
 
@@ -333,25 +378,33 @@ static int mesh_any(any_ctx *c, const walk *w)
     return hit;
 }
 
-static int top_leaf_any(any_ctx *c, const rtl_bvh_node *n)
+static inline int top_items_any(any_ctx *c, const rtl_bvh_node *n, const int wt)
 {
     const rtl_geometry *g = c->g;
+    const rtl_query *q = c->q;
+    const rtl_ray *r = c->r;
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
         const top_item *it = &c->tl->items[i];
         int hit;
         if (it->m) {
             local_ray lr;
-            walk w = walk_make(g, it, c->r, &c->ri, c->q, &lr);
+            walk w = walk_make(g, it, r, &c->ri, q, &lr);
             hit = mesh_any(c, &w);
         } else {
+            float t, u, v;
             c->prims++;
-            hit = it->inst == RTL_NO_INST ? rtl_sphere_any(g, it->index, c->r, c->q)
-                                          : rtl_tri_any(g, it->index, c->r, c->q);
+            hit = it->inst == RTL_NO_INST ? rtl_sphere_any(g, it->index, r, q)
+                                          : rtl_prim_tri(g, &c->tl->tris[i], it->index, r, q, c->tmax, wt, &t, &u, &v);
         }
         if (hit)
             return 1;
     }
     return 0;
+}
+
+static int top_leaf_any(any_ctx *c, const rtl_bvh_node *n)
+{
+    return c->q->watertight ? top_items_any(c, n, 1) : top_items_any(c, n, 0);
 }
 
 int rtl_two_level_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
@@ -382,11 +435,12 @@ void rtl_two_level_stats(const void *impl, const rtl_geometry *g, rtl_accel_stat
      * structure; its nodes and bytes count once, however many instances
      * share it. */
     rtl_bvh_add_stats(&tl->top, root, out);
+    out->bytes += tl->top.nitems * (double)(sizeof *tl->items + sizeof *tl->tris);
     uint32_t deepest = 0;
     for (uint32_t i = 0; i < g->ninstances; i++) {
         const rtl_instance *in = &g->instances[i];
         const mesh_bvh *m = &tl->meshes[in->mesh];
-        if (g->meshes[in->mesh].loose || !m->bvh.nnodes)
+        if (in_top(g, i, tl->levels) || !m->bvh.nnodes)
             continue;
         rtl_accel_stats sub = {0};
         double own = rtl_aabb_half_area(rtl_bvh_node_box(&m->bvh.nodes[0]));

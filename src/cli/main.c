@@ -41,7 +41,7 @@ static void usage(FILE *f)
     fprintf(f, "usage: rtlab [options] scene.json\n"
                "Renders every camera of a METU CENG 795 scene to its ImageName.\n\n"
                "       rtlab bench [--accel NAME|all] [--threads N] [--cull MODE] [--tri-test TEST]\n"
-               "                   [--instances MODE] [--seconds S] scene.json\n"
+               "                   [--instances MODE] [--levels N] [--simd ISA] [--seconds S] scene.json\n"
                "Bench traces without shading and prints one line of ray throughput per accelerator.\n\n"
                "  --accel NAME       acceleration structure (see --list-accels; default auto)\n"
                "  --cull MODE        back-face culling: none, primary (camera rays) or all (default none)\n"
@@ -52,6 +52,11 @@ static void usage(FILE *f)
                "                     (a few ulps of the hit point: holds at any scene scale)\n"
                "  --instances MODE   shared (a mesh stored once, rays enter each instance; default) or\n"
                "                     flatten (every instance baked into world-space triangles)\n"
+               "  --levels N         hierarchies: auto (one tree over the world's triangles, a tree per\n"
+               "                     mesh only under a transform; default), 1 (instances baked, one\n"
+               "                     tree) or 2 (a tree per mesh under a tree of instances)\n"
+               "  --simd ISA         bvh-wide kernels: auto (the widest this CPU has; default), sse,\n"
+               "                     avx2 or avx512\n"
                "  --allow-unsupported  render a scene that uses what rtlab does not implement, without\n"
                "                     it, with a warning for each such element\n"
                "  --stats            print accelerator and ray statistics after each camera\n"
@@ -260,6 +265,18 @@ static int run(const options *o, const rtl_settings *st)
 
 /* ---- rtlab bench ------------------------------------------------------ */
 
+/* The vector instructions the committed accelerator's kernels run on. */
+static const char *simd_used(const rtl_scene *scene)
+{
+    for (int i = 0; i < rtl_scene_stat_count(scene); i++) {
+        if (strcmp(rtl_scene_stat_name(scene, i), "accel.simd_bits"))
+            continue;
+        double bits = rtl_scene_stat_value(scene, i);
+        return bits == 512 ? "avx512" : bits == 256 ? "avx2" : bits == 128 ? "sse" : "none";
+    }
+    return "none";
+}
+
 static int bench_one(const options *o, rtl_scene *scene, rtl_settings *st, const char *accel)
 {
     if (rtl_settings_set(st, "accel", accel)) {
@@ -273,10 +290,11 @@ static int bench_one(const options *o, rtl_scene *scene, rtl_settings *st, const
     }
     const char *base = strrchr(o->scene, '/') ? strrchr(o->scene, '/') + 1 : o->scene;
     int len = strlen(base) > 5 && !strcmp(base + strlen(base) - 5, ".json") ? (int)strlen(base) - 5 : (int)strlen(base);
-    printf("bench scene=%.*s accel=%s threads=%d cull=%s tri_test=%s instances=%s prims=%lld build_ms=%.2f "
-           "primary_mrays=%.3f shadow_mrays=%.3f hits=%lld checksum=%llu\n",
+    printf("bench scene=%.*s accel=%s threads=%d cull=%s tri_test=%s instances=%s levels=%s simd=%s prims=%lld "
+           "build_ms=%.2f primary_mrays=%.3f shadow_mrays=%.3f hits=%lld checksum=%llu\n",
            len, base, accel, r.threads, rtl_settings_get(st, "cull"), rtl_settings_get(st, "tri-test"),
-           rtl_settings_get(st, "instances"), rtl_scene_primitive_count(scene), r.build_ms,
+           rtl_settings_get(st, "instances"), rtl_settings_get(st, "levels"), simd_used(scene),
+           rtl_scene_primitive_count(scene), r.build_ms,
            r.primary_mrays, r.shadow_mrays, r.hits, r.checksum);
     fflush(stdout);
     return 0;
@@ -327,7 +345,7 @@ int main(int argc, char **argv)
         OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP,
         OPT_CULL, OPT_SPLIT_AXIS, OPT_SAH_BINS, OPT_STATS, OPT_SECONDS,
         OPT_STAGE, OPT_BUG, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS, OPT_TRI_TEST, OPT_OFFSET,
-        OPT_INSTANCES, OPT_ALLOW_UNSUPPORTED
+        OPT_INSTANCES, OPT_ALLOW_UNSUPPORTED, OPT_LEVELS, OPT_SIMD
     };
     static const struct option longopts[] = {
         {"accel", required_argument, NULL, OPT_ACCEL},   {"threads", required_argument, NULL, 't'},
@@ -342,6 +360,7 @@ int main(int argc, char **argv)
         {"list-bugs", no_argument, NULL, OPT_LIST_BUGS}, {"tri-test", required_argument, NULL, OPT_TRI_TEST},
         {"offset", required_argument, NULL, OPT_OFFSET}, {"instances", required_argument, NULL, OPT_INSTANCES},
         {"allow-unsupported", no_argument, NULL, OPT_ALLOW_UNSUPPORTED},
+        {"levels", required_argument, NULL, OPT_LEVELS}, {"simd", required_argument, NULL, OPT_SIMD},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0};
@@ -387,6 +406,8 @@ int main(int argc, char **argv)
         case OPT_OFFSET: ok = set(st, "offset", optarg); break;
         case OPT_INSTANCES: ok = set(st, "instances", optarg); break;
         case OPT_ALLOW_UNSUPPORTED: ok = set(st, "allow-unsupported", "on"); break;
+        case OPT_LEVELS: ok = set(st, "levels", optarg); break;
+        case OPT_SIMD: ok = set(st, "simd", optarg); break;
         case OPT_STATS: ok = set(st, "stats", "on"); o.stats = 1; break;
         case OPT_SECONDS:
             o.bench_seconds = atof(optarg);

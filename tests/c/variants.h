@@ -1,7 +1,8 @@
 /* The build options under which the correctness gate checks an
  * accelerator: the base options, and each value of each option that
  * selects different code in it (rtl_accel_type.uses): the levels, and
- * every instruction set of bvh-wide's kernels that this CPU runs. */
+ * every instruction set of bvh-wide's kernels that this CPU runs. The
+ * levels are the builders' two (rtl_accel_build picks one for auto). */
 #ifndef RTL_TEST_VARIANTS_H
 #define RTL_TEST_VARIANTS_H
 
@@ -20,7 +21,7 @@ typedef struct gate_variant {
 static inline int gate_variants(const rtl_accel_type *t, rtl_build_options base, gate_variant out[GATE_MAX_VARIANTS])
 {
     static const char *const level_names[] = {"auto", "1", "2"};
-    const rtl_levels levels[] = {RTL_LEVELS_AUTO, RTL_LEVELS_2};
+    const rtl_levels levels[] = {RTL_LEVELS_1, RTL_LEVELS_2};
     int n = 0, nlevels = t->uses & RTL_USES_LEVELS ? 2 : 1;
     for (int l = 0; l < nlevels; l++) {
         for (int isa = 0; isa < (t->uses & RTL_USES_SIMD ? RTL_ISA_COUNT : 1); isa++) {

@@ -49,7 +49,7 @@ t_list_accels() {
 }
 t_bench_prints_one_line_per_accelerator_with_equal_hits() {
     out=$("$RTLAB" bench --accel all --seconds 0 "$SRC/experiments/scenes/demo.json") || return 1
-    re='^bench scene=demo accel=[a-z-]+ threads=[0-9]+ cull=none tri_test=mt instances=shared prims=1039 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ checksum=[0-9]+$'
+    re='^bench scene=demo accel=[a-z-]+ threads=[0-9]+ cull=none tri_test=mt instances=shared levels=auto simd=[a-z0-9]+ prims=1039 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ checksum=[0-9]+$'
     [ "$(grep -cE "$re" <<<"$out")" -ge 4 ] || { echo "$out"; return 1; }
     # Exact structures agree on every hit: one distinct hits/checksum pair.
     [ "$(grep -v accel=embree <<<"$out" | grep -o 'hits=.*' | sort -u | wc -l)" -eq 1 ]
