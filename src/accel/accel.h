@@ -89,6 +89,7 @@ typedef struct rtl_build_options {
     int robust;                /* embree: its robust (watertight) mode, for tri-test watertight */
     rtl_levels levels;         /* the hierarchies */
     int simd;                  /* bvh-wide: 0 the best the CPU has, else 1 + an rtl_isa */
+    int threads;               /* building threads; 0: all cores */
 } rtl_build_options;
 
 enum { RTL_USES_LEVELS = 1, RTL_USES_SIMD = 2 };

@@ -1,51 +1,99 @@
 /* Top-down BVH construction: object median (bvh-median) or binned SAH
- * with SAH-driven leaves (bvh-sah). O(n log n); no allocation per node. */
+ * with SAH-driven leaves (bvh-sah, bvh-wide), O(n log n), on every core:
+ * a subtree of TASK_ITEMS items or more is built as an OpenMP task. Nodes
+ * are numbered as the threads take them, then renumbered in the order a
+ * sequential build gives them: the tree does not depend on the thread
+ * count. */
 #include "accel/bvh.h"
 
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "math/float4.h"
 #include "util/alloc.h"
 
-enum { MAX_BINS = 64, WIDE_NODE = 4096 };
+enum { MAX_BINS = 64, WIDE_NODE = 4096, TASK_ITEMS = 8192 };
 
 /* The builder partitions these records in place, so that every pass over
- * a node's items reads memory in order (items hold only indices). */
+ * a node's items reads memory in order. 32 bytes: lo and hi load as four
+ * floats each (the fourth lane, item or pad, is carried and ignored). */
 typedef struct ref {
-    rtl_aabb box;
+    float lo[3];
     uint32_t item;
+    float hi[3];
+    uint32_t pad;
 } ref;
 
-typedef struct builder {
-    rtl_bvh *bvh;
-    ref *refs;
-    const rtl_bvh_params *p;
-    uint64_t rng;
-} builder;
+/* A box as four-float lanes (x, y, z, ignored). */
+typedef struct box4 {
+    float lo[4], hi[4];
+} box4;
 
-/* One coordinate of rtl_aabb_centre(r->box), without the other two. */
-static inline float centroid(const ref *r, int axis)
+static inline box4 box4_empty(void)
 {
-    return 0.5f * (v3_comp(r->box.lo, axis) + v3_comp(r->box.hi, axis));
+    return (box4){{INFINITY, INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY, -INFINITY}};
 }
 
+static inline void box4_grow(box4 *b, rtl_f4 lo, rtl_f4 hi)
+{
+    f4_store(b->lo, f4_min(f4_load(b->lo), lo));
+    f4_store(b->hi, f4_max(f4_load(b->hi), hi));
+}
+
+static inline float box4_half_area(const box4 *b)
+{
+    float dx = b->hi[0] - b->lo[0], dy = b->hi[1] - b->lo[1], dz = b->hi[2] - b->lo[2];
+    return dx >= 0 ? dx * dy + dy * dz + dz * dx : 0.0f;
+}
+
+/* A run of refs, with the bounds of their boxes and of their centroids;
+ * centroids are doubled (lo + hi), which bins as well and saves a multiply. */
 typedef struct range {
     uint32_t first, count;
-    rtl_aabb box, cbox; /* of the items' boxes, of their centroids */
+    box4 box, cbox;
 } range;
 
-static void set_box(rtl_bvh_node *n, rtl_aabb b)
+/* A thread's run of free nodes, on a cache line of its own. */
+typedef struct cursor {
+    uint32_t next, end;
+    char pad[56];
+} cursor;
+
+typedef struct builder {
+    ref *refs;
+    rtl_bvh_node *nodes; /* in the order the threads take them */
+    cursor *cursors;     /* per thread */
+    uint32_t taken;      /* nodes handed out as runs, atomically */
+    const rtl_bvh_params *p;
+} builder;
+
+/* Node pairs a thread takes at once: one atomic add per run rather than
+ * per node, which two threads splitting small nodes would fight over. */
+enum { RUN_PAIRS = 512 };
+
+static uint32_t take_pair(builder *b)
 {
-    n->lo[0] = b.lo.x, n->lo[1] = b.lo.y, n->lo[2] = b.lo.z;
-    n->hi[0] = b.hi.x, n->hi[1] = b.hi.y, n->hi[2] = b.hi.z;
+    cursor *c = &b->cursors[omp_get_thread_num()];
+    if (c->next == c->end) {
+        c->next = __atomic_fetch_add(&b->taken, 2 * RUN_PAIRS, __ATOMIC_RELAXED);
+        c->end = c->next + 2 * RUN_PAIRS;
+    }
+    uint32_t pair = c->next;
+    c->next += 2;
+    return pair;
 }
+
+static inline rtl_f4 ref_centroid2(const ref *r) { return f4_add(f4_load(r->lo), f4_load(r->hi)); }
 
 static void measure(const builder *b, range *r)
 {
-    r->box = r->cbox = rtl_aabb_empty();
+    r->box = r->cbox = box4_empty();
     for (uint32_t i = r->first; i < r->first + r->count; i++) {
-        r->box = rtl_aabb_union(r->box, b->refs[i].box);
-        r->cbox = rtl_aabb_grow(r->cbox, rtl_aabb_centre(b->refs[i].box));
+        const ref *rf = &b->refs[i];
+        box4_grow(&r->box, f4_load(rf->lo), f4_load(rf->hi));
+        rtl_f4 c = ref_centroid2(rf);
+        box4_grow(&r->cbox, c, c);
     }
 }
 
@@ -56,7 +104,11 @@ static void swap_refs(ref *a, ref *b)
     *b = t;
 }
 
-static int longest_axis(rtl_vec3 e) { return e.x >= e.y && e.x >= e.z ? 0 : e.y >= e.z ? 1 : 2; }
+static int longest_axis(const box4 *b)
+{
+    float x = b->hi[0] - b->lo[0], y = b->hi[1] - b->lo[1], z = b->hi[2] - b->lo[2];
+    return x >= y && x >= z ? 0 : y >= z ? 1 : 2;
+}
 
 /* Quickselect with a three-way partition: puts the k-th smallest centroid
  * (on axis) at items[k] and the smaller ones before it, in expected O(n);
@@ -65,10 +117,11 @@ static void select_kth(builder *b, uint32_t lo, uint32_t hi, uint32_t k, int axi
 {
     ref *rf = b->refs;
     while (hi - lo > 1) {
-        float pivot = centroid(&rf[lo + (hi - lo) / 2], axis);
+        const ref *mid = &rf[lo + (hi - lo) / 2];
+        float pivot = mid->lo[axis] + mid->hi[axis];
         uint32_t lt = lo, gt = hi, i = lo;
         while (i < gt) {
-            float c = centroid(&rf[i], axis);
+            float c = rf[i].lo[axis] + rf[i].hi[axis];
             if (c < pivot)
                 swap_refs(&rf[i++], &rf[lt++]);
             else if (c > pivot)
@@ -85,25 +138,22 @@ static void select_kth(builder *b, uint32_t lo, uint32_t hi, uint32_t k, int axi
     }
 }
 
+/* The random axis of a node drawn from the seed and the node's place, not
+ * from a sequence, so that tasks in any order draw the same axes. */
+static int random_axis(uint64_t seed, const range *r)
+{
+    uint64_t x = seed ^ ((uint64_t)r->first << 32 | r->count);
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return (int)((x ^ (x >> 31)) % 3);
+}
+
 static uint32_t split_median(builder *b, const range *r)
 {
-    rtl_vec3 ext = v3_sub(r->cbox.hi, r->cbox.lo);
-    int axis;
-    if (b->p->axis == RTL_AXIS_RANDOM) {
-        b->rng = b->rng * 6364136223846793005ull + 1442695040888963407ull;
-        axis = (int)((b->rng >> 33) % 3);
-    } else {
-        axis = longest_axis(ext);
-    }
+    int axis = b->p->axis == RTL_AXIS_RANDOM ? random_axis(b->p->seed, r) : longest_axis(&r->cbox);
     uint32_t mid = r->first + r->count / 2;
     select_kth(b, r->first, r->first + r->count, mid, axis);
     return mid - r->first;
-}
-
-static int bin_of(float c, float lo, float scale, int nbins)
-{
-    int i = (int)((c - lo) * scale);
-    return i < 0 ? 0 : i >= nbins ? nbins - 1 : i;
 }
 
 /* The SAH cost of intersecting n items: n, or by blocks. */
@@ -112,112 +162,258 @@ static inline float items_cost(const rtl_bvh_params *p, uint32_t n)
     return p->block > 1 ? (float)((n + (uint32_t)p->block - 1) / (uint32_t)p->block) * p->block_cost : (float)n;
 }
 
-/* Binned SAH, binned in one pass over the items: on all three axes, but
- * for nodes above WIDE_NODE items only on the longest centroid axis, which
- * is nearly always where the best split of a big node lies and costs a
- * third of the time (the top levels are most of a build). Returns the left
- * count of the best split, having partitioned the range, or 0 to make a
- * leaf. Costs: traversal 1, intersection 1 per item. */
-static uint32_t split_sah(builder *b, const range *r)
+/* How a node's centroids fall into bins: bin = (c - lo) * scale, clamped. */
+typedef struct binning {
+    int nbins;
+    float lo[4], scale[4]; /* scale 0: the axis is not binned */
+} binning;
+
+static inline int bin_on(const binning *bn, const ref *rf, int axis)
 {
-    int nbins = b->p->bins < 2 ? 2 : b->p->bins > MAX_BINS ? MAX_BINS : b->p->bins;
-    /* A node of n items has at most n - 1 distinct splits: more bins than
-     * items only lengthen the sweep, which dominates the many small nodes. */
-    if ((uint32_t)nbins > r->count)
-        nbins = r->count < 2 ? 2 : (int)r->count;
-    float lo[3], scale[3];
-    rtl_aabb bb[3][MAX_BINS];
-    uint32_t cnt[3][MAX_BINS] = {{0}};
-    int only = r->count > WIDE_NODE ? longest_axis(v3_sub(r->cbox.hi, r->cbox.lo)) : -1;
-    for (int a = 0; a < 3; a++) {
-        float ext = v3_comp(r->cbox.hi, a) - (lo[a] = v3_comp(r->cbox.lo, a));
-        scale[a] = ext > 0 && (only < 0 || a == only) ? nbins / ext : 0.0f; /* 0: not binned */
-        for (int i = 0; i < nbins; i++)
-            bb[a][i] = rtl_aabb_empty();
-    }
-    for (uint32_t i = r->first; i < r->first + r->count; i++) {
-        const ref *rf = &b->refs[i];
-        for (int a = 0; a < 3; a++) {
-            if (scale[a] == 0.0f)
-                continue;
-            int k = bin_of(centroid(rf, a), lo[a], scale[a], nbins);
-            bb[a][k] = rtl_aabb_union(bb[a][k], rf->box);
-            cnt[a][k]++;
+    float x = (rf->lo[axis] + rf->hi[axis] - bn->lo[axis]) * bn->scale[axis];
+    x = x > 0.0f ? x : 0.0f;
+    return (int)(x < (float)(bn->nbins - 1) ? x : (float)(bn->nbins - 1));
+}
+
+typedef struct bins {
+    box4 box[3][MAX_BINS];
+    uint32_t count[3][MAX_BINS];
+} bins;
+
+/* Every ref of r into the bins of axes [a0, a1): the same arithmetic as
+ * bin_on, four lanes at once. (Two sets of bins for alternate refs, to
+ * break the chain of updates to one bin, measured slower.) */
+static void fill_bins(const builder *b, const range *r, const binning *bn, int a0, int a1, bins *out)
+{
+    const rtl_f4 lo = f4_load(bn->lo), scale = f4_load(bn->scale);
+    const int32_t last = bn->nbins - 1;
+    const ref *rf = b->refs + r->first, *end = rf + r->count;
+    for (int a = a0; a < a1; a++)
+        for (int i = 0; i <= last; i++)
+            out->box[a][i] = box4_empty(), out->count[a][i] = 0;
+    if (a1 - a0 == 3) {
+        /* Unrolled: the common case of the many small nodes. */
+        for (; rf < end; rf++) {
+            rtl_f4 rlo = f4_load(rf->lo), rhi = f4_load(rf->hi);
+            int32_t k[4];
+            f4_bins(f4_mul(f4_sub(f4_add(rlo, rhi), lo), scale), last, k);
+            box4_grow(&out->box[0][k[0]], rlo, rhi);
+            box4_grow(&out->box[1][k[1]], rlo, rhi);
+            box4_grow(&out->box[2][k[2]], rlo, rhi);
+            out->count[0][k[0]]++, out->count[1][k[1]]++, out->count[2][k[2]]++;
         }
+        return;
     }
-    float best_cost = INFINITY, parent = rtl_aabb_half_area(r->box);
-    int best_axis = -1, best_plane = 0;
-    for (int a = 0; a < 3; a++) {
-        if (scale[a] == 0.0f)
+    for (; rf < end; rf++) {
+        rtl_f4 rlo = f4_load(rf->lo), rhi = f4_load(rf->hi);
+        int32_t k[4];
+        f4_bins(f4_mul(f4_sub(f4_add(rlo, rhi), lo), scale), last, k);
+        box4_grow(&out->box[a0][k[a0]], rlo, rhi);
+        out->count[a0][k[a0]]++;
+    }
+}
+
+typedef struct split {
+    float cost;
+    int axis, plane; /* left: bins [0, plane) */
+} split;
+
+/* The cheapest plane of one axis's bins, swept from the right for areas
+ * and counts, then from the left. */
+static void best_plane(const builder *b, const bins *bs, int a, int nbins, float parent, split *best)
+{
+    float right_area[MAX_BINS];
+    uint32_t right_cnt[MAX_BINS];
+    box4 acc = box4_empty();
+    uint32_t n = 0;
+    for (int i = nbins - 1; i > 0; i--) {
+        box4_grow(&acc, f4_load(bs->box[a][i].lo), f4_load(bs->box[a][i].hi));
+        n += bs->count[a][i];
+        right_area[i] = box4_half_area(&acc);
+        right_cnt[i] = n;
+    }
+    acc = box4_empty();
+    n = 0;
+    for (int i = 0; i < nbins - 1; i++) {
+        box4_grow(&acc, f4_load(bs->box[a][i].lo), f4_load(bs->box[a][i].hi));
+        n += bs->count[a][i];
+        if (!n || !right_cnt[i + 1])
             continue;
-        /* Sweep from the right for areas and counts, then from the left. */
-        float right_area[MAX_BINS];
-        uint32_t right_cnt[MAX_BINS];
-        rtl_aabb acc = rtl_aabb_empty();
-        uint32_t n = 0;
-        for (int i = nbins - 1; i > 0; i--) {
-            acc = rtl_aabb_union(acc, bb[a][i]);
-            n += cnt[a][i];
-            right_area[i] = rtl_aabb_half_area(acc);
-            right_cnt[i] = n;
-        }
-        acc = rtl_aabb_empty();
-        n = 0;
-        for (int i = 0; i < nbins - 1; i++) {
-            acc = rtl_aabb_union(acc, bb[a][i]);
-            n += cnt[a][i];
-            if (!n || !right_cnt[i + 1])
-                continue;
-            float cost = 1.0f + (rtl_aabb_half_area(acc) * items_cost(b->p, n) +
-                                 right_area[i + 1] * items_cost(b->p, right_cnt[i + 1])) / parent;
-            if (cost < best_cost) {
-                best_cost = cost;
-                best_axis = a;
-                best_plane = i + 1;
-            }
-        }
+        float cost = 1.0f + (box4_half_area(&acc) * items_cost(b->p, n) +
+                             right_area[i + 1] * items_cost(b->p, right_cnt[i + 1])) / parent;
+        if (cost < best->cost)
+            *best = (split){cost, a, i + 1};
     }
-    if (best_axis < 0 || (best_cost >= items_cost(b->p, r->count) && r->count <= (uint32_t)b->p->max_leaf))
-        return best_axis < 0 && r->count > (uint32_t)b->p->max_leaf ? r->count / 2 : 0;
+}
+
+/* Partitions r by the split, measuring both sides as it goes. (A Lomuto
+ * partition without branches, the bounds fed through masks, measured
+ * slower: neighbouring refs mostly go the same way, and the branch
+ * predicts them.) */
+static uint32_t partition(builder *b, const range *r, const binning *bn, const split *sp, range *left, range *right)
+{
+    ref *rf = b->refs;
     uint32_t i = r->first, j = r->first + r->count;
+    box4 lb = box4_empty(), lc = box4_empty(), rb = box4_empty(), rc = box4_empty();
     while (i < j) {
-        if (bin_of(centroid(&b->refs[i], best_axis), lo[best_axis], scale[best_axis], nbins) < best_plane)
+        rtl_f4 lo = f4_load(rf[i].lo), hi = f4_load(rf[i].hi), c = f4_add(lo, hi);
+        if (bin_on(bn, &rf[i], sp->axis) < sp->plane) {
+            box4_grow(&lb, lo, hi), box4_grow(&lc, c, c);
             i++;
-        else
-            swap_refs(&b->refs[i], &b->refs[--j]);
+        } else {
+            box4_grow(&rb, lo, hi), box4_grow(&rc, c, c);
+            swap_refs(&rf[i], &rf[--j]);
+        }
     }
+    left->box = lb, left->cbox = lc, right->box = rb, right->cbox = rc;
     return i - r->first;
+}
+
+/* Binned SAH on all three axes, but for nodes above WIDE_NODE items only
+ * on the longest centroid axis, which is nearly always where the best
+ * split of a big node lies and costs a third of the time (the top levels
+ * are most of a build). Returns the left count of the best split, having
+ * partitioned the range and measured both sides, or 0 to make a leaf.
+ * Costs: traversal 1, intersection 1 per item (or per block). */
+static uint32_t split_sah(builder *b, const range *r, range *left, range *right)
+{
+    binning bn = {.nbins = b->p->bins < 2 ? 2 : b->p->bins > MAX_BINS ? MAX_BINS : b->p->bins};
+    /* A node of n items has at most n - 1 distinct splits: more bins than
+     * items only lengthen the sweep, which dominates the many small nodes.
+     * (Embree's 4 + n / 20 bins measured no faster, and its trees costlier.) */
+    if ((uint32_t)bn.nbins > r->count)
+        bn.nbins = r->count < 2 ? 2 : (int)r->count;
+    int only = r->count > WIDE_NODE ? longest_axis(&r->cbox) : -1;
+    for (int a = 0; a < 4; a++) {
+        float ext = a < 3 ? r->cbox.hi[a] - (bn.lo[a] = r->cbox.lo[a]) : 0.0f;
+        bn.scale[a] = ext > 0 && (only < 0 || a == only) ? bn.nbins / ext : 0.0f;
+        if (a == 3)
+            bn.lo[a] = 0.0f;
+    }
+    bins bs;
+    int a0 = only < 0 ? 0 : only, a1 = only < 0 ? 3 : only + 1;
+    fill_bins(b, r, &bn, a0, a1, &bs);
+    split best = {INFINITY, -1, 0};
+    float parent = box4_half_area(&r->box);
+    for (int a = a0; a < a1; a++)
+        if (bn.scale[a] != 0.0f)
+            best_plane(b, &bs, a, bn.nbins, parent, &best);
+    if (best.axis < 0 || (best.cost >= items_cost(b->p, r->count) && r->count <= (uint32_t)b->p->max_leaf)) {
+        if (best.axis >= 0 || r->count <= (uint32_t)b->p->max_leaf)
+            return 0;
+        /* No plane separates the centroids (all equal): halve by index. */
+        *left = (range){.first = r->first, .count = r->count / 2};
+        *right = (range){.first = r->first + r->count / 2, .count = r->count - r->count / 2};
+        measure(b, left);
+        measure(b, right);
+        return left->count;
+    }
+    uint32_t nleft = partition(b, r, &bn, &best, left, right);
+    left->first = r->first, left->count = nleft;
+    right->first = r->first + nleft, right->count = r->count - nleft;
+    return nleft;
+}
+
+/* How a node splits (0: a leaf), with its children's ranges measured. */
+static uint32_t choose(builder *b, const range *r, uint32_t depth, range *left, range *right)
+{
+    int leaf_ok = r->count <= (uint32_t)b->p->max_leaf;
+    if (r->count <= 1 || (b->p->method == RTL_SPLIT_MEDIAN && leaf_ok))
+        return 0;
+    uint32_t nleft;
+    if (depth + 1 >= RTL_BVH_MAX_DEPTH - 1) {
+        if (leaf_ok)
+            return 0;
+        nleft = r->count / 2; /* keep the stack bounded */
+    } else if (b->p->method == RTL_SPLIT_SAH) {
+        return split_sah(b, r, left, right);
+    } else {
+        nleft = split_median(b, r);
+    }
+    *left = (range){.first = r->first, .count = nleft};
+    *right = (range){.first = r->first + nleft, .count = r->count - nleft};
+    measure(b, left);
+    measure(b, right);
+    return nleft;
+}
+
+static void set_box(rtl_bvh_node *n, const box4 *b)
+{
+    memcpy(n->lo, b->lo, sizeof n->lo);
+    memcpy(n->hi, b->hi, sizeof n->hi);
 }
 
 static void build_node(builder *b, uint32_t index, range r, uint32_t depth)
 {
-    rtl_bvh *bvh = b->bvh;
-    rtl_bvh_node *node = &bvh->nodes[index];
-    set_box(node, r.box);
-    if (depth + 1 > bvh->depth)
-        bvh->depth = depth + 1;
-    uint32_t nleft = 0;
-    int leaf_ok = r.count <= (uint32_t)b->p->max_leaf;
-    if (r.count > 1 && !(b->p->method == RTL_SPLIT_MEDIAN && leaf_ok)) {
-        if (depth + 1 >= RTL_BVH_MAX_DEPTH - 1)
-            nleft = leaf_ok ? 0 : r.count / 2; /* keep the stack bounded */
-        else
-            nleft = b->p->method == RTL_SPLIT_MEDIAN ? split_median(b, &r) : split_sah(b, &r);
-    }
+    rtl_bvh_node *node = &b->nodes[index];
+    set_box(node, &r.box);
+    range lr, rr;
+    uint32_t nleft = choose(b, &r, depth, &lr, &rr);
     if (nleft == 0 || nleft == r.count) {
         node->left_or_first = r.first;
         node->count = r.count;
         return;
     }
-    uint32_t left = bvh->nnodes;
-    bvh->nnodes += 2;
-    node->left_or_first = left;
+    uint32_t pair = take_pair(b);
+    node->left_or_first = pair;
     node->count = 0;
-    range lr = {.first = r.first, .count = nleft}, rr = {.first = r.first + nleft, .count = r.count - nleft};
-    measure(b, &lr);
-    measure(b, &rr);
-    build_node(b, left, lr, depth + 1);
-    build_node(b, left + 1, rr, depth + 1);
+    if (r.count >= TASK_ITEMS) {
+#pragma omp task default(none) firstprivate(b, pair, lr, depth)
+        build_node(b, pair, lr, depth + 1);
+    } else {
+        build_node(b, pair, lr, depth + 1);
+    }
+    build_node(b, pair + 1, rr, depth + 1);
+}
+
+static uint32_t count_nodes(const rtl_bvh_node *n, uint32_t i)
+{
+    return n[i].count ? 1 : 1 + count_nodes(n, n[i].left_or_first) + count_nodes(n, n[i].left_or_first + 1);
+}
+
+/* Copies node s of src to d of dst, giving children the indices a
+ * sequential build would (a node's pair, then its left subtree's, then
+ * its right's); returns the subtree's depth. */
+static uint32_t renumber(const rtl_bvh_node *src, rtl_bvh_node *dst, uint32_t s, uint32_t d, uint32_t *next)
+{
+    dst[d] = src[s];
+    if (src[s].count)
+        return 1;
+    uint32_t l = *next;
+    *next += 2;
+    dst[d].left_or_first = l;
+    uint32_t dl = renumber(src, dst, src[s].left_or_first, l, next);
+    uint32_t dr = renumber(src, dst, src[s].left_or_first + 1, l + 1, next);
+    return 1 + (dl > dr ? dl : dr);
+}
+
+/* The refs and the root's range, on every thread. */
+static void start(builder *b, const rtl_aabb *boxes, uint32_t n, int threads, range *root)
+{
+    root->first = 0, root->count = n;
+    root->box = root->cbox = box4_empty();
+#pragma omp parallel num_threads(threads)
+    {
+        box4 box = box4_empty(), cbox = box4_empty();
+#pragma omp for schedule(static)
+        for (uint32_t i = 0; i < n; i++) {
+            const rtl_aabb *a = &boxes[i];
+            b->refs[i] = (ref){{a->lo.x, a->lo.y, a->lo.z}, i, {a->hi.x, a->hi.y, a->hi.z}, 0};
+            rtl_f4 lo = f4_load(b->refs[i].lo), hi = f4_load(b->refs[i].hi), c = f4_add(lo, hi);
+            box4_grow(&box, lo, hi);
+            box4_grow(&cbox, c, c);
+        }
+#pragma omp critical
+        {
+            box4_grow(&root->box, f4_load(box.lo), f4_load(box.hi));
+            box4_grow(&root->cbox, f4_load(cbox.lo), f4_load(cbox.hi));
+        }
+    }
+}
+
+int rtl_bvh_threads(const rtl_bvh_params *p, uint32_t n)
+{
+    return n < TASK_ITEMS ? 1 : p->threads > 0 ? p->threads : omp_get_num_procs();
 }
 
 int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh_params *p)
@@ -225,25 +421,35 @@ int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh
     memset(bvh, 0, sizeof *bvh);
     if (n == 0)
         return 1;
-    builder b = {bvh, rtl_alloc_large(n * sizeof(ref)), p, p->seed};
+    int threads = rtl_bvh_threads(p, n);
+    size_t capacity = 2 * (size_t)n + (size_t)threads * 2 * RUN_PAIRS;
+    builder b = {rtl_alloc_large(n * sizeof(ref)), rtl_alloc_large(capacity * sizeof(rtl_bvh_node)),
+                 calloc((size_t)threads, sizeof(cursor)), 1, p};
     bvh->items = rtl_alloc_large(n * sizeof *bvh->items);
-    bvh->nodes = rtl_alloc_large(2 * (size_t)n * sizeof *bvh->nodes);
-    if (!b.refs || !bvh->items || !bvh->nodes) {
-        free(b.refs);
-        rtl_bvh_free(bvh);
-        return 0;
+    int ok = b.refs && b.nodes && b.cursors && bvh->items;
+    if (ok) {
+        range root;
+        start(&b, boxes, n, threads, &root);
+#pragma omp parallel num_threads(threads)
+#pragma omp single
+        build_node(&b, 0, root, 0);
+        bvh->nitems = n;
+        bvh->nnodes = count_nodes(b.nodes, 0);
+        ok = (bvh->nodes = rtl_alloc_large((size_t)bvh->nnodes * sizeof *bvh->nodes)) != NULL;
     }
-    for (uint32_t i = 0; i < n; i++)
-        b.refs[i] = (ref){boxes[i], i};
-    bvh->nitems = n;
-    bvh->nnodes = 1;
-    range root = {.first = 0, .count = n};
-    measure(&b, &root);
-    build_node(&b, 0, root, 0);
-    for (uint32_t i = 0; i < n; i++)
-        bvh->items[i] = b.refs[i].item;
+    if (ok) {
+        uint32_t next = 1;
+        bvh->depth = renumber(b.nodes, bvh->nodes, 0, 0, &next);
+#pragma omp parallel for num_threads(threads) schedule(static)
+        for (uint32_t i = 0; i < n; i++)
+            bvh->items[i] = b.refs[i].item;
+    }
     free(b.refs);
-    return 1;
+    free(b.nodes);
+    free(b.cursors);
+    if (!ok)
+        rtl_bvh_free(bvh);
+    return ok;
 }
 
 void rtl_bvh_free(rtl_bvh *bvh)

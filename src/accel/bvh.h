@@ -32,6 +32,7 @@ typedef struct rtl_bvh_params {
      * block (bvh-wide's packets); 0: one at a time at cost 1. */
     int block;
     float block_cost;
+    int threads; /* building threads; 0: all cores */
 } rtl_bvh_params;
 
 typedef struct rtl_bvh {
@@ -45,6 +46,10 @@ typedef struct rtl_bvh {
 /* Deepest tree the builder makes; traversal stacks are this deep. Below
  * it, a subtree that would go deeper is split at the index median. */
 enum { RTL_BVH_MAX_DEPTH = 64 };
+
+/* The threads a build's loop over n items runs on: one for few items,
+ * where starting threads costs more than it saves. */
+int rtl_bvh_threads(const rtl_bvh_params *p, uint32_t n);
 
 /* Builds over n boxes (n may be 0: an empty tree). 0 on no memory. */
 int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh_params *p);

@@ -33,20 +33,47 @@ typedef struct item_list {
     uint32_t n, cap;
 } item_list;
 
+/* Room for extra more items. */
+static int reserve(item_list *l, uint32_t extra)
+{
+    if (l->n + extra <= l->cap)
+        return 1;
+    uint32_t cap = l->cap ? l->cap : 1024;
+    while (cap < l->n + extra)
+        cap *= 2;
+    item *items = realloc(l->items, cap * sizeof *items);
+    rtl_aabb *boxes = items ? realloc(l->boxes, cap * sizeof *boxes) : NULL;
+    if (items)
+        l->items = items;
+    if (!boxes)
+        return 0;
+    l->boxes = boxes, l->cap = cap;
+    return 1;
+}
+
 static int add_item(item_list *l, item it, rtl_aabb box)
 {
-    if (l->n == l->cap) {
-        uint32_t cap = l->cap ? 2 * l->cap : 1024;
-        item *items = realloc(l->items, cap * sizeof *items);
-        rtl_aabb *boxes = items ? realloc(l->boxes, cap * sizeof *boxes) : NULL;
-        if (items)
-            l->items = items;
-        if (!boxes)
-            return 0;
-        l->boxes = boxes, l->cap = cap;
-    }
+    if (!reserve(l, 1))
+        return 0;
     l->items[l->n] = it;
     l->boxes[l->n++] = box;
+    return 1;
+}
+
+/* Mesh m's triangles as items whose ids start at id and belong to inst. */
+static int add_triangles(item_list *l, const rtl_geometry *g, const rtl_mesh *m, uint32_t id, uint32_t inst,
+                         const rtl_bvh_params *p)
+{
+    if (!reserve(l, m->count))
+        return 0;
+    item *items = l->items + l->n;
+    rtl_aabb *boxes = l->boxes + l->n;
+#pragma omp parallel for num_threads(rtl_bvh_threads(p, m->count)) schedule(static)
+    for (uint32_t k = 0; k < m->count; k++) {
+        items[k] = (item){ITEM_TRI, m->first + k, id + k, inst};
+        boxes[k] = rtl_tri_box(g, m->first + k);
+    }
+    l->n += m->count;
     return 1;
 }
 
@@ -220,10 +247,7 @@ static int mesh_tree(wide_accel *a, const rtl_geometry *g, uint32_t mesh, const 
     if (t->root != RTL_WIDE_EMPTY)
         return 1; /* another instance built it */
     item_list l = {0};
-    int ok = 1;
-    for (uint32_t k = 0; ok && k < m->count; k++)
-        ok = add_item(&l, (item){ITEM_TRI, m->first + k, m->first + k, RTL_NO_INST}, rtl_tri_box(g, m->first + k));
-    ok = ok && build_tree(g, &l, p, t);
+    int ok = add_triangles(&l, g, m, m->first, RTL_NO_INST, p) && build_tree(g, &l, p, t);
     free(l.items);
     free(l.boxes);
     return ok;
@@ -239,8 +263,7 @@ static int world_items(wide_accel *a, const rtl_geometry *g, const rtl_build_opt
         const rtl_instance *in = &g->instances[i];
         const rtl_mesh *m = &g->meshes[in->mesh];
         if (in->xform < 0 && (opt->levels != RTL_LEVELS_2 || m->loose)) {
-            for (uint32_t k = 0; ok && k < m->count; k++)
-                ok = add_item(l, (item){ITEM_TRI, m->first + k, in->first + k, i}, rtl_tri_box(g, m->first + k));
+            ok = add_triangles(l, g, m, in->first, i, p);
             continue;
         }
         rtl_aabb box;
@@ -261,10 +284,8 @@ static void *wide_build(const rtl_geometry *g, const rtl_build_options *opt)
         rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "bvh-wide: this CPU has no %s (simd: use auto or sse)", rtl_isa_name(isa));
         return NULL;
     }
-    rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .axis = RTL_AXIS_LONGEST, .bins = opt->sah_bins, .max_leaf = 8,
-                               .block = RTL_PACKET, .block_cost = 2.0f};
-    if (getenv("WL")) p.max_leaf = atoi(getenv("WL"));
-    if (getenv("WC")) p.block_cost = atof(getenv("WC"));
+    const rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .axis = RTL_AXIS_LONGEST, .bins = opt->sah_bins, .max_leaf = 8,
+                              .block = RTL_PACKET, .block_cost = 2.0f, .threads = opt->threads};
     wide_accel *a = calloc(1, sizeof *a);
     item_list l = {0};
     int ok = a && (a->w.meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *a->w.meshes));

@@ -44,6 +44,8 @@ static int build_mesh(const rtl_geometry *g, const rtl_mesh *mesh, const rtl_bvh
     rtl_aabb *boxes = rtl_alloc_large(mesh->count * sizeof *boxes);
     if (!boxes)
         return 0;
+    int threads = rtl_bvh_threads(p, mesh->count);
+#pragma omp parallel for num_threads(threads) schedule(static)
     for (uint32_t k = 0; k < mesh->count; k++)
         boxes[k] = rtl_tri_box(g, mesh->first + k);
     int ok = rtl_bvh_build(&m->bvh, boxes, mesh->count, p);
@@ -51,6 +53,7 @@ static int build_mesh(const rtl_geometry *g, const rtl_mesh *mesh, const rtl_bvh
     if (!ok || !(m->tris = rtl_alloc_large(mesh->count * sizeof *m->tris)) ||
         !(m->prims = rtl_alloc_large(mesh->count * sizeof *m->prims)))
         return 0;
+#pragma omp parallel for num_threads(threads) schedule(static)
     for (uint32_t k = 0; k < mesh->count; k++) {
         m->prims[k] = mesh->first + m->bvh.items[k];
         m->tris[k] = g->tris[m->prims[k]];
@@ -101,10 +104,13 @@ static int add_instance(two_level *tl, const rtl_geometry *g, const rtl_bvh_para
     const rtl_instance *in = &g->instances[i];
     const rtl_mesh *mesh = &g->meshes[in->mesh];
     if (in_top(g, i, levels)) {
-        for (uint32_t k = 0; k < mesh->count; k++, ++*n) {
-            items[*n] = (top_item){NULL, -1, i, mesh->first + k, in->first + k};
-            boxes[*n] = rtl_tri_box(g, mesh->first + k);
+        uint32_t at = *n;
+#pragma omp parallel for num_threads(rtl_bvh_threads(p, mesh->count)) schedule(static)
+        for (uint32_t k = 0; k < mesh->count; k++) {
+            items[at + k] = (top_item){NULL, -1, i, mesh->first + k, in->first + k};
+            boxes[at + k] = rtl_tri_box(g, mesh->first + k);
         }
+        *n += mesh->count;
         return 1;
     }
     mesh_bvh *m = &tl->meshes[in->mesh];
@@ -116,11 +122,13 @@ static int add_instance(two_level *tl, const rtl_geometry *g, const rtl_bvh_para
 }
 
 /* The top tree's leaf slots in leaf order, with their triangles' copies. */
-static int lay_out_top(two_level *tl, const rtl_geometry *g, const top_item *items, uint32_t n)
+static int lay_out_top(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, const top_item *items,
+                       uint32_t n)
 {
     if (!(tl->items = rtl_alloc_large((n ? n : 1) * sizeof *tl->items)) ||
         !(tl->tris = rtl_alloc_large((n ? n : 1) * sizeof *tl->tris)))
         return 0;
+#pragma omp parallel for num_threads(rtl_bvh_threads(p, n)) schedule(static)
     for (uint32_t k = 0; k < n; k++) {
         tl->items[k] = items[tl->top.items[k]];
         if (!tl->items[k].m && tl->items[k].inst != RTL_NO_INST)
@@ -144,7 +152,7 @@ void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p, rtl_le
         items[added] = (top_item){NULL, -1, RTL_NO_INST, i, 0};
         boxes[added] = rtl_sphere_box(g, i);
     }
-    ok = ok && rtl_bvh_build(&tl->top, boxes, n, p) && lay_out_top(tl, g, items, n);
+    ok = ok && rtl_bvh_build(&tl->top, boxes, n, p) && lay_out_top(tl, g, p, items, n);
     free(boxes);
     free(items);
     if (!ok) {

@@ -217,7 +217,7 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     s->accel = NULL;
     s->have_render_counters = 0;
     const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT, st->levels,
-                                   st->simd};
+                                   st->simd, st->threads};
     double t0 = rtl_now_ms();
     s->accel = rtl_accel_build(st->accel, s->geom, &opt);
     s->build_ms = rtl_now_ms() - t0;

@@ -528,6 +528,37 @@ static void bvh_leaves_cover_every_item_once(void **state)
     free(boxes);
 }
 
+/* Subtrees are built by whichever thread is free, yet the tree, its
+ * numbering and its item order are those of a sequential build. */
+static void bvh_is_the_same_on_any_thread_count(void **state)
+{
+    (void)state;
+    rng_state = 23;
+    enum { N = 60000 }; /* several subtrees large enough to be tasks */
+    rtl_aabb *boxes = malloc(N * sizeof *boxes);
+    for (int i = 0; i < N; i++) {
+        rtl_vec3 c = v3(frand(-10, 10), frand(-10, 10), frand(-10, 10));
+        boxes[i] = (rtl_aabb){v3_sub(c, v3(0.05f, 0.05f, 0.05f)), v3_add(c, v3(0.05f, 0.05f, 0.05f))};
+    }
+    for (int m = 0; m < 2; m++) {
+        rtl_bvh bvh[3];
+        for (int t = 0; t < 3; t++) {
+            rtl_bvh_params p = {.method = m ? RTL_SPLIT_SAH : RTL_SPLIT_MEDIAN, .axis = RTL_AXIS_RANDOM, .bins = 16,
+                                .max_leaf = m ? 16 : 4, .seed = 1, .threads = t + 1};
+            assert_true(rtl_bvh_build(&bvh[t], boxes, N, &p));
+        }
+        for (int t = 1; t < 3; t++) {
+            assert_int_equal(bvh[t].nnodes, bvh[0].nnodes);
+            assert_int_equal(bvh[t].depth, bvh[0].depth);
+            assert_memory_equal(bvh[t].nodes, bvh[0].nodes, bvh[0].nnodes * sizeof *bvh[0].nodes);
+            assert_memory_equal(bvh[t].items, bvh[0].items, N * sizeof *bvh[0].items);
+        }
+        for (int t = 0; t < 3; t++)
+            rtl_bvh_free(&bvh[t]);
+    }
+    free(boxes);
+}
+
 static void sah_tree_costs_less_than_median_tree(void **state)
 {
     (void)state;
@@ -618,6 +649,7 @@ int main(void)
         cmocka_unit_test(flattened_instances_agree_with_shared_ones),
         cmocka_unit_test(embree_agrees_with_naive),
         cmocka_unit_test(bvh_leaves_cover_every_item_once),
+        cmocka_unit_test(bvh_is_the_same_on_any_thread_count),
         cmocka_unit_test(sah_tree_costs_less_than_median_tree),
         cmocka_unit_test(bvh_node_is_32_bytes),
         cmocka_unit_test(slab_hits_along_an_axis_with_zero_components),
