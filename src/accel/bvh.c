@@ -1,5 +1,6 @@
-/* Top-down BVH construction: object median (bvh-median) or binned SAH
- * with SAH-driven leaves (bvh-sah, bvh-wide), O(n log n), on every core:
+/* Top-down BVH construction: object median (bvh-median), binned SAH with
+ * SAH-driven leaves (bvh-sah, bvh-wide), O(n log n), or the linear BVH's
+ * splits of items sorted along a Morton curve (bvh-lbvh), O(n), on every core:
  * a subtree of TASK_ITEMS items or more is built as an OpenMP task. Nodes
  * are numbered as the threads take them, then renumbered in the order a
  * sequential build gives them: the tree does not depend on the thread
@@ -10,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "accel/morton.h"
 #include "math/float4.h"
 #include "util/alloc.h"
 
@@ -366,6 +368,87 @@ static void build_node(builder *b, uint32_t index, range r, uint32_t depth)
     build_node(b, pair + 1, rr, depth + 1);
 }
 
+/* ---- the linear BVH: items in Morton order, split where the codes do --- */
+
+/* The subtree of sorted refs [first, first + count) at node index, boxes
+ * filled in on the way back up; returns its box. Leaves of up to max_leaf
+ * items, as soon as they are that small: there is no cost to weigh. */
+static box4 build_morton(builder *b, const uint32_t *codes, uint32_t index, uint32_t first, uint32_t count,
+                         uint32_t depth)
+{
+    rtl_bvh_node *node = &b->nodes[index];
+    if (count <= (uint32_t)b->p->max_leaf) {
+        range r = {.first = first, .count = count};
+        measure(b, &r);
+        set_box(node, &r.box);
+        node->left_or_first = first;
+        node->count = count;
+        return r.box;
+    }
+    /* 30 bits of code, then halving equal codes, stay far above the
+     * depth limit short of 2^32 items; the limit is kept all the same. */
+    uint32_t nleft = depth + 1 >= RTL_BVH_MAX_DEPTH - 1 ? count / 2 : rtl_morton_split(codes, first, count);
+    uint32_t pair = take_pair(b);
+    node->left_or_first = pair;
+    node->count = 0;
+    box4 lb, rb;
+    if (count >= TASK_ITEMS) {
+#pragma omp task default(none) shared(lb) firstprivate(b, codes, pair, first, nleft, depth)
+        lb = build_morton(b, codes, pair, first, nleft, depth + 1);
+        rb = build_morton(b, codes, pair + 1, first + nleft, count - nleft, depth + 1);
+#pragma omp taskwait
+    } else {
+        lb = build_morton(b, codes, pair, first, nleft, depth + 1);
+        rb = build_morton(b, codes, pair + 1, first + nleft, count - nleft, depth + 1);
+    }
+    box4_grow(&lb, f4_load(rb.lo), f4_load(rb.hi));
+    set_box(node, &lb);
+    return lb;
+}
+
+/* The refs in the Morton order of their centroids, and those codes: the
+ * centroids' box, a code each, a radix sort of (code, item), the refs
+ * laid out in that order. 0 on no memory. */
+static int start_morton(builder *b, const rtl_aabb *boxes, uint32_t n, int threads, uint32_t *codes)
+{
+    uint32_t *items = rtl_alloc_large(n * sizeof *items), *tmp = rtl_alloc_large(2 * (size_t)n * sizeof *tmp);
+    int ok = items && tmp;
+    box4 cbox = box4_empty();
+#pragma omp parallel num_threads(threads) if (ok)
+    {
+        box4 mine = box4_empty();
+#pragma omp for schedule(static)
+        for (uint32_t i = 0; i < n; i++) {
+            rtl_vec3 c = v3_add(boxes[i].lo, boxes[i].hi);
+            const float f[4] = {c.x, c.y, c.z, 0.0f};
+            box4_grow(&mine, f4_load(f), f4_load(f));
+        }
+#pragma omp critical
+        box4_grow(&cbox, f4_load(mine.lo), f4_load(mine.hi));
+#pragma omp barrier
+        float lo[3], inv[3];
+        for (int a = 0; a < 3; a++) {
+            float ext = cbox.hi[a] - cbox.lo[a];
+            lo[a] = cbox.lo[a], inv[a] = ext > 0 ? 1.0f / ext : 0.0f;
+        }
+#pragma omp for schedule(static)
+        for (uint32_t i = 0; i < n; i++) {
+            rtl_vec3 c = v3_add(boxes[i].lo, boxes[i].hi);
+            codes[i] = rtl_morton3((c.x - lo[0]) * inv[0], (c.y - lo[1]) * inv[1], (c.z - lo[2]) * inv[2]);
+            items[i] = i;
+        }
+    }
+    ok = ok && rtl_radix_sort(codes, items, n, RTL_MORTON_BITS, threads, tmp, tmp + n);
+#pragma omp parallel for num_threads(threads) schedule(static) if (ok)
+    for (uint32_t i = 0; i < n; i++) {
+        const rtl_aabb *a = &boxes[items[i]];
+        b->refs[i] = (ref){{a->lo.x, a->lo.y, a->lo.z}, items[i], {a->hi.x, a->hi.y, a->hi.z}, 0};
+    }
+    free(items);
+    free(tmp);
+    return ok;
+}
+
 static uint32_t count_nodes(const rtl_bvh_node *n, uint32_t i)
 {
     return n[i].count ? 1 : 1 + count_nodes(n, n[i].left_or_first) + count_nodes(n, n[i].left_or_first + 1);
@@ -427,12 +510,23 @@ int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh
                  calloc((size_t)threads, sizeof(cursor)), 1, p};
     bvh->items = rtl_alloc_large(n * sizeof *bvh->items);
     int ok = b.refs && b.nodes && b.cursors && bvh->items;
-    if (ok) {
+    if (ok && p->method == RTL_SPLIT_MORTON) {
+        uint32_t *codes = rtl_alloc_large(n * sizeof *codes);
+        ok = codes && start_morton(&b, boxes, n, threads, codes);
+        if (ok) {
+#pragma omp parallel num_threads(threads)
+#pragma omp single
+            build_morton(&b, codes, 0, 0, n, 0);
+        }
+        free(codes);
+    } else if (ok) {
         range root;
         start(&b, boxes, n, threads, &root);
 #pragma omp parallel num_threads(threads)
 #pragma omp single
         build_node(&b, 0, root, 0);
+    }
+    if (ok) {
         bvh->nitems = n;
         bvh->nnodes = count_nodes(b.nodes, 0);
         ok = (bvh->nodes = rtl_alloc_large((size_t)bvh->nnodes * sizeof *bvh->nodes)) != NULL;

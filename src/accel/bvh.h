@@ -1,7 +1,7 @@
-/* The bounding volume hierarchy both bvh-median and bvh-sah build: a flat
- * array of 32-byte nodes, root at 0, the two children of an interior node
- * next to each other, built once over an array of item boxes. One builder;
- * the split method is a parameter. */
+/* The bounding volume hierarchy bvh-median, bvh-sah, bvh-lbvh and (before
+ * its collapse) bvh-wide build: a flat array of 32-byte nodes, root at 0,
+ * the two children of an interior node next to each other, built once over
+ * an array of item boxes. One builder; the split method is a parameter. */
 #ifndef RTL_BVH_H
 #define RTL_BVH_H
 
@@ -20,7 +20,7 @@ typedef struct rtl_bvh_node {
     uint32_t count;
 } rtl_bvh_node;
 
-typedef enum rtl_split_method { RTL_SPLIT_MEDIAN, RTL_SPLIT_SAH } rtl_split_method;
+typedef enum rtl_split_method { RTL_SPLIT_MEDIAN, RTL_SPLIT_SAH, RTL_SPLIT_MORTON } rtl_split_method;
 
 typedef struct rtl_bvh_params {
     rtl_split_method method;

@@ -12,6 +12,7 @@
 
 #include "accel/accel.h"
 #include "accel/bvh.h"
+#include "accel/morton.h"
 #include "math/mat4.h"
 #include "variants.h"
 #include "rtlab.h"
@@ -497,9 +498,10 @@ static void bvh_leaves_cover_every_item_once(void **state)
         rtl_vec3 c = v3(frand(-10, 10), frand(-10, 10), frand(-10, 10));
         boxes[i] = (rtl_aabb){v3_sub(c, v3(0.1f, 0.1f, 0.1f)), v3_add(c, v3(0.1f, 0.1f, 0.1f))};
     }
-    for (int m = 0; m < 2; m++) {
-        rtl_bvh_params p = {.method = m ? RTL_SPLIT_SAH : RTL_SPLIT_MEDIAN, .axis = RTL_AXIS_LONGEST, .bins = 16,
-                             .max_leaf = m ? 16 : 4, .seed = 1};
+    const rtl_split_method methods[] = {RTL_SPLIT_MEDIAN, RTL_SPLIT_SAH, RTL_SPLIT_MORTON};
+    for (int m = 0; m < 3; m++) {
+        rtl_bvh_params p = {.method = methods[m], .axis = RTL_AXIS_LONGEST, .bins = 16, .max_leaf = m == 1 ? 16 : 4,
+                            .seed = 1};
         rtl_bvh bvh;
         assert_true(rtl_bvh_build(&bvh, boxes, N, &p));
         char *seen = calloc(N, 1);
@@ -540,11 +542,12 @@ static void bvh_is_the_same_on_any_thread_count(void **state)
         rtl_vec3 c = v3(frand(-10, 10), frand(-10, 10), frand(-10, 10));
         boxes[i] = (rtl_aabb){v3_sub(c, v3(0.05f, 0.05f, 0.05f)), v3_add(c, v3(0.05f, 0.05f, 0.05f))};
     }
-    for (int m = 0; m < 2; m++) {
+    const rtl_split_method methods[] = {RTL_SPLIT_MEDIAN, RTL_SPLIT_SAH, RTL_SPLIT_MORTON};
+    for (int m = 0; m < 3; m++) {
         rtl_bvh bvh[3];
         for (int t = 0; t < 3; t++) {
-            rtl_bvh_params p = {.method = m ? RTL_SPLIT_SAH : RTL_SPLIT_MEDIAN, .axis = RTL_AXIS_RANDOM, .bins = 16,
-                                .max_leaf = m ? 16 : 4, .seed = 1, .threads = t + 1};
+            rtl_bvh_params p = {.method = methods[m], .axis = RTL_AXIS_RANDOM, .bins = 16,
+                                .max_leaf = m == 1 ? 16 : 4, .seed = 1, .threads = t + 1};
             assert_true(rtl_bvh_build(&bvh[t], boxes, N, &p));
         }
         for (int t = 1; t < 3; t++) {
@@ -557,6 +560,43 @@ static void bvh_is_the_same_on_any_thread_count(void **state)
             rtl_bvh_free(&bvh[t]);
     }
     free(boxes);
+}
+
+static void morton_code_interleaves_x_y_z_from_the_top(void **state)
+{
+    (void)state;
+    assert_int_equal(rtl_morton3(0, 0, 0), 0);
+    /* The top cell of x alone: x's bits at 29, 26, ..., 2. */
+    assert_int_equal(rtl_morton3(1, 0, 0), 0x24924924u);
+    assert_int_equal(rtl_morton3(0, 1, 0), 0x12492492u);
+    assert_int_equal(rtl_morton3(0, 0, 1), 0x09249249u);
+    assert_int_equal(rtl_morton3(0.5f, 0, 0), 1u << 29);
+    assert_int_equal(rtl_morton3(-1.0f, NAN, 2.0f), 0x09249249u); /* clamped; NaN: 0 */
+}
+
+static void radix_sort_orders_by_key_and_keeps_ties_in_order(void **state)
+{
+    (void)state;
+    enum { N = 20000 };
+    uint32_t *k = malloc(4 * N * sizeof *k), *v = k + N, *tk = v + N, *tv = tk + N;
+    for (int threads = 1; threads <= 3; threads++) {
+        for (uint32_t i = 0; i < N; i++)
+            k[i] = (i * 2654435761u) % 5000, v[i] = i; /* many ties */
+        assert_true(rtl_radix_sort(k, v, N, 30, threads, tk, tv));
+        for (uint32_t i = 1; i < N; i++)
+            assert_true(k[i - 1] < k[i] || (k[i - 1] == k[i] && v[i - 1] < v[i]));
+    }
+    free(k);
+}
+
+static void morton_split_falls_where_the_top_differing_bit_sets(void **state)
+{
+    (void)state;
+    const uint32_t codes[] = {1, 2, 3, 8, 9, 12};
+    assert_int_equal(rtl_morton_split(codes, 0, 6), 3); /* bit 3: from 8 on */
+    assert_int_equal(rtl_morton_split(codes, 0, 3), 1); /* bit 1: from 2 on */
+    const uint32_t same[] = {7, 7, 7, 7, 7};
+    assert_int_equal(rtl_morton_split(same, 0, 5), 2); /* equal codes: halved */
 }
 
 static void sah_tree_costs_less_than_median_tree(void **state)
@@ -650,6 +690,9 @@ int main(void)
         cmocka_unit_test(embree_agrees_with_naive),
         cmocka_unit_test(bvh_leaves_cover_every_item_once),
         cmocka_unit_test(bvh_is_the_same_on_any_thread_count),
+        cmocka_unit_test(morton_code_interleaves_x_y_z_from_the_top),
+        cmocka_unit_test(radix_sort_orders_by_key_and_keeps_ties_in_order),
+        cmocka_unit_test(morton_split_falls_where_the_top_differing_bit_sets),
         cmocka_unit_test(sah_tree_costs_less_than_median_tree),
         cmocka_unit_test(bvh_node_is_32_bytes),
         cmocka_unit_test(slab_hits_along_an_axis_with_zero_components),
