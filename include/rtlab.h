@@ -182,8 +182,11 @@ RTL_API int rtl_scene_camera_height(const rtl_scene *scene, int camera);
  * its own; call this to time the build apart from the render. */
 RTL_API rtl_error rtl_scene_commit(rtl_scene *scene, const rtl_settings *settings);
 
-/* Milliseconds the last real build of the accelerator took. */
+/* Milliseconds the last real build of the accelerator took, and the last
+ * layout of the geometry under it (a commit that changes neither takes
+ * neither). */
 RTL_API double rtl_scene_build_ms(const rtl_scene *scene);
+RTL_API double rtl_scene_layout_ms(const rtl_scene *scene);
 
 /* A line about the committed accelerator's choice ("auto chose bvh-sah:
  * ..."), "" when there is nothing to say. */

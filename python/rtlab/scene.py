@@ -149,6 +149,11 @@ class Scene:
         return lib.rtl_scene_build_ms(self._h())
 
     @property
+    def layout_ms(self):
+        """Milliseconds the last layout of the geometry took (instances shared or baked)."""
+        return lib.rtl_scene_layout_ms(self._h())
+
+    @property
     def accel_note(self):
         return lib.rtl_scene_accel_note(self._h()).decode()
 

@@ -113,6 +113,8 @@ double rtl_scene_parse_ms(const rtl_scene *s) { return s ? s->parse_ms : 0.0; }
 
 double rtl_scene_build_ms(const rtl_scene *s) { return s ? s->build_ms : 0.0; }
 
+double rtl_scene_layout_ms(const rtl_scene *s) { return s ? s->layout_ms : 0.0; }
+
 int rtl_scene_camera_count(const rtl_scene *s) { return s ? s->ncameras : 0; }
 
 static const rtl_camera *camera_at(const rtl_scene *s, int i)
@@ -195,8 +197,10 @@ static rtl_error commit_geometry(rtl_scene *s, const struct rtl_settings *st, un
     s->accel = NULL;
     s->have_render_counters = 0;
     s->accel_key[0] = '\0';
+    double t0 = rtl_now_ms();
     if (!(s->geom = rtl_geometry_build(s, &opt)))
         return rtl_get_error();
+    s->layout_ms = rtl_now_ms() - t0;
     snprintf(s->geom_key, sizeof s->geom_key, "%s", key);
     return RTL_ERROR_NONE;
 }

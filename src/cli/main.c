@@ -214,10 +214,11 @@ static int render_camera(const options *o, rtl_scene *scene, int cam, const rtl_
     if (err)
         fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
     else if (!o->quiet)
-        printf("%s: camera %s %dx%d, %lld primitives, parse %.1f ms, build %.1f ms, render %.1f ms, write %.1f ms\n",
+        printf("%s: camera %s %dx%d, %lld primitives, parse %.1f ms, layout %.1f ms, build %.1f ms, render %.1f ms, "
+               "write %.1f ms\n",
                path, rtl_scene_camera_id(scene, cam), rtl_image_width(img), rtl_image_height(img),
-               rtl_scene_primitive_count(scene), rtl_scene_parse_ms(scene), rtl_scene_build_ms(scene),
-               rtl_image_render_ms(img), write_ms);
+               rtl_scene_primitive_count(scene), rtl_scene_parse_ms(scene), rtl_scene_layout_ms(scene),
+               rtl_scene_build_ms(scene), rtl_image_render_ms(img), write_ms);
     if (!err && o->stats)
         print_stats(scene, st);
     rtl_image_release(img);

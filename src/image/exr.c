@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "image/image.h"
+#include "util/alloc.h"
 #include "util/error.h"
 
 static rtl_error exr_fail(const char *path, exr_result_t rv)
@@ -46,7 +47,7 @@ static exr_result_t write_chunks(exr_context_t ctx, const struct rtl_image *img,
 rtl_error rtl_exr_write(const struct rtl_image *img, const char *path)
 {
     size_t n = (size_t)img->width * img->height * 3;
-    float *rgb = malloc(n * sizeof *rgb);
+    float *rgb = rtl_alloc_large(n * sizeof *rgb);
     if (!rgb)
         return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory for the EXR encoder", path);
     for (size_t i = 0; i < n; i++)

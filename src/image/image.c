@@ -10,13 +10,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "util/alloc.h"
 #include "util/error.h"
 
 struct rtl_image *rtl_image_alloc(int width, int height)
 {
     struct rtl_image *img = calloc(1, sizeof *img);
     if (img)
-        img->data = calloc((size_t)width * (size_t)height * 3, sizeof *img->data);
+        img->data = rtl_calloc_large((size_t)width * (size_t)height * 3, sizeof *img->data);
     if (!img || !img->data) {
         free(img);
         rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for a %dx%d image", width, height);

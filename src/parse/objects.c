@@ -11,6 +11,7 @@
 
 #include "parse/ply.h"
 #include "parse/transforms.h"
+#include "util/alloc.h"
 #include "util/error.h"
 
 /* A 1-based reference into VertexData, returned 0-based. */
@@ -51,19 +52,30 @@ static int material_ref(const rtl_json *p, const cJSON *obj, const char *base, c
     return rtl_json_fail(p, path, "material '%s' is not defined (the scene defines %d)", w, p->s->nmaterials);
 }
 
-static int push_tri(rtl_json *p, const char *path, uint32_t a, uint32_t b, uint32_t c, uint32_t mesh)
+/* Room for extra more triangles: at least that, and at least double. */
+static int reserve_tris(rtl_json *p, const char *path, size_t extra)
 {
     struct rtl_scene *s = p->s;
-    if (s->nstored == p->tri_cap) {
-        if (p->tri_cap >= UINT32_MAX / 4)
-            return rtl_json_fail(p, path, "too many triangles");
-        size_t cap = p->tri_cap ? p->tri_cap * 2 : 1024;
-        rtl_tri_info *g = realloc(s->tri_info, cap * sizeof *g);
-        if (!g)
-            return rtl_json_oom(p, path);
-        s->tri_info = g;
-        p->tri_cap = cap;
-    }
+    if (s->nstored + extra <= p->tri_cap)
+        return 1;
+    if (s->nstored + extra >= UINT32_MAX / 4)
+        return rtl_json_fail(p, path, "too many triangles");
+    size_t cap = p->tri_cap ? p->tri_cap * 2 : 1024;
+    if (cap < s->nstored + extra)
+        cap = s->nstored + extra;
+    rtl_tri_info *g = rtl_grow_large(s->tri_info, s->nstored * sizeof *g, cap * sizeof *g);
+    if (!g)
+        return rtl_json_oom(p, path);
+    s->tri_info = g;
+    p->tri_cap = cap;
+    return 1;
+}
+
+static int push_tri(rtl_json *p, const char *path, uint32_t a, uint32_t b, uint32_t c, uint32_t mesh)
+{
+    if (!reserve_tris(p, path, 1))
+        return 0;
+    struct rtl_scene *s = p->s;
     s->tri_info[s->nstored++] = (rtl_tri_info){{a, b, c}, {0, 0, 0}, mesh};
     return 1;
 }
@@ -97,16 +109,24 @@ static int faces_inline(rtl_json *p, const cJSON *faces, const char *path, uint3
     return 1;
 }
 
-static int append_vertices(rtl_json *p, const char *path, const float *xyz, uint32_t n)
+/* A PLY file's vertices after the scene's; the first file's array is
+ * taken over rather than copied (3 floats a vertex, as rtl_vec3). */
+static int append_vertices(rtl_json *p, const char *path, rtl_ply_mesh *m, struct rtl_scene *s)
 {
-    struct rtl_scene *s = p->s;
+    uint32_t n = m->nvertices;
     if (n > UINT32_MAX / 4 - s->nvertices)
         return rtl_json_fail(p, path, "too many vertices");
-    rtl_vec3 *g = realloc(s->vertices, ((size_t)s->nvertices + n) * sizeof *g);
+    if (!s->vertices && sizeof(rtl_vec3) == 3 * sizeof(float)) {
+        s->vertices = (rtl_vec3 *)m->xyz;
+        m->xyz = NULL;
+        s->nvertices = n;
+        return 1;
+    }
+    rtl_vec3 *g = rtl_grow_large(s->vertices, (size_t)s->nvertices * sizeof *g, ((size_t)s->nvertices + n) * sizeof *g);
     if (!g)
         return rtl_json_oom(p, path);
     s->vertices = g;
-    memcpy(s->vertices + s->nvertices, xyz, (size_t)n * sizeof *g);
+    memcpy(s->vertices + s->nvertices, m->xyz, (size_t)n * sizeof *g);
     s->nvertices += n;
     return 1;
 }
@@ -126,10 +146,16 @@ static int faces_ply(rtl_json *p, const char *file, const char *path, uint32_t m
         rtl_fail(code, "%s: %s._plyFile: %s", p->name, path, inner);
         return 0;
     }
-    uint32_t base = p->s->nvertices;
-    int ok = append_vertices(p, path, m.xyz, m.nvertices);
-    for (uint32_t t = 0; ok && t < m.ntris; t++)
-        ok = push_tri(p, path, base + m.tris[3 * t], base + m.tris[3 * t + 1], base + m.tris[3 * t + 2], mesh);
+    struct rtl_scene *s = p->s;
+    uint32_t base = s->nvertices;
+    int ok = append_vertices(p, path, &m, s) && reserve_tris(p, path, m.ntris);
+    rtl_tri_info *out = ok ? s->tri_info + s->nstored : NULL;
+    for (uint32_t t = 0; ok && t < m.ntris; t++) {
+        const uint32_t *v = &m.tris[3 * t];
+        out[t] = (rtl_tri_info){{base + v[0], base + v[1], base + v[2]}, {0, 0, 0}, mesh};
+    }
+    if (ok)
+        s->nstored += m.ntris;
     rtl_ply_free(&m);
     return ok;
 }

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/alloc.h"
 #include "util/error.h"
 #include "util/file.h"
 
@@ -211,6 +212,42 @@ static int read_binary(ply_reader *r, ply_type t, double *out)
     return 1;
 }
 
+/* The scalar of type t at q, in the file's byte order. */
+static double load_scalar(const unsigned char *q, ply_type t, int big_endian)
+{
+    int n = type_size(t);
+    uint64_t u = 0;
+    for (int i = 0; i < n; i++)
+        u = u << 8 | q[big_endian ? i : n - 1 - i];
+    switch (t) {
+    case T_I8: return (int8_t)u;
+    case T_U8: return (uint8_t)u;
+    case T_I16: return (int16_t)u;
+    case T_U16: return (uint16_t)u;
+    case T_I32: return (int32_t)u;
+    case T_U32: return (uint32_t)u;
+    case T_F32: {
+        uint32_t w = (uint32_t)u;
+        float f;
+        memcpy(&f, &w, 4);
+        return f;
+    }
+    default: {
+        double d;
+        memcpy(&d, &u, 8);
+        return d;
+    }
+    }
+}
+
+static int host_little_endian(void)
+{
+    const uint16_t one = 1;
+    unsigned char b;
+    memcpy(&b, &one, 1);
+    return b == 1;
+}
+
 static int read_ascii(ply_reader *r, double *out)
 {
     while (r->p < r->end && (*r->p == ' ' || *r->p == '\t' || *r->p == '\n' || *r->p == '\r'))
@@ -246,6 +283,53 @@ static size_t min_record_bytes(const ply_reader *r, const ply_element *e)
     return n;
 }
 
+/* Binary records of scalars only have one size, and x, y, z fixed offsets
+ * in them: read straight from the bytes (float little-endian copied as
+ * they are), which is most of a large file's parse. 0 when the records
+ * hold a list, or the file ends before the last one: the value-by-value
+ * reader below then runs and says where. */
+static int read_vertices_fixed(ply_reader *r, const ply_element *e, const int ix[3], rtl_ply_mesh *m)
+{
+    size_t rec = 0, off[3] = {0, 0, 0};
+    for (int i = 0; i < e->nprops; i++) {
+        if (e->props[i].count_type != T_NONE)
+            return 0;
+        for (int a = 0; a < 3; a++)
+            if (i == ix[a])
+                off[a] = rec;
+        rec += (size_t)type_size(e->props[i].type);
+    }
+    if (e->count > (unsigned long long)(r->end - r->p) / rec)
+        return 0;
+    const ply_type tx = e->props[ix[0]].type, ty = e->props[ix[1]].type, tz = e->props[ix[2]].type;
+    const int be = r->format == FMT_BE;
+    const unsigned char *q = r->p;
+    if (tx == T_F32 && ty == T_F32 && tz == T_F32 && !be && host_little_endian()) {
+        for (size_t v = 0; v < e->count; v++, q += rec)
+            for (int a = 0; a < 3; a++)
+                memcpy(&m->xyz[v * 3 + a], q + off[a], sizeof(float));
+    } else {
+        for (size_t v = 0; v < e->count; v++, q += rec) {
+            m->xyz[v * 3 + 0] = (float)load_scalar(q + off[0], tx, be);
+            m->xyz[v * 3 + 1] = (float)load_scalar(q + off[1], ty, be);
+            m->xyz[v * 3 + 2] = (float)load_scalar(q + off[2], tz, be);
+        }
+    }
+    r->p = q;
+    return 1;
+}
+
+/* The first vertex with a coordinate that is not finite, by name. */
+static rtl_error vertices_check(const ply_reader *r, const rtl_ply_mesh *m)
+{
+    static const char *const axes[3] = {"x", "y", "z"};
+    for (size_t i = 0; i < (size_t)m->nvertices * 3; i++)
+        if (!isfinite(m->xyz[i]))
+            return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: vertex[%zu]: coordinate %s is not finite", r->name, i / 3,
+                            axes[i % 3]);
+    return RTL_ERROR_NONE;
+}
+
 static rtl_error read_vertices(ply_reader *r, const ply_element *e, rtl_ply_mesh *m)
 {
     int ix[3] = {-1, -1, -1};
@@ -256,9 +340,11 @@ static rtl_error read_vertices(ply_reader *r, const ply_element *e, rtl_ply_mesh
                 ix[a] = i;
     if (ix[0] < 0 || ix[1] < 0 || ix[2] < 0)
         return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: element vertex: needs scalar properties x, y and z", r->name);
-    if (!(m->xyz = malloc(e->count * 3 * sizeof *m->xyz)))
+    if (!(m->xyz = rtl_alloc_large(e->count * 3 * sizeof *m->xyz)))
         return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory for %llu vertices", r->name, e->count);
     m->nvertices = (uint32_t)e->count;
+    if (r->format != FMT_ASCII && read_vertices_fixed(r, e, ix, m))
+        return vertices_check(r, m);
     for (unsigned long long v = 0; v < e->count; v++) {
         for (int i = 0; i < e->nprops; i++) {
             const ply_prop *pr = &e->props[i];
@@ -288,7 +374,7 @@ static rtl_error push_tri(const ply_reader *r, rtl_ply_mesh *m, size_t *cap, con
 {
     if (m->ntris == *cap) {
         size_t ncap = *cap ? *cap * 2 : 1024;
-        uint32_t *g = realloc(m->tris, ncap * 3 * sizeof *g);
+        uint32_t *g = rtl_grow_large(m->tris, (size_t)m->ntris * 3 * sizeof *g, ncap * 3 * sizeof *g);
         if (!g)
             return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory for faces", r->name);
         m->tris = g;
@@ -332,6 +418,32 @@ static rtl_error read_face_list(ply_reader *r, const ply_prop *pr, unsigned long
     return RTL_ERROR_NONE;
 }
 
+/* Faces that are only a list of 3 integer indices, read straight from
+ * the bytes, up to the first that is not a valid triangle (a polygon, an
+ * index out of range, the end of the file), which the value-by-value
+ * reader then takes, with its message. Returns the faces read. */
+static unsigned long long read_triangles_fixed(ply_reader *r, const ply_prop *pr, unsigned long long count,
+                                               rtl_ply_mesh *m, size_t cap)
+{
+    const int cs = type_size(pr->count_type), is = type_size(pr->type), be = r->format == FMT_BE;
+    const int is_signed = pr->type == T_I8 || pr->type == T_I16 || pr->type == T_I32;
+    const size_t rec = (size_t)cs + 3 * (size_t)is;
+    const unsigned char *q = r->p;
+    unsigned long long f = 0;
+    for (; f < count && m->ntris < cap && (size_t)(r->end - q) >= rec; f++, q += rec) {
+        if (load_scalar(q, pr->count_type, be) != 3)
+            break;
+        double a = load_scalar(q + cs, pr->type, be), b = load_scalar(q + cs + is, pr->type, be),
+               c = load_scalar(q + cs + 2 * is, pr->type, be);
+        if ((is_signed && (a < 0 || b < 0 || c < 0)) || a >= m->nvertices || b >= m->nvertices || c >= m->nvertices)
+            break;
+        uint32_t *t = &m->tris[(size_t)m->ntris++ * 3];
+        t[0] = (uint32_t)a, t[1] = (uint32_t)b, t[2] = (uint32_t)c;
+    }
+    r->p = q;
+    return f;
+}
+
 static rtl_error read_faces(ply_reader *r, const ply_element *e, rtl_ply_mesh *m)
 {
     int list = -1;
@@ -344,8 +456,15 @@ static rtl_error read_faces(ply_reader *r, const ply_element *e, rtl_ply_mesh *m
                         r->name);
     if (e->props[list].type == T_F32 || e->props[list].type == T_F64)
         return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: element face: vertex_indices must be integers", r->name);
-    size_t cap = 0;
-    for (unsigned long long f = 0; f < e->count; f++)
+    /* Room for a triangle per face: what a mesh of triangles needs at once,
+     * without the doubling's copies; polygons grow it. */
+    size_t cap = e->count < UINT32_MAX / 4 ? (size_t)e->count : 0;
+    if (cap && !(m->tris = rtl_alloc_large(cap * 3 * sizeof *m->tris)))
+        return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory for faces", r->name);
+    unsigned long long f = 0;
+    if (r->format != FMT_ASCII && e->nprops == 1)
+        f = read_triangles_fixed(r, &e->props[list], e->count, m, cap);
+    for (; f < e->count; f++)
         for (int i = 0; i < e->nprops; i++) {
             const ply_prop *pr = &e->props[i];
             rtl_error err = RTL_ERROR_NONE;

@@ -5,6 +5,7 @@
 #include <omp.h>
 #include <stdlib.h>
 
+#include "util/alloc.h"
 #include "util/error.h"
 #include "util/timer.h"
 
@@ -97,8 +98,8 @@ rtl_error rtl_bench_run(struct rtl_scene *s, int camera, const rtl_render_params
     for (int c = 0; c < s->ncameras; c++)
         if ((long)s->cameras[c].width * s->cameras[c].height > most)
             most = (long)s->cameras[c].width * s->cameras[c].height;
-    rtl_vec3 *origins = malloc((size_t)most * sizeof *origins);
-    rtl_hit *hits = malloc((size_t)most * sizeof *hits);
+    rtl_vec3 *origins = rtl_alloc_large((size_t)most * sizeof *origins);
+    rtl_hit *hits = rtl_alloc_large((size_t)most * sizeof *hits);
     if (!origins || !hits) {
         free(origins);
         free(hits);

@@ -30,7 +30,7 @@ static int push(growable *g, rtl_vec3 v, uint32_t *index)
 {
     if (g->n == g->cap) {
         uint32_t cap = g->cap ? g->cap * 2 : 1024;
-        rtl_vec3 *d = realloc(g->data, (size_t)cap * sizeof *d);
+        rtl_vec3 *d = rtl_grow_large(g->data, (size_t)g->n * sizeof *d, (size_t)cap * sizeof *d);
         if (!d)
             return 0;
         g->data = d, g->cap = cap;

@@ -7,6 +7,7 @@
 
 #include "accel/accel.h"
 #include "render/milestones.h"
+#include "util/alloc.h"
 
 /* An object's own list: "t1 r2 s3" is S3·R2·T1, the first named applied
  * first; the reversed-transforms bug multiplies the other way round. */
@@ -80,8 +81,8 @@ int rtl_scene_smooth_normals(struct rtl_scene *s)
             corners += 3 * (size_t)s->meshes[m].count;
     if (!corners)
         return 1;
-    uint32_t *slot = malloc((size_t)s->nvertices * sizeof *slot);
-    s->normals = malloc(corners * sizeof *s->normals);
+    uint32_t *slot = rtl_alloc_large((size_t)s->nvertices * sizeof *slot);
+    s->normals = rtl_alloc_large(corners * sizeof *s->normals);
     if (!slot || !s->normals) {
         free(slot);
         return 0;
@@ -96,7 +97,7 @@ int rtl_scene_smooth_normals(struct rtl_scene *s)
 
 rtl_vec3 *rtl_scene_cross_normals(const struct rtl_scene *s)
 {
-    rtl_vec3 *n = calloc(s->nvertices ? s->nvertices : 1, sizeof *n);
+    rtl_vec3 *n = rtl_calloc_large(s->nvertices ? s->nvertices : 1, sizeof *n);
     if (!n)
         return NULL;
     for (uint32_t t = 0; t < s->nstored; t++) {

@@ -94,7 +94,7 @@ struct rtl_scene {
     char **unsupported;
     int nunsupported;
 
-    double parse_ms, build_ms;
+    double parse_ms, layout_ms, build_ms;
 
     /* The committed layout and accelerator, and the settings they were
      * built with. */

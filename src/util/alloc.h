@@ -11,4 +11,13 @@
  * Free with free(). */
 void *rtl_alloc_large(size_t size);
 
+/* rtl_alloc_large of n * size zeroed bytes; NULL when that overflows. */
+void *rtl_calloc_large(size_t n, size_t size);
+
+/* Grows p (any of these functions' or malloc's blocks, or NULL) to size
+ * bytes as rtl_alloc_large does, keeping its first used bytes; frees p.
+ * NULL, with p untouched, on no memory. realloc would grow a large block
+ * in pages that are not huge. */
+void *rtl_grow_large(void *p, size_t used, size_t size);
+
 #endif

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "util/alloc.h"
 #include "util/error.h"
 
 rtl_error rtl_read_file(const char *path, size_t max_bytes, char **data, size_t *size)
@@ -24,7 +25,7 @@ rtl_error rtl_read_file(const char *path, size_t max_bytes, char **data, size_t 
                         (long long)st.st_size, max_bytes);
     }
     size_t n = (size_t)st.st_size;
-    char *buf = malloc(n + 1);
+    char *buf = rtl_alloc_large(n + 1);
     if (!buf) {
         fclose(f);
         return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory reading %zu bytes", path, n);
