@@ -209,6 +209,7 @@ static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_p
     if (ok) {
         collapser c = {g, &bin, l->items, t};
         t->root = collapse(&c, 0, 0);
+        t->box = rtl_bvh_node_box(&bin.nodes[0]);
     }
     rtl_bvh_free(&bin);
     if (!ok)
@@ -316,26 +317,64 @@ static int wide_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, c
     return a->k->any(&a->w, g, r, q);
 }
 
-/* Adds a tree's counts to out, and with root > 0 its SAH cost relative to
- * root: a node's children's boxes tested at once cost 1, a packet or an
- * object 1. (A mesh tree's cost is its instance's object, counted once.) */
-static void tree_stats(const rtl_wide_tree *t, double root, rtl_accel_stats *out)
+/* The SAH cost model of the statistics and of levels auto: a node's test
+ * of its 8 boxes costs 1, as do a packet and a sphere; entering an
+ * instance's tree costs INSTANCE_ENTRY more (its ray made anew, the walk
+ * set up), which is what makes a tree per mesh dear here: measured on
+ * scienceTree and low_poly_smooth, levels 2 traces at half the speed of
+ * one tree (docs/accelerators.md). */
+enum { INSTANCE_ENTRY = 2 };
+
+static double half_area(rtl_aabb b) { return b.hi.x >= b.lo.x ? rtl_aabb_half_area(b) : 0.0; }
+
+static rtl_aabb child_box(const rtl_wide_node *n, int k)
 {
-    for (uint32_t i = 0; root > 0 && i < t->nnodes; i++) {
-        const rtl_wide_node *n = &t->nodes[i];
-        for (int k = 0; k < RTL_WIDE; k++) {
-            if (n->child[k] == RTL_WIDE_EMPTY)
-                continue;
-            rtl_aabb b = {v3(n->b[0][k], n->b[2][k], n->b[4][k]), v3(n->b[1][k], n->b[3][k], n->b[5][k])};
-            double area = root > 0 ? rtl_aabb_half_area(b) / root : 1.0;
-            if (n->child[k] & RTL_WIDE_LEAF) {
-                const rtl_wide_leaf *lf = &t->leaves[n->child[k] & ~RTL_WIDE_LEAF];
-                out->sah_cost += area * (lf->npackets + lf->nobjects);
-            } else {
-                out->sah_cost += area;
-            }
+    return (rtl_aabb){v3(n->b[0][k], n->b[2][k], n->b[4][k]), v3(n->b[1][k], n->b[3][k], n->b[5][k])};
+}
+
+static double ref_cost(const wide_accel *a, const rtl_geometry *g, const rtl_wide_tree *t, uint32_t ref, double area,
+                       double scale);
+
+/* A leaf reached with probability area (relative to the world's root):
+ * its packets and spheres, and each instance's tree, whose own areas are
+ * carried to the world by the instance's box. */
+static double leaf_cost(const wide_accel *a, const rtl_geometry *g, const rtl_wide_tree *t, const rtl_wide_leaf *lf,
+                        double area, double scale)
+{
+    double c = area * lf->npackets;
+    for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects; o++) {
+        const rtl_wide_object *ob = &t->objects[o];
+        if (ob->tree < 0) {
+            c += area;
+            continue;
         }
+        const rtl_wide_tree *m = &a->w.meshes[ob->tree];
+        const rtl_instance *in = &g->instances[ob->index];
+        double own = half_area(m->box), world = half_area(rtl_instance_box(g, in, m->box));
+        c += area * INSTANCE_ENTRY + ref_cost(a, g, m, m->root, own > 0 ? world * scale : 0, own > 0 ? world * scale / own : 0);
     }
+    return c;
+}
+
+/* The subtree at ref of t, entered with probability area; scale turns
+ * t's areas into probabilities. */
+static double ref_cost(const wide_accel *a, const rtl_geometry *g, const rtl_wide_tree *t, uint32_t ref, double area,
+                       double scale)
+{
+    if (ref == RTL_WIDE_EMPTY)
+        return 0;
+    if (ref & RTL_WIDE_LEAF)
+        return leaf_cost(a, g, t, &t->leaves[ref & ~RTL_WIDE_LEAF], area, scale);
+    const rtl_wide_node *n = &t->nodes[ref];
+    double c = area;
+    for (int k = 0; k < RTL_WIDE; k++)
+        c += ref_cost(a, g, t, n->child[k], half_area(child_box(n, k)) * scale, scale);
+    return c;
+}
+
+/* Adds a tree's nodes, leaves, items and bytes to out. */
+static void tree_counts(const rtl_wide_tree *t, rtl_accel_stats *out)
+{
     uint32_t tris = 0;
     for (uint32_t p = 0; p < t->npackets; p++)
         tris += t->packets[p].count;
@@ -355,22 +394,14 @@ static void tree_stats(const rtl_wide_tree *t, double root, rtl_accel_stats *out
 
 static void wide_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats *out)
 {
-    (void)g;
     const wide_accel *a = impl;
     *out = (rtl_accel_stats){0};
     const rtl_wide_tree *w = &a->w.world;
-    double root = 0;
-    if (w->nnodes) {
-        const rtl_wide_node *n = &w->nodes[0];
-        rtl_aabb b = rtl_aabb_empty();
-        for (int k = 0; k < RTL_WIDE; k++)
-            if (n->child[k] != RTL_WIDE_EMPTY)
-                b = rtl_aabb_union(b, (rtl_aabb){v3(n->b[0][k], n->b[2][k], n->b[4][k]), v3(n->b[1][k], n->b[3][k], n->b[5][k])});
-        root = rtl_aabb_half_area(b);
-    }
-    tree_stats(w, root, out);
+    double root = half_area(w->box);
+    out->sah_cost = root > 0 ? ref_cost(a, g, w, w->root, 1.0, 1.0 / root) : 0;
+    tree_counts(w, out);
     for (uint32_t m = 0; m < a->w.nmeshes; m++)
-        tree_stats(&a->w.meshes[m], 0, out);
+        tree_counts(&a->w.meshes[m], out);
     out->mean_leaf_prims = out->leaves ? out->mean_leaf_prims / out->leaves : 0;
     out->simd_bits = a->w.isa == RTL_ISA_SSE ? 128 : a->w.isa == RTL_ISA_AVX2 ? 256 : 512;
 }

@@ -66,6 +66,7 @@ typedef struct rtl_wide_tree {
     uint32_t nobjects;
     uint32_t depth;
     uint32_t root; /* child reference of the root: node 0, a single leaf, or empty */
+    rtl_aabb box;  /* of everything in it */
 } rtl_wide_tree;
 
 /* The whole structure: the world's tree, and one tree per mesh that a
