@@ -16,7 +16,7 @@ course's milestones; docs/ablations.md describes the keys.
     [[variant]]
     name = "mesh-aabb"
     accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, stage, bug,
-                                       # tri_test, offset, instances
+                                       # tri_test, offset, instances, levels, simd
 """
 import os
 import shlex
@@ -26,7 +26,8 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "stage", "bug", "tri_test", "offset", "instances"}
+SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "stage", "bug", "tri_test", "offset", "instances",
+            "levels", "simd"}
 ROOT = Path(__file__).resolve().parent.parent.parent
 OWN_SCENES = ROOT / "experiments" / "scenes"
 GENERATED = ROOT / "build" / "generated"

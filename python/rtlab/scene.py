@@ -175,8 +175,8 @@ class Scene:
 
     def render(self, camera=0, **settings):
         """Renders one camera (index or _id) with settings such as accel,
-        cull, threads, split_axis, sah_bins, stats, instances,
-        allow_unsupported. Returns an H x W x 3
+        cull, threads, split_axis, sah_bins, stats, instances, levels,
+        simd, allow_unsupported. Returns an H x W x 3
         float32 array of radiance (0..255 units) that is the library's own
         buffer, not a copy; the buffer is freed with the last view of it."""
         index = self._camera_index(camera)

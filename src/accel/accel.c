@@ -85,7 +85,7 @@ rtl_accel *rtl_accel_build(const rtl_accel_type *type, const rtl_geometry *g, co
         return NULL;
     }
     if (type->choose)
-        type = type->choose(g, a->note, sizeof a->note);
+        type = type->choose(g, opt, a->note, sizeof a->note);
     a->type = type;
     a->geom = g;
     if (!(a->impl = build_levels(type, g, opt, a->note, sizeof a->note))) {

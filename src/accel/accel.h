@@ -90,6 +90,7 @@ typedef struct rtl_build_options {
     rtl_levels levels;         /* the hierarchies */
     int simd;                  /* bvh-wide: 0 the best the CPU has, else 1 + an rtl_isa */
     int threads;               /* building threads; 0: all cores */
+    double rays;               /* auto: rays a render of the scene traces, about; 0: unknown */
 } rtl_build_options;
 
 enum { RTL_USES_LEVELS = 1, RTL_USES_SIMD = 2 };
@@ -111,7 +112,8 @@ typedef struct rtl_accel_type {
     unsigned uses;
     /* Set only by policies (auto): picks the structure to build instead,
      * writing the reason into note. */
-    const struct rtl_accel_type *(*choose)(const rtl_geometry *g, char *note, size_t note_size);
+    const struct rtl_accel_type *(*choose)(const rtl_geometry *g, const rtl_build_options *opt, char *note,
+                                           size_t note_size);
 } rtl_accel_type;
 
 typedef struct rtl_accel {

@@ -1,23 +1,48 @@
-/* auto: the simplest structure that serves the scene. Below a handful of
- * bounded primitives a hierarchy costs more than it saves (docs/
- * accelerators.md has the measurement behind the threshold). */
+/* auto: whichever structure gives the image soonest, by the measurements
+ * in docs/accelerators.md (experiments/course_timings.sh, PHASE=total):
+ *  - a handful of primitives, few of them triangles: naive (a hierarchy,
+ *    or packets of triangles, cost more than they save);
+ *  - more primitives than a quarter of the rays a render traces: the
+ *    linear BVH, whose build is quickest (1M triangles for one 1024x768
+ *    image: build and render in 431 ms, against 586 for bvh-wide);
+ *  - otherwise bvh-wide, the fastest tracer, or bvh-sah off x86-64 (where
+ *    the SAH build pays for itself up to a sixteenth of the rays). */
 #include <stdio.h>
 
 #include "accel/registry.h"
 
-enum { NAIVE_MAX_PRIMS = 16 };
+enum { NAIVE_MAX_PRIMS = 16, NAIVE_MAX_TRIS = 8 };
 
-static const rtl_accel_type *auto_choose(const rtl_geometry *g, char *note, size_t n)
+static const rtl_accel_type *tracer(void)
+{
+#ifdef RTL_HAVE_WIDE
+    return &rtl_accel_bvh_wide;
+#else
+    return &rtl_accel_bvh_sah;
+#endif
+}
+
+static const rtl_accel_type *auto_choose(const rtl_geometry *g, const rtl_build_options *opt, char *note, size_t n)
 {
     uint32_t bounded = g->ntris + g->nspheres;
-    const rtl_accel_type *t = bounded <= NAIVE_MAX_PRIMS ? &rtl_accel_naive : &rtl_accel_bvh_sah;
-    snprintf(note, n, "auto chose %s: %u bounded primitives (%s %d)", t->name, bounded,
-             t == &rtl_accel_naive ? "at most" : "more than", NAIVE_MAX_PRIMS);
+    double per_ray = tracer() == &rtl_accel_bvh_sah ? 1.0 / 16 : 1.0 / 4;
+    if (bounded <= NAIVE_MAX_PRIMS && g->ntris < NAIVE_MAX_TRIS) {
+        snprintf(note, n, "auto chose naive: %u bounded primitives (at most %d), %u triangles (fewer than %d)",
+                 bounded, NAIVE_MAX_PRIMS, g->ntris, NAIVE_MAX_TRIS);
+        return &rtl_accel_naive;
+    }
+    if (opt->rays > 0 && bounded > opt->rays * per_ray) {
+        snprintf(note, n, "auto chose bvh-lbvh: %u bounded primitives for about %.0f rays (more than 1/%.0f of them: "
+                 "the build would cost more than the faster rays save)", bounded, opt->rays, 1 / per_ray);
+        return &rtl_accel_bvh_lbvh;
+    }
+    const rtl_accel_type *t = tracer();
+    snprintf(note, n, "auto chose %s: %u bounded primitives", t->name, bounded);
     return t;
 }
 
 const rtl_accel_type rtl_accel_auto = {
     .name = "auto",
-    .description = "naive for a handful of primitives, bvh-sah otherwise; says which and why",
+    .description = "the structure that gives the image soonest (naive, bvh-wide or bvh-lbvh); says which and why",
     .choose = auto_choose,
 };

@@ -205,6 +205,16 @@ static rtl_error commit_geometry(rtl_scene *s, const struct rtl_settings *st, un
     return RTL_ERROR_NONE;
 }
 
+/* About the rays a render of every camera traces: one per pixel and a
+ * shadow ray per light (auto weighs the build against them). */
+static double render_rays(const rtl_scene *s)
+{
+    double pixels = 0;
+    for (int c = 0; c < s->ncameras; c++)
+        pixels += (double)s->cameras[c].width * s->cameras[c].height;
+    return pixels * (1 + s->nlights);
+}
+
 /* The settings that decide what the accelerator looks like; a commit with
  * the same key reuses the structure already built. */
 static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bugs)
@@ -221,7 +231,7 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     s->accel = NULL;
     s->have_render_counters = 0;
     const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT, st->levels,
-                                   st->simd, st->threads};
+                                   st->simd, st->threads, render_rays(s)};
     double t0 = rtl_now_ms();
     s->accel = rtl_accel_build(st->accel, s->geom, &opt);
     s->build_ms = rtl_now_ms() - t0;

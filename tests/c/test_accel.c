@@ -599,6 +599,33 @@ static void morton_split_falls_where_the_top_differing_bit_sets(void **state)
     assert_int_equal(rtl_morton_split(same, 0, 5), 2); /* equal codes: halved */
 }
 
+static const char *auto_pick(struct rtl_scene *s, double rays)
+{
+    rtl_geometry *g = lay_out(s, 0);
+    const rtl_build_options opt = {.sah_bins = 16, .rays = rays};
+    char note[320];
+    const char *name = rtl_accel_find("auto")->choose(g, &opt, note, sizeof note)->name;
+    assert_non_null(strstr(note, name));
+    rtl_geometry_free(g);
+    rtl_scene_destroy(s);
+    return name;
+}
+
+/* auto: naive for a few primitives that are mostly not triangles, the
+ * linear BVH when the build would outweigh the rays, the fastest tracer
+ * otherwise. */
+static void auto_weighs_the_build_against_the_rays(void **state)
+{
+    (void)state;
+    rng_state = 31;
+    assert_string_equal(auto_pick(make_scene(2, 1, 0, 5, random_tri), 1e6), "naive");
+    assert_string_not_equal(auto_pick(make_scene(12, 1, 0, 2, random_tri), 1e6), "naive");
+    assert_string_equal(auto_pick(make_scene(3000, 2, 0, 0, random_tri), 4000), "bvh-lbvh");
+    const char *tracer = auto_pick(make_scene(3000, 2, 0, 0, random_tri), 1e6);
+    assert_true(!strcmp(tracer, "bvh-wide") || !strcmp(tracer, "bvh-sah"));
+    assert_string_equal(auto_pick(make_scene(3000, 2, 0, 0, random_tri), 0), tracer); /* rays unknown */
+}
+
 static void sah_tree_costs_less_than_median_tree(void **state)
 {
     (void)state;
@@ -690,6 +717,7 @@ int main(void)
         cmocka_unit_test(embree_agrees_with_naive),
         cmocka_unit_test(bvh_leaves_cover_every_item_once),
         cmocka_unit_test(bvh_is_the_same_on_any_thread_count),
+        cmocka_unit_test(auto_weighs_the_build_against_the_rays),
         cmocka_unit_test(morton_code_interleaves_x_y_z_from_the_top),
         cmocka_unit_test(radix_sort_orders_by_key_and_keeps_ties_in_order),
         cmocka_unit_test(morton_split_falls_where_the_top_differing_bit_sets),

@@ -62,7 +62,7 @@ t_stats_are_printed_grouped() {
 }
 t_auto_says_what_it_chose() {
     "$RTLAB" --accel auto -o "$WORK/o7" "$SRC/experiments/scenes/demo.json" 2>&1 >/dev/null |
-        grep -q 'auto chose bvh-sah: 1038 bounded primitives'
+        grep -qE 'auto chose bvh-(wide|sah): 1038 bounded primitives'
 }
 t_culling_option_is_validated() { ! "$RTLAB" --cull backwards "$SRC/experiments/scenes/demo.json" 2>/dev/null; }
 t_robustness_options_are_validated_in_one_line() {

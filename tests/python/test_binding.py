@@ -1,5 +1,6 @@
 """The ctypes binding: a Pythonic surface over librtlab."""
 import gc
+import re
 
 import numpy as np
 import pytest
@@ -133,7 +134,7 @@ def test_bench_reports_throughput_and_hits():
 def test_auto_explains_its_choice():
     with rtlab.Scene.load(DEMO) as scene:
         scene.commit(accel="auto")
-        assert scene.accel_note.startswith("auto chose bvh-sah")
+        assert re.match(r"auto chose bvh-(wide|sah): 1038 bounded primitives", scene.accel_note)
 
 
 def test_version_and_build_info():
