@@ -92,6 +92,9 @@ rtl_accel *rtl_accel_build(const rtl_accel_type *type, const rtl_geometry *g, co
         free(a);
         return NULL;
     }
+    a->closest = type->closest, a->any = type->any;
+    if (type->bind)
+        type->bind(a->impl, &a->closest, &a->any);
     return a;
 }
 
@@ -106,7 +109,7 @@ void rtl_accel_release(rtl_accel *accel)
 int rtl_accel_closest(const rtl_accel *a, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
 {
     const rtl_geometry *g = a->geom;
-    int found = a->type->closest(a->impl, g, r, q, hit);
+    int found = a->closest(a->impl, g, r, q, hit);
     uint32_t base = g->ntris + g->nspheres;
     for (uint32_t i = 0; i < g->nplanes; i++) {
         float t;
@@ -130,7 +133,7 @@ int rtl_accel_any(const rtl_accel *a, const rtl_ray *r, const rtl_query *q)
             return 1;
         }
     RTL_COUNT(q->counters, prim_tests, g->nplanes);
-    return a->type->any(a->impl, g, r, q);
+    return a->any(a->impl, g, r, q);
 }
 
 int rtl_prim_tri_watertight(const rtl_geometry *g, uint32_t t, const rtl_ray *r, const rtl_query *q, float tmax,

@@ -95,6 +95,10 @@ typedef struct rtl_build_options {
 
 enum { RTL_USES_LEVELS = 1, RTL_USES_SIMD = 2 };
 
+typedef int (*rtl_query_fn)(const void *impl, const rtl_geometry *g, const rtl_ray *ray, const rtl_query *q,
+                            rtl_hit *hit);
+typedef int (*rtl_any_fn)(const void *impl, const rtl_geometry *g, const rtl_ray *ray, const rtl_query *q);
+
 typedef struct rtl_accel_type {
     const char *name;
     const char *description; /* one line, for --list-accels */
@@ -102,11 +106,15 @@ typedef struct rtl_accel_type {
     void *(*build)(const rtl_geometry *g, const rtl_build_options *opt);
     /* Closest bounded primitive with q->tmin < t < q->tmax; fills hit and
      * returns 1, or returns 0 and leaves hit alone. */
-    int (*closest)(const void *impl, const rtl_geometry *g, const rtl_ray *ray, const rtl_query *q, rtl_hit *hit);
+    rtl_query_fn closest;
     /* 1 as soon as any bounded primitive has q->tmin < t < q->tmax. */
-    int (*any)(const void *impl, const rtl_geometry *g, const rtl_ray *ray, const rtl_query *q);
+    rtl_any_fn any;
     void (*stats)(const void *impl, const rtl_geometry *g, rtl_accel_stats *out);
     void (*release)(void *impl);
+    /* Optional: the queries to call for this structure in place of closest
+     * and any, e.g. kernels chosen for the CPU at build (one indirect call
+     * a ray fewer than dispatching inside closest). */
+    void (*bind)(const void *impl, rtl_query_fn *closest, rtl_any_fn *any);
     /* The build options that select different code in it (RTL_USES_*),
      * each of which the correctness gate checks. */
     unsigned uses;
@@ -119,6 +127,8 @@ typedef struct rtl_accel_type {
 typedef struct rtl_accel {
     const rtl_accel_type *type;
     void *impl;
+    rtl_query_fn closest; /* the type's, or what its bind chose */
+    rtl_any_fn any;
     const rtl_geometry *geom; /* what it was built over; must outlive it */
     char note[320];           /* e.g. what auto chose and why */
 } rtl_accel;

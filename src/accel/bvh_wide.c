@@ -222,7 +222,7 @@ static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_p
 static const rtl_wide_kernels *const kernels[RTL_ISA_COUNT] = {&rtl_wide_sse, &rtl_wide_avx2, &rtl_wide_avx512};
 
 typedef struct wide_accel {
-    rtl_wide w;
+    rtl_wide w; /* first: the kernels take the structure as an rtl_wide */
     const rtl_wide_kernels *k;
 } wide_accel;
 
@@ -308,13 +308,21 @@ static void *wide_build(const rtl_geometry *g, const rtl_build_options *opt)
 static int wide_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
 {
     const wide_accel *a = impl;
-    return a->k->closest(&a->w, g, r, q, hit);
+    return a->k->closest(a, g, r, q, hit);
 }
 
 static int wide_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
 {
     const wide_accel *a = impl;
-    return a->k->any(&a->w, g, r, q);
+    return a->k->any(a, g, r, q);
+}
+
+/* The chosen instruction set's kernels, called straight from the queries. */
+static void wide_bind(const void *impl, rtl_query_fn *closest, rtl_any_fn *any)
+{
+    const wide_accel *a = impl;
+    *closest = a->k->closest;
+    *any = a->k->any;
 }
 
 /* The SAH cost model of the statistics and of levels auto: a node's test
@@ -414,5 +422,6 @@ const rtl_accel_type rtl_accel_bvh_wide = {
     .any = wide_any,
     .stats = wide_stats,
     .release = wide_release,
+    .bind = wide_bind,
     .uses = RTL_USES_LEVELS | RTL_USES_SIMD,
 };

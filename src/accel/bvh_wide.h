@@ -94,11 +94,12 @@ typedef struct rtl_wide_closest {
     uint64_t boxes, prims;
 } rtl_wide_closest;
 
-/* The kernels of one instruction set. */
+/* The kernels of one instruction set; impl is the structure, whose first
+ * member is its rtl_wide. */
 typedef struct rtl_wide_kernels {
     const char *name;
-    int (*closest)(const rtl_wide *w, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit);
-    int (*any)(const rtl_wide *w, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q);
+    rtl_query_fn closest;
+    rtl_any_fn any;
 } rtl_wide_kernels;
 
 extern const rtl_wide_kernels rtl_wide_sse, rtl_wide_avx2, rtl_wide_avx512;

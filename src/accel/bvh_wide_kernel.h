@@ -272,9 +272,9 @@ static __attribute__((noinline)) void KERNEL(mesh_closest)(const rtl_wide *wd, c
     KERNEL(walk_closest)(wd, &wd->meshes[ob->tree], g, &mw, c);
 }
 
-static int KERNEL(closest)(const rtl_wide *wd, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q,
-                           rtl_hit *hit)
+static int KERNEL(closest)(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
 {
+    const rtl_wide *wd = impl;
     rtl_wide_closest c = {hit, 0, q->tmax, 0, 0};
     const rtl_wide_ray w = {r, q, 0, RTL_NO_INST};
     KERNEL(walk_closest)(wd, &wd->world, g, &w, &c);
@@ -367,8 +367,9 @@ static __attribute__((noinline)) int KERNEL(mesh_any)(const rtl_wide *wd, const 
     return KERNEL(walk_any)(wd, &wd->meshes[ob->tree], g, &mw, boxes, prims);
 }
 
-static int KERNEL(any)(const rtl_wide *wd, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
+static int KERNEL(any)(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
 {
+    const rtl_wide *wd = impl;
     uint64_t boxes = 0, prims = 0;
     const rtl_wide_ray w = {r, q, 0, RTL_NO_INST};
     int hit = KERNEL(walk_any)(wd, &wd->world, g, &w, &boxes, &prims);
