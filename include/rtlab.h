@@ -112,8 +112,10 @@ RTL_API const char *rtl_bug_description(int index);
  *               every instance baked into world-
  *               space triangles                     "shared"
  *   levels      auto: one tree over the world's
- *               triangles, a tree per mesh only for
- *               instances under a transform | 1: the
+ *               triangles, or a tree per mesh where
+ *               its SAH cost is lower (an instance
+ *               under a transform keeps its mesh's
+ *               tree either way) | 1: the
  *               instances baked (as flatten), one tree
  *               | 2: a tree per mesh under a tree of
  *               instances (bvh-median, bvh-sah,

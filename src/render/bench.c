@@ -24,13 +24,18 @@ static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_re
 {
     long n = (long)cam->width * cam->height;
     int threads = rtl_thread_count(p->threads);
+    /* Few, large chunks: each claim moves a cache line between the cores
+     * (~250 ns a hand-over on this VM), and so do the hit records at chunk
+     * edges; 64-ray chunks cost bunny a quarter of its two-thread rate.
+     * Sixteen chunks per thread still balance the load. */
+    long chunk = n / (16L * threads) > 64 ? n / (16L * threads) : 64;
     long long hits = 0, shadow = 0;
     unsigned long long sum = 0;
     double t0 = rtl_now_ms();
 #pragma omp parallel num_threads(threads) reduction(+ : hits, sum)
     {
         const rtl_tracer tr = rtl_tracer_make(s, p, NULL);
-#pragma omp for schedule(dynamic, 64)
+#pragma omp for schedule(dynamic, chunk)
         for (long i = 0; i < n; i++) {
             rtl_ray ray = rtl_camera_ray(cam, (int)(i % cam->width), (int)(i / cam->width));
             if (rtl_closest_hit(&tr, &ray, RTL_RAY_PRIMARY, &hit[i])) {
@@ -60,7 +65,7 @@ static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_re
 #pragma omp parallel num_threads(threads) reduction(+ : shadow)
     {
         const rtl_tracer tr = rtl_tracer_make(s, p, NULL);
-#pragma omp for schedule(dynamic, 64)
+#pragma omp for schedule(dynamic, chunk)
         for (long i = 0; i < n; i++) {
             if (isnan(origins[i].x))
                 continue;
