@@ -356,7 +356,10 @@ static int fail_json(const rtl_json *p, const char *text)
 struct rtl_scene *rtl_scene_parse_json(const char *name, const char *text, const char *base_dir)
 {
     rtl_json p = {.name = name, .base_dir = base_dir};
-    if (!(p.s = calloc(1, sizeof *p.s))) {
+    /* Aligned: the scene keeps its cross-thread counters on lines of their own. */
+    if ((p.s = aligned_alloc(_Alignof(struct rtl_scene), sizeof *p.s)))
+        memset(p.s, 0, sizeof *p.s);
+    if (!p.s) {
         rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory", name);
         return NULL;
     }

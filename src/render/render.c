@@ -6,7 +6,9 @@
 
 #include "util/error.h"
 
-enum { TILE = 16 };
+/* 32x32 tiles: each claim of a tile moves a cache line between the cores,
+ * and 16x16 ones made bunny_with_plane's two-thread render 5 % slower. */
+enum { TILE = 32 };
 
 static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, int tx, int ty, float *out)
 {

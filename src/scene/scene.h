@@ -109,8 +109,10 @@ struct rtl_scene {
     rtl_stat stats[40];
     int nstats;
 
-    atomic_long progress_done, progress_total;
-    atomic_int cancel;
+    /* Lines of their own: every tile reads cancel and writes progress, and
+     * a line the other core wrote costs ~250 ns to read on this VM. */
+    _Alignas(64) atomic_long progress_done, progress_total;
+    _Alignas(64) atomic_int cancel;
 };
 
 static inline uint32_t rtl_scene_nprims(const struct rtl_scene *s) { return s->ntris + s->nspheres + s->nplanes; }
