@@ -152,32 +152,72 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
     }
 }
 
-/* Camera rays through a grid of pixels, and a shadow ray from each hit to
- * each light: every accelerator against naive, query by query. */
-static long gate_variant_rays(rtl_scene *s, int cam, const rtl_accel *naive, const rtl_accel *acc, long *rays)
+/* Naive's answers on the sampled rays, found once per camera and held
+ * against every accelerator and variant: camera rays through a grid of
+ * pixels, and a shadow ray from each hit to each light. */
+typedef struct sampled {
+    long n;
+    rtl_ray *rays;
+    int *found;
+    rtl_hit *hits;
+    rtl_vec3 *origins;     /* of the shadow rays, where a camera ray hit */
+    unsigned char *blocked; /* n x lights */
+} sampled;
+
+static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *sm)
 {
     const rtl_camera *c = &s->cameras[cam];
-    const rtl_geometry *g = s->geom;
-    long npix = (long)c->width * c->height, step = npix / ray_sample > 0 ? npix / ray_sample : 1, bad = 0;
-    for (long p = 0; p < npix; p += step) {
-        rtl_ray r = rtl_camera_ray(c, (int)(p % c->width), (int)(p / c->width));
+    long npix = (long)c->width * c->height, step = npix / ray_sample > 0 ? npix / ray_sample : 1;
+    long n = (npix + step - 1) / step, nl = s->nlights > 0 ? s->nlights : 1;
+    *sm = (sampled){n, malloc(n * sizeof *sm->rays), malloc(n * sizeof *sm->found), malloc(n * sizeof *sm->hits),
+                    malloc(n * sizeof *sm->origins), malloc(n * nl)};
+    if (!sm->rays || !sm->found || !sm->hits || !sm->origins || !sm->blocked)
+        return 0;
+    const rtl_tracer tr = {.scene = s, .geom = s->geom, .accel = naive, .stage = RTL_STAGE_SMOOTH};
+    for (long i = 0; i < n; i++) {
+        long p = i * step;
         rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
-        rtl_hit w, got;
-        int hw = rtl_accel_closest(naive, &r, &q, &w), hg = rtl_accel_closest(acc, &r, &q, &got);
-        ++*rays;
-        if (hw != hg || (hw && (w.prim != got.prim || w.t != got.t))) {
-            bad++;
+        sm->rays[i] = rtl_camera_ray(c, (int)(p % c->width), (int)(p / c->width));
+        if (!(sm->found[i] = rtl_accel_closest(naive, &sm->rays[i], &q, &sm->hits[i])))
             continue;
-        }
-        if (!hw)
-            continue;
-        const rtl_tracer tr = {.scene = s, .geom = g, .accel = naive, .stage = RTL_STAGE_SMOOTH};
-        rtl_surface sf = rtl_surface_at(&tr, &r, &w);
-        rtl_vec3 o = rtl_spawn_ray(&tr, &sf, sf.ng).o;
+        rtl_surface sf = rtl_surface_at(&tr, &sm->rays[i], &sm->hits[i]);
+        rtl_vec3 o = sm->origins[i] = rtl_spawn_ray(&tr, &sf, sf.ng).o;
         for (int l = 0; l < s->nlights; l++) {
             rtl_ray sr = {o, v3_sub(s->lights[l].position, o)};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
-            bad += rtl_accel_any(naive, &sr, &sq) != rtl_accel_any(acc, &sr, &sq);
+            sm->blocked[i * nl + l] = (unsigned char)rtl_accel_any(naive, &sr, &sq);
+        }
+    }
+    return 1;
+}
+
+static void sampled_free(sampled *sm)
+{
+    free(sm->rays);
+    free(sm->found);
+    free(sm->hits);
+    free(sm->origins);
+    free(sm->blocked);
+}
+
+/* The sampled queries on which acc disagrees with naive. */
+static long gate_variant_rays(const rtl_scene *s, const sampled *sm, const rtl_accel *acc, long *rays)
+{
+    long bad = 0, nl = s->nlights > 0 ? s->nlights : 1;
+    for (long i = 0; i < sm->n; i++) {
+        rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
+        rtl_hit got;
+        int hit = rtl_accel_closest(acc, &sm->rays[i], &q, &got);
+        const rtl_hit *w = &sm->hits[i];
+        ++*rays;
+        if (hit != sm->found[i] || (hit && (w->prim != got.prim || w->t != got.t))) {
+            bad++;
+            continue;
+        }
+        for (int l = 0; hit && l < s->nlights; l++) {
+            rtl_ray sr = {sm->origins[i], v3_sub(s->lights[l].position, sm->origins[i])};
+            rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
+            bad += rtl_accel_any(acc, &sr, &sq) != sm->blocked[i * nl + l];
             ++*rays;
         }
     }
@@ -189,6 +229,14 @@ static void gate_rays(rtl_scene *s, int cam)
     const rtl_geometry *g = s->geom;
     const rtl_build_options opt = {.split_axis = RTL_AXIS_LONGEST, .sah_bins = 16};
     rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g, &opt);
+    sampled sm = {0};
+    if (!naive || !sample_naive(s, cam, naive, &sm)) {
+        printf("FAIL  %-36s out of memory for the sampled rays\n", rtl_scene_camera_image_name(s, cam));
+        report(0);
+        sampled_free(&sm);
+        rtl_accel_release(naive);
+        return;
+    }
     for (int a = 0; a < rtl_accel_type_count(); a++) {
         const rtl_accel_type *t = rtl_accel_type_at(a);
         if (!strcmp(t->name, "naive") || t->choose)
@@ -196,7 +244,7 @@ static void gate_rays(rtl_scene *s, int cam)
         gate_variant v[GATE_MAX_VARIANTS];
         for (int k = 0, n = gate_variants(t, opt, v); k < n; k++) {
             rtl_accel *acc = rtl_accel_build(t, g, &v[k].opt);
-            long rays = 0, bad = acc ? gate_variant_rays(s, cam, naive, acc, &rays) : 0;
+            long rays = 0, bad = acc ? gate_variant_rays(s, &sm, acc, &rays) : 0;
             /* Embree has its own triangle test: it is held to agreement, not to
              * the last bit (docs/accelerators.md). */
             int exact = strcmp(t->name, "embree") != 0, ok = acc && (exact ? bad == 0 : bad <= rays / 1000);
@@ -206,6 +254,7 @@ static void gate_rays(rtl_scene *s, int cam)
             rtl_accel_release(acc);
         }
     }
+    sampled_free(&sm);
     rtl_accel_release(naive);
 }
 
