@@ -276,8 +276,8 @@ static int world_items(wide_accel *a, const rtl_geometry *g, const rtl_build_opt
     return ok;
 }
 
-/* Leaves of up to 8 triangles, priced as packets of 4 tested at the cost
- * of 2 single tests (docs/accelerators.md has the measurement). */
+/* Leaves of up to 8 triangles, priced as packets of 4, each at the cost of
+ * 2 single tests: an estimate of the packet test's time, not tuned. */
 static void *wide_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
     rtl_isa isa = opt->simd ? (rtl_isa)(opt->simd - 1) : (rtl_isa)rtl_cpu_best();
