@@ -92,6 +92,8 @@ RTL_API const char *rtl_bug_description(int index);
  *               or from every ray                   "none"
  *   split-axis  longest | random (bvh-median)       "longest"
  *   sah-bins    2..64 (bvh-sah, bvh-wide)           "16"
+ *   grid-lambda 0.01..1000: the grid's cells per
+ *               primitive, about                    "4"
  *   stats       off | on: count rays and tests      "off"
  *   stage       a name from rtl_stage_name(): stop
  *               shading at that course milestone    "smooth" (all)

@@ -26,7 +26,7 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "stage", "bug", "tri_test", "offset", "instances",
+SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "stage", "bug", "tri_test", "offset", "instances",
             "levels", "simd"}
 ROOT = Path(__file__).resolve().parent.parent.parent
 OWN_SCENES = ROOT / "experiments" / "scenes"

@@ -13,6 +13,7 @@ static const rtl_accel_type *const registry[] = {
 #ifdef RTL_HAVE_WIDE
     &rtl_accel_bvh_wide,
 #endif
+    &rtl_accel_grid,
 #ifdef RTL_HAVE_EMBREE
     &rtl_accel_embree,
 #endif

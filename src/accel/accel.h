@@ -71,6 +71,7 @@ typedef struct rtl_accel_stats {
     double bytes;
     double sah_cost;  /* root-normalised, traversal and intersection cost 1 */
     double simd_bits; /* width of the vectors the traversal runs on; 0: scalar */
+    double refs_per_prim; /* structures that list a primitive in several places (grid); 0: none */
 } rtl_accel_stats;
 
 typedef enum rtl_split_axis { RTL_AXIS_LONGEST, RTL_AXIS_RANDOM } rtl_split_axis;
@@ -91,7 +92,11 @@ typedef struct rtl_build_options {
     int simd;                  /* bvh-wide: 0 the best the CPU has, else 1 + an rtl_isa */
     int threads;               /* building threads; 0: all cores */
     double rays;               /* auto: rays a render of the scene traces, about; 0: unknown */
+    float grid_lambda;         /* grid: cells per primitive, about; 0: RTL_GRID_LAMBDA */
 } rtl_build_options;
+
+/* The grid's default: cells per primitive (docs/accelerators.md). */
+#define RTL_GRID_LAMBDA 4.0f
 
 enum { RTL_USES_LEVELS = 1, RTL_USES_SIMD = 2 };
 

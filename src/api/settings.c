@@ -98,6 +98,17 @@ static rtl_error set_sah_bins(struct rtl_settings *s, const char *v)
     return RTL_ERROR_NONE;
 }
 
+static rtl_error set_grid_lambda(struct rtl_settings *s, const char *v)
+{
+    char *end;
+    double x = strtod(v, &end);
+    if (end == v || *end || !(x >= 0.01 && x <= 1000))
+        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "grid-lambda: '%s' is not a cell density (0.01..1000)", v);
+    s->grid_lambda = (float)x;
+    snprintf(s->grid_lambda_str, sizeof s->grid_lambda_str, "%g", x);
+    return RTL_ERROR_NONE;
+}
+
 /* Lists for the settings that take one of a few names, in enum order. */
 static const char *const cull_names[] = {"none", "primary", "all", NULL};
 static const char *const split_axis_names[] = {"longest", "random", NULL};
@@ -123,6 +134,7 @@ static const struct setting {
     CHOICE("cull", cull_names, cull, "none"),
     CHOICE("split-axis", split_axis_names, split_axis, "longest"),
     {"sah-bins", set_sah_bins, NULL, 0, FIELD(sah_bins_str), "16"},
+    {"grid-lambda", set_grid_lambda, NULL, 0, FIELD(grid_lambda_str), "4"},
     CHOICE("stats", off_on_names, stats, "off"),
     {"stage", set_stage, NULL, 0, FIELD(stage_str), "smooth"},
     {"bug", set_bugs, NULL, 0, FIELD(bugs_str), "none"},

@@ -14,6 +14,7 @@ struct rtl_settings {
     int cull;       /* rtl_cull_mode */
     int split_axis; /* rtl_split_axis */
     int sah_bins;
+    float grid_lambda;
     int stats;      /* 0 off, 1 on */
     rtl_stage stage;
     unsigned bugs;
@@ -29,6 +30,7 @@ struct rtl_settings {
     char cull_str[16];
     char split_axis_str[16];
     char sah_bins_str[16];
+    char grid_lambda_str[16];
     char stats_str[16];
     char stage_str[16];
     char bugs_str[192];

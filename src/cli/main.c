@@ -47,6 +47,7 @@ static void usage(FILE *f)
                "  --cull MODE        back-face culling: none, primary (camera rays) or all (default none)\n"
                "  --split-axis AXIS  bvh-median split axis: longest or random (default longest)\n"
                "  --sah-bins N       bvh-sah bins per axis, 2..64 (default 16)\n"
+               "  --grid-lambda L    grid cells per primitive, about (default 4)\n"
                "  --tri-test TEST    ray-triangle test: mt (Moller-Trumbore, default) or watertight\n"
                "  --offset MODE      secondary-ray origins: fixed (ShadowRayEpsilon, default) or scaled\n"
                "                     (a few ulps of the hit point: holds at any scene scale)\n"
@@ -344,7 +345,7 @@ int main(int argc, char **argv)
 {
     enum {
         OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP,
-        OPT_CULL, OPT_SPLIT_AXIS, OPT_SAH_BINS, OPT_STATS, OPT_SECONDS,
+        OPT_CULL, OPT_SPLIT_AXIS, OPT_SAH_BINS, OPT_GRID_LAMBDA, OPT_STATS, OPT_SECONDS,
         OPT_STAGE, OPT_BUG, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS, OPT_TRI_TEST, OPT_OFFSET,
         OPT_INSTANCES, OPT_ALLOW_UNSUPPORTED, OPT_LEVELS, OPT_SIMD
     };
@@ -355,6 +356,7 @@ int main(int argc, char **argv)
         {"list-accels", no_argument, NULL, OPT_LIST_ACCELS}, {"version", no_argument, NULL, OPT_VERSION},
         {"help", no_argument, NULL, OPT_HELP},           {"cull", required_argument, NULL, OPT_CULL},
         {"split-axis", required_argument, NULL, OPT_SPLIT_AXIS}, {"sah-bins", required_argument, NULL, OPT_SAH_BINS},
+        {"grid-lambda", required_argument, NULL, OPT_GRID_LAMBDA},
         {"stats", no_argument, NULL, OPT_STATS},         {"seconds", required_argument, NULL, OPT_SECONDS},
         {"stage", required_argument, NULL, OPT_STAGE},   {"bug", required_argument, NULL, OPT_BUG},
         {"heatmap", required_argument, NULL, OPT_HEATMAP}, {"list-stages", no_argument, NULL, OPT_LIST_STAGES},
@@ -403,6 +405,7 @@ int main(int argc, char **argv)
             return 0;
         case OPT_SPLIT_AXIS: ok = set(st, "split-axis", optarg); break;
         case OPT_SAH_BINS: ok = set(st, "sah-bins", optarg); break;
+        case OPT_GRID_LAMBDA: ok = set(st, "grid-lambda", optarg); break;
         case OPT_TRI_TEST: ok = set(st, "tri-test", optarg); break;
         case OPT_OFFSET: ok = set(st, "offset", optarg); break;
         case OPT_INSTANCES: ok = set(st, "instances", optarg); break;

@@ -645,6 +645,49 @@ static void sah_tree_costs_less_than_median_tree(void **state)
     rtl_scene_destroy(s);
 }
 
+static rtl_accel_stats grid_stats_of(rtl_geometry *g, float lambda)
+{
+    rtl_build_options opt = opt_longest;
+    opt.grid_lambda = lambda;
+    rtl_accel *a = rtl_accel_build(rtl_accel_find("grid"), g, &opt);
+    assert_non_null(a);
+    rtl_accel_stats st;
+    a->type->stats(a->impl, g, &st);
+    rtl_accel_release(a);
+    return st;
+}
+
+/* About lambda cells per primitive, whatever lambda, and every primitive
+ * listed in at least one cell. */
+static void grid_cells_follow_lambda(void **state)
+{
+    (void)state;
+    rng_state = 41;
+    struct rtl_scene *s = make_scene(4000, 1, 0, 0, random_tri);
+    rtl_geometry *g = lay_out(s, 0);
+    for (float lambda = 1; lambda <= 16; lambda *= 4) {
+        rtl_accel_stats st = grid_stats_of(g, lambda);
+        assert_true(st.nodes > lambda * 4000 / 2 && st.nodes < lambda * 4000 * 2);
+        assert_true(st.refs_per_prim >= 1);
+    }
+    rtl_geometry_free(g);
+    rtl_scene_destroy(s);
+}
+
+/* A mesh of one flat layer: the flat axis gets one cell, not none. */
+static void grid_of_flat_geometry_has_one_cell_across(void **state)
+{
+    (void)state;
+    rng_state = 43;
+    struct rtl_scene *s = make_scene(500, 1, 0, 0, flat_tri);
+    rtl_geometry *g = lay_out(s, 0);
+    rtl_accel_stats st = grid_stats_of(g, 4);
+    assert_true(st.nodes >= 1 && st.nodes < 4 * 500 * 2);
+    assert_true(gate(g, 2000, random_ray, 0, &opt_longest));
+    rtl_geometry_free(g);
+    rtl_scene_destroy(s);
+}
+
 static void bvh_node_is_32_bytes(void **state)
 {
     (void)state;
@@ -722,6 +765,8 @@ int main(void)
         cmocka_unit_test(radix_sort_orders_by_key_and_keeps_ties_in_order),
         cmocka_unit_test(morton_split_falls_where_the_top_differing_bit_sets),
         cmocka_unit_test(sah_tree_costs_less_than_median_tree),
+        cmocka_unit_test(grid_cells_follow_lambda),
+        cmocka_unit_test(grid_of_flat_geometry_has_one_cell_across),
         cmocka_unit_test(bvh_node_is_32_bytes),
         cmocka_unit_test(slab_hits_along_an_axis_with_zero_components),
         cmocka_unit_test(slab_misses_a_parallel_ray_outside_the_slab),
