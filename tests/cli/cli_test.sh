@@ -95,6 +95,10 @@ t_unknown_accel_lists_valid() {
     [ $rc -eq 1 ] && grep -q "unknown accelerator 'kd-tree' (valid: naive" <<<"$out"
 }
 t_bad_thread_count() { ! "$RTLAB" -t many "$SRC/experiments/scenes/demo.json" 2>/dev/null; }
+t_bad_grid_lambda_names_its_range() {
+    out=$("$RTLAB" --accel grid --grid-lambda 0 -o "$WORK/o_grid" "$SRC/experiments/scenes/demo.json" 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -q "grid-lambda: '0' is not a cell density (0.01..1000)" <<<"$out"
+}
 
 t_renders_into_output_folder() {
     out=$("$RTLAB" -o "$WORK/o1" "$SRC/tests/bad/../../experiments/scenes/demo.json") &&

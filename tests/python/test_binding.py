@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import rtlab
+import rtlab.compare
 from rtlab.scene import lib
 
 from conftest import ROOT
@@ -76,6 +77,8 @@ def test_invalid_setting_raises_listing_the_valid_values():
             scene.render(accel="octree")
         with pytest.raises(rtlab.RtlabError, match="cull: 'sometimes' is not one of"):
             scene.render(cull="sometimes")
+        with pytest.raises(rtlab.RtlabError, match="grid-lambda: '-1' is not a cell density"):
+            scene.render(accel="grid", grid_lambda=-1)
 
 
 def test_closed_scene_refuses_work_instead_of_crashing():
