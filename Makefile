@@ -52,7 +52,7 @@ test: build
 # The notebooks, executed on the smoke ablation (seconds), outputs and
 # figures under build/: so they cannot rot. For the docs' figures run the
 # real experiments first, then: make figures
-NBCONVERT = PYTHONPATH=$(CURDIR)/python jupyter nbconvert --to notebook --execute
+NBCONVERT = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) jupyter nbconvert --to notebook --execute
 notebooks: build
 	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke.toml \
 	  --out $(BUILD)/notebook-inputs/smoke --quiet > /dev/null; test $$? -le 2
