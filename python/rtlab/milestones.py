@@ -31,15 +31,16 @@ def bugs():
     return [lib.rtl_bug_name(i).decode() for i in range(lib.rtl_bug_count())]
 
 
-def _labelled(pixels, text):
-    """A tile: the image with a strip under it that names it (OIIO's
-    render_text; a plain strip if no font is found)."""
+def labelled(pixels, text, size=18):
+    """A tile: the image with a strip under it that names it in text of
+    size pixels (OIIO's render_text; a plain strip if no font is found)."""
     h, w = pixels.shape[:2]
-    buf = oiio.ImageBuf(oiio.ImageSpec(w, h + LABEL_H, 3, oiio.UINT8))
+    strip = size + LABEL_H - 18
+    buf = oiio.ImageBuf(oiio.ImageSpec(w, h + strip, 3, oiio.UINT8))
     buf.set_pixels(oiio.ROI(0, w, 0, h), np.ascontiguousarray(pixels))
-    oiio.ImageBufAlgo.fill(buf, (0.12, 0.12, 0.12), oiio.ROI(0, w, h, h + LABEL_H))
+    oiio.ImageBufAlgo.fill(buf, (0.12, 0.12, 0.12), oiio.ROI(0, w, h, h + strip))
     if Path(FONT).exists():
-        oiio.ImageBufAlgo.render_text(buf, 6, h + LABEL_H - 8, text, 18, FONT, (1, 1, 1))
+        oiio.ImageBufAlgo.render_text(buf, 6, h + strip - 8, text, size, FONT, (1, 1, 1))
     return buf.get_pixels(oiio.UINT8)[:, :, :3]
 
 
@@ -60,9 +61,9 @@ def contact_sheet(scene_path, stage_list=None, bug_list=(), columns=3, accel="au
     tiles = []
     with Scene.load(scene_path) as scene:
         for st in stage_list or stages():
-            tiles.append(_labelled(compare.to_bytes(scene.render(camera, accel=accel, stage=st)), st))
+            tiles.append(labelled(compare.to_bytes(scene.render(camera, accel=accel, stage=st)), st))
         for bug in bug_list:
-            tiles.append(_labelled(compare.to_bytes(scene.render(camera, accel=accel, bug=bug)), "bug: " + bug))
+            tiles.append(labelled(compare.to_bytes(scene.render(camera, accel=accel, bug=bug)), "bug: " + bug))
     return grid(tiles, columns)
 
 

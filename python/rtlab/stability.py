@@ -192,11 +192,24 @@ FIGURE = [("closed-grid", "bvh-sah-none-mt-fixed"), ("closed-grid", "bvh-sah-non
           ("scale-1e-4", "bvh-sah-none-mt-fixed"), ("scale-1e-4", "bvh-sah-none-watertight-scaled")]
 
 
+def figure_label(scene, method):
+    """A tile's caption: the scene, the triangle test (MT: Moller-Trumbore)
+    and the secondary-ray offset (fixed epsilon or scaled)."""
+    tri = "watertight" if "-watertight-" in method else "MT"
+    offset = "scaled" if method.endswith("-scaled") else "fixed"
+    return f"{scene}: {tri}, {offset}"
+
+
 def figure(image_dir, path):
     """The docs' figure: the default method beside the robust one on a crack
-    scene and on both scaled rooms, from the images of an --images run."""
+    scene and on both scaled rooms, from the images of an --images run;
+    each tile doubled in size and named under it, as the milestone contact
+    sheet names its tiles."""
     from . import compare, milestones
-    tiles = [compare.read_image(Path(image_dir) / scene / f"{m}.png") for scene, m in FIGURE]
+    tiles = []
+    for scene, m in FIGURE:
+        img = compare.read_image(Path(image_dir) / scene / f"{m}.png")
+        tiles.append(milestones.labelled(np.repeat(np.repeat(img, 2, axis=0), 2, axis=1), figure_label(scene, m), 13))
     compare.write_image(path, milestones.grid(tiles, 2, fill=255))
 
 

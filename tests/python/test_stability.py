@@ -135,3 +135,8 @@ def test_moller_trumbore_holds_one_tie_rule_on_exact_coplanar_overlaps(scenes):
     rows = stability.run(scenes, ms, threads=2, only=["coplanar"], log=lambda s: None)
     flicker = {r["tri_test"]: r["flicker_pct"] for r in rows}
     assert flicker["mt"] == 0.0 and flicker["watertight"] > 5.0
+
+
+def test_figure_tiles_name_their_scene_test_and_offset():
+    assert stability.figure_label("closed-grid", "bvh-sah-none-mt-fixed") == "closed-grid: MT, fixed"
+    assert stability.figure_label("scale-1e5", "bvh-sah-none-watertight-scaled") == "scale-1e5: watertight, scaled"
