@@ -43,6 +43,7 @@ core_sources = files(
   'src/accel/bvh_median.c',
   'src/accel/bvh_sah.c',
   'src/accel/grid.c',
+  'src/accel/items.c',
   'src/accel/mesh_aabb.c',
   'src/accel/morton.c',
   'src/accel/naive.c',

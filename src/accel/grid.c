@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "accel/bounds.h"
+#include "accel/items.h"
 #include "accel/prim.h"
 #include "accel/registry.h"
 #include "util/alloc.h"
@@ -20,21 +20,13 @@
  * 2^24 cells is 64 MiB of cell offsets; 2^28 references 1 GiB. */
 enum { MAX_RES = 1024, MAX_CELLS = 1 << 24, MAX_REFS = 1 << 28 };
 
-typedef enum item_kind { ITEM_TRI, ITEM_SPHERE, ITEM_INSTANCE } item_kind;
-
-/* TRI: stored triangle index, id (a mesh grid: the triangle's place in its
- * mesh), instance; SPHERE: sphere index; INSTANCE: instance index. */
-typedef struct item {
-    uint32_t kind, index, id, inst;
-} item;
-
 typedef struct grid {
     rtl_aabb box;
     int n[3];
     float cell[3], inv[3];
     uint32_t *start; /* per cell, into refs; ncells + 1 */
     uint32_t *refs;  /* item indices, cell by cell */
-    item *items;
+    rtl_item *items;
     uint32_t nitems, ncells, nrefs;
 } grid;
 
@@ -124,7 +116,7 @@ static void scatter(grid *gr, const rtl_aabb *boxes, uint32_t *cursor, int fill)
 }
 
 /* Takes over items; boxes are theirs. */
-static int grid_build(grid *gr, item *items, const rtl_aabb *boxes, uint32_t n, float lambda)
+static int grid_build(grid *gr, rtl_item *items, const rtl_aabb *boxes, uint32_t n, float lambda)
 {
     memset(gr, 0, sizeof *gr);
     gr->items = items, gr->nitems = n;
@@ -245,16 +237,16 @@ typedef struct walk_ctx {
 static int walk_closest(const walk_ctx *x, const grid *gr, const rtl_ray *r, const rtl_query *q, int found,
                         rtl_hit *best);
 
-static int item_closest(const walk_ctx *x, const item *it, const rtl_ray *r, const rtl_query *q, int found,
+static int item_closest(const walk_ctx *x, const rtl_item *it, const rtl_ray *r, const rtl_query *q, int found,
                         rtl_hit *best)
 {
     const rtl_geometry *g = x->g;
-    if (it->kind == ITEM_TRI) {
+    if (it->kind == RTL_ITEM_TRI) {
         RTL_COUNT(q->counters, prim_tests, 1);
         return rtl_tri_closest(g, it->index, x->base + it->id, x->inst == RTL_NO_INST ? it->inst : x->inst, r, q,
                                found, best);
     }
-    if (it->kind == ITEM_SPHERE) {
+    if (it->kind == RTL_ITEM_SPHERE) {
         RTL_COUNT(q->counters, prim_tests, 1);
         return rtl_sphere_closest(g, it->index, r, q, found, best);
     }
@@ -293,14 +285,14 @@ static int walk_closest(const walk_ctx *x, const grid *gr, const rtl_ray *r, con
 
 static int walk_any(const walk_ctx *x, const grid *gr, const rtl_ray *r, const rtl_query *q);
 
-static int item_any(const walk_ctx *x, const item *it, const rtl_ray *r, const rtl_query *q)
+static int item_any(const walk_ctx *x, const rtl_item *it, const rtl_ray *r, const rtl_query *q)
 {
     const rtl_geometry *g = x->g;
-    if (it->kind == ITEM_TRI) {
+    if (it->kind == RTL_ITEM_TRI) {
         RTL_COUNT(q->counters, prim_tests, 1);
         return rtl_tri_any(g, it->index, r, q);
     }
-    if (it->kind == ITEM_SPHERE) {
+    if (it->kind == RTL_ITEM_SPHERE) {
         RTL_COUNT(q->counters, prim_tests, 1);
         return rtl_sphere_any(g, it->index, r, q);
     }
@@ -342,50 +334,12 @@ static int grid_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, c
     return walk_any(&x, &ga->world, r, q);
 }
 
-/* The world's items: the triangles of every instance without a transform,
- * each instance under one (its mesh gets a grid), every sphere. */
-static int world_items(const rtl_geometry *g, uint8_t *needs_grid, item **items, rtl_aabb **boxes, uint32_t *n)
-{
-    uint64_t count = g->nspheres;
-    for (uint32_t i = 0; i < g->ninstances; i++)
-        count += g->instances[i].xform < 0 ? g->meshes[g->instances[i].mesh].count : 1;
-    *items = malloc((count ? count : 1) * sizeof **items);
-    *boxes = rtl_alloc_large((count ? count : 1) * sizeof **boxes);
-    if (!*items || !*boxes)
-        return 0;
-    uint32_t k = 0;
-    for (uint32_t i = 0; i < g->ninstances; i++) {
-        const rtl_instance *in = &g->instances[i];
-        const rtl_mesh *m = &g->meshes[in->mesh];
-        if (in->xform >= 0) {
-            needs_grid[in->mesh] = 1;
-            (*boxes)[k] = rtl_instance_box(g, in, rtl_mesh_box(g, m));
-            (*items)[k++] = (item){ITEM_INSTANCE, i, 0, 0};
-            continue;
-        }
-        for (uint32_t t = 0; t < m->count; t++) {
-            (*boxes)[k] = rtl_tri_box(g, m->first + t);
-            (*items)[k++] = (item){ITEM_TRI, m->first + t, in->first + t, i};
-        }
-    }
-    for (uint32_t s = 0; s < g->nspheres; s++) {
-        (*boxes)[k] = rtl_sphere_box(g, s);
-        (*items)[k++] = (item){ITEM_SPHERE, s, 0, 0};
-    }
-    *n = k;
-    return 1;
-}
-
-/* Mesh m's grid, in its own space: its triangles by their place in it. */
+/* Mesh m's grid, in its own space. */
 static int mesh_grid(const rtl_geometry *g, const rtl_mesh *m, float lambda, grid *out)
 {
-    item *items = malloc((m->count ? m->count : 1) * sizeof *items);
-    rtl_aabb *boxes = rtl_alloc_large((m->count ? m->count : 1) * sizeof *boxes);
-    int ok = items && boxes;
-    for (uint32_t t = 0; ok && t < m->count; t++) {
-        boxes[t] = rtl_tri_box(g, m->first + t);
-        items[t] = (item){ITEM_TRI, m->first + t, t, RTL_NO_INST};
-    }
+    rtl_item *items = NULL;
+    rtl_aabb *boxes = NULL;
+    int ok = rtl_mesh_items(g, m, &items, &boxes);
     if (ok)
         ok = grid_build(out, items, boxes, m->count, lambda); /* takes items */
     else
@@ -410,14 +364,14 @@ static void *grid_accel_build(const rtl_geometry *g, const rtl_build_options *op
 {
     grid_accel *ga = calloc(1, sizeof *ga);
     uint8_t *needs = calloc(g->nmeshes ? g->nmeshes : 1, 1);
-    item *items = NULL;
+    rtl_item *items = NULL;
     rtl_aabb *boxes = NULL;
     uint32_t n = 0;
     int ok = ga && needs && (ga->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *ga->meshes));
     if (ok) {
         ga->nmeshes = g->nmeshes;
         ga->lambda = opt->grid_lambda > 0 ? opt->grid_lambda : RTL_GRID_LAMBDA;
-        ok = world_items(g, needs, &items, &boxes, &n);
+        ok = rtl_world_items(g, needs, &items, &boxes, &n);
     }
     if (ok)
         ok = grid_build(&ga->world, items, boxes, n, ga->lambda); /* takes items */
