@@ -44,6 +44,7 @@ core_sources = files(
   'src/accel/bvh_sah.c',
   'src/accel/grid.c',
   'src/accel/items.c',
+  'src/accel/kdtree.c',
   'src/accel/mesh_aabb.c',
   'src/accel/morton.c',
   'src/accel/naive.c',

@@ -14,6 +14,7 @@ static const rtl_accel_type *const registry[] = {
     &rtl_accel_bvh_wide,
 #endif
     &rtl_accel_grid,
+    &rtl_accel_kdtree,
 #ifdef RTL_HAVE_EMBREE
     &rtl_accel_embree,
 #endif

@@ -71,7 +71,8 @@ typedef struct rtl_accel_stats {
     double bytes;
     double sah_cost;  /* root-normalised, traversal and intersection cost 1 */
     double simd_bits; /* width of the vectors the traversal runs on; 0: scalar */
-    double refs_per_prim; /* structures that list a primitive in several places (grid); 0: none */
+    double refs_per_prim; /* structures that list a primitive in several places (grid, kdtree); 0: none */
+    double empty_leaves;  /* theirs: cells or leaves that list nothing */
 } rtl_accel_stats;
 
 typedef enum rtl_split_axis { RTL_AXIS_LONGEST, RTL_AXIS_RANDOM } rtl_split_axis;

@@ -397,6 +397,7 @@ static void add_grid_stats(const grid *gr, rtl_accel_stats *out, double *refs)
     for (uint32_t c = 0; c < gr->ncells; c++) {
         uint32_t k = gr->start[c + 1] - gr->start[c];
         out->leaves += k > 0;
+        out->empty_leaves += k == 0;
         out->max_leaf_prims = k > out->max_leaf_prims ? k : out->max_leaf_prims;
     }
     *refs += gr->nrefs;

@@ -26,8 +26,10 @@ void rtl_stats_update(struct rtl_scene *s)
         add(s, "accel.sah_cost", a.sah_cost);
         if (a.simd_bits > 0)
             add(s, "accel.simd_bits", a.simd_bits);
-        if (a.refs_per_prim > 0)
+        if (a.refs_per_prim > 0) {
             add(s, "accel.refs_per_prim", a.refs_per_prim);
+            add(s, "accel.empty_leaves", a.empty_leaves);
+        }
     }
     if (s->geom) {
         const rtl_geometry *g = s->geom;

@@ -688,6 +688,26 @@ static void grid_of_flat_geometry_has_one_cell_across(void **state)
     rtl_scene_destroy(s);
 }
 
+/* The kd-tree splits space: a primitive may sit in several leaves, and
+ * the depth stays within pbrt's 8 + 1.3 log2 n. */
+static void kdtree_splits_space_within_its_depth_limit(void **state)
+{
+    (void)state;
+    rng_state = 47;
+    struct rtl_scene *s = make_scene(3000, 1, 0, 0, random_tri);
+    rtl_geometry *g = lay_out(s, 0);
+    rtl_accel *a = rtl_accel_build(rtl_accel_find("kdtree"), g, &opt_longest);
+    assert_non_null(a);
+    rtl_accel_stats st;
+    a->type->stats(a->impl, g, &st);
+    assert_true(st.leaves > 1 && st.nodes == 2 * st.leaves - 1);
+    assert_true(st.refs_per_prim > 1.0);
+    assert_true(st.max_depth <= 1 + lround(8 + 1.3 * log2(3000.0)));
+    rtl_accel_release(a);
+    rtl_geometry_free(g);
+    rtl_scene_destroy(s);
+}
+
 static void bvh_node_is_32_bytes(void **state)
 {
     (void)state;
@@ -767,6 +787,7 @@ int main(void)
         cmocka_unit_test(sah_tree_costs_less_than_median_tree),
         cmocka_unit_test(grid_cells_follow_lambda),
         cmocka_unit_test(grid_of_flat_geometry_has_one_cell_across),
+        cmocka_unit_test(kdtree_splits_space_within_its_depth_limit),
         cmocka_unit_test(bvh_node_is_32_bytes),
         cmocka_unit_test(slab_hits_along_an_axis_with_zero_components),
         cmocka_unit_test(slab_misses_a_parallel_ray_outside_the_slab),

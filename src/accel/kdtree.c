@@ -1,0 +1,475 @@
+/* kdtree: an SAH kd-tree over the world's items (accel/items.h), in the
+ * manner of pbrt's KdTreeAccel and Wald and Havran (2006): each node
+ * splits space at a plane, not its primitives, so a primitive is listed in
+ * every leaf its box reaches; the plane is chosen by the surface area
+ * heuristic over binned candidate planes, with each box clipped to the
+ * node (its part inside the node, not the whole box, is what counts) and
+ * a bonus for cutting off empty space. Traversed front to back with a
+ * small stack; a leaf's hit ends the walk only when it lies before the
+ * leaf's exit. Instances under a transform get a kd-tree per mesh. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "accel/items.h"
+#include "accel/prim.h"
+#include "accel/registry.h"
+#include "util/error.h"
+
+/* pbrt-v3's costs: a traversal step 1, a primitive test 80, and half the
+ * cost off a split that leaves one side empty. */
+#define KD_TRAVERSE 1.0f
+#define KD_ISECT 80.0f
+#define KD_EMPTY_BONUS 0.5f
+enum { KD_BINS = 32, KD_MAX_DEPTH = 48, KD_LEAF = 3 };
+
+/* 8 bytes: a split plane and its axis, the above child's index (the below
+ * child follows its parent); or a leaf's first reference and count. */
+typedef struct kd_node {
+    union {
+        float split;
+        uint32_t first;
+    };
+    uint32_t bits; /* low 2: axis, or KD_LEAF; the rest: above child, or count */
+} kd_node;
+
+typedef struct kd_tree {
+    rtl_aabb box;
+    kd_node *nodes;
+    uint32_t *refs; /* item indices, leaf by leaf */
+    rtl_item *items;
+    uint32_t nnodes, cap_nodes, nrefs, cap_refs, nitems, depth;
+} kd_tree;
+
+typedef struct kd_accel {
+    kd_tree world;
+    kd_tree *meshes; /* a tree per mesh that an instance under a transform draws */
+    uint32_t nmeshes;
+} kd_accel;
+
+static void tree_free(kd_tree *t)
+{
+    free(t->nodes);
+    free(t->refs);
+    free(t->items);
+    memset(t, 0, sizeof *t);
+}
+
+static inline float axis_of(rtl_vec3 v, int a) { return a == 0 ? v.x : a == 1 ? v.y : v.z; }
+
+static inline float half_area(rtl_aabb b) { return rtl_aabb_half_area(b); }
+
+static uint32_t new_node(kd_tree *t)
+{
+    if (t->nnodes == t->cap_nodes) {
+        uint32_t cap = t->cap_nodes ? 2 * t->cap_nodes : 256;
+        kd_node *n = realloc(t->nodes, cap * sizeof *n);
+        if (!n)
+            return UINT32_MAX;
+        t->nodes = n, t->cap_nodes = cap;
+    }
+    return t->nnodes++;
+}
+
+static int make_leaf(kd_tree *t, uint32_t node, const uint32_t *ids, uint32_t n)
+{
+    if (t->nrefs + (uint64_t)n > t->cap_refs) {
+        uint64_t cap = t->cap_refs ? 2 * (uint64_t)t->cap_refs : 1024;
+        while (cap < t->nrefs + (uint64_t)n)
+            cap *= 2;
+        if (cap > UINT32_MAX)
+            return 0;
+        uint32_t *r = realloc(t->refs, cap * sizeof *r);
+        if (!r)
+            return 0;
+        t->refs = r, t->cap_refs = (uint32_t)cap;
+    }
+    memcpy(t->refs + t->nrefs, ids, n * sizeof *ids);
+    t->nodes[node] = (kd_node){.first = t->nrefs, .bits = n << 2 | KD_LEAF};
+    t->nrefs += n;
+    return 1;
+}
+
+/* A plane found for a node: axis -1 when the node has no extent to split. */
+typedef struct plane {
+    int axis;
+    float pos, cost;
+} plane;
+
+/* The best binned plane over every axis: each box is clipped to the node
+ * and counted in the bin of its low and its high end; a plane between
+ * bins has below it the boxes that start before it and above it those
+ * that end after it. */
+static plane best_plane(rtl_aabb node, const rtl_aabb *boxes, const uint32_t *ids, uint32_t n)
+{
+    plane best = {-1, 0, INFINITY};
+    float inv_area = 1.0f / half_area(node);
+    for (int a = 0; a < 3; a++) {
+        float lo = axis_of(node.lo, a), ext = axis_of(node.hi, a) - lo;
+        if (!(ext > 0))
+            continue;
+        uint32_t starts[KD_BINS] = {0}, ends[KD_BINS] = {0};
+        float scale = KD_BINS / ext;
+        for (uint32_t i = 0; i < n; i++) {
+            const rtl_aabb *b = &boxes[ids[i]];
+            float l = rtl_maxf(axis_of(b->lo, a), lo), h = rtl_minf(axis_of(b->hi, a), lo + ext);
+            int bl = (int)((l - lo) * scale), bh = (int)((h - lo) * scale);
+            starts[bl < 0 ? 0 : bl >= KD_BINS ? KD_BINS - 1 : bl]++;
+            ends[bh < 0 ? 0 : bh >= KD_BINS ? KD_BINS - 1 : bh]++;
+        }
+        uint32_t below = 0, above = n;
+        for (int k = 0; k < KD_BINS - 1; k++) {
+            below += starts[k];
+            above -= ends[k];
+            float pos = lo + (float)(k + 1) * (ext / KD_BINS);
+            rtl_aabb bb = node, ab = node;
+            if (a == 0)
+                bb.hi.x = ab.lo.x = pos;
+            else if (a == 1)
+                bb.hi.y = ab.lo.y = pos;
+            else
+                bb.hi.z = ab.lo.z = pos;
+            float bonus = below == 0 || above == 0 ? KD_EMPTY_BONUS : 0.0f;
+            float cost = KD_TRAVERSE + KD_ISECT * (1.0f - bonus) *
+                                           (half_area(bb) * inv_area * below + half_area(ab) * inv_area * above);
+            if (cost < best.cost)
+                best = (plane){a, pos, cost};
+        }
+    }
+    return best;
+}
+
+typedef struct kd_builder {
+    kd_tree *t;
+    const rtl_aabb *boxes;
+    uint32_t max_depth;
+} kd_builder;
+
+/* Builds the subtree of the items ids[0..n) in node box nb at node index
+ * `node`; bad counts the splits so far that did not lower the cost (a
+ * few are allowed, as pbrt does: a later split may pay for them). */
+static int build(kd_builder *b, uint32_t node, rtl_aabb nb, uint32_t *ids, uint32_t n, uint32_t depth, int bad)
+{
+    if (depth + 1 > b->t->depth)
+        b->t->depth = depth + 1;
+    float leaf = KD_ISECT * (float)n;
+    plane p = n > 1 && depth < b->max_depth ? best_plane(nb, b->boxes, ids, n) : (plane){-1, 0, 0};
+    if (p.axis >= 0 && p.cost > leaf)
+        bad++;
+    if (p.axis < 0 || (p.cost > 4 * leaf && n < 16) || bad == 3)
+        return make_leaf(b->t, node, ids, n);
+    /* Conservative sides: a box that reaches the plane goes to both. */
+    uint32_t *below = malloc(n * sizeof *below), *above = malloc(n * sizeof *above), nb_ = 0, na = 0;
+    if (!below || !above) {
+        free(below);
+        free(above);
+        return 0;
+    }
+    for (uint32_t i = 0; i < n; i++) {
+        const rtl_aabb *bx = &b->boxes[ids[i]];
+        if (axis_of(bx->lo, p.axis) <= p.pos)
+            below[nb_++] = ids[i];
+        if (axis_of(bx->hi, p.axis) >= p.pos)
+            above[na++] = ids[i];
+    }
+    rtl_aabb bbox = nb, abox = nb;
+    if (p.axis == 0)
+        bbox.hi.x = abox.lo.x = p.pos;
+    else if (p.axis == 1)
+        bbox.hi.y = abox.lo.y = p.pos;
+    else
+        bbox.hi.z = abox.lo.z = p.pos;
+    uint32_t lo = new_node(b->t);
+    int ok = lo != UINT32_MAX && build(b, lo, bbox, below, nb_, depth + 1, bad);
+    free(below);
+    uint32_t hi = ok ? new_node(b->t) : UINT32_MAX;
+    ok = ok && hi != UINT32_MAX && build(b, hi, abox, above, na, depth + 1, bad);
+    free(above);
+    if (ok)
+        b->t->nodes[node] = (kd_node){.split = p.pos, .bits = hi << 2 | (uint32_t)p.axis};
+    return ok;
+}
+
+/* Takes over items; boxes are theirs. */
+static int tree_build(kd_tree *t, rtl_item *items, const rtl_aabb *boxes, uint32_t n)
+{
+    memset(t, 0, sizeof *t);
+    t->items = items, t->nitems = n;
+    t->box = rtl_aabb_empty();
+    for (uint32_t i = 0; i < n; i++)
+        t->box = rtl_aabb_union(t->box, boxes[i]);
+    if (n == 0)
+        return 1;
+    uint32_t *ids = malloc(n * sizeof *ids);
+    if (!ids)
+        return 0;
+    for (uint32_t i = 0; i < n; i++)
+        ids[i] = i;
+    /* pbrt's depth limit, 8 + 1.3 log2 n. */
+    kd_builder b = {t, boxes, (uint32_t)lround(8 + 1.3 * log2((double)n))};
+    if (b.max_depth > KD_MAX_DEPTH)
+        b.max_depth = KD_MAX_DEPTH;
+    int ok = new_node(t) == 0 && build(&b, 0, t->box, ids, n, 0, 0);
+    free(ids);
+    return ok;
+}
+
+/* The ray's interval inside box b within [tmin, tmax]; 0 when it misses. */
+static int clip(rtl_aabb b, const rtl_ray *r, float tmin, float tmax, float *t0, float *t1)
+{
+    for (int a = 0; a < 3; a++) {
+        float o = axis_of(r->o, a), d = axis_of(r->d, a), lo = axis_of(b.lo, a), hi = axis_of(b.hi, a);
+        if (d == 0.0f) {
+            if (o < lo || o > hi)
+                return 0;
+            continue;
+        }
+        float ta = (lo - o) / d, tb = (hi - o) / d;
+        tmin = rtl_maxf(tmin, rtl_minf(ta, tb));
+        tmax = rtl_minf(tmax, rtl_maxf(ta, tb));
+    }
+    *t0 = tmin, *t1 = tmax;
+    return tmin <= tmax;
+}
+
+typedef struct kd_entry {
+    uint32_t node;
+    float tmin, tmax;
+} kd_entry;
+
+typedef struct kd_ctx {
+    const kd_accel *ka;
+    const rtl_geometry *g;
+    uint32_t base, inst; /* as the grid's walk: the world's (0, RTL_NO_INST) or an instance's */
+} kd_ctx;
+
+/* One step down from inner node n over [*t0, *t1]: the child to visit now,
+ * with the other pushed when the ray crosses the plane within the range.
+ * A ray in the plane (NaN distance) visits both. */
+static uint32_t descend(const kd_tree *t, uint32_t n, const rtl_ray *r, float *t0, float *t1, kd_entry *stack,
+                        int *sp)
+{
+    const kd_node *nd = &t->nodes[n];
+    int a = (int)(nd->bits & 3);
+    float o = axis_of(r->o, a), d = axis_of(r->d, a);
+    float tp = (nd->split - o) / d;
+    int below_first = o < nd->split || (o == nd->split && d <= 0);
+    uint32_t first = below_first ? n + 1 : nd->bits >> 2, second = below_first ? nd->bits >> 2 : n + 1;
+    if (tp != tp) {
+        stack[(*sp)++] = (kd_entry){second, *t0, *t1};
+        return first;
+    }
+    if (tp > *t1 || tp <= 0)
+        return first;
+    if (tp < *t0)
+        return second;
+    stack[(*sp)++] = (kd_entry){second, tp, *t1};
+    *t1 = tp;
+    return first;
+}
+
+static int tree_closest(const kd_ctx *x, const kd_tree *t, const rtl_ray *r, const rtl_query *q, int found,
+                        rtl_hit *best);
+
+static int item_closest(const kd_ctx *x, const rtl_item *it, const rtl_ray *r, const rtl_query *q, int found,
+                        rtl_hit *best)
+{
+    const rtl_geometry *g = x->g;
+    RTL_COUNT(q->counters, prim_tests, it->kind != RTL_ITEM_INSTANCE);
+    if (it->kind == RTL_ITEM_TRI)
+        return rtl_tri_closest(g, it->index, x->base + it->id, x->inst == RTL_NO_INST ? it->inst : x->inst, r, q,
+                               found, best);
+    if (it->kind == RTL_ITEM_SPHERE)
+        return rtl_sphere_closest(g, it->index, r, q, found, best);
+    const rtl_instance *in = &g->instances[it->index];
+    rtl_local l;
+    const rtl_ray *lr = r;
+    const rtl_query *lq = q;
+    rtl_instance_space(g, in->xform, &lr, &lq, &l);
+    const kd_ctx inner = {x->ka, g, in->first, it->index};
+    return tree_closest(&inner, &x->ka->meshes[in->mesh], lr, lq, found, best);
+}
+
+/* Front to back; a node that starts beyond the closest hit is skipped, and
+ * a leaf's hit before the leaf's exit ends the walk (a primitive whose hit
+ * lies in a leaf is listed in it: sides are assigned by padded boxes). */
+static int tree_closest(const kd_ctx *x, const kd_tree *t, const rtl_ray *r, const rtl_query *q, int found,
+                        rtl_hit *best)
+{
+    float t0, t1;
+    if (!t->nitems || !clip(t->box, r, q->tmin, found ? best->t : q->tmax, &t0, &t1))
+        return 0;
+    kd_entry stack[KD_MAX_DEPTH + 2];
+    int sp = 0, any = 0;
+    uint32_t n = 0;
+    for (;;) {
+        if (!(found && best->t < t0)) {
+            RTL_COUNT(q->counters, box_tests, 1);
+            if ((t->nodes[n].bits & 3) != KD_LEAF) {
+                n = descend(t, n, r, &t0, &t1, stack, &sp);
+                continue;
+            }
+            const kd_node *lf = &t->nodes[n];
+            for (uint32_t k = 0; k < lf->bits >> 2; k++)
+                if (item_closest(x, &t->items[t->refs[lf->first + k]], r, q, found, best))
+                    found = any = 1;
+            if (found && best->t <= t1)
+                return any;
+        }
+        if (sp == 0)
+            return any;
+        --sp;
+        n = stack[sp].node, t0 = stack[sp].tmin, t1 = stack[sp].tmax;
+    }
+}
+
+static int tree_any(const kd_ctx *x, const kd_tree *t, const rtl_ray *r, const rtl_query *q);
+
+static int item_any(const kd_ctx *x, const rtl_item *it, const rtl_ray *r, const rtl_query *q)
+{
+    const rtl_geometry *g = x->g;
+    RTL_COUNT(q->counters, prim_tests, it->kind != RTL_ITEM_INSTANCE);
+    if (it->kind == RTL_ITEM_TRI)
+        return rtl_tri_any(g, it->index, r, q);
+    if (it->kind == RTL_ITEM_SPHERE)
+        return rtl_sphere_any(g, it->index, r, q);
+    const rtl_instance *in = &g->instances[it->index];
+    rtl_local l;
+    const rtl_ray *lr = r;
+    const rtl_query *lq = q;
+    rtl_instance_space(g, in->xform, &lr, &lq, &l);
+    return tree_any(x, &x->ka->meshes[in->mesh], lr, lq);
+}
+
+static int tree_any(const kd_ctx *x, const kd_tree *t, const rtl_ray *r, const rtl_query *q)
+{
+    float t0, t1;
+    if (!t->nitems || !clip(t->box, r, q->tmin, q->tmax, &t0, &t1))
+        return 0;
+    kd_entry stack[KD_MAX_DEPTH + 2];
+    int sp = 0;
+    uint32_t n = 0;
+    for (;;) {
+        RTL_COUNT(q->counters, box_tests, 1);
+        if ((t->nodes[n].bits & 3) != KD_LEAF) {
+            n = descend(t, n, r, &t0, &t1, stack, &sp);
+            continue;
+        }
+        const kd_node *lf = &t->nodes[n];
+        for (uint32_t k = 0; k < lf->bits >> 2; k++)
+            if (item_any(x, &t->items[t->refs[lf->first + k]], r, q))
+                return 1;
+        if (sp == 0)
+            return 0;
+        --sp;
+        n = stack[sp].node, t0 = stack[sp].tmin, t1 = stack[sp].tmax;
+    }
+}
+
+static int kd_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
+{
+    const kd_accel *ka = impl;
+    const kd_ctx x = {ka, g, 0, RTL_NO_INST};
+    return tree_closest(&x, &ka->world, r, q, 0, hit);
+}
+
+static int kd_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
+{
+    const kd_accel *ka = impl;
+    const kd_ctx x = {ka, g, 0, RTL_NO_INST};
+    return tree_any(&x, &ka->world, r, q);
+}
+
+static void kd_release(void *impl)
+{
+    kd_accel *ka = impl;
+    if (!ka)
+        return;
+    tree_free(&ka->world);
+    for (uint32_t m = 0; ka->meshes && m < ka->nmeshes; m++)
+        tree_free(&ka->meshes[m]);
+    free(ka->meshes);
+    free(ka);
+}
+
+/* Takes the items (built or not); frees the boxes. */
+static int build_from(kd_tree *t, int ok, rtl_item *items, rtl_aabb *boxes, uint32_t n)
+{
+    if (ok)
+        ok = tree_build(t, items, boxes, n);
+    else
+        free(items);
+    free(boxes);
+    return ok;
+}
+
+static void *kd_build(const rtl_geometry *g, const rtl_build_options *opt)
+{
+    (void)opt;
+    kd_accel *ka = calloc(1, sizeof *ka);
+    uint8_t *needs = calloc(g->nmeshes ? g->nmeshes : 1, 1);
+    rtl_item *items = NULL;
+    rtl_aabb *boxes = NULL;
+    uint32_t n = 0;
+    int ok = ka && needs && (ka->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *ka->meshes));
+    if (ka)
+        ka->nmeshes = g->nmeshes;
+    if (ok) {
+        ok = rtl_world_items(g, needs, &items, &boxes, &n);
+        ok = build_from(&ka->world, ok, items, boxes, n);
+    }
+    for (uint32_t m = 0; ok && m < g->nmeshes; m++)
+        if (needs[m]) {
+            ok = rtl_mesh_items(g, &g->meshes[m], &items, &boxes);
+            ok = build_from(&ka->meshes[m], ok, items, boxes, g->meshes[m].count);
+        }
+    free(needs);
+    if (!ok) {
+        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building kdtree");
+        kd_release(ka);
+        return NULL;
+    }
+    return ka;
+}
+
+static void add_tree_stats(const kd_tree *t, rtl_accel_stats *out, double *refs, double *items)
+{
+    for (uint32_t i = 0; i < t->nnodes; i++) {
+        if ((t->nodes[i].bits & 3) != KD_LEAF)
+            continue;
+        uint32_t k = t->nodes[i].bits >> 2;
+        out->leaves++;
+        out->empty_leaves += k == 0;
+        out->max_leaf_prims = k > out->max_leaf_prims ? k : out->max_leaf_prims;
+    }
+    out->nodes += t->nnodes;
+    out->max_depth = t->depth > out->max_depth ? t->depth : out->max_depth;
+    out->bytes += (double)t->nnodes * sizeof *t->nodes + (double)t->nrefs * sizeof *t->refs +
+                  (double)t->nitems * sizeof *t->items;
+    *refs += t->nrefs;
+    *items += t->nitems;
+}
+
+static void kd_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats *out)
+{
+    const kd_accel *ka = impl;
+    double refs = 0, items = 0;
+    *out = (rtl_accel_stats){0};
+    add_tree_stats(&ka->world, out, &refs, &items);
+    for (uint32_t m = 0; m < ka->nmeshes; m++)
+        if (ka->meshes[m].nnodes)
+            add_tree_stats(&ka->meshes[m], out, &refs, &items);
+    out->mean_leaf_prims = out->leaves ? refs / out->leaves : 0;
+    out->refs_per_prim = items ? refs / items : 0;
+    (void)g;
+}
+
+const rtl_accel_type rtl_accel_kdtree = {
+    .name = "kdtree",
+    .description = "SAH kd-tree (binned planes, boxes clipped to the node, empty space cut off), front to back",
+    .build = kd_build,
+    .closest = kd_closest,
+    .any = kd_any,
+    .stats = kd_stats,
+    .release = kd_release,
+};
