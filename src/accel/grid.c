@@ -240,23 +240,12 @@ static int walk_closest(const walk_ctx *x, const grid *gr, const rtl_ray *r, con
 static int item_closest(const walk_ctx *x, const rtl_item *it, const rtl_ray *r, const rtl_query *q, int found,
                         rtl_hit *best)
 {
-    const rtl_geometry *g = x->g;
-    if (it->kind == RTL_ITEM_TRI) {
-        RTL_COUNT(q->counters, prim_tests, 1);
-        return rtl_tri_closest(g, it->index, x->base + it->id, x->inst == RTL_NO_INST ? it->inst : x->inst, r, q,
-                               found, best);
-    }
-    if (it->kind == RTL_ITEM_SPHERE) {
-        RTL_COUNT(q->counters, prim_tests, 1);
-        return rtl_sphere_closest(g, it->index, r, q, found, best);
-    }
-    const rtl_instance *in = &g->instances[it->index];
+    if (it->kind != RTL_ITEM_INSTANCE)
+        return rtl_item_closest(x->g, it, x->base, x->inst, r, q, found, best);
     rtl_local l;
-    const rtl_ray *lr = r;
-    const rtl_query *lq = q;
-    rtl_instance_space(g, in->xform, &lr, &lq, &l);
-    const walk_ctx inner = {x->ga, g, in->first, it->index};
-    return walk_closest(&inner, &x->ga->meshes[in->mesh], lr, lq, found, best);
+    const rtl_instance *in = rtl_item_enter(x->g, it, &r, &q, &l);
+    const walk_ctx inner = {x->ga, x->g, in->first, it->index};
+    return walk_closest(&inner, &x->ga->meshes[in->mesh], r, q, found, best);
 }
 
 /* A hit in a cell ends the walk only when it lies before the cell's exit:
@@ -287,21 +276,11 @@ static int walk_any(const walk_ctx *x, const grid *gr, const rtl_ray *r, const r
 
 static int item_any(const walk_ctx *x, const rtl_item *it, const rtl_ray *r, const rtl_query *q)
 {
-    const rtl_geometry *g = x->g;
-    if (it->kind == RTL_ITEM_TRI) {
-        RTL_COUNT(q->counters, prim_tests, 1);
-        return rtl_tri_any(g, it->index, r, q);
-    }
-    if (it->kind == RTL_ITEM_SPHERE) {
-        RTL_COUNT(q->counters, prim_tests, 1);
-        return rtl_sphere_any(g, it->index, r, q);
-    }
-    const rtl_instance *in = &g->instances[it->index];
+    if (it->kind != RTL_ITEM_INSTANCE)
+        return rtl_item_any(x->g, it, r, q);
     rtl_local l;
-    const rtl_ray *lr = r;
-    const rtl_query *lq = q;
-    rtl_instance_space(g, in->xform, &lr, &lq, &l);
-    return walk_any(x, &x->ga->meshes[in->mesh], lr, lq);
+    const rtl_instance *in = rtl_item_enter(x->g, it, &r, &q, &l);
+    return walk_any(x, &x->ga->meshes[in->mesh], r, q);
 }
 
 static int walk_any(const walk_ctx *x, const grid *gr, const rtl_ray *r, const rtl_query *q)

@@ -9,6 +9,7 @@
 
 #include <stdint.h>
 
+#include "accel/prim.h"
 #include "geometry/aabb.h"
 #include "scene/geometry.h"
 
@@ -27,5 +28,33 @@ int rtl_world_items(const rtl_geometry *g, uint8_t *needs_mesh, rtl_item **items
 
 /* Mesh m's triangles as items in its own space (id: place in the mesh). */
 int rtl_mesh_items(const rtl_geometry *g, const rtl_mesh *m, rtl_item **items, rtl_aabb **boxes);
+
+/* A triangle or sphere item against r, as rtl_tri_closest: in a mesh's
+ * structure, base is the instance's first primitive id and inst the
+ * instance; in the world's, base 0 and inst RTL_NO_INST (the item's own). */
+static inline int rtl_item_closest(const rtl_geometry *g, const rtl_item *it, uint32_t base, uint32_t inst,
+                                   const rtl_ray *r, const rtl_query *q, int found, rtl_hit *best)
+{
+    RTL_COUNT(q->counters, prim_tests, 1);
+    if (it->kind == RTL_ITEM_TRI)
+        return rtl_tri_closest(g, it->index, base + it->id, inst == RTL_NO_INST ? it->inst : inst, r, q, found, best);
+    return rtl_sphere_closest(g, it->index, r, q, found, best);
+}
+
+static inline int rtl_item_any(const rtl_geometry *g, const rtl_item *it, const rtl_ray *r, const rtl_query *q)
+{
+    RTL_COUNT(q->counters, prim_tests, 1);
+    return it->kind == RTL_ITEM_TRI ? rtl_tri_any(g, it->index, r, q) : rtl_sphere_any(g, it->index, r, q);
+}
+
+/* An instance item: points *r and *q at the ray and query of its mesh's
+ * space (kept in l) and returns the instance. */
+static inline const rtl_instance *rtl_item_enter(const rtl_geometry *g, const rtl_item *it, const rtl_ray **r,
+                                                 const rtl_query **q, rtl_local *l)
+{
+    const rtl_instance *in = &g->instances[it->index];
+    rtl_instance_space(g, in->xform, r, q, l);
+    return in;
+}
 
 #endif

@@ -274,20 +274,12 @@ static int tree_closest(const kd_ctx *x, const kd_tree *t, const rtl_ray *r, con
 static int item_closest(const kd_ctx *x, const rtl_item *it, const rtl_ray *r, const rtl_query *q, int found,
                         rtl_hit *best)
 {
-    const rtl_geometry *g = x->g;
-    RTL_COUNT(q->counters, prim_tests, it->kind != RTL_ITEM_INSTANCE);
-    if (it->kind == RTL_ITEM_TRI)
-        return rtl_tri_closest(g, it->index, x->base + it->id, x->inst == RTL_NO_INST ? it->inst : x->inst, r, q,
-                               found, best);
-    if (it->kind == RTL_ITEM_SPHERE)
-        return rtl_sphere_closest(g, it->index, r, q, found, best);
-    const rtl_instance *in = &g->instances[it->index];
+    if (it->kind != RTL_ITEM_INSTANCE)
+        return rtl_item_closest(x->g, it, x->base, x->inst, r, q, found, best);
     rtl_local l;
-    const rtl_ray *lr = r;
-    const rtl_query *lq = q;
-    rtl_instance_space(g, in->xform, &lr, &lq, &l);
-    const kd_ctx inner = {x->ka, g, in->first, it->index};
-    return tree_closest(&inner, &x->ka->meshes[in->mesh], lr, lq, found, best);
+    const rtl_instance *in = rtl_item_enter(x->g, it, &r, &q, &l);
+    const kd_ctx inner = {x->ka, x->g, in->first, it->index};
+    return tree_closest(&inner, &x->ka->meshes[in->mesh], r, q, found, best);
 }
 
 /* Front to back; a node that starts beyond the closest hit is skipped, and
@@ -327,18 +319,11 @@ static int tree_any(const kd_ctx *x, const kd_tree *t, const rtl_ray *r, const r
 
 static int item_any(const kd_ctx *x, const rtl_item *it, const rtl_ray *r, const rtl_query *q)
 {
-    const rtl_geometry *g = x->g;
-    RTL_COUNT(q->counters, prim_tests, it->kind != RTL_ITEM_INSTANCE);
-    if (it->kind == RTL_ITEM_TRI)
-        return rtl_tri_any(g, it->index, r, q);
-    if (it->kind == RTL_ITEM_SPHERE)
-        return rtl_sphere_any(g, it->index, r, q);
-    const rtl_instance *in = &g->instances[it->index];
+    if (it->kind != RTL_ITEM_INSTANCE)
+        return rtl_item_any(x->g, it, r, q);
     rtl_local l;
-    const rtl_ray *lr = r;
-    const rtl_query *lq = q;
-    rtl_instance_space(g, in->xform, &lr, &lq, &l);
-    return tree_any(x, &x->ka->meshes[in->mesh], lr, lq);
+    const rtl_instance *in = rtl_item_enter(x->g, it, &r, &q, &l);
+    return tree_any(x, &x->ka->meshes[in->mesh], r, q);
 }
 
 static int tree_any(const kd_ctx *x, const kd_tree *t, const rtl_ray *r, const rtl_query *q)
