@@ -84,7 +84,8 @@ static int make_leaf(kd_tree *t, uint32_t node, const uint32_t *ids, uint32_t n)
             return 0;
         t->refs = r, t->cap_refs = (uint32_t)cap;
     }
-    memcpy(t->refs + t->nrefs, ids, n * sizeof *ids);
+    if (n) /* an empty leaf may come before any reference is stored */
+        memcpy(t->refs + t->nrefs, ids, n * sizeof *ids);
     t->nodes[node] = (kd_node){.first = t->nrefs, .bits = n << 2 | KD_LEAF};
     t->nrefs += n;
     return 1;
