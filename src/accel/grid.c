@@ -84,17 +84,15 @@ static void resolution(grid *gr, uint32_t n, float lambda)
 
 static int cell_of(const grid *gr, int a, float x)
 {
-    const float lo = a == 0 ? gr->box.lo.x : a == 1 ? gr->box.lo.y : gr->box.lo.z;
-    float c = floorf((x - lo) * gr->inv[a]);
+    float c = floorf((x - v3_comp(gr->box.lo, a)) * gr->inv[a]);
     return c < 0 ? 0 : c >= gr->n[a] ? gr->n[a] - 1 : (int)c;
 }
 
 /* The cells a box overlaps, as index ranges per axis. */
 static void cell_range(const grid *gr, rtl_aabb b, int lo[3], int hi[3])
 {
-    const float bl[3] = {b.lo.x, b.lo.y, b.lo.z}, bh[3] = {b.hi.x, b.hi.y, b.hi.z};
     for (int a = 0; a < 3; a++)
-        lo[a] = cell_of(gr, a, bl[a]), hi[a] = cell_of(gr, a, bh[a]);
+        lo[a] = cell_of(gr, a, v3_comp(b.lo, a)), hi[a] = cell_of(gr, a, v3_comp(b.hi, a));
 }
 
 /* Counts (fill 0) or writes (fill 1) each item's references. */
@@ -169,21 +167,11 @@ static int walk_start(const grid *gr, const rtl_ray *r, float tmin, float tmax, 
 {
     if (gr->nitems == 0)
         return 0;
-    const float o[3] = {r->o.x, r->o.y, r->o.z}, d[3] = {r->d.x, r->d.y, r->d.z};
-    const float lo[3] = {gr->box.lo.x, gr->box.lo.y, gr->box.lo.z}, hi[3] = {gr->box.hi.x, gr->box.hi.y, gr->box.hi.z};
-    float t0 = tmin, t1 = tmax;
-    for (int a = 0; a < 3; a++) {
-        if (d[a] == 0.0f) {
-            if (o[a] < lo[a] || o[a] > hi[a])
-                return 0;
-            continue;
-        }
-        float ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
-        t0 = rtl_maxf(t0, rtl_minf(ta, tb));
-        t1 = rtl_minf(t1, rtl_maxf(ta, tb));
-    }
-    if (!(t0 <= t1))
+    float t0, t1;
+    if (!rtl_aabb_clip(gr->box, r, tmin, tmax, &t0, &t1))
         return 0;
+    const float o[3] = {r->o.x, r->o.y, r->o.z}, d[3] = {r->d.x, r->d.y, r->d.z};
+    const float lo[3] = {gr->box.lo.x, gr->box.lo.y, gr->box.lo.z};
     w->t1 = t1;
     for (int a = 0; a < 3; a++) {
         w->c[a] = cell_of(gr, a, o[a] + d[a] * t0);
@@ -313,57 +301,35 @@ static int grid_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, c
     return walk_any(&x, &ga->world, r, q);
 }
 
-/* Mesh m's grid, in its own space. */
-static int mesh_grid(const rtl_geometry *g, const rtl_mesh *m, float lambda, grid *out)
-{
-    rtl_item *items = NULL;
-    rtl_aabb *boxes = NULL;
-    int ok = rtl_mesh_items(g, m, &items, &boxes);
-    if (ok)
-        ok = grid_build(out, items, boxes, m->count, lambda); /* takes items */
-    else
-        free(items);
-    free(boxes);
-    return ok;
-}
-
 static void grid_release(void *impl)
 {
     grid_accel *ga = impl;
     if (!ga)
         return;
     grid_free(&ga->world);
-    for (uint32_t m = 0; ga->meshes && m < ga->nmeshes; m++)
+    for (uint32_t m = 0; m < ga->nmeshes; m++)
         grid_free(&ga->meshes[m]);
     free(ga->meshes);
     free(ga);
 }
 
+static int build_space(void *ctx, int32_t mesh, rtl_item *items, const rtl_aabb *boxes, uint32_t n)
+{
+    grid_accel *ga = ctx;
+    return grid_build(mesh < 0 ? &ga->world : &ga->meshes[mesh], items, boxes, n, ga->lambda);
+}
+
 static void *grid_accel_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
     grid_accel *ga = calloc(1, sizeof *ga);
-    uint8_t *needs = calloc(g->nmeshes ? g->nmeshes : 1, 1);
-    rtl_item *items = NULL;
-    rtl_aabb *boxes = NULL;
-    uint32_t n = 0;
-    int ok = ga && needs && (ga->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *ga->meshes));
-    if (ok) {
-        ga->nmeshes = g->nmeshes;
-        ga->lambda = opt->grid_lambda > 0 ? opt->grid_lambda : RTL_GRID_LAMBDA;
-        ok = rtl_world_items(g, needs, &items, &boxes, &n);
+    if (!ga || !(ga->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *ga->meshes))) {
+        free(ga);
+        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building grid");
+        return NULL;
     }
-    if (ok)
-        ok = grid_build(&ga->world, items, boxes, n, ga->lambda); /* takes items */
-    else
-        free(items);
-    free(boxes);
-    for (uint32_t m = 0; ok && m < g->nmeshes; m++)
-        if (needs[m])
-            ok = mesh_grid(g, &g->meshes[m], ga->lambda, &ga->meshes[m]);
-    free(needs);
-    if (!ok) {
-        if (rtl_get_error() == RTL_ERROR_NONE)
-            rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building grid");
+    ga->nmeshes = g->nmeshes;
+    ga->lambda = opt->grid_lambda > 0 ? opt->grid_lambda : RTL_GRID_LAMBDA;
+    if (!rtl_build_spaces(g, build_space, ga)) {
         grid_release(ga);
         return NULL;
     }

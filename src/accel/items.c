@@ -4,6 +4,7 @@
 
 #include "accel/bounds.h"
 #include "util/alloc.h"
+#include "util/error.h"
 
 static int alloc_items(uint64_t n, rtl_item **items, rtl_aabb **boxes)
 {
@@ -12,7 +13,9 @@ static int alloc_items(uint64_t n, rtl_item **items, rtl_aabb **boxes)
     return *items && *boxes;
 }
 
-int rtl_world_items(const rtl_geometry *g, uint8_t *needs_mesh, rtl_item **items, rtl_aabb **boxes, uint32_t *n)
+/* The world's items and boxes, and needs_mesh[m] set for each mesh that an
+ * instance under a transform draws. */
+static int world_items(const rtl_geometry *g, uint8_t *needs_mesh, rtl_item **items, rtl_aabb **boxes, uint32_t *n)
 {
     uint64_t count = g->nspheres;
     for (uint32_t i = 0; i < g->ninstances; i++)
@@ -42,7 +45,7 @@ int rtl_world_items(const rtl_geometry *g, uint8_t *needs_mesh, rtl_item **items
     return 1;
 }
 
-int rtl_mesh_items(const rtl_geometry *g, const rtl_mesh *m, rtl_item **items, rtl_aabb **boxes)
+static int mesh_items(const rtl_geometry *g, const rtl_mesh *m, rtl_item **items, rtl_aabb **boxes)
 {
     if (!alloc_items(m->count, items, boxes))
         return 0;
@@ -51,4 +54,37 @@ int rtl_mesh_items(const rtl_geometry *g, const rtl_mesh *m, rtl_item **items, r
         (*items)[t] = (rtl_item){RTL_ITEM_TRI, m->first + t, t, RTL_NO_INST};
     }
     return 1;
+}
+
+/* Hands items to build (which takes them) when they were gathered, else
+ * frees them; frees the boxes either way. */
+static int hand_over(int gathered, rtl_space_build_fn build, void *ctx, int32_t mesh, rtl_item *items, rtl_aabb *boxes,
+                     uint32_t n)
+{
+    int ok = gathered ? build(ctx, mesh, items, boxes, n) : (free(items), 0);
+    free(boxes);
+    return ok;
+}
+
+int rtl_build_spaces(const rtl_geometry *g, rtl_space_build_fn build, void *ctx)
+{
+    uint8_t *needs = calloc(g->nmeshes ? g->nmeshes : 1, 1);
+    rtl_item *items = NULL;
+    rtl_aabb *boxes = NULL;
+    uint32_t n = 0;
+    int ok = needs != NULL;
+    if (ok) {
+        int gathered = world_items(g, needs, &items, &boxes, &n); /* before items is read */
+        ok = hand_over(gathered, build, ctx, -1, items, boxes, n);
+    }
+    for (uint32_t m = 0; ok && m < g->nmeshes; m++)
+        if (needs[m]) {
+            items = NULL, boxes = NULL;
+            int gathered = mesh_items(g, &g->meshes[m], &items, &boxes);
+            ok = hand_over(gathered, build, ctx, (int32_t)m, items, boxes, g->meshes[m].count);
+        }
+    free(needs);
+    if (!ok && rtl_get_error() == RTL_ERROR_NONE)
+        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building the structure");
+    return ok;
 }

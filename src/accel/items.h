@@ -21,13 +21,17 @@ typedef struct rtl_item {
     uint32_t kind, index, id, inst;
 } rtl_item;
 
-/* The world's items and boxes (malloc'd; free both), and in needs_mesh[m]
- * (g->nmeshes flags, zeroed by the caller) 1 for each mesh that an
- * instance under a transform draws. 0 when out of memory. */
-int rtl_world_items(const rtl_geometry *g, uint8_t *needs_mesh, rtl_item **items, rtl_aabb **boxes, uint32_t *n);
+/* Builds one structure over the items of a space: the world's (mesh -1),
+ * or mesh m's triangles in its own space (id: place in the mesh). It takes
+ * over items, built or not; boxes stay the caller's. Returns 0 on failure,
+ * after rtl_fail() where the reason is its own. */
+typedef int (*rtl_space_build_fn)(void *ctx, int32_t mesh, rtl_item *items, const rtl_aabb *boxes, uint32_t n);
 
-/* Mesh m's triangles as items in its own space (id: place in the mesh). */
-int rtl_mesh_items(const rtl_geometry *g, const rtl_mesh *m, rtl_item **items, rtl_aabb **boxes);
+/* Calls build for the world, then for each mesh that an instance under a
+ * transform draws (the meshes whose structure instances share). 0 when a
+ * build fails or memory runs out (then with an out-of-memory error unless
+ * the build gave its own). */
+int rtl_build_spaces(const rtl_geometry *g, rtl_space_build_fn build, void *ctx);
 
 /* A triangle or sphere item against r, as rtl_tri_closest: in a mesh's
  * structure, base is the instance's first primitive id and inst the

@@ -55,9 +55,14 @@ static void tree_free(kd_tree *t)
     memset(t, 0, sizeof *t);
 }
 
-static inline float axis_of(rtl_vec3 v, int a) { return a == 0 ? v.x : a == 1 ? v.y : v.z; }
-
-static inline float half_area(rtl_aabb b) { return rtl_aabb_half_area(b); }
+/* The node box b cut at pos on axis a: the part below and the part above. */
+static void split_box(rtl_aabb b, int a, float pos, rtl_aabb *below, rtl_aabb *above)
+{
+    *below = *above = b;
+    float *hi = a == 0 ? &below->hi.x : a == 1 ? &below->hi.y : &below->hi.z;
+    float *lo = a == 0 ? &above->lo.x : a == 1 ? &above->lo.y : &above->lo.z;
+    *hi = *lo = pos;
+}
 
 static uint32_t new_node(kd_tree *t)
 {
@@ -104,16 +109,16 @@ typedef struct plane {
 static plane best_plane(rtl_aabb node, const rtl_aabb *boxes, const uint32_t *ids, uint32_t n)
 {
     plane best = {-1, 0, INFINITY};
-    float inv_area = 1.0f / half_area(node);
+    float inv_area = 1.0f / rtl_aabb_half_area(node);
     for (int a = 0; a < 3; a++) {
-        float lo = axis_of(node.lo, a), ext = axis_of(node.hi, a) - lo;
+        float lo = v3_comp(node.lo, a), ext = v3_comp(node.hi, a) - lo;
         if (!(ext > 0))
             continue;
         uint32_t starts[KD_BINS] = {0}, ends[KD_BINS] = {0};
         float scale = KD_BINS / ext;
         for (uint32_t i = 0; i < n; i++) {
             const rtl_aabb *b = &boxes[ids[i]];
-            float l = rtl_maxf(axis_of(b->lo, a), lo), h = rtl_minf(axis_of(b->hi, a), lo + ext);
+            float l = rtl_maxf(v3_comp(b->lo, a), lo), h = rtl_minf(v3_comp(b->hi, a), lo + ext);
             int bl = (int)((l - lo) * scale), bh = (int)((h - lo) * scale);
             starts[bl < 0 ? 0 : bl >= KD_BINS ? KD_BINS - 1 : bl]++;
             ends[bh < 0 ? 0 : bh >= KD_BINS ? KD_BINS - 1 : bh]++;
@@ -123,16 +128,11 @@ static plane best_plane(rtl_aabb node, const rtl_aabb *boxes, const uint32_t *id
             below += starts[k];
             above -= ends[k];
             float pos = lo + (float)(k + 1) * (ext / KD_BINS);
-            rtl_aabb bb = node, ab = node;
-            if (a == 0)
-                bb.hi.x = ab.lo.x = pos;
-            else if (a == 1)
-                bb.hi.y = ab.lo.y = pos;
-            else
-                bb.hi.z = ab.lo.z = pos;
+            rtl_aabb bb, ab;
+            split_box(node, a, pos, &bb, &ab);
             float bonus = below == 0 || above == 0 ? KD_EMPTY_BONUS : 0.0f;
             float cost = KD_TRAVERSE + KD_ISECT * (1.0f - bonus) *
-                                           (half_area(bb) * inv_area * below + half_area(ab) * inv_area * above);
+                                           (rtl_aabb_half_area(bb) * inv_area * below + rtl_aabb_half_area(ab) * inv_area * above);
             if (cost < best.cost)
                 best = (plane){a, pos, cost};
         }
@@ -168,18 +168,13 @@ static int build(kd_builder *b, uint32_t node, rtl_aabb nb, uint32_t *ids, uint3
     }
     for (uint32_t i = 0; i < n; i++) {
         const rtl_aabb *bx = &b->boxes[ids[i]];
-        if (axis_of(bx->lo, p.axis) <= p.pos)
+        if (v3_comp(bx->lo, p.axis) <= p.pos)
             below[nb_++] = ids[i];
-        if (axis_of(bx->hi, p.axis) >= p.pos)
+        if (v3_comp(bx->hi, p.axis) >= p.pos)
             above[na++] = ids[i];
     }
-    rtl_aabb bbox = nb, abox = nb;
-    if (p.axis == 0)
-        bbox.hi.x = abox.lo.x = p.pos;
-    else if (p.axis == 1)
-        bbox.hi.y = abox.lo.y = p.pos;
-    else
-        bbox.hi.z = abox.lo.z = p.pos;
+    rtl_aabb bbox, abox;
+    split_box(nb, p.axis, p.pos, &bbox, &abox);
     uint32_t lo = new_node(b->t);
     int ok = lo != UINT32_MAX && build(b, lo, bbox, below, nb_, depth + 1, bad);
     free(below);
@@ -215,24 +210,6 @@ static int tree_build(kd_tree *t, rtl_item *items, const rtl_aabb *boxes, uint32
     return ok;
 }
 
-/* The ray's interval inside box b within [tmin, tmax]; 0 when it misses. */
-static int clip(rtl_aabb b, const rtl_ray *r, float tmin, float tmax, float *t0, float *t1)
-{
-    for (int a = 0; a < 3; a++) {
-        float o = axis_of(r->o, a), d = axis_of(r->d, a), lo = axis_of(b.lo, a), hi = axis_of(b.hi, a);
-        if (d == 0.0f) {
-            if (o < lo || o > hi)
-                return 0;
-            continue;
-        }
-        float ta = (lo - o) / d, tb = (hi - o) / d;
-        tmin = rtl_maxf(tmin, rtl_minf(ta, tb));
-        tmax = rtl_minf(tmax, rtl_maxf(ta, tb));
-    }
-    *t0 = tmin, *t1 = tmax;
-    return tmin <= tmax;
-}
-
 typedef struct kd_entry {
     uint32_t node;
     float tmin, tmax;
@@ -252,7 +229,7 @@ static uint32_t descend(const kd_tree *t, uint32_t n, const rtl_ray *r, float *t
 {
     const kd_node *nd = &t->nodes[n];
     int a = (int)(nd->bits & 3);
-    float o = axis_of(r->o, a), d = axis_of(r->d, a);
+    float o = v3_comp(r->o, a), d = v3_comp(r->d, a);
     float tp = (nd->split - o) / d;
     int below_first = o < nd->split || (o == nd->split && d <= 0);
     uint32_t first = below_first ? n + 1 : nd->bits >> 2, second = below_first ? nd->bits >> 2 : n + 1;
@@ -290,7 +267,7 @@ static int tree_closest(const kd_ctx *x, const kd_tree *t, const rtl_ray *r, con
                         rtl_hit *best)
 {
     float t0, t1;
-    if (!t->nitems || !clip(t->box, r, q->tmin, found ? best->t : q->tmax, &t0, &t1))
+    if (!t->nitems || !rtl_aabb_clip(t->box, r, q->tmin, found ? best->t : q->tmax, &t0, &t1))
         return 0;
     kd_entry stack[KD_MAX_DEPTH + 2];
     int sp = 0, any = 0;
@@ -330,7 +307,7 @@ static int item_any(const kd_ctx *x, const rtl_item *it, const rtl_ray *r, const
 static int tree_any(const kd_ctx *x, const kd_tree *t, const rtl_ray *r, const rtl_query *q)
 {
     float t0, t1;
-    if (!t->nitems || !clip(t->box, r, q->tmin, q->tmax, &t0, &t1))
+    if (!t->nitems || !rtl_aabb_clip(t->box, r, q->tmin, q->tmax, &t0, &t1))
         return 0;
     kd_entry stack[KD_MAX_DEPTH + 2];
     int sp = 0;
@@ -372,46 +349,29 @@ static void kd_release(void *impl)
     if (!ka)
         return;
     tree_free(&ka->world);
-    for (uint32_t m = 0; ka->meshes && m < ka->nmeshes; m++)
+    for (uint32_t m = 0; m < ka->nmeshes; m++)
         tree_free(&ka->meshes[m]);
     free(ka->meshes);
     free(ka);
 }
 
-/* Takes the items (built or not); frees the boxes. */
-static int build_from(kd_tree *t, int ok, rtl_item *items, rtl_aabb *boxes, uint32_t n)
+static int build_space(void *ctx, int32_t mesh, rtl_item *items, const rtl_aabb *boxes, uint32_t n)
 {
-    if (ok)
-        ok = tree_build(t, items, boxes, n);
-    else
-        free(items);
-    free(boxes);
-    return ok;
+    kd_accel *ka = ctx;
+    return tree_build(mesh < 0 ? &ka->world : &ka->meshes[mesh], items, boxes, n);
 }
 
 static void *kd_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
     (void)opt;
     kd_accel *ka = calloc(1, sizeof *ka);
-    uint8_t *needs = calloc(g->nmeshes ? g->nmeshes : 1, 1);
-    rtl_item *items = NULL;
-    rtl_aabb *boxes = NULL;
-    uint32_t n = 0;
-    int ok = ka && needs && (ka->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *ka->meshes));
-    if (ka)
-        ka->nmeshes = g->nmeshes;
-    if (ok) {
-        ok = rtl_world_items(g, needs, &items, &boxes, &n);
-        ok = build_from(&ka->world, ok, items, boxes, n);
-    }
-    for (uint32_t m = 0; ok && m < g->nmeshes; m++)
-        if (needs[m]) {
-            ok = rtl_mesh_items(g, &g->meshes[m], &items, &boxes);
-            ok = build_from(&ka->meshes[m], ok, items, boxes, g->meshes[m].count);
-        }
-    free(needs);
-    if (!ok) {
+    if (!ka || !(ka->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *ka->meshes))) {
+        free(ka);
         rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building kdtree");
+        return NULL;
+    }
+    ka->nmeshes = g->nmeshes;
+    if (!rtl_build_spaces(g, build_space, ka)) {
         kd_release(ka);
         return NULL;
     }

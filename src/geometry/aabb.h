@@ -72,4 +72,25 @@ static inline float rtl_aabb_slab(const rtl_aabb *a, const rtl_ray_inv *r, float
     return rtl_slab(b, r, tmin, tmax);
 }
 
+/* The part [*t0, *t1] of [tmin, tmax] in which ray r is inside box b, by
+ * exact division (no inverse: the grid and the kd-tree walk from these
+ * distances, once per ray, so they need no speed, only that a ray along a
+ * face is inside); 0 when there is none. */
+static inline int rtl_aabb_clip(rtl_aabb b, const rtl_ray *r, float tmin, float tmax, float *t0, float *t1)
+{
+    for (int a = 0; a < 3; a++) {
+        float o = v3_comp(r->o, a), d = v3_comp(r->d, a), lo = v3_comp(b.lo, a), hi = v3_comp(b.hi, a);
+        if (d == 0.0f) {
+            if (o < lo || o > hi)
+                return 0;
+            continue;
+        }
+        float ta = (lo - o) / d, tb = (hi - o) / d;
+        tmin = rtl_maxf(tmin, rtl_minf(ta, tb));
+        tmax = rtl_minf(tmax, rtl_maxf(ta, tb));
+    }
+    *t0 = tmin, *t1 = tmax;
+    return tmin <= tmax;
+}
+
 #endif
