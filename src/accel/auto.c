@@ -4,7 +4,7 @@
  *    or packets of triangles, cost more than they save);
  *  - more primitives than a quarter of the rays a render traces: the
  *    linear BVH, whose build is quickest (1M triangles for one 1024x768
- *    image: build and render in 431 ms, against 586 for bvh-wide);
+ *    image: layout, build and render in 426 ms, against 612 for bvh-wide);
  *  - otherwise bvh-wide, the fastest tracer, or bvh-sah off x86-64 (where
  *    the SAH build pays for itself up to a sixteenth of the rays). */
 #include <stdio.h>
