@@ -94,6 +94,12 @@ RTL_API const char *rtl_bug_description(int index);
  *   sah-bins    2..64 (bvh-sah, bvh-wide)           "16"
  *   grid-lambda 0.01..1000: the grid's cells per
  *               primitive, about                    "4"
+ *   sbvh-budget 0.01..4: bvh-sbvh's extra references
+ *               (pieces of cut triangles), at most,
+ *               per primitive                       "1"
+ *   kd-traverse-cost, kd-isect-cost 0.001..10000:
+ *               the kd-tree's SAH costs of a step
+ *               and of a primitive test             "1", "80"
  *   stats       off | on: count rays and tests      "off"
  *   stage       a name from rtl_stage_name(): stop
  *               shading at that course milestone    "smooth" (all)

@@ -40,6 +40,17 @@ Each scene aims at one known failure of ray tracers:
   mixed-magnitudes  a floor 2e6 wide, a sphere 1e-3 across, a tower 1e5 away
                     (acne, leaks, against the floor as a Plane)
 
+and three that aim at the acceleration structures (agreement, and the
+time each structure takes):
+
+  teapot-stadium    a dense mesh in a room 1000 times its size (the
+                    uniform grid's failure)
+  flat-axis         axis-aligned flat geometry with rays travelling inside
+                    its planes (the kd-tree's split planes and the grid's
+                    cell walls)
+  thin-diagonal     2,304 long thin triangles side by side along a box's
+                    diagonal (what spatial splits fix)
+
 The crack scenes colour the closed surface's visible part green and its
 hidden part red, and record the pixels whose rays must hit the green part
 (computed here in double precision, with a margin) as a PGM mask: a crack
@@ -549,6 +560,97 @@ def mixed_magnitudes(out):
 
 # ---- output --------------------------------------------------------------------
 
+# ---- the structures' failures (docs/stability.md, "Where each structure fails")
+
+def ripple_sphere(sc, material, centre, radius, nu, nv):
+    """A closed UV sphere of 2 nu (nv - 1) triangles whose radius ripples
+    (so that no two triangles are alike), as a smooth mesh."""
+    def v(j, i):
+        th, ph = math.pi * j / nv, 2 * math.pi * (i % nu) / nu
+        r = radius * (1 + 0.05 * math.sin(9 * th) * math.cos(11 * ph))
+        return sc.vertex((centre[0] + r * math.sin(th) * math.cos(ph), centre[1] + r * math.cos(th),
+                          centre[2] + r * math.sin(th) * math.sin(ph)))
+    ids = {(j, i): v(j, i) for j in range(1, nv) for i in range(nu)}
+    top, bottom = v(0, 0), v(nv, 0)
+    faces = []
+    for i in range(nu):
+        faces.append((top, ids[(1, (i + 1) % nu)], ids[(1, i)]))
+        faces.append((bottom, ids[(nv - 1, i)], ids[(nv - 1, (i + 1) % nu)]))
+        for j in range(1, nv - 1):
+            a, b, c, d = ids[(j, i)], ids[(j, (i + 1) % nu)], ids[(j + 1, i)], ids[(j + 1, (i + 1) % nu)]
+            faces += [(a, b, d), (a, d, c)]
+    sc.mesh(material, faces, smooth=True)
+    return len(faces)
+
+
+def teapot_stadium(out):
+    """A dense mesh (a rippled sphere of 7,680 triangles) in a room 1000
+    times its size: a uniform grid's cells follow the room, so the whole
+    mesh falls into a cell or two (the grid's classic failure)."""
+    sc = Scene("teapot-stadium")
+    ripple_sphere(sc, lit(sc, 0.9, 0.5, 0.2), (0.0, 0.0, 0.0), 1.0, 96, 41)
+    c = {(dx, dy, dz): sc.vertex((-500 + 1000 * dx, -1.2 + 500 * dy, -500 + 1000 * dz))
+         for dx in (0, 1) for dy in (0, 1) for dz in (0, 1)}
+    sc.mesh(lit(sc, 0.6, 0.6, 0.6), box_faces(c))
+    sc.lights.append(((3.0, 5.0, 4.0), (600, 600, 600)))
+    sc.camera((0.0, 0.5, 3.5), (0, -0.15, -1), (0, 1, 0), (-0.5, 0.5, -0.375, 0.375), 160, 120)
+    write_scene(out, sc)
+    return entry(sc, "agreement")
+
+
+def flat_axis(out):
+    """Axis-aligned flat geometry seen along its planes: a floor of 32 x 32
+    unit tiles in y = 0 and 33 fins standing in the planes x = 0..32; the
+    camera stands in x = 16 (a fin's plane) at y = 1 (the fins' top
+    edges) with an odd image, so its centre column and row of rays travel
+    inside planes a kd-tree splits at (and a grid's cells end at)."""
+    sc = Scene("flat-axis")
+    floor, fin = lit(sc, 0.8, 0.8, 0.8), lit(sc, 0.2, 0.5, 0.9)
+    n = 32
+    grid_v = {(i, k): sc.vertex((float(i), 0.0, -float(k))) for i in range(n + 1) for k in range(n + 1)}
+    tiles = []
+    for i in range(n):
+        for k in range(n):
+            a, b, c, d = grid_v[(i, k)], grid_v[(i + 1, k)], grid_v[(i + 1, k + 1)], grid_v[(i, k + 1)]
+            tiles += [(a, b, c), (a, c, d)]
+    sc.mesh(floor, tiles)
+    fins = []
+    for i in range(n + 1):
+        a, b = sc.vertex((float(i), 0.0, -1.0)), sc.vertex((float(i), 0.0, -float(n)))
+        c, d = sc.vertex((float(i), 1.0, -float(n))), sc.vertex((float(i), 1.0, -1.0))
+        fins += [(a, b, c), (a, c, d)]
+    sc.mesh(fin, fins)
+    sc.lights.append(((10.5, 6.0, 3.0), (3000, 3000, 3000)))
+    sc.camera((16.0, 1.0, 4.0), (0, 0, -1), (0, 1, 0), (-0.6, 0.6, -0.45, 0.45), 161, 121)
+    write_scene(out, sc)
+    return entry(sc, "agreement")
+
+
+def thin_diagonal(out, side=48):
+    """Long thin triangles (6 units long, 0.01 wide), side x side of them
+    parallel to the box diagonal (1, 1, 1) and set 0.1 apart across it
+    like the planks of a tilted fence: every triangle's box is most of the
+    scene, so object splits cannot separate them (what spatial splits
+    are for)."""
+    sc = Scene("thin-diagonal")
+    mat = lit(sc, 0.7, 0.7, 0.7)
+    d = [1 / math.sqrt(3)] * 3
+    u = [1 / math.sqrt(2), -1 / math.sqrt(2), 0.0]
+    w = [1 / math.sqrt(6), 1 / math.sqrt(6), -2 / math.sqrt(6)]
+    faces = []
+    for i in range(side):
+        for j in range(side):
+            a = [0.1 * (i - side / 2) * u[k] + 0.1 * (j - side / 2) * w[k] - 3 * d[k] for k in range(3)]
+            b = [a[k] + 6 * d[k] for k in range(3)]
+            c = [b[k] + 0.01 * u[k] for k in range(3)]
+            faces.append((sc.vertex(tuple(a)), sc.vertex(tuple(b)), sc.vertex(tuple(c))))
+    sc.mesh(mat, faces)
+    sc.lights.append(((4.0, 8.0, 10.0), (20000, 20000, 20000)))
+    sc.camera((0.0, 1.0, 9.0), (0, -0.1, -1), (0, 1, 0), (-0.5, 0.5, -0.375, 0.375), 160, 120)
+    write_scene(out, sc)
+    return entry(sc, "agreement")
+
+
 def write_scene(out, sc):
     (out / f"{sc.name}.json").write_text(json.dumps(sc.json(), indent=1) + "\n")
 
@@ -584,6 +686,9 @@ SCENES = {
     "inside-glass": inside_glass,
     "total-internal": total_internal,
     "mixed-magnitudes": mixed_magnitudes,
+    "teapot-stadium": teapot_stadium,
+    "flat-axis": flat_axis,
+    "thin-diagonal": thin_diagonal,
 }
 
 

@@ -15,8 +15,9 @@ course's milestones; docs/ablations.md describes the keys.
     baseline = "mesh-aabb"             # speed-ups are against this variant
     [[variant]]
     name = "mesh-aabb"
-    accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, stage, bug,
-                                       # tri_test, offset, instances, levels, simd
+    accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, grid_lambda,
+                                       # sbvh_budget, kd_traverse_cost, kd_isect_cost, stage, bug, tri_test, offset,
+                                       # instances, levels, simd
 """
 import os
 import shlex
@@ -26,7 +27,7 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "stage", "bug", "tri_test", "offset", "instances",
+SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost", "kd_isect_cost", "stage", "bug", "tri_test", "offset", "instances",
             "levels", "simd"}
 ROOT = Path(__file__).resolve().parent.parent.parent
 OWN_SCENES = ROOT / "experiments" / "scenes"

@@ -94,10 +94,15 @@ typedef struct rtl_build_options {
     int threads;               /* building threads; 0: all cores */
     double rays;               /* auto: rays a render of the scene traces, about; 0: unknown */
     float grid_lambda;         /* grid: cells per primitive, about; 0: RTL_GRID_LAMBDA */
+    float sbvh_budget;         /* bvh-sbvh: extra references per primitive at most; 0: RTL_SBVH_BUDGET */
+    float kd_traverse, kd_isect; /* kdtree: the SAH's step and test costs; 0: RTL_KD_* */
 } rtl_build_options;
 
-/* The grid's default: cells per primitive (docs/accelerators.md). */
+/* The defaults of those settings (docs/accelerators.md says why). */
 #define RTL_GRID_LAMBDA 4.0f
+#define RTL_SBVH_BUDGET 1.0f
+#define RTL_KD_TRAVERSE 1.0f
+#define RTL_KD_ISECT 80.0f
 
 enum { RTL_USES_LEVELS = 1, RTL_USES_SIMD = 2 };
 

@@ -5,28 +5,36 @@
 #define RTL_BOUNDS_H
 
 #include "geometry/aabb.h"
+#include "geometry/clip.h"
 #include "scene/geometry.h"
 
 /* Moller-Trumbore accepts points up to IntersectionTestEpsilon times an
  * edge outside a triangle, and float rounding moves t a little; the pad
  * covers both, relative to the box's size and to its distance from the
  * origin, plus `abs` (an instance's transform error). */
-static inline rtl_aabb rtl_pad_box(rtl_aabb b, float rel, float abs)
+static inline float rtl_pad_of(rtl_aabb b, float rel, float abs)
 {
     rtl_vec3 ext = v3_sub(b.hi, b.lo);
     float size = rtl_maxf(ext.x, rtl_maxf(ext.y, ext.z));
     rtl_vec3 mag = v3_max(v3(fabsf(b.lo.x), fabsf(b.lo.y), fabsf(b.lo.z)), v3(fabsf(b.hi.x), fabsf(b.hi.y), fabsf(b.hi.z)));
     float m = rtl_maxf(mag.x, rtl_maxf(mag.y, mag.z));
-    float pad = size * rel + m * 1e-6f + abs + 1e-30f;
-    return (rtl_aabb){v3_sub(b.lo, v3(pad, pad, pad)), v3_add(b.hi, v3(pad, pad, pad))};
+    return size * rel + m * 1e-6f + abs + 1e-30f;
+}
+
+static inline rtl_aabb rtl_pad_box(rtl_aabb b, float rel, float abs) { return rtl_aabb_expand(b, rtl_pad_of(b, rel, abs)); }
+
+/* The pad of a triangle's box: its hits' margin (above). */
+#define RTL_TRI_PAD_REL(g) (2.0f * (g)->isect_eps + 1e-5f)
+
+static inline rtl_aabb rtl_tri_exact_box(const rtl_tri_geom *tg)
+{
+    return rtl_aabb_grow(rtl_aabb_grow((rtl_aabb){tg->v0, tg->v0}, v3_add(tg->v0, tg->e1)), v3_add(tg->v0, tg->e2));
 }
 
 /* Stored triangle t, in its mesh's space. */
 static inline rtl_aabb rtl_tri_box(const rtl_geometry *g, uint32_t t)
 {
-    const rtl_tri_geom *tg = &g->tris[t];
-    rtl_aabb b = rtl_aabb_grow(rtl_aabb_grow((rtl_aabb){tg->v0, tg->v0}, v3_add(tg->v0, tg->e1)), v3_add(tg->v0, tg->e2));
-    return rtl_pad_box(b, 2.0f * g->isect_eps + 1e-5f, 0.0f);
+    return rtl_pad_box(rtl_tri_exact_box(&g->tris[t]), RTL_TRI_PAD_REL(g), 0.0f);
 }
 
 /* The world box of m's image under x (a mesh box carried to the world):
@@ -73,6 +81,44 @@ static inline rtl_aabb rtl_mesh_box(const rtl_geometry *g, const rtl_mesh *m)
 static inline rtl_aabb rtl_instance_box(const rtl_geometry *g, const rtl_instance *in, rtl_aabb mesh_box)
 {
     return in->xform < 0 ? mesh_box : rtl_xform_box(&g->xforms[in->xform], mesh_box);
+}
+
+/* The pad of stored triangle t's box (rtl_tri_box). */
+static inline float rtl_tri_pad(const rtl_geometry *g, uint32_t t)
+{
+    return rtl_pad_of(rtl_tri_exact_box(&g->tris[t]), RTL_TRI_PAD_REL(g), 0.0f);
+}
+
+/* Stored triangle t, known to lie in box, cut at planes (rtl_tri_chop):
+ * out[k] the box of its piece in slab k, padded as its box is and cut to
+ * box, or empty. A hit the test may report lies within the pad of some
+ * piece, so the pieces' boxes together cover what rtl_tri_box covers. */
+static inline void rtl_tri_chop_boxes(const rtl_geometry *g, uint32_t t, rtl_aabb box, int axis, const float *planes,
+                                      int n, rtl_aabb *out)
+{
+    const rtl_tri_geom *tg = &g->tris[t];
+    float pad = rtl_tri_pad(g, t);
+    rtl_tri_chop(tg->v0, v3_add(tg->v0, tg->e1), v3_add(tg->v0, tg->e2), axis, planes, n, out);
+    for (int k = 0; k <= n; k++)
+        if (!rtl_aabb_is_empty(out[k]))
+            out[k] = rtl_aabb_intersect(rtl_aabb_expand(out[k], pad), box);
+}
+
+/* The same for a primitive known only by its padded box (a sphere, an
+ * instance): the box cut into the slabs, each with the box's margin. */
+static inline void rtl_box_chop_boxes(rtl_aabb box, int axis, const float *planes, int n, rtl_aabb *out)
+{
+    float m = rtl_pad_of(box, 1e-5f, 0.0f);
+    for (int k = 0; k <= n; k++) {
+        rtl_aabb b = box;
+        float *l = axis == 0 ? &b.lo.x : axis == 1 ? &b.lo.y : &b.lo.z;
+        float *h = axis == 0 ? &b.hi.x : axis == 1 ? &b.hi.y : &b.hi.z;
+        if (k > 0)
+            *l = rtl_maxf(*l, planes[k - 1] - m);
+        if (k < n)
+            *h = rtl_minf(*h, planes[k] + m);
+        out[k] = b;
+    }
 }
 
 #endif

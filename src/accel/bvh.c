@@ -504,6 +504,8 @@ int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh
     memset(bvh, 0, sizeof *bvh);
     if (n == 0)
         return 1;
+    if (p->method == RTL_SPLIT_SPATIAL)
+        return rtl_bvh_build_spatial(bvh, boxes, n, p);
     int threads = rtl_bvh_threads(p, n);
     size_t capacity = 2 * (size_t)n + (size_t)threads * 2 * RUN_PAIRS;
     builder b = {rtl_alloc_large(n * sizeof(ref)), rtl_alloc_large(capacity * sizeof(rtl_bvh_node)),

@@ -20,7 +20,13 @@ typedef struct rtl_bvh_node {
     uint32_t count;
 } rtl_bvh_node;
 
-typedef enum rtl_split_method { RTL_SPLIT_MEDIAN, RTL_SPLIT_SAH, RTL_SPLIT_MORTON } rtl_split_method;
+typedef enum rtl_split_method { RTL_SPLIT_MEDIAN, RTL_SPLIT_SAH, RTL_SPLIT_MORTON, RTL_SPLIT_SPATIAL } rtl_split_method;
+
+/* Item i, known to lie in box, cut at planes (ascending) of axis: out[k]
+ * the box of its piece between planes k - 1 and k, or empty
+ * (rtl_tri_chop_boxes, rtl_box_chop_boxes): how spatial splits cut items. */
+typedef void (*rtl_bvh_part_fn)(const void *ctx, uint32_t item, rtl_aabb box, int axis, const float *planes, int n,
+                                rtl_aabb *out);
 
 typedef struct rtl_bvh_params {
     rtl_split_method method;
@@ -33,13 +39,19 @@ typedef struct rtl_bvh_params {
     int block;
     float block_cost;
     int threads; /* building threads; 0: all cores */
+    /* Spatial: items are cut by part(part_ctx, ...), into at most
+     * budget x n extra references. */
+    rtl_bvh_part_fn part;
+    const void *part_ctx;
+    float budget;
 } rtl_bvh_params;
 
 typedef struct rtl_bvh {
     rtl_bvh_node *nodes;
     uint32_t nnodes;
-    uint32_t *items; /* item indices in leaf order */
-    uint32_t nitems;
+    uint32_t *items; /* item indices in leaf order; with spatial splits an
+                        item may be listed in several leaves */
+    uint32_t nitems; /* references: the item count, or more after spatial splits */
     uint32_t depth;
 } rtl_bvh;
 
@@ -54,6 +66,10 @@ int rtl_bvh_threads(const rtl_bvh_params *p, uint32_t n);
 /* Builds over n boxes (n may be 0: an empty tree). 0 on no memory. */
 int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh_params *p);
 void rtl_bvh_free(rtl_bvh *bvh);
+
+/* The spatial-split build (bvh_spatial.c), which rtl_bvh_build calls for
+ * RTL_SPLIT_SPATIAL. */
+int rtl_bvh_build_spatial(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh_params *p);
 
 /* Adds this tree's nodes, leaves, depth and leaf sizes to out; SAH cost
  * is added relative to root_half_area, with leaf_cost(item) the cost of

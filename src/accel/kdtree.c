@@ -11,15 +11,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "accel/bounds.h"
 #include "accel/items.h"
 #include "accel/prim.h"
 #include "accel/registry.h"
 #include "util/error.h"
 
-/* pbrt-v3's costs: a traversal step 1, a primitive test 80, and half the
- * cost off a split that leaves one side empty. */
-#define KD_TRAVERSE 1.0f
-#define KD_ISECT 80.0f
+/* Half the cost off a split that leaves one side empty (pbrt-v3). The
+ * step and test costs are settings (kd-traverse-cost, kd-isect-cost),
+ * pbrt-v3's 1 and 80 by default. */
 #define KD_EMPTY_BONUS 0.5f
 enum { KD_BINS = 32, KD_MAX_DEPTH = 48, KD_LEAF = 3 };
 
@@ -42,6 +42,8 @@ typedef struct kd_tree {
 } kd_tree;
 
 typedef struct kd_accel {
+    const rtl_geometry *g;
+    float traverse, isect;
     kd_tree world;
     kd_tree *meshes; /* a tree per mesh that an instance under a transform draws */
     uint32_t nmeshes;
@@ -102,11 +104,24 @@ typedef struct plane {
     float pos, cost;
 } plane;
 
+/* A reference: an item, with the box of its part inside the node. */
+typedef struct kd_ref {
+    rtl_aabb box;
+    uint32_t id;
+} kd_ref;
+
+typedef struct kd_builder {
+    kd_tree *t;
+    const rtl_geometry *g;
+    float traverse, isect;
+    uint32_t max_depth;
+} kd_builder;
+
 /* The best binned plane over every axis: each box is clipped to the node
  * and counted in the bin of its low and its high end; a plane between
  * bins has below it the boxes that start before it and above it those
  * that end after it. */
-static plane best_plane(rtl_aabb node, const rtl_aabb *boxes, const uint32_t *ids, uint32_t n)
+static plane best_plane(const kd_builder *b, rtl_aabb node, const kd_ref *refs, uint32_t n)
 {
     plane best = {-1, 0, INFINITY};
     float inv_area = 1.0f / rtl_aabb_half_area(node);
@@ -117,8 +132,8 @@ static plane best_plane(rtl_aabb node, const rtl_aabb *boxes, const uint32_t *id
         uint32_t starts[KD_BINS] = {0}, ends[KD_BINS] = {0};
         float scale = KD_BINS / ext;
         for (uint32_t i = 0; i < n; i++) {
-            const rtl_aabb *b = &boxes[ids[i]];
-            float l = rtl_maxf(v3_comp(b->lo, a), lo), h = rtl_minf(v3_comp(b->hi, a), lo + ext);
+            const rtl_aabb *bx = &refs[i].box;
+            float l = rtl_maxf(v3_comp(bx->lo, a), lo), h = rtl_minf(v3_comp(bx->hi, a), lo + ext);
             int bl = (int)((l - lo) * scale), bh = (int)((h - lo) * scale);
             starts[bl < 0 ? 0 : bl >= KD_BINS ? KD_BINS - 1 : bl]++;
             ends[bh < 0 ? 0 : bh >= KD_BINS ? KD_BINS - 1 : bh]++;
@@ -131,7 +146,7 @@ static plane best_plane(rtl_aabb node, const rtl_aabb *boxes, const uint32_t *id
             rtl_aabb bb, ab;
             split_box(node, a, pos, &bb, &ab);
             float bonus = below == 0 || above == 0 ? KD_EMPTY_BONUS : 0.0f;
-            float cost = KD_TRAVERSE + KD_ISECT * (1.0f - bonus) *
+            float cost = b->traverse + b->isect * (1.0f - bonus) *
                                            (rtl_aabb_half_area(bb) * inv_area * below + rtl_aabb_half_area(ab) * inv_area * above);
             if (cost < best.cost)
                 best = (plane){a, pos, cost};
@@ -140,46 +155,93 @@ static plane best_plane(rtl_aabb node, const rtl_aabb *boxes, const uint32_t *id
     return best;
 }
 
-typedef struct kd_builder {
-    kd_tree *t;
-    const rtl_aabb *boxes;
-    uint32_t max_depth;
-} kd_builder;
+/* The boxes of ref r's parts below and above plane p (the split of a
+ * primitive at a plane, as Havran's perfect splits: a triangle by its
+ * piece on each side, the others by their box), either empty when r
+ * cannot be hit on that side. Each side's piece is cut at the plane moved
+ * by the triangle's pad to the far side: a leaf lists every triangle
+ * that may report a hit inside it, and a hit may lie a pad off the
+ * triangle. */
+static void parts_of(const kd_builder *b, const kd_ref *r, plane p, rtl_aabb *below, rtl_aabb *above)
+{
+    const rtl_item *it = &b->t->items[r->id];
+    rtl_aabb out[2];
+    if (it->kind != RTL_ITEM_TRI) {
+        rtl_box_chop_boxes(r->box, p.axis, &p.pos, 1, out);
+        *below = out[0], *above = out[1];
+        return;
+    }
+    float pad = rtl_tri_pad(b->g, it->index), lo = p.pos - pad, hi = p.pos + pad;
+    rtl_tri_chop_boxes(b->g, it->index, r->box, p.axis, &hi, 1, out);
+    *below = out[0];
+    rtl_tri_chop_boxes(b->g, it->index, r->box, p.axis, &lo, 1, out);
+    *above = out[1];
+}
 
-/* Builds the subtree of the items ids[0..n) in node box nb at node index
- * `node`; bad counts the splits so far that did not lower the cost (a
- * few are allowed, as pbrt does: a later split may pay for them). */
-static int build(kd_builder *b, uint32_t node, rtl_aabb nb, uint32_t *ids, uint32_t n, uint32_t depth, int bad)
+/* The references of the two sides of plane p: a box wholly on one side
+ * goes there; one that reaches the plane goes to each side its part
+ * reaches, with that part's box. */
+static void split_refs(const kd_builder *b, const kd_ref *refs, uint32_t n, plane p, kd_ref *below, uint32_t *nb,
+                       kd_ref *above, uint32_t *na)
+{
+    *nb = *na = 0;
+    for (uint32_t i = 0; i < n; i++) {
+        const kd_ref *r = &refs[i];
+        float lo = v3_comp(r->box.lo, p.axis), hi = v3_comp(r->box.hi, p.axis);
+        if (hi < p.pos || lo > p.pos) {
+            if (hi < p.pos)
+                below[(*nb)++] = *r;
+            else
+                above[(*na)++] = *r;
+            continue;
+        }
+        rtl_aabb bp, ap;
+        parts_of(b, r, p, &bp, &ap);
+        if (!rtl_aabb_is_empty(bp))
+            below[(*nb)++] = (kd_ref){bp, r->id};
+        if (!rtl_aabb_is_empty(ap))
+            above[(*na)++] = (kd_ref){ap, r->id};
+    }
+}
+
+static int leaf_of(kd_tree *t, uint32_t node, const kd_ref *refs, uint32_t n)
+{
+    uint32_t *ids = malloc((n ? n : 1) * sizeof *ids);
+    for (uint32_t i = 0; ids && i < n; i++)
+        ids[i] = refs[i].id;
+    int ok = ids && make_leaf(t, node, ids, n);
+    free(ids);
+    return ok;
+}
+
+/* Builds the subtree of refs[0..n) in node box nb at node index `node`;
+ * bad counts the splits so far that did not lower the cost (a few are
+ * allowed, as pbrt does: a later split may pay for them). */
+static int build(kd_builder *b, uint32_t node, rtl_aabb nb, const kd_ref *refs, uint32_t n, uint32_t depth, int bad)
 {
     if (depth + 1 > b->t->depth)
         b->t->depth = depth + 1;
-    float leaf = KD_ISECT * (float)n;
-    plane p = n > 1 && depth < b->max_depth ? best_plane(nb, b->boxes, ids, n) : (plane){-1, 0, 0};
+    float leaf = b->isect * (float)n;
+    plane p = n > 1 && depth < b->max_depth ? best_plane(b, nb, refs, n) : (plane){-1, 0, 0};
     if (p.axis >= 0 && p.cost > leaf)
         bad++;
     if (p.axis < 0 || (p.cost > 4 * leaf && n < 16) || bad == 3)
-        return make_leaf(b->t, node, ids, n);
-    /* Conservative sides: a box that reaches the plane goes to both. */
-    uint32_t *below = malloc(n * sizeof *below), *above = malloc(n * sizeof *above), nb_ = 0, na = 0;
+        return leaf_of(b->t, node, refs, n);
+    kd_ref *below = malloc(n * sizeof *below), *above = malloc(n * sizeof *above);
     if (!below || !above) {
         free(below);
         free(above);
         return 0;
     }
-    for (uint32_t i = 0; i < n; i++) {
-        const rtl_aabb *bx = &b->boxes[ids[i]];
-        if (v3_comp(bx->lo, p.axis) <= p.pos)
-            below[nb_++] = ids[i];
-        if (v3_comp(bx->hi, p.axis) >= p.pos)
-            above[na++] = ids[i];
-    }
     rtl_aabb bbox, abox;
+    uint32_t nbelow, nabove;
     split_box(nb, p.axis, p.pos, &bbox, &abox);
+    split_refs(b, refs, n, p, below, &nbelow, above, &nabove);
     uint32_t lo = new_node(b->t);
-    int ok = lo != UINT32_MAX && build(b, lo, bbox, below, nb_, depth + 1, bad);
+    int ok = lo != UINT32_MAX && build(b, lo, bbox, below, nbelow, depth + 1, bad);
     free(below);
     uint32_t hi = ok ? new_node(b->t) : UINT32_MAX;
-    ok = ok && hi != UINT32_MAX && build(b, hi, abox, above, na, depth + 1, bad);
+    ok = ok && hi != UINT32_MAX && build(b, hi, abox, above, nabove, depth + 1, bad);
     free(above);
     if (ok)
         b->t->nodes[node] = (kd_node){.split = p.pos, .bits = hi << 2 | (uint32_t)p.axis};
@@ -187,7 +249,7 @@ static int build(kd_builder *b, uint32_t node, rtl_aabb nb, uint32_t *ids, uint3
 }
 
 /* Takes over items; boxes are theirs. */
-static int tree_build(kd_tree *t, rtl_item *items, const rtl_aabb *boxes, uint32_t n)
+static int tree_build(kd_tree *t, const kd_builder *proto, rtl_item *items, const rtl_aabb *boxes, uint32_t n)
 {
     memset(t, 0, sizeof *t);
     t->items = items, t->nitems = n;
@@ -196,17 +258,19 @@ static int tree_build(kd_tree *t, rtl_item *items, const rtl_aabb *boxes, uint32
         t->box = rtl_aabb_union(t->box, boxes[i]);
     if (n == 0)
         return 1;
-    uint32_t *ids = malloc(n * sizeof *ids);
-    if (!ids)
+    kd_ref *refs = malloc(n * sizeof *refs);
+    if (!refs)
         return 0;
     for (uint32_t i = 0; i < n; i++)
-        ids[i] = i;
+        refs[i] = (kd_ref){boxes[i], i};
     /* pbrt's depth limit, 8 + 1.3 log2 n. */
-    kd_builder b = {t, boxes, (uint32_t)lround(8 + 1.3 * log2((double)n))};
+    kd_builder b = *proto;
+    b.t = t;
+    b.max_depth = (uint32_t)lround(8 + 1.3 * log2((double)n));
     if (b.max_depth > KD_MAX_DEPTH)
         b.max_depth = KD_MAX_DEPTH;
-    int ok = new_node(t) == 0 && build(&b, 0, t->box, ids, n, 0, 0);
-    free(ids);
+    int ok = new_node(t) == 0 && build(&b, 0, t->box, refs, n, 0, 0);
+    free(refs);
     return ok;
 }
 
@@ -358,19 +422,21 @@ static void kd_release(void *impl)
 static int build_space(void *ctx, int32_t mesh, rtl_item *items, const rtl_aabb *boxes, uint32_t n)
 {
     kd_accel *ka = ctx;
-    return tree_build(mesh < 0 ? &ka->world : &ka->meshes[mesh], items, boxes, n);
+    const kd_builder proto = {NULL, ka->g, ka->traverse, ka->isect, 0};
+    return tree_build(mesh < 0 ? &ka->world : &ka->meshes[mesh], &proto, items, boxes, n);
 }
 
 static void *kd_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
-    (void)opt;
     kd_accel *ka = calloc(1, sizeof *ka);
     if (!ka || !(ka->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *ka->meshes))) {
         free(ka);
         rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building kdtree");
         return NULL;
     }
-    ka->nmeshes = g->nmeshes;
+    ka->nmeshes = g->nmeshes, ka->g = g;
+    ka->traverse = opt->kd_traverse > 0 ? opt->kd_traverse : RTL_KD_TRAVERSE;
+    ka->isect = opt->kd_isect > 0 ? opt->kd_isect : RTL_KD_ISECT;
     if (!rtl_build_spaces(g, build_space, ka)) {
         kd_release(ka);
         return NULL;

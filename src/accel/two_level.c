@@ -37,7 +37,29 @@ typedef struct two_level {
     mesh_bvh *meshes;  /* per geometry mesh; empty for meshes whose triangles are top items */
     uint32_t nmeshes;
     rtl_levels levels;
+    int spatial; /* built with spatial splits: items may be listed more than once */
 } two_level;
+
+/* What spatial splits cut a mesh's triangles (item k: its k-th) and the
+ * top tree's items (triangles by their clipped parts, the others by box)
+ * with. */
+typedef struct mesh_parts {
+    const rtl_geometry *g;
+    uint32_t first;
+} mesh_parts;
+
+static void mesh_part(const void *ctx, uint32_t item, rtl_aabb box, int axis, const float *planes, int n,
+                      rtl_aabb *out)
+{
+    const mesh_parts *mp = ctx;
+    rtl_tri_chop_boxes(mp->g, mp->first + item, box, axis, planes, n, out);
+}
+
+typedef struct top_parts {
+    const rtl_geometry *g;
+    const top_item *items;
+    const rtl_aabb *boxes;
+} top_parts;
 
 static int build_mesh(const rtl_geometry *g, const rtl_mesh *mesh, const rtl_bvh_params *p, mesh_bvh *m)
 {
@@ -48,13 +70,17 @@ static int build_mesh(const rtl_geometry *g, const rtl_mesh *mesh, const rtl_bvh
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (uint32_t k = 0; k < mesh->count; k++)
         boxes[k] = rtl_tri_box(g, mesh->first + k);
-    int ok = rtl_bvh_build(&m->bvh, boxes, mesh->count, p);
+    const mesh_parts parts = {g, mesh->first};
+    rtl_bvh_params mp = *p;
+    mp.part = mesh_part, mp.part_ctx = &parts;
+    int ok = rtl_bvh_build(&m->bvh, boxes, mesh->count, &mp);
     free(boxes);
-    if (!ok || !(m->tris = rtl_alloc_large(mesh->count * sizeof *m->tris)) ||
-        !(m->prims = rtl_alloc_large(mesh->count * sizeof *m->prims)))
+    const uint32_t refs = m->bvh.nitems;
+    if (!ok || !(m->tris = rtl_alloc_large((refs ? refs : 1) * sizeof *m->tris)) ||
+        !(m->prims = rtl_alloc_large((refs ? refs : 1) * sizeof *m->prims)))
         return 0;
 #pragma omp parallel for num_threads(threads) schedule(static)
-    for (uint32_t k = 0; k < mesh->count; k++) {
+    for (uint32_t k = 0; k < refs; k++) {
         m->prims[k] = mesh->first + m->bvh.items[k];
         m->tris[k] = g->tris[m->prims[k]];
     }
@@ -121,10 +147,21 @@ static int add_instance(two_level *tl, const rtl_geometry *g, const rtl_bvh_para
     return 1;
 }
 
-/* The top tree's leaf slots in leaf order, with their triangles' copies. */
-static int lay_out_top(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, const top_item *items,
-                       uint32_t n)
+static void top_part(const void *ctx, uint32_t item, rtl_aabb box, int axis, const float *planes, int n,
+                     rtl_aabb *out)
 {
+    const top_parts *tp = ctx;
+    const top_item *it = &tp->items[item];
+    if (!it->m && it->inst != RTL_NO_INST)
+        rtl_tri_chop_boxes(tp->g, it->index, box, axis, planes, n, out);
+    else
+        rtl_box_chop_boxes(box, axis, planes, n, out);
+}
+
+/* The top tree's leaf slots in leaf order, with their triangles' copies. */
+static int lay_out_top(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, const top_item *items)
+{
+    const uint32_t n = tl->top.nitems;
     if (!(tl->items = rtl_alloc_large((n ? n : 1) * sizeof *tl->items)) ||
         !(tl->tris = rtl_alloc_large((n ? n : 1) * sizeof *tl->tris)))
         return 0;
@@ -145,14 +182,17 @@ void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p, rtl_le
     top_item *items = rtl_alloc_large((n ? n : 1) * sizeof *items);
     int ok = tl && boxes && items && (tl->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *tl->meshes));
     if (tl)
-        tl->nmeshes = g->nmeshes, tl->levels = levels;
+        tl->nmeshes = g->nmeshes, tl->levels = levels, tl->spatial = p->method == RTL_SPLIT_SPATIAL;
     for (uint32_t i = 0; ok && i < g->ninstances; i++)
         ok = add_instance(tl, g, p, levels, i, items, boxes, &added);
     for (uint32_t i = 0; ok && i < g->nspheres; i++, added++) {
         items[added] = (top_item){NULL, -1, RTL_NO_INST, i, 0};
         boxes[added] = rtl_sphere_box(g, i);
     }
-    ok = ok && rtl_bvh_build(&tl->top, boxes, n, p) && lay_out_top(tl, g, p, items, n);
+    const top_parts parts = {g, items, boxes};
+    rtl_bvh_params tp = *p;
+    tp.part = top_part, tp.part_ctx = &parts;
+    ok = ok && rtl_bvh_build(&tl->top, boxes, n, &tp) && lay_out_top(tl, g, p, items);
     free(boxes);
     free(items);
     if (!ok) {
@@ -445,6 +485,7 @@ void rtl_two_level_stats(const void *impl, const rtl_geometry *g, rtl_accel_stat
     rtl_bvh_add_stats(&tl->top, root, out);
     out->bytes += tl->top.nitems * (double)(sizeof *tl->items + sizeof *tl->tris);
     uint32_t deepest = 0;
+    double refs = tl->top.nitems, items = count_items(g, tl->levels);
     for (uint32_t i = 0; i < g->ninstances; i++) {
         const rtl_instance *in = &g->instances[i];
         const mesh_bvh *m = &tl->meshes[in->mesh];
@@ -468,7 +509,10 @@ void rtl_two_level_stats(const void *impl, const rtl_geometry *g, rtl_accel_stat
         out->mean_leaf_prims += sub.mean_leaf_prims;
         out->max_leaf_prims = sub.max_leaf_prims > out->max_leaf_prims ? sub.max_leaf_prims : out->max_leaf_prims;
         out->bytes += sub.bytes + m->bvh.nitems * (double)(sizeof *m->tris + sizeof *m->prims);
+        refs += m->bvh.nitems, items += g->meshes[k].count;
     }
+    if (tl->spatial)
+        out->refs_per_prim = items > 0 ? refs / items : 0;
     out->max_depth = tl->top.depth + deepest;
     out->mean_leaf_prims = out->leaves ? out->mean_leaf_prims / out->leaves : 0;
 }

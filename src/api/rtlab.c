@@ -223,15 +223,17 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     if (err || (err = commit_geometry(s, st, bugs)))
         return err;
     char key[sizeof s->accel_key];
-    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str, st->sah_bins,
-             st->tri_test_str, st->levels_str, st->simd_str, st->grid_lambda_str, s->geom_key);
+    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str, st->sah_bins,
+             st->tri_test_str, st->levels_str, st->simd_str, st->grid_lambda_str, st->sbvh_budget_str,
+             st->kd_traverse_str, st->kd_isect_str, s->geom_key);
     if (s->accel && !strcmp(key, s->accel_key))
         return RTL_ERROR_NONE;
     rtl_accel_release(s->accel);
     s->accel = NULL;
     s->have_render_counters = 0;
     const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT, st->levels,
-                                   st->simd, st->threads, render_rays(s), st->grid_lambda};
+                                   st->simd, st->threads, render_rays(s), st->grid_lambda, st->sbvh_budget,
+                                   st->kd_traverse, st->kd_isect};
     double t0 = rtl_now_ms();
     s->accel = rtl_accel_build(st->accel, s->geom, &opt);
     s->build_ms = rtl_now_ms() - t0;

@@ -98,14 +98,15 @@ static rtl_error set_sah_bins(struct rtl_settings *s, const char *v)
     return RTL_ERROR_NONE;
 }
 
-static rtl_error set_grid_lambda(struct rtl_settings *s, const char *v)
+/* A number in [lo, hi], stored as a float and as given. */
+static rtl_error set_real(const char *key, const char *what, double lo, double hi, const char *v, float *out, char *str)
 {
     char *end;
     double x = strtod(v, &end);
-    if (end == v || *end || !(x >= 0.01 && x <= 1000))
-        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "grid-lambda: '%s' is not a cell density (0.01..1000)", v);
-    s->grid_lambda = (float)x;
-    snprintf(s->grid_lambda_str, sizeof s->grid_lambda_str, "%g", x);
+    if (end == v || *end || !(x >= lo && x <= hi))
+        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "%s: '%s' is not %s (%g..%g)", key, v, what, lo, hi);
+    *out = (float)x;
+    snprintf(str, 16, "%g", x);
     return RTL_ERROR_NONE;
 }
 
@@ -120,24 +121,35 @@ static const char *const levels_names[] = {"auto", "1", "2", NULL};
 static const char *const simd_names[] = {"auto", "sse", "avx2", "avx512", NULL};
 
 #define FIELD(name) offsetof(struct rtl_settings, name)
-#define CHOICE(key, names, field, dflt) {key, NULL, names, FIELD(field), FIELD(field##_str), dflt}
+#define CHOICE(key_, names, field, dflt_)                                                                    \
+    {.key = key_, .choices = names, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_}
+#define PARSED(key_, fn, field, dflt_) {.key = key_, .set = fn, .str_offset = FIELD(field), .dflt = dflt_}
+#define REAL(key_, field, dflt_, what_, lo_, hi_)                                                              \
+    {.key = key_, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_, .what = what_,    \
+     .lo = lo_, .hi = hi_}
 
 static const struct setting {
     const char *key;
-    rtl_error (*set)(struct rtl_settings *, const char *); /* NULL: one of choices */
+    rtl_error (*set)(struct rtl_settings *, const char *); /* NULL: one of choices, or a number */
     const char *const *choices;
     size_t value_offset, str_offset;
     const char *dflt;
+    /* A number (set and choices NULL): what it is, and its range. */
+    const char *what;
+    double lo, hi;
 } table[] = {
-    {"accel", set_accel, NULL, 0, FIELD(accel_str), "auto"},
-    {"threads", set_threads, NULL, 0, FIELD(threads_str), "0"},
+    PARSED("accel", set_accel, accel_str, "auto"),
+    PARSED("threads", set_threads, threads_str, "0"),
     CHOICE("cull", cull_names, cull, "none"),
     CHOICE("split-axis", split_axis_names, split_axis, "longest"),
-    {"sah-bins", set_sah_bins, NULL, 0, FIELD(sah_bins_str), "16"},
-    {"grid-lambda", set_grid_lambda, NULL, 0, FIELD(grid_lambda_str), "4"},
+    PARSED("sah-bins", set_sah_bins, sah_bins_str, "16"),
+    REAL("grid-lambda", grid_lambda, "4", "a cell density", 0.01, 1000),
+    REAL("sbvh-budget", sbvh_budget, "1", "a share of extra references", 0.01, 4),
+    REAL("kd-traverse-cost", kd_traverse, "1", "a cost", 1e-3, 1e4),
+    REAL("kd-isect-cost", kd_isect, "80", "a cost", 1e-3, 1e4),
     CHOICE("stats", off_on_names, stats, "off"),
-    {"stage", set_stage, NULL, 0, FIELD(stage_str), "smooth"},
-    {"bug", set_bugs, NULL, 0, FIELD(bugs_str), "none"},
+    PARSED("stage", set_stage, stage_str, "smooth"),
+    PARSED("bug", set_bugs, bugs_str, "none"),
     CHOICE("tri-test", tri_test_names, tri_test, "mt"),
     CHOICE("offset", offset_names, offset, "fixed"),
     CHOICE("instances", instances_names, instances, "shared"),
@@ -155,6 +167,10 @@ CHOICE_STR_IS_16(instances_str);
 CHOICE_STR_IS_16(levels_str);
 CHOICE_STR_IS_16(simd_str);
 CHOICE_STR_IS_16(allow_unsupported_str);
+CHOICE_STR_IS_16(grid_lambda_str);
+CHOICE_STR_IS_16(sbvh_budget_str);
+CHOICE_STR_IS_16(kd_traverse_str);
+CHOICE_STR_IS_16(kd_isect_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };
 
@@ -162,6 +178,9 @@ static rtl_error set_one(struct rtl_settings *s, const struct setting *t, const 
 {
     if (t->set)
         return t->set(s, v);
+    if (!t->choices) /* every number's string field is 16 bytes too */
+        return set_real(t->key, t->what, t->lo, t->hi, v, (float *)((char *)s + t->value_offset),
+                        (char *)s + t->str_offset);
     /* Every choice's string field is 16 bytes (settings.h). */
     return set_choice(t->key, t->choices, v, (int *)((char *)s + t->value_offset), (char *)s + t->str_offset, 16);
 }
@@ -190,7 +209,7 @@ rtl_error rtl_settings_set(rtl_settings *s, const char *key, const char *value)
     rtl_error_clear();
     if (!s || !key || !value)
         return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_settings_set: NULL argument");
-    char valid[256] = "";
+    char valid[512] = "";
     for (int i = 0; i < NKEYS; i++) {
         if (!strcmp(key, table[i].key)) {
             struct rtl_settings copy = *s;

@@ -15,6 +15,8 @@ struct rtl_settings {
     int split_axis; /* rtl_split_axis */
     int sah_bins;
     float grid_lambda;
+    float sbvh_budget;
+    float kd_traverse, kd_isect;
     int stats;      /* 0 off, 1 on */
     rtl_stage stage;
     unsigned bugs;
@@ -31,6 +33,9 @@ struct rtl_settings {
     char split_axis_str[16];
     char sah_bins_str[16];
     char grid_lambda_str[16];
+    char sbvh_budget_str[16];
+    char kd_traverse_str[16];
+    char kd_isect_str[16];
     char stats_str[16];
     char stage_str[16];
     char bugs_str[192];

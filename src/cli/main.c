@@ -48,6 +48,9 @@ static void usage(FILE *f)
                "  --split-axis AXIS  bvh-median split axis: longest or random (default longest)\n"
                "  --sah-bins N       bvh-sah bins per axis, 2..64 (default 16)\n"
                "  --grid-lambda L    grid cells per primitive, about (default 4)\n"
+               "  --sbvh-budget B    bvh-sbvh extra references, at most B x the primitives (default 1)\n"
+               "  --kd-traverse-cost C, --kd-isect-cost C\n"
+               "                     kdtree SAH costs of a step and a test (default 1 and 80)\n"
                "  --tri-test TEST    ray-triangle test: mt (Moller-Trumbore, default) or watertight\n"
                "  --offset MODE      secondary-ray origins: fixed (ShadowRayEpsilon, default) or scaled\n"
                "                     (a few ulps of the hit point: holds at any scene scale)\n"
@@ -345,25 +348,28 @@ int main(int argc, char **argv)
 {
     enum {
         OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP,
-        OPT_CULL, OPT_SPLIT_AXIS, OPT_SAH_BINS, OPT_GRID_LAMBDA, OPT_STATS, OPT_SECONDS,
-        OPT_STAGE, OPT_BUG, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS, OPT_TRI_TEST, OPT_OFFSET,
-        OPT_INSTANCES, OPT_ALLOW_UNSUPPORTED, OPT_LEVELS, OPT_SIMD
+        OPT_SETTING, OPT_STATS, OPT_SECONDS, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS,
+        OPT_ALLOW_UNSUPPORTED
     };
+    /* An OPT_SETTING flag sets the setting of its own name (settings.c
+     * validates it). */
     static const struct option longopts[] = {
         {"accel", required_argument, NULL, OPT_ACCEL},   {"threads", required_argument, NULL, 't'},
         {"output", required_argument, NULL, 'o'},        {"camera", required_argument, NULL, OPT_CAMERA},
         {"exr", no_argument, NULL, OPT_EXR},             {"quiet", no_argument, NULL, OPT_QUIET},
         {"list-accels", no_argument, NULL, OPT_LIST_ACCELS}, {"version", no_argument, NULL, OPT_VERSION},
-        {"help", no_argument, NULL, OPT_HELP},           {"cull", required_argument, NULL, OPT_CULL},
-        {"split-axis", required_argument, NULL, OPT_SPLIT_AXIS}, {"sah-bins", required_argument, NULL, OPT_SAH_BINS},
-        {"grid-lambda", required_argument, NULL, OPT_GRID_LAMBDA},
+        {"help", no_argument, NULL, OPT_HELP},           {"cull", required_argument, NULL, OPT_SETTING},
+        {"split-axis", required_argument, NULL, OPT_SETTING}, {"sah-bins", required_argument, NULL, OPT_SETTING},
+        {"grid-lambda", required_argument, NULL, OPT_SETTING}, {"sbvh-budget", required_argument, NULL, OPT_SETTING},
+        {"kd-traverse-cost", required_argument, NULL, OPT_SETTING},
+        {"kd-isect-cost", required_argument, NULL, OPT_SETTING},
         {"stats", no_argument, NULL, OPT_STATS},         {"seconds", required_argument, NULL, OPT_SECONDS},
-        {"stage", required_argument, NULL, OPT_STAGE},   {"bug", required_argument, NULL, OPT_BUG},
+        {"stage", required_argument, NULL, OPT_SETTING}, {"bug", required_argument, NULL, OPT_SETTING},
         {"heatmap", required_argument, NULL, OPT_HEATMAP}, {"list-stages", no_argument, NULL, OPT_LIST_STAGES},
-        {"list-bugs", no_argument, NULL, OPT_LIST_BUGS}, {"tri-test", required_argument, NULL, OPT_TRI_TEST},
-        {"offset", required_argument, NULL, OPT_OFFSET}, {"instances", required_argument, NULL, OPT_INSTANCES},
+        {"list-bugs", no_argument, NULL, OPT_LIST_BUGS}, {"tri-test", required_argument, NULL, OPT_SETTING},
+        {"offset", required_argument, NULL, OPT_SETTING}, {"instances", required_argument, NULL, OPT_SETTING},
         {"allow-unsupported", no_argument, NULL, OPT_ALLOW_UNSUPPORTED},
-        {"levels", required_argument, NULL, OPT_LEVELS}, {"simd", required_argument, NULL, OPT_SIMD},
+        {"levels", required_argument, NULL, OPT_SETTING}, {"simd", required_argument, NULL, OPT_SETTING},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0};
@@ -376,18 +382,16 @@ int main(int argc, char **argv)
         argv++;
         argc--;
     }
-    int c, ok = 1;
-    while (ok && (c = getopt_long(argc, argv, "t:o:h", longopts, NULL)) != -1) {
+    int c, ok = 1, at = 0;
+    while (ok && (c = getopt_long(argc, argv, "t:o:h", longopts, &at)) != -1) {
         switch (c) {
+        case OPT_SETTING: ok = set(st, longopts[at].name, optarg); break;
         case OPT_ACCEL:
             if (is_bench && !strcmp(optarg, "all"))
                 o.bench_all = 1;
             else
                 ok = set(st, "accel", optarg);
             break;
-        case OPT_CULL: ok = set(st, "cull", optarg); break;
-        case OPT_STAGE: ok = set(st, "stage", optarg); break;
-        case OPT_BUG: ok = set(st, "bug", optarg); break;
         case OPT_HEATMAP:
             o.heatmap = optarg;
             if (strcmp(optarg, "nodes") && strcmp(optarg, "tests")) {
@@ -403,15 +407,7 @@ int main(int argc, char **argv)
             list(rtl_bug_count, rtl_bug_name, rtl_bug_description, 20);
             rtl_settings_release(st);
             return 0;
-        case OPT_SPLIT_AXIS: ok = set(st, "split-axis", optarg); break;
-        case OPT_SAH_BINS: ok = set(st, "sah-bins", optarg); break;
-        case OPT_GRID_LAMBDA: ok = set(st, "grid-lambda", optarg); break;
-        case OPT_TRI_TEST: ok = set(st, "tri-test", optarg); break;
-        case OPT_OFFSET: ok = set(st, "offset", optarg); break;
-        case OPT_INSTANCES: ok = set(st, "instances", optarg); break;
         case OPT_ALLOW_UNSUPPORTED: ok = set(st, "allow-unsupported", "on"); break;
-        case OPT_LEVELS: ok = set(st, "levels", optarg); break;
-        case OPT_SIMD: ok = set(st, "simd", optarg); break;
         case OPT_STATS: ok = set(st, "stats", "on"); o.stats = 1; break;
         case OPT_SECONDS:
             o.bench_seconds = atof(optarg);

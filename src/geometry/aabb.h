@@ -17,6 +17,17 @@ static inline rtl_aabb rtl_aabb_union(rtl_aabb a, rtl_aabb b)
     return (rtl_aabb){v3_min(a.lo, b.lo), v3_max(a.hi, b.hi)};
 }
 static inline rtl_aabb rtl_aabb_grow(rtl_aabb a, rtl_vec3 p) { return (rtl_aabb){v3_min(a.lo, p), v3_max(a.hi, p)}; }
+/* The common part; empty (lo above hi on some axis) when there is none. */
+static inline rtl_aabb rtl_aabb_intersect(rtl_aabb a, rtl_aabb b)
+{
+    return (rtl_aabb){v3_max(a.lo, b.lo), v3_min(a.hi, b.hi)};
+}
+static inline int rtl_aabb_is_empty(rtl_aabb a) { return !(a.lo.x <= a.hi.x && a.lo.y <= a.hi.y && a.lo.z <= a.hi.z); }
+/* a grown by d on every side. */
+static inline rtl_aabb rtl_aabb_expand(rtl_aabb a, float d)
+{
+    return (rtl_aabb){v3_sub(a.lo, v3(d, d, d)), v3_add(a.hi, v3(d, d, d))};
+}
 static inline rtl_vec3 rtl_aabb_centre(rtl_aabb a) { return v3_scale(v3_add(a.lo, a.hi), 0.5f); }
 /* Half the surface area: all the SAH needs is ratios of areas. */
 static inline float rtl_aabb_half_area(rtl_aabb a)

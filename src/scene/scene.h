@@ -101,7 +101,7 @@ struct rtl_scene {
     rtl_geometry *geom;
     char geom_key[64];
     rtl_accel *accel;
-    char accel_key[192];
+    char accel_key[256];
 
     /* Statistics of the accelerator and of the last render with stats on. */
     rtl_counters render_counters;

@@ -708,6 +708,78 @@ static void kdtree_splits_space_within_its_depth_limit(void **state)
     rtl_scene_destroy(s);
 }
 
+/* Long thin triangles across the scene's diagonal, side by side: every
+ * box of them spans the scene (what spatial splits are for). */
+static void sliver_tri(uint32_t i, rtl_vec3 v[3])
+{
+    float o = (float)i * 0.05f;
+    v[0] = v3(o, 0, 0);
+    v[1] = v3(o + 10.0f, 10.0f, 10.0f);
+    v[2] = v3(o + 10.02f, 10.0f, 10.0f);
+}
+
+static rtl_accel_stats stats_of(const char *accel, rtl_geometry *g, rtl_build_options opt)
+{
+    rtl_accel *a = rtl_accel_build(rtl_accel_find(accel), g, &opt);
+    assert_non_null(a);
+    rtl_accel_stats st;
+    a->type->stats(a->impl, g, &st);
+    rtl_accel_release(a);
+    return st;
+}
+
+/* Where boxes of long diagonal triangles overlap, bvh-sbvh cuts them into
+ * pieces: more references than triangles, a far lower SAH cost than
+ * bvh-sah, and still naive's hits. */
+static void sbvh_cuts_long_thin_triangles(void **state)
+{
+    (void)state;
+    struct rtl_scene *s = make_scene(400, 1, 0, 0, sliver_tri);
+    rtl_geometry *g = lay_out(s, 0);
+    rtl_accel_stats sah = stats_of("bvh-sah", g, opt_longest), sbvh = stats_of("bvh-sbvh", g, opt_longest);
+    assert_true(sbvh.refs_per_prim > 1.0 && sbvh.sah_cost < 0.6 * sah.sah_cost);
+    assert_true(gate(g, 4000, random_ray, 0, &opt_longest));
+    rtl_geometry_free(g);
+    rtl_scene_destroy(s);
+}
+
+/* The duplication budget bounds the extra references; a budget too small
+ * to cut the straddlers of any plane (here, half the slivers) cuts
+ * nothing. */
+static void sbvh_stays_within_its_budget(void **state)
+{
+    (void)state;
+    struct rtl_scene *s = make_scene(400, 1, 0, 0, sliver_tri);
+    rtl_geometry *g = lay_out(s, 0);
+    const float budgets[] = {0.05f, 0.5f, 1.0f, 4.0f};
+    for (int i = 0; i < 4; i++) {
+        rtl_build_options opt = opt_longest;
+        opt.sbvh_budget = budgets[i];
+        rtl_accel_stats st = stats_of("bvh-sbvh", g, opt);
+        assert_true(st.refs_per_prim >= 1.0 && st.refs_per_prim <= 1.0 + budgets[i] + 1e-6);
+        assert_true(i < 2 ? st.refs_per_prim == 1.0 : st.refs_per_prim > 1.0);
+    }
+    rtl_geometry_free(g);
+    rtl_scene_destroy(s);
+}
+
+/* A dearer primitive test makes the kd-tree split further: the costs are
+ * its settings, not constants. */
+static void kdtree_costs_shape_the_tree(void **state)
+{
+    (void)state;
+    rng_state = 53;
+    struct rtl_scene *s = make_scene(3000, 1, 0, 0, random_tri);
+    rtl_geometry *g = lay_out(s, 0);
+    rtl_build_options cheap = opt_longest, dear = opt_longest;
+    cheap.kd_isect = 2, dear.kd_isect = 200;
+    rtl_accel_stats a = stats_of("kdtree", g, cheap), b = stats_of("kdtree", g, dear);
+    assert_true(b.leaves > a.leaves);
+    assert_true(gate(g, 2000, random_ray, 0, &cheap));
+    rtl_geometry_free(g);
+    rtl_scene_destroy(s);
+}
+
 static void bvh_node_is_32_bytes(void **state)
 {
     (void)state;
@@ -788,6 +860,9 @@ int main(void)
         cmocka_unit_test(grid_cells_follow_lambda),
         cmocka_unit_test(grid_of_flat_geometry_has_one_cell_across),
         cmocka_unit_test(kdtree_splits_space_within_its_depth_limit),
+        cmocka_unit_test(sbvh_cuts_long_thin_triangles),
+        cmocka_unit_test(sbvh_stays_within_its_budget),
+        cmocka_unit_test(kdtree_costs_shape_the_tree),
         cmocka_unit_test(bvh_node_is_32_bytes),
         cmocka_unit_test(slab_hits_along_an_axis_with_zero_components),
         cmocka_unit_test(slab_misses_a_parallel_ray_outside_the_slab),

@@ -6,6 +6,7 @@
 
 #include "geometry/plane.h"
 #include "geometry/sphere.h"
+#include "geometry/clip.h"
 #include "geometry/triangle.h"
 
 #include <stdint.h>
@@ -335,9 +336,45 @@ static void plane_behind_origin_is_not_hit(void **state)
     assert_false(rtl_plane_intersect(&floor_plane, &r, 0, INFINITY, &t));
 }
 
+/* ---- a triangle cut into slabs --------------------------------------- */
+
+static int box_eq(rtl_aabb a, rtl_aabb b, float tol)
+{
+    return fabsf(a.lo.x - b.lo.x) <= tol && fabsf(a.lo.y - b.lo.y) <= tol && fabsf(a.lo.z - b.lo.z) <= tol &&
+           fabsf(a.hi.x - b.hi.x) <= tol && fabsf(a.hi.y - b.hi.y) <= tol && fabsf(a.hi.z - b.hi.z) <= tol;
+}
+
+/* The right triangle (0,0,0) (4,0,0) (0,4,0) cut at x = 1 and 2: each
+ * slab's piece is bounded by the crossings of the hypotenuse. */
+static void tri_chop_bounds_each_slab_by_its_piece(void **state)
+{
+    (void)state;
+    const float planes[2] = {1, 2};
+    rtl_aabb out[3];
+    rtl_tri_chop(v3(0, 0, 0), v3(4, 0, 0), v3(0, 4, 0), 0, planes, 2, out);
+    assert_true(box_eq(out[0], (rtl_aabb){v3(0, 0, 0), v3(1, 4, 0)}, 1e-6f));
+    assert_true(box_eq(out[1], (rtl_aabb){v3(1, 0, 0), v3(2, 3, 0)}, 1e-6f));
+    assert_true(box_eq(out[2], (rtl_aabb){v3(2, 0, 0), v3(4, 2, 0)}, 1e-6f));
+}
+
+/* A slab the triangle does not reach gets an empty box; a corner on a
+ * plane belongs to both slabs. */
+static void tri_chop_leaves_missed_slabs_empty(void **state)
+{
+    (void)state;
+    const float planes[3] = {-2, -1, 0};
+    rtl_aabb out[4];
+    rtl_tri_chop(v3(0, 0, 0), v3(4, 0, 0), v3(0, 4, 0), 0, planes, 3, out);
+    assert_true(rtl_aabb_is_empty(out[0]) && rtl_aabb_is_empty(out[1]));
+    assert_true(box_eq(out[2], (rtl_aabb){v3(0, 0, 0), v3(0, 4, 0)}, 0));
+    assert_true(box_eq(out[3], (rtl_aabb){v3(0, 0, 0), v3(4, 4, 0)}, 0));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(tri_chop_bounds_each_slab_by_its_piece),
+        cmocka_unit_test(tri_chop_leaves_missed_slabs_empty),
         cmocka_unit_test(sphere_hit_from_outside_returns_near_root),
         cmocka_unit_test(sphere_hit_from_inside_returns_far_root),
         cmocka_unit_test(sphere_missed_by_ray_passing_beside),

@@ -95,6 +95,17 @@ t_unknown_accel_lists_valid() {
     [ $rc -eq 1 ] && grep -q "unknown accelerator 'kd-tree' (valid: naive" <<<"$out"
 }
 t_bad_thread_count() { ! "$RTLAB" -t many "$SRC/experiments/scenes/demo.json" 2>/dev/null; }
+t_bad_sbvh_budget_names_its_range() {
+    out=$("$RTLAB" --accel bvh-sbvh --sbvh-budget 9 -o "$WORK/o_sbvh" "$SRC/experiments/scenes/demo.json" 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -q "sbvh-budget: '9' is not a share of extra references (0.01..4)" <<<"$out"
+}
+
+t_kd_costs_are_flags() {
+    mkdir -p "$WORK/o_kd"
+    "$RTLAB" --accel kdtree --kd-traverse-cost 2 --kd-isect-cost 40 -o "$WORK/o_kd" "$SRC/experiments/scenes/demo_small.json" >/dev/null 2>&1 &&
+        [ -s "$WORK/o_kd/demo_small.png" ]
+}
+
 t_bad_grid_lambda_names_its_range() {
     out=$("$RTLAB" --accel grid --grid-lambda 0 -o "$WORK/o_grid" "$SRC/experiments/scenes/demo.json" 2>&1); rc=$?
     [ $rc -eq 1 ] && grep -q "grid-lambda: '0' is not a cell density (0.01..1000)" <<<"$out"
