@@ -57,10 +57,10 @@ notebooks: build
 	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke.toml \
 	  --out $(BUILD)/notebook-inputs/smoke --quiet > /dev/null; test $$? -le 2
 	cd notebooks && RTLAB_RESULTS=$(abspath $(BUILD))/notebook-inputs RTLAB_FIGURES=$(abspath $(BUILD))/notebook-figures \
-	  $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb
+	  $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb structures.ipynb
 
 figures: build
-	cd notebooks && $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb
+	cd notebooks && $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb structures.ipynb
 
 test-python: build
 	$(PYTEST) tests/python

@@ -5,11 +5,13 @@ the course scenes: a scene JSON plus its mesh as a binary little-endian PLY.
     /usr/bin/python3 experiments/generate.py bumpy-sphere --triangles 1000000 -o build/generated
     /usr/bin/python3 experiments/generate.py terrain --triangles 2000000 -o build/generated
     /usr/bin/python3 experiments/generate.py instances --copies 1000 --triangles 5000 -o build/generated
+    /usr/bin/python3 experiments/generate.py stability --scene thin-diagonal -o build/generated
 
 instances: one bumpy-sphere mesh drawn by --copies MeshInstances on a grid,
 each turned, scaled and moved (what instancing is for: flattened, it is
-copies x triangles). --name-only prints the scene's file name and writes
-nothing. Standard library only; 1M triangles take a few seconds.
+copies x triangles). stability: one scene of the stability study
+(experiments/stability/generate.py, which defines them), for an ablation
+to list. --name-only prints the scene's file name and writes nothing. Standard library only; 1M triangles take a few seconds.
 """
 import argparse
 import json
@@ -121,15 +123,36 @@ def instanced(scene, copies):
     return scene
 
 
+def stability_scene(name, out):
+    """Writes the stability study's scene `name` into out."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("stability_generate",
+                                                  Path(__file__).resolve().parent / "stability" / "generate.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    if name not in mod.SCENES:
+        sys.exit(f"generate.py: --scene: '{name}' is not one of: {', '.join(mod.SCENES)}")
+    out.mkdir(parents=True, exist_ok=True)
+    mod.SCENES[name](out)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("kind", choices=["bumpy-sphere", "terrain", "instances"])
+    ap.add_argument("kind", choices=["bumpy-sphere", "terrain", "instances", "stability"])
+    ap.add_argument("--scene", help="stability: the scene's name (experiments/stability/generate.py)")
     ap.add_argument("--triangles", type=int, help="of the mesh (default 1000000; instances: 5000)")
     ap.add_argument("--copies", type=int, default=1000, help="instances: MeshInstances of the mesh")
     ap.add_argument("--flat", action="store_true", help="flat shading (default smooth)")
     ap.add_argument("--name-only", action="store_true", help="print the scene's file name, write nothing")
     ap.add_argument("-o", "--output", type=Path, default=Path("."))
     args = ap.parse_args()
+    if args.kind == "stability":
+        if not args.scene:
+            ap.error("stability needs --scene NAME")
+        if not args.name_only:
+            stability_scene(args.scene, args.output)
+        print(f"{args.scene}.json" if args.name_only else args.output / f"{args.scene}.json")
+        return
     triangles = args.triangles or (5000 if args.kind == "instances" else 1_000_000)
     xyz, faces, camera = (terrain if args.kind == "terrain" else bumpy_sphere)(triangles)
     name = f"{args.kind}-{len(faces) // 3}" + (f"x{args.copies}" if args.kind == "instances" else "")

@@ -595,7 +595,7 @@ def teapot_stadium(out):
     sc.lights.append(((3.0, 5.0, 4.0), (600, 600, 600)))
     sc.camera((0.0, 0.5, 3.5), (0, -0.15, -1), (0, 1, 0), (-0.5, 0.5, -0.375, 0.375), 160, 120)
     write_scene(out, sc)
-    return entry(sc, "agreement")
+    return dict(entry(sc, "agreement"), structures=True)
 
 
 def flat_axis(out):
@@ -623,7 +623,7 @@ def flat_axis(out):
     sc.lights.append(((10.5, 6.0, 3.0), (3000, 3000, 3000)))
     sc.camera((16.0, 1.0, 4.0), (0, 0, -1), (0, 1, 0), (-0.6, 0.6, -0.45, 0.45), 161, 121)
     write_scene(out, sc)
-    return entry(sc, "agreement")
+    return dict(entry(sc, "agreement"), structures=True)
 
 
 def thin_diagonal(out, side=48):
@@ -648,7 +648,7 @@ def thin_diagonal(out, side=48):
     sc.lights.append(((4.0, 8.0, 10.0), (20000, 20000, 20000)))
     sc.camera((0.0, 1.0, 9.0), (0, -0.1, -1), (0, 1, 0), (-0.5, 0.5, -0.375, 0.375), 160, 120)
     write_scene(out, sc)
-    return entry(sc, "agreement")
+    return dict(entry(sc, "agreement"), structures=True)
 
 
 def write_scene(out, sc):
@@ -659,7 +659,9 @@ def entry(sc, kind, reference=None, mask=None):
     """What the stability run measures on a scene: kind is cracks (mask of
     must-hit pixels), lighting (acne and leaks against the reference),
     coplanar (flicker in the masked overlap) or agreement; every scene is
-    checked for NaN and crashes and compared with its reference."""
+    checked for NaN and crashes and compared with its reference. The
+    scenes aimed at the structures add structures=True: the run also
+    records each structure's build time, memory and tests per ray."""
     e = {"scene": f"{sc.name}.json", "image": f"{sc.name}.exr", "kind": kind,
          "triangles": sum(len(m[1]) for m in sc.meshes)}
     if reference:

@@ -21,7 +21,7 @@ from pathlib import Path
 from . import compare, config as cfg
 from .errors import RtlabError
 from .scene import Scene, accelerators, build_info, version
-from .table import markdown
+from .table import long_markdown, markdown
 
 
 def run_cell(scene_path, settings, repetitions):
@@ -167,8 +167,8 @@ def main(argv=None):
     except (cfg.ConfigError, RtlabError, OSError, ValueError) as e:
         print(f"rtlab-ablate: {e}", file=sys.stderr)
         return 1
-    table = markdown(rows, [v.name for v in conf.variants], conf.baseline, conf.reference, conf.columns,
-                     conf.own_reference)
+    table = (long_markdown if conf.layout == "long" else markdown)(rows, [v.name for v in conf.variants], conf.baseline,
+                                                                   conf.reference, conf.columns, conf.own_reference)
     write_results(out, conf, rows, table)
     print(f"\n## {conf.title or conf.name}\n\n{table}\nresults: {out}/results.csv, results.json, table.md")
     return 0 if all(r["gate_ok"] for r in rows) else 2

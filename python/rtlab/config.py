@@ -5,13 +5,15 @@ course's milestones; docs/ablations.md describes the keys.
     name = "hw2-bvh"
     title = "..."
     course = "hw1"                     # which homework's folder course_scenes are in: hw1 or hw2
-    course_scenes = ["bunny.json"]     # relative to $RTLAB_COURSE_SCENES (hw2: $RTLAB_COURSE_SCENES_HW2)
+    course_scenes = ["bunny.json"]     # relative to $RTLAB_COURSE_SCENES (hw2: $RTLAB_COURSE_SCENES_HW2);
+                                       # "hw2:spheres.json" names another homework's scene
     scenes = ["demo.json"]             # relative to experiments/scenes
     generated = ["instances --copies 1000"]   # experiments/generate.py arguments, written under build/generated
     repetitions = 5
     reference = "course"               # or "variant:NAME"
     own_reference = "variant:NAME"     # with reference = "course": what own and generated scenes are checked against
     columns = ["build_ms", "accel.bytes"]   # more table columns per variant: build_ms or --stats names
+    layout = "long"                    # a row per scene and variant (default "wide": a row per scene)
     baseline = "mesh-aabb"             # speed-ups are against this variant
     [[variant]]
     name = "mesh-aabb"
@@ -65,6 +67,7 @@ class Config:
     generated: list = field(default_factory=list)
     own_reference: str = ""
     columns: list = field(default_factory=list)
+    layout: str = "wide"
     extra: dict = field(default_factory=dict)
 
     def reference_for(self, scene_is_course):
@@ -115,7 +118,7 @@ def load(path):
     except OSError as e:
         raise ConfigError(f"{path}: {e.strerror}") from None
     known = {"name", "title", "course", "course_scenes", "scenes", "generated", "variant", "repetitions", "reference",
-             "own_reference", "baseline", "notes", "columns"}
+             "own_reference", "baseline", "notes", "columns", "layout"}
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{path}: {sorted(unknown)[0]}: unknown key (valid: {', '.join(sorted(known))})")
@@ -139,6 +142,9 @@ def load(path):
     for i, c in enumerate(columns):
         if not isinstance(c, str):
             raise ConfigError(f"{path}: columns[{i}]: expected a string, got {c!r}")
+    layout = _get(data, "layout", str, "", path, default="wide")
+    if layout not in ("wide", "long"):
+        raise ConfigError(f"{path}: layout: expected \"wide\" or \"long\", got {layout!r}")
     homework = _get(data, "course", str, "", path, default="hw1")
     if homework not in COURSES:
         raise ConfigError(f"{path}: course: expected one of {', '.join(COURSES)}, got {homework!r}")
@@ -161,7 +167,7 @@ def load(path):
         raise ConfigError(f"{path}: baseline: {baseline!r} is not a variant (valid: {', '.join(names)})")
     return Config(path, _get(data, "name", str, "", path, required=True),
                   _get(data, "title", str, "", path, default=""), course, own, variants, reps, reference, baseline,
-                  _get(data, "notes", str, "", path, default=""), homework, generated, own_reference, columns)
+                  _get(data, "notes", str, "", path, default=""), homework, generated, own_reference, columns, layout)
 
 
 def course_dir(override=None, homework="hw1"):
@@ -187,12 +193,18 @@ def scene_list(config, course_override=None, log=print):
     """[(label, scene path, reference folder or None)] in config order."""
     out = []
     cdir = course_dir(course_override, config.course)
-    for s in config.course_scenes:
-        p = cdir / s
+    for entry in config.course_scenes:
+        hw, _, s = entry.rpartition(":")
+        hw = hw or config.course
+        if hw not in COURSES:
+            raise ConfigError(f"{config.path}: course_scenes: {entry}: '{hw}' is not one of {', '.join(COURSES)}")
+        d = cdir if hw == config.course else course_dir(None, hw)
+        p = d / s
         if not p.exists():
-            raise ConfigError(f"{config.path}: course_scenes: {s}: not found under {cdir} "
-                              f"(set {COURSES[config.course]} or --course-scenes)")
-        out.append((s.removesuffix(".json"), p, cdir / "ref" / Path(s).parent))
+            raise ConfigError(f"{config.path}: course_scenes: {entry}: not found under {d} "
+                              f"(set {COURSES[hw]}" + (" or --course-scenes)" if hw == config.course else ")"))
+        label = s.removesuffix(".json") if hw == config.course else f"{hw}/{s.removesuffix('.json')}"
+        out.append((label, p, d / "ref" / Path(s).parent))
     for s in config.scenes:
         p = OWN_SCENES / s
         if not p.exists():

@@ -59,7 +59,7 @@ def method_name(m):
 
 # ---- rendering, one child process per scene ------------------------------------
 
-def _worker(conn, scene_path, todo, threads):
+def _worker(conn, scene_path, todo, threads, stats=False):
     try:
         scene = Scene.load(scene_path)
     except RtlabError as e:
@@ -72,15 +72,21 @@ def _worker(conn, scene_path, todo, threads):
             conn.send(("start", i))
             try:
                 img = scene.render(0, threads=threads, **m)
-                conn.send(("done", i, np.array(img, dtype=np.float32), scene.last_render_ms))
+                ms, extra = scene.last_render_ms, {}
+                if stats:  # a second render, counted, so that the timed one is not
+                    scene.render(0, threads=threads, stats=True, **m)
+                    extra = dict(scene.stats(), build_ms=scene.build_ms)
+                conn.send(("done", i, np.array(img, dtype=np.float32), ms, extra))
             except RtlabError as e:
                 conn.send(("error", i, str(e)))
     conn.send(("end",))
 
 
-def render_methods(scene_path, method_list, threads=0):
+def render_methods(scene_path, method_list, threads=0, stats=False):
     """{index: result} for each method: {"image": H x W x 3 float32 in 0..1
-    (radiance / 255), "ms"}, or {"error": message}, or {"crash": exit code}.
+    (radiance / 255), "ms", "stats"} (stats: the structure's and a counted
+    render's statistics and build_ms, with stats=True; else empty), or
+    {"error": message}, or {"crash": exit code}.
     A crash ends the child; a fresh one carries on after the method that
     crashed."""
     # spawn, not fork: a parent that has rendered holds OpenMP threads,
@@ -89,7 +95,7 @@ def render_methods(scene_path, method_list, threads=0):
     results, todo = {}, list(enumerate(method_list))
     while todo:
         parent, child = ctx.Pipe(duplex=False)
-        proc = ctx.Process(target=_worker, args=(child, str(scene_path), todo, threads))
+        proc = ctx.Process(target=_worker, args=(child, str(scene_path), todo, threads, stats))
         proc.start()
         child.close()
         current, ended = None, False
@@ -101,7 +107,7 @@ def render_methods(scene_path, method_list, threads=0):
             if msg[0] == "start":
                 current = msg[1]
             elif msg[0] == "done":
-                results[msg[1]] = {"image": msg[2] / 255.0, "ms": msg[3]}
+                results[msg[1]] = {"image": msg[2] / 255.0, "ms": msg[3], "stats": msg[4]}
                 current = None
             elif msg[0] == "error":
                 results[msg[1]] = {"error": msg[2]}
@@ -228,17 +234,25 @@ def run(scene_dir, method_list, threads=0, only=None, log=print, image_dir=None)
         if "image" not in ref:
             raise RuntimeError(f"{ref_scene}: the robust reference did not render: {ref}")
         mask = read_mask(scene_dir / entry["mask"]) if "mask" in entry else None
-        results = render_methods(scene_dir / entry["scene"], method_list, threads)
+        structure = entry.get("structures", False)
+        results = render_methods(scene_dir / entry["scene"], method_list, threads, stats=structure)
         for i, m in enumerate(method_list):
             r = results[i]
             row = dict(m, scene=name, kind=entry["kind"], crashed=int("crash" in r), error=r.get("error", ""),
                        cracks=None, acne_pct=None, leaks_pct=None, flicker_pct=None, off_pct=None, nan=None,
-                       ms=None)
+                       ms=None, structures=int(structure), build_ms=None, bytes=None, tests_per_ray=None,
+                       refs_per_prim=None, naive_px=None)
             if "image" in r:
                 img = r["image"]
                 if image_dir:
                     save_image(image_dir, name, m, img)
                 row.update(nan=nonfinite(img), off_pct=off_pct(img, ref["image"]), ms=r["ms"])
+                if structure:
+                    st = r["stats"]
+                    row.update(build_ms=st["build_ms"], bytes=st.get("accel.bytes"),
+                               tests_per_ray=st.get("render.prim_tests_per_ray"),
+                               refs_per_prim=st.get("accel.refs_per_prim", 1.0))
+                    row["naive_px"] = naive_pixels(results, method_list, m, img)
                 if entry["kind"] == "cracks":
                     row["cracks"] = cracks(img, mask)
                 if entry["kind"] == "coplanar":
@@ -248,6 +262,50 @@ def run(scene_dir, method_list, threads=0, only=None, log=print, image_dir=None)
             rows.append(row)
         log(f"{name}: {len(method_list)} methods")
     return rows
+
+
+def naive_pixels(results, method_list, m, img):
+    """Pixels in which img differs from naive's render with the same
+    culling, triangle test and offset (None when naive was not among the
+    methods): every structure is meant to find naive's hits."""
+    twin = dict(m, accel="naive")
+    k = next((i for i, mm in enumerate(method_list) if mm == twin), None)
+    if k is None or "image" not in results[k]:
+        return None
+    return int(np.any(img != results[k]["image"], axis=2).sum())
+
+
+def _cell(v, fmt="{:.2f}"):
+    return "—" if v is None else fmt.format(v)
+
+
+def _failed(r, method):
+    """The table row of a render that crashed or was refused."""
+    return f"| {r['scene']} | {method} | {'crash' if r['crashed'] else r['error']} ||||||"
+
+
+def structures_table(rows):
+    """The structure scenes, one row per scene and accelerator (the first
+    culling, triangle test and offset): render and build time, memory,
+    tests per ray, references per primitive, and pixels unlike naive's."""
+    sel = [r for r in rows if r["structures"]]
+    if not sel:
+        return ""
+    first = (sel[0]["cull"], sel[0]["tri_test"], sel[0]["offset"])
+    lines = [f"Structure scenes ({' / '.join(first)}):", "",
+             "| scene | accel | render ms | build ms | MiB | tests/ray | refs/prim | px ≠ naive |",
+             "|---|---|---:|---:|---:|---:|---:|---:|"]
+
+    for r in sel:
+        if (r["cull"], r["tri_test"], r["offset"]) != first:
+            continue
+        if r["crashed"] or r["error"]:
+            lines.append(_failed(r, r["accel"]))
+            continue
+        lines.append(f"| {r['scene']} | {r['accel']} | {r['ms']:.1f} | {_cell(r['build_ms'], '{:.1f}')} | "
+                     f"{_cell(r['bytes'] and r['bytes'] / 2**20)} | {_cell(r['tests_per_ray'], '{:.1f}')} | "
+                     f"{_cell(r['refs_per_prim'])} | {_cell(r['naive_px'], '{}')} |")
+    return "\n".join(lines) + "\n"
 
 
 def summary(rows):
@@ -324,24 +382,22 @@ def markdown(rows):
               "| scene | method | cracks | acne % | leaks % | flicker % | off % | NaN | ms |",
               "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
 
-    def cell(v, fmt="{:.2f}"):
-        return "—" if v is None else fmt.format(v)
-
     for r in rows:
         if r["crashed"] or r["error"]:
-            lines.append(f"| {r['scene']} | {method_name(r)} | {'crash' if r['crashed'] else r['error']} ||||||")
+            lines.append(_failed(r, method_name(r)))
             continue
-        lines.append(f"| {r['scene']} | {method_name(r)} | {cell(r['cracks'], '{}')} | {cell(r['acne_pct'])} | "
-                     f"{cell(r['leaks_pct'])} | {cell(r['flicker_pct'])} | {cell(r['off_pct'])} | {r['nan']} | "
+        lines.append(f"| {r['scene']} | {method_name(r)} | {_cell(r['cracks'], '{}')} | {_cell(r['acne_pct'])} | "
+                     f"{_cell(r['leaks_pct'])} | {_cell(r['flicker_pct'])} | {_cell(r['off_pct'])} | {r['nan']} | "
                      f"{r['ms']:.1f} |")
-    return "\n".join(lines) + "\n"
+    structures = structures_table(rows)
+    return "\n".join(lines) + "\n" + ("\n" + structures if structures else "")
 
 
 def write(out_dir, rows):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     fields = ["scene", "kind", *AXES, "cracks", "acne_pct", "leaks_pct", "flicker_pct", "off_pct", "nan", "crashed",
-              "error", "ms"]
+              "error", "ms", "structures", "build_ms", "bytes", "tests_per_ray", "refs_per_prim", "naive_px"]
     with open(out_dir / "results.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()

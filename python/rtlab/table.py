@@ -20,11 +20,49 @@ def _column(row, name):
     value = row["build_ms"] if name == "build_ms" else row["stats"].get(name)
     if value is None:
         return "—"
-    return f"{value / 2**20:.2f}" if name.endswith("bytes") else f"{value:.1f}" if name.endswith("_ms") else f"{value:g}"
+    if name.endswith("bytes"):
+        return f"{value / 2**20:.2f}"
+    return f"{value:.1f}" if name.endswith("_ms") else f"{value:.2f}" if name.endswith("per_ray") else f"{value:g}"
 
 
 def _label(name):
     return {"build_ms": "build ms"}.get(name, name.replace("_", " ") + (" MiB" if name.endswith("bytes") else ""))
+
+
+def _footer(reference, own_reference, baseline, others, flagged):
+    ref = "the course reference image" if reference == "course" else f"the {reference[8:]} render"
+    if reference == "course" and own_reference:
+        ref += f" (other scenes: the {own_reference[8:]} render)"
+    speed = f" Speed-up: {baseline} time ÷ variant time." if others else ""
+    lines = ["", f"Render phase in ms: median (min–max). Error against {ref}: MAE (0–255) / % of pixels off by "
+                 f"more than 8 / PSNR dB.{speed}"]
+    if flagged:
+        lines.append("⚠ image differs from the reference beyond its gate, so its time is not comparable: "
+                     + ", ".join(flagged) + ".")
+    return lines
+
+
+def long_markdown(rows, variants, baseline, reference, columns=(), own_reference=""):
+    """The same cells, one row per scene and variant: for many variants
+    with several columns each, where the wide table would not fit."""
+    by = {(r["scene"], r["variant"]): r for r in rows}
+    head = ["scene", "variant", "ms"] + [_label(c) for c in columns] + [f"speed-up", "error"]
+    lines = ["| " + " | ".join(head) + " |", "|---|---|" + "---:|" * (len(head) - 3) + "---|"]
+    flagged = []
+    for s in dict.fromkeys(r["scene"] for r in rows):
+        base = by.get((s, baseline))
+        for v in variants:
+            r = by.get((s, v))
+            if r is None:
+                continue
+            mark = "" if r["gate_ok"] else " ⚠"
+            if not r["gate_ok"]:
+                flagged.append(f"{s} / {v}")
+            ok = base and statistics.median(r["render_ms"]) > 0
+            speed = f"{statistics.median(base['render_ms']) / statistics.median(r['render_ms']):.2f}×" if ok else "—"
+            lines.append("| " + " | ".join([s, v, _ms(r) + mark] + [_column(r, c) for c in columns] +
+                                           [speed, _err(r)]) + " |")
+    return "\n".join(lines + _footer(reference, own_reference, baseline, variants, flagged)) + "\n"
 
 
 def markdown(rows, variants, baseline, reference, columns=(), own_reference=""):
@@ -59,14 +97,5 @@ def markdown(rows, variants, baseline, reference, columns=(), own_reference=""):
                          if ok else "—")
         cells += [_err(by[(s, v)]) if (s, v) in by else "—" for v in variants]
         lines.append("| " + " | ".join(cells) + " |")
-    ref = "the course reference image" if reference == "course" else f"the {reference[8:]} render"
-    if reference == "course" and own_reference:
-        ref += f" (other scenes: the {own_reference[8:]} render)"
-    lines.append("")
-    speed = f" Speed-up: {baseline} time ÷ variant time." if others else ""
-    lines.append(f"Render phase in ms: median (min–max). Error against {ref}: MAE (0–255) / % of pixels off by "
-                 f"more than 8 / PSNR dB.{speed}")
-    if flagged:
-        lines.append("⚠ image differs from the reference beyond its gate, so its time is not comparable: "
-                     + ", ".join(flagged) + ".")
+    lines += _footer(reference, own_reference, baseline, others, flagged)
     return "\n".join(lines) + "\n"

@@ -78,10 +78,20 @@ static inline int bin_of(float x, const cand *c)
 
 static inline float comp(rtl_vec3 v, int a) { return v3_comp(v, a); }
 
+/* The candidate's two boxes, from its bins. */
+static void cand_boxes(const binset *bs, cand *c)
+{
+    c->lbox = c->rbox = rtl_aabb_empty();
+    for (int i = 0; i < BINS; i++) {
+        rtl_aabb *side = i < c->plane ? &c->lbox : &c->rbox;
+        *side = rtl_aabb_union(*side, bs->box[i]);
+    }
+}
+
 /* The cheapest plane between the bins (cost: traversal 1, a test 1 per
  * reference, relative to the parent's area) that adds at most max_dups
- * references to the node's n; fills best when it is cheaper than
- * best->cost. */
+ * references to the node's n; fills best, with its boxes, when it is
+ * cheaper than best->cost. */
 static void sweep(const binset *bs, float parent, uint32_t n_node, uint32_t max_dups, cand *best, cand proto)
 {
     float rarea[BINS];
@@ -94,6 +104,7 @@ static void sweep(const binset *bs, float parent, uint32_t n_node, uint32_t max_
     }
     acc = rtl_aabb_empty();
     n = 0;
+    const float was = best->cost;
     for (int i = 0; i < BINS - 1; i++) {
         acc = rtl_aabb_union(acc, bs->box[i]);
         n += bs->enter[i];
@@ -105,16 +116,8 @@ static void sweep(const binset *bs, float parent, uint32_t n_node, uint32_t max_
             best->cost = cost, best->plane = i + 1, best->nl = n, best->nr = rcount[i + 1];
         }
     }
-}
-
-/* The candidate's two boxes, from its bins. */
-static void cand_boxes(const binset *bs, cand *c)
-{
-    c->lbox = c->rbox = rtl_aabb_empty();
-    for (int i = 0; i < BINS; i++) {
-        rtl_aabb *side = i < c->plane ? &c->lbox : &c->rbox;
-        *side = rtl_aabb_union(*side, bs->box[i]);
-    }
+    if (best->cost < was)
+        cand_boxes(bs, best);
 }
 
 static inline rtl_vec3 centroid(const sref *r) { return v3_scale(v3_add(r->box.lo, r->box.hi), 0.5f); }
@@ -133,10 +136,7 @@ static void object_split(const sref *refs, uint32_t n, rtl_aabb cbox, float pare
             bs.box[k] = rtl_aabb_union(bs.box[k], refs[i].box);
             bs.enter[k]++, bs.exit[k]++;
         }
-        float was = best->cost;
         sweep(&bs, parent, n, 0, best, proto);
-        if (best->cost < was)
-            cand_boxes(&bs, best);
     }
 }
 
@@ -174,10 +174,7 @@ static void spatial_split(const sbuilder *b, const sref *refs, uint32_t n, rtl_a
                 if (!rtl_aabb_is_empty(pieces[k - b0]))
                     bs.box[k] = rtl_aabb_union(bs.box[k], pieces[k - b0]);
         }
-        float was = best->cost;
         sweep(&bs, parent, n, allowance, best, proto);
-        if (best->cost < was)
-            cand_boxes(&bs, best);
     }
 }
 

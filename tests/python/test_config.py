@@ -51,6 +51,7 @@ def test_every_milestone_config_in_experiments_is_valid():
     (lambda t: t.replace('name = "t"', 'name = "t"\ncourse = "hw3"'), "course: expected one of hw1, hw2"),
     (lambda t: t.replace('name = "t"', 'name = "t"\nown_reference = "variant:z"'), "own_reference: expected"),
     (lambda t: t.replace('name = "t"', 'name = "t"\ncolumns = [3]'), "columns[0]: expected a string"),
+    (lambda t: t.replace('name = "t"', 'name = "t"\nlayout = "tall"'), "layout: expected \"wide\" or \"long\""),
 ])
 def test_malformed_config_names_the_key(tmp_path, edit, key):
     with pytest.raises(config.ConfigError) as e:
@@ -92,3 +93,27 @@ def test_missing_scene_is_reported_with_its_folder(tmp_path):
     c = config.load(write(tmp_path, GOOD.replace("demo_small.json", "nowhere.json")))
     with pytest.raises(config.ConfigError, match="scenes: nowhere.json: not found under"):
         config.scene_list(c)
+
+
+def test_a_course_scene_may_name_the_other_homework(tmp_path, monkeypatch):
+    for hw in ("hw1", "hw2"):
+        (tmp_path / hw).mkdir()
+        (tmp_path / hw / "s.json").write_text("{}")
+    monkeypatch.setenv("RTLAB_COURSE_SCENES", str(tmp_path / "hw1"))
+    monkeypatch.setenv("RTLAB_COURSE_SCENES_HW2", str(tmp_path / "hw2"))
+    text = GOOD.replace('scenes = ["demo_small.json"]', 'course_scenes = ["s.json", "hw2:s.json"]')
+    c = config.load(write(tmp_path, text))
+    assert [(label, path) for label, path, _ in config.scene_list(c)] == [
+        ("s", tmp_path / "hw1" / "s.json"), ("hw2/s", tmp_path / "hw2" / "s.json")]
+
+
+def test_a_course_scene_of_an_unknown_homework_is_refused(tmp_path):
+    c = config.load(write(tmp_path, GOOD.replace('scenes = ["demo_small.json"]', 'course_scenes = ["hw9:s.json"]')))
+    with pytest.raises(config.ConfigError, match="hw9:s.json: 'hw9' is not one of hw1, hw2"):
+        config.scene_list(c)
+
+
+def test_a_stability_scene_can_be_generated_for_an_ablation(tmp_path, monkeypatch):
+    monkeypatch.setattr(config, "GENERATED", tmp_path)
+    p = config.generate("stability --scene flat-axis", log=lambda *a: None)
+    assert p == tmp_path / "flat-axis.json" and p.stat().st_size > 0

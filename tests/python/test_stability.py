@@ -140,3 +140,35 @@ def test_moller_trumbore_holds_one_tie_rule_on_exact_coplanar_overlaps(scenes):
 def test_figure_tiles_name_their_scene_test_and_offset():
     assert stability.figure_label("closed-grid", "bvh-sah-none-mt-fixed") == "closed-grid: MT, fixed"
     assert stability.figure_label("scale-1e5", "bvh-sah-none-watertight-scaled") == "scale-1e5: watertight, scaled"
+
+
+@pytest.fixture(scope="module")
+def structure_rows(scenes):
+    ms = stability.methods(["naive", "bvh-sah", "bvh-sbvh", "grid", "kdtree"], ["none"], ["mt"], ["fixed"])
+    rows = stability.run(scenes, ms, threads=2, only=["teapot-stadium", "flat-axis", "thin-diagonal"],
+                         log=lambda s: None)
+    return {(r["scene"], r["accel"]): r for r in rows}
+
+
+def test_every_structure_finds_naives_hits_on_its_adversarial_scenes(structure_rows):
+    for (scene, accel), r in structure_rows.items():
+        assert r["naive_px"] == 0, (scene, accel)
+
+
+def test_a_teapot_in_a_stadium_puts_the_grid_at_naives_cost(structure_rows):
+    grid, sah = structure_rows[("teapot-stadium", "grid")], structure_rows[("teapot-stadium", "bvh-sah")]
+    assert grid["tests_per_ray"] > 100 * sah["tests_per_ray"]
+
+
+def test_spatial_splits_cut_the_tests_on_long_thin_triangles(structure_rows):
+    sbvh, sah = structure_rows[("thin-diagonal", "bvh-sbvh")], structure_rows[("thin-diagonal", "bvh-sah")]
+    assert sbvh["refs_per_prim"] > 1.5 and sbvh["tests_per_ray"] < 0.6 * sah["tests_per_ray"]
+
+
+def test_flat_axis_aligned_geometry_multiplies_the_kdtrees_references(structure_rows):
+    assert structure_rows[("flat-axis", "kdtree")]["refs_per_prim"] > 10
+
+
+def test_structure_table_lists_time_memory_and_tests(structure_rows):
+    table = stability.structures_table(list(structure_rows.values()))
+    assert "| teapot-stadium | grid |" in table and "tests/ray" in table and "px ≠ naive" in table

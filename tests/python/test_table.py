@@ -1,5 +1,5 @@
 """The markdown ablation table."""
-from rtlab.table import markdown
+from rtlab.table import long_markdown, markdown
 
 
 def row(scene, variant, ms, gate=True, mae=0.0):
@@ -25,3 +25,12 @@ def test_a_variant_that_fails_its_gate_is_flagged_not_silently_timed():
 def test_missing_cells_show_a_dash():
     t = markdown([row("s", "a", [10])], ["a", "b"], "a", "course")
     assert "| s | 10.0 (10.0–10.0) | — | — |" in t
+
+
+def test_long_table_has_a_row_per_scene_and_variant():
+    rows = [dict(row("s", "a", [10]), stats={"accel.bytes": 2**20}), dict(row("s", "b", [5]), stats={"accel.bytes": 0})]
+    t = long_markdown(rows, ["a", "b"], "a", "course", ["accel.bytes"])
+    lines = t.splitlines()
+    assert lines[0] == "| scene | variant | ms | accel.bytes MiB | speed-up | error |"
+    assert lines[2].startswith("| s | a | 10.0 (10.0–10.0) | 1.00 | 1.00× |")
+    assert lines[3].startswith("| s | b | 5.0 (5.0–5.0) | 0.00 | 2.00× |")
