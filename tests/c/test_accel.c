@@ -626,21 +626,25 @@ static void auto_weighs_the_build_against_the_rays(void **state)
     assert_string_equal(auto_pick(make_scene(3000, 2, 0, 0, random_tri), 0), tracer); /* rays unknown */
 }
 
+static rtl_accel_stats stats_of(const char *accel, rtl_geometry *g, rtl_build_options opt)
+{
+    rtl_accel *a = rtl_accel_build(rtl_accel_find(accel), g, &opt);
+    assert_non_null(a);
+    rtl_accel_stats st;
+    a->type->stats(a->impl, g, &st);
+    rtl_accel_release(a);
+    return st;
+}
+
 static void sah_tree_costs_less_than_median_tree(void **state)
 {
     (void)state;
     rng_state = 22;
     struct rtl_scene *s = make_scene(3000, 2, 0, 0, random_tri);
     rtl_geometry *g = lay_out(s, 0);
-    rtl_accel_stats med, sah;
-    rtl_accel *a = rtl_accel_build(rtl_accel_find("bvh-median"), g, &opt_longest);
-    rtl_accel *b = rtl_accel_build(rtl_accel_find("bvh-sah"), g, &opt_longest);
-    a->type->stats(a->impl, g, &med);
-    b->type->stats(b->impl, g, &sah);
+    rtl_accel_stats med = stats_of("bvh-median", g, opt_longest), sah = stats_of("bvh-sah", g, opt_longest);
     assert_true(sah.sah_cost < med.sah_cost);
     assert_true(sah.nodes > 0 && sah.leaves > 0 && sah.bytes > 0 && sah.max_depth > 1);
-    rtl_accel_release(a);
-    rtl_accel_release(b);
     rtl_geometry_free(g);
     rtl_scene_destroy(s);
 }
@@ -649,12 +653,7 @@ static rtl_accel_stats grid_stats_of(rtl_geometry *g, float lambda)
 {
     rtl_build_options opt = opt_longest;
     opt.grid_lambda = lambda;
-    rtl_accel *a = rtl_accel_build(rtl_accel_find("grid"), g, &opt);
-    assert_non_null(a);
-    rtl_accel_stats st;
-    a->type->stats(a->impl, g, &st);
-    rtl_accel_release(a);
-    return st;
+    return stats_of("grid", g, opt);
 }
 
 /* About lambda cells per primitive, whatever lambda, and every primitive
@@ -696,14 +695,10 @@ static void kdtree_splits_space_within_its_depth_limit(void **state)
     rng_state = 47;
     struct rtl_scene *s = make_scene(3000, 1, 0, 0, random_tri);
     rtl_geometry *g = lay_out(s, 0);
-    rtl_accel *a = rtl_accel_build(rtl_accel_find("kdtree"), g, &opt_longest);
-    assert_non_null(a);
-    rtl_accel_stats st;
-    a->type->stats(a->impl, g, &st);
+    rtl_accel_stats st = stats_of("kdtree", g, opt_longest);
     assert_true(st.leaves > 1 && st.nodes == 2 * st.leaves - 1);
     assert_true(st.refs_per_prim > 1.0);
     assert_true(st.max_depth <= 1 + lround(8 + 1.3 * log2(3000.0)));
-    rtl_accel_release(a);
     rtl_geometry_free(g);
     rtl_scene_destroy(s);
 }
@@ -716,16 +711,6 @@ static void sliver_tri(uint32_t i, rtl_vec3 v[3])
     v[0] = v3(o, 0, 0);
     v[1] = v3(o + 10.0f, 10.0f, 10.0f);
     v[2] = v3(o + 10.02f, 10.0f, 10.0f);
-}
-
-static rtl_accel_stats stats_of(const char *accel, rtl_geometry *g, rtl_build_options opt)
-{
-    rtl_accel *a = rtl_accel_build(rtl_accel_find(accel), g, &opt);
-    assert_non_null(a);
-    rtl_accel_stats st;
-    a->type->stats(a->impl, g, &st);
-    rtl_accel_release(a);
-    return st;
 }
 
 /* Where boxes of long diagonal triangles overlap, bvh-sbvh cuts them into
