@@ -79,6 +79,26 @@ def test_invalid_setting_raises_listing_the_valid_values():
             scene.render(cull="sometimes")
         with pytest.raises(rtlab.RtlabError, match="grid-lambda: '-1' is not a cell density"):
             scene.render(accel="grid", grid_lambda=-1)
+        with pytest.raises(rtlab.RtlabError, match="sbvh-budget: '0' is not a share of extra references"):
+            scene.render(accel="bvh-sbvh", sbvh_budget=0)
+        with pytest.raises(rtlab.RtlabError, match="kd-isect-cost: 'x' is not a cost"):
+            scene.render(accel="kdtree", kd_isect_cost="x")
+
+
+def test_structure_parameters_change_the_structure_not_the_image():
+    # (The demo's torus has nothing for spatial splits to cut, so only the
+    # image is checked for the budget; the C tests show what it changes.)
+    with rtlab.Scene.load(DEMO) as scene:
+        ref = rtlab.compare.to_bytes(scene.render(accel="bvh-sah"))
+        for accel, key, values, changes in (("kdtree", "kd_isect_cost", (2, 500), True),
+                                            ("grid", "grid_lambda", (1, 16), True),
+                                            ("bvh-sbvh", "sbvh_budget", (0.1, 2), False)):
+            nodes = set()
+            for v in values:
+                scene.commit(accel=accel, **{key: v})
+                nodes.add(scene.stats()["accel.nodes"])
+                assert np.array_equal(rtlab.compare.to_bytes(scene.render(accel=accel, **{key: v})), ref)
+            assert len(nodes) == 2 or not changes, (accel, nodes)
 
 
 def test_closed_scene_refuses_work_instead_of_crashing():
