@@ -62,12 +62,12 @@ typedef struct binset {
     uint32_t enter[BINS], exit[BINS];
 } binset;
 
-static void binset_clear(binset *bs)
+static void binset_clear(binset *bs, int nb)
 {
-    for (int i = 0; i < BINS; i++)
+    for (int i = 0; i < nb; i++)
         bs->box[i] = rtl_aabb_empty();
-    memset(bs->enter, 0, sizeof bs->enter);
-    memset(bs->exit, 0, sizeof bs->exit);
+    memset(bs->enter, 0, (size_t)nb * sizeof bs->enter[0]);
+    memset(bs->exit, 0, (size_t)nb * sizeof bs->exit[0]);
 }
 
 static inline int bin_of(float x, const cand *c)
@@ -82,7 +82,7 @@ static inline float comp(rtl_vec3 v, int a) { return v3_comp(v, a); }
 static void cand_boxes(const binset *bs, cand *c)
 {
     c->lbox = c->rbox = rtl_aabb_empty();
-    for (int i = 0; i < BINS; i++) {
+    for (int i = 0; i < c->nb; i++) {
         rtl_aabb *side = i < c->plane ? &c->lbox : &c->rbox;
         *side = rtl_aabb_union(*side, bs->box[i]);
     }
@@ -97,7 +97,8 @@ static void sweep(const binset *bs, float parent, uint32_t n_node, uint32_t max_
     float rarea[BINS];
     uint32_t rcount[BINS], n = 0;
     rtl_aabb acc = rtl_aabb_empty();
-    for (int i = BINS - 1; i > 0; i--) {
+    const int nb = proto.nb;
+    for (int i = nb - 1; i > 0; i--) {
         acc = rtl_aabb_union(acc, bs->box[i]);
         n += bs->exit[i];
         rarea[i] = rtl_aabb_half_area(acc), rcount[i] = n;
@@ -105,7 +106,7 @@ static void sweep(const binset *bs, float parent, uint32_t n_node, uint32_t max_
     acc = rtl_aabb_empty();
     n = 0;
     const float was = best->cost;
-    for (int i = 0; i < BINS - 1; i++) {
+    for (int i = 0; i < nb - 1; i++) {
         acc = rtl_aabb_union(acc, bs->box[i]);
         n += bs->enter[i];
         if (!n || !rcount[i + 1] || n + rcount[i + 1] - n_node > max_dups)
@@ -124,13 +125,15 @@ static inline rtl_vec3 centroid(const sref *r) { return v3_scale(v3_add(r->box.l
 
 static void object_split(const sref *refs, uint32_t n, rtl_aabb cbox, float parent, cand *best)
 {
+    /* n references have at most n - 1 distinct planes between them. */
+    const int nb = n >= BINS ? BINS : n < 2 ? 2 : (int)n;
     for (int a = 0; a < 3; a++) {
         float lo = comp(cbox.lo, a), ext = comp(cbox.hi, a) - lo;
         if (!(ext > 0))
             continue;
         binset bs;
-        binset_clear(&bs);
-        cand proto = {.axis = a, .lo = lo, .scale = BINS / ext, .nb = BINS};
+        binset_clear(&bs, nb);
+        cand proto = {.axis = a, .lo = lo, .scale = nb / ext, .nb = nb};
         for (uint32_t i = 0; i < n; i++) {
             int k = bin_of(comp(centroid(&refs[i]), a), &proto);
             bs.box[k] = rtl_aabb_union(bs.box[k], refs[i].box);
@@ -154,7 +157,7 @@ static void spatial_split(const sbuilder *b, const sref *refs, uint32_t n, rtl_a
         if (!(ext > 0))
             continue;
         binset bs;
-        binset_clear(&bs);
+        binset_clear(&bs, nb);
         cand proto = {.axis = a, .spatial = 1, .lo = lo, .scale = nb / ext, .nb = nb};
         for (uint32_t i = 0; i < n; i++) {
             const sref *r = &refs[i];

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "accel/accel.h"
+#include "accel/bounds.h"
 #include "accel/bvh.h"
 #include "accel/morton.h"
 #include "math/mat4.h"
@@ -530,8 +531,16 @@ static void bvh_leaves_cover_every_item_once(void **state)
     free(boxes);
 }
 
+/* Spatial splits of items known by their boxes (ctx: the boxes). */
+static void box_part(const void *ctx, uint32_t item, rtl_aabb box, int axis, const float *planes, int n, rtl_aabb *out)
+{
+    (void)ctx, (void)item;
+    rtl_box_chop_boxes(box, axis, planes, n, out);
+}
+
 /* Subtrees are built by whichever thread is free, yet the tree, its
- * numbering and its item order are those of a sequential build. */
+ * numbering and its item order are those of a sequential build (and with
+ * spatial splits, its references too). */
 static void bvh_is_the_same_on_any_thread_count(void **state)
 {
     (void)state;
@@ -542,19 +551,22 @@ static void bvh_is_the_same_on_any_thread_count(void **state)
         rtl_vec3 c = v3(frand(-10, 10), frand(-10, 10), frand(-10, 10));
         boxes[i] = (rtl_aabb){v3_sub(c, v3(0.05f, 0.05f, 0.05f)), v3_add(c, v3(0.05f, 0.05f, 0.05f))};
     }
-    const rtl_split_method methods[] = {RTL_SPLIT_MEDIAN, RTL_SPLIT_SAH, RTL_SPLIT_MORTON};
-    for (int m = 0; m < 3; m++) {
+    const rtl_split_method methods[] = {RTL_SPLIT_MEDIAN, RTL_SPLIT_SAH, RTL_SPLIT_MORTON, RTL_SPLIT_SPATIAL};
+    for (int m = 0; m < 4; m++) {
         rtl_bvh bvh[3];
         for (int t = 0; t < 3; t++) {
             rtl_bvh_params p = {.method = methods[m], .axis = RTL_AXIS_RANDOM, .bins = 16,
-                                .max_leaf = m == 1 ? 16 : 4, .seed = 1, .threads = t + 1};
+                                .max_leaf = m == 1 || m == 3 ? 16 : 4, .seed = 1, .threads = t + 1,
+                                .part = box_part, .part_ctx = boxes, .budget = 1};
             assert_true(rtl_bvh_build(&bvh[t], boxes, N, &p));
         }
+        assert_true(m == 3 ? bvh[0].nitems > N : bvh[0].nitems == N);
         for (int t = 1; t < 3; t++) {
             assert_int_equal(bvh[t].nnodes, bvh[0].nnodes);
             assert_int_equal(bvh[t].depth, bvh[0].depth);
+            assert_int_equal(bvh[t].nitems, bvh[0].nitems);
             assert_memory_equal(bvh[t].nodes, bvh[0].nodes, bvh[0].nnodes * sizeof *bvh[0].nodes);
-            assert_memory_equal(bvh[t].items, bvh[0].items, N * sizeof *bvh[0].items);
+            assert_memory_equal(bvh[t].items, bvh[0].items, bvh[0].nitems * sizeof *bvh[0].items);
         }
         for (int t = 0; t < 3; t++)
             rtl_bvh_free(&bvh[t]);
