@@ -92,7 +92,7 @@ endif
 core_args += '-DRTL_BUILD_INFO="buildtype=@0@ native=@1@"'.format(get_option('buildtype'), get_option('native'))
 # bvh-wide's kernels are x86-64 SIMD, chosen at run time from the CPU.
 if host_machine.cpu_family() == 'x86_64'
-  core_sources += files('src/accel/bvh_wide.c', 'src/accel/bvh_wide_kernels.c')
+  core_sources += files('src/accel/bvh_wide.c', 'src/accel/bvh_wide_kernels.c', 'src/accel/bvh_wide_sbvh.c')
   core_args += '-DRTL_HAVE_WIDE'
 endif
 if embree_dep.found()

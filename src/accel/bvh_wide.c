@@ -190,6 +190,22 @@ static void free_tree(rtl_wide_tree *t)
     memset(t, 0, sizeof *t);
 }
 
+/* How spatial splits (bvh-wide-sbvh) cut an item list's items: triangles
+ * by their pieces, the others by their boxes. */
+typedef struct item_parts {
+    const rtl_geometry *g;
+    const item *items;
+} item_parts;
+
+static void item_part(const void *ctx, uint32_t k, rtl_aabb box, int axis, const float *planes, int n, rtl_aabb *out)
+{
+    const item_parts *ip = ctx;
+    if (ip->items[k].kind == ITEM_TRI)
+        rtl_tri_chop_boxes(ip->g, ip->items[k].index, box, axis, planes, n, out);
+    else
+        rtl_box_chop_boxes(box, axis, planes, n, out);
+}
+
 static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_params *p, rtl_wide_tree *t)
 {
     rtl_bvh bin;
@@ -197,8 +213,12 @@ static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_p
     t->root = RTL_WIDE_EMPTY;
     if (!l->n)
         return 1;
-    if (!rtl_bvh_build(&bin, l->boxes, l->n, p))
+    const item_parts parts = {g, l->items};
+    rtl_bvh_params q = *p;
+    q.part = item_part, q.part_ctx = &parts;
+    if (!rtl_bvh_build(&bin, l->boxes, l->n, &q))
         return 0;
+    t->nitems = l->n, t->nrefs = bin.nitems;
     uint32_t nleaves, npackets, nobjects;
     count_leaves(&bin, l->items, &nleaves, &npackets, &nobjects);
     t->nodes = rtl_alloc_large((size_t)(bin.nnodes / 2 + 1) * sizeof *t->nodes);
@@ -224,9 +244,10 @@ static const rtl_wide_kernels *const kernels[RTL_ISA_COUNT] = {&rtl_wide_sse, &r
 typedef struct wide_accel {
     rtl_wide w; /* first: the kernels take the structure as an rtl_wide */
     const rtl_wide_kernels *k;
+    int spatial;
 } wide_accel;
 
-static void wide_release(void *impl)
+void rtl_wide_accel_release(void *impl)
 {
     wide_accel *a = impl;
     if (!a)
@@ -277,48 +298,52 @@ static int world_items(wide_accel *a, const rtl_geometry *g, const rtl_build_opt
 }
 
 /* Leaves of up to 8 triangles, priced as packets of 4, each at the cost of
- * 2 single tests: an estimate of the packet test's time, not tuned. */
-static void *wide_build(const rtl_geometry *g, const rtl_build_options *opt)
+ * 2 single tests: an estimate of the packet test's time, not tuned. With
+ * spatial, the binary tree is bvh-sbvh's (whose costs are per reference). */
+void *rtl_wide_accel_build(const rtl_geometry *g, const rtl_build_options *opt, int spatial)
 {
     rtl_isa isa = opt->simd ? (rtl_isa)(opt->simd - 1) : (rtl_isa)rtl_cpu_best();
     if (!rtl_cpu_has(isa)) {
-        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "bvh-wide: this CPU has no %s (simd: use auto or sse)", rtl_isa_name(isa));
+        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "%s: this CPU has no %s (simd: use auto or sse)",
+                 spatial ? "bvh-wide-sbvh" : "bvh-wide", rtl_isa_name(isa));
         return NULL;
     }
-    const rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .axis = RTL_AXIS_LONGEST, .bins = opt->sah_bins, .max_leaf = 8,
-                              .block = RTL_PACKET, .block_cost = 2.0f, .threads = opt->threads};
+    const rtl_bvh_params p = {.method = spatial ? RTL_SPLIT_SPATIAL : RTL_SPLIT_SAH, .axis = RTL_AXIS_LONGEST,
+                              .bins = opt->sah_bins, .max_leaf = 8, .block = RTL_PACKET, .block_cost = 2.0f,
+                              .threads = opt->threads,
+                              .budget = opt->sbvh_budget > 0 ? opt->sbvh_budget : RTL_SBVH_BUDGET};
     wide_accel *a = calloc(1, sizeof *a);
     item_list l = {0};
     int ok = a && (a->w.meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *a->w.meshes));
     for (uint32_t m = 0; ok && m < g->nmeshes; m++)
         a->w.meshes[m].root = RTL_WIDE_EMPTY;
     if (a)
-        a->w.nmeshes = g->nmeshes, a->w.isa = isa, a->k = kernels[isa];
+        a->w.nmeshes = g->nmeshes, a->w.isa = isa, a->k = kernels[isa], a->spatial = spatial;
     ok = ok && world_items(a, g, opt, &p, &l) && build_tree(g, &l, &p, &a->w.world);
     free(l.items);
     free(l.boxes);
     if (!ok) {
-        wide_release(a);
-        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building bvh-wide");
+        rtl_wide_accel_release(a);
+        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building %s", spatial ? "bvh-wide-sbvh" : "bvh-wide");
         return NULL;
     }
     return a;
 }
 
-static int wide_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
+int rtl_wide_accel_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
 {
     const wide_accel *a = impl;
     return a->k->closest(a, g, r, q, hit);
 }
 
-static int wide_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
+int rtl_wide_accel_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
 {
     const wide_accel *a = impl;
     return a->k->any(a, g, r, q);
 }
 
 /* The chosen instruction set's kernels, called straight from the queries. */
-static void wide_bind(const void *impl, rtl_query_fn *closest, rtl_any_fn *any)
+void rtl_wide_accel_bind(const void *impl, rtl_query_fn *closest, rtl_any_fn *any)
 {
     const wide_accel *a = impl;
     *closest = a->k->closest;
@@ -400,7 +425,7 @@ static void tree_counts(const rtl_wide_tree *t, rtl_accel_stats *out)
                   (double)t->npackets * sizeof *t->packets + (double)t->nobjects * sizeof *t->objects;
 }
 
-static void wide_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats *out)
+void rtl_wide_accel_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats *out)
 {
     const wide_accel *a = impl;
     *out = (rtl_accel_stats){0};
@@ -411,17 +436,25 @@ static void wide_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats 
     for (uint32_t m = 0; m < a->w.nmeshes; m++)
         tree_counts(&a->w.meshes[m], out);
     out->mean_leaf_prims = out->leaves ? out->mean_leaf_prims / out->leaves : 0;
+    if (a->spatial) {
+        double refs = w->nrefs, items = w->nitems;
+        for (uint32_t m = 0; m < a->w.nmeshes; m++)
+            refs += a->w.meshes[m].nrefs, items += a->w.meshes[m].nitems;
+        out->refs_per_prim = items > 0 ? refs / items : 0;
+    }
     out->simd_bits = a->w.isa == RTL_ISA_SSE ? 128 : a->w.isa == RTL_ISA_AVX2 ? 256 : 512;
 }
+
+static void *wide_build(const rtl_geometry *g, const rtl_build_options *opt) { return rtl_wide_accel_build(g, opt, 0); }
 
 const rtl_accel_type rtl_accel_bvh_wide = {
     .name = "bvh-wide",
     .description = "8-wide BVH collapsed from the SAH tree, SIMD box and triangle tests (AVX-512, AVX2 or SSE)",
     .build = wide_build,
-    .closest = wide_closest,
-    .any = wide_any,
-    .stats = wide_stats,
-    .release = wide_release,
-    .bind = wide_bind,
+    .closest = rtl_wide_accel_closest,
+    .any = rtl_wide_accel_any,
+    .stats = rtl_wide_accel_stats,
+    .release = rtl_wide_accel_release,
+    .bind = rtl_wide_accel_bind,
     .uses = RTL_USES_LEVELS | RTL_USES_SIMD,
 };

@@ -67,6 +67,7 @@ typedef struct rtl_wide_tree {
     uint32_t depth;
     uint32_t root; /* child reference of the root: node 0, a single leaf, or empty */
     rtl_aabb box;  /* of everything in it */
+    uint32_t nitems, nrefs; /* items built over, and their references (more with spatial splits) */
 } rtl_wide_tree;
 
 /* The whole structure: the world's tree, and one tree per mesh that a
@@ -103,5 +104,15 @@ typedef struct rtl_wide_kernels {
 } rtl_wide_kernels;
 
 extern const rtl_wide_kernels rtl_wide_sse, rtl_wide_avx2, rtl_wide_avx512;
+
+/* The structure's function table, shared by bvh-wide and bvh-wide-sbvh
+ * (bvh_wide_sbvh.c), which differ in the binary tree collapsed: the SAH
+ * tree, or with spatial the spatial-split tree of bvh-sbvh. */
+void *rtl_wide_accel_build(const rtl_geometry *g, const rtl_build_options *opt, int spatial);
+int rtl_wide_accel_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit);
+int rtl_wide_accel_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q);
+void rtl_wide_accel_bind(const void *impl, rtl_query_fn *closest, rtl_any_fn *any);
+void rtl_wide_accel_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats *out);
+void rtl_wide_accel_release(void *impl);
 
 #endif

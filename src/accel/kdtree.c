@@ -478,7 +478,7 @@ static void kd_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats *o
 
 const rtl_accel_type rtl_accel_kdtree = {
     .name = "kdtree",
-    .description = "SAH kd-tree (binned planes, boxes clipped to the node, empty space cut off), front to back",
+    .description = "SAH kd-tree (binned planes, triangles split by their pieces, empty space cut off), front to back",
     .build = kd_build,
     .closest = kd_closest,
     .any = kd_any,

@@ -330,10 +330,14 @@ static int bench(const options *o, rtl_settings *st)
 
 /* --list-accels, --list-stages, --list-bugs: one line of name and
  * description per entry of one of the library's lists. */
-static void list(int (*count)(void), const char *(*name)(int), const char *(*description)(int), int width)
+/* Names in a column as wide as the longest, then their descriptions. */
+static void list(int (*count)(void), const char *(*name)(int), const char *(*description)(int))
 {
+    int width = 0;
     for (int i = 0; i < count(); i++)
-        printf("%-*s %s\n", width, name(i), description(i));
+        width = (int)strlen(name(i)) > width ? (int)strlen(name(i)) : width;
+    for (int i = 0; i < count(); i++)
+        printf("%-*s  %s\n", width, name(i), description(i));
 }
 
 static int set(rtl_settings *st, const char *key, const char *value)
@@ -400,11 +404,11 @@ int main(int argc, char **argv)
             }
             break;
         case OPT_LIST_STAGES:
-            list(rtl_stage_count, rtl_stage_name, rtl_stage_description, 12);
+            list(rtl_stage_count, rtl_stage_name, rtl_stage_description);
             rtl_settings_release(st);
             return 0;
         case OPT_LIST_BUGS:
-            list(rtl_bug_count, rtl_bug_name, rtl_bug_description, 20);
+            list(rtl_bug_count, rtl_bug_name, rtl_bug_description);
             rtl_settings_release(st);
             return 0;
         case OPT_ALLOW_UNSUPPORTED: ok = set(st, "allow-unsupported", "on"); break;
@@ -422,7 +426,7 @@ int main(int argc, char **argv)
         case OPT_EXR: o.exr = 1; break;
         case OPT_QUIET: o.quiet = 1; break;
         case OPT_LIST_ACCELS:
-            list(rtl_accel_count, rtl_accel_name, rtl_accel_description, 12);
+            list(rtl_accel_count, rtl_accel_name, rtl_accel_description);
             rtl_settings_release(st);
             return 0;
         case OPT_VERSION: printf("rtlab %s\n", rtl_version()); rtl_settings_release(st); return 0;

@@ -45,7 +45,7 @@ t_version() { "$RTLAB" --version | grep -q '^rtlab [0-9]'; }
 t_help() { "$RTLAB" --help | grep -q -- '--accel'; }
 t_list_accels() {
     out=$("$RTLAB" --list-accels)
-    for a in naive mesh-aabb bvh-median bvh-sah auto; do grep -q "^$a " <<<"$out" || return 1; done
+    for a in naive mesh-aabb bvh-median bvh-sah bvh-lbvh bvh-sbvh grid kdtree auto; do grep -q "^$a " <<<"$out" || return 1; done
 }
 t_bench_prints_one_line_per_accelerator_with_equal_hits() {
     out=$("$RTLAB" bench --accel all --seconds 0 "$SRC/experiments/scenes/demo.json") || return 1
