@@ -158,12 +158,6 @@ static uint32_t split_median(builder *b, const range *r)
     return mid - r->first;
 }
 
-/* The SAH cost of intersecting n items: n, or by blocks. */
-static inline float items_cost(const rtl_bvh_params *p, uint32_t n)
-{
-    return p->block > 1 ? (float)((n + (uint32_t)p->block - 1) / (uint32_t)p->block) * p->block_cost : (float)n;
-}
-
 /* How a node's centroids fall into bins: bin = (c - lo) * scale, clamped. */
 typedef struct binning {
     int nbins;
@@ -241,8 +235,8 @@ static void best_plane(const builder *b, const bins *bs, int a, int nbins, float
         n += bs->count[a][i];
         if (!n || !right_cnt[i + 1])
             continue;
-        float cost = 1.0f + (box4_half_area(&acc) * items_cost(b->p, n) +
-                             right_area[i + 1] * items_cost(b->p, right_cnt[i + 1])) / parent;
+        float cost = 1.0f + (box4_half_area(&acc) * rtl_bvh_items_cost(b->p, n) +
+                             right_area[i + 1] * rtl_bvh_items_cost(b->p, right_cnt[i + 1])) / parent;
         if (cost < best->cost)
             *best = (split){cost, a, i + 1};
     }
@@ -300,7 +294,7 @@ static uint32_t split_sah(builder *b, const range *r, range *left, range *right)
     for (int a = a0; a < a1; a++)
         if (bn.scale[a] != 0.0f)
             best_plane(b, &bs, a, bn.nbins, parent, &best);
-    if (best.axis < 0 || (best.cost >= items_cost(b->p, r->count) && r->count <= (uint32_t)b->p->max_leaf)) {
+    if (best.axis < 0 || (best.cost >= rtl_bvh_items_cost(b->p, r->count) && r->count <= (uint32_t)b->p->max_leaf)) {
         if (best.axis >= 0 || r->count <= (uint32_t)b->p->max_leaf)
             return 0;
         /* No plane separates the centroids (all equal): halve by index. */

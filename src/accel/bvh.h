@@ -59,6 +59,12 @@ typedef struct rtl_bvh {
  * it, a subtree that would go deeper is split at the index median. */
 enum { RTL_BVH_MAX_DEPTH = 64 };
 
+/* The SAH cost of intersecting n items: n, or by blocks. */
+static inline float rtl_bvh_items_cost(const rtl_bvh_params *p, uint32_t n)
+{
+    return p->block > 1 ? (float)((n + (uint32_t)p->block - 1) / (uint32_t)p->block) * p->block_cost : (float)n;
+}
+
 /* The threads a build's loop over n items runs on: one for few items,
  * where starting threads costs more than it saves. */
 int rtl_bvh_threads(const rtl_bvh_params *p, uint32_t n);

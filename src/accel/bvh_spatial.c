@@ -11,6 +11,9 @@
  * each node hands on to its children in proportion to their sizes, so the
  * tree does not depend on the order in which tasks run.
  *
+ * Costs are those of the binned builder (traversal 1; a test 1 per
+ * reference, or per block of them for bvh-wide's packets).
+ *
  * The output is the binary BVH every hierarchy walks, with an item listed
  * in as many leaves as it has pieces; a walk that meets it twice computes
  * the same hit twice, which rtl_hit_better keeps once. */
@@ -92,7 +95,8 @@ static void cand_boxes(const binset *bs, cand *c)
  * reference, relative to the parent's area) that adds at most max_dups
  * references to the node's n; fills best, with its boxes, when it is
  * cheaper than best->cost. */
-static void sweep(const binset *bs, float parent, uint32_t n_node, uint32_t max_dups, cand *best, cand proto)
+static void sweep(const rtl_bvh_params *p, const binset *bs, float parent, uint32_t n_node, uint32_t max_dups,
+                  cand *best, cand proto)
 {
     float rarea[BINS];
     uint32_t rcount[BINS], n = 0;
@@ -111,7 +115,8 @@ static void sweep(const binset *bs, float parent, uint32_t n_node, uint32_t max_
         n += bs->enter[i];
         if (!n || !rcount[i + 1] || n + rcount[i + 1] - n_node > max_dups)
             continue;
-        float cost = 1.0f + (rtl_aabb_half_area(acc) * (float)n + rarea[i + 1] * (float)rcount[i + 1]) / parent;
+        float cost = 1.0f + (rtl_aabb_half_area(acc) * rtl_bvh_items_cost(p, n) +
+                             rarea[i + 1] * rtl_bvh_items_cost(p, rcount[i + 1])) / parent;
         if (cost < best->cost) {
             *best = proto;
             best->cost = cost, best->plane = i + 1, best->nl = n, best->nr = rcount[i + 1];
@@ -123,7 +128,8 @@ static void sweep(const binset *bs, float parent, uint32_t n_node, uint32_t max_
 
 static inline rtl_vec3 centroid(const sref *r) { return v3_scale(v3_add(r->box.lo, r->box.hi), 0.5f); }
 
-static void object_split(const sref *refs, uint32_t n, rtl_aabb cbox, float parent, cand *best)
+static void object_split(const rtl_bvh_params *p, const sref *refs, uint32_t n, rtl_aabb cbox, float parent,
+                         cand *best)
 {
     /* n references have at most n - 1 distinct planes between them. */
     const int nb = n >= BINS ? BINS : n < 2 ? 2 : (int)n;
@@ -139,7 +145,7 @@ static void object_split(const sref *refs, uint32_t n, rtl_aabb cbox, float pare
             bs.box[k] = rtl_aabb_union(bs.box[k], refs[i].box);
             bs.enter[k]++, bs.exit[k]++;
         }
-        sweep(&bs, parent, n, 0, best, proto);
+        sweep(p, &bs, parent, n, 0, best, proto);
     }
 }
 
@@ -177,7 +183,7 @@ static void spatial_split(const sbuilder *b, const sref *refs, uint32_t n, rtl_a
                 if (!rtl_aabb_is_empty(pieces[k - b0]))
                     bs.box[k] = rtl_aabb_union(bs.box[k], pieces[k - b0]);
         }
-        sweep(&bs, parent, n, allowance, best, proto);
+        sweep(b->p, &bs, parent, n, allowance, best, proto);
     }
 }
 
@@ -271,7 +277,7 @@ static cand choose(const sbuilder *b, const sref *refs, uint32_t n, rtl_aabb box
     float parent = rtl_aabb_half_area(box);
     parent = parent > 0 ? parent : 1.0f;
     cand best = {.cost = INFINITY, .axis = -1};
-    object_split(refs, n, cbox, parent, &best);
+    object_split(b->p, refs, n, cbox, parent, &best);
     *obj = best;
     float overlap = best.axis < 0 ? INFINITY : rtl_aabb_half_area(rtl_aabb_intersect(best.lbox, best.rbox));
     if (allowance > 0 && b->p->part && overlap > ALPHA * b->root_area)
@@ -291,7 +297,7 @@ static snode *build(sbuilder *b, sref *refs, uint32_t n, rtl_aabb box, uint32_t 
     cand c = {.cost = INFINITY, .axis = -1}, obj = c;
     if (n > 1 && !deep)
         c = choose(b, refs, n, box, allowance, &obj);
-    if (n <= max_leaf && (c.axis < 0 || c.cost >= (float)n))
+    if (n <= max_leaf && (c.axis < 0 || c.cost >= rtl_bvh_items_cost(b->p, n)))
         return leaf(b, node, refs, n);
     side l = {malloc(n * sizeof(sref)), 0, rtl_aabb_empty()};
     side r = {malloc(n * sizeof(sref)), 0, rtl_aabb_empty()}; /* a reference puts at most one piece on each side */
@@ -305,7 +311,8 @@ static snode *build(sbuilder *b, sref *refs, uint32_t n, rtl_aabb box, uint32_t 
         /* Pieces kept whole move boxes from what the bins said: keep the
          * split only if it still beats the object split. */
         float parent = rtl_aabb_half_area(box) > 0 ? rtl_aabb_half_area(box) : 1.0f;
-        float cost = 1.0f + (rtl_aabb_half_area(l.box) * (float)l.n + rtl_aabb_half_area(r.box) * (float)r.n) / parent;
+        float cost = 1.0f + (rtl_aabb_half_area(l.box) * rtl_bvh_items_cost(b->p, l.n) +
+                             rtl_aabb_half_area(r.box) * rtl_bvh_items_cost(b->p, r.n)) / parent;
         if (obj.axis >= 0 && cost > obj.cost) {
             c = obj, added = 0;
             l.n = r.n = 0, l.box = r.box = rtl_aabb_empty();
