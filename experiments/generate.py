@@ -6,12 +6,16 @@ the course scenes: a scene JSON plus its mesh as a binary little-endian PLY.
     /usr/bin/python3 experiments/generate.py terrain --triangles 2000000 -o build/generated
     /usr/bin/python3 experiments/generate.py instances --copies 1000 --triangles 5000 -o build/generated
     /usr/bin/python3 experiments/generate.py stability --scene thin-diagonal -o build/generated
+    /usr/bin/python3 experiments/generate.py orbit --frames 60 --triangles 20000 -o build/generated/orbit
 
 instances: one bumpy-sphere mesh drawn by --copies MeshInstances on a grid,
 each turned, scaled and moved (what instancing is for: flattened, it is
 copies x triangles). stability: one scene of the stability study
 (experiments/stability/generate.py, which defines them), for an ablation
-to list. --name-only prints the scene's file name and writes nothing. Standard library only; 1M triangles take a few seconds.
+to list. orbit: --frames scene files of one bumpy sphere (one PLY they
+all read) seen by a camera going once round it, frame k at 360 k / N
+degrees: an animation whose geometry never changes. --name-only prints
+the scene's file name (orbit: the first frame's) and writes nothing. Standard library only; 1M triangles take a few seconds.
 """
 import argparse
 import json
@@ -136,9 +140,31 @@ def stability_scene(name, out):
     mod.SCENES[name](out)
 
 
+def orbit(args):
+    """Writes orbit-T.ply and orbit-T-fKKKK.json for K < frames."""
+    if args.frames < 1:
+        sys.exit("generate.py: --frames: must be at least 1")
+    xyz, faces, _ = bumpy_sphere(args.triangles or 20000)
+    base = f"orbit-{len(faces) // 3}"
+    frame = lambda k: f"{base}-f{k:04d}"
+    if args.name_only:
+        print(frame(0) + ".json")
+        return
+    args.output.mkdir(parents=True, exist_ok=True)
+    write_ply(args.output / (base + ".ply"), xyz, faces)
+    for k in range(args.frames):
+        a = 2 * math.pi * k / args.frames
+        camera = {"Position": f"{3.2 * math.sin(a):.6f} 0.6 {3.2 * math.cos(a):.6f}", "GazePoint": "0 0 0"}
+        scene = scene_json(frame(k), base + ".ply", camera, True)
+        scene["Scene"]["Cameras"]["Camera"]["ImageResolution"] = "320 240"
+        (args.output / (frame(k) + ".json")).write_text(json.dumps(scene, indent=2) + "\n")
+    print(args.output / (frame(0) + ".json"))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("kind", choices=["bumpy-sphere", "terrain", "instances", "stability"])
+    ap.add_argument("kind", choices=["bumpy-sphere", "terrain", "instances", "stability", "orbit"])
+    ap.add_argument("--frames", type=int, default=60, help="orbit: frames (scene files)")
     ap.add_argument("--scene", help="stability: the scene's name (experiments/stability/generate.py)")
     ap.add_argument("--triangles", type=int, help="of the mesh (default 1000000; instances: 5000)")
     ap.add_argument("--copies", type=int, default=1000, help="instances: MeshInstances of the mesh")
@@ -153,6 +179,8 @@ def main():
             stability_scene(args.scene, args.output)
         print(f"{args.scene}.json" if args.name_only else args.output / f"{args.scene}.json")
         return
+    if args.kind == "orbit":
+        return orbit(args)
     triangles = args.triangles or (5000 if args.kind == "instances" else 1_000_000)
     xyz, faces, camera = (terrain if args.kind == "terrain" else bumpy_sphere)(triangles)
     name = f"{args.kind}-{len(faces) // 3}" + (f"x{args.copies}" if args.kind == "instances" else "")

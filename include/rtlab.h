@@ -163,6 +163,22 @@ typedef struct rtl_scene rtl_scene;
  * image (NumSamples 1) is accepted. */
 RTL_API rtl_scene *rtl_scene_load(const char *path);
 
+/* The next scene of a sequence (an animation's frames, a sweep over camera
+ * or light parameters): loads path as rtl_scene_load() does and, when its
+ * geometry (vertices, meshes, objects and their materials,
+ * transformations, IntersectionTestEpsilon) is exactly prev's, takes over
+ * prev's laid-out geometry and accelerator, so that its first commit with
+ * the same settings lays out and builds nothing. Cameras, lights and
+ * materials are the new file's; the images are byte for byte those of
+ * loading path alone. prev (may be NULL) stays valid, without them; the
+ * caller releases it. */
+RTL_API rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path);
+
+/* 1 when the scene took over its predecessor's geometry; the
+ * milliseconds of layout and build that saved (the predecessor's). */
+RTL_API int rtl_scene_reused(const rtl_scene *scene);
+RTL_API double rtl_scene_reused_ms(const rtl_scene *scene);
+
 RTL_API void rtl_scene_release(rtl_scene *scene);
 
 /* What the scene uses that rtlab does not implement, one line each, e.g.

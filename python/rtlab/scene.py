@@ -98,6 +98,27 @@ class Scene:
             raise _error()
         return cls(handle, path)
 
+    @classmethod
+    def load_next(cls, prev, path):
+        """The next scene of a sequence (frames, a sweep over cameras or
+        lights): path loaded, taking over prev's laid-out geometry and built
+        structure when its geometry is exactly prev's (rtl_scene_load_next).
+        prev (a Scene or None) stays open, without them."""
+        handle = lib.rtl_scene_load_next(prev._h() if prev is not None else None, str(path).encode())
+        if not handle:
+            raise _error()
+        return cls(handle, path)
+
+    @property
+    def reused(self):
+        """Whether this scene took over its predecessor's geometry."""
+        return bool(lib.rtl_scene_reused(self._h()))
+
+    @property
+    def reused_ms(self):
+        """The layout and build milliseconds that reuse saved."""
+        return lib.rtl_scene_reused_ms(self._h())
+
     def close(self):
         if self._handle:
             lib.rtl_scene_release(self._handle)

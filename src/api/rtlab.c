@@ -98,6 +98,58 @@ rtl_scene *rtl_scene_load(const char *path)
     return s;
 }
 
+/* Field by field where structs have padding, so that equal scenes
+ * compare equal whatever their padding bytes hold. */
+static int same_objects(const rtl_scene *a, const rtl_scene *b)
+{
+    if (a->nobjects != b->nobjects || a->nmeshes != b->nmeshes)
+        return 0;
+    for (uint32_t i = 0; i < a->nobjects; i++) {
+        const rtl_object *x = &a->objects[i], *y = &b->objects[i];
+        if (x->kind != y->kind || x->material != y->material || x->shape != y->shape || x->first != y->first ||
+            x->xf_first != y->xf_first || x->xf_count != y->xf_count || x->base != y->base || x->reset != y->reset)
+            return 0;
+    }
+    for (uint32_t i = 0; i < a->nmeshes; i++) {
+        const rtl_mesh *x = &a->meshes[i], *y = &b->meshes[i];
+        if (x->first != y->first || x->count != y->count || x->smooth != y->smooth || x->loose != y->loose)
+            return 0;
+    }
+    return 1;
+}
+
+#define SAME_ARRAY(a, b, arr, n) ((a)->n == (b)->n && (!(a)->n || !memcmp((a)->arr, (b)->arr, (a)->n * sizeof *(a)->arr)))
+
+/* Whether two loaded scenes lay out to the same geometry: everything
+ * rtl_geometry_build reads. */
+static int same_geometry(const rtl_scene *a, const rtl_scene *b)
+{
+    return a->isect_eps == b->isect_eps && a->ntris == b->ntris && SAME_ARRAY(a, b, vertices, nvertices) &&
+           SAME_ARRAY(a, b, tri_info, nstored) && SAME_ARRAY(a, b, normals, nnormals) &&
+           SAME_ARRAY(a, b, spheres, nspheres) && SAME_ARRAY(a, b, planes, nplanes) &&
+           SAME_ARRAY(a, b, transforms, ntransforms) && SAME_ARRAY(a, b, xf_list, nxf_list) && same_objects(a, b);
+}
+
+rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path)
+{
+    rtl_scene *s = rtl_scene_load(path);
+    if (!s || !prev || !prev->geom || !same_geometry(prev, s))
+        return s;
+    s->geom = prev->geom, s->accel = prev->accel;
+    memcpy(s->geom_key, prev->geom_key, sizeof s->geom_key);
+    memcpy(s->accel_key, prev->accel_key, sizeof s->accel_key);
+    s->reused = 1;
+    s->reused_ms = prev->reused ? prev->reused_ms : prev->layout_ms + prev->build_ms;
+    prev->geom = NULL, prev->accel = NULL;
+    prev->geom_key[0] = prev->accel_key[0] = '\0';
+    rtl_stats_update(prev);
+    rtl_stats_update(s);
+    return s;
+}
+
+int rtl_scene_reused(const rtl_scene *s) { return s ? s->reused : 0; }
+double rtl_scene_reused_ms(const rtl_scene *s) { return s ? s->reused_ms : 0.0; }
+
 void rtl_scene_release(rtl_scene *s) { rtl_scene_destroy(s); }
 
 int rtl_scene_unsupported_count(const rtl_scene *s) { return s ? s->nunsupported : 0; }

@@ -14,9 +14,16 @@
 #include <unistd.h>
 
 #include "rtlab.h"
+#include "video.h"
 
 typedef struct options {
-    const char *scene;
+    const char *scene;         /* bench's, or the one being rendered */
+    char *const *scenes;       /* every scene to render, in order */
+    int nscenes;
+    const char *video;         /* --video: the frames assembled here */
+    double fps;
+    char **frames;             /* the images written, in order (with --video) */
+    int nframes, cap_frames;
     const char *output_dir;
     const char *camera;
     int exr, quiet, stats;
@@ -38,8 +45,10 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: rtlab [options] scene.json\n"
-               "Renders every camera of a METU CENG 795 scene to its ImageName.\n\n"
+    fprintf(f, "usage: rtlab [options] scene.json [more.json ...]\n"
+               "Renders every camera of a METU CENG 795 scene to its ImageName; several scenes (an\n"
+               "animation's frames) in one run, reusing the geometry and structure of the one before\n"
+               "when they are the same.\n\n"
                "       rtlab bench [--accel NAME|all] [--threads N] [--cull MODE] [--tri-test TEST]\n"
                "                   [--instances MODE] [--levels N] [--simd ISA] [--seconds S] scene.json\n"
                "Bench traces without shading and prints one line of ray throughput per accelerator.\n\n"
@@ -73,6 +82,9 @@ static void usage(FILE *f)
                "  --camera ID        render only the camera with this _id\n"
                "  --exr              write linear float OpenEXR instead of PNG\n"
                "  --quiet            print errors only\n"
+               "  --video FILE       also assemble the images, in order, into FILE (.mp4 or .gif) with\n"
+               "                     ffmpeg; the images stay\n"
+               "  --fps N            --video's frame rate (default 30)\n"
                "  --list-accels      list the acceleration structures\n"
                "  --list-stages      list the milestones --stage takes\n"
                "  --list-bugs        list the mistakes --bug reproduces\n"
@@ -172,7 +184,9 @@ static int output_path(const options *o, const char *image_name, char *out, size
     return snprintf(out, n, "%s/%s", o->output_dir, name) < (int)n;
 }
 
-static int heatmap_camera(const options *o, rtl_scene *scene, int cam, const rtl_settings *st)
+static int add_frame(options *o, const char *path);
+
+static int heatmap_camera(options *o, rtl_scene *scene, int cam, const rtl_settings *st)
 {
     char name[512], path[4096];
     snprintf(name, sizeof name, "%s", rtl_scene_camera_image_name(scene, cam));
@@ -190,6 +204,11 @@ static int heatmap_camera(const options *o, rtl_scene *scene, int cam, const rtl
         rtl_image_release(img);
         return 1;
     }
+    if (!add_frame(o, path)) {
+        fprintf(stderr, "rtlab: out of memory\n");
+        rtl_image_release(img);
+        return 1;
+    }
     if (!o->quiet)
         printf("%s: %s per camera ray, colour bar 0..%.0f (%s)\n", path,
                !strcmp(o->heatmap, "nodes") ? "ray-box tests" : "ray-primitive tests", top,
@@ -198,7 +217,22 @@ static int heatmap_camera(const options *o, rtl_scene *scene, int cam, const rtl
     return 0;
 }
 
-static int render_camera(const options *o, rtl_scene *scene, int cam, const rtl_settings *st)
+/* Keeps path as the next frame of --video's. 0 on no memory. */
+static int add_frame(options *o, const char *path)
+{
+    if (!o->video)
+        return 1;
+    if (o->nframes == o->cap_frames) {
+        int cap = o->cap_frames ? 2 * o->cap_frames : 64;
+        char **f = realloc(o->frames, (size_t)cap * sizeof *f);
+        if (!f)
+            return 0;
+        o->frames = f, o->cap_frames = cap;
+    }
+    return (o->frames[o->nframes] = strdup(path)) ? ++o->nframes : 0;
+}
+
+static int render_camera(options *o, rtl_scene *scene, int cam, const rtl_settings *st)
 {
     if (o->heatmap)
         return heatmap_camera(o, scene, cam, st);
@@ -217,30 +251,26 @@ static int render_camera(const options *o, rtl_scene *scene, int cam, const rtl_
     double write_ms = now_ms() - t0;
     if (err)
         fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
-    else if (!o->quiet)
+    else if (!add_frame(o, path)) {
+        fprintf(stderr, "rtlab: out of memory\n");
+        err = RTL_ERROR_OUT_OF_MEMORY;
+    }
+    if (!err && !o->quiet)
         printf("%s: camera %s %dx%d, %lld primitives, parse %.1f ms, layout %.1f ms, build %.1f ms, render %.1f ms, "
-               "write %.1f ms\n",
+               "write %.1f ms%s\n",
                path, rtl_scene_camera_id(scene, cam), rtl_image_width(img), rtl_image_height(img),
                rtl_scene_primitive_count(scene), rtl_scene_parse_ms(scene), rtl_scene_layout_ms(scene),
-               rtl_scene_build_ms(scene), rtl_image_render_ms(img), write_ms);
+               rtl_scene_build_ms(scene), rtl_image_render_ms(img), write_ms,
+               rtl_scene_reused(scene) ? ", geometry reused" : "");
     if (!err && o->stats)
         print_stats(scene, st);
     rtl_image_release(img);
     return err ? 1 : 0;
 }
 
-static int run(const options *o, const rtl_settings *st)
+/* Every camera (or the one asked for) of a loaded scene. */
+static int run_scene(options *o, rtl_scene *scene, const rtl_settings *st)
 {
-    struct stat sb;
-    if (stat(o->output_dir, &sb) != 0 && mkdir(o->output_dir, 0777) != 0) {
-        fprintf(stderr, "rtlab: %s: cannot create output folder: %s\n", o->output_dir, strerror(errno));
-        return 1;
-    }
-    rtl_scene *scene = rtl_scene_load(o->scene);
-    if (!scene) {
-        fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
-        return 1;
-    }
     /* Unsupported elements stop the commit below, unless allowed: then each
      * is a warning, printed even under --quiet, since the image is not
      * what the scene says. */
@@ -251,7 +281,6 @@ static int run(const options *o, const rtl_settings *st)
     if (o->camera) {
         if ((first = last = rtl_scene_camera_find(scene, o->camera)) < 0) {
             fprintf(stderr, "rtlab: %s: no camera with _id '%s'\n", o->scene, o->camera);
-            rtl_scene_release(scene);
             return 1;
         }
     }
@@ -264,8 +293,61 @@ static int run(const options *o, const rtl_settings *st)
     for (int c = first; c <= last && !status; c++)
         status = render_camera(o, scene, c, st);
     current_scene = NULL;
-    rtl_scene_release(scene);
     return status;
+}
+
+/* The scenes in order, each loaded as the next of the one before (which
+ * hands over its geometry and structure when they are the same). */
+static int run(options *o, const rtl_settings *st)
+{
+    char why[512];
+    if (o->video && (o->exr ? snprintf(why, sizeof why, "--video: needs PNG images, not --exr") > 0
+                            : video_check(o->video, why, sizeof why))) {
+        fprintf(stderr, "rtlab: %s\n", why);
+        return 1;
+    }
+    struct stat sb;
+    if (stat(o->output_dir, &sb) != 0 && mkdir(o->output_dir, 0777) != 0) {
+        fprintf(stderr, "rtlab: %s: cannot create output folder: %s\n", o->output_dir, strerror(errno));
+        return 1;
+    }
+    double t0 = now_ms(), saved = 0;
+    int status = 0, reused = 0, done = 0;
+    rtl_scene *prev = NULL;
+    for (int i = 0; i < o->nscenes && !status && !interrupted; i++) {
+        o->scene = o->scenes[i];
+        rtl_scene *scene = rtl_scene_load_next(prev, o->scene);
+        rtl_scene_release(prev);
+        prev = scene;
+        if (!scene) {
+            fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
+            status = 1;
+            break;
+        }
+        status = run_scene(o, scene, st);
+        done += !status;
+        reused += rtl_scene_reused(scene);
+        saved += rtl_scene_reused_ms(scene);
+    }
+    rtl_scene_release(prev);
+    if (!status && !interrupted && o->video) {
+        if (video_write(o->video, o->frames, o->nframes, o->fps, why, sizeof why)) {
+            fprintf(stderr, "rtlab: %s\n", why);
+            status = 1;
+        } else if (!o->quiet) {
+            printf("%s: %d frames at %g per second\n", o->video, o->nframes, o->fps);
+        }
+    }
+    for (int i = 0; i < o->nframes; i++)
+        free(o->frames[i]);
+    free(o->frames);
+    if (o->nscenes > 1 && !o->quiet) {
+        double s = (now_ms() - t0) / 1e3;
+        printf("%d of %d scenes in %.2f s (%.1f per second); geometry and structure reused for %d, saving %.1f ms "
+               "of layout and build\n",
+               done, o->nscenes, s, s > 0 ? done / s : 0.0, reused, saved);
+    }
+    return interrupted && !status ? 130 : status;
 }
 
 /* ---- rtlab bench ------------------------------------------------------ */
@@ -353,7 +435,7 @@ int main(int argc, char **argv)
     enum {
         OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP,
         OPT_SETTING, OPT_STATS, OPT_SECONDS, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS,
-        OPT_ALLOW_UNSUPPORTED
+        OPT_ALLOW_UNSUPPORTED, OPT_VIDEO, OPT_FPS
     };
     /* An OPT_SETTING flag sets the setting of its own name (settings.c
      * validates it). */
@@ -374,9 +456,10 @@ int main(int argc, char **argv)
         {"offset", required_argument, NULL, OPT_SETTING}, {"instances", required_argument, NULL, OPT_SETTING},
         {"allow-unsupported", no_argument, NULL, OPT_ALLOW_UNSUPPORTED},
         {"levels", required_argument, NULL, OPT_SETTING}, {"simd", required_argument, NULL, OPT_SETTING},
+        {"video", required_argument, NULL, OPT_VIDEO},   {"fps", required_argument, NULL, OPT_FPS},
         {NULL, 0, NULL, 0},
     };
-    options o = {.output_dir = ".", .bench_seconds = 1.0};
+    options o = {.output_dir = ".", .bench_seconds = 1.0, .fps = 30};
     rtl_settings *st = rtl_settings_new();
     if (!st)
         return 1;
@@ -423,6 +506,14 @@ int main(int argc, char **argv)
         case 't': ok = set(st, "threads", optarg); break;
         case 'o': o.output_dir = optarg; break;
         case OPT_CAMERA: o.camera = optarg; break;
+        case OPT_VIDEO: o.video = optarg; break;
+        case OPT_FPS:
+            o.fps = atof(optarg);
+            if (!(o.fps > 0 && o.fps <= 1000)) {
+                fprintf(stderr, "rtlab: --fps: '%s' is not a frame rate (0..1000]\n", optarg);
+                ok = 0;
+            }
+            break;
         case OPT_EXR: o.exr = 1; break;
         case OPT_QUIET: o.quiet = 1; break;
         case OPT_LIST_ACCELS:
@@ -435,13 +526,14 @@ int main(int argc, char **argv)
         default: ok = 0;
         }
     }
-    if (ok && optind != argc - 1) {
+    if (ok && (optind >= argc || (is_bench && optind != argc - 1))) {
         usage(stderr);
         ok = 0;
     }
     int status = 1;
     if (ok) {
         o.scene = argv[optind];
+        o.scenes = argv + optind, o.nscenes = argc - optind;
         struct sigaction sa;
         memset(&sa, 0, sizeof sa);
         sa.sa_handler = on_signal;

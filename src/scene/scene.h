@@ -95,6 +95,8 @@ struct rtl_scene {
     int nunsupported;
 
     double parse_ms, layout_ms, build_ms;
+    int reused;        /* the geometry and accelerator came from the previous scene */
+    double reused_ms;  /* the layout and build time that saved */
 
     /* The committed layout and accelerator, and the settings they were
      * built with. */

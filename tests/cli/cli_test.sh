@@ -9,10 +9,13 @@ WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 passed=0 failed=0
 
-check() { # name, then a command that must succeed
-    local name=$1; shift
-    if ( "$@" ) >"$WORK/log" 2>&1; then
+check() { # name, then a command that must succeed (or exit 77 to skip, saying why)
+    local name=$1 rc; shift
+    ( "$@" ) >"$WORK/log" 2>&1; rc=$?
+    if [ $rc -eq 0 ]; then
         passed=$((passed + 1)); echo "ok   $name"
+    elif [ $rc -eq 77 ]; then
+        echo "skip $name: $(tail -n 1 "$WORK/log")"
     else
         failed=$((failed + 1)); echo "FAIL $name"; sed 's/^/     /' "$WORK/log"
     fi
@@ -95,6 +98,48 @@ t_unknown_accel_lists_valid() {
     [ $rc -eq 1 ] && grep -q "unknown accelerator 'kd-tree' (valid: naive" <<<"$out"
 }
 t_bad_thread_count() { ! "$RTLAB" -t many "$SRC/experiments/scenes/demo.json" 2>/dev/null; }
+t_several_scenes_render_in_one_run_as_each_alone() {
+    /usr/bin/python3 "$SRC/experiments/generate.py" orbit --frames 3 --triangles 500 -o "$WORK/orbit" >/dev/null || return 1
+    mkdir -p "$WORK/o_seq" "$WORK/o_one"
+    out=$("$RTLAB" --accel bvh-sah -o "$WORK/o_seq" "$WORK"/orbit/orbit-*-f000*.json) || return 1
+    grep -q "^3 of 3 scenes in .*reused for 2, saving" <<<"$out" || { echo "$out"; return 1; }
+    [ "$(grep -c 'geometry reused$' <<<"$out")" -eq 2 ] || return 1
+    for f in "$WORK"/orbit/orbit-*-f000*.json; do "$RTLAB" --quiet --accel bvh-sah -o "$WORK/o_one" "$f" || return 1; done
+    for p in "$WORK"/o_one/*.png; do cmp -s "$p" "$WORK/o_seq/$(basename "$p")" || return 1; done
+}
+
+t_a_bad_scene_in_a_sequence_stops_it_by_name() {
+    echo '{' >"$WORK/broken.json"
+    out=$("$RTLAB" -o "$WORK/o_bad" "$SRC/experiments/scenes/demo_small.json" "$WORK/broken.json" 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -q "broken.json" <<<"$out"
+}
+
+t_bench_takes_one_scene() {
+    out=$("$RTLAB" bench --seconds 0 "$SRC/experiments/scenes/demo_small.json" "$SRC/experiments/scenes/demo_small.json" 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -q "^usage: rtlab" <<<"$out"
+}
+
+t_video_without_ffmpeg_is_refused_before_rendering() {
+    mkdir -p "$WORK/o_novideo"
+    out=$(PATH=/nonexistent "$RTLAB" --video "$WORK/v.mp4" -o "$WORK/o_novideo" "$SRC/experiments/scenes/demo_small.json" 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -q "ffmpeg is not installed.*nothing was rendered" <<<"$out" && [ -z "$(ls -A "$WORK/o_novideo")" ]
+}
+
+t_video_must_be_mp4_or_gif() {
+    out=$("$RTLAB" --video "$WORK/v.avi" -o "$WORK/o_avi" "$SRC/experiments/scenes/demo_small.json" 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -q "not an .mp4 or .gif file" <<<"$out"
+}
+
+# Reads the video back with ffprobe where Debian's ffmpeg is installed.
+t_video_of_a_sequence_is_playable() {
+    if ! command -v ffprobe >/dev/null; then echo "ffprobe not installed (Debian: apt install ffmpeg)"; return 77; fi
+    /usr/bin/python3 "$SRC/experiments/generate.py" orbit --frames 3 --triangles 500 -o "$WORK/vorbit" >/dev/null || return 1
+    "$RTLAB" --quiet --fps 12 --video "$WORK/orbit.mp4" -o "$WORK/o_vid" "$WORK"/vorbit/orbit-*-f000*.json || return 1
+    info=$(ffprobe -v error -count_frames -show_entries stream=codec_name,nb_read_frames,r_frame_rate -of default=nw=1 "$WORK/orbit.mp4")
+    grep -q "codec_name=h264" <<<"$info" && grep -q "nb_read_frames=3" <<<"$info" && grep -q "r_frame_rate=12/1" <<<"$info" &&
+        [ "$(ls "$WORK/o_vid" | wc -l)" -eq 3 ] || { echo "$info"; return 1; }
+}
+
 t_bad_sbvh_budget_names_its_range() {
     out=$("$RTLAB" --accel bvh-sbvh --sbvh-budget 9 -o "$WORK/o_sbvh" "$SRC/experiments/scenes/demo.json" 2>&1); rc=$?
     [ $rc -eq 1 ] && grep -q "sbvh-budget: '9' is not a share of extra references (0.01..4)" <<<"$out"

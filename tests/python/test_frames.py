@@ -1,0 +1,66 @@
+"""Scenes in sequence (an animation's frames): the next scene takes over
+the geometry and structure of the one before when its geometry is the
+same, and that never changes an image."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import rtlab
+import rtlab.compare
+
+from conftest import ROOT
+
+
+@pytest.fixture(scope="module")
+def frames(tmp_path_factory):
+    out = tmp_path_factory.mktemp("orbit")
+    subprocess.run([sys.executable, str(ROOT / "experiments" / "generate.py"), "orbit", "--frames", "3",
+                    "--triangles", "800", "-o", str(out)], check=True, capture_output=True)
+    return sorted(out.glob("orbit-*-f*.json"))
+
+
+def alone(path, accel):
+    with rtlab.Scene.load(path) as s:
+        return rtlab.compare.to_bytes(s.render(accel=accel))
+
+
+@pytest.mark.parametrize("accel", ["bvh-sah", "kdtree"])
+def test_frames_rendered_in_sequence_match_each_rendered_alone(frames, accel):
+    prev, reused = None, []
+    for f in frames:
+        scene = rtlab.Scene.load_next(prev, f)
+        if prev is not None:
+            prev.close()
+        img = rtlab.compare.to_bytes(scene.render(accel=accel))
+        reused.append(scene.reused)
+        assert np.array_equal(img, alone(f, accel)), f.name
+        prev = scene
+    prev.close()
+    assert reused == [False, True, True]
+
+
+def test_a_frame_whose_geometry_changed_is_laid_out_and_built_again(frames, tmp_path):
+    data = json.loads(frames[1].read_text())
+    data["Scene"]["Objects"]["Sphere"] = {"_id": "1", "Material": "1", "Center": "1", "Radius": "0.3"}
+    data["Scene"]["VertexData"]["_data"] = "1.2 0 0"
+    moved = tmp_path / frames[1].name
+    moved.write_text(json.dumps(data))
+    ply = next(frames[0].parent.glob("*.ply"))
+    (tmp_path / ply.name).symlink_to(ply)  # the frames' one mesh, beside the changed frame
+    with rtlab.Scene.load(frames[0]) as first:
+        first.commit(accel="bvh-sah")
+        with rtlab.Scene.load_next(first, moved) as scene:
+            assert not scene.reused and scene.reused_ms == 0
+            assert np.array_equal(rtlab.compare.to_bytes(scene.render(accel="bvh-sah")), alone(moved, "bvh-sah"))
+            assert scene.build_ms > 0
+
+
+def test_the_predecessor_keeps_working_without_its_structure(frames):
+    with rtlab.Scene.load(frames[0]) as first:
+        want = rtlab.compare.to_bytes(first.render(accel="bvh-sah"))
+        with rtlab.Scene.load_next(first, frames[1]) as second:
+            assert second.reused and second.reused_ms > 0
+        assert np.array_equal(rtlab.compare.to_bytes(first.render(accel="bvh-sah")), want)
