@@ -9,6 +9,7 @@
 #include "api/settings.h"
 #include "api/stats.h"
 #include "image/image.h"
+#include "parse/ply.h"
 #include "parse/scene_json.h"
 #include "render/bench.h"
 #include "render/heatmap.h"
@@ -84,7 +85,7 @@ int rtl_bug_count(void) { return RTL_BUG_KINDS; }
 const char *rtl_bug_name(int i) { return i >= 0 && i < RTL_BUG_KINDS ? rtl_bugs[i].name : NULL; }
 const char *rtl_bug_description(int i) { return i >= 0 && i < RTL_BUG_KINDS ? rtl_bugs[i].description : NULL; }
 
-rtl_scene *rtl_scene_load(const char *path)
+static rtl_scene *load(const char *path, rtl_ply_cache *cache)
 {
     rtl_error_clear();
     if (!path) {
@@ -92,11 +93,13 @@ rtl_scene *rtl_scene_load(const char *path)
         return NULL;
     }
     double t0 = rtl_now_ms();
-    struct rtl_scene *s = rtl_scene_read_json(path);
+    struct rtl_scene *s = rtl_scene_read_json_cached(path, cache);
     if (s)
         s->parse_ms = rtl_now_ms() - t0;
     return s;
 }
+
+rtl_scene *rtl_scene_load(const char *path) { return load(path, NULL); }
 
 /* Field by field where structs have padding, so that equal scenes
  * compare equal whatever their padding bytes hold. */
@@ -132,8 +135,18 @@ static int same_geometry(const rtl_scene *a, const rtl_scene *b)
 
 rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path)
 {
-    rtl_scene *s = rtl_scene_load(path);
-    if (!s || !prev || !prev->geom || !same_geometry(prev, s))
+    /* The sequence's PLY files travel from scene to scene. */
+    rtl_ply_cache *cache = prev && prev->ply_cache ? prev->ply_cache : rtl_ply_cache_new();
+    rtl_scene *s = load(path, cache);
+    if (!s) {
+        if (!prev || cache != prev->ply_cache)
+            rtl_ply_cache_free(cache);
+        return NULL;
+    }
+    s->ply_cache = cache;
+    if (prev)
+        prev->ply_cache = NULL;
+    if (!prev || !prev->geom || !same_geometry(prev, s))
         return s;
     s->geom = prev->geom, s->accel = prev->accel;
     memcpy(s->geom_key, prev->geom_key, sizeof s->geom_key);
@@ -150,7 +163,12 @@ rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path)
 int rtl_scene_reused(const rtl_scene *s) { return s ? s->reused : 0; }
 double rtl_scene_reused_ms(const rtl_scene *s) { return s ? s->reused_ms : 0.0; }
 
-void rtl_scene_release(rtl_scene *s) { rtl_scene_destroy(s); }
+void rtl_scene_release(rtl_scene *s)
+{
+    if (s)
+        rtl_ply_cache_free(s->ply_cache);
+    rtl_scene_destroy(s);
+}
 
 int rtl_scene_unsupported_count(const rtl_scene *s) { return s ? s->nunsupported : 0; }
 

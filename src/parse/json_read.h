@@ -15,6 +15,7 @@ typedef struct rtl_json {
     const char *name;     /* the scene file, for messages */
     const char *base_dir; /* PLY paths are relative to it */
     struct rtl_scene *s;
+    struct rtl_ply_cache *ply_cache; /* PLY files a sequence has read (NULL: none) */
     size_t tri_cap, xf_cap; /* capacities of s->tri_info and s->xf_list */
     char (*xf_id)[40];      /* per transform: its letter and _id ("t1"), what lists name */
     /* Where each object kind starts in s->objects, and whether the file

@@ -139,7 +139,8 @@ static int faces_ply(rtl_json *p, const char *file, const char *path, uint32_t m
     else
         snprintf(full, sizeof full, "%s/%s", p->base_dir, file);
     rtl_ply_mesh m;
-    if (rtl_ply_read(full, &m)) {
+    int hit;
+    if (rtl_ply_read_cached(p->ply_cache, full, &m, &hit)) {
         char inner[1024];
         snprintf(inner, sizeof inner, "%s", rtl_get_error_message());
         rtl_error code = rtl_get_error();

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "util/alloc.h"
 #include "util/error.h"
@@ -566,4 +567,85 @@ void rtl_ply_free(rtl_ply_mesh *m)
     free(m->xyz);
     free(m->tris);
     memset(m, 0, sizeof *m);
+}
+
+/* ---- the cache of a sequence of scenes ---------------------------------- */
+
+typedef struct cached_ply {
+    char *path;
+    off_t size;
+    struct timespec mtime;
+    rtl_ply_mesh mesh;
+} cached_ply;
+
+struct rtl_ply_cache {
+    cached_ply *files;
+    int n, cap;
+};
+
+rtl_ply_cache *rtl_ply_cache_new(void) { return calloc(1, sizeof(rtl_ply_cache)); }
+
+void rtl_ply_cache_free(rtl_ply_cache *c)
+{
+    if (!c)
+        return;
+    for (int i = 0; i < c->n; i++) {
+        free(c->files[i].path);
+        rtl_ply_free(&c->files[i].mesh);
+    }
+    free(c->files);
+    free(c);
+}
+
+static int copy_mesh(const rtl_ply_mesh *from, rtl_ply_mesh *to)
+{
+    *to = (rtl_ply_mesh){NULL, from->nvertices, NULL, from->ntris};
+    to->xyz = rtl_alloc_large((size_t)from->nvertices * 3 * sizeof *to->xyz + 1);
+    to->tris = rtl_alloc_large((size_t)from->ntris * 3 * sizeof *to->tris + 1);
+    if (!to->xyz || !to->tris) {
+        rtl_ply_free(to);
+        return 0;
+    }
+    memcpy(to->xyz, from->xyz, (size_t)from->nvertices * 3 * sizeof *to->xyz);
+    memcpy(to->tris, from->tris, (size_t)from->ntris * 3 * sizeof *to->tris);
+    return 1;
+}
+
+static int same_file(const cached_ply *f, const char *path, const struct stat *st)
+{
+    return !strcmp(f->path, path) && f->size == st->st_size && f->mtime.tv_sec == st->st_mtim.tv_sec &&
+           f->mtime.tv_nsec == st->st_mtim.tv_nsec;
+}
+
+rtl_error rtl_ply_read_cached(rtl_ply_cache *c, const char *path, rtl_ply_mesh *out, int *hit)
+{
+    struct stat st;
+    *hit = 0;
+    if (!c || stat(path, &st) != 0)
+        return rtl_ply_read(path, out); /* which names the error */
+    for (int i = 0; i < c->n; i++) {
+        if (!same_file(&c->files[i], path, &st))
+            continue;
+        if (!copy_mesh(&c->files[i].mesh, out))
+            return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
+        *hit = 1;
+        return RTL_ERROR_NONE;
+    }
+    rtl_error err = rtl_ply_read(path, out);
+    if (err)
+        return err;
+    if (c->n == c->cap) {
+        int cap = c->cap ? 2 * c->cap : 4;
+        cached_ply *files = realloc(c->files, (size_t)cap * sizeof *files);
+        if (!files)
+            return RTL_ERROR_NONE; /* not kept: the next scene reads it again */
+        c->files = files, c->cap = cap;
+    }
+    cached_ply *f = &c->files[c->n];
+    *f = (cached_ply){strdup(path), st.st_size, st.st_mtim, {0}};
+    if (f->path && copy_mesh(out, &f->mesh))
+        c->n++;
+    else
+        free(f->path);
+    return RTL_ERROR_NONE;
 }

@@ -26,4 +26,17 @@ rtl_error rtl_ply_read(const char *path, rtl_ply_mesh *out);
 
 void rtl_ply_free(rtl_ply_mesh *mesh);
 
+/* PLY files already read in a sequence of scenes (rtl_scene_load_next),
+ * by path, size and modification time: a file that has not changed is
+ * not read again. */
+typedef struct rtl_ply_cache rtl_ply_cache;
+
+rtl_ply_cache *rtl_ply_cache_new(void);
+void rtl_ply_cache_free(rtl_ply_cache *cache);
+
+/* rtl_ply_read(), or a copy of what cache read from path when its size
+ * and modification time are unchanged (*hit then 1); keeps a copy of
+ * what it reads. out is the caller's either way. */
+rtl_error rtl_ply_read_cached(rtl_ply_cache *cache, const char *path, rtl_ply_mesh *out, int *hit);
+
 #endif

@@ -353,9 +353,10 @@ static int fail_json(const rtl_json *p, const char *text)
     return 0;
 }
 
-struct rtl_scene *rtl_scene_parse_json(const char *name, const char *text, const char *base_dir)
+static struct rtl_scene *parse_json(const char *name, const char *text, const char *base_dir,
+                                     struct rtl_ply_cache *cache)
 {
-    rtl_json p = {.name = name, .base_dir = base_dir};
+    rtl_json p = {.name = name, .base_dir = base_dir, .ply_cache = cache};
     /* Aligned: the scene keeps its cross-thread counters on lines of their own. */
     if ((p.s = aligned_alloc(_Alignof(struct rtl_scene), sizeof *p.s)))
         memset(p.s, 0, sizeof *p.s);
@@ -378,7 +379,14 @@ struct rtl_scene *rtl_scene_parse_json(const char *name, const char *text, const
     return p.s;
 }
 
-struct rtl_scene *rtl_scene_read_json(const char *path)
+struct rtl_scene *rtl_scene_parse_json(const char *name, const char *text, const char *base_dir)
+{
+    return parse_json(name, text, base_dir, NULL);
+}
+
+struct rtl_scene *rtl_scene_read_json(const char *path) { return rtl_scene_read_json_cached(path, NULL); }
+
+struct rtl_scene *rtl_scene_read_json_cached(const char *path, struct rtl_ply_cache *cache)
 {
     char *text;
     size_t size;
@@ -397,7 +405,7 @@ struct rtl_scene *rtl_scene_read_json(const char *path)
         *slash = '\0';
     else
         strcpy(dir, ".");
-    struct rtl_scene *s = rtl_scene_parse_json(path, text, dir);
+    struct rtl_scene *s = parse_json(path, text, dir, cache);
     free(text);
     return s;
 }

@@ -13,4 +13,7 @@ struct rtl_scene *rtl_scene_parse_json(const char *name, const char *text, const
 /* Reads path and parses it; PLY paths are relative to path's folder. */
 struct rtl_scene *rtl_scene_read_json(const char *path);
 
+/* The same, reading PLY files through cache (parse/ply.h; NULL: none). */
+struct rtl_scene *rtl_scene_read_json_cached(const char *path, struct rtl_ply_cache *cache);
+
 #endif

@@ -96,6 +96,7 @@ struct rtl_scene {
 
     double parse_ms, layout_ms, build_ms;
     int reused;        /* the geometry and accelerator came from the previous scene */
+    struct rtl_ply_cache *ply_cache; /* of a sequence of scenes (rtl_scene_load_next); the API's to free */
     double reused_ms;  /* the layout and build time that saved */
 
     /* The committed layout and accelerator, and the settings they were

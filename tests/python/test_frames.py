@@ -64,3 +64,22 @@ def test_the_predecessor_keeps_working_without_its_structure(frames):
         with rtlab.Scene.load_next(first, frames[1]) as second:
             assert second.reused and second.reused_ms > 0
         assert np.array_equal(rtlab.compare.to_bytes(first.render(accel="bvh-sah")), want)
+
+
+def test_a_mesh_file_changed_between_frames_is_read_again(frames, tmp_path):
+    # The frames read one PLY; rewritten (another mesh, same name) between
+    # two frames, the second must see the new file, not the cached one.
+    for f in frames[:2]:
+        (tmp_path / f.name).write_text(f.read_text())
+    ply = next(frames[0].parent.glob("*.ply"))
+    (tmp_path / ply.name).write_bytes(ply.read_bytes())
+    with rtlab.Scene.load_next(None, tmp_path / frames[0].name) as first:
+        first.render(accel="bvh-sah")
+        subprocess.run([sys.executable, str(ROOT / "experiments" / "generate.py"), "bumpy-sphere", "--triangles", "300",
+                        "-o", str(tmp_path)], check=True, capture_output=True)
+        (tmp_path / next(p.name for p in tmp_path.glob("bumpy-sphere-*.ply"))).replace(tmp_path / ply.name)
+        with rtlab.Scene.load_next(first, tmp_path / frames[1].name) as second:
+            assert not second.reused
+            assert second.primitive_count != first.primitive_count
+            assert np.array_equal(rtlab.compare.to_bytes(second.render(accel="bvh-sah")),
+                                  alone(tmp_path / frames[1].name, "bvh-sah"))
