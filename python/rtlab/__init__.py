@@ -5,6 +5,6 @@
         img = scene.render(accel="bvh-sah", threads=2)
 """
 from .errors import RtlabError
-from .scene import Camera, Scene, accelerators, build_info, version
+from .scene import Camera, Scene, accelerators, build_info, sequence, version
 
-__all__ = ["Camera", "RtlabError", "Scene", "accelerators", "build_info", "version"]
+__all__ = ["Camera", "RtlabError", "Scene", "accelerators", "build_info", "sequence", "version"]

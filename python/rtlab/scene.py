@@ -243,3 +243,27 @@ def version():
 
 def build_info():
     return lib.rtl_build_info().decode()
+
+
+def sequence(paths):
+    """Each scene of paths in order, loaded as the next of the one before
+    (Scene.load_next: unchanged PLY files are not read again, and a scene
+    whose geometry is the previous one's takes over its laid-out geometry
+    and built structure): an animation's frames, or a sweep over camera or
+    light parameters written as scene files. A yielded scene is closed
+    when the next is loaded, and the last when the loop ends.
+
+        for scene in rtlab.sequence(sorted(Path("anim").glob("*.json"))):
+            img = scene.render(accel="bvh-sah")
+    """
+    prev = None
+    try:
+        for path in paths:
+            scene = Scene.load_next(prev, path)
+            if prev is not None:
+                prev.close()
+            prev = scene
+            yield scene
+    finally:
+        if prev is not None:
+            prev.close()

@@ -296,6 +296,21 @@ static int run_scene(options *o, rtl_scene *scene, const rtl_settings *st)
     return status;
 }
 
+/* On a terminal, where a sequence stands: frames done, their rate, and
+ * the time left at that rate; erased before the next output. */
+static void sequence_progress(const options *o, int done, double t0, int erase)
+{
+    if (o->quiet || o->nscenes < 2 || !isatty(STDERR_FILENO))
+        return;
+    if (erase) {
+        fputs("\r\033[K", stderr);
+        return;
+    }
+    double s = (now_ms() - t0) / 1e3, rate = s > 0 ? done / s : 0;
+    fprintf(stderr, "\r\033[Kframe %d of %d, %.1f per second, %.0f s left", done, o->nscenes, rate,
+            rate > 0 ? (o->nscenes - done) / rate : 0.0);
+}
+
 /* The scenes in order, each loaded as the next of the one before (which
  * hands over its geometry and structure when they are the same). */
 static int run(options *o, const rtl_settings *st)
@@ -324,12 +339,15 @@ static int run(options *o, const rtl_settings *st)
             status = 1;
             break;
         }
+        sequence_progress(o, done, t0, 1);
         status = run_scene(o, scene, st);
         done += !status;
+        sequence_progress(o, done, t0, 0);
         reused += rtl_scene_reused(scene);
         saved += rtl_scene_reused_ms(scene);
     }
     rtl_scene_release(prev);
+    sequence_progress(o, done, t0, 1);
     if (!status && !interrupted && o->video) {
         if (video_write(o->video, o->frames, o->nframes, o->fps, why, sizeof why)) {
             fprintf(stderr, "rtlab: %s\n", why);

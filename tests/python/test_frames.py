@@ -83,3 +83,10 @@ def test_a_mesh_file_changed_between_frames_is_read_again(frames, tmp_path):
             assert second.primitive_count != first.primitive_count
             assert np.array_equal(rtlab.compare.to_bytes(second.render(accel="bvh-sah")),
                                   alone(tmp_path / frames[1].name, "bvh-sah"))
+
+
+def test_sequence_yields_each_frame_reusing_the_one_before(frames):
+    accel = "bvh-wide" if "bvh-wide" in rtlab.accelerators() else "bvh-sah"
+    seen = [(scene.reused, rtlab.compare.to_bytes(scene.render(accel=accel))) for scene in rtlab.sequence(frames)]
+    assert [r for r, _ in seen] == [False, True, True]
+    assert all(np.array_equal(img, alone(f, accel)) for (_, img), f in zip(seen, frames))
