@@ -6,5 +6,6 @@
 """
 from .errors import RtlabError
 from .scene import Camera, Scene, accelerators, build_info, sequence, version
+from .sweep import sweep
 
-__all__ = ["Camera", "RtlabError", "Scene", "accelerators", "build_info", "sequence", "version"]
+__all__ = ["Camera", "RtlabError", "Scene", "accelerators", "build_info", "sequence", "sweep", "version"]

@@ -90,3 +90,23 @@ def test_sequence_yields_each_frame_reusing_the_one_before(frames):
     seen = [(scene.reused, rtlab.compare.to_bytes(scene.render(accel=accel))) for scene in rtlab.sequence(frames)]
     assert [r for r, _ in seen] == [False, True, True]
     assert all(np.array_equal(img, alone(f, accel)) for (_, img), f in zip(seen, frames))
+
+
+DEMO = ROOT / "experiments" / "scenes" / "demo_small.json"
+
+
+def test_a_light_sweep_reuses_the_geometry_and_changes_only_the_light(tmp_path):
+    steps = [{"Scene.Lights.PointLight.0.Intensity": f"{i} {i} {i}"} for i in (0, 4000, 20000)]
+    seen = [(scene.reused, rtlab.compare.to_bytes(scene.render(accel="bvh-sah")))
+            for _, scene in rtlab.sweep(DEMO, steps, workdir=tmp_path)]
+    assert [r for r, _ in seen] == [False, True, True]
+    means = [img.mean() for _, img in seen]
+    assert means[0] < means[1] < means[2]
+    # Each step is the scene file it wrote, rendered alone.
+    for (_, img), path in zip(seen, sorted(tmp_path.glob("*-sweep-*.json"))):
+        assert np.array_equal(img, alone(path, "bvh-sah"))
+
+
+def test_a_sweep_key_that_is_not_in_the_scene_is_refused_by_name(tmp_path):
+    with pytest.raises(rtlab.RtlabError, match=r"sweep step 0\): Scene.Cameras.Camera.Nowhere.X: no 'Nowhere'"):
+        list(rtlab.sweep(DEMO, [{"Scene.Cameras.Camera.Nowhere.X": "1"}], workdir=tmp_path))
