@@ -79,7 +79,6 @@ static inline int bin_of(float x, const cand *c)
     return f <= 0.0f ? 0 : f >= (float)(c->nb - 1) ? c->nb - 1 : (int)f;
 }
 
-static inline float comp(rtl_vec3 v, int a) { return v3_comp(v, a); }
 
 /* The candidate's two boxes, from its bins. */
 static void cand_boxes(const binset *bs, cand *c)
@@ -134,14 +133,14 @@ static void object_split(const rtl_bvh_params *p, const sref *refs, uint32_t n, 
     /* n references have at most n - 1 distinct planes between them. */
     const int nb = n >= BINS ? BINS : n < 2 ? 2 : (int)n;
     for (int a = 0; a < 3; a++) {
-        float lo = comp(cbox.lo, a), ext = comp(cbox.hi, a) - lo;
+        float lo = v3_comp(cbox.lo, a), ext = v3_comp(cbox.hi, a) - lo;
         if (!(ext > 0))
             continue;
         binset bs;
         binset_clear(&bs, nb);
         cand proto = {.axis = a, .lo = lo, .scale = nb / ext, .nb = nb};
         for (uint32_t i = 0; i < n; i++) {
-            int k = bin_of(comp(centroid(&refs[i]), a), &proto);
+            int k = bin_of(v3_comp(centroid(&refs[i]), a), &proto);
             bs.box[k] = rtl_aabb_union(bs.box[k], refs[i].box);
             bs.enter[k]++, bs.exit[k]++;
         }
@@ -159,7 +158,7 @@ static void spatial_split(const sbuilder *b, const sref *refs, uint32_t n, rtl_a
      * to cut: fewer bins there, where fewer planes can matter. */
     const int nb = n >= BINS ? BINS : n < 8 ? 8 : (int)n;
     for (int a = 0; a < 3; a++) {
-        float lo = comp(nbox.lo, a), ext = comp(nbox.hi, a) - lo;
+        float lo = v3_comp(nbox.lo, a), ext = v3_comp(nbox.hi, a) - lo;
         if (!(ext > 0))
             continue;
         binset bs;
@@ -167,8 +166,8 @@ static void spatial_split(const sbuilder *b, const sref *refs, uint32_t n, rtl_a
         cand proto = {.axis = a, .spatial = 1, .lo = lo, .scale = nb / ext, .nb = nb};
         for (uint32_t i = 0; i < n; i++) {
             const sref *r = &refs[i];
-            int b0 = bin_of(comp(r->box.lo, a), &proto);
-            int b1 = bin_of(comp(r->box.hi, a), &proto);
+            int b0 = bin_of(v3_comp(r->box.lo, a), &proto);
+            int b1 = bin_of(v3_comp(r->box.hi, a), &proto);
             bs.enter[b0]++, bs.exit[b1]++;
             if (b0 == b1) {
                 bs.box[b0] = rtl_aabb_union(bs.box[b0], r->box);
@@ -203,7 +202,7 @@ static inline void put(side *s, rtl_aabb box, uint32_t item)
 static void object_partition(const sref *refs, uint32_t n, const cand *c, side *l, side *r)
 {
     for (uint32_t i = 0; i < n; i++)
-        put(bin_of(comp(centroid(&refs[i]), c->axis), c) < c->plane ? l : r, refs[i].box, refs[i].item);
+        put(bin_of(v3_comp(centroid(&refs[i]), c->axis), c) < c->plane ? l : r, refs[i].box, refs[i].item);
 }
 
 /* The spatial partition, cutting a straddling reference in two while the
@@ -217,7 +216,7 @@ static uint32_t spatial_partition(const sbuilder *b, const sref *refs, uint32_t 
     uint32_t added = 0;
     for (uint32_t i = 0; i < n; i++) {
         const sref *rf = &refs[i];
-        int b0 = bin_of(comp(rf->box.lo, a), c), b1 = bin_of(comp(rf->box.hi, a), c);
+        int b0 = bin_of(v3_comp(rf->box.lo, a), c), b1 = bin_of(v3_comp(rf->box.hi, a), c);
         if (b1 < c->plane || b0 >= c->plane) {
             put(b1 < c->plane ? l : r, rf->box, rf->item);
             continue;

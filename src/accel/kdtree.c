@@ -78,25 +78,6 @@ static uint32_t new_node(kd_tree *t)
     return t->nnodes++;
 }
 
-static int make_leaf(kd_tree *t, uint32_t node, const uint32_t *ids, uint32_t n)
-{
-    if (t->nrefs + (uint64_t)n > t->cap_refs) {
-        uint64_t cap = t->cap_refs ? 2 * (uint64_t)t->cap_refs : 1024;
-        while (cap < t->nrefs + (uint64_t)n)
-            cap *= 2;
-        if (cap > UINT32_MAX)
-            return 0;
-        uint32_t *r = realloc(t->refs, cap * sizeof *r);
-        if (!r)
-            return 0;
-        t->refs = r, t->cap_refs = (uint32_t)cap;
-    }
-    if (n) /* an empty leaf may come before any reference is stored */
-        memcpy(t->refs + t->nrefs, ids, n * sizeof *ids);
-    t->nodes[node] = (kd_node){.first = t->nrefs, .bits = n << 2 | KD_LEAF};
-    t->nrefs += n;
-    return 1;
-}
 
 /* A plane found for a node: axis -1 when the node has no extent to split. */
 typedef struct plane {
@@ -204,14 +185,25 @@ static void split_refs(const kd_builder *b, const kd_ref *refs, uint32_t n, plan
     }
 }
 
-static int leaf_of(kd_tree *t, uint32_t node, const kd_ref *refs, uint32_t n)
+/* A leaf listing refs' items. */
+static int make_leaf(kd_tree *t, uint32_t node, const kd_ref *refs, uint32_t n)
 {
-    uint32_t *ids = malloc((n ? n : 1) * sizeof *ids);
-    for (uint32_t i = 0; ids && i < n; i++)
-        ids[i] = refs[i].id;
-    int ok = ids && make_leaf(t, node, ids, n);
-    free(ids);
-    return ok;
+    if (t->nrefs + (uint64_t)n > t->cap_refs) {
+        uint64_t cap = t->cap_refs ? 2 * (uint64_t)t->cap_refs : 1024;
+        while (cap < t->nrefs + (uint64_t)n)
+            cap *= 2;
+        if (cap > UINT32_MAX)
+            return 0;
+        uint32_t *r = realloc(t->refs, cap * sizeof *r);
+        if (!r)
+            return 0;
+        t->refs = r, t->cap_refs = (uint32_t)cap;
+    }
+    for (uint32_t i = 0; i < n; i++)
+        t->refs[t->nrefs + i] = refs[i].id;
+    t->nodes[node] = (kd_node){.first = t->nrefs, .bits = n << 2 | KD_LEAF};
+    t->nrefs += n;
+    return 1;
 }
 
 /* Builds the subtree of refs[0..n) in node box nb at node index `node`;
@@ -226,7 +218,7 @@ static int build(kd_builder *b, uint32_t node, rtl_aabb nb, const kd_ref *refs, 
     if (p.axis >= 0 && p.cost > leaf)
         bad++;
     if (p.axis < 0 || (p.cost > 4 * leaf && n < 16) || bad == 3)
-        return leaf_of(b->t, node, refs, n);
+        return make_leaf(b->t, node, refs, n);
     kd_ref *below = malloc(n * sizeof *below), *above = malloc(n * sizeof *above);
     if (!below || !above) {
         free(below);
