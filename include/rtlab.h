@@ -100,6 +100,10 @@ RTL_API const char *rtl_bug_description(int index);
  *   kd-traverse-cost, kd-isect-cost 0.001..10000:
  *               the kd-tree's SAH costs of a step
  *               and of a primitive test             "1", "80"
+ *   frames      1..1000000: renders the committed
+ *               structure will serve (a sequence's
+ *               length); auto weighs its build
+ *               against all their rays              "1"
  *   stats       off | on: count rays and tests      "off"
  *   stage       a name from rtl_stage_name(): stop
  *               shading at that course milestone    "smooth" (all)
@@ -153,6 +157,11 @@ RTL_API void rtl_settings_release(rtl_settings *settings);
 
 /* ---- scenes ----------------------------------------------------------- */
 
+/* A scene is what its file says (cameras, lights, materials, objects) and
+ * a render context: what commits and renders made of it (the laid-out
+ * geometry, the built accelerator, statistics, progress and the cancel
+ * flag). Renders read the scene and write only its context; the context
+ * is what rtl_scene_load_next() hands from one scene to the next. */
 typedef struct rtl_scene rtl_scene;
 
 /* Parses a scene file and the PLY files it names. NULL on failure. An
@@ -164,14 +173,15 @@ typedef struct rtl_scene rtl_scene;
 RTL_API rtl_scene *rtl_scene_load(const char *path);
 
 /* The next scene of a sequence (an animation's frames, a sweep over camera
- * or light parameters): loads path as rtl_scene_load() does and, when its
- * geometry (vertices, meshes, objects and their materials,
+ * or light parameters): loads path as rtl_scene_load() does, reading again
+ * only the PLY files whose path, size or modification time changed, and,
+ * when its geometry (vertices, meshes, objects and their materials,
  * transformations, IntersectionTestEpsilon) is exactly prev's, takes over
- * prev's laid-out geometry and accelerator, so that its first commit with
- * the same settings lays out and builds nothing. Cameras, lights and
- * materials are the new file's; the images are byte for byte those of
- * loading path alone. prev (may be NULL) stays valid, without them; the
- * caller releases it. */
+ * prev's render context, so that its first commit with the same settings
+ * lays out and builds nothing (the statistics of prev's renders stay
+ * behind). Cameras, lights and materials are the new file's; the images
+ * are byte for byte those of loading path alone. prev (may be NULL) stays
+ * valid with an empty context; the caller releases it. */
 RTL_API rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path);
 
 /* 1 when the scene took over its predecessor's geometry; the

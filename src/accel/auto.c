@@ -2,7 +2,8 @@
  * in docs/accelerators.md (experiments/course_timings.sh, PHASE=total):
  *  - a handful of primitives, few of them triangles: naive (a hierarchy,
  *    or packets of triangles, cost more than they save);
- *  - more primitives than a quarter of the rays a render traces: the
+ *  - more primitives than a quarter of the rays the structure will serve
+ *    (a render's, times the frames of a sequence that reuses it): the
  *    linear BVH, whose build is quickest (1M triangles for one 1024x768
  *    image: layout, build and render in 426 ms, against 612 for bvh-wide);
  *  - otherwise bvh-wide, the fastest tracer, or bvh-sah off x86-64 (where
@@ -37,7 +38,10 @@ static const rtl_accel_type *auto_choose(const rtl_geometry *g, const rtl_build_
         return &rtl_accel_bvh_lbvh;
     }
     const rtl_accel_type *t = tracer();
-    snprintf(note, n, "auto chose %s: %u bounded primitives", t->name, bounded);
+    if (opt->rays > 0)
+        snprintf(note, n, "auto chose %s: %u bounded primitives for about %.0f rays", t->name, bounded, opt->rays);
+    else
+        snprintf(note, n, "auto chose %s: %u bounded primitives", t->name, bounded);
     return t;
 }
 

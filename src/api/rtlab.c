@@ -12,6 +12,7 @@
 #include "parse/ply.h"
 #include "parse/scene_json.h"
 #include "render/bench.h"
+#include "render/context.h"
 #include "render/heatmap.h"
 #include "util/cpu.h"
 #include "util/error.h"
@@ -94,8 +95,13 @@ static rtl_scene *load(const char *path, rtl_ply_cache *cache)
     }
     double t0 = rtl_now_ms();
     struct rtl_scene *s = rtl_scene_read_json_cached(path, cache);
-    if (s)
-        s->parse_ms = rtl_now_ms() - t0;
+    if (!s)
+        return NULL;
+    s->parse_ms = rtl_now_ms() - t0;
+    if (!(s->ctx = rtl_context_new())) {
+        rtl_scene_destroy(s);
+        return NULL;
+    }
     return s;
 }
 
@@ -146,17 +152,16 @@ rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path)
     s->ply_cache = cache;
     if (prev)
         prev->ply_cache = NULL;
-    if (!prev || !prev->geom || !same_geometry(prev, s))
+    if (!prev || !prev->ctx->geom || !same_geometry(prev, s))
         return s;
-    s->geom = prev->geom, s->accel = prev->accel;
-    memcpy(s->geom_key, prev->geom_key, sizeof s->geom_key);
-    memcpy(s->accel_key, prev->accel_key, sizeof s->accel_key);
+    /* The contexts trade places: prev keeps a fresh, empty one. */
+    rtl_context *fresh = s->ctx;
+    s->ctx = prev->ctx, prev->ctx = fresh;
     s->reused = 1;
-    s->reused_ms = prev->reused ? prev->reused_ms : prev->layout_ms + prev->build_ms;
-    prev->geom = NULL, prev->accel = NULL;
-    prev->geom_key[0] = prev->accel_key[0] = '\0';
-    rtl_stats_update(prev);
-    rtl_stats_update(s);
+    s->reused_ms = prev->reused ? prev->reused_ms : s->ctx->layout_ms + s->ctx->build_ms;
+    /* Counters of prev's last render are not the new scene's. */
+    s->ctx->have_render_counters = 0;
+    rtl_stats_update(s->ctx);
     return s;
 }
 
@@ -165,8 +170,10 @@ double rtl_scene_reused_ms(const rtl_scene *s) { return s ? s->reused_ms : 0.0; 
 
 void rtl_scene_release(rtl_scene *s)
 {
-    if (s)
-        rtl_ply_cache_free(s->ply_cache);
+    if (!s)
+        return;
+    rtl_ply_cache_free(s->ply_cache);
+    rtl_context_free(s->ctx);
     rtl_scene_destroy(s);
 }
 
@@ -181,9 +188,9 @@ long long rtl_scene_primitive_count(const rtl_scene *s) { return s ? (long long)
 
 double rtl_scene_parse_ms(const rtl_scene *s) { return s ? s->parse_ms : 0.0; }
 
-double rtl_scene_build_ms(const rtl_scene *s) { return s ? s->build_ms : 0.0; }
+double rtl_scene_build_ms(const rtl_scene *s) { return s ? s->ctx->build_ms : 0.0; }
 
-double rtl_scene_layout_ms(const rtl_scene *s) { return s ? s->layout_ms : 0.0; }
+double rtl_scene_layout_ms(const rtl_scene *s) { return s ? s->ctx->layout_ms : 0.0; }
 
 int rtl_scene_camera_count(const rtl_scene *s) { return s ? s->ncameras : 0; }
 
@@ -228,15 +235,15 @@ double rtl_scene_progress(const rtl_scene *s)
 {
     if (!s)
         return 0.0;
-    long total = atomic_load(&((rtl_scene *)s)->progress_total);
-    long done = atomic_load(&((rtl_scene *)s)->progress_done);
+    long total = atomic_load(&s->ctx->progress_total);
+    long done = atomic_load(&s->ctx->progress_done);
     return total > 0 ? (double)done / (double)total : 0.0;
 }
 
 void rtl_scene_cancel(rtl_scene *s)
 {
     if (s)
-        atomic_store(&s->cancel, 1);
+        atomic_store(&s->ctx->cancel, 1);
 }
 
 /* A scene with elements rtlab does not implement renders only when the
@@ -256,33 +263,31 @@ static rtl_error check_supported(const rtl_scene *s, const struct rtl_settings *
  * with the accelerator over it. */
 static rtl_error commit_geometry(rtl_scene *s, const struct rtl_settings *st, unsigned bugs)
 {
+    rtl_context *ctx = s->ctx;
     /* One level over everything means instances baked: one mechanism. */
     const rtl_geometry_options opt = {st->instances || st->levels == RTL_LEVELS_1, bugs & RTL_BUGS_GEOMETRY};
-    char key[sizeof s->geom_key];
+    char key[sizeof ctx->geom_key];
     snprintf(key, sizeof key, "%d/%u", opt.flatten, opt.bugs);
-    if (s->geom && !strcmp(key, s->geom_key))
+    if (ctx->geom && !strcmp(key, ctx->geom_key))
         return RTL_ERROR_NONE;
-    rtl_accel_release(s->accel);
-    rtl_geometry_free(s->geom);
-    s->accel = NULL;
-    s->have_render_counters = 0;
-    s->accel_key[0] = '\0';
+    rtl_context_drop(ctx, 1);
     double t0 = rtl_now_ms();
-    if (!(s->geom = rtl_geometry_build(s, &opt)))
+    if (!(ctx->geom = rtl_geometry_build(s, &opt)))
         return rtl_get_error();
-    s->layout_ms = rtl_now_ms() - t0;
-    snprintf(s->geom_key, sizeof s->geom_key, "%s", key);
+    ctx->layout_ms = rtl_now_ms() - t0;
+    snprintf(ctx->geom_key, sizeof ctx->geom_key, "%s", key);
     return RTL_ERROR_NONE;
 }
 
-/* About the rays a render of every camera traces: one per pixel and a
- * shadow ray per light (auto weighs the build against them). */
-static double render_rays(const rtl_scene *s)
+/* About the rays the structure will serve: a render of every camera
+ * traces one per pixel and a shadow ray per light, and a sequence renders
+ * `frames` such scenes on it (auto weighs the build against them). */
+static double render_rays(const rtl_scene *s, const struct rtl_settings *st)
 {
     double pixels = 0;
     for (int c = 0; c < s->ncameras; c++)
         pixels += (double)s->cameras[c].width * s->cameras[c].height;
-    return pixels * (1 + s->nlights);
+    return pixels * (1 + s->nlights) * st->frames;
 }
 
 /* The settings that decide what the accelerator looks like; a commit with
@@ -292,29 +297,30 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     rtl_error err = check_supported(s, st);
     if (err || (err = commit_geometry(s, st, bugs)))
         return err;
-    char key[sizeof s->accel_key];
-    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str, st->sah_bins,
+    rtl_context *ctx = s->ctx;
+    /* frames changes only what auto picks. */
+    char key[sizeof ctx->accel_key];
+    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str, st->sah_bins,
              st->tri_test_str, st->levels_str, st->simd_str, st->grid_lambda_str, st->sbvh_budget_str,
-             st->kd_traverse_str, st->kd_isect_str, s->geom_key);
-    if (s->accel && !strcmp(key, s->accel_key))
+             st->kd_traverse_str, st->kd_isect_str, strcmp(st->accel->name, "auto") ? "" : st->frames_str,
+             ctx->geom_key);
+    if (ctx->accel && !strcmp(key, ctx->accel_key))
         return RTL_ERROR_NONE;
-    rtl_accel_release(s->accel);
-    s->accel = NULL;
-    s->have_render_counters = 0;
+    rtl_context_drop(ctx, 0);
     const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT, st->levels,
-                                   st->simd, st->threads, render_rays(s), st->grid_lambda, st->sbvh_budget,
+                                   st->simd, st->threads, render_rays(s, st), st->grid_lambda, st->sbvh_budget,
                                    st->kd_traverse, st->kd_isect};
     double t0 = rtl_now_ms();
-    s->accel = rtl_accel_build(st->accel, s->geom, &opt);
-    s->build_ms = rtl_now_ms() - t0;
-    rtl_stats_update(s);
-    if (!s->accel)
+    ctx->accel = rtl_accel_build(st->accel, ctx->geom, &opt);
+    ctx->build_ms = rtl_now_ms() - t0;
+    rtl_stats_update(ctx);
+    if (!ctx->accel)
         return rtl_get_error();
-    snprintf(s->accel_key, sizeof s->accel_key, "%s", key);
+    snprintf(ctx->accel_key, sizeof ctx->accel_key, "%s", key);
     return RTL_ERROR_NONE;
 }
 
-const char *rtl_scene_accel_note(const rtl_scene *s) { return s && s->accel ? s->accel->note : ""; }
+const char *rtl_scene_accel_note(const rtl_scene *s) { return s && s->ctx->accel ? s->ctx->accel->note : ""; }
 
 static const struct rtl_settings *settings_or_defaults(const rtl_settings *st, struct rtl_settings *local)
 {
@@ -372,15 +378,15 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
     const rtl_render_params p = render_params(st);
     double t0 = rtl_now_ms();
     rtl_counters counters = {0};
-    if (rtl_render_camera(s, camera, &p, img, &counters)) {
+    if (rtl_render_camera(s, s->ctx, camera, &p, img, &counters)) {
         rtl_image_release(img);
         return NULL;
     }
     img->render_ms = rtl_now_ms() - t0;
     if (st->stats) {
-        s->render_counters = counters;
-        s->have_render_counters = 1;
-        rtl_stats_update(s);
+        s->ctx->render_counters = counters;
+        s->ctx->have_render_counters = 1;
+        rtl_stats_update(s->ctx);
     }
     return img;
 }
@@ -399,7 +405,7 @@ rtl_image *rtl_render_heatmap(rtl_scene *s, int camera, const rtl_settings *sett
     if (commit(s, st, 0))
         return NULL;
     const rtl_render_params p = query_params(st, 1);
-    return rtl_heatmap_render(s, camera, &p, nodes ? RTL_HEAT_NODES : RTL_HEAT_TESTS, top);
+    return rtl_heatmap_render(s, s->ctx, camera, &p, nodes ? RTL_HEAT_NODES : RTL_HEAT_TESTS, top);
 }
 
 rtl_error rtl_bench(rtl_scene *s, int camera, const rtl_settings *settings, double min_seconds,
@@ -415,7 +421,7 @@ rtl_error rtl_bench(rtl_scene *s, int camera, const rtl_settings *settings, doub
         return err;
     const rtl_render_params p = query_params(st, 0);
     *result = (rtl_bench_result){0};
-    result->build_ms = s->build_ms;
+    result->build_ms = s->ctx->build_ms;
     result->threads = rtl_thread_count(st->threads);
-    return rtl_bench_run(s, camera, &p, min_seconds, result);
+    return rtl_bench_run(s, s->ctx, camera, &p, min_seconds, result);
 }

@@ -147,6 +147,7 @@ static const struct setting {
     REAL("sbvh-budget", sbvh_budget, "1", "a share of extra references", 0.01, 4),
     REAL("kd-traverse-cost", kd_traverse, "1", "a cost", 1e-3, 1e4),
     REAL("kd-isect-cost", kd_isect, "80", "a cost", 1e-3, 1e4),
+    REAL("frames", frames, "1", "a frame count", 1, 1e6),
     CHOICE("stats", off_on_names, stats, "off"),
     PARSED("stage", set_stage, stage_str, "smooth"),
     PARSED("bug", set_bugs, bugs_str, "none"),
@@ -171,6 +172,7 @@ CHOICE_STR_IS_16(grid_lambda_str);
 CHOICE_STR_IS_16(sbvh_budget_str);
 CHOICE_STR_IS_16(kd_traverse_str);
 CHOICE_STR_IS_16(kd_isect_str);
+CHOICE_STR_IS_16(frames_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };
 

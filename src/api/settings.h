@@ -17,6 +17,7 @@ struct rtl_settings {
     float grid_lambda;
     float sbvh_budget;
     float kd_traverse, kd_isect;
+    float frames; /* renders the structure is to serve (auto weighs its build by them) */
     int stats;      /* 0 off, 1 on */
     rtl_stage stage;
     unsigned bugs;
@@ -36,6 +37,7 @@ struct rtl_settings {
     char sbvh_budget_str[16];
     char kd_traverse_str[16];
     char kd_isect_str[16];
+    char frames_str[16];
     char stats_str[16];
     char stage_str[16];
     char bugs_str[192];

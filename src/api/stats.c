@@ -2,7 +2,9 @@
 
 #include <stdio.h>
 
-static void add(struct rtl_scene *s, const char *name, double value)
+#include "scene/scene.h"
+
+static void add(rtl_context *s, const char *name, double value)
 {
     if (s->nstats < (int)(sizeof s->stats / sizeof s->stats[0])) {
         snprintf(s->stats[s->nstats].name, sizeof s->stats[0].name, "%s", name);
@@ -10,7 +12,7 @@ static void add(struct rtl_scene *s, const char *name, double value)
     }
 }
 
-void rtl_stats_update(struct rtl_scene *s)
+void rtl_stats_update(rtl_context *s)
 {
     s->nstats = 0;
     if (s->accel) {
@@ -59,8 +61,14 @@ void rtl_stats_update(struct rtl_scene *s)
     }
 }
 
-int rtl_scene_stat_count(const rtl_scene *s) { return s ? s->nstats : 0; }
+int rtl_scene_stat_count(const rtl_scene *s) { return s ? s->ctx->nstats : 0; }
 
-const char *rtl_scene_stat_name(const rtl_scene *s, int i) { return s && i >= 0 && i < s->nstats ? s->stats[i].name : NULL; }
+const char *rtl_scene_stat_name(const rtl_scene *s, int i)
+{
+    return s && i >= 0 && i < s->ctx->nstats ? s->ctx->stats[i].name : NULL;
+}
 
-double rtl_scene_stat_value(const rtl_scene *s, int i) { return s && i >= 0 && i < s->nstats ? s->stats[i].value : 0.0; }
+double rtl_scene_stat_value(const rtl_scene *s, int i)
+{
+    return s && i >= 0 && i < s->ctx->nstats ? s->ctx->stats[i].value : 0.0;
+}

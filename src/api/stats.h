@@ -3,10 +3,10 @@
 #define RTL_STATS_H
 
 #include "rtlab.h"
-#include "scene/scene.h"
+#include "render/context.h"
 
-/* Recomputes scene->stats from the committed accelerator and the last
+/* Recomputes ctx->stats from the committed accelerator and the last
  * render's counters. */
-void rtl_stats_update(struct rtl_scene *scene);
+void rtl_stats_update(rtl_context *ctx);
 
 #endif

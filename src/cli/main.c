@@ -288,7 +288,7 @@ static int run_scene(options *o, rtl_scene *scene, const rtl_settings *st)
     int status = rtl_scene_commit(scene, st) ? 1 : 0;
     if (status)
         fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
-    else if (!o->quiet && *rtl_scene_accel_note(scene))
+    else if (!o->quiet && !rtl_scene_reused(scene) && *rtl_scene_accel_note(scene))
         fprintf(stderr, "rtlab: %s\n", rtl_scene_accel_note(scene));
     for (int c = first; c <= last && !status; c++)
         status = render_camera(o, scene, c, st);
@@ -552,6 +552,12 @@ int main(int argc, char **argv)
     if (ok) {
         o.scene = argv[optind];
         o.scenes = argv + optind, o.nscenes = argc - optind;
+        /* Each frame that reuses the structure is more rays it serves:
+         * auto weighs its build against the whole sequence's. */
+        char frames[16];
+        snprintf(frames, sizeof frames, "%d", o.nscenes);
+        if (!is_bench && o.nscenes > 1)
+            set(st, "frames", frames);
         struct sigaction sa;
         memset(&sa, 0, sizeof sa);
         sa.sa_handler = on_signal;

@@ -19,7 +19,7 @@ typedef struct pass_result {
  * (../shared/tools/embree-bench): camera rays to their closest hits; then,
  * untimed, a shadow-ray origin at each hit (NaN x: none); then a shadow
  * ray from each origin to each light. hits[] holds the primary hits. */
-static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_render_params *p, rtl_vec3 *origins,
+static void frame(const struct rtl_scene *s, const rtl_context *ctx, const rtl_camera *cam, const rtl_render_params *p, rtl_vec3 *origins,
                   rtl_hit *hit, pass_result *r)
 {
     long n = (long)cam->width * cam->height;
@@ -34,7 +34,7 @@ static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_re
     double t0 = rtl_now_ms();
 #pragma omp parallel num_threads(threads) reduction(+ : hits, sum)
     {
-        const rtl_tracer tr = rtl_tracer_make(s, p, NULL);
+        const rtl_tracer tr = rtl_tracer_make(s, ctx, p, NULL);
 #pragma omp for schedule(dynamic, chunk)
         for (long i = 0; i < n; i++) {
             rtl_ray ray = rtl_camera_ray(cam, (int)(i % cam->width), (int)(i / cam->width));
@@ -49,7 +49,7 @@ static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_re
     double t1 = rtl_now_ms();
 #pragma omp parallel num_threads(threads)
     {
-        const rtl_tracer tr = rtl_tracer_make(s, p, NULL);
+        const rtl_tracer tr = rtl_tracer_make(s, ctx, p, NULL);
 #pragma omp for schedule(static)
         for (long i = 0; i < n; i++) {
             origins[i].x = NAN;
@@ -64,7 +64,7 @@ static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_re
     double t2 = rtl_now_ms();
 #pragma omp parallel num_threads(threads) reduction(+ : shadow)
     {
-        const rtl_tracer tr = rtl_tracer_make(s, p, NULL);
+        const rtl_tracer tr = rtl_tracer_make(s, ctx, p, NULL);
 #pragma omp for schedule(dynamic, chunk)
         for (long i = 0; i < n; i++) {
             if (isnan(origins[i].x))
@@ -84,19 +84,19 @@ static void frame(const struct rtl_scene *s, const rtl_camera *cam, const rtl_re
     r->checksum += sum;
 }
 
-static rtl_error all_cameras(const struct rtl_scene *s, int camera, const rtl_render_params *p, rtl_vec3 *origins,
+static rtl_error all_cameras(const struct rtl_scene *s, rtl_context *ctx, int camera, const rtl_render_params *p, rtl_vec3 *origins,
                              rtl_hit *hits, pass_result *r)
 {
     *r = (pass_result){0};
     for (int c = camera < 0 ? 0 : camera; c < (camera < 0 ? s->ncameras : camera + 1); c++) {
-        if (atomic_load(&((struct rtl_scene *)s)->cancel))
+        if (atomic_load(&ctx->cancel))
             return rtl_fail(RTL_ERROR_CANCELLED, "%s: benchmark cancelled", s->path);
-        frame(s, &s->cameras[c], p, origins, hits, r);
+        frame(s, ctx, &s->cameras[c], p, origins, hits, r);
     }
     return RTL_ERROR_NONE;
 }
 
-rtl_error rtl_bench_run(struct rtl_scene *s, int camera, const rtl_render_params *p, double min_seconds,
+rtl_error rtl_bench_run(const struct rtl_scene *s, rtl_context *ctx, int camera, const rtl_render_params *p, double min_seconds,
                         rtl_bench_result *out)
 {
     long most = 0;
@@ -111,10 +111,10 @@ rtl_error rtl_bench_run(struct rtl_scene *s, int camera, const rtl_render_params
         return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for the benchmark");
     }
     pass_result warm, f, total = {0};
-    rtl_error err = all_cameras(s, camera, p, origins, hits, &warm);
+    rtl_error err = all_cameras(s, ctx, camera, p, origins, hits, &warm);
     int frames = 0;
     while (!err && (total.primary_ms + total.shadow_ms) < min_seconds * 1e3) {
-        if (!(err = all_cameras(s, camera, p, origins, hits, &f))) {
+        if (!(err = all_cameras(s, ctx, camera, p, origins, hits, &f))) {
             total.primary_ms += f.primary_ms;
             total.shadow_ms += f.shadow_ms;
             total.primary += f.primary;

@@ -4,8 +4,8 @@
 
 #include "render/render.h"
 
-/* The scene's accelerator must be committed. */
-rtl_error rtl_bench_run(struct rtl_scene *scene, int camera, const rtl_render_params *p, double min_seconds,
+/* The context's accelerator must be committed; a cancel on it stops the run. */
+rtl_error rtl_bench_run(const struct rtl_scene *scene, rtl_context *ctx, int camera, const rtl_render_params *p, double min_seconds,
                         rtl_bench_result *out);
 
 #endif

@@ -62,8 +62,8 @@ static void colour_bar(struct rtl_image *img, int x0, int bar_w, double top)
     label(img, lx, h - margin - 5 * scale, 0, scale);
 }
 
-struct rtl_image *rtl_heatmap_render(struct rtl_scene *s, int camera, const rtl_render_params *p, rtl_heat_kind kind,
-                                     double *top)
+struct rtl_image *rtl_heatmap_render(const struct rtl_scene *s, const rtl_context *ctx, int camera,
+                                     const rtl_render_params *p, rtl_heat_kind kind, double *top)
 {
     if (!RTL_STATS) {
         rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "heatmap: this library was built with -Dstats=false");
@@ -84,7 +84,7 @@ struct rtl_image *rtl_heatmap_render(struct rtl_scene *s, int camera, const rtl_
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
             rtl_counters c = {0};
-            const rtl_tracer tr = rtl_tracer_make(s, p, &c);
+            const rtl_tracer tr = rtl_tracer_make(s, ctx, p, &c);
             rtl_ray r = rtl_camera_ray(cam, x, y);
             rtl_hit hit;
             rtl_closest_hit(&tr, &r, RTL_RAY_PRIMARY, &hit);

@@ -10,7 +10,7 @@ typedef enum rtl_heat_kind { RTL_HEAT_NODES, RTL_HEAT_TESTS } rtl_heat_kind;
  * or primitive tests, maps them to colour and draws a labelled colour bar
  * on the right. Needs the counters (a build with stats). *top gets the
  * count at the top of the bar. */
-struct rtl_image *rtl_heatmap_render(struct rtl_scene *scene, int camera, const rtl_render_params *p,
-                                     rtl_heat_kind kind, double *top);
+struct rtl_image *rtl_heatmap_render(const struct rtl_scene *scene, const rtl_context *ctx, int camera,
+                                     const rtl_render_params *p, rtl_heat_kind kind, double *top);
 
 #endif

@@ -27,11 +27,12 @@ static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, int tx, int
 
 int rtl_thread_count(int threads) { return threads > 0 ? threads : omp_get_num_procs(); }
 
-rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_render_params *p, rtl_counters *counters)
+rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_context *ctx, const rtl_render_params *p,
+                           rtl_counters *counters)
 {
     return (rtl_tracer){.scene = scene,
-                        .geom = scene->geom,
-                        .accel = scene->accel,
+                        .geom = ctx->geom,
+                        .accel = ctx->accel,
                         .cull = p->cull,
                         .counters = counters,
                         .stage = p->stage,
@@ -51,8 +52,8 @@ void rtl_counters_sum(rtl_counters *total, const rtl_counters *per_thread, int n
     }
 }
 
-rtl_error rtl_render_camera(struct rtl_scene *scene, int camera, const rtl_render_params *p, struct rtl_image *img,
-                            rtl_counters *counters)
+rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int camera, const rtl_render_params *p,
+                            struct rtl_image *img, rtl_counters *counters)
 {
     rtl_camera bugged = scene->cameras[camera];
     if (p->bugs & RTL_BUG_UNNORMALIZED_U)
@@ -64,24 +65,24 @@ rtl_error rtl_render_camera(struct rtl_scene *scene, int camera, const rtl_rende
     rtl_counters *per_thread = p->stats ? calloc((size_t)threads, sizeof *per_thread) : NULL;
     if (p->stats && !per_thread)
         return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for statistics");
-    atomic_store(&scene->progress_done, 0);
-    atomic_store(&scene->progress_total, ntiles);
+    atomic_store(&ctx->progress_done, 0);
+    atomic_store(&ctx->progress_total, ntiles);
 #pragma omp parallel num_threads(threads)
     {
-        rtl_tracer tr = rtl_tracer_make(scene, p, per_thread ? &per_thread[omp_get_thread_num()] : NULL);
+        rtl_tracer tr = rtl_tracer_make(scene, ctx, p, per_thread ? &per_thread[omp_get_thread_num()] : NULL);
         /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */
 #pragma omp for schedule(dynamic, 1)
         for (long t = 0; t < ntiles; t++) {
-            if (atomic_load_explicit(&scene->cancel, memory_order_relaxed))
+            if (atomic_load_explicit(&ctx->cancel, memory_order_relaxed))
                 continue;
             render_tile(&tr, cam, (int)(t % tiles_x) * TILE, (int)(t / tiles_x) * TILE, img->data);
-            atomic_fetch_add_explicit(&scene->progress_done, 1, memory_order_relaxed);
+            atomic_fetch_add_explicit(&ctx->progress_done, 1, memory_order_relaxed);
         }
     }
     if (per_thread)
         rtl_counters_sum(counters, per_thread, threads);
     free(per_thread);
-    if (atomic_exchange(&scene->cancel, 0))
+    if (atomic_exchange(&ctx->cancel, 0))
         return rtl_fail(RTL_ERROR_CANCELLED, "%s: render cancelled", scene->path);
     return RTL_ERROR_NONE;
 }

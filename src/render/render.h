@@ -3,6 +3,7 @@
 #define RTL_RENDER_H
 
 #include "image/image.h"
+#include "render/context.h"
 #include "render/trace.h"
 
 typedef struct rtl_render_params {
@@ -15,16 +16,19 @@ typedef struct rtl_render_params {
     rtl_offset_mode offset;
 } rtl_render_params;
 
-/* The tracer a thread of a render with these parameters uses. */
-rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_render_params *p, rtl_counters *counters);
+/* The tracer a thread of a render with these parameters uses: the
+ * scene's lights and materials, the context's committed geometry and
+ * accelerator. */
+rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_context *ctx, const rtl_render_params *p,
+                           rtl_counters *counters);
 
 /* Traces every pixel of the camera into img (sized to match). Every pixel
  * is computed by the same code from the same inputs whichever thread takes
  * its tile, so the image does not depend on the thread count. With
- * p->stats, the threads' counters are summed into *counters. Fails only
- * when cancelled. */
-rtl_error rtl_render_camera(struct rtl_scene *scene, int camera, const rtl_render_params *p, struct rtl_image *img,
-                            rtl_counters *counters);
+ * p->stats, the threads' counters are summed into *counters. Progress
+ * and the cancel flag are the context's. Fails only when cancelled. */
+rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int camera, const rtl_render_params *p,
+                            struct rtl_image *img, rtl_counters *counters);
 
 /* Threads a parallel region should use for a `threads` setting. */
 int rtl_thread_count(int threads);

@@ -23,7 +23,7 @@ typedef enum rtl_offset_mode { RTL_OFFSET_FIXED, RTL_OFFSET_SCALED } rtl_offset_
  * differs only in where its counters go. */
 typedef struct rtl_tracer {
     const struct rtl_scene *scene; /* lights, materials, epsilons */
-    const rtl_geometry *geom;      /* what the rays meet (scene->geom) */
+    const rtl_geometry *geom;      /* what the rays meet (its context's) */
     const rtl_accel *accel;
     rtl_cull_mode cull;
     rtl_counters *counters; /* NULL: statistics off */

@@ -5,7 +5,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "accel/accel.h"
 #include "render/milestones.h"
 #include "util/alloc.h"
 
@@ -134,8 +133,6 @@ void rtl_scene_destroy(struct rtl_scene *s)
 {
     if (!s)
         return;
-    rtl_accel_release(s->accel);
-    rtl_geometry_free(s->geom);
     for (int i = 0; i < s->nunsupported; i++)
         free(s->unsupported[i]);
     free(s->unsupported);

@@ -1,13 +1,13 @@
 /* The loaded scene: what the file describes, resolved (ids to indices,
  * PLY files read, instances to their meshes), each object in its own space
- * with its transformations still a list; plus the state of the renders
- * made of it. The layout a render traces is built from this at commit
- * (scene/geometry.h), so that settings which change it (instances
- * flatten, the transformation bugs) need no reload. */
+ * with its transformations still a list. The layout a render traces is
+ * built from this at commit (scene/geometry.h), so that settings which
+ * change it (instances flatten, the transformation bugs) need no reload;
+ * it and everything else renders make belong to the scene's render
+ * context (render/context.h), not to the scene. */
 #ifndef RTL_SCENE_H
 #define RTL_SCENE_H
 
-#include <stdatomic.h>
 #include <stdint.h>
 
 #include "camera/camera.h"
@@ -41,13 +41,6 @@ typedef struct rtl_object {
 typedef struct rtl_point_light {
     rtl_vec3 position, intensity;
 } rtl_point_light;
-
-#include "accel/accel.h"
-
-typedef struct rtl_stat {
-    char name[40];
-    double value;
-} rtl_stat;
 
 struct rtl_scene {
     char path[4096];
@@ -94,28 +87,15 @@ struct rtl_scene {
     char **unsupported;
     int nunsupported;
 
-    double parse_ms, layout_ms, build_ms;
-    int reused;        /* the geometry and accelerator came from the previous scene */
-    struct rtl_ply_cache *ply_cache; /* of a sequence of scenes (rtl_scene_load_next); the API's to free */
+    double parse_ms;
+    int reused;        /* the render context came from the previous scene */
     double reused_ms;  /* the layout and build time that saved */
+    struct rtl_ply_cache *ply_cache; /* of a sequence of scenes (rtl_scene_load_next) */
 
-    /* The committed layout and accelerator, and the settings they were
-     * built with. */
-    rtl_geometry *geom;
-    char geom_key[64];
-    rtl_accel *accel;
-    char accel_key[256];
-
-    /* Statistics of the accelerator and of the last render with stats on. */
-    rtl_counters render_counters;
-    int have_render_counters;
-    rtl_stat stats[40];
-    int nstats;
-
-    /* Lines of their own: every tile reads cancel and writes progress, and
-     * a line the other core wrote costs ~250 ns to read on this VM. */
-    _Alignas(64) atomic_long progress_done, progress_total;
-    _Alignas(64) atomic_int cancel;
+    /* What commits and renders made of the scene (render/context.h). The
+     * API creates, hands over and frees it; the parser and the scene
+     * module never touch it. */
+    struct rtl_context *ctx;
 };
 
 static inline uint32_t rtl_scene_nprims(const struct rtl_scene *s) { return s->ntris + s->nspheres + s->nplanes; }
@@ -137,7 +117,8 @@ rtl_vec3 *rtl_scene_cross_normals(const struct rtl_scene *s);
 /* Adds one line to the scene's unsupported list (copied). 0 on no memory. */
 int rtl_scene_unsupported_add(struct rtl_scene *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* Frees everything the scene owns, including its geometry and accelerator. */
+/* Frees everything the scene owns except its render context and PLY cache
+ * (the API's). */
 void rtl_scene_destroy(struct rtl_scene *s);
 
 #endif

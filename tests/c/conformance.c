@@ -39,6 +39,7 @@
 
 #include "accel/accel.h"
 #include "image/image.h"
+#include "render/context.h"
 #include "render/trace.h"
 #include "rtlab.h"
 #include "variants.h"
@@ -173,7 +174,7 @@ static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *
                     malloc(n * sizeof *sm->origins), malloc(n * nl)};
     if (!sm->rays || !sm->found || !sm->hits || !sm->origins || !sm->blocked)
         return 0;
-    const rtl_tracer tr = {.scene = s, .geom = s->geom, .accel = naive, .stage = RTL_STAGE_SMOOTH};
+    const rtl_tracer tr = {.scene = s, .geom = s->ctx->geom, .accel = naive, .stage = RTL_STAGE_SMOOTH};
     for (long i = 0; i < n; i++) {
         long p = i * step;
         rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
@@ -226,7 +227,7 @@ static long gate_variant_rays(const rtl_scene *s, const sampled *sm, const rtl_a
 
 static void gate_rays(rtl_scene *s, int cam)
 {
-    const rtl_geometry *g = s->geom;
+    const rtl_geometry *g = s->ctx->geom;
     const rtl_build_options opt = {.split_axis = RTL_AXIS_LONGEST, .sah_bins = 16};
     rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g, &opt);
     sampled sm = {0};
@@ -271,7 +272,7 @@ static size_t bytes_differ(const rtl_image *a, const rtl_image *b)
  * the rounding of the two ways of intersecting, so the same accuracy gate. */
 static void check_flatten(rtl_scene *s, int cam, const rtl_image *shared, const unsigned char *ref)
 {
-    const rtl_geometry *g = s->geom;
+    const rtl_geometry *g = s->ctx->geom;
     int instanced = g->nmeshes != g->ninstances;
     for (uint32_t i = 0; i < g->ninstances; i++)
         instanced |= g->instances[i].xform >= 0;

@@ -124,7 +124,7 @@ static void list_applies_the_first_named_first(void **state)
                                        " \"Radius\": \"1\", \"Transformations\": \"r1 t1\"}]");
     assert_vec_near(moved(s, 0, v3(0, 0, 0)), v3(0, 1, 0), 0);
     assert_vec_near(moved(s, 1, v3(0, 0, 0)), v3(1, 0, 0), 0);
-    rtl_scene_destroy(s);
+    rtl_scene_release(s);
 }
 
 static void composite_is_a_row_major_matrix(void **state)
@@ -133,7 +133,7 @@ static void composite_is_a_row_major_matrix(void **state)
     struct rtl_scene *s = load(XF_ALL, "\"Mesh\": {\"Material\": \"1\", \"Transformations\": \"c1 s1\","
                                        " \"Faces\": {\"_data\": \"1 2 3\"}}");
     assert_vec_near(moved(s, 0, v3(1, 1, 1)), v3(2, 12, 2), 0);
-    rtl_scene_destroy(s);
+    rtl_scene_release(s);
 }
 
 static void camera_and_light_are_moved_by_their_transformations(void **state)
@@ -154,7 +154,7 @@ static void camera_and_light_are_moved_by_their_transformations(void **state)
     assert_vec_near(s->cameras[0].w, v3(0, 0, 1), 0);  /* the gaze (0 0 -1) turned about z: unchanged */
     assert_vec_near(s->cameras[0].u, v3(0, 1, 0), 0);  /* right, turned a quarter: up */
     assert_vec_near(s->lights[0].position, v3(0, 0, -3), 0);
-    rtl_scene_destroy(s);
+    rtl_scene_release(s);
 }
 
 #define BASE_MESH "{\"_id\": \"7\", \"Material\": \"2\", \"Transformations\": \"t1\", \"Faces\": {\"_data\": \"1 2 3\"}}"
@@ -169,7 +169,7 @@ static void instance_applies_its_transform_after_its_base(void **state)
     assert_vec_near(moved(s, 2, v3(1, 0, 0)), v3(2, 0, 0), 0); /* s1 alone */
     assert_int_equal(s->objects[1].material, 1);                /* the base's */
     assert_int_equal(rtl_scene_primitive_count(s), 3);
-    rtl_scene_destroy(s);
+    rtl_scene_release(s);
 }
 
 static void instance_of_an_instance_follows_the_chain(void **state)
@@ -181,7 +181,7 @@ static void instance_of_an_instance_follows_the_chain(void **state)
     assert_vec_near(moved(s, 1, v3(0, 0, 0)), v3(2, 0, -3), 0); /* t1, s1, then t2 */
     assert_int_equal(s->objects[1].material, 0);
     assert_int_equal(s->objects[1].shape, s->objects[0].shape);
-    rtl_scene_destroy(s);
+    rtl_scene_release(s);
 }
 
 static void undefined_transformation_is_named(void **state)
@@ -270,7 +270,7 @@ static void object_without_transformations_pays_nothing(void **state)
     assert_int_equal(g->instances[0].xform, -1);
     assert_int_equal(g->sphere_xform[0], -1);
     rtl_geometry_free(g);
-    rtl_scene_destroy(s);
+    rtl_scene_release(s);
 }
 
 static void transformed_mesh_that_nothing_instances_is_baked(void **state)
@@ -281,7 +281,7 @@ static void transformed_mesh_that_nothing_instances_is_baked(void **state)
     assert_int_equal(g->nxforms, 0);
     assert_vec_near(g->vertices[g->tri_info[0].vi[0]], v3(0, -1, -2), 0); /* (-1 -1 -2) by t1 */
     rtl_geometry_free(g);
-    rtl_scene_destroy(s);
+    rtl_scene_release(s);
 }
 
 static void instanced_mesh_is_stored_once_and_flatten_bakes_every_instance(void **state)
@@ -298,7 +298,7 @@ static void instanced_mesh_is_stored_once_and_flatten_bakes_every_instance(void 
     assert_int_equal(flat->ntris, shared->ntris);
     rtl_geometry_free(shared);
     rtl_geometry_free(flat);
-    rtl_scene_destroy(s);
+    rtl_scene_release(s);
 }
 
 static void sphere_under_a_similarity_stays_a_sphere(void **state)
@@ -314,7 +314,7 @@ static void sphere_under_a_similarity_stays_a_sphere(void **state)
     assert_float_equal(g->spheres[0].r, 2.0f, 1e-6f);
     assert_true(g->sphere_xform[1] >= 0); /* an ellipsoid */
     rtl_geometry_free(g);
-    rtl_scene_destroy(s);
+    rtl_scene_release(s);
 }
 
 static void mirroring_transform_keeps_the_front_where_m_inverse_transpose_puts_it(void **state)
@@ -327,7 +327,7 @@ static void mirroring_transform_keeps_the_front_where_m_inverse_transpose_puts_i
     rtl_geometry *g = lay_out(s, 0, 0);
     assert_true(rtl_tri_normal(&g->tris[0]).z < 0);
     rtl_geometry_free(g);
-    rtl_scene_destroy(s);
+    rtl_scene_release(s);
 }
 
 int main(void)

@@ -108,6 +108,13 @@ t_several_scenes_render_in_one_run_as_each_alone() {
     for p in "$WORK"/o_one/*.png; do cmp -s "$p" "$WORK/o_seq/$(basename "$p")" || return 1; done
 }
 
+t_auto_in_a_sequence_weighs_every_frame_and_says_so_once() {
+    [ -d "$WORK/orbit" ] || /usr/bin/python3 "$SRC/experiments/generate.py" orbit --frames 3 --triangles 500 -o "$WORK/orbit" >/dev/null || return 1
+    out=$("$RTLAB" -o "$WORK/o_auto" "$WORK"/orbit/orbit-*-f000*.json 2>&1) || return 1
+    # 320x240 pixels, one light: 153,600 rays a frame, three frames.
+    [ "$(grep -c 'auto chose' <<<"$out")" -eq 1 ] && grep -q 'for about 460800 rays' <<<"$out" || { echo "$out"; return 1; }
+}
+
 t_a_bad_scene_in_a_sequence_stops_it_by_name() {
     echo '{' >"$WORK/broken.json"
     out=$("$RTLAB" -o "$WORK/o_bad" "$SRC/experiments/scenes/demo_small.json" "$WORK/broken.json" 2>&1); rc=$?

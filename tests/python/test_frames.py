@@ -2,6 +2,7 @@
 the geometry and structure of the one before when its geometry is the
 same, and that never changes an image."""
 import json
+import re
 import subprocess
 import sys
 
@@ -110,3 +111,28 @@ def test_a_light_sweep_reuses_the_geometry_and_changes_only_the_light(tmp_path):
 def test_a_sweep_key_that_is_not_in_the_scene_is_refused_by_name(tmp_path):
     with pytest.raises(rtlab.RtlabError, match=r"sweep step 0\): Scene.Cameras.Camera.Nowhere.X: no 'Nowhere'"):
         list(rtlab.sweep(DEMO, [{"Scene.Cameras.Camera.Nowhere.X": "1"}], workdir=tmp_path))
+
+
+def test_auto_weighs_its_build_against_every_frame_it_will_serve(frames, tmp_path):
+    # An 8x8 image traces 128 rays: too few to repay a better tree over
+    # 780 triangles, unless a thousand frames reuse it.
+    data = json.loads(frames[0].read_text())
+    data["Scene"]["Cameras"]["Camera"]["ImageResolution"] = "8 8"
+    small = tmp_path / frames[0].name
+    small.write_text(json.dumps(data))
+    (tmp_path / next(frames[0].parent.glob("*.ply")).name).symlink_to(next(frames[0].parent.glob("*.ply")))
+    with rtlab.Scene.load(small) as s:
+        s.commit(accel="auto")
+        assert s.accel_note.startswith("auto chose bvh-lbvh")
+        s.commit(accel="auto", frames=1000)
+        assert re.match(r"auto chose bvh-(wide|sah): \d+ bounded primitives for about 128000 rays", s.accel_note)
+
+
+def test_the_next_scene_has_the_structure_but_not_the_render_statistics_of_the_one_before(frames):
+    with rtlab.Scene.load(frames[0]) as first:
+        first.render(accel="bvh-sah", stats=True)
+        assert "render.prim_tests" in first.stats()
+        with rtlab.Scene.load_next(first, frames[1]) as second:
+            stats = second.stats()
+            assert second.reused and stats["accel.nodes"] > 0 and "render.prim_tests" not in stats
+        assert first.stats() == {}
