@@ -7,6 +7,11 @@ Each scene x variant is a cell: load the scene, build the variant's
 structure (timed), one warm-up render, then `repetitions` timed renders in
 the same process. With --dask the cells run on a Dask cluster instead; the
 results are the same but for the timings.
+
+A config with kind = "frames" measures sequences instead (an animation's
+frames): each sequence x variant is rendered in one run, each scene loaded
+as the next of the one before, and frame by frame alone, both timed whole;
+every frame must be byte-identical to its scene rendered alone.
 """
 import argparse
 import csv
@@ -16,12 +21,13 @@ import platform
 import statistics
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 from . import compare, config as cfg
 from .errors import RtlabError
-from .scene import Scene, accelerators, build_info, version
-from .table import long_markdown, markdown
+from .scene import Scene, accelerators, build_info, sequence, version
+from .table import frames_markdown, long_markdown, markdown
 
 
 def run_cell(scene_path, settings, repetitions):
@@ -44,15 +50,68 @@ def run_cell(scene_path, settings, repetitions):
     return out
 
 
+def _images(scene, settings):
+    return [compare.to_bytes(scene.render(cam.index, **settings)) for cam in scene.cameras]
+
+
+def _frames_in_one_run(paths, settings):
+    """Every frame's images, each scene loaded as the next of the one
+    before, and what was reused; frames = the sequence's length unless the
+    variant sets it, as `rtlab a.json b.json ...` does."""
+    settings = {"frames": len(paths), **settings}
+    images, reused, saved, first_build = [], 0, 0.0, None
+    for scene in sequence(paths):
+        scene.commit(**settings)
+        if first_build is None:
+            first_build = scene.layout_ms + scene.build_ms
+        images.append(_images(scene, settings))
+        reused += scene.reused
+        saved += scene.reused_ms
+    return images, reused, saved, first_build
+
+
+def _frames_alone(paths, settings):
+    images = []
+    for path in paths:
+        with Scene.load(path) as scene:
+            scene.commit(**settings)
+            images.append(_images(scene, settings))
+    return images
+
+
+def run_frames_cell(paths, settings, repetitions):
+    """One sequence x variant: `repetitions` times the whole sequence in one
+    run, then frame by frame alone, each timed whole (wall ms, in this
+    process: parse, layout, build, render). The last repetition's frames
+    are compared with their alone renders. Plain values in and out."""
+    import numpy as np
+    with Scene.load(paths[0]) as warm:  # the PLY files into the page cache
+        warm.commit(**settings)
+    one_ms, alone_ms = [], []
+    for _ in range(repetitions):
+        t0 = time.perf_counter()
+        seq, reused, saved, first_build = _frames_in_one_run(paths, settings)
+        t1 = time.perf_counter()
+        alone = _frames_alone(paths, settings)
+        t2 = time.perf_counter()
+        one_ms.append((t1 - t0) * 1e3)
+        alone_ms.append((t2 - t1) * 1e3)
+    diffs = [compare.diff(a, b) for x, y in zip(seq, alone) for a, b in zip(x, y)]
+    identical = sum(all(np.array_equal(a, b) for a, b in zip(x, y)) for x, y in zip(seq, alone))
+    return {"frames": len(paths), "sequence_ms": one_ms, "alone_ms": alone_ms, "reused": reused, "saved_ms": saved,
+            "build_ms": first_build, "identical_frames": identical, "mae": max(d["mae"] for d in diffs),
+            "pct_off": max(d["pct_off"] for d in diffs), "psnr": min(d["psnr"] for d in diffs)}
+
+
 def local_runner(jobs):
-    return [run_cell(*job) for job in jobs]
+    return [fn(*args) for fn, *args in jobs]
 
 
 def dask_runner(address):
     def run(jobs):
         from distributed import Client
         client = address if hasattr(address, "submit") else Client(address)
-        futures = [client.submit(run_cell, *job, pure=False) for job in jobs]
+        futures = [client.submit(fn, *args, pure=False) for fn, *args in jobs]
         return client.gather(futures)
     return run
 
@@ -68,14 +127,38 @@ def _gate(conf, variant, metrics, reference):
     return metrics["identical"] or metrics["pct_off"] <= conf.variant(variant).gate_pct
 
 
+def run_frames(conf, runner, log):
+    """The rows of a frames experiment: a sequence x variant each."""
+    sequences = cfg.sequence_list(conf, log)
+    jobs = [(run_frames_cell, [str(p) for p in paths], v.settings, conf.repetitions)
+            for _, paths in sequences for v in conf.variants]
+    log(f"{conf.name}: {len(sequences)} sequence(s) x {len(conf.variants)} variant(s), {conf.repetitions} timed "
+        f"run(s) each way")
+    cells = iter(runner(jobs))
+    rows = []
+    for label, paths in sequences:
+        for v in conf.variants:
+            c = next(cells)
+            one, alone = statistics.median(c["sequence_ms"]), statistics.median(c["alone_ms"])
+            rows.append({"scene": label, "variant": v.name, "settings": v.settings, **c,
+                         "saved_pct": 100 * (1 - one / alone) if alone > 0 else 0.0,
+                         "identical_to_reference": c["identical_frames"] == c["frames"],
+                         "gate_ok": c["identical_frames"] == c["frames"]})
+            log(f"  {label:32s} {v.name:14s} {c['frames']} frames: one run {one:8.1f} ms, alone {alone:8.1f} ms, "
+                f"{c['identical_frames']} identical" + ("" if rows[-1]["gate_ok"] else "  FRAMES DIFFER"))
+    return rows
+
+
 def run(conf, runner=local_runner, course_override=None, image_dir=None, log=print):
     """Runs every cell and returns the result rows (no images)."""
     built = accelerators()
     for v in [v for v in conf.variants if v.optional and v.settings.get("accel") not in built]:
         log(f"{conf.name}: skipping variant {v.name}: accelerator {v.settings.get('accel')} is not built in")
         conf.variants.remove(v)
+    if conf.kind == "frames":
+        return run_frames(conf, runner, log)
     scenes = cfg.scene_list(conf, course_override, log)
-    jobs = [(str(path), v.settings, conf.repetitions) for _, path, _ in scenes for v in conf.variants]
+    jobs = [(run_cell, str(path), v.settings, conf.repetitions) for _, path, _ in scenes for v in conf.variants]
     log(f"{conf.name}: {len(scenes)} scene(s) x {len(conf.variants)} variant(s), {conf.repetitions} timed run(s) each")
     cells = iter(runner(jobs))
     rows = []
@@ -133,18 +216,26 @@ def write_results(out_dir, conf, rows, table):
         json.dump({"experiment": conf.name, "title": conf.title, "config": str(conf.path), "machine": meta,
                    "repetitions": conf.repetitions, "reference": conf.reference, "baseline": conf.baseline,
                    "rows": rows}, f, indent=1, default=str)
-    fields = ["scene", "variant", "settings", "threads", "build_ms", "render_ms_median", "render_ms_min",
-              "render_ms_max", "mae", "pct_off", "psnr", "gate_ok", "git_revision", "cpu", "build"]
+    # Times as median, min and max of their list; the frames kind times
+    # whole sequences both ways instead of renders.
+    timed = ["sequence_ms", "alone_ms"] if conf.kind == "frames" else ["render_ms"]
+    counts = ["frames", "reused", "identical_frames", "saved_pct"] if conf.kind == "frames" else []
+    fields = ["scene", "variant", "settings", "threads", "build_ms", *counts,
+              *(f"{t}_{s}" for t in timed for s in ("median", "min", "max")), "mae", "pct_off", "psnr", "gate_ok",
+              "git_revision", "cpu", "build"]
     with open(out_dir / "results.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         for r in rows:
-            w.writerow({"scene": r["scene"], "variant": r["variant"], "settings": json.dumps(r["settings"]),
-                        "threads": r["settings"].get("threads", meta["cpus"]), "build_ms": f"{r['build_ms']:.3f}",
-                        "render_ms_median": f"{r['render_ms_median']:.3f}", "render_ms_min": f"{min(r['render_ms']):.3f}",
-                        "render_ms_max": f"{max(r['render_ms']):.3f}", "mae": f"{r['mae']:.4f}",
-                        "pct_off": f"{r['pct_off']:.4f}", "psnr": f"{r['psnr']:.3f}", "gate_ok": r["gate_ok"],
-                        "git_revision": meta["git_revision"], "cpu": meta["cpu"], "build": meta["build"]})
+            row = {"scene": r["scene"], "variant": r["variant"], "settings": json.dumps(r["settings"]),
+                   "threads": r["settings"].get("threads", meta["cpus"]), "build_ms": f"{r['build_ms']:.3f}",
+                   "mae": f"{r['mae']:.4f}", "pct_off": f"{r['pct_off']:.4f}", "psnr": f"{r['psnr']:.3f}",
+                   "gate_ok": r["gate_ok"], "git_revision": meta["git_revision"], "cpu": meta["cpu"],
+                   "build": meta["build"], **{c: round(r[c], 2) for c in counts}}
+            for t in timed:
+                row.update({f"{t}_median": f"{statistics.median(r[t]):.3f}", f"{t}_min": f"{min(r[t]):.3f}",
+                            f"{t}_max": f"{max(r[t]):.3f}"})
+            w.writerow(row)
     (out_dir / "table.md").write_text(table)
 
 
@@ -167,8 +258,12 @@ def main(argv=None):
     except (cfg.ConfigError, RtlabError, OSError, ValueError) as e:
         print(f"rtlab-ablate: {e}", file=sys.stderr)
         return 1
-    table = (long_markdown if conf.layout == "long" else markdown)(rows, [v.name for v in conf.variants], conf.baseline,
-                                                                   conf.reference, conf.columns, conf.own_reference)
+    if conf.kind == "frames":
+        table = frames_markdown(rows, [v.name for v in conf.variants], conf.repetitions)
+    else:
+        table = (long_markdown if conf.layout == "long" else markdown)(rows, [v.name for v in conf.variants],
+                                                                       conf.baseline, conf.reference, conf.columns,
+                                                                       conf.own_reference)
     write_results(out, conf, rows, table)
     print(f"\n## {conf.title or conf.name}\n\n{table}\nresults: {out}/results.csv, results.json, table.md")
     return 0 if all(r["gate_ok"] for r in rows) else 2

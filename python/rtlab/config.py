@@ -14,6 +14,9 @@ course's milestones; docs/ablations.md describes the keys.
     own_reference = "variant:NAME"     # with reference = "course": what own and generated scenes are checked against
     columns = ["build_ms", "accel.bytes"]   # more table columns per variant: build_ms or --stats names
     layout = "long"                    # a row per scene and variant (default "wide": a row per scene)
+    kind = "frames"                    # sequences instead of images (default "images"): each generated entry
+                                       # (e.g. "orbit --frames 60") or scenes glob ("anim/*.json") is one
+                                       # sequence, rendered in one run and frame by frame alone
     baseline = "mesh-aabb"             # speed-ups are against this variant
     [[variant]]
     name = "mesh-aabb"
@@ -22,6 +25,7 @@ course's milestones; docs/ablations.md describes the keys.
                                        # instances, levels, simd
 """
 import os
+import re
 import shlex
 import subprocess
 import sys
@@ -29,8 +33,9 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost", "kd_isect_cost", "stage", "bug", "tri_test", "offset", "instances",
-            "levels", "simd"}
+SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost",
+            "kd_isect_cost", "frames", "stage", "bug", "tri_test", "offset", "instances", "levels", "simd"}
+KINDS = ("images", "frames")
 ROOT = Path(__file__).resolve().parent.parent.parent
 OWN_SCENES = ROOT / "experiments" / "scenes"
 GENERATED = ROOT / "build" / "generated"
@@ -68,6 +73,7 @@ class Config:
     own_reference: str = ""
     columns: list = field(default_factory=list)
     layout: str = "wide"
+    kind: str = "images"
     extra: dict = field(default_factory=dict)
 
     def reference_for(self, scene_is_course):
@@ -118,7 +124,7 @@ def load(path):
     except OSError as e:
         raise ConfigError(f"{path}: {e.strerror}") from None
     known = {"name", "title", "course", "course_scenes", "scenes", "generated", "variant", "repetitions", "reference",
-             "own_reference", "baseline", "notes", "columns", "layout"}
+             "own_reference", "baseline", "notes", "columns", "layout", "kind"}
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{path}: {sorted(unknown)[0]}: unknown key (valid: {', '.join(sorted(known))})")
@@ -145,14 +151,26 @@ def load(path):
     layout = _get(data, "layout", str, "", path, default="wide")
     if layout not in ("wide", "long"):
         raise ConfigError(f"{path}: layout: expected \"wide\" or \"long\", got {layout!r}")
+    kind = _get(data, "kind", str, "", path, default="images")
+    if kind not in KINDS:
+        raise ConfigError(f"{path}: kind: expected one of {', '.join(KINDS)}, got {kind!r}")
+    if kind == "frames" and course:
+        raise ConfigError(f"{path}: course_scenes: a frames experiment renders sequences (generated or scenes "
+                          f"globs); the course has none")
     homework = _get(data, "course", str, "", path, default="hw1")
     if homework not in COURSES:
         raise ConfigError(f"{path}: course: expected one of {', '.join(COURSES)}, got {homework!r}")
     reps = _get(data, "repetitions", int, "", path, default=3)
     if reps < 1:
         raise ConfigError(f"{path}: repetitions: must be at least 1, got {reps}")
-    reference = _get(data, "reference", str, "", path, required=True)
-    if reference != "course" and not (reference.startswith("variant:") and reference[8:] in names):
+    # A frame is checked against its scene rendered alone: the only
+    # reference a sequence has.
+    frames = kind == "frames"
+    reference = _get(data, "reference", str, "", path, default="alone" if frames else None, required=not frames)
+    if frames and reference != "alone":
+        raise ConfigError(f"{path}: reference: a frames experiment checks each frame against its scene rendered "
+                          f"alone: expected \"alone\", got {reference!r}")
+    if not frames and reference != "course" and not (reference.startswith("variant:") and reference[8:] in names):
         raise ConfigError(f"{path}: reference: expected \"course\" or \"variant:NAME\" with NAME one of {names}, "
                           f"got {reference!r}")
     own_reference = _get(data, "own_reference", str, "", path, default="")
@@ -167,7 +185,8 @@ def load(path):
         raise ConfigError(f"{path}: baseline: {baseline!r} is not a variant (valid: {', '.join(names)})")
     return Config(path, _get(data, "name", str, "", path, required=True),
                   _get(data, "title", str, "", path, default=""), course, own, variants, reps, reference, baseline,
-                  _get(data, "notes", str, "", path, default=""), homework, generated, own_reference, columns, layout)
+                  _get(data, "notes", str, "", path, default=""), homework, generated, own_reference, columns, layout,
+                  kind)
 
 
 def course_dir(override=None, homework="hw1"):
@@ -177,12 +196,14 @@ def course_dir(override=None, homework="hw1"):
     return Path(d) if d else ROOT.parent / "shared" / "scenes" / "course" / homework
 
 
-def generate(args, log=print):
-    """Runs experiments/generate.py with args (a string) into build/generated,
-    unless its scene is there already; returns the scene's path."""
-    argv = [sys.executable, str(ROOT / "experiments" / "generate.py"), *shlex.split(args), "-o", str(GENERATED)]
+def generate(args, log=print, folder=None):
+    """Runs experiments/generate.py with args (a string) into folder
+    (default build/generated), unless its scene is there already; returns
+    the scene's path."""
+    folder = folder or GENERATED
+    argv = [sys.executable, str(ROOT / "experiments" / "generate.py"), *shlex.split(args), "-o", str(folder)]
     name = subprocess.run(argv + ["--name-only"], capture_output=True, text=True, check=True).stdout.strip()
-    path = GENERATED / name
+    path = folder / name
     if not path.exists():
         log(f"generating {args} -> {path}")
         subprocess.run(argv, capture_output=True, text=True, check=True)
@@ -216,4 +237,25 @@ def scene_list(config, course_override=None, log=print):
         except subprocess.CalledProcessError as e:
             raise ConfigError(f"{config.path}: generated: {g!r}: {e.stderr.strip().splitlines()[-1:]}") from None
         out.append((p.stem, p, None))
+    return out
+
+
+def sequence_list(config, log=print):
+    """[(label, [frame paths in order])] of a frames experiment: each
+    generated entry written into a folder of its own (so that two frame
+    counts of one mesh do not mix), each scenes entry a glob under
+    experiments/scenes."""
+    out = []
+    for pattern in config.scenes:
+        paths = sorted(OWN_SCENES.glob(pattern))
+        if not paths:
+            raise ConfigError(f"{config.path}: scenes: {pattern}: no scene matches under {OWN_SCENES}")
+        out.append((pattern, paths))
+    for g in config.generated:
+        folder = GENERATED / "sequences" / re.sub(r"[^A-Za-z0-9]+", "-", g).strip("-")
+        try:
+            generate(g, log, folder)
+        except subprocess.CalledProcessError as e:
+            raise ConfigError(f"{config.path}: generated: {g!r}: {e.stderr.strip().splitlines()[-1:]}") from None
+        out.append((g, sorted(folder.glob("*.json"))))
     return out

@@ -99,3 +99,35 @@ def markdown(rows, variants, baseline, reference, columns=(), own_reference=""):
         lines.append("| " + " | ".join(cells) + " |")
     lines += _footer(reference, own_reference, baseline, others, flagged)
     return "\n".join(lines) + "\n"
+
+
+def frames_markdown(rows, variants, repetitions):
+    """A frames experiment: per sequence and variant, the whole sequence
+    in one run against its frames rendered alone, and whether every frame
+    came out the same."""
+    by = {(r["scene"], r["variant"]): r for r in rows}
+    lines = ["| sequence | variant | frames | one run ms | each alone ms | saved | reused | frames identical |",
+             "|---|---|---:|---:|---:|---:|---:|---:|"]
+    flagged = []
+    for s in dict.fromkeys(r["scene"] for r in rows):
+        for v in variants:
+            r = by.get((s, v))
+            if r is None:
+                continue
+            mark = "" if r["gate_ok"] else " ⚠"
+            if not r["gate_ok"]:
+                flagged.append(f"{s} / {v}")
+            lines.append(f"| {s} | {v} | {r['frames']} | {_range(r['sequence_ms'])} | {_range(r['alone_ms'])} | "
+                         f"{r['saved_pct']:.0f} % | {r['reused']} | {r['identical_frames']}{mark} |")
+    lines += ["", f"Wall ms of the whole sequence in one process (parse, layout, build, render; no image writes, no "
+                  f"process starts), median (min–max) of {repetitions}. One run: each scene loaded as the next of "
+                  f"the one before, which takes over its geometry and structure when they are the same (frames = "
+                  f"the sequence's length, as the CLI sets it). Alone: each frame loaded, built and rendered on its "
+                  f"own. Reused: frames that took over the structure. Frames identical: byte for byte to alone."]
+    if flagged:
+        lines.append("⚠ frames differ from their scene rendered alone: " + ", ".join(flagged) + ".")
+    return "\n".join(lines) + "\n"
+
+
+def _range(times):
+    return f"{statistics.median(times):.0f} ({min(times):.0f}–{max(times):.0f})"

@@ -72,3 +72,53 @@ def test_dask_cluster_gives_the_local_results(conf_path):
     strip = lambda rows: [{**{k: v for k, v in r.items() if k not in timing},
                            "stats": {k: v for k, v in r["stats"].items() if k != "accel.build_ms"}} for r in rows]
     assert strip(remote) == strip(local)
+
+
+FRAMES = """
+name = "anim"
+kind = "frames"
+generated = ["orbit --frames 3 --triangles 300"]
+repetitions = 1
+[[variant]]
+name = "bvh-sah"
+accel = "bvh-sah"
+[[variant]]
+name = "auto"
+accel = "auto"
+"""
+
+
+def test_a_frames_experiment_times_each_sequence_in_one_run_and_alone(tmp_path, monkeypatch):
+    monkeypatch.setattr(config, "GENERATED", tmp_path / "generated")
+    (tmp_path / "anim.toml").write_text(FRAMES)
+    out = tmp_path / "out"
+    assert ablate.main([str(tmp_path / "anim.toml"), "--out", str(out), "--quiet"]) == 0
+    rows = json.loads((out / "results.json").read_text())["rows"]
+    assert [r["variant"] for r in rows] == ["bvh-sah", "auto"]
+    for r in rows:
+        assert r["frames"] == 3 and r["reused"] == 2 and r["identical_frames"] == 3 and r["gate_ok"]
+        assert len(r["sequence_ms"]) == len(r["alone_ms"]) == 1 and r["build_ms"] > 0
+    csv = (out / "results.csv").read_text().splitlines()
+    assert "sequence_ms_median" in csv[0] and "alone_ms_median" in csv[0] and len(csv) == 3
+    assert "| orbit --frames 3 --triangles 300 | bvh-sah | 3 |" in (out / "table.md").read_text()
+
+
+def test_a_frame_that_differs_from_its_scene_alone_fails_the_frames_experiment(tmp_path, monkeypatch):
+    # A sequence frame whose image is not its scene's alone must be caught:
+    # here the sequence's renders are made to differ.
+    monkeypatch.setattr(config, "GENERATED", tmp_path / "generated")
+    real = ablate._frames_in_one_run
+
+    def spoiled(paths, settings):
+        images, *rest = real(paths, settings)
+        images[1][0] = images[1][0].copy()
+        images[1][0][0, 0] ^= 255
+        return (images, *rest)
+
+    monkeypatch.setattr(ablate, "_frames_in_one_run", spoiled)
+    (tmp_path / "anim.toml").write_text(FRAMES)
+    out = tmp_path / "out"
+    assert ablate.main([str(tmp_path / "anim.toml"), "--out", str(out), "--quiet"]) == 2
+    rows = json.loads((out / "results.json").read_text())["rows"]
+    assert all(r["identical_frames"] == 2 and not r["gate_ok"] for r in rows)
+    assert "⚠ frames differ" in (out / "table.md").read_text()

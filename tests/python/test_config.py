@@ -52,6 +52,10 @@ def test_every_milestone_config_in_experiments_is_valid():
     (lambda t: t.replace('name = "t"', 'name = "t"\nown_reference = "variant:z"'), "own_reference: expected"),
     (lambda t: t.replace('name = "t"', 'name = "t"\ncolumns = [3]'), "columns[0]: expected a string"),
     (lambda t: t.replace('name = "t"', 'name = "t"\nlayout = "tall"'), "layout: expected \"wide\" or \"long\""),
+    (lambda t: t.replace('name = "t"', 'name = "t"\nkind = "movies"'), "kind: expected one of images, frames"),
+    (lambda t: t.replace('name = "t"', 'name = "t"\nkind = "frames"'), "reference: a frames experiment checks"),
+    (lambda t: t.replace('name = "t"', 'name = "t"\nkind = "frames"\ncourse_scenes = ["simple.json"]'),
+     "course_scenes: a frames experiment renders sequences"),
 ])
 def test_malformed_config_names_the_key(tmp_path, edit, key):
     with pytest.raises(config.ConfigError) as e:
@@ -117,3 +121,38 @@ def test_a_stability_scene_can_be_generated_for_an_ablation(tmp_path, monkeypatc
     monkeypatch.setattr(config, "GENERATED", tmp_path)
     p = config.generate("stability --scene flat-axis", log=lambda *a: None)
     assert p == tmp_path / "flat-axis.json" and p.stat().st_size > 0
+
+
+FRAMES = """
+name = "f"
+kind = "frames"
+scenes = ["demo*.json"]
+[[variant]]
+name = "a"
+accel = "bvh-sah"
+"""
+
+
+def test_a_frames_experiment_checks_against_each_frame_alone_by_default(tmp_path):
+    c = config.load(write(tmp_path, FRAMES))
+    assert c.kind == "frames" and c.reference == "alone"
+
+
+def test_a_frames_experiment_takes_a_glob_of_scenes_as_one_sequence_in_name_order(tmp_path):
+    [(label, paths)] = config.sequence_list(config.load(write(tmp_path, FRAMES)))
+    assert label == "demo*.json" and len(paths) >= 2 and paths == sorted(paths)
+    assert all(p.name.startswith("demo") for p in paths)
+
+
+def test_a_frames_glob_that_matches_nothing_is_refused_by_name(tmp_path):
+    c = config.load(write(tmp_path, FRAMES.replace("demo*.json", "nothing*.json")))
+    with pytest.raises(config.ConfigError, match="scenes: nothing\\*.json: no scene matches"):
+        config.sequence_list(c)
+
+
+def test_generated_sequences_of_one_mesh_keep_to_folders_of_their_own(tmp_path, monkeypatch):
+    monkeypatch.setattr(config, "GENERATED", tmp_path)
+    c = config.load(write(tmp_path, FRAMES.replace('scenes = ["demo*.json"]', 'generated = ["orbit --frames 2 '
+                                                   '--triangles 200", "orbit --frames 3 --triangles 200"]')))
+    (_, two), (_, three) = config.sequence_list(c, log=lambda *a: None)
+    assert len(two) == 2 and len(three) == 3 and two[0].parent != three[0].parent
