@@ -29,9 +29,16 @@ $(BUILD)/build.ninja:
 build: deps $(BUILD)/build.ninja
 	ninja -C $(BUILD)
 
+# The demo scene, then an animation rendered in one run (its geometry
+# built once), and a video of it where ffmpeg is installed.
+DEMO_ORBIT = $(BUILD)/generated/demo-orbit
 demo: build
 	$(BUILD)/rtlab -o $(OUT) experiments/scenes/demo.json
 	@echo "demo image: $(OUT)/demo.png"
+	$(PYTHON) experiments/generate.py orbit --frames 24 --triangles 20000 -o $(DEMO_ORBIT) > /dev/null
+	@if command -v ffmpeg > /dev/null; then video="--video $(OUT)/orbit.mp4"; fi; \
+	$(BUILD)/rtlab -o $(OUT)/orbit $$video $(DEMO_ORBIT)/orbit-*-f*.json | tail -2
+	@echo "demo animation: $(OUT)/orbit/ (24 frames)$$(command -v ffmpeg > /dev/null && echo ', $(OUT)/orbit.mp4')"
 
 PYTEST = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m pytest -q -p no:cacheprovider
 
