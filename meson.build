@@ -122,7 +122,7 @@ install_headers('include/rtlab.h')
 core_dep = declare_dependency(link_with : core, include_directories : inc, dependencies : core_deps)
 rtlab_dep = declare_dependency(link_with : librtlab, include_directories : include_directories('include'))
 
-rtlab_exe = executable('rtlab', 'src/cli/main.c', 'src/cli/video.c',
+rtlab_exe = executable('rtlab', 'src/cli/main.c', 'src/cli/scene_args.c', 'src/cli/video.c',
   dependencies : [rtlab_dep, threads_dep],
   install : true,
   install_rpath : get_option('prefix') / get_option('libdir'))

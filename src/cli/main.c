@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "rtlab.h"
+#include "scene_args.h"
 #include "video.h"
 
 typedef struct options {
@@ -45,10 +46,10 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: rtlab [options] scene.json [more.json ...]\n"
+    fprintf(f, "usage: rtlab [options] scene.json|folder [more ...]\n"
                "Renders every camera of a METU CENG 795 scene to its ImageName; several scenes (an\n"
-               "animation's frames) in one run, reusing the geometry and structure of the one before\n"
-               "when they are the same.\n\n"
+               "animation's frames; a folder: its .json files, frame9 before frame10) in one run,\n"
+               "reusing the geometry and structure of the one before when they are the same.\n\n"
                "       rtlab bench [--accel NAME|all] [--threads N] [--cull MODE] [--tri-test TEST]\n"
                "                   [--instances MODE] [--levels N] [--simd ISA] [--seconds S] scene.json\n"
                "Bench traces without shading and prints one line of ray throughput per accelerator.\n\n"
@@ -217,11 +218,17 @@ static int heatmap_camera(options *o, rtl_scene *scene, int cam, const rtl_setti
     return 0;
 }
 
-/* Keeps path as the next frame of --video's. 0 on no memory. */
+/* Keeps path as the next image written (--video's frames, in order). A
+ * path written before is an image replaced: said, since a sequence whose
+ * frames share an ImageName keeps only its last. 0 on no memory. */
 static int add_frame(options *o, const char *path)
 {
-    if (!o->video)
-        return 1;
+    for (int i = 0; i < o->nframes; i++)
+        if (!strcmp(o->frames[i], path)) {
+            fprintf(stderr, "rtlab: warning: %s: %s writes this image again, over an earlier scene's\n", path,
+                    o->scene);
+            break;
+        }
     if (o->nframes == o->cap_frames) {
         int cap = o->cap_frames ? 2 * o->cap_frames : 64;
         char **f = realloc(o->frames, (size_t)cap * sizeof *f);
@@ -255,13 +262,15 @@ static int render_camera(options *o, rtl_scene *scene, int cam, const rtl_settin
         fprintf(stderr, "rtlab: out of memory\n");
         err = RTL_ERROR_OUT_OF_MEMORY;
     }
+    char built[96] = "geometry and structure reused";
+    if (!rtl_scene_reused(scene))
+        snprintf(built, sizeof built, "layout %.1f ms, build %.1f ms", rtl_scene_layout_ms(scene),
+                 rtl_scene_build_ms(scene));
     if (!err && !o->quiet)
-        printf("%s: camera %s %dx%d, %lld primitives, parse %.1f ms, layout %.1f ms, build %.1f ms, render %.1f ms, "
-               "write %.1f ms%s\n",
-               path, rtl_scene_camera_id(scene, cam), rtl_image_width(img), rtl_image_height(img),
-               rtl_scene_primitive_count(scene), rtl_scene_parse_ms(scene), rtl_scene_layout_ms(scene),
-               rtl_scene_build_ms(scene), rtl_image_render_ms(img), write_ms,
-               rtl_scene_reused(scene) ? ", geometry reused" : "");
+        printf("%s: camera %s %dx%d, %lld primitives, parse %.1f ms, %s, render %.1f ms, write %.1f ms\n", path,
+               rtl_scene_camera_id(scene, cam), rtl_image_width(img), rtl_image_height(img),
+               rtl_scene_primitive_count(scene), rtl_scene_parse_ms(scene), built, rtl_image_render_ms(img),
+               write_ms);
     if (!err && o->stats)
         print_stats(scene, st);
     rtl_image_release(img);
@@ -551,19 +560,29 @@ int main(int argc, char **argv)
     int status = 1;
     if (ok) {
         o.scene = argv[optind];
-        o.scenes = argv + optind, o.nscenes = argc - optind;
+        char err[4200], **scenes = NULL;
+        if (is_bench) {
+            o.scenes = argv + optind, o.nscenes = 1;
+        } else if ((scenes = scene_args_expand(argv + optind, argc - optind, &o.nscenes, err, sizeof err))) {
+            o.scenes = scenes;
+        } else {
+            fprintf(stderr, "rtlab: %s\n", err);
+            ok = 0;
+        }
         /* Each frame that reuses the structure is more rays it serves:
          * auto weighs its build against the whole sequence's. */
         char frames[16];
         snprintf(frames, sizeof frames, "%d", o.nscenes);
-        if (!is_bench && o.nscenes > 1)
-            set(st, "frames", frames);
+        if (ok && !is_bench && o.nscenes > 1)
+            ok = set(st, "frames", frames);
         struct sigaction sa;
         memset(&sa, 0, sizeof sa);
         sa.sa_handler = on_signal;
         sigaction(SIGINT, &sa, NULL);
         sigaction(SIGTERM, &sa, NULL);
-        status = is_bench ? bench(&o, st) : run(&o, st);
+        if (ok)
+            status = is_bench ? bench(&o, st) : run(&o, st);
+        scene_args_free(scenes);
     }
     rtl_settings_release(st);
     return status;

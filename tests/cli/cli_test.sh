@@ -103,7 +103,7 @@ t_several_scenes_render_in_one_run_as_each_alone() {
     mkdir -p "$WORK/o_seq" "$WORK/o_one"
     out=$("$RTLAB" --accel bvh-sah -o "$WORK/o_seq" "$WORK"/orbit/orbit-*-f000*.json) || return 1
     grep -q "^3 of 3 scenes in .*reused for 2, saving" <<<"$out" || { echo "$out"; return 1; }
-    [ "$(grep -c 'geometry reused$' <<<"$out")" -eq 2 ] || return 1
+    [ "$(grep -c 'parse [0-9.]* ms, geometry and structure reused, render' <<<"$out")" -eq 2 ] || return 1
     for f in "$WORK"/orbit/orbit-*-f000*.json; do "$RTLAB" --quiet --accel bvh-sah -o "$WORK/o_one" "$f" || return 1; done
     for p in "$WORK"/o_one/*.png; do cmp -s "$p" "$WORK/o_seq/$(basename "$p")" || return 1; done
 }
@@ -113,6 +113,26 @@ t_auto_in_a_sequence_weighs_every_frame_and_says_so_once() {
     out=$("$RTLAB" -o "$WORK/o_auto" "$WORK"/orbit/orbit-*-f000*.json 2>&1) || return 1
     # 320x240 pixels, one light: 153,600 rays a frame, three frames.
     [ "$(grep -c 'auto chose' <<<"$out")" -eq 1 ] && grep -q 'for about 460800 rays' <<<"$out" || { echo "$out"; return 1; }
+}
+
+# Frames numbered without padding: a folder sorts them as numbers.
+t_a_folder_renders_its_scenes_in_natural_order() {
+    mkdir -p "$WORK/anim" && cp "$SRC/experiments/scenes/torus.ply" "$WORK/anim/" || return 1
+    for i in 1 2 9 10; do
+        sed "s/demo_small.png/frame$i.png/" "$SRC/experiments/scenes/demo_small.json" >"$WORK/anim/frame$i.json" || return 1
+    done
+    out=$("$RTLAB" -o "$WORK/o_anim" "$WORK/anim/") || return 1
+    [ "$(grep -o 'frame[0-9]*\.png' <<<"$out" | tr '\n' ' ')" = "frame1.png frame2.png frame9.png frame10.png " ] ||
+        { echo "$out"; return 1; }
+}
+t_a_folder_without_scenes_is_refused_by_name() {
+    mkdir -p "$WORK/nothing_here"
+    out=$("$RTLAB" -o "$WORK/o_none" "$WORK/nothing_here" 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -q "nothing_here: no .json scene in this folder" <<<"$out"
+}
+t_a_sequence_that_writes_one_image_twice_says_so() {
+    out=$("$RTLAB" -o "$WORK/o_twice" "$SRC/experiments/scenes/demo_small.json" "$SRC/experiments/scenes/demo_small.json" 2>&1) || return 1
+    grep -q "warning: .*demo_small.png: .*demo_small.json writes this image again" <<<"$out"
 }
 
 t_a_bad_scene_in_a_sequence_stops_it_by_name() {
