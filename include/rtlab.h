@@ -189,6 +189,10 @@ RTL_API rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path);
 RTL_API int rtl_scene_reused(const rtl_scene *scene);
 RTL_API double rtl_scene_reused_ms(const rtl_scene *scene);
 
+/* Milliseconds of PLY reading the sequence saved this scene: the first
+ * read of each PLY file it took from the one before, less the copy. */
+RTL_API double rtl_scene_ply_saved_ms(const rtl_scene *scene);
+
 RTL_API void rtl_scene_release(rtl_scene *scene);
 
 /* What the scene uses that rtlab does not implement, one line each, e.g.

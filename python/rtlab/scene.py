@@ -119,6 +119,12 @@ class Scene:
         """The layout and build milliseconds that reuse saved."""
         return lib.rtl_scene_reused_ms(self._h())
 
+    @property
+    def ply_saved_ms(self):
+        """Milliseconds of PLY reading this scene took from the one before
+        (unchanged files are copied, not read again)."""
+        return lib.rtl_scene_ply_saved_ms(self._h())
+
     def close(self):
         if self._handle:
             lib.rtl_scene_release(self._handle)

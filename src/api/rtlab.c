@@ -167,6 +167,7 @@ rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path)
 
 int rtl_scene_reused(const rtl_scene *s) { return s ? s->reused : 0; }
 double rtl_scene_reused_ms(const rtl_scene *s) { return s ? s->reused_ms : 0.0; }
+double rtl_scene_ply_saved_ms(const rtl_scene *s) { return s ? s->ply_saved_ms : 0.0; }
 
 void rtl_scene_release(rtl_scene *s)
 {

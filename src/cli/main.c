@@ -335,7 +335,7 @@ static int run(options *o, const rtl_settings *st)
         fprintf(stderr, "rtlab: %s: cannot create output folder: %s\n", o->output_dir, strerror(errno));
         return 1;
     }
-    double t0 = now_ms(), saved = 0;
+    double t0 = now_ms(), saved = 0, ply_saved = 0;
     int status = 0, reused = 0, done = 0;
     rtl_scene *prev = NULL;
     for (int i = 0; i < o->nscenes && !status && !interrupted; i++) {
@@ -354,6 +354,7 @@ static int run(options *o, const rtl_settings *st)
         sequence_progress(o, done, t0, 0);
         reused += rtl_scene_reused(scene);
         saved += rtl_scene_reused_ms(scene);
+        ply_saved += rtl_scene_ply_saved_ms(scene);
     }
     rtl_scene_release(prev);
     sequence_progress(o, done, t0, 1);
@@ -371,8 +372,8 @@ static int run(options *o, const rtl_settings *st)
     if (o->nscenes > 1 && !o->quiet) {
         double s = (now_ms() - t0) / 1e3;
         printf("%d of %d scenes in %.2f s (%.1f per second); geometry and structure reused for %d, saving %.1f ms "
-               "of layout and build\n",
-               done, o->nscenes, s, s > 0 ? done / s : 0.0, reused, saved);
+               "of layout and build; PLY files not read again, saving %.1f ms of parsing\n",
+               done, o->nscenes, s, s > 0 ? done / s : 0.0, reused, saved, ply_saved);
     }
     return interrupted && !status ? 130 : status;
 }

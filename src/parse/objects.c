@@ -139,8 +139,8 @@ static int faces_ply(rtl_json *p, const char *file, const char *path, uint32_t m
     else
         snprintf(full, sizeof full, "%s/%s", p->base_dir, file);
     rtl_ply_mesh m;
-    int hit;
-    if (rtl_ply_read_cached(p->ply_cache, full, &m, &hit)) {
+    double saved;
+    if (rtl_ply_read_cached(p->ply_cache, full, &m, &saved)) {
         char inner[1024];
         snprintf(inner, sizeof inner, "%s", rtl_get_error_message());
         rtl_error code = rtl_get_error();
@@ -148,6 +148,7 @@ static int faces_ply(rtl_json *p, const char *file, const char *path, uint32_t m
         return 0;
     }
     struct rtl_scene *s = p->s;
+    s->ply_saved_ms += saved;
     uint32_t base = s->nvertices;
     int ok = append_vertices(p, path, &m, s) && reserve_tris(p, path, m.ntris);
     rtl_tri_info *out = ok ? s->tri_info + s->nstored : NULL;

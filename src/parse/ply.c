@@ -9,6 +9,7 @@
 #include "util/alloc.h"
 #include "util/error.h"
 #include "util/file.h"
+#include "util/timer.h"
 
 enum { MAX_ELEMENTS = 16, MAX_PROPS = 32, MAX_POLYGON = 1024 };
 #define MAX_PLY_BYTES ((size_t)4 << 30)
@@ -575,6 +576,7 @@ typedef struct cached_ply {
     char *path;
     off_t size;
     struct timespec mtime;
+    double read_ms; /* what reading it took */
     rtl_ply_mesh mesh;
 } cached_ply;
 
@@ -617,23 +619,27 @@ static int same_file(const cached_ply *f, const char *path, const struct stat *s
            f->mtime.tv_nsec == st->st_mtim.tv_nsec;
 }
 
-rtl_error rtl_ply_read_cached(rtl_ply_cache *c, const char *path, rtl_ply_mesh *out, int *hit)
+rtl_error rtl_ply_read_cached(rtl_ply_cache *c, const char *path, rtl_ply_mesh *out, double *saved_ms)
 {
     struct stat st;
-    *hit = 0;
+    *saved_ms = 0;
     if (!c || stat(path, &st) != 0)
         return rtl_ply_read(path, out); /* which names the error */
     for (int i = 0; i < c->n; i++) {
         if (!same_file(&c->files[i], path, &st))
             continue;
+        double t0 = rtl_now_ms();
         if (!copy_mesh(&c->files[i].mesh, out))
             return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
-        *hit = 1;
+        double copy_ms = rtl_now_ms() - t0;
+        *saved_ms = c->files[i].read_ms > copy_ms ? c->files[i].read_ms - copy_ms : 0;
         return RTL_ERROR_NONE;
     }
+    double t0 = rtl_now_ms();
     rtl_error err = rtl_ply_read(path, out);
     if (err)
         return err;
+    double read_ms = rtl_now_ms() - t0;
     if (c->n == c->cap) {
         int cap = c->cap ? 2 * c->cap : 4;
         cached_ply *files = realloc(c->files, (size_t)cap * sizeof *files);
@@ -642,7 +648,7 @@ rtl_error rtl_ply_read_cached(rtl_ply_cache *c, const char *path, rtl_ply_mesh *
         c->files = files, c->cap = cap;
     }
     cached_ply *f = &c->files[c->n];
-    *f = (cached_ply){strdup(path), st.st_size, st.st_mtim, {0}};
+    *f = (cached_ply){strdup(path), st.st_size, st.st_mtim, read_ms, {0}};
     if (f->path && copy_mesh(out, &f->mesh))
         c->n++;
     else

@@ -35,8 +35,9 @@ rtl_ply_cache *rtl_ply_cache_new(void);
 void rtl_ply_cache_free(rtl_ply_cache *cache);
 
 /* rtl_ply_read(), or a copy of what cache read from path when its size
- * and modification time are unchanged (*hit then 1); keeps a copy of
- * what it reads. out is the caller's either way. */
-rtl_error rtl_ply_read_cached(rtl_ply_cache *cache, const char *path, rtl_ply_mesh *out, int *hit);
+ * and modification time are unchanged (*saved_ms then the milliseconds
+ * that first read took, less the copy's; else 0); keeps a copy of what it
+ * reads. out is the caller's either way. */
+rtl_error rtl_ply_read_cached(rtl_ply_cache *cache, const char *path, rtl_ply_mesh *out, double *saved_ms);
 
 #endif

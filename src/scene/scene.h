@@ -88,6 +88,7 @@ struct rtl_scene {
     int nunsupported;
 
     double parse_ms;
+    double ply_saved_ms; /* PLY reading the sequence's cache saved (rtl_scene_load_next) */
     int reused;        /* the render context came from the previous scene */
     double reused_ms;  /* the layout and build time that saved */
     struct rtl_ply_cache *ply_cache; /* of a sequence of scenes (rtl_scene_load_next) */

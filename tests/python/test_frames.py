@@ -80,7 +80,7 @@ def test_a_mesh_file_changed_between_frames_is_read_again(frames, tmp_path):
                         "-o", str(tmp_path)], check=True, capture_output=True)
         (tmp_path / next(p.name for p in tmp_path.glob("bumpy-sphere-*.ply"))).replace(tmp_path / ply.name)
         with rtlab.Scene.load_next(first, tmp_path / frames[1].name) as second:
-            assert not second.reused
+            assert not second.reused and second.ply_saved_ms == 0
             assert second.primitive_count != first.primitive_count
             assert np.array_equal(rtlab.compare.to_bytes(second.render(accel="bvh-sah")),
                                   alone(tmp_path / frames[1].name, "bvh-sah"))
@@ -136,3 +136,10 @@ def test_the_next_scene_has_the_structure_but_not_the_render_statistics_of_the_o
             stats = second.stats()
             assert second.reused and stats["accel.nodes"] > 0 and "render.prim_tests" not in stats
         assert first.stats() == {}
+
+
+def test_a_mesh_file_unchanged_between_frames_is_copied_and_the_read_it_saved_is_counted(frames):
+    with rtlab.Scene.load_next(None, frames[0]) as first:
+        assert first.ply_saved_ms == 0
+        with rtlab.Scene.load_next(first, frames[1]) as second:
+            assert second.ply_saved_ms > 0
