@@ -100,6 +100,14 @@ RTL_API const char *rtl_bug_description(int index);
  *   kd-traverse-cost, kd-isect-cost 0.001..10000:
  *               the kd-tree's SAH costs of a step
  *               and of a primitive test             "1", "80"
+ *   max-depth   scene | 0..1000: recursion cap below
+ *               the scene's MaxRecursionDepth       "scene"
+ *   fast-math   off | on: approximate pow (the Phong
+ *               exponent) and normalisations on the
+ *               shading path; hits are unchanged    "off"
+ *   scale       0.01..1: trace scale x the camera's
+ *               resolution, resampled (bilinear) to
+ *               its size: a preview; rtl_render only "1"
  *   frames      1..1000000: renders the committed
  *               structure will serve (a sequence's
  *               length); auto weighs its build

@@ -21,8 +21,8 @@ course's milestones; docs/ablations.md describes the keys.
     [[variant]]
     name = "mesh-aabb"
     accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, grid_lambda,
-                                       # sbvh_budget, kd_traverse_cost, kd_isect_cost, stage, bug, tri_test, offset,
-                                       # instances, levels, simd
+                                       # sbvh_budget, kd_traverse_cost, kd_isect_cost, frames, max_depth, fast_math,
+                                       # scale, stage, bug, tri_test, offset, instances, levels, simd
 """
 import os
 import re
@@ -34,7 +34,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost",
-            "kd_isect_cost", "frames", "stage", "bug", "tri_test", "offset", "instances", "levels", "simd"}
+            "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "stage", "bug", "tri_test", "offset",
+            "instances", "levels", "simd"}
 KINDS = ("images", "frames")
 ROOT = Path(__file__).resolve().parent.parent.parent
 OWN_SCENES = ROOT / "experiments" / "scenes"

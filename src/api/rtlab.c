@@ -1,5 +1,6 @@
 /* The public API (include/rtlab.h): argument checks, error records and
  * timings around the modules that do the work. */
+#include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -339,7 +340,9 @@ static rtl_render_params render_params(const struct rtl_settings *st)
                                .stage = st->stage,
                                .bugs = st->bugs,
                                .tri_test = st->tri_test,
-                               .offset = st->offset};
+                               .offset = st->offset,
+                               .max_depth = st->max_depth,
+                               .fast = st->fast_math};
 }
 
 /* Ray queries without a picture (heatmap, bench) follow the full
@@ -347,7 +350,7 @@ static rtl_render_params render_params(const struct rtl_settings *st)
 static rtl_render_params query_params(const struct rtl_settings *st, int stats)
 {
     rtl_render_params p = render_params(st);
-    p.stats = stats, p.stage = RTL_STAGE_SMOOTH, p.bugs = 0;
+    p.stats = stats, p.stage = RTL_STAGE_SMOOTH, p.bugs = 0, p.fast = 0;
     return p;
 }
 
@@ -373,7 +376,13 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
     if (commit(s, st, st->bugs))
         return NULL;
     const rtl_camera *cam = &s->cameras[camera];
-    struct rtl_image *img = rtl_image_alloc(cam->width, cam->height);
+    /* scale < 1: fewer pixels traced, then resampled to the camera's. */
+    int w = cam->width, h = cam->height;
+    if (st->scale < 1.0f) {
+        w = (int)lroundf((float)w * st->scale), h = (int)lroundf((float)h * st->scale);
+        w = w > 0 ? w : 1, h = h > 0 ? h : 1;
+    }
+    struct rtl_image *img = rtl_image_alloc(w, h);
     if (!img)
         return NULL;
     const rtl_render_params p = render_params(st);
@@ -382,6 +391,12 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
     if (rtl_render_camera(s, s->ctx, camera, &p, img, &counters)) {
         rtl_image_release(img);
         return NULL;
+    }
+    if (w != cam->width || h != cam->height) {
+        struct rtl_image *full = rtl_image_resized(img, cam->width, cam->height);
+        rtl_image_release(img);
+        if (!(img = full))
+            return NULL;
     }
     img->render_ms = rtl_now_ms() - t0;
     if (st->stats) {

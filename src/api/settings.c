@@ -87,6 +87,20 @@ static rtl_error set_bugs(struct rtl_settings *s, const char *v)
     return RTL_ERROR_NONE;
 }
 
+/* "scene" (its MaxRecursionDepth), or a cap below it. */
+static rtl_error set_max_depth(struct rtl_settings *s, const char *v)
+{
+    char *end;
+    long n = strtol(v, &end, 10);
+    if (!strcmp(v, "scene"))
+        n = -1;
+    else if (end == v || *end || n < 0 || n > 1000)
+        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "max-depth: '%s' is not 'scene' or a depth (0..1000)", v);
+    s->max_depth = (int)n;
+    snprintf(s->max_depth_str, sizeof s->max_depth_str, "%s", n < 0 ? "scene" : v);
+    return RTL_ERROR_NONE;
+}
+
 static rtl_error set_sah_bins(struct rtl_settings *s, const char *v)
 {
     char *end;
@@ -148,6 +162,9 @@ static const struct setting {
     REAL("kd-traverse-cost", kd_traverse, "1", "a cost", 1e-3, 1e4),
     REAL("kd-isect-cost", kd_isect, "80", "a cost", 1e-3, 1e4),
     REAL("frames", frames, "1", "a frame count", 1, 1e6),
+    PARSED("max-depth", set_max_depth, max_depth_str, "scene"),
+    CHOICE("fast-math", off_on_names, fast_math, "off"),
+    REAL("scale", scale, "1", "a resolution scale", 0.01, 1),
     CHOICE("stats", off_on_names, stats, "off"),
     PARSED("stage", set_stage, stage_str, "smooth"),
     PARSED("bug", set_bugs, bugs_str, "none"),
@@ -173,6 +190,8 @@ CHOICE_STR_IS_16(sbvh_budget_str);
 CHOICE_STR_IS_16(kd_traverse_str);
 CHOICE_STR_IS_16(kd_isect_str);
 CHOICE_STR_IS_16(frames_str);
+CHOICE_STR_IS_16(fast_math_str);
+CHOICE_STR_IS_16(scale_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };
 

@@ -18,6 +18,9 @@ struct rtl_settings {
     float sbvh_budget;
     float kd_traverse, kd_isect;
     float frames; /* renders the structure is to serve (auto weighs its build by them) */
+    int max_depth;  /* recursion cap; -1: the scene's MaxRecursionDepth */
+    int fast_math;  /* 0 off, 1 on */
+    float scale;    /* of the resolution rendered, resampled to the camera's */
     int stats;      /* 0 off, 1 on */
     rtl_stage stage;
     unsigned bugs;
@@ -38,6 +41,9 @@ struct rtl_settings {
     char kd_traverse_str[16];
     char kd_isect_str[16];
     char frames_str[16];
+    char max_depth_str[16];
+    char fast_math_str[16];
+    char scale_str[16];
     char stats_str[16];
     char stage_str[16];
     char bugs_str[192];

@@ -64,6 +64,11 @@ static void usage(FILE *f)
                "  --tri-test TEST    ray-triangle test: mt (Moller-Trumbore, default) or watertight\n"
                "  --offset MODE      secondary-ray origins: fixed (ShadowRayEpsilon, default) or scaled\n"
                "                     (a few ulps of the hit point: holds at any scene scale)\n"
+               "  --max-depth N      cap the recursion at N bounces, below the scene's MaxRecursionDepth\n"
+               "                     (default scene)\n"
+               "  --fast-math on     approximate pow and normalisation in shading (default off)\n"
+               "  --scale S          trace S x the resolution (0 < S <= 1), resampled bilinearly to the\n"
+               "                     camera's: a preview (default 1)\n"
                "  --instances MODE   shared (a mesh stored once, rays enter each instance; default) or\n"
                "                     flatten (every instance baked into world-space triangles)\n"
                "  --levels N         hierarchies: auto (one tree over the world's triangles, or a tree\n"
@@ -477,6 +482,8 @@ int main(int argc, char **argv)
         {"grid-lambda", required_argument, NULL, OPT_SETTING}, {"sbvh-budget", required_argument, NULL, OPT_SETTING},
         {"kd-traverse-cost", required_argument, NULL, OPT_SETTING},
         {"kd-isect-cost", required_argument, NULL, OPT_SETTING},
+        {"max-depth", required_argument, NULL, OPT_SETTING}, {"fast-math", required_argument, NULL, OPT_SETTING},
+        {"scale", required_argument, NULL, OPT_SETTING},
         {"stats", no_argument, NULL, OPT_STATS},         {"seconds", required_argument, NULL, OPT_SECONDS},
         {"stage", required_argument, NULL, OPT_SETTING}, {"bug", required_argument, NULL, OPT_SETTING},
         {"heatmap", required_argument, NULL, OPT_HEATMAP}, {"list-stages", no_argument, NULL, OPT_LIST_STAGES},

@@ -28,6 +28,45 @@ struct rtl_image *rtl_image_alloc(int width, int height)
     return img;
 }
 
+/* Where destination index i of n falls among m source pixel centres:
+ * the source index at or below it and the weight of the one after. */
+static void sample_at(int i, int n, int m, int *lo, float *w)
+{
+    float x = ((float)i + 0.5f) * (float)m / (float)n - 0.5f;
+    x = x < 0.0f ? 0.0f : x > (float)(m - 1) ? (float)(m - 1) : x;
+    *lo = (int)x;
+    *lo = *lo > m - 2 ? (m > 1 ? m - 2 : 0) : *lo;
+    *w = m > 1 ? x - (float)*lo : 0.0f;
+}
+
+struct rtl_image *rtl_image_resized(const struct rtl_image *src, int width, int height)
+{
+    struct rtl_image *img = rtl_image_alloc(width, height);
+    if (!img)
+        return NULL;
+    int sw = src->width, sh = src->height;
+    for (int y = 0; y < height; y++) {
+        int y0;
+        float wy;
+        sample_at(y, height, sh, &y0, &wy);
+        int y1 = y0 + (sh > 1);
+        for (int x = 0; x < width; x++) {
+            int x0;
+            float wx;
+            sample_at(x, width, sw, &x0, &wx);
+            int x1 = x0 + (sw > 1);
+            const float *a = src->data + ((size_t)y0 * sw + x0) * 3, *b = src->data + ((size_t)y0 * sw + x1) * 3;
+            const float *c = src->data + ((size_t)y1 * sw + x0) * 3, *d = src->data + ((size_t)y1 * sw + x1) * 3;
+            float *o = img->data + ((size_t)y * width + x) * 3;
+            for (int k = 0; k < 3; k++) {
+                float top = a[k] + (b[k] - a[k]) * wx, bottom = c[k] + (d[k] - c[k]) * wx;
+                o[k] = top + (bottom - top) * wy;
+            }
+        }
+    }
+    return img;
+}
+
 static int ends_with(const char *s, const char *suffix)
 {
     size_t n = strlen(s), m = strlen(suffix);

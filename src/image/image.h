@@ -12,6 +12,10 @@ struct rtl_image {
 
 struct rtl_image *rtl_image_alloc(int width, int height);
 
+/* src resampled to width x height by bilinear interpolation between pixel
+ * centres (edges clamped); NULL on no memory. */
+struct rtl_image *rtl_image_resized(const struct rtl_image *src, int width, int height);
+
 /* Encoders: write the image to the named file, which they create. */
 rtl_error rtl_png_write(const struct rtl_image *img, const char *path);
 rtl_error rtl_exr_write(const struct rtl_image *img, const char *path);

@@ -13,7 +13,7 @@ rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)
         const rtl_point_light *l = &sc->lights[i];
         rtl_vec3 to_light = v3_sub(l->position, s->p);
         float d2 = v3_dot(to_light, to_light);
-        rtl_vec3 wi = v3_scale(to_light, 1.0f / sqrtf(d2));
+        rtl_vec3 wi = v3_scale(to_light, tr->fast ? rtl_fast_rsqrt(d2) : 1.0f / sqrtf(d2));
         float cos_theta = v3_dot(s->n, wi);
         /* A light behind the surface lights neither term. */
         if (cos_theta <= 0.0f)
@@ -24,8 +24,10 @@ rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)
                 continue;
         }
         rtl_vec3 e = v3_scale(l->intensity, 1.0f / d2);
-        rtl_vec3 h = v3_normalize(v3_add(wi, s->wo));
-        float spec = tr->stage >= RTL_STAGE_SPECULAR ? powf(rtl_maxf(0.0f, v3_dot(s->n, h)), m->phong_exponent) : 0.0f;
+        rtl_vec3 h = rtl_shading_normalize(tr, v3_add(wi, s->wo));
+        float cos_h = rtl_maxf(0.0f, v3_dot(s->n, h)), spec = 0.0f;
+        if (tr->stage >= RTL_STAGE_SPECULAR)
+            spec = tr->fast ? rtl_fast_pow(cos_h, m->phong_exponent) : powf(cos_h, m->phong_exponent);
         c = v3_add(c, v3_mul(v3_add(v3_scale(m->diffuse, cos_theta), v3_scale(m->specular, spec)), e));
     }
     return c;

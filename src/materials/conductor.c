@@ -15,7 +15,7 @@ rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int dep
 {
     const rtl_material *m = s->material;
     rtl_vec3 c = rtl_shade_blinn_phong(tr, s);
-    if (depth >= tr->scene->max_depth)
+    if (depth >= tr->max_depth)
         return c;
     float cos_i = rtl_maxf(0.0f, v3_dot(s->n, s->wo));
     float fr = rtl_fresnel_conductor(cos_i, m->refraction_index, m->absorption_index);

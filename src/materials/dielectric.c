@@ -32,7 +32,7 @@ rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int de
 {
     const rtl_material *m = s->material;
     rtl_vec3 c = s->front ? rtl_shade_blinn_phong(tr, s) : v3(0, 0, 0);
-    if (depth >= tr->scene->max_depth)
+    if (depth >= tr->max_depth)
         return c;
     /* s->n faces the incoming ray, so a ray that met the back face is
      * inside: the indices swap and the refracted ray leaves the medium. */

@@ -38,7 +38,10 @@ rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_context *ctx
                         .stage = p->stage,
                         .bugs = p->bugs,
                         .tri_test = p->tri_test,
-                        .offset = p->offset};
+                        .offset = p->offset,
+                        .max_depth = p->max_depth >= 0 && p->max_depth < scene->max_depth ? p->max_depth
+                                                                                            : scene->max_depth,
+                        .fast = p->fast};
 }
 
 void rtl_counters_sum(rtl_counters *total, const rtl_counters *per_thread, int n)
@@ -58,6 +61,8 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
     rtl_camera bugged = scene->cameras[camera];
     if (p->bugs & RTL_BUG_UNNORMALIZED_U)
         bugged.u = bugged.u_raw;
+    /* The same window, sampled at the image's size. */
+    bugged.width = img->width, bugged.height = img->height;
     const rtl_camera *cam = &bugged;
     int tiles_x = (cam->width + TILE - 1) / TILE, tiles_y = (cam->height + TILE - 1) / TILE;
     long ntiles = (long)tiles_x * tiles_y;

@@ -14,6 +14,8 @@ typedef struct rtl_render_params {
     unsigned bugs;
     rtl_tri_test tri_test;
     rtl_offset_mode offset;
+    int max_depth; /* cap on the scene's MaxRecursionDepth; -1: none */
+    int fast;      /* fast-math: approximate pow and normalisation in shading */
 } rtl_render_params;
 
 /* The tracer a thread of a render with these parameters uses: the
@@ -22,7 +24,8 @@ typedef struct rtl_render_params {
 rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_context *ctx, const rtl_render_params *p,
                            rtl_counters *counters);
 
-/* Traces every pixel of the camera into img (sized to match). Every pixel
+/* Traces every pixel of the camera into img, at img's size: the camera's,
+ * or smaller (the scale setting), the same window sampled more coarsely. Every pixel
  * is computed by the same code from the same inputs whichever thread takes
  * its tile, so the image does not depend on the thread count. With
  * p->stats, the threads' counters are summed into *counters. Progress

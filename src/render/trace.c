@@ -30,9 +30,9 @@ static hit_on hit_target(const rtl_geometry *g, const rtl_hit *hit)
 }
 
 /* A normal from the primitive's own space to the world (unit). */
-static rtl_vec3 world_normal(const hit_on *h, rtl_vec3 n)
+static rtl_vec3 world_normal(const rtl_tracer *tr, const hit_on *h, rtl_vec3 n)
 {
-    return v3_normalize(h->xform ? rtl_affine_dir(&h->xform->normals, n) : n);
+    return rtl_shading_normalize(tr, h->xform ? rtl_affine_dir(&h->xform->normals, n) : n);
 }
 
 /* Geometric and shading normals of the hit, both unit and outward as the
@@ -44,7 +44,7 @@ static void hit_normals(const rtl_tracer *tr, const rtl_hit *h, const hit_on *on
     const rtl_geometry *g = tr->geom;
     uint32_t prim = h->prim;
     if (prim < g->ntris) {
-        *ng = world_normal(on, rtl_tri_normal(&g->tris[on->stored]));
+        *ng = world_normal(tr, on, rtl_tri_normal(&g->tris[on->stored]));
         *ns = *ng;
         const rtl_tri_info *ti = &g->tri_info[on->stored];
         if (g->meshes[on->inst->mesh].smooth && tr->stage >= RTL_STAGE_SMOOTH) {
@@ -53,12 +53,12 @@ static void hit_normals(const rtl_tracer *tr, const rtl_hit *h, const hit_on *on
             n = v3_madd(n, nv[ti->ni[1]], h->u);
             n = v3_madd(n, nv[ti->ni[2]], h->v);
             if (v3_len(n) > 0.0f)
-                *ns = world_normal(on, n);
+                *ns = world_normal(tr, on, n);
         }
     } else if (prim < g->ntris + g->nspheres) {
         const rtl_sphere_geom *s = &g->spheres[prim - g->ntris];
         rtl_vec3 local = on->xform ? rtl_affine_point(&on->xform->to_object, p) : p;
-        *ng = *ns = on->xform ? world_normal(on, v3_sub(local, s->c)) : v3_scale(v3_sub(p, s->c), 1.0f / s->r);
+        *ng = *ns = on->xform ? world_normal(tr, on, v3_sub(local, s->c)) : v3_scale(v3_sub(p, s->c), 1.0f / s->r);
     } else {
         *ng = *ns = g->planes[prim - g->ntris - g->nspheres].n;
     }
@@ -122,7 +122,7 @@ rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_h
     rtl_surface s;
     hit_on on = hit_target(tr->geom, h);
     s.p = hit_point(tr, ray, h, &on, &s.size);
-    s.wo = v3_normalize(v3_neg(ray->d));
+    s.wo = rtl_shading_normalize(tr, v3_neg(ray->d));
     rtl_vec3 ng, ns;
     hit_normals(tr, h, &on, s.p, &ng, &ns);
     s.material = hit_material(tr, &on, h->prim);

@@ -4,6 +4,7 @@
 #define RTL_TRACE_H
 
 #include "accel/accel.h"
+#include "math/fast.h"
 #include "render/milestones.h"
 #include "scene/scene.h"
 
@@ -31,7 +32,16 @@ typedef struct rtl_tracer {
     unsigned bugs;          /* rtl_bug bits; 0 normally */
     rtl_tri_test tri_test;
     rtl_offset_mode offset;
+    int max_depth; /* the scene's MaxRecursionDepth, or the max-depth setting's cap below it */
+    int fast;      /* fast-math (math/fast.h) on the shading path */
 } rtl_tracer;
+
+/* A unit vector the way the shading path makes them: exactly, or with
+ * fast-math by the approximate reciprocal square root. */
+static inline rtl_vec3 rtl_shading_normalize(const rtl_tracer *tr, rtl_vec3 v)
+{
+    return tr->fast ? v3_normalize_fast(v) : v3_normalize(v);
+}
 
 /* A hit, prepared for shading. */
 typedef struct rtl_surface {

@@ -243,6 +243,22 @@ static double stat_of(const rtl_scene *s, const char *name)
     return -1;
 }
 
+static void resampling_interpolates_between_pixel_centres_and_clamps_at_the_edges(void **state)
+{
+    (void)state;
+    struct rtl_image *src = rtl_image_alloc(2, 1);
+    assert_non_null(src);
+    for (int k = 0; k < 3; k++)
+        src->data[k] = 0.0f, src->data[3 + k] = 255.0f;
+    struct rtl_image *img = rtl_image_resized(src, 4, 1);
+    assert_non_null(img);
+    const float want[4] = {0.0f, 63.75f, 191.25f, 255.0f};
+    for (int x = 0; x < 4; x++)
+        assert_float_equal(img->data[3 * x + 1], want[x], 1e-4);
+    rtl_image_release(img);
+    rtl_image_release(src);
+}
+
 static void stats_count_one_primary_ray_per_pixel(void **state)
 {
     (void)state;
@@ -524,6 +540,7 @@ int main(void)
         cmocka_unit_test(write_into_a_missing_folder_is_an_io_error),
         cmocka_unit_test(write_replaces_an_existing_image_whole),
         cmocka_unit_test(written_image_gets_the_usual_file_permissions),
+        cmocka_unit_test(resampling_interpolates_between_pixel_centres_and_clamps_at_the_edges),
         cmocka_unit_test(stats_count_one_primary_ray_per_pixel),
         cmocka_unit_test(render_stats_appear_only_after_a_render_with_stats_on),
         cmocka_unit_test(auto_names_its_choice_and_reason),

@@ -135,6 +135,16 @@ t_a_sequence_that_writes_one_image_twice_says_so() {
     grep -q "warning: .*demo_small.png: .*demo_small.json writes this image again" <<<"$out"
 }
 
+# The PNG's size sits in its IHDR chunk: bytes 16..23, width then height.
+t_a_preview_scale_writes_the_cameras_size() {
+    "$RTLAB" --quiet --scale 0.5 --max-depth 1 --fast-math on -o "$WORK/o_preview" "$SRC/experiments/scenes/demo_small.json" || return 1
+    [ "$(od -An -tx1 -j16 -N8 "$WORK/o_preview/demo_small.png" | tr -d ' \n')" = "0000006000000048" ]  # 96 x 72
+}
+t_a_bad_scale_is_refused_by_name() {
+    out=$("$RTLAB" --scale 3 "$SRC/experiments/scenes/demo_small.json" 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -q "scale: '3' is not a resolution scale (0.01..1)" <<<"$out"
+}
+
 t_a_bad_scene_in_a_sequence_stops_it_by_name() {
     echo '{' >"$WORK/broken.json"
     out=$("$RTLAB" -o "$WORK/o_bad" "$SRC/experiments/scenes/demo_small.json" "$WORK/broken.json" 2>&1); rc=$?
