@@ -8,6 +8,10 @@ structure (timed), one warm-up render, then `repetitions` timed renders in
 the same process. With --dask the cells run on a Dask cluster instead; the
 results are the same but for the timings.
 
+A config with kind = "cheapest" searches, per scene, the fastest setting
+of the knobs that trade accuracy for speed whose images stay within the
+config's tolerance of the reference (python/rtlab/cheapest.py).
+
 A config with kind = "frames" measures sequences instead (an animation's
 frames): each sequence x variant is rendered in one run, each scene loaded
 as the next of the one before, and frame by frame alone, both timed whole;
@@ -24,10 +28,10 @@ import sys
 import time
 from pathlib import Path
 
-from . import compare, config as cfg
+from . import cheapest, compare, config as cfg
 from .errors import RtlabError
 from .scene import Scene, accelerators, build_info, sequence, version
-from .table import frames_markdown, long_markdown, markdown
+from .table import cheapest_markdown, frames_markdown, long_markdown, markdown
 
 
 def run_cell(scene_path, settings, repetitions):
@@ -149,6 +153,35 @@ def run_frames(conf, runner, log):
     return rows
 
 
+def run_cheapest_cell(scene_path, base, repetitions, tolerance, ref_dir):
+    """One scene's cheapest search (plain values in and out, for Dask)."""
+    chosen, default, rows, reference = cheapest.search(scene_path, base, cfg.parse_tolerance(tolerance), repetitions,
+                                                       ref_dir=ref_dir, log=lambda *a: None)
+    return {"chosen": chosen, "default": default, "rows": rows, "reference": reference}
+
+
+def run_cheapest(conf, runner, course_override, log):
+    """The rows of a cheapest experiment: a scene each, its cheapest
+    setting within tolerance, with every setting tried under "tried"."""
+    scenes = cfg.scene_list(conf, course_override, log)
+    base = conf.variants[0].settings
+    jobs = [(run_cheapest_cell, str(path), base, conf.repetitions, conf.tolerance,
+             str(ref) if ref is not None else None) for _, path, ref in scenes]
+    log(f"{conf.name}: the cheapest setting of {len(scenes)} scene(s) within {conf.tolerance}")
+    rows = []
+    for (label, _, _), c in zip(scenes, runner(jobs)):
+        best, d = c["chosen"], c["default"]
+        r = best or d
+        rows.append({"scene": label, "variant": best["label"] if best else "none within tolerance",
+                     "settings": r["settings"], "build_ms": r["build_ms"], "render_ms": r["render_ms"],
+                     "render_ms_median": r["ms"], "default_ms": d["ms"], "mae": r["mae"], "pct_off": r["px8"],
+                     "psnr": r["psnr"], "gate_ok": best is not None, "reference": c["reference"],
+                     "tried": c["rows"], "stats": {}})
+        log(f"  {label:32s} {rows[-1]['variant']:40s} {r['ms']:8.1f} ms (defaults {d['ms']:.1f})  "
+            f"MAE {r['mae']:.3f}  px8 {r['px8']:.3f} %")
+    return rows
+
+
 def run(conf, runner=local_runner, course_override=None, image_dir=None, log=print):
     """Runs every cell and returns the result rows (no images)."""
     built = accelerators()
@@ -157,6 +190,8 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
         conf.variants.remove(v)
     if conf.kind == "frames":
         return run_frames(conf, runner, log)
+    if conf.kind == "cheapest":
+        return run_cheapest(conf, runner, course_override, log)
     scenes = cfg.scene_list(conf, course_override, log)
     jobs = [(run_cell, str(path), v.settings, conf.repetitions) for _, path, _ in scenes for v in conf.variants]
     log(f"{conf.name}: {len(scenes)} scene(s) x {len(conf.variants)} variant(s), {conf.repetitions} timed run(s) each")
@@ -216,6 +251,14 @@ def write_results(out_dir, conf, rows, table):
         json.dump({"experiment": conf.name, "title": conf.title, "config": str(conf.path), "machine": meta,
                    "repetitions": conf.repetitions, "reference": conf.reference, "baseline": conf.baseline,
                    "rows": rows}, f, indent=1, default=str)
+    if conf.kind == "cheapest":
+        with open(out_dir / "results.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=cheapest.CSV_FIELDS)
+            w.writeheader()
+            for r in rows:
+                w.writerows(cheapest.csv_rows(r["scene"], r["tried"], {"label": r["variant"]} if r["gate_ok"] else None, meta))
+        (out_dir / "table.md").write_text(table)
+        return
     # Times as median, min and max of their list; the frames kind times
     # whole sequences both ways instead of renders.
     timed = ["sequence_ms", "alone_ms"] if conf.kind == "frames" else ["render_ms"]
@@ -260,6 +303,8 @@ def main(argv=None):
         return 1
     if conf.kind == "frames":
         table = frames_markdown(rows, [v.name for v in conf.variants], conf.repetitions)
+    elif conf.kind == "cheapest":
+        table = cheapest_markdown(rows, conf.tolerance, conf.variants[0].settings)
     else:
         table = (long_markdown if conf.layout == "long" else markdown)(rows, [v.name for v in conf.variants],
                                                                        conf.baseline, conf.reference, conf.columns,

@@ -16,7 +16,10 @@ course's milestones; docs/ablations.md describes the keys.
     layout = "long"                    # a row per scene and variant (default "wide": a row per scene)
     kind = "frames"                    # sequences instead of images (default "images"): each generated entry
                                        # (e.g. "orbit --frames 60") or scenes glob ("anim/*.json") is one
-                                       # sequence, rendered in one run and frame by frame alone
+                                       # sequence, rendered in one run and frame by frame alone;
+                                       # or "cheapest": per scene, the fastest knob setting within
+    tolerance = "mae=0.5,px8=0.2"      # this of the reference (python/rtlab/cheapest.py), on top of the
+                                       # one [[variant]]'s settings
     baseline = "mesh-aabb"             # speed-ups are against this variant
     [[variant]]
     name = "mesh-aabb"
@@ -36,7 +39,7 @@ from pathlib import Path
 SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost",
             "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "stage", "bug", "tri_test", "offset",
             "instances", "levels", "simd"}
-KINDS = ("images", "frames")
+KINDS = ("images", "frames", "cheapest")
 ROOT = Path(__file__).resolve().parent.parent.parent
 OWN_SCENES = ROOT / "experiments" / "scenes"
 GENERATED = ROOT / "build" / "generated"
@@ -75,6 +78,7 @@ class Config:
     columns: list = field(default_factory=list)
     layout: str = "wide"
     kind: str = "images"
+    tolerance: str = "mae=0.5,px8=0.2"
     extra: dict = field(default_factory=dict)
 
     def reference_for(self, scene_is_course):
@@ -84,6 +88,23 @@ class Config:
 
     def variant(self, name):
         return next(v for v in self.variants if v.name == name)
+
+
+def parse_tolerance(text):
+    """"mae=0.5,px8=0.2" -> {"mae": 0.5, "px8": 0.2}; a missing one is unbounded."""
+    tol = {"mae": float("inf"), "px8": float("inf")}
+    for part in filter(None, (p.strip() for p in text.split(","))):
+        key, _, value = part.partition("=")
+        if key not in tol:
+            raise ConfigError(f"'{key}' is not one of: mae, px8")
+        try:
+            tol[key] = float(value)
+        except ValueError:
+            raise ConfigError(f"{key}: '{value}' is not a number") from None
+        if not tol[key] >= 0:
+            raise ConfigError(f"{key}: must be at least 0")
+    return tol
+
 
 
 def _get(d, key, kind, where, path, default=None, required=False):
@@ -125,7 +146,7 @@ def load(path):
     except OSError as e:
         raise ConfigError(f"{path}: {e.strerror}") from None
     known = {"name", "title", "course", "course_scenes", "scenes", "generated", "variant", "repetitions", "reference",
-             "own_reference", "baseline", "notes", "columns", "layout", "kind"}
+             "own_reference", "baseline", "notes", "columns", "layout", "kind", "tolerance"}
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{path}: {sorted(unknown)[0]}: unknown key (valid: {', '.join(sorted(known))})")
@@ -164,10 +185,24 @@ def load(path):
     reps = _get(data, "repetitions", int, "", path, default=3)
     if reps < 1:
         raise ConfigError(f"{path}: repetitions: must be at least 1, got {reps}")
+    tolerance = _get(data, "tolerance", str, "", path, default="mae=0.5,px8=0.2")
+    if kind == "cheapest":
+        try:
+            parse_tolerance(tolerance)
+        except ConfigError as e:
+            raise ConfigError(f"{path}: tolerance: {e}") from None
+        if len(variants) != 1:
+            raise ConfigError(f"{path}: variant: a cheapest experiment searches the knobs on top of one "
+                              f"[[variant]]'s settings, got {len(variants)}")
     # A frame is checked against its scene rendered alone: the only
-    # reference a sequence has.
+    # reference a sequence has; the cheapest search against the course's
+    # image (or, for other scenes, the render at the defaults).
     frames = kind == "frames"
-    reference = _get(data, "reference", str, "", path, default="alone" if frames else None, required=not frames)
+    reference = _get(data, "reference", str, "", path, default={"frames": "alone", "cheapest": "course"}.get(kind),
+                     required=kind == "images")
+    if kind == "cheapest" and reference != "course":
+        raise ConfigError(f"{path}: reference: a cheapest experiment compares with the course's image (other "
+                          f"scenes: the render at the defaults): expected \"course\", got {reference!r}")
     if frames and reference != "alone":
         raise ConfigError(f"{path}: reference: a frames experiment checks each frame against its scene rendered "
                           f"alone: expected \"alone\", got {reference!r}")
@@ -178,7 +213,7 @@ def load(path):
     if own_reference and not (own_reference.startswith("variant:") and own_reference[8:] in names):
         raise ConfigError(f"{path}: own_reference: expected \"variant:NAME\" with NAME one of {names}, "
                           f"got {own_reference!r}")
-    if reference == "course" and (own or generated) and not own_reference:
+    if reference == "course" and (own or generated) and not own_reference and kind != "cheapest":
         raise ConfigError(f"{path}: reference: \"course\" needs course references, but scenes or generated lists "
                           f"other scenes (give own_reference)")
     baseline = _get(data, "baseline", str, "", path, default=names[0])
@@ -187,7 +222,7 @@ def load(path):
     return Config(path, _get(data, "name", str, "", path, required=True),
                   _get(data, "title", str, "", path, default=""), course, own, variants, reps, reference, baseline,
                   _get(data, "notes", str, "", path, default=""), homework, generated, own_reference, columns, layout,
-                  kind)
+                  kind, tolerance)
 
 
 def course_dir(override=None, homework="hw1"):

@@ -168,6 +168,11 @@ class Scene:
         return lib.rtl_scene_primitive_count(self._h())
 
     @property
+    def max_recursion_depth(self):
+        """The scene's MaxRecursionDepth, which the max_depth setting caps."""
+        return lib.rtl_scene_max_recursion_depth(self._h())
+
+    @property
     def parse_ms(self):
         return lib.rtl_scene_parse_ms(self._h())
 

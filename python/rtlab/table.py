@@ -131,3 +131,26 @@ def frames_markdown(rows, variants, repetitions):
 
 def _range(times):
     return f"{statistics.median(times):.0f} ({min(times):.0f}–{max(times):.0f})"
+
+
+def cheapest_markdown(rows, tolerance, base):
+    """A cheapest experiment: per scene, the setting the search chose and
+    what it saves against the defaults."""
+    lines = ["| scene | defaults ms | cheapest within tolerance | ms | speed-up | MAE | px8 % | tried |",
+             "|---|---:|---|---:|---:|---:|---:|---:|"]
+    own = False
+    for r in rows:
+        speed = f"{r['default_ms'] / r['render_ms_median']:.2f}×" if r["gate_ok"] and r["render_ms_median"] > 0 else "—"
+        mark = "" if r["reference"] == "course" else " †"
+        own |= bool(mark)
+        lines.append(f"| {r['scene']}{mark} | {r['default_ms']:.1f} | {r['variant']} | {r['render_ms_median']:.1f} | "
+                     f"{speed} | {r['mae']:.3f} | {r['pct_off']:.3f} | {len(r['tried'])} |")
+    settings = ", ".join(f"{k} {v}" for k, v in base.items()) or "the defaults"
+    lines += ["", f"Render ms over the scene's cameras, median; on top of {settings}. Error of the chosen setting "
+                  f"against the course's reference image, the worst camera: MAE (0–255), % of pixels off by more "
+                  f"than 8; tolerance {tolerance}. The chosen setting is the fastest within tolerance, or among "
+                  f"those within 3 % of it the one that changes the fewest knobs; \"defaults\" means no knob "
+                  f"pays. Tried: settings measured."]
+    if own:
+        lines.append("† no course image: compared with the scene rendered at the defaults.")
+    return "\n".join(lines) + "\n"

@@ -190,6 +190,8 @@ long long rtl_scene_primitive_count(const rtl_scene *s) { return s ? (long long)
 
 double rtl_scene_parse_ms(const rtl_scene *s) { return s ? s->parse_ms : 0.0; }
 
+int rtl_scene_max_recursion_depth(const rtl_scene *s) { return s ? s->max_depth : 0; }
+
 double rtl_scene_build_ms(const rtl_scene *s) { return s ? s->ctx->build_ms : 0.0; }
 
 double rtl_scene_layout_ms(const rtl_scene *s) { return s ? s->ctx->layout_ms : 0.0; }

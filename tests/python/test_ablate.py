@@ -122,3 +122,28 @@ def test_a_frame_that_differs_from_its_scene_alone_fails_the_frames_experiment(t
     rows = json.loads((out / "results.json").read_text())["rows"]
     assert all(r["identical_frames"] == 2 and not r["gate_ok"] for r in rows)
     assert "⚠ frames differ" in (out / "table.md").read_text()
+
+
+CHEAPEST = """
+name = "cheap"
+kind = "cheapest"
+scenes = ["demo_small.json"]
+tolerance = "mae=255,px8=100"
+repetitions = 1
+[[variant]]
+name = "base"
+accel = "bvh-sah"
+threads = 1
+"""
+
+
+def test_a_cheapest_experiment_reports_each_scenes_choice_and_every_setting_tried(tmp_path):
+    (tmp_path / "cheap.toml").write_text(CHEAPEST)
+    out = tmp_path / "out"
+    assert ablate.main([str(tmp_path / "cheap.toml"), "--out", str(out), "--quiet"]) == 0
+    [row] = json.loads((out / "results.json").read_text())["rows"]
+    assert row["scene"] == "demo_small" and row["gate_ok"] and row["reference"] == "defaults"
+    assert "scale=0.25" in row["variant"] and len(row["tried"]) > 10
+    csv = (out / "results.csv").read_text().splitlines()
+    assert len(csv) == 1 + len(row["tried"]) and sum(line.split(",")[-4] == "True" for line in csv[1:]) == 1
+    assert "| demo_small † |" in (out / "table.md").read_text()

@@ -56,6 +56,9 @@ def test_every_milestone_config_in_experiments_is_valid():
     (lambda t: t.replace('name = "t"', 'name = "t"\nkind = "frames"'), "reference: a frames experiment checks"),
     (lambda t: t.replace('name = "t"', 'name = "t"\nkind = "frames"\ncourse_scenes = ["simple.json"]'),
      "course_scenes: a frames experiment renders sequences"),
+    (lambda t: t.replace('name = "t"', 'name = "t"\nkind = "cheapest"').replace('reference = "variant:a"', ''),
+     "variant: a cheapest experiment searches the knobs on top of one [[variant]]"),
+    (lambda t: t.replace('name = "t"', 'name = "t"\nkind = "cheapest"\ntolerance = "mse=1"'), "tolerance: 'mse'"),
 ])
 def test_malformed_config_names_the_key(tmp_path, edit, key):
     with pytest.raises(config.ConfigError) as e:
