@@ -63,6 +63,8 @@ NBCONVERT = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) jupy
 notebooks: build
 	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke.toml \
 	  --out $(BUILD)/notebook-inputs/smoke --quiet > /dev/null; test $$? -le 2
+	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-cheapest.toml \
+	  --out $(BUILD)/notebook-inputs/smoke-cheapest --quiet > /dev/null; test $$? -le 2
 	cd notebooks && RTLAB_RESULTS=$(abspath $(BUILD))/notebook-inputs RTLAB_FIGURES=$(abspath $(BUILD))/notebook-figures \
 	  $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb structures.ipynb
 

@@ -153,10 +153,11 @@ def run_frames(conf, runner, log):
     return rows
 
 
-def run_cheapest_cell(scene_path, base, repetitions, tolerance, ref_dir):
+def run_cheapest_cell(scene_path, base, repetitions, tolerance, ref_dir, mode="auto", knobs=None):
     """One scene's cheapest search (plain values in and out, for Dask)."""
     chosen, default, rows, reference = cheapest.search(scene_path, base, cfg.parse_tolerance(tolerance), repetitions,
-                                                       ref_dir=ref_dir, log=lambda *a: None)
+                                                       mode, ref_dir=ref_dir, knobs=knobs or None,
+                                                       log=lambda *a: None)
     return {"chosen": chosen, "default": default, "rows": rows, "reference": reference}
 
 
@@ -166,7 +167,7 @@ def run_cheapest(conf, runner, course_override, log):
     scenes = cfg.scene_list(conf, course_override, log)
     base = conf.variants[0].settings
     jobs = [(run_cheapest_cell, str(path), base, conf.repetitions, conf.tolerance,
-             str(ref) if ref is not None else None) for _, path, ref in scenes]
+             str(ref) if ref is not None else None, conf.search, conf.knobs) for _, path, ref in scenes]
     log(f"{conf.name}: the cheapest setting of {len(scenes)} scene(s) within {conf.tolerance}")
     rows = []
     for (label, _, _), c in zip(scenes, runner(jobs)):
@@ -250,6 +251,7 @@ def write_results(out_dir, conf, rows, table):
     with open(out_dir / "results.json", "w") as f:
         json.dump({"experiment": conf.name, "title": conf.title, "config": str(conf.path), "machine": meta,
                    "repetitions": conf.repetitions, "reference": conf.reference, "baseline": conf.baseline,
+                   "kind": conf.kind, "tolerance": conf.tolerance if conf.kind == "cheapest" else None,
                    "rows": rows}, f, indent=1, default=str)
     if conf.kind == "cheapest":
         with open(out_dir / "results.csv", "w", newline="") as f:

@@ -29,12 +29,13 @@ import sys
 from pathlib import Path
 
 from . import compare
-from .config import parse_tolerance
+from .config import KNOBS, parse_tolerance
 from .errors import RtlabError
 from .scene import Scene
 
 DEFAULTS = {"scale": "1", "max_depth": "scene", "cull": "none", "fast_math": "off", "tri_test": "mt",
             "offset": "fixed"}
+assert tuple(DEFAULTS) == KNOBS
 
 
 def knob_values(scene):

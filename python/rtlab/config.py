@@ -20,6 +20,8 @@ course's milestones; docs/ablations.md describes the keys.
                                        # or "cheapest": per scene, the fastest knob setting within
     tolerance = "mae=0.5,px8=0.2"      # this of the reference (python/rtlab/cheapest.py), on top of the
                                        # one [[variant]]'s settings
+    search = "exhaustive"              # cheapest: auto (default), greedy or exhaustive
+    knobs = ["scale", "max_depth"]     # cheapest: the knobs searched (default all)
     baseline = "mesh-aabb"             # speed-ups are against this variant
     [[variant]]
     name = "mesh-aabb"
@@ -40,6 +42,8 @@ SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda",
             "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "stage", "bug", "tri_test", "offset",
             "instances", "levels", "simd"}
 KINDS = ("images", "frames", "cheapest")
+# The settings rtlab.cheapest searches: those that change the image for speed.
+KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset")
 ROOT = Path(__file__).resolve().parent.parent.parent
 OWN_SCENES = ROOT / "experiments" / "scenes"
 GENERATED = ROOT / "build" / "generated"
@@ -79,6 +83,8 @@ class Config:
     layout: str = "wide"
     kind: str = "images"
     tolerance: str = "mae=0.5,px8=0.2"
+    search: str = "auto"
+    knobs: list = field(default_factory=list)
     extra: dict = field(default_factory=dict)
 
     def reference_for(self, scene_is_course):
@@ -146,7 +152,7 @@ def load(path):
     except OSError as e:
         raise ConfigError(f"{path}: {e.strerror}") from None
     known = {"name", "title", "course", "course_scenes", "scenes", "generated", "variant", "repetitions", "reference",
-             "own_reference", "baseline", "notes", "columns", "layout", "kind", "tolerance"}
+             "own_reference", "baseline", "notes", "columns", "layout", "kind", "tolerance", "search", "knobs"}
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{path}: {sorted(unknown)[0]}: unknown key (valid: {', '.join(sorted(known))})")
@@ -186,6 +192,13 @@ def load(path):
     if reps < 1:
         raise ConfigError(f"{path}: repetitions: must be at least 1, got {reps}")
     tolerance = _get(data, "tolerance", str, "", path, default="mae=0.5,px8=0.2")
+    search = _get(data, "search", str, "", path, default="auto")
+    if search not in ("auto", "greedy", "exhaustive"):
+        raise ConfigError(f"{path}: search: expected auto, greedy or exhaustive, got {search!r}")
+    knobs = _get(data, "knobs", list, "", path, default=[])
+    for i, k in enumerate(knobs):
+        if k not in KNOBS:
+            raise ConfigError(f"{path}: knobs[{i}]: {k!r} is not one of: {', '.join(KNOBS)}")
     if kind == "cheapest":
         try:
             parse_tolerance(tolerance)
@@ -222,7 +235,7 @@ def load(path):
     return Config(path, _get(data, "name", str, "", path, required=True),
                   _get(data, "title", str, "", path, default=""), course, own, variants, reps, reference, baseline,
                   _get(data, "notes", str, "", path, default=""), homework, generated, own_reference, columns, layout,
-                  kind, tolerance)
+                  kind, tolerance, search, knobs)
 
 
 def course_dir(override=None, homework="hw1"):
