@@ -85,12 +85,19 @@ core_sources = files(
   'src/util/file.c',
 )
 
+# The double core (precision double) is the same sources compiled with
+# rtl_real = double, less what has float kernels only and the routing into
+# itself (api/precision.c).
+double_sources = core_sources
+core_sources += files('src/api/precision.c')
+
 core_deps = [m_dep, omp_dep, threads_dep, cjson_dep, png_dep, exr_dep]
 core_args = ['-DRTLAB_BUILDING_LIBRARY', '-DRTL_VERSION_STRING="@0@"'.format(meson.project_version())]
 if not get_option('stats')
   core_args += '-DRTL_STATS=0'
 endif
 core_args += '-DRTL_BUILD_INFO="buildtype=@0@ native=@1@"'.format(get_option('buildtype'), get_option('native'))
+double_args = core_args
 # bvh-wide's kernels are x86-64 SIMD, chosen at run time from the CPU.
 if host_machine.cpu_family() == 'x86_64'
   core_sources += files('src/accel/bvh_wide.c', 'src/accel/bvh_wide_kernels.c', 'src/accel/bvh_wide_sbvh.c')
@@ -101,6 +108,20 @@ if embree_dep.found()
   core_deps += embree_dep
   core_args += '-DRTL_HAVE_EMBREE'
 endif
+
+# The double core: its public functions renamed rtld_* (a header forced
+# into every file), so that both libraries live in one process.
+double_core = static_library('rtlab_core_double', double_sources,
+  include_directories : inc,
+  dependencies : [m_dep, omp_dep, threads_dep, cjson_dep, png_dep, exr_dep],
+  c_args : double_args + ['-DRTL_DOUBLE', '-include', meson.current_source_dir() / 'src/api/double_names.h'],
+  gnu_symbol_visibility : 'hidden',
+  pic : true)
+librtlab_double = shared_library('rtlab_double',
+  link_whole : double_core,
+  dependencies : [m_dep, omp_dep, threads_dep, cjson_dep, png_dep, exr_dep],
+  version : meson.project_version(),
+  install : true)
 
 # Everything is compiled once into a static archive: the shared library
 # exports only the RTL_API functions of rtlab.h, while the unit tests link
@@ -114,12 +135,14 @@ core = static_library('rtlab_core', core_sources,
 
 librtlab = shared_library('rtlab',
   link_whole : core,
+  link_with : librtlab_double,
   dependencies : core_deps,
   version : meson.project_version(),
   install : true)
 install_headers('include/rtlab.h')
 
-core_dep = declare_dependency(link_with : core, include_directories : inc, dependencies : core_deps)
+core_dep = declare_dependency(link_with : [core, librtlab_double], include_directories : inc,
+  dependencies : core_deps)
 rtlab_dep = declare_dependency(link_with : librtlab, include_directories : include_directories('include'))
 
 rtlab_exe = executable('rtlab', 'src/cli/main.c', 'src/cli/scene_args.c', 'src/cli/video.c',

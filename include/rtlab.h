@@ -108,6 +108,12 @@ RTL_API const char *rtl_bug_description(int index);
  *   scale       0.01..1: trace scale x the camera's
  *               resolution, resampled (bilinear) to
  *               its size: a preview; rtl_render only "1"
+ *   precision   float | double: the whole path (rays,
+ *               intersections, structures, shading)
+ *               in double, by librtlab_double, the
+ *               core compiled with rtl_real = double;
+ *               it has every structure but bvh-wide's
+ *               and embree (float kernels)          "float"
  *   frames      1..1000000: renders the committed
  *               structure will serve (a sequence's
  *               length); auto weighs its build

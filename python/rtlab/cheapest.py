@@ -6,7 +6,7 @@ reference, and the table of what was tried.
                               [--out DIR]
 
 The knobs are the settings that change the image for speed: scale,
-max_depth, cull, fast_math, tri_test, offset. Each evaluation renders every
+max_depth, cull, fast_math, tri_test, offset, precision. Each evaluation renders every
 camera `repetitions` times (after a warm-up) and compares it with the
 reference: the course's image (ref/ beside the scene, or --reference DIR),
 else the scene rendered at the defaults. A setting is within tolerance
@@ -34,7 +34,7 @@ from .errors import RtlabError
 from .scene import Scene
 
 DEFAULTS = {"scale": "1", "max_depth": "scene", "cull": "none", "fast_math": "off", "tri_test": "mt",
-            "offset": "fixed"}
+            "offset": "fixed", "precision": "float"}
 assert tuple(DEFAULTS) == KNOBS
 
 
@@ -47,7 +47,8 @@ def knob_values(scene):
             "cull": ["none", "primary", "all"],
             "fast_math": ["off", "on"],
             "tri_test": ["mt", "watertight"],
-            "offset": ["fixed", "scaled"]}
+            "offset": ["fixed", "scaled"],
+            "precision": ["float", "double"]}
 
 
 def label(knobs):
@@ -85,7 +86,7 @@ class Search:
             raise RtlabError(1, f"knobs: '{sorted(unknown)[0]}' is not one of: {', '.join(self.values)}")
         if knobs:
             self.values = {k: v for k, v in self.values.items() if k in knobs}
-        self.tried = {}
+        self.tried, self.refused = {}, {}
         refs = [course_reference(scene_path, c.image_name, ref_dir) for c in self.scene.cameras]
         if all(refs):
             self.reference = "course"
@@ -109,10 +110,15 @@ class Search:
         cameras), "render_ms", "build_ms", "mae", "px8", "psnr", "within"};
         each setting is measured once."""
         key = tuple(sorted(knobs.items()))
-        if key in self.tried:
-            return self.tried[key]
+        if key in self.tried or key in self.refused:
+            return self.tried.get(key)
         st = self._settings(knobs)
-        build_ms = self.scene.commit(**st)
+        try:
+            build_ms = self.scene.commit(**st)
+        except RtlabError as e:  # e.g. precision double with a structure of float kernels
+            self.refused[key] = str(e)
+            self.log(f"  {label(knobs):48s} refused: {e}")
+            return None
         images = self._images(knobs)  # also the warm-up
         totals = []
         for _ in range(self.reps):
@@ -141,7 +147,7 @@ class Search:
                     if v == best["knobs"][knob]:
                         continue
                     r = self.evaluate({**best["knobs"], knob: v})
-                    if r["within"] and (not best["within"] or r["ms"] < best["ms"] * (1 - margin)):
+                    if r is not None and r["within"] and (not best["within"] or r["ms"] < best["ms"] * (1 - margin)):
                         best, changed = r, True
             if not changed:
                 break
@@ -162,7 +168,7 @@ class Search:
                 if value == DEFAULTS[knob]:
                     continue
                 r = self.evaluate({**best["knobs"], knob: DEFAULTS[knob]})
-                if r["within"] and r["ms"] <= best["ms"] * (1 + margin):
+                if r is not None and r["within"] and r["ms"] <= best["ms"] * (1 + margin):
                     best, changed = r, True
                     break
         return best

@@ -27,7 +27,7 @@ course's milestones; docs/ablations.md describes the keys.
     name = "mesh-aabb"
     accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, grid_lambda,
                                        # sbvh_budget, kd_traverse_cost, kd_isect_cost, frames, max_depth, fast_math,
-                                       # scale, stage, bug, tri_test, offset, instances, levels, simd
+                                       # scale, precision, stage, bug, tri_test, offset, instances, levels, simd
 """
 import os
 import re
@@ -39,11 +39,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost",
-            "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "stage", "bug", "tri_test", "offset",
+            "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "precision", "stage", "bug", "tri_test", "offset",
             "instances", "levels", "simd"}
 KINDS = ("images", "frames", "cheapest")
 # The settings rtlab.cheapest searches: those that change the image for speed.
-KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset")
+KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision")
 ROOT = Path(__file__).resolve().parent.parent.parent
 OWN_SCENES = ROOT / "experiments" / "scenes"
 GENERATED = ROOT / "build" / "generated"

@@ -44,13 +44,18 @@ from .scene import Scene, accelerators
 
 ROOT = Path(__file__).resolve().parent.parent.parent
 GENERATOR = ROOT / "experiments" / "stability" / "generate.py"
-ROBUST = {"accel": "naive", "cull": "none", "tri_test": "watertight", "offset": "scaled"}
-AXES = ("accel", "cull", "tri_test", "offset")
+ROBUST = {"accel": "naive", "cull": "none", "tri_test": "watertight", "offset": "scaled", "precision": "float"}
+AXES = ("accel", "cull", "tri_test", "offset", "precision")
+# Structures whose kernels are float only: the double core (precision
+# double, include/rtlab.h) has every other one.
+FLOAT_ONLY = {"bvh-wide", "bvh-wide-sbvh", "embree"}
 OFF_BY = 8 / 255.0
 
 
-def methods(accels, culls, tri_tests, offsets):
-    return [dict(zip(AXES, m)) for m in itertools.product(accels, culls, tri_tests, offsets)]
+def methods(accels, culls, tri_tests, offsets, precisions=("float",)):
+    """Every combination, but double with a structure of float kernels."""
+    return [dict(zip(AXES, m)) for m in itertools.product(accels, culls, tri_tests, offsets, precisions)
+            if not (m[4] == "double" and m[0] in FLOAT_ONLY)]
 
 
 def method_name(m):
@@ -193,16 +198,16 @@ def save_image(folder, scene, method, image):
     compare.write_image(path, compare.to_bytes(np.nan_to_num(image) * 255.0))
 
 
-FIGURE = [("closed-grid", "bvh-sah-none-mt-fixed"), ("closed-grid", "bvh-sah-none-watertight-fixed"),
-          ("scale-1e5", "bvh-sah-none-mt-fixed"), ("scale-1e5", "bvh-sah-none-watertight-scaled"),
-          ("scale-1e-4", "bvh-sah-none-mt-fixed"), ("scale-1e-4", "bvh-sah-none-watertight-scaled")]
+FIGURE = [("closed-grid", "bvh-sah-none-mt-fixed-float"), ("closed-grid", "bvh-sah-none-watertight-fixed-float"),
+          ("scale-1e5", "bvh-sah-none-mt-fixed-float"), ("scale-1e5", "bvh-sah-none-watertight-scaled-float"),
+          ("scale-1e-4", "bvh-sah-none-mt-fixed-float"), ("scale-1e-4", "bvh-sah-none-watertight-scaled-float")]
 
 
 def figure_label(scene, method):
     """A tile's caption: the scene, the triangle test (MT: Moller-Trumbore)
     and the secondary-ray offset (fixed epsilon or scaled)."""
     tri = "watertight" if "-watertight-" in method else "MT"
-    offset = "scaled" if method.endswith("-scaled") else "fixed"
+    offset = "scaled" if "-scaled" in method else "fixed"
     return f"{scene}: {tri}, {offset}"
 
 
@@ -291,13 +296,13 @@ def structures_table(rows):
     sel = [r for r in rows if r["structures"]]
     if not sel:
         return ""
-    first = (sel[0]["cull"], sel[0]["tri_test"], sel[0]["offset"])
+    first = (sel[0]["cull"], sel[0]["tri_test"], sel[0]["offset"], sel[0]["precision"])
     lines = [f"Structure scenes ({' / '.join(first)}):", "",
              "| scene | accel | render ms | build ms | MiB | tests/ray | refs/prim | px ≠ naive |",
              "|---|---|---:|---:|---:|---:|---:|---:|"]
 
     for r in sel:
-        if (r["cull"], r["tri_test"], r["offset"]) != first:
+        if (r["cull"], r["tri_test"], r["offset"], r["precision"]) != first:
             continue
         if r["crashed"] or r["error"]:
             lines.append(_failed(r, r["accel"]))
@@ -347,19 +352,20 @@ def headline(r):
 
 
 def pivot(rows, accel, cull="none"):
-    """Scenes down, the triangle-test x offset methods across, for one
-    accelerator and culling mode: cracks (pixels), acne % / leaks %, or
-    off % by what the scene measures."""
+    """Scenes down, the triangle-test x offset (x precision) methods
+    across, for one accelerator and culling mode: cracks (pixels), acne % /
+    leaks %, or off % by what the scene measures."""
     sel = [r for r in rows if r["accel"] == accel and r["cull"] == cull]
-    cols = list(dict.fromkeys((r["tri_test"], r["offset"]) for r in sel))
-    by = {(r["scene"], r["tri_test"], r["offset"]): r for r in sel}
-    lines = ["| scene | measure | " + " | ".join(f"{t} / {o}" for t, o in cols) + " |",
+    cols = list(dict.fromkeys((r["tri_test"], r["offset"], r["precision"]) for r in sel))
+    by = {(r["scene"], r["tri_test"], r["offset"], r["precision"]): r for r in sel}
+    name = lambda t, o, p: f"{t} / {o}" + ("" if p == "float" else f" / {p}")
+    lines = ["| scene | measure | " + " | ".join(name(*c) for c in cols) + " |",
              "|---|---|" + "---:|" * len(cols)]
     measure = {"cracks": "cracks (px)", "lighting": "acne % / leaks %", "coplanar": "flicker %",
                "agreement": "off %"}
     for scene in dict.fromkeys(r["scene"] for r in sel):
         kind = next(r["kind"] for r in sel if r["scene"] == scene)
-        cells = [headline(by[(scene, t, o)]) if (scene, t, o) in by else "—" for t, o in cols]
+        cells = [headline(by[(scene, *c)]) if (scene, *c) in by else "—" for c in cols]
         lines.append(f"| {scene} | {measure[kind]} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -367,11 +373,12 @@ def pivot(rows, accel, cull="none"):
 def markdown(rows):
     """The summary table, the per-scene table of the first accelerator,
     then every cell."""
-    lines = ["| accel | cull | tri-test | offset | cracks | acne % | leaks % | flicker % | off % | NaN | crashes | ms |",
-             "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    lines = ["| accel | cull | tri-test | offset | precision | cracks | acne % | leaks % | flicker % | off % | NaN | "
+             "crashes | ms |", "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for s in summary(rows):
         crashes = str(s["crashes"]) + (f" (+{s['errors']} errors)" if s["errors"] else "")
-        lines.append(f"| {s['accel']} | {s['cull']} | {s['tri_test']} | {s['offset']} | {s['cracks']} | "
+        lines.append(f"| {s['accel']} | {s['cull']} | {s['tri_test']} | {s['offset']} | {s['precision']} | "
+                     f"{s['cracks']} | "
                      f"{_mean(s['acne'])} | {_mean(s['leaks'])} | {_mean(s['flicker'])} | {_mean(s['off'])} | "
                      f"{s['nan']} | {crashes} | "
                      f"{s['ms']:.0f} |")
@@ -417,6 +424,8 @@ def main(argv=None):
     ap.add_argument("--cull", default="none,primary,all", help="culling modes (default: all three)")
     ap.add_argument("--tri-test", default="mt,watertight", help="triangle tests (default: both)")
     ap.add_argument("--offset", default="fixed,scaled", help="ray offsets (default: both)")
+    ap.add_argument("--precision", default="float,double", help="precisions (default: both; double skips "
+                    + ", ".join(sorted(FLOAT_ONLY)) + ")")
     ap.add_argument("--only", help="scene names, comma-separated (default: all)")
     ap.add_argument("-t", "--threads", type=int, default=0, help="render threads (default: all cores)")
     ap.add_argument("--images", action="store_true", help="also save every render as OUT/images/SCENE/METHOD.png")
@@ -428,7 +437,8 @@ def main(argv=None):
     for name in args.accel.split(","):
         if name not in built:
             ap.error(f"--accel: '{name}' is not one of: {', '.join(built)}")
-    ms = methods(args.accel.split(","), args.cull.split(","), args.tri_test.split(","), args.offset.split(","))
+    ms = methods(args.accel.split(","), args.cull.split(","), args.tri_test.split(","), args.offset.split(","),
+                 args.precision.split(","))
     rows = run(scene_dir, ms, args.threads, args.only.split(",") if args.only else None,
                log=lambda s: print(s, file=sys.stderr), image_dir=Path(args.out) / "images" if args.images else None)
     print(write(args.out, rows), end="")

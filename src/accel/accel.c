@@ -115,10 +115,10 @@ int rtl_accel_closest(const rtl_accel *a, const rtl_ray *r, const rtl_query *q, 
     int found = a->closest(a->impl, g, r, q, hit);
     uint32_t base = g->ntris + g->nspheres;
     for (uint32_t i = 0; i < g->nplanes; i++) {
-        float t;
+        rtl_real t;
         /* Strictly closer only: on a tie the bounded primitive (lower id) wins. */
         if (rtl_plane_intersect(&g->planes[i], r, q->tmin, found ? hit->t : q->tmax, &t)) {
-            *hit = (rtl_hit){t, 0.0f, 0.0f, base + i, RTL_NO_INST};
+            *hit = (rtl_hit){t, RTL_R(0.0), RTL_R(0.0), base + i, RTL_NO_INST};
             found = 1;
         }
     }
@@ -129,7 +129,7 @@ int rtl_accel_closest(const rtl_accel *a, const rtl_ray *r, const rtl_query *q, 
 int rtl_accel_any(const rtl_accel *a, const rtl_ray *r, const rtl_query *q)
 {
     const rtl_geometry *g = a->geom;
-    float t;
+    rtl_real t;
     for (uint32_t i = 0; i < g->nplanes; i++)
         if (rtl_plane_intersect(&g->planes[i], r, q->tmin, q->tmax, &t)) {
             RTL_COUNT(q->counters, prim_tests, i + 1);
@@ -139,8 +139,8 @@ int rtl_accel_any(const rtl_accel *a, const rtl_ray *r, const rtl_query *q)
     return a->any(a->impl, g, r, q);
 }
 
-int rtl_prim_tri_watertight(const rtl_geometry *g, uint32_t t, const rtl_ray *r, const rtl_query *q, float tmax,
-                            float *t_out, float *u, float *v)
+int rtl_prim_tri_watertight(const rtl_geometry *g, uint32_t t, const rtl_ray *r, const rtl_query *q, rtl_real tmax,
+                            rtl_real *t_out, rtl_real *u, rtl_real *v)
 {
     const uint32_t *vi = g->tri_info[t].vi;
     return rtl_tri_intersect_watertight(g->vertices[vi[0]], g->vertices[vi[1]], g->vertices[vi[2]], r, &q->shear,

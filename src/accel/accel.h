@@ -57,7 +57,7 @@ typedef struct rtl_counters {
 
 /* One query's parameters. */
 typedef struct rtl_query {
-    float tmin, tmax;
+    rtl_real tmin, tmax;
     int cull;               /* skip triangles whose geometric normal faces away from the ray */
     rtl_counters *counters; /* NULL when statistics are off */
     int watertight;         /* the watertight triangle test (shear set) instead of Moller-Trumbore */
@@ -93,16 +93,16 @@ typedef struct rtl_build_options {
     int simd;                  /* bvh-wide: 0 the best the CPU has, else 1 + an rtl_isa */
     int threads;               /* building threads; 0: all cores */
     double rays;               /* auto: rays a render of the scene traces, about; 0: unknown */
-    float grid_lambda;         /* grid: cells per primitive, about; 0: RTL_GRID_LAMBDA */
-    float sbvh_budget;         /* bvh-sbvh: extra references per primitive at most; 0: RTL_SBVH_BUDGET */
-    float kd_traverse, kd_isect; /* kdtree: the SAH's step and test costs; 0: RTL_KD_* */
+    rtl_real grid_lambda;         /* grid: cells per primitive, about; 0: RTL_GRID_LAMBDA */
+    rtl_real sbvh_budget;         /* bvh-sbvh: extra references per primitive at most; 0: RTL_SBVH_BUDGET */
+    rtl_real kd_traverse, kd_isect; /* kdtree: the SAH's step and test costs; 0: RTL_KD_* */
 } rtl_build_options;
 
 /* The defaults of those settings (docs/accelerators.md says why). */
-#define RTL_GRID_LAMBDA 4.0f
-#define RTL_SBVH_BUDGET 1.0f
-#define RTL_KD_TRAVERSE 1.0f
-#define RTL_KD_ISECT 80.0f
+#define RTL_GRID_LAMBDA RTL_R(4.0)
+#define RTL_SBVH_BUDGET RTL_R(1.0)
+#define RTL_KD_TRAVERSE RTL_R(1.0)
+#define RTL_KD_ISECT RTL_R(80.0)
 
 enum { RTL_USES_LEVELS = 1, RTL_USES_SIMD = 2 };
 

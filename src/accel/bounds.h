@@ -9,22 +9,22 @@
 #include "scene/geometry.h"
 
 /* Moller-Trumbore accepts points up to IntersectionTestEpsilon times an
- * edge outside a triangle, and float rounding moves t a little; the pad
+ * edge outside a triangle, and rtl_real rounding moves t a little; the pad
  * covers both, relative to the box's size and to its distance from the
  * origin, plus `abs` (an instance's transform error). */
-static inline float rtl_pad_of(rtl_aabb b, float rel, float abs)
+static inline rtl_real rtl_pad_of(rtl_aabb b, rtl_real rel, rtl_real abs)
 {
     rtl_vec3 ext = v3_sub(b.hi, b.lo);
-    float size = rtl_maxf(ext.x, rtl_maxf(ext.y, ext.z));
-    rtl_vec3 mag = v3_max(v3(fabsf(b.lo.x), fabsf(b.lo.y), fabsf(b.lo.z)), v3(fabsf(b.hi.x), fabsf(b.hi.y), fabsf(b.hi.z)));
-    float m = rtl_maxf(mag.x, rtl_maxf(mag.y, mag.z));
-    return size * rel + m * 1e-6f + abs + 1e-30f;
+    rtl_real size = rtl_maxf(ext.x, rtl_maxf(ext.y, ext.z));
+    rtl_vec3 mag = v3_max(v3(rtl_fabs(b.lo.x), rtl_fabs(b.lo.y), rtl_fabs(b.lo.z)), v3(rtl_fabs(b.hi.x), rtl_fabs(b.hi.y), rtl_fabs(b.hi.z)));
+    rtl_real m = rtl_maxf(mag.x, rtl_maxf(mag.y, mag.z));
+    return size * rel + m * RTL_R(1e-6) + abs + RTL_R(1e-30);
 }
 
-static inline rtl_aabb rtl_pad_box(rtl_aabb b, float rel, float abs) { return rtl_aabb_expand(b, rtl_pad_of(b, rel, abs)); }
+static inline rtl_aabb rtl_pad_box(rtl_aabb b, rtl_real rel, rtl_real abs) { return rtl_aabb_expand(b, rtl_pad_of(b, rel, abs)); }
 
 /* The pad of a triangle's box: its hits' margin (above). */
-#define RTL_TRI_PAD_REL(g) (2.0f * (g)->isect_eps + 1e-5f)
+#define RTL_TRI_PAD_REL(g) (RTL_R(2.0) * (g)->isect_eps + RTL_R(1e-5))
 
 static inline rtl_aabb rtl_tri_exact_box(const rtl_tri_geom *tg)
 {
@@ -34,7 +34,7 @@ static inline rtl_aabb rtl_tri_exact_box(const rtl_tri_geom *tg)
 /* Stored triangle t, in its mesh's space. */
 static inline rtl_aabb rtl_tri_box(const rtl_geometry *g, uint32_t t)
 {
-    return rtl_pad_box(rtl_tri_exact_box(&g->tris[t]), RTL_TRI_PAD_REL(g), 0.0f);
+    return rtl_pad_box(rtl_tri_exact_box(&g->tris[t]), RTL_TRI_PAD_REL(g), RTL_R(0.0));
 }
 
 /* The world box of m's image under x (a mesh box carried to the world):
@@ -45,7 +45,7 @@ static inline rtl_aabb rtl_xform_box(const rtl_xform *x, rtl_aabb m)
     for (int c = 0; c < 8; c++)
         b = rtl_aabb_grow(b, rtl_affine_point(&x->to_world, v3(c & 1 ? m.hi.x : m.lo.x, c & 2 ? m.hi.y : m.lo.y,
                                                                 c & 4 ? m.hi.z : m.lo.z)));
-    return rtl_pad_box(b, 1e-5f, x->error);
+    return rtl_pad_box(b, RTL_R(1e-5), x->error);
 }
 
 /* Sphere i in world space; an ellipsoid's box from its matrix: the centre
@@ -56,15 +56,15 @@ static inline rtl_aabb rtl_sphere_box(const rtl_geometry *g, uint32_t i)
     const rtl_sphere_geom *sp = &g->spheres[i];
     if (g->sphere_xform[i] < 0) {
         rtl_vec3 r = v3(sp->r, sp->r, sp->r);
-        return rtl_pad_box((rtl_aabb){v3_sub(sp->c, r), v3_add(sp->c, r)}, 1e-5f, 0.0f);
+        return rtl_pad_box((rtl_aabb){v3_sub(sp->c, r), v3_add(sp->c, r)}, RTL_R(1e-5), RTL_R(0.0));
     }
     const rtl_xform *x = &g->xforms[g->sphere_xform[i]];
-    const float(*m)[4] = x->to_world.m;
+    const rtl_real(*m)[4] = x->to_world.m;
     rtl_vec3 c = rtl_affine_point(&x->to_world, sp->c);
-    rtl_vec3 h = v3(sp->r * sqrtf(m[0][0] * m[0][0] + m[0][1] * m[0][1] + m[0][2] * m[0][2]),
-                    sp->r * sqrtf(m[1][0] * m[1][0] + m[1][1] * m[1][1] + m[1][2] * m[1][2]),
-                    sp->r * sqrtf(m[2][0] * m[2][0] + m[2][1] * m[2][1] + m[2][2] * m[2][2]));
-    return rtl_pad_box((rtl_aabb){v3_sub(c, h), v3_add(c, h)}, 1e-5f, x->error);
+    rtl_vec3 h = v3(sp->r * rtl_sqrt(m[0][0] * m[0][0] + m[0][1] * m[0][1] + m[0][2] * m[0][2]),
+                    sp->r * rtl_sqrt(m[1][0] * m[1][0] + m[1][1] * m[1][1] + m[1][2] * m[1][2]),
+                    sp->r * rtl_sqrt(m[2][0] * m[2][0] + m[2][1] * m[2][1] + m[2][2] * m[2][2]));
+    return rtl_pad_box((rtl_aabb){v3_sub(c, h), v3_add(c, h)}, RTL_R(1e-5), x->error);
 }
 
 /* Mesh m's box in its own space. */
@@ -84,20 +84,20 @@ static inline rtl_aabb rtl_instance_box(const rtl_geometry *g, const rtl_instanc
 }
 
 /* The pad of stored triangle t's box (rtl_tri_box). */
-static inline float rtl_tri_pad(const rtl_geometry *g, uint32_t t)
+static inline rtl_real rtl_tri_pad(const rtl_geometry *g, uint32_t t)
 {
-    return rtl_pad_of(rtl_tri_exact_box(&g->tris[t]), RTL_TRI_PAD_REL(g), 0.0f);
+    return rtl_pad_of(rtl_tri_exact_box(&g->tris[t]), RTL_TRI_PAD_REL(g), RTL_R(0.0));
 }
 
 /* Stored triangle t, known to lie in box, cut at planes (rtl_tri_chop):
  * out[k] the box of its piece in slab k, padded as its box is and cut to
  * box, or empty. A hit the test may report lies within the pad of some
  * piece, so the pieces' boxes together cover what rtl_tri_box covers. */
-static inline void rtl_tri_chop_boxes(const rtl_geometry *g, uint32_t t, rtl_aabb box, int axis, const float *planes,
+static inline void rtl_tri_chop_boxes(const rtl_geometry *g, uint32_t t, rtl_aabb box, int axis, const rtl_real *planes,
                                       int n, rtl_aabb *out)
 {
     const rtl_tri_geom *tg = &g->tris[t];
-    float pad = rtl_tri_pad(g, t);
+    rtl_real pad = rtl_tri_pad(g, t);
     rtl_tri_chop(tg->v0, v3_add(tg->v0, tg->e1), v3_add(tg->v0, tg->e2), axis, planes, n, out);
     for (int k = 0; k <= n; k++)
         if (!rtl_aabb_is_empty(out[k]))
@@ -106,13 +106,13 @@ static inline void rtl_tri_chop_boxes(const rtl_geometry *g, uint32_t t, rtl_aab
 
 /* The same for a primitive known only by its padded box (a sphere, an
  * instance): the box cut into the slabs, each with the box's margin. */
-static inline void rtl_box_chop_boxes(rtl_aabb box, int axis, const float *planes, int n, rtl_aabb *out)
+static inline void rtl_box_chop_boxes(rtl_aabb box, int axis, const rtl_real *planes, int n, rtl_aabb *out)
 {
-    float m = rtl_pad_of(box, 1e-5f, 0.0f);
+    rtl_real m = rtl_pad_of(box, RTL_R(1e-5), RTL_R(0.0));
     for (int k = 0; k <= n; k++) {
         rtl_aabb b = box;
-        float *l = axis == 0 ? &b.lo.x : axis == 1 ? &b.lo.y : &b.lo.z;
-        float *h = axis == 0 ? &b.hi.x : axis == 1 ? &b.hi.y : &b.hi.z;
+        rtl_real *l = axis == 0 ? &b.lo.x : axis == 1 ? &b.lo.y : &b.lo.z;
+        rtl_real *h = axis == 0 ? &b.hi.x : axis == 1 ? &b.hi.y : &b.hi.z;
         if (k > 0)
             *l = rtl_maxf(*l, planes[k - 1] - m);
         if (k < n)

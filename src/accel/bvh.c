@@ -21,15 +21,15 @@ enum { MAX_BINS = 64, WIDE_NODE = 4096, TASK_ITEMS = 8192 };
  * a node's items reads memory in order. 32 bytes: lo and hi load as four
  * floats each (the fourth lane, item or pad, is carried and ignored). */
 typedef struct ref {
-    float lo[3];
+    rtl_real lo[3];
     uint32_t item;
-    float hi[3];
+    rtl_real hi[3];
     uint32_t pad;
 } ref;
 
-/* A box as four-float lanes (x, y, z, ignored). */
+/* A box as four-rtl_real lanes (x, y, z, ignored). */
 typedef struct box4 {
-    float lo[4], hi[4];
+    rtl_real lo[4], hi[4];
 } box4;
 
 static inline box4 box4_empty(void)
@@ -43,10 +43,10 @@ static inline void box4_grow(box4 *b, rtl_f4 lo, rtl_f4 hi)
     f4_store(b->hi, f4_max(f4_load(b->hi), hi));
 }
 
-static inline float box4_half_area(const box4 *b)
+static inline rtl_real box4_half_area(const box4 *b)
 {
-    float dx = b->hi[0] - b->lo[0], dy = b->hi[1] - b->lo[1], dz = b->hi[2] - b->lo[2];
-    return dx >= 0 ? dx * dy + dy * dz + dz * dx : 0.0f;
+    rtl_real dx = b->hi[0] - b->lo[0], dy = b->hi[1] - b->lo[1], dz = b->hi[2] - b->lo[2];
+    return dx >= 0 ? dx * dy + dy * dz + dz * dx : RTL_R(0.0);
 }
 
 /* A run of refs, with the bounds of their boxes and of their centroids;
@@ -108,7 +108,7 @@ static void swap_refs(ref *a, ref *b)
 
 static int longest_axis(const box4 *b)
 {
-    float x = b->hi[0] - b->lo[0], y = b->hi[1] - b->lo[1], z = b->hi[2] - b->lo[2];
+    rtl_real x = b->hi[0] - b->lo[0], y = b->hi[1] - b->lo[1], z = b->hi[2] - b->lo[2];
     return x >= y && x >= z ? 0 : y >= z ? 1 : 2;
 }
 
@@ -120,10 +120,10 @@ static void select_kth(builder *b, uint32_t lo, uint32_t hi, uint32_t k, int axi
     ref *rf = b->refs;
     while (hi - lo > 1) {
         const ref *mid = &rf[lo + (hi - lo) / 2];
-        float pivot = mid->lo[axis] + mid->hi[axis];
+        rtl_real pivot = mid->lo[axis] + mid->hi[axis];
         uint32_t lt = lo, gt = hi, i = lo;
         while (i < gt) {
-            float c = rf[i].lo[axis] + rf[i].hi[axis];
+            rtl_real c = rf[i].lo[axis] + rf[i].hi[axis];
             if (c < pivot)
                 swap_refs(&rf[i++], &rf[lt++]);
             else if (c > pivot)
@@ -161,14 +161,14 @@ static uint32_t split_median(builder *b, const range *r)
 /* How a node's centroids fall into bins: bin = (c - lo) * scale, clamped. */
 typedef struct binning {
     int nbins;
-    float lo[4], scale[4]; /* scale 0: the axis is not binned */
+    rtl_real lo[4], scale[4]; /* scale 0: the axis is not binned */
 } binning;
 
 static inline int bin_on(const binning *bn, const ref *rf, int axis)
 {
-    float x = (rf->lo[axis] + rf->hi[axis] - bn->lo[axis]) * bn->scale[axis];
-    x = x > 0.0f ? x : 0.0f;
-    return (int)(x < (float)(bn->nbins - 1) ? x : (float)(bn->nbins - 1));
+    rtl_real x = (rf->lo[axis] + rf->hi[axis] - bn->lo[axis]) * bn->scale[axis];
+    x = x > RTL_R(0.0) ? x : RTL_R(0.0);
+    return (int)(x < (rtl_real)(bn->nbins - 1) ? x : (rtl_real)(bn->nbins - 1));
 }
 
 typedef struct bins {
@@ -210,15 +210,15 @@ static void fill_bins(const builder *b, const range *r, const binning *bn, int a
 }
 
 typedef struct split {
-    float cost;
+    rtl_real cost;
     int axis, plane; /* left: bins [0, plane) */
 } split;
 
 /* The cheapest plane of one axis's bins, swept from the right for areas
  * and counts, then from the left. */
-static void best_plane(const builder *b, const bins *bs, int a, int nbins, float parent, split *best)
+static void best_plane(const builder *b, const bins *bs, int a, int nbins, rtl_real parent, split *best)
 {
-    float right_area[MAX_BINS];
+    rtl_real right_area[MAX_BINS];
     uint32_t right_cnt[MAX_BINS];
     box4 acc = box4_empty();
     uint32_t n = 0;
@@ -235,7 +235,7 @@ static void best_plane(const builder *b, const bins *bs, int a, int nbins, float
         n += bs->count[a][i];
         if (!n || !right_cnt[i + 1])
             continue;
-        float cost = 1.0f + (box4_half_area(&acc) * rtl_bvh_items_cost(b->p, n) +
+        rtl_real cost = RTL_R(1.0) + (box4_half_area(&acc) * rtl_bvh_items_cost(b->p, n) +
                              right_area[i + 1] * rtl_bvh_items_cost(b->p, right_cnt[i + 1])) / parent;
         if (cost < best->cost)
             *best = (split){cost, a, i + 1};
@@ -281,18 +281,18 @@ static uint32_t split_sah(builder *b, const range *r, range *left, range *right)
         bn.nbins = r->count < 2 ? 2 : (int)r->count;
     int only = r->count > WIDE_NODE ? longest_axis(&r->cbox) : -1;
     for (int a = 0; a < 4; a++) {
-        float ext = a < 3 ? r->cbox.hi[a] - (bn.lo[a] = r->cbox.lo[a]) : 0.0f;
-        bn.scale[a] = ext > 0 && (only < 0 || a == only) ? bn.nbins / ext : 0.0f;
+        rtl_real ext = a < 3 ? r->cbox.hi[a] - (bn.lo[a] = r->cbox.lo[a]) : RTL_R(0.0);
+        bn.scale[a] = ext > 0 && (only < 0 || a == only) ? bn.nbins / ext : RTL_R(0.0);
         if (a == 3)
-            bn.lo[a] = 0.0f;
+            bn.lo[a] = RTL_R(0.0);
     }
     bins bs;
     int a0 = only < 0 ? 0 : only, a1 = only < 0 ? 3 : only + 1;
     fill_bins(b, r, &bn, a0, a1, &bs);
     split best = {INFINITY, -1, 0};
-    float parent = box4_half_area(&r->box);
+    rtl_real parent = box4_half_area(&r->box);
     for (int a = a0; a < a1; a++)
-        if (bn.scale[a] != 0.0f)
+        if (bn.scale[a] != RTL_R(0.0))
             best_plane(b, &bs, a, bn.nbins, parent, &best);
     if (best.axis < 0 || (best.cost >= rtl_bvh_items_cost(b->p, r->count) && r->count <= (uint32_t)b->p->max_leaf)) {
         if (best.axis >= 0 || r->count <= (uint32_t)b->p->max_leaf)
@@ -414,16 +414,16 @@ static int start_morton(builder *b, const rtl_aabb *boxes, uint32_t n, int threa
 #pragma omp for schedule(static)
         for (uint32_t i = 0; i < n; i++) {
             rtl_vec3 c = v3_add(boxes[i].lo, boxes[i].hi);
-            const float f[4] = {c.x, c.y, c.z, 0.0f};
+            const rtl_real f[4] = {c.x, c.y, c.z, RTL_R(0.0)};
             box4_grow(&mine, f4_load(f), f4_load(f));
         }
 #pragma omp critical
         box4_grow(&cbox, f4_load(mine.lo), f4_load(mine.hi));
 #pragma omp barrier
-        float lo[3], inv[3];
+        rtl_real lo[3], inv[3];
         for (int a = 0; a < 3; a++) {
-            float ext = cbox.hi[a] - cbox.lo[a];
-            lo[a] = cbox.lo[a], inv[a] = ext > 0 ? 1.0f / ext : 0.0f;
+            rtl_real ext = cbox.hi[a] - cbox.lo[a];
+            lo[a] = cbox.lo[a], inv[a] = ext > 0 ? RTL_R(1.0) / ext : RTL_R(0.0);
         }
 #pragma omp for schedule(static)
         for (uint32_t i = 0; i < n; i++) {

@@ -12,11 +12,11 @@
 
 /* Leaf when count > 0: items [first, first + count) of rtl_bvh.items.
  * Interior when count == 0: children at left and left + 1. lo and hi sit
- * at float offsets 0 and 4, the layout rtl_slab() reads. */
+ * at rtl_real offsets 0 and 4, the layout rtl_slab() reads. */
 typedef struct rtl_bvh_node {
-    float lo[3];
+    rtl_real lo[3];
     uint32_t left_or_first;
-    float hi[3];
+    rtl_real hi[3];
     uint32_t count;
 } rtl_bvh_node;
 
@@ -25,7 +25,7 @@ typedef enum rtl_split_method { RTL_SPLIT_MEDIAN, RTL_SPLIT_SAH, RTL_SPLIT_MORTO
 /* Item i, known to lie in box, cut at planes (ascending) of axis: out[k]
  * the box of its piece between planes k - 1 and k, or empty
  * (rtl_tri_chop_boxes, rtl_box_chop_boxes): how spatial splits cut items. */
-typedef void (*rtl_bvh_part_fn)(const void *ctx, uint32_t item, rtl_aabb box, int axis, const float *planes, int n,
+typedef void (*rtl_bvh_part_fn)(const void *ctx, uint32_t item, rtl_aabb box, int axis, const rtl_real *planes, int n,
                                 rtl_aabb *out);
 
 typedef struct rtl_bvh_params {
@@ -37,13 +37,13 @@ typedef struct rtl_bvh_params {
     /* SAH: items are intersected in blocks of `block` at `block_cost` a
      * block (bvh-wide's packets); 0: one at a time at cost 1. */
     int block;
-    float block_cost;
+    rtl_real block_cost;
     int threads; /* building threads; 0: all cores */
     /* Spatial: items are cut by part(part_ctx, ...), into at most
      * budget x n extra references. */
     rtl_bvh_part_fn part;
     const void *part_ctx;
-    float budget;
+    rtl_real budget;
 } rtl_bvh_params;
 
 typedef struct rtl_bvh {
@@ -60,9 +60,9 @@ typedef struct rtl_bvh {
 enum { RTL_BVH_MAX_DEPTH = 64 };
 
 /* The SAH cost of intersecting n items: n, or by blocks. */
-static inline float rtl_bvh_items_cost(const rtl_bvh_params *p, uint32_t n)
+static inline rtl_real rtl_bvh_items_cost(const rtl_bvh_params *p, uint32_t n)
 {
-    return p->block > 1 ? (float)((n + (uint32_t)p->block - 1) / (uint32_t)p->block) * p->block_cost : (float)n;
+    return p->block > 1 ? (rtl_real)((n + (uint32_t)p->block - 1) / (uint32_t)p->block) * p->block_cost : (rtl_real)n;
 }
 
 /* The threads a build's loop over n items runs on: one for few items,

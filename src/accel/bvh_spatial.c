@@ -25,7 +25,7 @@
 #include "util/alloc.h"
 
 enum { BINS = 32, TASK_REFS = 4096 };
-#define ALPHA 1e-5f
+#define ALPHA RTL_R(1e-5)
 
 /* A reference: an item, or a piece of one, with the box of that piece. */
 typedef struct sref {
@@ -44,15 +44,15 @@ typedef struct snode {
 
 typedef struct sbuilder {
     const rtl_bvh_params *p;
-    float root_area;
+    rtl_real root_area;
     int failed; /* set atomically when memory runs out */
 } sbuilder;
 
 /* A plane for a node: left of it the bins [0, plane) of axis. */
 typedef struct cand {
-    float cost;
+    rtl_real cost;
     int axis, plane, spatial;
-    float lo, scale; /* the binning: bin = (x - lo) * scale, */
+    rtl_real lo, scale; /* the binning: bin = (x - lo) * scale, */
     int nb;          /* of nb bins */
     rtl_aabb lbox, rbox;
     uint32_t nl, nr;
@@ -73,10 +73,10 @@ static void binset_clear(binset *bs, int nb)
     memset(bs->exit, 0, (size_t)nb * sizeof bs->exit[0]);
 }
 
-static inline int bin_of(float x, const cand *c)
+static inline int bin_of(rtl_real x, const cand *c)
 {
-    float f = (x - c->lo) * c->scale;
-    return f <= 0.0f ? 0 : f >= (float)(c->nb - 1) ? c->nb - 1 : (int)f;
+    rtl_real f = (x - c->lo) * c->scale;
+    return f <= RTL_R(0.0) ? 0 : f >= (rtl_real)(c->nb - 1) ? c->nb - 1 : (int)f;
 }
 
 
@@ -94,10 +94,10 @@ static void cand_boxes(const binset *bs, cand *c)
  * reference, relative to the parent's area) that adds at most max_dups
  * references to the node's n; fills best, with its boxes, when it is
  * cheaper than best->cost. */
-static void sweep(const rtl_bvh_params *p, const binset *bs, float parent, uint32_t n_node, uint32_t max_dups,
+static void sweep(const rtl_bvh_params *p, const binset *bs, rtl_real parent, uint32_t n_node, uint32_t max_dups,
                   cand *best, cand proto)
 {
-    float rarea[BINS];
+    rtl_real rarea[BINS];
     uint32_t rcount[BINS], n = 0;
     rtl_aabb acc = rtl_aabb_empty();
     const int nb = proto.nb;
@@ -108,13 +108,13 @@ static void sweep(const rtl_bvh_params *p, const binset *bs, float parent, uint3
     }
     acc = rtl_aabb_empty();
     n = 0;
-    const float was = best->cost;
+    const rtl_real was = best->cost;
     for (int i = 0; i < nb - 1; i++) {
         acc = rtl_aabb_union(acc, bs->box[i]);
         n += bs->enter[i];
         if (!n || !rcount[i + 1] || n + rcount[i + 1] - n_node > max_dups)
             continue;
-        float cost = 1.0f + (rtl_aabb_half_area(acc) * rtl_bvh_items_cost(p, n) +
+        rtl_real cost = RTL_R(1.0) + (rtl_aabb_half_area(acc) * rtl_bvh_items_cost(p, n) +
                              rarea[i + 1] * rtl_bvh_items_cost(p, rcount[i + 1])) / parent;
         if (cost < best->cost) {
             *best = proto;
@@ -125,15 +125,15 @@ static void sweep(const rtl_bvh_params *p, const binset *bs, float parent, uint3
         cand_boxes(bs, best);
 }
 
-static inline rtl_vec3 centroid(const sref *r) { return v3_scale(v3_add(r->box.lo, r->box.hi), 0.5f); }
+static inline rtl_vec3 centroid(const sref *r) { return v3_scale(v3_add(r->box.lo, r->box.hi), RTL_R(0.5)); }
 
-static void object_split(const rtl_bvh_params *p, const sref *refs, uint32_t n, rtl_aabb cbox, float parent,
+static void object_split(const rtl_bvh_params *p, const sref *refs, uint32_t n, rtl_aabb cbox, rtl_real parent,
                          cand *best)
 {
     /* n references have at most n - 1 distinct planes between them. */
     const int nb = n >= BINS ? BINS : n < 2 ? 2 : (int)n;
     for (int a = 0; a < 3; a++) {
-        float lo = v3_comp(cbox.lo, a), ext = v3_comp(cbox.hi, a) - lo;
+        rtl_real lo = v3_comp(cbox.lo, a), ext = v3_comp(cbox.hi, a) - lo;
         if (!(ext > 0))
             continue;
         binset bs;
@@ -149,16 +149,16 @@ static void object_split(const rtl_bvh_params *p, const sref *refs, uint32_t n, 
 }
 
 /* The plane between bins k - 1 and k of a candidate's binning. */
-static inline float plane_at(const cand *c, int k) { return c->lo + (float)k / c->scale; }
+static inline rtl_real plane_at(const cand *c, int k) { return c->lo + (rtl_real)k / c->scale; }
 
-static void spatial_split(const sbuilder *b, const sref *refs, uint32_t n, rtl_aabb nbox, float parent,
+static void spatial_split(const sbuilder *b, const sref *refs, uint32_t n, rtl_aabb nbox, rtl_real parent,
                           uint32_t allowance, cand *best)
 {
     /* A reference of a small node spans most of its bins, each a piece
      * to cut: fewer bins there, where fewer planes can matter. */
     const int nb = n >= BINS ? BINS : n < 8 ? 8 : (int)n;
     for (int a = 0; a < 3; a++) {
-        float lo = v3_comp(nbox.lo, a), ext = v3_comp(nbox.hi, a) - lo;
+        rtl_real lo = v3_comp(nbox.lo, a), ext = v3_comp(nbox.hi, a) - lo;
         if (!(ext > 0))
             continue;
         binset bs;
@@ -173,7 +173,7 @@ static void spatial_split(const sbuilder *b, const sref *refs, uint32_t n, rtl_a
                 bs.box[b0] = rtl_aabb_union(bs.box[b0], r->box);
                 continue;
             }
-            float planes[BINS];
+            rtl_real planes[BINS];
             rtl_aabb pieces[BINS + 1];
             for (int k = b0 + 1; k <= b1; k++)
                 planes[k - b0 - 1] = plane_at(&proto, k);
@@ -212,7 +212,7 @@ static uint32_t spatial_partition(const sbuilder *b, const sref *refs, uint32_t 
                                   side *l, side *r)
 {
     const int a = c->axis;
-    const float pos = plane_at(c, c->plane), al = rtl_aabb_half_area(c->lbox), ar = rtl_aabb_half_area(c->rbox);
+    const rtl_real pos = plane_at(c, c->plane), al = rtl_aabb_half_area(c->lbox), ar = rtl_aabb_half_area(c->rbox);
     uint32_t added = 0;
     for (uint32_t i = 0; i < n; i++) {
         const sref *rf = &refs[i];
@@ -229,9 +229,9 @@ static uint32_t spatial_partition(const sbuilder *b, const sref *refs, uint32_t 
             put(left ? l : r, left ? lp : rtl_aabb_is_empty(rp) ? rf->box : rp, rf->item);
             continue;
         }
-        float split = al * (float)c->nl + ar * (float)c->nr;
-        float whole_l = rtl_aabb_half_area(rtl_aabb_union(c->lbox, rf->box)) * (float)c->nl + ar * (float)(c->nr - 1);
-        float whole_r = al * (float)(c->nl - 1) + rtl_aabb_half_area(rtl_aabb_union(c->rbox, rf->box)) * (float)c->nr;
+        rtl_real split = al * (rtl_real)c->nl + ar * (rtl_real)c->nr;
+        rtl_real whole_l = rtl_aabb_half_area(rtl_aabb_union(c->lbox, rf->box)) * (rtl_real)c->nl + ar * (rtl_real)(c->nr - 1);
+        rtl_real whole_r = al * (rtl_real)(c->nl - 1) + rtl_aabb_half_area(rtl_aabb_union(c->rbox, rf->box)) * (rtl_real)c->nr;
         if (added < allowance && split < whole_l && split < whole_r) {
             put(l, lp, rf->item), put(r, rp, rf->item);
             added++;
@@ -273,12 +273,12 @@ static cand choose(const sbuilder *b, const sref *refs, uint32_t n, rtl_aabb box
     rtl_aabb cbox = rtl_aabb_empty();
     for (uint32_t i = 0; i < n; i++)
         cbox = rtl_aabb_grow(cbox, centroid(&refs[i]));
-    float parent = rtl_aabb_half_area(box);
-    parent = parent > 0 ? parent : 1.0f;
+    rtl_real parent = rtl_aabb_half_area(box);
+    parent = parent > 0 ? parent : RTL_R(1.0);
     cand best = {.cost = INFINITY, .axis = -1};
     object_split(b->p, refs, n, cbox, parent, &best);
     *obj = best;
-    float overlap = best.axis < 0 ? INFINITY : rtl_aabb_half_area(rtl_aabb_intersect(best.lbox, best.rbox));
+    rtl_real overlap = best.axis < 0 ? INFINITY : rtl_aabb_half_area(rtl_aabb_intersect(best.lbox, best.rbox));
     if (allowance > 0 && b->p->part && overlap > ALPHA * b->root_area)
         spatial_split(b, refs, n, box, parent, allowance, &best);
     return best;
@@ -309,8 +309,8 @@ static snode *build(sbuilder *b, sref *refs, uint32_t n, rtl_aabb box, uint32_t 
         added = spatial_partition(b, refs, n, &c, allowance, &l, &r);
         /* Pieces kept whole move boxes from what the bins said: keep the
          * split only if it still beats the object split. */
-        float parent = rtl_aabb_half_area(box) > 0 ? rtl_aabb_half_area(box) : 1.0f;
-        float cost = 1.0f + (rtl_aabb_half_area(l.box) * rtl_bvh_items_cost(b->p, l.n) +
+        rtl_real parent = rtl_aabb_half_area(box) > 0 ? rtl_aabb_half_area(box) : RTL_R(1.0);
+        rtl_real cost = RTL_R(1.0) + (rtl_aabb_half_area(l.box) * rtl_bvh_items_cost(b->p, l.n) +
                              rtl_aabb_half_area(r.box) * rtl_bvh_items_cost(b->p, r.n)) / parent;
         if (obj.axis >= 0 && cost > obj.cost) {
             c = obj, added = 0;

@@ -23,7 +23,7 @@ enum { MAX_RES = 1024, MAX_CELLS = 1 << 24, MAX_REFS = 1 << 28 };
 typedef struct grid {
     rtl_aabb box;
     int n[3];
-    float cell[3], inv[3];
+    rtl_real cell[3], inv[3];
     uint32_t *start; /* per cell, into refs; ncells + 1 */
     uint32_t *refs;  /* item indices, cell by cell */
     rtl_item *items;
@@ -34,7 +34,7 @@ typedef struct grid_accel {
     grid world;
     grid *meshes; /* a grid per mesh that an instance under a transform draws */
     uint32_t nmeshes;
-    float lambda;
+    rtl_real lambda;
 } grid_accel;
 
 static void grid_free(grid *gr)
@@ -48,10 +48,10 @@ static void grid_free(grid *gr)
 /* Cells per axis: about lambda * n cells in all, as cubic as the box
  * allows. An axis too thin for one cell gets one, and the others share
  * the cells (k cells per unit of length over the axes that remain). */
-static void resolution(grid *gr, uint32_t n, float lambda)
+static void resolution(grid *gr, uint32_t n, rtl_real lambda)
 {
     rtl_vec3 d = v3_sub(gr->box.hi, gr->box.lo);
-    const float ext[3] = {d.x, d.y, d.z};
+    const rtl_real ext[3] = {d.x, d.y, d.z};
     int thin[3] = {0, 0, 0};
     double k = 0;
     for (int pass = 0; pass < 3; pass++) {
@@ -76,15 +76,15 @@ static void resolution(grid *gr, uint32_t n, float lambda)
         for (int a = 0; a < 3; a++)
             gr->n[a] = gr->n[a] > 1 ? gr->n[a] - gr->n[a] / 8 - 1 : 1;
     for (int a = 0; a < 3; a++) {
-        gr->cell[a] = ext[a] > 0 ? ext[a] / gr->n[a] : 1.0f;
-        gr->inv[a] = 1.0f / gr->cell[a];
+        gr->cell[a] = ext[a] > 0 ? ext[a] / gr->n[a] : RTL_R(1.0);
+        gr->inv[a] = RTL_R(1.0) / gr->cell[a];
     }
     gr->ncells = (uint32_t)gr->n[0] * gr->n[1] * gr->n[2];
 }
 
-static int cell_of(const grid *gr, int a, float x)
+static int cell_of(const grid *gr, int a, rtl_real x)
 {
-    float c = floorf((x - v3_comp(gr->box.lo, a)) * gr->inv[a]);
+    rtl_real c = rtl_floor((x - v3_comp(gr->box.lo, a)) * gr->inv[a]);
     return c < 0 ? 0 : c >= gr->n[a] ? gr->n[a] - 1 : (int)c;
 }
 
@@ -114,7 +114,7 @@ static void scatter(grid *gr, const rtl_aabb *boxes, uint32_t *cursor, int fill)
 }
 
 /* Takes over items; boxes are theirs. */
-static int grid_build(grid *gr, rtl_item *items, const rtl_aabb *boxes, uint32_t n, float lambda)
+static int grid_build(grid *gr, rtl_item *items, const rtl_aabb *boxes, uint32_t n, rtl_real lambda)
 {
     memset(gr, 0, sizeof *gr);
     gr->items = items, gr->nitems = n;
@@ -158,31 +158,31 @@ static int grid_build(grid *gr, rtl_item *items, const rtl_aabb *boxes, uint32_t
  * which the ray leaves the cell, and the distance across one cell. */
 typedef struct walk {
     int c[3], step[3];
-    float next[3], delta[3];
-    float t1; /* where the ray leaves the grid, or tmax */
+    rtl_real next[3], delta[3];
+    rtl_real t1; /* where the ray leaves the grid, or tmax */
 } walk;
 
 /* Sets w up for r within [tmin, tmax]; 0 when the ray misses the grid. */
-static int walk_start(const grid *gr, const rtl_ray *r, float tmin, float tmax, walk *w)
+static int walk_start(const grid *gr, const rtl_ray *r, rtl_real tmin, rtl_real tmax, walk *w)
 {
     if (gr->nitems == 0)
         return 0;
-    float t0, t1;
+    rtl_real t0, t1;
     if (!rtl_aabb_clip(gr->box, r, tmin, tmax, &t0, &t1))
         return 0;
-    const float o[3] = {r->o.x, r->o.y, r->o.z}, d[3] = {r->d.x, r->d.y, r->d.z};
-    const float lo[3] = {gr->box.lo.x, gr->box.lo.y, gr->box.lo.z};
+    const rtl_real o[3] = {r->o.x, r->o.y, r->o.z}, d[3] = {r->d.x, r->d.y, r->d.z};
+    const rtl_real lo[3] = {gr->box.lo.x, gr->box.lo.y, gr->box.lo.z};
     w->t1 = t1;
     for (int a = 0; a < 3; a++) {
         w->c[a] = cell_of(gr, a, o[a] + d[a] * t0);
-        if (d[a] == 0.0f) {
+        if (d[a] == RTL_R(0.0)) {
             w->step[a] = 0, w->next[a] = INFINITY, w->delta[a] = INFINITY;
             continue;
         }
         w->step[a] = d[a] > 0 ? 1 : -1;
-        float plane = lo[a] + (float)(w->c[a] + (d[a] > 0)) * gr->cell[a];
+        rtl_real plane = lo[a] + (rtl_real)(w->c[a] + (d[a] > 0)) * gr->cell[a];
         w->next[a] = (plane - o[a]) / d[a];
-        w->delta[a] = gr->cell[a] / fabsf(d[a]);
+        w->delta[a] = gr->cell[a] / rtl_fabs(d[a]);
     }
     return 1;
 }

@@ -20,14 +20,14 @@
 /* Half the cost off a split that leaves one side empty (pbrt-v3). The
  * step and test costs are settings (kd-traverse-cost, kd-isect-cost),
  * pbrt-v3's 1 and 80 by default. */
-#define KD_EMPTY_BONUS 0.5f
+#define KD_EMPTY_BONUS RTL_R(0.5)
 enum { KD_BINS = 32, KD_MAX_DEPTH = 48, KD_LEAF = 3 };
 
 /* 8 bytes: a split plane and its axis, the above child's index (the below
  * child follows its parent); or a leaf's first reference and count. */
 typedef struct kd_node {
     union {
-        float split;
+        rtl_real split;
         uint32_t first;
     };
     uint32_t bits; /* low 2: axis, or KD_LEAF; the rest: above child, or count */
@@ -43,7 +43,7 @@ typedef struct kd_tree {
 
 typedef struct kd_accel {
     const rtl_geometry *g;
-    float traverse, isect;
+    rtl_real traverse, isect;
     kd_tree world;
     kd_tree *meshes; /* a tree per mesh that an instance under a transform draws */
     uint32_t nmeshes;
@@ -58,11 +58,11 @@ static void tree_free(kd_tree *t)
 }
 
 /* The node box b cut at pos on axis a: the part below and the part above. */
-static void split_box(rtl_aabb b, int a, float pos, rtl_aabb *below, rtl_aabb *above)
+static void split_box(rtl_aabb b, int a, rtl_real pos, rtl_aabb *below, rtl_aabb *above)
 {
     *below = *above = b;
-    float *hi = a == 0 ? &below->hi.x : a == 1 ? &below->hi.y : &below->hi.z;
-    float *lo = a == 0 ? &above->lo.x : a == 1 ? &above->lo.y : &above->lo.z;
+    rtl_real *hi = a == 0 ? &below->hi.x : a == 1 ? &below->hi.y : &below->hi.z;
+    rtl_real *lo = a == 0 ? &above->lo.x : a == 1 ? &above->lo.y : &above->lo.z;
     *hi = *lo = pos;
 }
 
@@ -82,7 +82,7 @@ static uint32_t new_node(kd_tree *t)
 /* A plane found for a node: axis -1 when the node has no extent to split. */
 typedef struct plane {
     int axis;
-    float pos, cost;
+    rtl_real pos, cost;
 } plane;
 
 /* A reference: an item, with the box of its part inside the node. */
@@ -94,7 +94,7 @@ typedef struct kd_ref {
 typedef struct kd_builder {
     kd_tree *t;
     const rtl_geometry *g;
-    float traverse, isect;
+    rtl_real traverse, isect;
     uint32_t max_depth;
 } kd_builder;
 
@@ -105,16 +105,16 @@ typedef struct kd_builder {
 static plane best_plane(const kd_builder *b, rtl_aabb node, const kd_ref *refs, uint32_t n)
 {
     plane best = {-1, 0, INFINITY};
-    float inv_area = 1.0f / rtl_aabb_half_area(node);
+    rtl_real inv_area = RTL_R(1.0) / rtl_aabb_half_area(node);
     for (int a = 0; a < 3; a++) {
-        float lo = v3_comp(node.lo, a), ext = v3_comp(node.hi, a) - lo;
+        rtl_real lo = v3_comp(node.lo, a), ext = v3_comp(node.hi, a) - lo;
         if (!(ext > 0))
             continue;
         uint32_t starts[KD_BINS] = {0}, ends[KD_BINS] = {0};
-        float scale = KD_BINS / ext;
+        rtl_real scale = KD_BINS / ext;
         for (uint32_t i = 0; i < n; i++) {
             const rtl_aabb *bx = &refs[i].box;
-            float l = rtl_maxf(v3_comp(bx->lo, a), lo), h = rtl_minf(v3_comp(bx->hi, a), lo + ext);
+            rtl_real l = rtl_maxf(v3_comp(bx->lo, a), lo), h = rtl_minf(v3_comp(bx->hi, a), lo + ext);
             int bl = (int)((l - lo) * scale), bh = (int)((h - lo) * scale);
             starts[bl < 0 ? 0 : bl >= KD_BINS ? KD_BINS - 1 : bl]++;
             ends[bh < 0 ? 0 : bh >= KD_BINS ? KD_BINS - 1 : bh]++;
@@ -123,11 +123,11 @@ static plane best_plane(const kd_builder *b, rtl_aabb node, const kd_ref *refs, 
         for (int k = 0; k < KD_BINS - 1; k++) {
             below += starts[k];
             above -= ends[k];
-            float pos = lo + (float)(k + 1) * (ext / KD_BINS);
+            rtl_real pos = lo + (rtl_real)(k + 1) * (ext / KD_BINS);
             rtl_aabb bb, ab;
             split_box(node, a, pos, &bb, &ab);
-            float bonus = below == 0 || above == 0 ? KD_EMPTY_BONUS : 0.0f;
-            float cost = b->traverse + b->isect * (1.0f - bonus) *
+            rtl_real bonus = below == 0 || above == 0 ? KD_EMPTY_BONUS : RTL_R(0.0);
+            rtl_real cost = b->traverse + b->isect * (RTL_R(1.0) - bonus) *
                                            (rtl_aabb_half_area(bb) * inv_area * below + rtl_aabb_half_area(ab) * inv_area * above);
             if (cost < best.cost)
                 best = (plane){a, pos, cost};
@@ -152,7 +152,7 @@ static void parts_of(const kd_builder *b, const kd_ref *r, plane p, rtl_aabb *be
         *below = out[0], *above = out[1];
         return;
     }
-    float pad = rtl_tri_pad(b->g, it->index), lo = p.pos - pad, hi = p.pos + pad;
+    rtl_real pad = rtl_tri_pad(b->g, it->index), lo = p.pos - pad, hi = p.pos + pad;
     rtl_tri_chop_boxes(b->g, it->index, r->box, p.axis, &hi, 1, out);
     *below = out[0];
     rtl_tri_chop_boxes(b->g, it->index, r->box, p.axis, &lo, 1, out);
@@ -168,7 +168,7 @@ static void split_refs(const kd_builder *b, const kd_ref *refs, uint32_t n, plan
     *nb = *na = 0;
     for (uint32_t i = 0; i < n; i++) {
         const kd_ref *r = &refs[i];
-        float lo = v3_comp(r->box.lo, p.axis), hi = v3_comp(r->box.hi, p.axis);
+        rtl_real lo = v3_comp(r->box.lo, p.axis), hi = v3_comp(r->box.hi, p.axis);
         if (hi < p.pos || lo > p.pos) {
             if (hi < p.pos)
                 below[(*nb)++] = *r;
@@ -213,7 +213,7 @@ static int build(kd_builder *b, uint32_t node, rtl_aabb nb, const kd_ref *refs, 
 {
     if (depth + 1 > b->t->depth)
         b->t->depth = depth + 1;
-    float leaf = b->isect * (float)n;
+    rtl_real leaf = b->isect * (rtl_real)n;
     plane p = n > 1 && depth < b->max_depth ? best_plane(b, nb, refs, n) : (plane){-1, 0, 0};
     if (p.axis >= 0 && p.cost > leaf)
         bad++;
@@ -268,7 +268,7 @@ static int tree_build(kd_tree *t, const kd_builder *proto, rtl_item *items, cons
 
 typedef struct kd_entry {
     uint32_t node;
-    float tmin, tmax;
+    rtl_real tmin, tmax;
 } kd_entry;
 
 typedef struct kd_ctx {
@@ -280,13 +280,13 @@ typedef struct kd_ctx {
 /* One step down from inner node n over [*t0, *t1]: the child to visit now,
  * with the other pushed when the ray crosses the plane within the range.
  * A ray in the plane (NaN distance) visits both. */
-static uint32_t descend(const kd_tree *t, uint32_t n, const rtl_ray *r, float *t0, float *t1, kd_entry *stack,
+static uint32_t descend(const kd_tree *t, uint32_t n, const rtl_ray *r, rtl_real *t0, rtl_real *t1, kd_entry *stack,
                         int *sp)
 {
     const kd_node *nd = &t->nodes[n];
     int a = (int)(nd->bits & 3);
-    float o = v3_comp(r->o, a), d = v3_comp(r->d, a);
-    float tp = (nd->split - o) / d;
+    rtl_real o = v3_comp(r->o, a), d = v3_comp(r->d, a);
+    rtl_real tp = (nd->split - o) / d;
     int below_first = o < nd->split || (o == nd->split && d <= 0);
     uint32_t first = below_first ? n + 1 : nd->bits >> 2, second = below_first ? nd->bits >> 2 : n + 1;
     if (tp != tp) {
@@ -322,7 +322,7 @@ static int item_closest(const kd_ctx *x, const rtl_item *it, const rtl_ray *r, c
 static int tree_closest(const kd_ctx *x, const kd_tree *t, const rtl_ray *r, const rtl_query *q, int found,
                         rtl_hit *best)
 {
-    float t0, t1;
+    rtl_real t0, t1;
     if (!t->nitems || !rtl_aabb_clip(t->box, r, q->tmin, found ? best->t : q->tmax, &t0, &t1))
         return 0;
     kd_entry stack[KD_MAX_DEPTH + 2];
@@ -362,7 +362,7 @@ static int item_any(const kd_ctx *x, const rtl_item *it, const rtl_ray *r, const
 
 static int tree_any(const kd_ctx *x, const kd_tree *t, const rtl_ray *r, const rtl_query *q)
 {
-    float t0, t1;
+    rtl_real t0, t1;
     if (!t->nitems || !rtl_aabb_clip(t->box, r, q->tmin, q->tmax, &t0, &t1))
         return 0;
     kd_entry stack[KD_MAX_DEPTH + 2];

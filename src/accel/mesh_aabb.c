@@ -32,8 +32,8 @@ static void *mesh_aabb_build(const rtl_geometry *g, const rtl_build_options *opt
 }
 
 /* Whether the ray can meet instance i: only meshes are culled by their box. */
-static int may_hit(const mesh_aabb *m, const rtl_geometry *g, uint32_t i, const rtl_ray_inv *ri, float tmin,
-                   float tmax, uint64_t *boxes)
+static int may_hit(const mesh_aabb *m, const rtl_geometry *g, uint32_t i, const rtl_ray_inv *ri, rtl_real tmin,
+                   rtl_real tmax, uint64_t *boxes)
 {
     if (g->meshes[g->instances[i].mesh].loose)
         return 1;

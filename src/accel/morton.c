@@ -15,13 +15,13 @@ static uint32_t spread(uint32_t v)
     return v;
 }
 
-static uint32_t cell(float x)
+static uint32_t cell(rtl_real x)
 {
-    float c = x * 1024.0f;
-    return c > 0.0f ? (c < 1023.0f ? (uint32_t)c : 1023u) : 0u; /* NaN: 0 */
+    rtl_real c = x * RTL_R(1024.0);
+    return c > RTL_R(0.0) ? (c < RTL_R(1023.0) ? (uint32_t)c : 1023u) : 0u; /* NaN: 0 */
 }
 
-uint32_t rtl_morton3(float x, float y, float z)
+uint32_t rtl_morton3(rtl_real x, rtl_real y, rtl_real z)
 {
     return spread(cell(x)) << 2 | spread(cell(y)) << 1 | spread(cell(z));
 }

@@ -5,11 +5,13 @@
 
 #include <stdint.h>
 
+#include "math/real.h"
+
 enum { RTL_MORTON_BITS = 30 };
 
 /* The 30-bit code of the cell of a 1024^3 grid that holds (x, y, z), each
  * in [0, 1] (clamped): the bits of the three cell indices interleaved. */
-uint32_t rtl_morton3(float x, float y, float z);
+uint32_t rtl_morton3(rtl_real x, rtl_real y, rtl_real z);
 
 /* Sorts n (key, value) pairs by the low `bits` bits of key, stably (equal
  * keys keep their order, so the result does not depend on the thread

@@ -9,7 +9,7 @@
 
 /* Whether a hit at t on prim should replace best (found or not): closer,
  * or as close with a lower id, so that every traversal order agrees. */
-static inline int rtl_hit_better(float t, uint32_t prim, int found, const rtl_hit *best)
+static inline int rtl_hit_better(rtl_real t, uint32_t prim, int found, const rtl_hit *best)
 {
     return !found || t < best->t || (t == best->t && prim < best->prim);
 }
@@ -41,14 +41,14 @@ static inline void rtl_instance_space(const rtl_geometry *g, int32_t x, const rt
  * edges would round them differently in each triangle that shares them.
  * Out of line (accel.c), so that it does not crowd the inlined
  * Moller-Trumbore loop of the default. */
-int rtl_prim_tri_watertight(const rtl_geometry *g, uint32_t t, const rtl_ray *r, const rtl_query *q, float tmax,
-                            float *t_out, float *u, float *v);
+int rtl_prim_tri_watertight(const rtl_geometry *g, uint32_t t, const rtl_ray *r, const rtl_query *q, rtl_real tmax,
+                            rtl_real *t_out, rtl_real *u, rtl_real *v);
 
 /* The triangle test watertight names (q->watertight, or a constant where
  * a caller has branched once for a whole leaf) on stored triangle t, whose
  * Moller-Trumbore form is tg (the geometry's, or an accelerator's copy). */
 static inline int rtl_prim_tri(const rtl_geometry *g, const rtl_tri_geom *tg, uint32_t t, const rtl_ray *r,
-                               const rtl_query *q, float tmax, const int watertight, float *t_out, float *u, float *v)
+                               const rtl_query *q, rtl_real tmax, const int watertight, rtl_real *t_out, rtl_real *u, rtl_real *v)
 {
     if (watertight)
         return rtl_prim_tri_watertight(g, t, r, q, tmax, t_out, u, v);
@@ -61,7 +61,7 @@ static inline int rtl_prim_tri(const rtl_geometry *g, const rtl_tri_geom *tg, ui
 static inline int rtl_tri_closest(const rtl_geometry *g, uint32_t t, uint32_t id, uint32_t inst, const rtl_ray *r,
                                   const rtl_query *q, int found, rtl_hit *best)
 {
-    float tmax = found ? rtl_next_up(best->t) : q->tmax, th, u = 0.0f, v = 0.0f;
+    rtl_real tmax = found ? rtl_next_up(best->t) : q->tmax, th, u = RTL_R(0.0), v = RTL_R(0.0);
     if (!rtl_prim_tri(g, &g->tris[t], t, r, q, tmax, q->watertight, &th, &u, &v) || !rtl_hit_better(th, id, found, best))
         return 0;
     *best = (rtl_hit){th, u, v, id, inst};
@@ -70,7 +70,7 @@ static inline int rtl_tri_closest(const rtl_geometry *g, uint32_t t, uint32_t id
 
 static inline int rtl_tri_any(const rtl_geometry *g, uint32_t t, const rtl_ray *r, const rtl_query *q)
 {
-    float th, u, v;
+    rtl_real th, u, v;
     return rtl_prim_tri(g, &g->tris[t], t, r, q, q->tmax, q->watertight, &th, &u, &v);
 }
 
@@ -81,11 +81,11 @@ static inline int rtl_sphere_closest(const rtl_geometry *g, uint32_t i, const rt
 {
     rtl_local l;
     rtl_instance_space(g, g->sphere_xform[i], &r, &q, &l);
-    float tmax = found ? rtl_next_up(best->t) : q->tmax, t;
+    rtl_real tmax = found ? rtl_next_up(best->t) : q->tmax, t;
     uint32_t id = g->ntris + i;
     if (!rtl_sphere_intersect(&g->spheres[i], r, q->tmin, tmax, &t) || !rtl_hit_better(t, id, found, best))
         return 0;
-    *best = (rtl_hit){t, 0.0f, 0.0f, id, RTL_NO_INST};
+    *best = (rtl_hit){t, RTL_R(0.0), RTL_R(0.0), id, RTL_NO_INST};
     return 1;
 }
 
@@ -93,7 +93,7 @@ static inline int rtl_sphere_any(const rtl_geometry *g, uint32_t i, const rtl_ra
 {
     rtl_local l;
     rtl_instance_space(g, g->sphere_xform[i], &r, &q, &l);
-    float t;
+    rtl_real t;
     return rtl_sphere_intersect(&g->spheres[i], r, q->tmin, q->tmax, &t);
 }
 

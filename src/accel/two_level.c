@@ -48,7 +48,7 @@ typedef struct mesh_parts {
     uint32_t first;
 } mesh_parts;
 
-static void mesh_part(const void *ctx, uint32_t item, rtl_aabb box, int axis, const float *planes, int n,
+static void mesh_part(const void *ctx, uint32_t item, rtl_aabb box, int axis, const rtl_real *planes, int n,
                       rtl_aabb *out)
 {
     const mesh_parts *mp = ctx;
@@ -147,7 +147,7 @@ static int add_instance(two_level *tl, const rtl_geometry *g, const rtl_bvh_para
     return 1;
 }
 
-static void top_part(const void *ctx, uint32_t item, rtl_aabb box, int axis, const float *planes, int n,
+static void top_part(const void *ctx, uint32_t item, rtl_aabb box, int axis, const rtl_real *planes, int n,
                      rtl_aabb *out)
 {
     const top_parts *tp = ctx;
@@ -207,7 +207,7 @@ void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p, rtl_le
 
 typedef struct stack_entry {
     uint32_t node;
-    float t;
+    rtl_real t;
 } stack_entry;
 
 /* Visits the leaves of bvh that the ray may reach nearer than *tmax,
@@ -230,11 +230,11 @@ typedef struct stack_entry {
                     break;                                                                                   \
             } else {                                                                                         \
                 uint32_t a_ = n_->left_or_first, b_ = a_ + 1;                                                \
-                float ta_ = rtl_slab((bvh)->nodes[a_].lo, (ri), (tmin), *(tmax));                            \
-                float tb_ = rtl_slab((bvh)->nodes[b_].lo, (ri), (tmin), *(tmax));                            \
+                rtl_real ta_ = rtl_slab((bvh)->nodes[a_].lo, (ri), (tmin), *(tmax));                            \
+                rtl_real tb_ = rtl_slab((bvh)->nodes[b_].lo, (ri), (tmin), *(tmax));                            \
                 (boxes) += 2;                                                                                \
                 if (tb_ < ta_) {                                                                             \
-                    float tt_ = ta_;                                                                         \
+                    rtl_real tt_ = ta_;                                                                         \
                     ta_ = tb_, tb_ = tt_;                                                                    \
                     a_ = b_, b_ = a_ - 1;                                                                    \
                 }                                                                                            \
@@ -294,11 +294,11 @@ typedef struct closest_ctx {
     const rtl_query *q;
     rtl_hit *hit;
     int found;
-    float tmax; /* the closest hit so far, or q->tmax */
+    rtl_real tmax; /* the closest hit so far, or q->tmax */
     uint64_t boxes, prims;
 } closest_ctx;
 
-static inline void keep(closest_ctx *c, float t, float u, float v, uint32_t prim, uint32_t inst)
+static inline void keep(closest_ctx *c, rtl_real t, rtl_real u, rtl_real v, uint32_t prim, uint32_t inst)
 {
     if (rtl_hit_better(t, prim, c->found, c->hit)) {
         *c->hit = (rtl_hit){t, u, v, prim, inst};
@@ -318,8 +318,8 @@ static inline void leaf_closest(closest_ctx *c, const walk *w, const rtl_bvh_nod
     const rtl_ray *r = w->r;
     const rtl_query *q = w->q;
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
-        float t, u, v;
-        float tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
+        rtl_real t, u, v;
+        rtl_real tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
         if (rtl_prim_tri(c->g, &tris[i], prims[i], r, q, tmax, wt, &t, &u, &v))
             keep(c, t, u, v, prims[i] + delta, inst);
     }
@@ -356,7 +356,7 @@ static inline void top_items_closest(closest_ctx *c, const rtl_bvh_node *n, cons
             walk w = walk_make(g, it, r, &c->ri, q, &lr);
             mesh_closest(c, &w);
         } else if (it->inst != RTL_NO_INST) {
-            float t, u, v, tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
+            rtl_real t, u, v, tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
             if (rtl_prim_tri(g, &c->tl->tris[i], it->index, r, q, tmax, wt, &t, &u, &v))
                 keep(c, t, u, v, it->id, it->inst);
         } else if (rtl_sphere_closest(g, it->index, r, q, c->found, c->hit)) {
@@ -392,7 +392,7 @@ typedef struct any_ctx {
     const rtl_ray *r;
     rtl_ray_inv ri;
     const rtl_query *q;
-    float tmax;
+    rtl_real tmax;
     uint64_t boxes, prims;
 } any_ctx;
 
@@ -403,7 +403,7 @@ static inline int leaf_any(any_ctx *c, const walk *w, const rtl_bvh_node *n, con
     const rtl_ray *r = w->r;
     const rtl_query *q = w->q;
     for (uint32_t i = n->left_or_first; i < n->left_or_first + n->count; i++) {
-        float t, u, v;
+        rtl_real t, u, v;
         c->prims++;
         if (rtl_prim_tri(c->g, &tris[i], prims[i], r, q, c->tmax, wt, &t, &u, &v))
             return 1;
@@ -439,7 +439,7 @@ static inline int top_items_any(any_ctx *c, const rtl_bvh_node *n, const int wt)
             walk w = walk_make(g, it, r, &c->ri, q, &lr);
             hit = mesh_any(c, &w);
         } else {
-            float t, u, v;
+            rtl_real t, u, v;
             c->prims++;
             hit = it->inst == RTL_NO_INST ? rtl_sphere_any(g, it->index, r, q)
                                           : rtl_prim_tri(g, &c->tl->tris[i], it->index, r, q, c->tmax, wt, &t, &u, &v);

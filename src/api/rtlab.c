@@ -19,6 +19,20 @@
 #include "util/error.h"
 #include "util/timer.h"
 
+/* precision double: librtlab routes a scene's commits and renders to its
+ * twin in librtlab_double (api/precision.h); the getters then answer for
+ * the twin. The double core itself has no such routing. */
+#ifndef RTL_DOUBLE
+#include "api/precision.h"
+#define IF_TWIN(s, expr)                                                                                               \
+    do {                                                                                                               \
+        if ((s) && (s)->twin_active)                                                                                   \
+            return expr;                                                                                               \
+    } while (0)
+#else
+#define IF_TWIN(s, expr) ((void)0)
+#endif
+
 #define RTL_STR_(x) #x
 #define RTL_STR(x) RTL_STR_(x)
 
@@ -153,6 +167,12 @@ rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path)
     s->ply_cache = cache;
     if (prev)
         prev->ply_cache = NULL;
+#ifndef RTL_DOUBLE
+    if (!rtl_twin_next(prev, s)) {
+        rtl_scene_release(s);
+        return NULL;
+    }
+#endif
     if (!prev || !prev->ctx->geom || !same_geometry(prev, s))
         return s;
     /* The contexts trade places: prev keeps a fresh, empty one. */
@@ -166,8 +186,17 @@ rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path)
     return s;
 }
 
-int rtl_scene_reused(const rtl_scene *s) { return s ? s->reused : 0; }
-double rtl_scene_reused_ms(const rtl_scene *s) { return s ? s->reused_ms : 0.0; }
+int rtl_scene_reused(const rtl_scene *s)
+{
+    IF_TWIN(s, rtl_double.scene_reused(s->twin));
+    return s ? s->reused : 0;
+}
+
+double rtl_scene_reused_ms(const rtl_scene *s)
+{
+    IF_TWIN(s, rtl_double.scene_reused_ms(s->twin));
+    return s ? s->reused_ms : 0.0;
+}
 double rtl_scene_ply_saved_ms(const rtl_scene *s) { return s ? s->ply_saved_ms : 0.0; }
 
 void rtl_scene_release(rtl_scene *s)
@@ -176,6 +205,10 @@ void rtl_scene_release(rtl_scene *s)
         return;
     rtl_ply_cache_free(s->ply_cache);
     rtl_context_free(s->ctx);
+#ifndef RTL_DOUBLE
+    if (s->twin)
+        rtl_double.scene_release(s->twin);
+#endif
     rtl_scene_destroy(s);
 }
 
@@ -192,9 +225,17 @@ double rtl_scene_parse_ms(const rtl_scene *s) { return s ? s->parse_ms : 0.0; }
 
 int rtl_scene_max_recursion_depth(const rtl_scene *s) { return s ? s->max_depth : 0; }
 
-double rtl_scene_build_ms(const rtl_scene *s) { return s ? s->ctx->build_ms : 0.0; }
+double rtl_scene_build_ms(const rtl_scene *s)
+{
+    IF_TWIN(s, rtl_double.scene_build_ms(s->twin));
+    return s ? s->ctx->build_ms : 0.0;
+}
 
-double rtl_scene_layout_ms(const rtl_scene *s) { return s ? s->ctx->layout_ms : 0.0; }
+double rtl_scene_layout_ms(const rtl_scene *s)
+{
+    IF_TWIN(s, rtl_double.scene_layout_ms(s->twin));
+    return s ? s->ctx->layout_ms : 0.0;
+}
 
 int rtl_scene_camera_count(const rtl_scene *s) { return s ? s->ncameras : 0; }
 
@@ -239,6 +280,7 @@ double rtl_scene_progress(const rtl_scene *s)
 {
     if (!s)
         return 0.0;
+    IF_TWIN(s, rtl_double.scene_progress(s->twin));
     long total = atomic_load(&s->ctx->progress_total);
     long done = atomic_load(&s->ctx->progress_done);
     return total > 0 ? (double)done / (double)total : 0.0;
@@ -246,8 +288,13 @@ double rtl_scene_progress(const rtl_scene *s)
 
 void rtl_scene_cancel(rtl_scene *s)
 {
-    if (s)
-        atomic_store(&s->ctx->cancel, 1);
+    if (!s)
+        return;
+    atomic_store(&s->ctx->cancel, 1);
+#ifndef RTL_DOUBLE
+    if (s->twin) /* a signal handler may call this: only flags are set */
+        rtl_double.scene_cancel(s->twin);
+#endif
 }
 
 /* A scene with elements rtlab does not implement renders only when the
@@ -324,7 +371,11 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     return RTL_ERROR_NONE;
 }
 
-const char *rtl_scene_accel_note(const rtl_scene *s) { return s && s->ctx->accel ? s->ctx->accel->note : ""; }
+const char *rtl_scene_accel_note(const rtl_scene *s)
+{
+    IF_TWIN(s, rtl_double.scene_accel_note(s->twin));
+    return s && s->ctx->accel ? s->ctx->accel->note : "";
+}
 
 static const struct rtl_settings *settings_or_defaults(const rtl_settings *st, struct rtl_settings *local)
 {
@@ -356,6 +407,39 @@ static rtl_render_params query_params(const struct rtl_settings *st, int stats)
     return p;
 }
 
+#ifndef RTL_DOUBLE
+/* precision double: s's twin and the double core's copy of st (NULL, with
+ * the error recorded, when either cannot be had); from here on the
+ * scene's getters answer for the twin. */
+static void *twin_begin(rtl_scene *s, const struct rtl_settings *st, void **twin)
+{
+    if (!(*twin = rtl_twin(s)))
+        return NULL;
+    void *d = rtl_twin_settings(st);
+    s->twin_active = d != NULL;
+    return d;
+}
+
+static rtl_error twin_end(void *d, int failed)
+{
+    rtl_error err = failed ? rtl_twin_fail() : RTL_ERROR_NONE;
+    rtl_twin_settings_release(d);
+    return err;
+}
+#define TWIN_ROUTE(s, st, failed, call_on_twin)                                                                        \
+    do {                                                                                                               \
+        if ((st)->precision) {                                                                                         \
+            void *twin, *d = twin_begin(s, st, &twin);                                                                 \
+            if (!d)                                                                                                    \
+                return failed;                                                                                         \
+            call_on_twin;                                                                                              \
+        }                                                                                                              \
+        (s)->twin_active = 0;                                                                                          \
+    } while (0)
+#else
+#define TWIN_ROUTE(s, st, failed, call_on_twin) ((void)0)
+#endif
+
 rtl_error rtl_scene_commit(rtl_scene *s, const rtl_settings *settings)
 {
     rtl_error_clear();
@@ -363,6 +447,10 @@ rtl_error rtl_scene_commit(rtl_scene *s, const rtl_settings *settings)
         return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_scene_commit: NULL scene");
     struct rtl_settings local;
     const struct rtl_settings *st = settings_or_defaults(settings, &local);
+    TWIN_ROUTE(s, st, rtl_get_error(), {
+        rtl_error e = rtl_double.scene_commit(twin, d);
+        return twin_end(d, e != RTL_ERROR_NONE);
+    });
     return commit(s, st, st->bugs);
 }
 
@@ -375,13 +463,18 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
     }
     struct rtl_settings local;
     const struct rtl_settings *st = settings_or_defaults(settings, &local);
+    TWIN_ROUTE(s, st, NULL, {
+        rtl_image *img = rtl_double.render(twin, camera, d);
+        twin_end(d, !img);
+        return img;
+    });
     if (commit(s, st, st->bugs))
         return NULL;
     const rtl_camera *cam = &s->cameras[camera];
     /* scale < 1: fewer pixels traced, then resampled to the camera's. */
     int w = cam->width, h = cam->height;
-    if (st->scale < 1.0f) {
-        w = (int)lroundf((float)w * st->scale), h = (int)lroundf((float)h * st->scale);
+    if (st->scale < RTL_R(1.0)) {
+        w = (int)rtl_lround((rtl_real)w * st->scale), h = (int)rtl_lround((rtl_real)h * st->scale);
         w = w > 0 ? w : 1, h = h > 0 ? h : 1;
     }
     struct rtl_image *img = rtl_image_alloc(w, h);
@@ -420,6 +513,11 @@ rtl_image *rtl_render_heatmap(rtl_scene *s, int camera, const rtl_settings *sett
     }
     struct rtl_settings local;
     const struct rtl_settings *st = settings_or_defaults(settings, &local);
+    TWIN_ROUTE(s, st, NULL, {
+        rtl_image *img = rtl_double.render_heatmap(twin, camera, d, what, top);
+        twin_end(d, !img);
+        return img;
+    });
     if (commit(s, st, 0))
         return NULL;
     const rtl_render_params p = query_params(st, 1);
@@ -434,6 +532,10 @@ rtl_error rtl_bench(rtl_scene *s, int camera, const rtl_settings *settings, doub
         return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_bench: NULL argument or camera out of range");
     struct rtl_settings local;
     const struct rtl_settings *st = settings_or_defaults(settings, &local);
+    TWIN_ROUTE(s, st, rtl_get_error(), {
+        rtl_error e = rtl_double.bench(twin, camera, d, min_seconds, result);
+        return twin_end(d, e != RTL_ERROR_NONE);
+    });
     rtl_error err = commit(s, st, 0);
     if (err)
         return err;

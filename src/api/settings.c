@@ -133,6 +133,7 @@ static const char *const offset_names[] = {"fixed", "scaled", NULL};
 static const char *const instances_names[] = {"shared", "flatten", NULL};
 static const char *const levels_names[] = {"auto", "1", "2", NULL};
 static const char *const simd_names[] = {"auto", "sse", "avx2", "avx512", NULL};
+static const char *const precision_names[] = {"float", "double", NULL};
 
 #define FIELD(name) offsetof(struct rtl_settings, name)
 #define CHOICE(key_, names, field, dflt_)                                                                    \
@@ -165,6 +166,7 @@ static const struct setting {
     PARSED("max-depth", set_max_depth, max_depth_str, "scene"),
     CHOICE("fast-math", off_on_names, fast_math, "off"),
     REAL("scale", scale, "1", "a resolution scale", 0.01, 1),
+    CHOICE("precision", precision_names, precision, "float"),
     CHOICE("stats", off_on_names, stats, "off"),
     PARSED("stage", set_stage, stage_str, "smooth"),
     PARSED("bug", set_bugs, bugs_str, "none"),
@@ -192,6 +194,7 @@ CHOICE_STR_IS_16(kd_isect_str);
 CHOICE_STR_IS_16(frames_str);
 CHOICE_STR_IS_16(fast_math_str);
 CHOICE_STR_IS_16(scale_str);
+CHOICE_STR_IS_16(precision_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };
 
@@ -205,6 +208,8 @@ static rtl_error set_one(struct rtl_settings *s, const struct setting *t, const 
     /* Every choice's string field is 16 bytes (settings.h). */
     return set_choice(t->key, t->choices, v, (int *)((char *)s + t->value_offset), (char *)s + t->str_offset, 16);
 }
+
+const char *rtl_settings_key(int i) { return i >= 0 && i < NKEYS ? table[i].key : NULL; }
 
 void rtl_settings_init_defaults(struct rtl_settings *s)
 {

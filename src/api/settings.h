@@ -21,6 +21,7 @@ struct rtl_settings {
     int max_depth;  /* recursion cap; -1: the scene's MaxRecursionDepth */
     int fast_math;  /* 0 off, 1 on */
     float scale;    /* of the resolution rendered, resampled to the camera's */
+    int precision;  /* 0 float, 1 double (librtlab_double) */
     int stats;      /* 0 off, 1 on */
     rtl_stage stage;
     unsigned bugs;
@@ -44,6 +45,7 @@ struct rtl_settings {
     char max_depth_str[16];
     char fast_math_str[16];
     char scale_str[16];
+    char precision_str[16];
     char stats_str[16];
     char stage_str[16];
     char bugs_str[192];
@@ -57,5 +59,9 @@ struct rtl_settings {
 
 /* Fills s with the defaults (what rtl_settings_new() returns). */
 void rtl_settings_init_defaults(struct rtl_settings *s);
+
+/* The keys, in table order (NULL past the end): what a copy of the
+ * settings into the other precision's core walks. */
+const char *rtl_settings_key(int index);
 
 #endif

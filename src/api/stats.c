@@ -61,14 +61,31 @@ void rtl_stats_update(rtl_context *s)
     }
 }
 
-int rtl_scene_stat_count(const rtl_scene *s) { return s ? s->ctx->nstats : 0; }
+#ifndef RTL_DOUBLE
+#include "api/precision.h"
+#define IF_TWIN(s, expr)                                                                                               \
+    do {                                                                                                               \
+        if ((s) && (s)->twin_active)                                                                                   \
+            return expr;                                                                                               \
+    } while (0)
+#else
+#define IF_TWIN(s, expr) ((void)0)
+#endif
+
+int rtl_scene_stat_count(const rtl_scene *s)
+{
+    IF_TWIN(s, rtl_double.scene_stat_count(s->twin));
+    return s ? s->ctx->nstats : 0;
+}
 
 const char *rtl_scene_stat_name(const rtl_scene *s, int i)
 {
+    IF_TWIN(s, rtl_double.scene_stat_name(s->twin, i));
     return s && i >= 0 && i < s->ctx->nstats ? s->ctx->stats[i].name : NULL;
 }
 
 double rtl_scene_stat_value(const rtl_scene *s, int i)
 {
+    IF_TWIN(s, rtl_double.scene_stat_value(s->twin, i));
     return s && i >= 0 && i < s->ctx->nstats ? s->ctx->stats[i].value : 0.0;
 }

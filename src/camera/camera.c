@@ -3,12 +3,12 @@
 #include <math.h>
 #include <string.h>
 
-int rtl_camera_init_gaze(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze, rtl_vec3 up, const float near_lrbt[4],
-                         float near_dist, int width, int height)
+int rtl_camera_init_gaze(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze, rtl_vec3 up, const rtl_real near_lrbt[4],
+                         rtl_real near_dist, int width, int height)
 {
     rtl_vec3 w = v3_normalize(v3_neg(gaze));
     rtl_vec3 u = v3_cross(up, w);
-    if (v3_len(w) == 0.0f || v3_len(u) == 0.0f)
+    if (v3_len(w) == RTL_R(0.0) || v3_len(u) == RTL_R(0.0))
         return 0;
     cam->e = pos;
     cam->w = w;
@@ -25,19 +25,19 @@ int rtl_camera_init_gaze(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze, rtl_vec3 
     return 1;
 }
 
-int rtl_camera_init_look_at(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze_point, rtl_vec3 up, float fovy_deg,
-                            float near_dist, int width, int height)
+int rtl_camera_init_look_at(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze_point, rtl_vec3 up, rtl_real fovy_deg,
+                            rtl_real near_dist, int width, int height)
 {
-    float half_h = near_dist * tanf(fovy_deg * (float)M_PI / 360.0f);
-    float half_w = half_h * (float)width / (float)height;
-    const float lrbt[4] = {-half_w, half_w, -half_h, half_h};
+    rtl_real half_h = near_dist * rtl_tan(fovy_deg * (rtl_real)M_PI / RTL_R(360.0));
+    rtl_real half_w = half_h * (rtl_real)width / (rtl_real)height;
+    const rtl_real lrbt[4] = {-half_w, half_w, -half_h, half_h};
     return rtl_camera_init_gaze(cam, pos, v3_sub(gaze_point, pos), up, lrbt, near_dist, width, height);
 }
 
 rtl_ray rtl_camera_ray(const rtl_camera *cam, int i, int j)
 {
-    float su = cam->l + (cam->r - cam->l) * ((float)i + 0.5f) / (float)cam->width;
-    float sv = cam->t - (cam->t - cam->b) * ((float)j + 0.5f) / (float)cam->height;
+    rtl_real su = cam->l + (cam->r - cam->l) * ((rtl_real)i + RTL_R(0.5)) / (rtl_real)cam->width;
+    rtl_real sv = cam->t - (cam->t - cam->b) * ((rtl_real)j + RTL_R(0.5)) / (rtl_real)cam->height;
     rtl_vec3 d = v3_scale(cam->w, -cam->dist);
     d = v3_madd(d, cam->u, su);
     d = v3_madd(d, cam->v, sv);

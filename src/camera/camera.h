@@ -11,19 +11,19 @@ typedef struct rtl_camera {
     rtl_vec3 e;           /* position */
     rtl_vec3 u, v, w;     /* right, up, backwards (w = -gaze), unit length */
     rtl_vec3 u_raw;       /* up x w before normalising (the unnormalized-u bug) */
-    float l, r, b, t, dist;
+    rtl_real l, r, b, t, dist;
     int width, height;
 } rtl_camera;
 
 /* The Gaze + Up + NearPlane form. Fails (returns 0) when gaze or up is zero
  * or they are parallel, which would leave the frame undefined. */
-int rtl_camera_init_gaze(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze, rtl_vec3 up, const float near_lrbt[4],
-                         float near_dist, int width, int height);
+int rtl_camera_init_gaze(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze, rtl_vec3 up, const rtl_real near_lrbt[4],
+                         rtl_real near_dist, int width, int height);
 
 /* The lookAt form: the window follows from the vertical field of view
  * (degrees) and the image's aspect ratio, centred on the gaze. */
-int rtl_camera_init_look_at(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze_point, rtl_vec3 up, float fovy_deg,
-                            float near_dist, int width, int height);
+int rtl_camera_init_look_at(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze_point, rtl_vec3 up, rtl_real fovy_deg,
+                            rtl_real near_dist, int width, int height);
 
 /* The ray through the centre of pixel (i = column, j = row from the top). */
 rtl_ray rtl_camera_ray(const rtl_camera *cam, int i, int j);

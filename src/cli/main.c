@@ -69,6 +69,8 @@ static void usage(FILE *f)
                "  --fast-math on     approximate pow and normalisation in shading (default off)\n"
                "  --scale S          trace S x the resolution (0 < S <= 1), resampled bilinearly to the\n"
                "                     camera's: a preview (default 1)\n"
+               "  --precision P      float (default) or double: rays, intersections, structures and\n"
+               "                     shading in double (a second build of the core; no bvh-wide, embree)\n"
                "  --instances MODE   shared (a mesh stored once, rays enter each instance; default) or\n"
                "                     flatten (every instance baked into world-space triangles)\n"
                "  --levels N         hierarchies: auto (one tree over the world's triangles, or a tree\n"
@@ -483,7 +485,7 @@ int main(int argc, char **argv)
         {"kd-traverse-cost", required_argument, NULL, OPT_SETTING},
         {"kd-isect-cost", required_argument, NULL, OPT_SETTING},
         {"max-depth", required_argument, NULL, OPT_SETTING}, {"fast-math", required_argument, NULL, OPT_SETTING},
-        {"scale", required_argument, NULL, OPT_SETTING},
+        {"scale", required_argument, NULL, OPT_SETTING}, {"precision", required_argument, NULL, OPT_SETTING},
         {"stats", no_argument, NULL, OPT_STATS},         {"seconds", required_argument, NULL, OPT_SECONDS},
         {"stage", required_argument, NULL, OPT_SETTING}, {"bug", required_argument, NULL, OPT_SETTING},
         {"heatmap", required_argument, NULL, OPT_HEATMAP}, {"list-stages", no_argument, NULL, OPT_LIST_STAGES},

@@ -24,17 +24,17 @@ static inline rtl_aabb rtl_aabb_intersect(rtl_aabb a, rtl_aabb b)
 }
 static inline int rtl_aabb_is_empty(rtl_aabb a) { return !(a.lo.x <= a.hi.x && a.lo.y <= a.hi.y && a.lo.z <= a.hi.z); }
 /* a grown by d on every side. */
-static inline rtl_aabb rtl_aabb_expand(rtl_aabb a, float d)
+static inline rtl_aabb rtl_aabb_expand(rtl_aabb a, rtl_real d)
 {
     return (rtl_aabb){v3_sub(a.lo, v3(d, d, d)), v3_add(a.hi, v3(d, d, d))};
 }
-static inline rtl_vec3 rtl_aabb_centre(rtl_aabb a) { return v3_scale(v3_add(a.lo, a.hi), 0.5f); }
+static inline rtl_vec3 rtl_aabb_centre(rtl_aabb a) { return v3_scale(v3_add(a.lo, a.hi), RTL_R(0.5)); }
 /* Half the surface area: all the SAH needs is ratios of areas. */
-static inline float rtl_aabb_half_area(rtl_aabb a)
+static inline rtl_real rtl_aabb_half_area(rtl_aabb a)
 {
     rtl_vec3 d = v3_sub(a.hi, a.lo);
     if (!(d.x >= 0 && d.y >= 0 && d.z >= 0))
-        return 0.0f;
+        return RTL_R(0.0);
     return d.x * d.y + d.y * d.z + d.z * d.x;
 }
 
@@ -46,14 +46,14 @@ static inline float rtl_aabb_half_area(rtl_aabb a)
  * inside, which is the conservative answer. */
 typedef struct rtl_ray_inv {
     rtl_vec3 o, inv;
-    int near[3], far[3]; /* float offsets of each axis's near and far plane in a node */
+    int near[3], far[3]; /* rtl_real offsets of each axis's near and far plane in a node */
 } rtl_ray_inv;
 
 static inline rtl_ray_inv rtl_ray_inv_make(const rtl_ray *r)
 {
     rtl_ray_inv ri;
     ri.o = r->o;
-    ri.inv = v3(1.0f / r->d.x, 1.0f / r->d.y, 1.0f / r->d.z);
+    ri.inv = v3(RTL_R(1.0) / r->d.x, RTL_R(1.0) / r->d.y, RTL_R(1.0) / r->d.z);
     const int neg[3] = {signbit(r->d.x) != 0, signbit(r->d.y) != 0, signbit(r->d.z) != 0};
     for (int a = 0; a < 3; a++) {
         ri.near[a] = 4 * neg[a] + a;
@@ -65,21 +65,21 @@ static inline rtl_ray_inv rtl_ray_inv_make(const rtl_ray *r)
 /* Slab test against a box stored as lo at b[0..2] and hi at b[4..6] (the
  * BVH node layout: bounds and an index interleaved). Returns the entry
  * distance, or INFINITY when the ray misses the box within [tmin, tmax]. */
-static inline float rtl_slab(const float *b, const rtl_ray_inv *r, float tmin, float tmax)
+static inline rtl_real rtl_slab(const rtl_real *b, const rtl_ray_inv *r, rtl_real tmin, rtl_real tmax)
 {
-    float tx0 = (b[r->near[0]] - r->o.x) * r->inv.x, tx1 = (b[r->far[0]] - r->o.x) * r->inv.x;
-    float ty0 = (b[r->near[1]] - r->o.y) * r->inv.y, ty1 = (b[r->far[1]] - r->o.y) * r->inv.y;
-    float tz0 = (b[r->near[2]] - r->o.z) * r->inv.z, tz1 = (b[r->far[2]] - r->o.z) * r->inv.z;
+    rtl_real tx0 = (b[r->near[0]] - r->o.x) * r->inv.x, tx1 = (b[r->far[0]] - r->o.x) * r->inv.x;
+    rtl_real ty0 = (b[r->near[1]] - r->o.y) * r->inv.y, ty1 = (b[r->far[1]] - r->o.y) * r->inv.y;
+    rtl_real tz0 = (b[r->near[2]] - r->o.z) * r->inv.z, tz1 = (b[r->far[2]] - r->o.z) * r->inv.z;
     /* rtl_maxf(x, t) keeps t when x is NaN. */
-    float t0 = rtl_maxf(tz0, rtl_maxf(ty0, rtl_maxf(tx0, tmin)));
-    float t1 = rtl_minf(tz1, rtl_minf(ty1, rtl_minf(tx1, tmax)));
+    rtl_real t0 = rtl_maxf(tz0, rtl_maxf(ty0, rtl_maxf(tx0, tmin)));
+    rtl_real t1 = rtl_minf(tz1, rtl_minf(ty1, rtl_minf(tx1, tmax)));
     return t0 <= t1 ? t0 : INFINITY;
 }
 
 /* The same for an rtl_aabb. */
-static inline float rtl_aabb_slab(const rtl_aabb *a, const rtl_ray_inv *r, float tmin, float tmax)
+static inline rtl_real rtl_aabb_slab(const rtl_aabb *a, const rtl_ray_inv *r, rtl_real tmin, rtl_real tmax)
 {
-    const float b[8] = {a->lo.x, a->lo.y, a->lo.z, 0, a->hi.x, a->hi.y, a->hi.z, 0};
+    const rtl_real b[8] = {a->lo.x, a->lo.y, a->lo.z, 0, a->hi.x, a->hi.y, a->hi.z, 0};
     return rtl_slab(b, r, tmin, tmax);
 }
 
@@ -87,16 +87,16 @@ static inline float rtl_aabb_slab(const rtl_aabb *a, const rtl_ray_inv *r, float
  * exact division (no inverse: the grid and the kd-tree walk from these
  * distances, once per ray, so they need no speed, only that a ray along a
  * face is inside); 0 when there is none. */
-static inline int rtl_aabb_clip(rtl_aabb b, const rtl_ray *r, float tmin, float tmax, float *t0, float *t1)
+static inline int rtl_aabb_clip(rtl_aabb b, const rtl_ray *r, rtl_real tmin, rtl_real tmax, rtl_real *t0, rtl_real *t1)
 {
     for (int a = 0; a < 3; a++) {
-        float o = v3_comp(r->o, a), d = v3_comp(r->d, a), lo = v3_comp(b.lo, a), hi = v3_comp(b.hi, a);
-        if (d == 0.0f) {
+        rtl_real o = v3_comp(r->o, a), d = v3_comp(r->d, a), lo = v3_comp(b.lo, a), hi = v3_comp(b.hi, a);
+        if (d == RTL_R(0.0)) {
             if (o < lo || o > hi)
                 return 0;
             continue;
         }
-        float ta = (lo - o) / d, tb = (hi - o) / d;
+        rtl_real ta = (lo - o) / d, tb = (hi - o) / d;
         tmin = rtl_maxf(tmin, rtl_minf(ta, tb));
         tmax = rtl_minf(tmax, rtl_maxf(ta, tb));
     }

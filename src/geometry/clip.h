@@ -11,7 +11,7 @@
  * planes[k - 1] and planes[k] of axis (planes ascending; -inf before the
  * first, +inf after the last), or an empty box where it has none: its
  * corners in the slab and its edges' crossings of the slab's planes. In
- * float: a crossing may be off by a few ulps, which callers pad. O(n). */
-void rtl_tri_chop(rtl_vec3 a, rtl_vec3 b, rtl_vec3 c, int axis, const float *planes, int n, rtl_aabb *out);
+ * rtl_real: a crossing may be off by a few ulps, which callers pad. O(n). */
+void rtl_tri_chop(rtl_vec3 a, rtl_vec3 b, rtl_vec3 c, int axis, const rtl_real *planes, int n, rtl_aabb *out);
 
 #endif

@@ -11,13 +11,13 @@ typedef struct rtl_plane_geom {
 } rtl_plane_geom;
 
 /* A ray parallel to the plane (d.n == 0) misses it, even if it lies in it. */
-static inline int rtl_plane_intersect(const rtl_plane_geom *pl, const rtl_ray *r, float tmin, float tmax,
-                                      float *t_out)
+static inline int rtl_plane_intersect(const rtl_plane_geom *pl, const rtl_ray *r, rtl_real tmin, rtl_real tmax,
+                                      rtl_real *t_out)
 {
-    float denom = v3_dot(r->d, pl->n);
-    if (denom == 0.0f)
+    rtl_real denom = v3_dot(r->d, pl->n);
+    if (denom == RTL_R(0.0))
         return 0;
-    float t = v3_dot(v3_sub(pl->p, r->o), pl->n) / denom;
+    rtl_real t = v3_dot(v3_sub(pl->p, r->o), pl->n) / denom;
     if (!(t > tmin && t < tmax))
         return 0;
     *t_out = t;

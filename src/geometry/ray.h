@@ -16,7 +16,7 @@ typedef struct rtl_ray {
  * inst is the instance that drew a triangle (which the structure knows when
  * it finds the hit, as Embree reports instID), RTL_NO_INST otherwise. */
 typedef struct rtl_hit {
-    float t, u, v;
+    rtl_real t, u, v;
     uint32_t prim;
     uint32_t inst;
 } rtl_hit;
@@ -24,16 +24,16 @@ typedef struct rtl_hit {
 #define RTL_NO_PRIM UINT32_MAX
 #define RTL_NO_INST UINT32_MAX
 
-static inline rtl_vec3 rtl_ray_at(const rtl_ray *r, float t) { return v3_madd(r->o, r->d, t); }
+static inline rtl_vec3 rtl_ray_at(const rtl_ray *r, rtl_real t) { return v3_madd(r->o, r->d, t); }
 
 /* One coordinate of rtl_offset_scaled(): moved by 256 units in the last
  * place, away from the surface; within size/32 of zero, where ulps shrink
  * faster than the point's error does, by a fixed size/65536 instead. */
-static inline float rtl_offset_coord(float p, float n, float size)
+static inline rtl_real rtl_offset_coord(rtl_real p, rtl_real n, rtl_real size)
 {
-    int32_t k = (int32_t)(256.0f * n);
-    float stepped = rtl_bits_float(rtl_float_bits(p) + (uint32_t)(p < 0.0f ? -k : k));
-    return fabsf(p) < size * (1.0f / 32.0f) ? p + n * size * (1.0f / 65536.0f) : stepped;
+    int32_t k = (int32_t)(RTL_R(256.0) * n);
+    rtl_real stepped = rtl_bits_to_real(rtl_real_to_bits(p) + (rtl_real_bits)(int64_t)(p < RTL_R(0.0) ? -k : k));
+    return rtl_fabs(p) < size * (RTL_R(1.0) / RTL_R(32.0)) ? p + n * size * (RTL_R(1.0) / RTL_R(65536.0)) : stepped;
 }
 
 /* p moved off its surface along the unit normal n (pointing to the side
@@ -44,7 +44,7 @@ static inline float rtl_offset_coord(float p, float n, float size)
  * scales the near-zero band, so that the offset holds at any scene scale.
  * It assumes p was computed on the surface (barycentrics, not o + t d), so
  * that its error is a few ulps of the primitive's coordinates. */
-static inline rtl_vec3 rtl_offset_scaled(rtl_vec3 p, rtl_vec3 n, float size)
+static inline rtl_vec3 rtl_offset_scaled(rtl_vec3 p, rtl_vec3 n, rtl_real size)
 {
     return v3(rtl_offset_coord(p.x, n.x, size), rtl_offset_coord(p.y, n.y, size), rtl_offset_coord(p.z, n.z, size));
 }

@@ -22,23 +22,23 @@ static inline rtl_tri_geom rtl_tri_geom_make(rtl_vec3 a, rtl_vec3 b, rtl_vec3 c)
  * the hairline cracks between neighbouring triangles. A zero-area
  * triangle (det == 0) never hits. With cull, neither does a triangle
  * whose normal (e1 x e2) faces away from the ray: det = -d.(e1 x e2). */
-static inline int rtl_tri_intersect(const rtl_tri_geom *g, const rtl_ray *r, float tmin, float tmax, float eps,
-                                    int cull, float *t_out, float *u_out, float *v_out)
+static inline int rtl_tri_intersect(const rtl_tri_geom *g, const rtl_ray *r, rtl_real tmin, rtl_real tmax, rtl_real eps,
+                                    int cull, rtl_real *t_out, rtl_real *u_out, rtl_real *v_out)
 {
     rtl_vec3 p = v3_cross(r->d, g->e2);
-    float det = v3_dot(g->e1, p);
-    if (det == 0.0f || (cull && det < 0.0f))
+    rtl_real det = v3_dot(g->e1, p);
+    if (det == RTL_R(0.0) || (cull && det < RTL_R(0.0)))
         return 0;
-    float inv = 1.0f / det;
+    rtl_real inv = RTL_R(1.0) / det;
     rtl_vec3 s = v3_sub(r->o, g->v0);
-    float u = v3_dot(s, p) * inv;
-    if (u < -eps || u > 1.0f + eps)
+    rtl_real u = v3_dot(s, p) * inv;
+    if (u < -eps || u > RTL_R(1.0) + eps)
         return 0;
     rtl_vec3 q = v3_cross(s, g->e1);
-    float v = v3_dot(r->d, q) * inv;
-    if (v < -eps || u + v > 1.0f + eps)
+    rtl_real v = v3_dot(r->d, q) * inv;
+    if (v < -eps || u + v > RTL_R(1.0) + eps)
         return 0;
-    float t = v3_dot(g->e2, q) * inv;
+    rtl_real t = v3_dot(g->e2, q) * inv;
     if (!(t > tmin && t < tmax))
         return 0;
     *t_out = t;
@@ -52,20 +52,20 @@ static inline int rtl_tri_intersect(const rtl_tri_geom *g, const rtl_ray *r, flo
  * so winding is kept), and the shear that maps the ray onto +z. */
 typedef struct rtl_tri_shear {
     int kx, ky, kz;
-    float sx, sy, sz;
+    rtl_real sx, sy, sz;
 } rtl_tri_shear;
 
 static inline rtl_tri_shear rtl_tri_shear_make(const rtl_ray *r)
 {
-    float ax = fabsf(r->d.x), ay = fabsf(r->d.y), az = fabsf(r->d.z);
+    rtl_real ax = rtl_fabs(r->d.x), ay = rtl_fabs(r->d.y), az = rtl_fabs(r->d.z);
     int kz = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
     int kx = kz == 2 ? 0 : kz + 1, ky = kx == 2 ? 0 : kx + 1;
-    float dz = v3_comp(r->d, kz);
-    if (dz < 0.0f) {
+    rtl_real dz = v3_comp(r->d, kz);
+    if (dz < RTL_R(0.0)) {
         int k = kx;
         kx = ky, ky = k;
     }
-    return (rtl_tri_shear){kx, ky, kz, v3_comp(r->d, kx) / dz, v3_comp(r->d, ky) / dz, 1.0f / dz};
+    return (rtl_tri_shear){kx, ky, kz, v3_comp(r->d, kx) / dz, v3_comp(r->d, ky) / dz, RTL_R(1.0) / dz};
 }
 
 /* The watertight test on the triangle's own vertices a, b, c (not on
@@ -77,30 +77,30 @@ static inline rtl_tri_shear rtl_tri_shear_make(const rtl_ray *r)
  * There is no epsilon: the test needs none, and ignores the scene's
  * IntersectionTestEpsilon. u, v and cull mean what they do above. */
 static inline int rtl_tri_intersect_watertight(rtl_vec3 a, rtl_vec3 b, rtl_vec3 c, const rtl_ray *r,
-                                               const rtl_tri_shear *sh, float tmin, float tmax, int cull,
-                                               float *t_out, float *u_out, float *v_out)
+                                               const rtl_tri_shear *sh, rtl_real tmin, rtl_real tmax, int cull,
+                                               rtl_real *t_out, rtl_real *u_out, rtl_real *v_out)
 {
     rtl_vec3 pa = v3_sub(a, r->o), pb = v3_sub(b, r->o), pc = v3_sub(c, r->o);
-    float az = v3_comp(pa, sh->kz), bz = v3_comp(pb, sh->kz), cz = v3_comp(pc, sh->kz);
-    float ax = v3_comp(pa, sh->kx) - sh->sx * az, ay = v3_comp(pa, sh->ky) - sh->sy * az;
-    float bx = v3_comp(pb, sh->kx) - sh->sx * bz, by = v3_comp(pb, sh->ky) - sh->sy * bz;
-    float cx = v3_comp(pc, sh->kx) - sh->sx * cz, cy = v3_comp(pc, sh->ky) - sh->sy * cz;
-    float eu = cx * by - cy * bx, ev = ax * cy - ay * cx, ew = bx * ay - by * ax;
-    if (eu == 0.0f || ev == 0.0f || ew == 0.0f) {
-        eu = (float)((double)cx * by - (double)cy * bx);
-        ev = (float)((double)ax * cy - (double)ay * cx);
-        ew = (float)((double)bx * ay - (double)by * ax);
+    rtl_real az = v3_comp(pa, sh->kz), bz = v3_comp(pb, sh->kz), cz = v3_comp(pc, sh->kz);
+    rtl_real ax = v3_comp(pa, sh->kx) - sh->sx * az, ay = v3_comp(pa, sh->ky) - sh->sy * az;
+    rtl_real bx = v3_comp(pb, sh->kx) - sh->sx * bz, by = v3_comp(pb, sh->ky) - sh->sy * bz;
+    rtl_real cx = v3_comp(pc, sh->kx) - sh->sx * cz, cy = v3_comp(pc, sh->ky) - sh->sy * cz;
+    rtl_real eu = cx * by - cy * bx, ev = ax * cy - ay * cx, ew = bx * ay - by * ax;
+    if (eu == RTL_R(0.0) || ev == RTL_R(0.0) || ew == RTL_R(0.0)) {
+        eu = (rtl_real)((double)cx * by - (double)cy * bx);
+        ev = (rtl_real)((double)ax * cy - (double)ay * cx);
+        ew = (rtl_real)((double)bx * ay - (double)by * ax);
     }
     /* All positive: the ray meets the front (e1 x e2 faces it). */
-    if (eu < 0.0f || ev < 0.0f || ew < 0.0f) {
-        if (cull || eu > 0.0f || ev > 0.0f || ew > 0.0f)
+    if (eu < RTL_R(0.0) || ev < RTL_R(0.0) || ew < RTL_R(0.0)) {
+        if (cull || eu > RTL_R(0.0) || ev > RTL_R(0.0) || ew > RTL_R(0.0))
             return 0;
     }
-    float det = eu + ev + ew;
-    if (det == 0.0f)
+    rtl_real det = eu + ev + ew;
+    if (det == RTL_R(0.0))
         return 0;
-    float inv = 1.0f / det;
-    float t = (eu * az + ev * bz + ew * cz) * sh->sz * inv;
+    rtl_real inv = RTL_R(1.0) / det;
+    rtl_real t = (eu * az + ev * bz + ew * cz) * sh->sz * inv;
     if (!(t > tmin && t < tmax))
         return 0;
     *t_out = t;

@@ -6,24 +6,24 @@
  * glass mesh with ambient or diffuse reflectance (tests/c/test_render.c). */
 #include "materials/shading.h"
 
-float rtl_fresnel_dielectric(float cos_i, float eta_i, float eta_t)
+rtl_real rtl_fresnel_dielectric(rtl_real cos_i, rtl_real eta_i, rtl_real eta_t)
 {
-    float sin2_t = (eta_i / eta_t) * (eta_i / eta_t) * (1.0f - cos_i * cos_i);
-    if (sin2_t >= 1.0f)
-        return 1.0f;
-    float cos_t = sqrtf(1.0f - sin2_t);
-    float r_par = (eta_t * cos_i - eta_i * cos_t) / (eta_t * cos_i + eta_i * cos_t);
-    float r_perp = (eta_i * cos_i - eta_t * cos_t) / (eta_i * cos_i + eta_t * cos_t);
-    return 0.5f * (r_par * r_par + r_perp * r_perp);
+    rtl_real sin2_t = (eta_i / eta_t) * (eta_i / eta_t) * (RTL_R(1.0) - cos_i * cos_i);
+    if (sin2_t >= RTL_R(1.0))
+        return RTL_R(1.0);
+    rtl_real cos_t = rtl_sqrt(RTL_R(1.0) - sin2_t);
+    rtl_real r_par = (eta_t * cos_i - eta_i * cos_t) / (eta_t * cos_i + eta_i * cos_t);
+    rtl_real r_perp = (eta_i * cos_i - eta_t * cos_t) / (eta_i * cos_i + eta_t * cos_t);
+    return RTL_R(0.5) * (r_par * r_par + r_perp * r_perp);
 }
 
-int rtl_refract(rtl_vec3 wo, rtl_vec3 n, float eta_ratio, rtl_vec3 *dir)
+int rtl_refract(rtl_vec3 wo, rtl_vec3 n, rtl_real eta_ratio, rtl_vec3 *dir)
 {
-    float cos_i = v3_dot(n, wo);
-    float sin2_t = eta_ratio * eta_ratio * (1.0f - cos_i * cos_i);
-    if (sin2_t >= 1.0f)
+    rtl_real cos_i = v3_dot(n, wo);
+    rtl_real sin2_t = eta_ratio * eta_ratio * (RTL_R(1.0) - cos_i * cos_i);
+    if (sin2_t >= RTL_R(1.0))
         return 0;
-    float cos_t = sqrtf(1.0f - sin2_t);
+    rtl_real cos_t = rtl_sqrt(RTL_R(1.0) - sin2_t);
     *dir = v3_madd(v3_scale(v3_neg(wo), eta_ratio), n, eta_ratio * cos_i - cos_t);
     return 1;
 }
@@ -36,17 +36,17 @@ rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int de
         return c;
     /* s->n faces the incoming ray, so a ray that met the back face is
      * inside: the indices swap and the refracted ray leaves the medium. */
-    float eta_i = s->front ? 1.0f : m->refraction_index;
-    float eta_t = s->front ? m->refraction_index : 1.0f;
+    rtl_real eta_i = s->front ? RTL_R(1.0) : m->refraction_index;
+    rtl_real eta_t = s->front ? m->refraction_index : RTL_R(1.0);
     rtl_vec3 inside = s->front ? m->absorption : v3(0, 0, 0);
-    float cos_i = rtl_minf(1.0f, rtl_maxf(0.0f, v3_dot(s->n, s->wo)));
-    float fr = rtl_fresnel_dielectric(cos_i, eta_i, eta_t);
+    rtl_real cos_i = rtl_minf(RTL_R(1.0), rtl_maxf(RTL_R(0.0), v3_dot(s->n, s->wo)));
+    rtl_real fr = rtl_fresnel_dielectric(cos_i, eta_i, eta_t);
 
     rtl_ray refl = rtl_spawn_ray(tr, s, v3_reflect(v3_neg(s->wo), s->n));
     c = v3_add(c, v3_scale(rtl_trace(tr, &refl, RTL_RAY_REFLECTION, depth + 1, absorption), fr));
     rtl_vec3 dir;
-    if (fr >= 1.0f || !rtl_refract(s->wo, s->n, eta_i / eta_t, &dir))
+    if (fr >= RTL_R(1.0) || !rtl_refract(s->wo, s->n, eta_i / eta_t, &dir))
         return c;
     rtl_ray refr = rtl_spawn_ray(tr, s, dir);
-    return v3_add(c, v3_scale(rtl_trace(tr, &refr, RTL_RAY_REFRACTION, depth + 1, inside), 1.0f - fr));
+    return v3_add(c, v3_scale(rtl_trace(tr, &refr, RTL_RAY_REFRACTION, depth + 1, inside), RTL_R(1.0) - fr));
 }

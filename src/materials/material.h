@@ -15,9 +15,9 @@ typedef enum rtl_material_kind {
 typedef struct rtl_material {
     rtl_material_kind kind;
     rtl_vec3 ambient, diffuse, specular, mirror;
-    float phong_exponent;
-    float refraction_index; /* eta; conductors: the real part n */
-    float absorption_index; /* conductors: the imaginary part k */
+    rtl_real phong_exponent;
+    rtl_real refraction_index; /* eta; conductors: the real part n */
+    rtl_real absorption_index; /* conductors: the imaginary part k */
     rtl_vec3 absorption;    /* dielectrics: Beer's law coefficient per unit length */
 } rtl_material;
 

@@ -17,12 +17,12 @@ rtl_vec3 rtl_shade(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_ve
 /* Fresnel reflectance for unpolarised light, cos_i > 0 the cosine of the
  * angle of incidence. Dielectric: eta_i to eta_t, 1 under total internal
  * reflection. Conductor: complex index n + ik seen from air. */
-float rtl_fresnel_dielectric(float cos_i, float eta_i, float eta_t);
-float rtl_fresnel_conductor(float cos_i, float n, float k);
+rtl_real rtl_fresnel_dielectric(rtl_real cos_i, rtl_real eta_i, rtl_real eta_t);
+rtl_real rtl_fresnel_conductor(rtl_real cos_i, rtl_real n, rtl_real k);
 
 /* Snell's law: the unit direction refracted from unit wo (pointing away
  * from the surface, on n's side) with eta_ratio = eta_i / eta_t. Returns 0
  * under total internal reflection. */
-int rtl_refract(rtl_vec3 wo, rtl_vec3 n, float eta_ratio, rtl_vec3 *dir);
+int rtl_refract(rtl_vec3 wo, rtl_vec3 n, rtl_real eta_ratio, rtl_vec3 *dir);
 
 #endif

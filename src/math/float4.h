@@ -1,12 +1,15 @@
-/* Four floats operated on at once: SSE on x86-64 (which every such CPU
- * has), plain C elsewhere. For the builders' inner loops over boxes,
- * where x, y, z (and a fourth lane that is ignored) go together. */
+/* Four reals operated on at once: SSE on x86-64 (which every such CPU
+ * has) for float, plain C elsewhere and for double (rtl_real, the
+ * precision setting's double core). For the builders' inner loops over
+ * boxes, where x, y, z (and a fourth lane that is ignored) go together. */
 #ifndef RTL_FLOAT4_H
 #define RTL_FLOAT4_H
 
 #include <stdint.h>
 
-#if defined(__SSE2__)
+#include "math/real.h"
+
+#if defined(__SSE2__) && !defined(RTL_DOUBLE)
 #include <emmintrin.h>
 
 typedef __m128 rtl_f4;
@@ -30,22 +33,22 @@ static inline void f4_bins(rtl_f4 a, int32_t hi, int32_t out[4])
 #else
 
 typedef struct rtl_f4 {
-    float v[4];
+    rtl_real v[4];
 } rtl_f4;
 
-static inline rtl_f4 f4_load(const float *p) { return (rtl_f4){{p[0], p[1], p[2], p[3]}}; }
-static inline void f4_store(float *p, rtl_f4 a)
+static inline rtl_f4 f4_load(const rtl_real *p) { return (rtl_f4){{p[0], p[1], p[2], p[3]}}; }
+static inline void f4_store(rtl_real *p, rtl_f4 a)
 {
     for (int k = 0; k < 4; k++)
         p[k] = a.v[k];
 }
-static inline rtl_f4 f4_set1(float x) { return (rtl_f4){{x, x, x, x}}; }
+static inline rtl_f4 f4_set1(rtl_real x) { return (rtl_f4){{x, x, x, x}}; }
 #define RTL_F4_OP(name, expr)                                                                                          \
     static inline rtl_f4 name(rtl_f4 a, rtl_f4 b)                                                                      \
     {                                                                                                                  \
         rtl_f4 r;                                                                                                      \
         for (int k = 0; k < 4; k++) {                                                                                  \
-            float x = a.v[k], y = b.v[k];                                                                              \
+            rtl_real x = a.v[k], y = b.v[k];                                                                              \
             r.v[k] = (expr);                                                                                           \
         }                                                                                                              \
         return r;                                                                                                      \
@@ -61,8 +64,8 @@ RTL_F4_OP(f4_max, x > y ? x : y)
 static inline void f4_bins(rtl_f4 a, int32_t hi, int32_t out[4])
 {
     for (int k = 0; k < 4; k++) {
-        float x = a.v[k] > 0.0f ? a.v[k] : 0.0f;
-        out[k] = (int32_t)(x < (float)hi ? x : (float)hi);
+        rtl_real x = a.v[k] > RTL_R(0.0) ? a.v[k] : RTL_R(0.0);
+        out[k] = (int32_t)(x < (rtl_real)hi ? x : (rtl_real)hi);
     }
 }
 

@@ -150,17 +150,17 @@ double rtl_mat4_norm3(const rtl_mat4 *a)
 rtl_vec3 rtl_mat4_dir(const rtl_mat4 *a, rtl_vec3 d)
 {
     const double(*m)[4] = a->m;
-    return v3((float)(m[0][0] * d.x + m[0][1] * d.y + m[0][2] * d.z),
-              (float)(m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z),
-              (float)(m[2][0] * d.x + m[2][1] * d.y + m[2][2] * d.z));
+    return v3((rtl_real)(m[0][0] * d.x + m[0][1] * d.y + m[0][2] * d.z),
+              (rtl_real)(m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z),
+              (rtl_real)(m[2][0] * d.x + m[2][1] * d.y + m[2][2] * d.z));
 }
 
 rtl_vec3 rtl_mat4_point(const rtl_mat4 *a, rtl_vec3 p)
 {
     const double(*m)[4] = a->m;
-    return v3((float)(m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3]),
-              (float)(m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3]),
-              (float)(m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]));
+    return v3((rtl_real)(m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3]),
+              (rtl_real)(m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3]),
+              (rtl_real)(m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]));
 }
 
 rtl_affine rtl_affine_from(const rtl_mat4 *a)
@@ -168,6 +168,6 @@ rtl_affine rtl_affine_from(const rtl_mat4 *a)
     rtl_affine r;
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 4; j++)
-            r.m[i][j] = (float)a->m[i][j];
+            r.m[i][j] = (rtl_real)a->m[i][j];
     return r;
 }

@@ -1,6 +1,6 @@
 /* 4x4 matrices for the scene's transformations. They are parsed, composed
  * and inverted in double, once at load and commit; the per-ray path uses
- * them rounded to float as 3x4 affine maps (rtl_affine). Column vectors:
+ * them rounded to rtl_real as 3x4 affine maps (rtl_affine). Column vectors:
  * p' = M p, so "apply A, then B" is B·A. */
 #ifndef RTL_MAT4_H
 #define RTL_MAT4_H
@@ -38,14 +38,14 @@ double rtl_mat4_similarity_scale(const rtl_mat4 *a);
 double rtl_mat4_norm3(const rtl_mat4 *a);
 
 /* Points (with the translation) and directions (without), in double,
- * rounded to float. */
+ * rounded to rtl_real. */
 rtl_vec3 rtl_mat4_point(const rtl_mat4 *a, rtl_vec3 p);
 rtl_vec3 rtl_mat4_dir(const rtl_mat4 *a, rtl_vec3 d);
 
-/* An affine map in float, for the per-ray path: rows of the 3x4 top of a
+/* An affine map in rtl_real, for the per-ray path: rows of the 3x4 top of a
  * rtl_mat4. Inline: instances apply one to every ray that reaches them. */
 typedef struct rtl_affine {
-    float m[3][4];
+    rtl_real m[3][4];
 } rtl_affine;
 
 rtl_affine rtl_affine_from(const rtl_mat4 *a);

@@ -1,4 +1,5 @@
-/* Three-component float vectors: the one vector type of rtlab.
+/* Three-component vectors of rtl_real (math/real.h): the one vector type
+ * of rtlab.
  * Everything is static inline because these sit on the per-ray path. */
 #ifndef RTL_VEC3_H
 #define RTL_VEC3_H
@@ -6,38 +7,40 @@
 #include <math.h>
 #include <stdint.h>
 
+#include "math/real.h"
+
 typedef struct rtl_vec3 {
-    float x, y, z;
+    rtl_real x, y, z;
 } rtl_vec3;
 
-static inline rtl_vec3 v3(float x, float y, float z) { return (rtl_vec3){x, y, z}; }
+static inline rtl_vec3 v3(rtl_real x, rtl_real y, rtl_real z) { return (rtl_vec3){x, y, z}; }
 static inline rtl_vec3 v3_add(rtl_vec3 a, rtl_vec3 b) { return v3(a.x + b.x, a.y + b.y, a.z + b.z); }
 static inline rtl_vec3 v3_sub(rtl_vec3 a, rtl_vec3 b) { return v3(a.x - b.x, a.y - b.y, a.z - b.z); }
 static inline rtl_vec3 v3_mul(rtl_vec3 a, rtl_vec3 b) { return v3(a.x * b.x, a.y * b.y, a.z * b.z); }
-static inline rtl_vec3 v3_scale(rtl_vec3 a, float s) { return v3(a.x * s, a.y * s, a.z * s); }
+static inline rtl_vec3 v3_scale(rtl_vec3 a, rtl_real s) { return v3(a.x * s, a.y * s, a.z * s); }
 static inline rtl_vec3 v3_neg(rtl_vec3 a) { return v3(-a.x, -a.y, -a.z); }
-static inline float v3_dot(rtl_vec3 a, rtl_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-static inline float v3_len(rtl_vec3 a) { return sqrtf(v3_dot(a, a)); }
+static inline rtl_real v3_dot(rtl_vec3 a, rtl_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline rtl_real v3_len(rtl_vec3 a) { return rtl_sqrt(v3_dot(a, a)); }
 static inline rtl_vec3 v3_cross(rtl_vec3 a, rtl_vec3 b)
 {
     return v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
 /* a + b * s, the shape of every ray-point and offset computation. */
-static inline rtl_vec3 v3_madd(rtl_vec3 a, rtl_vec3 b, float s)
+static inline rtl_vec3 v3_madd(rtl_vec3 a, rtl_vec3 b, rtl_real s)
 {
     return v3(a.x + b.x * s, a.y + b.y * s, a.z + b.z * s);
 }
 /* A zero vector stays zero instead of turning into NaN. */
 static inline rtl_vec3 v3_normalize(rtl_vec3 a)
 {
-    float l = v3_len(a);
-    return l > 0.0f ? v3_scale(a, 1.0f / l) : a;
+    rtl_real l = v3_len(a);
+    return l > RTL_R(0.0) ? v3_scale(a, RTL_R(1.0) / l) : a;
 }
 /* min and max as compare-and-select, which compile to single minss/maxss
  * instructions (fminf/fmaxf are library calls without -ffast-math). When
  * a is NaN the comparison is false and b is returned. */
-static inline float rtl_minf(float a, float b) { return a < b ? a : b; }
-static inline float rtl_maxf(float a, float b) { return a > b ? a : b; }
+static inline rtl_real rtl_minf(rtl_real a, rtl_real b) { return a < b ? a : b; }
+static inline rtl_real rtl_maxf(rtl_real a, rtl_real b) { return a > b ? a : b; }
 static inline rtl_vec3 v3_min(rtl_vec3 a, rtl_vec3 b)
 {
     return v3(rtl_minf(a.x, b.x), rtl_minf(a.y, b.y), rtl_minf(a.z, b.z));
@@ -46,10 +49,27 @@ static inline rtl_vec3 v3_max(rtl_vec3 a, rtl_vec3 b)
 {
     return v3(rtl_maxf(a.x, b.x), rtl_maxf(a.y, b.y), rtl_maxf(a.z, b.z));
 }
-static inline float v3_comp(rtl_vec3 a, int axis) { return axis == 0 ? a.x : axis == 1 ? a.y : a.z; }
+static inline rtl_real v3_comp(rtl_vec3 a, int axis) { return axis == 0 ? a.x : axis == 1 ? a.y : a.z; }
 static inline int v3_isfinite(rtl_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
-/* A float's bits as an integer and back: floats of one sign are ordered
- * as their bits are, so adding k to the bits steps k floats away from 0. */
+/* A real's bits as an integer and back: reals of one sign are ordered as
+ * their bits are, so adding k to the bits steps k reals away from 0. */
+static inline rtl_real_bits rtl_real_to_bits(rtl_real f)
+{
+    union {
+        rtl_real f;
+        rtl_real_bits u;
+    } b = {f};
+    return b.u;
+}
+static inline rtl_real rtl_bits_to_real(rtl_real_bits u)
+{
+    union {
+        rtl_real_bits u;
+        rtl_real f;
+    } b = {u};
+    return b.f;
+}
+/* The same for float whatever rtl_real is: the bit tricks of math/fast.h. */
 static inline uint32_t rtl_float_bits(float f)
 {
     union {
@@ -66,16 +86,16 @@ static inline float rtl_bits_float(uint32_t u)
     } b = {u};
     return b.f;
 }
-/* The next float above t >= 0 (nextafterf(t, INFINITY) without the libm
+/* The next real above t >= 0 (nextafter(t, INFINITY) without the libm
  * call): lets "t <= best" be tested as "t < next_up(best)". */
-static inline float rtl_next_up(float t)
+static inline rtl_real rtl_next_up(rtl_real t)
 {
     if (!(t < INFINITY))
         return t;
-    return t == 0.0f ? rtl_bits_float(1u) : rtl_bits_float(rtl_float_bits(t) + 1u);
+    return t == RTL_R(0.0) ? rtl_bits_to_real(1u) : rtl_bits_to_real(rtl_real_to_bits(t) + 1u);
 }
 
 /* Mirror direction d about unit normal n. */
-static inline rtl_vec3 v3_reflect(rtl_vec3 d, rtl_vec3 n) { return v3_madd(d, n, -2.0f * v3_dot(d, n)); }
+static inline rtl_vec3 v3_reflect(rtl_vec3 d, rtl_vec3 n) { return v3_madd(d, n, -RTL_R(2.0) * v3_dot(d, n)); }
 
 #endif

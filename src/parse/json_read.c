@@ -189,17 +189,17 @@ int rtl_json_get_vec3(const rtl_json *p, const cJSON *obj, const char *base, con
     double d[3], def[3] = {dflt ? dflt->x : 0, dflt ? dflt->y : 0, dflt ? dflt->z : 0};
     if (!rtl_json_get_numbers(p, obj, base, k, d, 3, dflt ? def : NULL))
         return 0;
-    *out = v3((float)d[0], (float)d[1], (float)d[2]);
+    *out = v3((rtl_real)d[0], (rtl_real)d[1], (rtl_real)d[2]);
     return 1;
 }
 
-int rtl_json_get_float(const rtl_json *p, const cJSON *obj, const char *base, const char *k, float *out,
-                       const float *dflt)
+int rtl_json_get_float(const rtl_json *p, const cJSON *obj, const char *base, const char *k, rtl_real *out,
+                       const rtl_real *dflt)
 {
     double d, def = dflt ? *dflt : 0;
     if (!rtl_json_get_numbers(p, obj, base, k, &d, 1, dflt ? &def : NULL))
         return 0;
-    *out = (float)d;
+    *out = (rtl_real)d;
     return 1;
 }
 

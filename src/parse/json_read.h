@@ -75,8 +75,8 @@ int rtl_json_get_numbers(const rtl_json *p, const cJSON *obj, const char *base, 
                          const double *dflt);
 int rtl_json_get_vec3(const rtl_json *p, const cJSON *obj, const char *base, const char *k, rtl_vec3 *out,
                       const rtl_vec3 *dflt);
-int rtl_json_get_float(const rtl_json *p, const cJSON *obj, const char *base, const char *k, float *out,
-                       const float *dflt);
+int rtl_json_get_float(const rtl_json *p, const cJSON *obj, const char *base, const char *k, rtl_real *out,
+                       const rtl_real *dflt);
 /* Whole numbers in [lo, hi]: an index or a count, never "1.5". */
 int rtl_json_get_ints(const rtl_json *p, const cJSON *item, const char *path, long long *out, int n, long long lo,
                       long long hi);

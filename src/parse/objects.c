@@ -110,13 +110,14 @@ static int faces_inline(rtl_json *p, const cJSON *faces, const char *path, uint3
 }
 
 /* A PLY file's vertices after the scene's; the first file's array is
- * taken over rather than copied (3 floats a vertex, as rtl_vec3). */
+ * taken over rather than copied where rtl_vec3 is its three floats (not
+ * in the double core, which converts them). */
 static int append_vertices(rtl_json *p, const char *path, rtl_ply_mesh *m, struct rtl_scene *s)
 {
     uint32_t n = m->nvertices;
     if (n > UINT32_MAX / 4 - s->nvertices)
         return rtl_json_fail(p, path, "too many vertices");
-    if (!s->vertices && sizeof(rtl_vec3) == 3 * sizeof(float)) {
+    if (!s->vertices && sizeof(rtl_vec3) == 3 * sizeof *m->xyz) {
         s->vertices = (rtl_vec3 *)m->xyz;
         m->xyz = NULL;
         s->nvertices = n;
@@ -126,7 +127,8 @@ static int append_vertices(rtl_json *p, const char *path, rtl_ply_mesh *m, struc
     if (!g)
         return rtl_json_oom(p, path);
     s->vertices = g;
-    memcpy(s->vertices + s->nvertices, m->xyz, (size_t)n * sizeof *g);
+    for (uint32_t i = 0; i < n; i++)
+        g[s->nvertices + i] = v3(m->xyz[3 * i], m->xyz[3 * i + 1], m->xyz[3 * i + 2]);
     s->nvertices += n;
     return 1;
 }
@@ -269,7 +271,7 @@ static int parse_sphere(rtl_json *p, const cJSON *sp, const char *path, const cJ
     static const char *const known[] = {"_id", "Material", "Center", "Radius", "Transformations", NULL};
     struct rtl_scene *s = p->s;
     uint32_t c = 0;
-    float r = 0;
+    rtl_real r = 0;
     if (!rtl_json_expect_object(p, sp, path) || !rtl_json_check_keys(p, sp, path, "Sphere", known) ||
         !material_ref(p, sp, path, ids, &obj->material) || !vertex_ref(p, sp, path, "Center", &c) ||
         !rtl_json_get_float(p, sp, path, "Radius", &r, NULL) ||
@@ -297,7 +299,7 @@ static int parse_plane(rtl_json *p, const cJSON *pl, const char *path, const cJS
         !rtl_json_get_vec3(p, pl, path, "Normal", &n, NULL) ||
         !rtl_parse_transform_list(p, pl, path, &obj->xf_first, &obj->xf_count))
         return 0;
-    if (v3_len(n) == 0.0f) {
+    if (v3_len(n) == RTL_R(0.0)) {
         rtl_json_path sub;
         rtl_json_join(sub, path, "Normal");
         return rtl_json_fail(p, sub, "must be non-zero");

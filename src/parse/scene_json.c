@@ -15,9 +15,9 @@
 /* Defaults for keys a scene may leave out; docs/scene-format.md explains
  * each (they are the values that reproduce the course's reference images). */
 #define DEFAULT_MAX_DEPTH 6
-#define DEFAULT_SHADOW_EPS 1e-3f
-#define DEFAULT_ISECT_EPS 1e-6f
-#define DEFAULT_PHONG 1.0f
+#define DEFAULT_SHADOW_EPS RTL_R(1e-3)
+#define DEFAULT_ISECT_EPS RTL_R(1e-6)
+#define DEFAULT_PHONG RTL_R(1.0)
 #define MAX_SCENE_BYTES ((size_t)1 << 30)
 #define MAX_IMAGE_SIDE 32768
 #define MAX_IMAGE_PIXELS ((long long)1 << 28)
@@ -27,7 +27,7 @@
 static int parse_parameters(rtl_json *p, const cJSON *sc)
 {
     struct rtl_scene *s = p->s;
-    const float shadow = DEFAULT_SHADOW_EPS, isect = DEFAULT_ISECT_EPS;
+    const rtl_real shadow = DEFAULT_SHADOW_EPS, isect = DEFAULT_ISECT_EPS;
     const rtl_vec3 black = v3(0, 0, 0);
     s->max_depth = DEFAULT_MAX_DEPTH;
     const cJSON *md = rtl_json_key(sc, "MaxRecursionDepth");
@@ -68,7 +68,7 @@ static int parse_camera_image(const rtl_json *p, const cJSON *c, const char *pat
 }
 
 /* The gaze form's window (left right bottom top). */
-static int near_plane(const rtl_json *p, const cJSON *c, const char *path, float lrbt[4])
+static int near_plane(const rtl_json *p, const cJSON *c, const char *path, rtl_real lrbt[4])
 {
     rtl_json_path sub;
     rtl_json_join(sub, path, "NearPlane");
@@ -81,7 +81,7 @@ static int near_plane(const rtl_json *p, const cJSON *c, const char *path, float
     if (!(d[0] < d[1] && d[2] < d[3]))
         return rtl_json_fail(p, sub, "expected left < right and bottom < top");
     for (int i = 0; i < 4; i++)
-        lrbt[i] = (float)d[i];
+        lrbt[i] = (rtl_real)d[i];
     return 1;
 }
 
@@ -95,7 +95,7 @@ static int parse_camera(rtl_json *p, const cJSON *c, const char *path, rtl_camer
         !parse_camera_image(p, c, path, cam, res))
         return 0;
     rtl_vec3 pos = v3(0, 0, 0), up = pos, at = pos, gaze = pos;
-    float dist = 0, fovy = 0, lrbt[4];
+    rtl_real dist = 0, fovy = 0, lrbt[4];
     rtl_mat4 m;
     rtl_json_path sub;
     if (!rtl_json_get_vec3(p, c, path, "Position", &pos, NULL) || !rtl_json_get_vec3(p, c, path, "Up", &up, NULL) ||
@@ -202,7 +202,7 @@ static int parse_material(rtl_json *p, const cJSON *m, const char *path, rtl_mat
                                         "MirrorReflectance",  "RefractionIndex",     "AbsorptionIndex",
                                         "AbsorptionCoefficient", NULL};
     const rtl_vec3 black = v3(0, 0, 0);
-    const float phong = DEFAULT_PHONG, one = 1.0f, zero = 0.0f;
+    const rtl_real phong = DEFAULT_PHONG, one = RTL_R(1.0), zero = RTL_R(0.0);
     if (!rtl_json_expect_object(p, m, path))
         return 0;
     if (!rtl_json_check_keys(p, m, path, "Material", known))
@@ -283,7 +283,7 @@ static int parse_vertices(rtl_json *p, const cJSON *sc)
     double d;
     int r;
     const char *s = data;
-    float *xyz = NULL;
+    rtl_real *xyz = NULL;
     while ((r = rtl_json_next_number(&s, &d)) != 0) {
         if (r < 0) {
             free(xyz);
@@ -291,12 +291,12 @@ static int parse_vertices(rtl_json *p, const cJSON *sc)
         }
         if (n == cap) {
             cap = cap ? cap * 2 : 3 * 1024;
-            float *g = realloc(xyz, cap * sizeof *g);
+            rtl_real *g = realloc(xyz, cap * sizeof *g);
             if (!g)
                 return free(xyz), rtl_json_oom(p, "Scene.VertexData._data");
             xyz = g;
         }
-        xyz[n++] = (float)d;
+        xyz[n++] = (rtl_real)d;
     }
     if (n % 3) {
         free(xyz);

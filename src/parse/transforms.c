@@ -47,7 +47,7 @@ int rtl_check_transform(const rtl_json *p, const char *path, const rtl_mat4 *m)
         return rtl_json_fail(p, path, "the matrix is singular");
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 4; j++)
-            if (!(fabs(m->m[i][j]) < FLT_MAX && fabs(inv.m[i][j]) < FLT_MAX))
+            if (!(fabs(m->m[i][j]) < RTL_REAL_MAX && fabs(inv.m[i][j]) < RTL_REAL_MAX))
                 return rtl_json_fail(p, path, "the matrix or its inverse overflows single precision");
     return 1;
 }

@@ -18,7 +18,7 @@ int rtl_parse_transform_list(rtl_json *p, const cJSON *obj, const char *path, ui
  * moved once at load); identity when absent. */
 int rtl_parse_transform_matrix(rtl_json *p, const cJSON *obj, const char *path, rtl_mat4 *m);
 
-/* Fails unless m can be used: invertible and finite as float, both ways. */
+/* Fails unless m can be used: invertible and finite as rtl_real, both ways. */
 int rtl_check_transform(const rtl_json *p, const char *path, const rtl_mat4 *m);
 
 void rtl_parse_transforms_free(rtl_json *p);

@@ -7,14 +7,14 @@
 #include "util/error.h"
 
 /* Inferno-like: black, purple, red, orange, pale yellow. */
-static rtl_vec3 colour(float x)
+static rtl_vec3 colour(rtl_real x)
 {
-    static const float stops[6][3] = {{0, 0, 4},      {66, 10, 104},  {147, 38, 103},
+    static const rtl_real stops[6][3] = {{0, 0, 4},      {66, 10, 104},  {147, 38, 103},
                                       {221, 81, 58},  {252, 165, 10}, {252, 255, 164}};
     x = x < 0 ? 0 : x > 1 ? 1 : x;
-    float f = x * 5;
+    rtl_real f = x * 5;
     int i = f >= 5 ? 4 : (int)f;
-    f -= (float)i;
+    f -= (rtl_real)i;
     return v3(stops[i][0] + (stops[i + 1][0] - stops[i][0]) * f, stops[i][1] + (stops[i + 1][1] - stops[i][1]) * f,
               stops[i][2] + (stops[i + 1][2] - stops[i][2]) * f);
 }
@@ -30,7 +30,7 @@ static void put(struct rtl_image *img, int x, int y, rtl_vec3 c)
     if (x < 0 || y < 0 || x >= img->width || y >= img->height)
         return;
     float *p = img->data + ((size_t)y * img->width + x) * 3;
-    p[0] = c.x, p[1] = c.y, p[2] = c.z;
+    p[0] = (float)c.x, p[1] = (float)c.y, p[2] = (float)c.z;
 }
 
 static void label(struct rtl_image *img, int x, int y, long value, int scale)
@@ -52,7 +52,7 @@ static void colour_bar(struct rtl_image *img, int x0, int bar_w, double top)
 {
     int h = img->height, margin = h / 20 > 4 ? h / 20 : 4, scale = h >= 300 ? 2 : 1;
     for (int y = margin; y < h - margin; y++) {
-        rtl_vec3 c = colour((float)(h - margin - 1 - y) / (float)(h - 2 * margin - 1));
+        rtl_vec3 c = colour((rtl_real)(h - margin - 1 - y) / (rtl_real)(h - 2 * margin - 1));
         for (int x = x0 + 4; x < x0 + 4 + bar_w / 3; x++)
             put(img, x, y, c);
     }
@@ -71,7 +71,7 @@ struct rtl_image *rtl_heatmap_render(const struct rtl_scene *s, const rtl_contex
     }
     const rtl_camera *cam = &s->cameras[camera];
     int w = cam->width, h = cam->height, bar = w / 6 > 48 ? w / 6 : 48;
-    float *cost = malloc((size_t)w * h * sizeof *cost);
+    rtl_real *cost = malloc((size_t)w * h * sizeof *cost);
     struct rtl_image *img = cost ? rtl_image_alloc(w + bar, h) : NULL;
     if (!img) {
         free(cost);
@@ -79,7 +79,7 @@ struct rtl_image *rtl_heatmap_render(const struct rtl_scene *s, const rtl_contex
             rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "heatmap: out of memory");
         return NULL;
     }
-    float most = 0;
+    rtl_real most = 0;
 #pragma omp parallel for schedule(dynamic, 16) num_threads(rtl_thread_count(p->threads)) reduction(max : most)
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
@@ -88,14 +88,14 @@ struct rtl_image *rtl_heatmap_render(const struct rtl_scene *s, const rtl_contex
             rtl_ray r = rtl_camera_ray(cam, x, y);
             rtl_hit hit;
             rtl_closest_hit(&tr, &r, RTL_RAY_PRIMARY, &hit);
-            float v = (float)(kind == RTL_HEAT_NODES ? c.box_tests : c.prim_tests);
+            rtl_real v = (rtl_real)(kind == RTL_HEAT_NODES ? c.box_tests : c.prim_tests);
             cost[(size_t)y * w + x] = v;
             most = v > most ? v : most;
         }
     *top = most > 0 ? most : 1;
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++)
-            put(img, x, y, colour(cost[(size_t)y * w + x] / (float)*top));
+            put(img, x, y, colour(cost[(size_t)y * w + x] / (rtl_real)*top));
     colour_bar(img, w, bar, *top);
     free(cost);
     return img;

@@ -10,6 +10,7 @@
  * and 16x16 ones made bunny_with_plane's two-thread render 5 % slower. */
 enum { TILE = 32 };
 
+/* Pixels are float in either precision: the image's type (rtl_image). */
 static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, int tx, int ty, float *out)
 {
     int x1 = tx + TILE < cam->width ? tx + TILE : cam->width;
@@ -19,9 +20,9 @@ static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, int tx, int
             rtl_ray r = rtl_camera_ray(cam, x, y);
             rtl_vec3 c = rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0));
             float *px = out + ((size_t)y * cam->width + x) * 3;
-            px[0] = c.x;
-            px[1] = c.y;
-            px[2] = c.z;
+            px[0] = (float)c.x;
+            px[1] = (float)c.y;
+            px[2] = (float)c.z;
         }
 }
 

@@ -49,22 +49,22 @@ static void hit_normals(const rtl_tracer *tr, const rtl_hit *h, const hit_on *on
         const rtl_tri_info *ti = &g->tri_info[on->stored];
         if (g->meshes[on->inst->mesh].smooth && tr->stage >= RTL_STAGE_SMOOTH) {
             const rtl_vec3 *nv = g->normals;
-            rtl_vec3 n = v3_scale(nv[ti->ni[0]], 1.0f - h->u - h->v);
+            rtl_vec3 n = v3_scale(nv[ti->ni[0]], RTL_R(1.0) - h->u - h->v);
             n = v3_madd(n, nv[ti->ni[1]], h->u);
             n = v3_madd(n, nv[ti->ni[2]], h->v);
-            if (v3_len(n) > 0.0f)
+            if (v3_len(n) > RTL_R(0.0))
                 *ns = world_normal(tr, on, n);
         }
     } else if (prim < g->ntris + g->nspheres) {
         const rtl_sphere_geom *s = &g->spheres[prim - g->ntris];
         rtl_vec3 local = on->xform ? rtl_affine_point(&on->xform->to_object, p) : p;
-        *ng = *ns = on->xform ? world_normal(tr, on, v3_sub(local, s->c)) : v3_scale(v3_sub(p, s->c), 1.0f / s->r);
+        *ng = *ns = on->xform ? world_normal(tr, on, v3_sub(local, s->c)) : v3_scale(v3_sub(p, s->c), RTL_R(1.0) / s->r);
     } else {
         *ng = *ns = g->planes[prim - g->ntris - g->nspheres].n;
     }
 }
 
-static float max_abs(rtl_vec3 a) { return rtl_maxf(fabsf(a.x), rtl_maxf(fabsf(a.y), fabsf(a.z))); }
+static rtl_real max_abs(rtl_vec3 a) { return rtl_maxf(rtl_fabs(a.x), rtl_maxf(rtl_fabs(a.y), rtl_fabs(a.z))); }
 
 static rtl_vec3 to_world(const hit_on *on, rtl_vec3 p)
 {
@@ -76,18 +76,18 @@ static rtl_vec3 to_world(const hit_on *on, rtl_vec3 p)
  * needs a point whose error is a few ulps of the primitive's coordinates,
  * so it gets one rebuilt from the primitive, as pbrt does, and *size, the
  * magnitude of those coordinates (in the world). */
-static rtl_vec3 hit_point(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, const hit_on *on, float *size)
+static rtl_vec3 hit_point(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, const hit_on *on, rtl_real *size)
 {
     const rtl_geometry *g = tr->geom;
     rtl_vec3 p = rtl_ray_at(ray, h->t);
-    *size = 0.0f;
+    *size = RTL_R(0.0);
     if (tr->offset != RTL_OFFSET_SCALED)
         return p;
     uint32_t prim = h->prim;
     if (prim < g->ntris) {
         const uint32_t *vi = g->tri_info[on->stored].vi;
         rtl_vec3 a = g->vertices[vi[0]], b = g->vertices[vi[1]], c = g->vertices[vi[2]];
-        rtl_vec3 q = v3_madd(v3_madd(v3_scale(a, 1.0f - h->u - h->v), b, h->u), c, h->v);
+        rtl_vec3 q = v3_madd(v3_madd(v3_scale(a, RTL_R(1.0) - h->u - h->v), b, h->u), c, h->v);
         a = to_world(on, a), b = to_world(on, b), c = to_world(on, c);
         *size = rtl_maxf(max_abs(a), rtl_maxf(max_abs(b), max_abs(c)));
         return to_world(on, q);
@@ -96,10 +96,10 @@ static rtl_vec3 hit_point(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hi
         const rtl_sphere_geom *s = &g->spheres[prim - g->ntris];
         rtl_vec3 local = on->xform ? rtl_affine_point(&on->xform->to_object, p) : p;
         rtl_vec3 r = v3_sub(local, s->c);
-        float l = v3_len(r);
+        rtl_real l = v3_len(r);
         rtl_vec3 c = to_world(on, s->c), top = to_world(on, v3_add(s->c, v3(s->r, s->r, s->r)));
         *size = rtl_maxf(max_abs(c), max_abs(top)) + (on->xform ? max_abs(v3_sub(top, c)) : s->r);
-        return l > 0.0f ? to_world(on, v3_madd(s->c, r, s->r / l)) : p;
+        return l > RTL_R(0.0) ? to_world(on, v3_madd(s->c, r, s->r / l)) : p;
     }
     const rtl_plane_geom *pl = &g->planes[prim - g->ntris - g->nspheres];
     p = v3_madd(p, pl->n, -v3_dot(v3_sub(p, pl->p), pl->n));
@@ -127,7 +127,7 @@ rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_h
     hit_normals(tr, h, &on, s.p, &ng, &ns);
     s.material = hit_material(tr, &on, h->prim);
     /* Shade the side the ray came from: both normals turn towards it. */
-    s.front = v3_dot(ng, s.wo) >= 0.0f;
+    s.front = v3_dot(ng, s.wo) >= RTL_R(0.0);
     if (!s.front && (tr->bugs & RTL_BUG_NO_NORMAL_FLIP) && s.material->kind == RTL_MAT_DIELECTRIC)
         s.front = 1; /* the bug: a ray inside glass is treated as entering it */
     s.ng = s.front ? ng : v3_neg(ng);
@@ -135,12 +135,12 @@ rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_h
     return s;
 }
 
-static rtl_query query_for(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, float tmax)
+static rtl_query query_for(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_real tmax)
 {
     int cull = tr->cull == RTL_CULL_ALL || (tr->cull == RTL_CULL_PRIMARY && kind == RTL_RAY_PRIMARY);
     RTL_COUNT(tr->counters, rays[kind], 1);
     rtl_query q;
-    q.tmin = 0.0f, q.tmax = tmax, q.cull = cull, q.counters = tr->counters;
+    q.tmin = RTL_R(0.0), q.tmax = tmax, q.cull = cull, q.counters = tr->counters;
     /* The shear is left unset unless it is used: this runs for every ray. */
     if ((q.watertight = tr->tri_test == RTL_TRI_WATERTIGHT))
         q.shear = rtl_tri_shear_make(ray);
@@ -160,13 +160,13 @@ rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, 
     if (!rtl_closest_hit(tr, ray, kind, &h))
         return sc->background;
     if (tr->stage == RTL_STAGE_HIT)
-        return v3(255.0f, 255.0f, 255.0f);
+        return v3(RTL_R(255.0), RTL_R(255.0), RTL_R(255.0));
     rtl_surface s = rtl_surface_at(tr, ray, &h);
     rtl_vec3 c = rtl_shade(tr, &s, depth, absorption);
-    if (absorption.x != 0.0f || absorption.y != 0.0f || absorption.z != 0.0f) {
+    if (absorption.x != RTL_R(0.0) || absorption.y != RTL_R(0.0) || absorption.z != RTL_R(0.0)) {
         /* Beer's law over the distance travelled inside the medium. */
-        float dist = h.t * v3_len(ray->d);
-        c = v3_mul(c, v3(expf(-absorption.x * dist), expf(-absorption.y * dist), expf(-absorption.z * dist)));
+        rtl_real dist = h.t * v3_len(ray->d);
+        c = v3_mul(c, v3(rtl_exp(-absorption.x * dist), rtl_exp(-absorption.y * dist), rtl_exp(-absorption.z * dist)));
     }
     return c;
 }
@@ -177,13 +177,13 @@ int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to)
     /* The segment is closed at the light: a surface through the light
      * blocks it, as in the course's renders (hw2 mirror_room has a light
      * on its ceiling plane, and its reference shows no light from it). */
-    rtl_query q = query_for(tr, &r, RTL_RAY_SHADOW, rtl_next_up(1.0f));
+    rtl_query q = query_for(tr, &r, RTL_RAY_SHADOW, rtl_next_up(RTL_R(1.0)));
     return rtl_accel_any(tr->accel, &r, &q);
 }
 
 rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)
 {
-    float side = v3_dot(dir, s->ng) >= 0.0f ? 1.0f : -1.0f;
+    rtl_real side = v3_dot(dir, s->ng) >= RTL_R(0.0) ? RTL_R(1.0) : -RTL_R(1.0);
     if (tr->offset == RTL_OFFSET_SCALED)
         return (rtl_ray){rtl_offset_scaled(s->p, v3_scale(s->ng, side), s->size), dir};
     return (rtl_ray){v3_madd(s->p, s->ng, side * tr->scene->shadow_eps), dir};

@@ -51,7 +51,7 @@ typedef struct rtl_surface {
     int front;      /* the ray met the side the geometry's normal points to */
     rtl_vec3 wo;    /* unit direction back towards the ray's origin */
     const rtl_material *material;
-    float size;     /* the primitive's largest coordinate magnitude (scaled offsets only) */
+    rtl_real size;     /* the primitive's largest coordinate magnitude (scaled offsets only) */
 } rtl_surface;
 
 /* Radiance arriving along ray. depth counts the bounces so far (0 for

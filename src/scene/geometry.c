@@ -124,9 +124,9 @@ static uint32_t add_xform(builder *b, const rtl_mat4 *m, const rtl_mat4 *inv)
     double shift = fmax(fabs(m->m[0][3]), fmax(fabs(m->m[1][3]), fabs(m->m[2][3])));
     /* Rounding o and d into the object's space moves a point by a few
      * ulps of the largest coordinate involved, magnified by the condition
-     * number; 1e-5 is some 80 ulps of float. */
+     * number; 1e-5 is some 80 ulps of rtl_real. */
     g->xforms[g->nxforms] = (rtl_xform){rtl_affine_from(inv), rtl_affine_from(m), rtl_affine_from(&nm),
-                                        (float)(1e-5 * cond * (b->world_size + shift))};
+                                        (rtl_real)(1e-5 * cond * (b->world_size + shift))};
     return g->nxforms++;
 }
 
@@ -245,7 +245,7 @@ static void place_sphere(builder *b, const rtl_object *obj, const rtl_mat4 *m, c
     if (!rtl_mat4_is_identity(m)) {
         double scale = rtl_mat4_similarity_scale(m);
         if (scale > 0.0)
-            sp = (rtl_sphere_geom){rtl_mat4_point(m, sp.c), (float)(scale * sp.r)};
+            sp = (rtl_sphere_geom){rtl_mat4_point(m, sp.c), (rtl_real)(scale * sp.r)};
         else
             x = (int32_t)add_xform(b, m, inv);
     }

@@ -44,7 +44,7 @@ typedef struct rtl_tri_info {
 } rtl_tri_info;
 
 typedef struct rtl_geometry {
-    float isect_eps; /* the scene's IntersectionTestEpsilon, for Moller-Trumbore */
+    rtl_real isect_eps; /* the scene's IntersectionTestEpsilon, for Moller-Trumbore */
 
     rtl_vec3 *vertices;
     uint32_t nvertices;

@@ -15,9 +15,9 @@ typedef struct rtl_xform {
     rtl_affine to_object; /* M^-1: world rays into the mesh's space */
     rtl_affine to_world;  /* M: points out */
     rtl_affine normals;   /* M^-T: normals out (M itself under the normals-by-m bug) */
-    /* World-space bound on how far the float round trip through M^-1 and
+    /* World-space bound on how far the rtl_real round trip through M^-1 and
      * M can move a point (accel/bounds.h pads world boxes by it). */
-    float error;
+    rtl_real error;
 } rtl_xform;
 
 /* One drawn Mesh, Triangle or MeshInstance. Its triangles are primitive

@@ -48,7 +48,7 @@ struct rtl_scene {
     /* Scene-wide parameters */
     int max_depth;
     rtl_vec3 background;
-    float shadow_eps, isect_eps;
+    rtl_real shadow_eps, isect_eps;
     rtl_vec3 ambient_light;
 
     rtl_camera *cameras; /* in world space: their transformations applied */
@@ -97,6 +97,13 @@ struct rtl_scene {
      * API creates, hands over and frees it; the parser and the scene
      * module never touch it. */
     struct rtl_context *ctx;
+
+    /* precision double: the same file loaded by librtlab_double (an
+     * rtld_scene handle, api/precision.h), made on the first double commit;
+     * twin_active while the last commit was the twin's, whose timings,
+     * statistics and progress the getters then report. */
+    void *twin;
+    int twin_active;
 };
 
 static inline uint32_t rtl_scene_nprims(const struct rtl_scene *s) { return s->ntris + s->nspheres + s->nplanes; }

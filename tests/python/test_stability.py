@@ -108,7 +108,7 @@ def test_table_has_a_row_per_method_and_per_cell(rows):
 def test_renders_are_saved_as_pngs_when_asked(scenes, tmp_path):
     ms = stability.methods(["bvh-sah"], ["none"], ["watertight"], ["scaled"])
     stability.run(scenes, ms, threads=2, only=["axis-boxes"], log=lambda s: None, image_dir=tmp_path)
-    assert (tmp_path / "axis-boxes" / "bvh-sah-none-watertight-scaled.png").stat().st_size > 0
+    assert (tmp_path / "axis-boxes" / "bvh-sah-none-watertight-scaled-float.png").stat().st_size > 0
 
 
 def test_only_watertight_makes_naive_and_a_hierarchy_agree_on_slivers(scenes):
