@@ -173,12 +173,15 @@ def run_cheapest(conf, runner, course_override, log):
     for (label, _, _), c in zip(scenes, runner(jobs)):
         best, d = c["chosen"], c["default"]
         r = best or d
+        # The confirmed times where the chosen setting was timed again
+        # against the defaults (cheapest.Search.confirm).
+        ms, dms = r.get("confirmed_ms", r["ms"]), d.get("confirmed_ms", d["ms"])
         rows.append({"scene": label, "variant": best["label"] if best else "none within tolerance",
                      "settings": r["settings"], "build_ms": r["build_ms"], "render_ms": r["render_ms"],
-                     "render_ms_median": r["ms"], "default_ms": d["ms"], "mae": r["mae"], "pct_off": r["px8"],
+                     "render_ms_median": ms, "default_ms": dms, "mae": r["mae"], "pct_off": r["px8"],
                      "psnr": r["psnr"], "gate_ok": best is not None, "reference": c["reference"],
                      "tried": c["rows"], "stats": {}})
-        log(f"  {label:32s} {rows[-1]['variant']:40s} {r['ms']:8.1f} ms (defaults {d['ms']:.1f})  "
+        log(f"  {label:32s} {rows[-1]['variant']:40s} {ms:8.1f} ms (defaults {dms:.1f})  "
             f"MAE {r['mae']:.3f}  px8 {r['px8']:.3f} %")
     return rows
 
@@ -289,6 +292,7 @@ def main(argv=None):
     ap.add_argument("config", type=Path)
     ap.add_argument("--out", type=Path, help="results folder (default build/ablations/NAME)")
     ap.add_argument("--repetitions", type=int, help="override the config's timed runs per cell")
+    ap.add_argument("--tolerance", help="kind cheapest: override the config's tolerance (mae=M,px8=P)")
     ap.add_argument("--course-scenes", help="folder of the course scenes (default $RTLAB_COURSE_SCENES)")
     ap.add_argument("--dask", metavar="ADDRESS", help="run the cells on the Dask scheduler at ADDRESS")
     ap.add_argument("--quiet", action="store_true")
@@ -297,6 +301,9 @@ def main(argv=None):
         conf = cfg.load(args.config)
         if args.repetitions:
             conf.repetitions = args.repetitions
+        if args.tolerance:
+            cfg.parse_tolerance(args.tolerance)
+            conf.tolerance = args.tolerance
         out = args.out or Path(__file__).resolve().parent.parent.parent / "build" / "ablations" / conf.name
         runner = dask_runner(args.dask) if args.dask else local_runner
         rows = run(conf, runner, args.course_scenes, out / "images", log=(lambda *a: None) if args.quiet else print)

@@ -18,8 +18,10 @@ The search is exhaustive when the combinations are few (at most
 tolerance replaces the current one only if it is faster by more than
 --margin (so that timing noise does not pick a setting the scene does not
 need), in passes until one changes nothing. Either way the winner is then
-pruned: a knob goes back to its default when the setting without it is
-within tolerance and within the margin of its time.
+pruned (a knob goes back to its default when the setting without it is
+within tolerance and within the margin of its time) and confirmed: timed
+again against the defaults, in turn, five times each; unless it is faster
+by the margin, the defaults are the answer.
 """
 import argparse
 import itertools
@@ -173,6 +175,37 @@ class Search:
                     break
         return best
 
+    def _once(self, knobs):
+        """One repetition's render ms over the cameras (after a commit)."""
+        st = self._settings(knobs)
+        self.scene.commit(**st)
+        total = 0.0
+        for c in self.scene.cameras:
+            self.scene.render(c.index, **st)
+            total += self.scene.last_render_ms
+        return total
+
+    def confirm(self, chosen, margin, rounds=5):
+        """The chosen setting timed again against the defaults, in turn,
+        `rounds` times each, so that neither has the first, cold
+        measurement of the search (which made the defaults look slow); the
+        defaults' row instead when chosen is not faster by the margin.
+        Both rows get "confirmed_ms"."""
+        default = self.tried[tuple(sorted(DEFAULTS.items()))]
+        if chosen is None or chosen is default:
+            return chosen
+        times = {id(default): [], id(chosen): []}
+        for _ in range(rounds):
+            for r in (default, chosen):
+                times[id(r)].append(self._once(r["knobs"]))
+        default["confirmed_ms"] = statistics.median(times[id(default)])
+        chosen["confirmed_ms"] = statistics.median(times[id(chosen)])
+        self.log(f"  confirmed: {chosen['label']} {chosen['confirmed_ms']:.1f} ms against the defaults' "
+                 f"{default['confirmed_ms']:.1f} ms")
+        if default["within"] and chosen["confirmed_ms"] >= default["confirmed_ms"] * (1 - margin):
+            return default
+        return chosen
+
     def best(self, margin):
         """The fastest setting within tolerance; among those within margin
         of it, the one that changes the fewest knobs (the simplest model)."""
@@ -202,7 +235,7 @@ def search(scene_path, base=None, tolerance=None, repetitions=3, mode="auto", ex
         log(f"{scene_path}: {'exhaustive' if exhaustive else 'greedy'} search over {s.combinations()} combinations, "
             f"against the {'course reference' if s.reference == 'course' else 'render at the defaults'}")
         s.exhaustive() if exhaustive else s.greedy(margin)
-        chosen = s.prune(s.best(margin), margin)
+        chosen = s.confirm(s.prune(s.best(margin), margin), margin)
         default = s.tried[tuple(sorted(DEFAULTS.items()))]
         return chosen, default, sorted(s.tried.values(), key=lambda r: r["ms"]), s.reference
     finally:
@@ -293,8 +326,9 @@ def main(argv=None):
     if chosen is None:
         print(f"{args.scene}: no setting tried is within tolerance (not even the defaults)")
         return 2
-    print(f"{args.scene}: cheapest within tolerance: {chosen['label']}: {chosen['ms']:.1f} ms against "
-          f"{default['ms']:.1f} ms at the defaults ({default['ms'] / chosen['ms']:.2f}×)\n"
+    ms, dms = chosen.get("confirmed_ms", chosen["ms"]), default.get("confirmed_ms", default["ms"])
+    print(f"{args.scene}: cheapest within tolerance: {chosen['label']}: {ms:.1f} ms against {dms:.1f} ms at the "
+          f"defaults ({dms / ms:.2f}×, timed again in turn)\n"
           f"results: {out}/results.csv, results.json, table.md")
     return 0
 

@@ -60,3 +60,12 @@ def test_the_command_prints_the_choice_and_writes_results_like_the_ablations(tmp
     csv = (tmp_path / "results.csv").read_text().splitlines()
     assert csv[0].startswith("scene,variant,settings,threads,build_ms,render_ms_median")
     assert len(csv) == 1 + 4 and sum(line.split(",")[-4] == "True" for line in csv[1:]) == 1
+
+
+def test_a_choice_no_faster_when_timed_again_in_turn_gives_way_to_the_defaults(monkeypatch):
+    # The search found scale 0.25 fastest; timed again against the defaults
+    # (here: equally fast), it has not earned its error.
+    monkeypatch.setattr(cheapest.Search, "_once", lambda self, knobs: 10.0)
+    chosen, default, _, _ = cheapest.search(DEMO, BASE, config.parse_tolerance("mae=255,px8=100"), repetitions=1,
+                                            knobs=["scale"], **QUIET)
+    assert chosen is default and chosen["confirmed_ms"] == 10.0

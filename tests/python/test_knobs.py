@@ -53,8 +53,7 @@ def test_fast_math_changes_the_shading_a_little_but_not_what_the_camera_rays_hit
     assert not np.array_equal(img, plain)
     assert rtlab.compare.diff(img, plain)["mae"] < 0.5
     assert stats["render.rays.primary"] == exact["render.rays.primary"]
-    hits = lambda **kw: rtlab.compare.to_bytes(rtlab.Scene.load(DEMO).render(accel="bvh-sah", stage="hit", **kw))
-    assert np.array_equal(hits(fast_math="on"), hits())
+    assert np.array_equal(render(stage="hit", fast_math="on")[0], render(stage="hit")[0])
 
 
 def test_half_scale_traces_a_quarter_of_the_pixels_and_returns_the_cameras_size(plain):

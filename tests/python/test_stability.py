@@ -172,3 +172,37 @@ def test_flat_axis_aligned_geometry_multiplies_the_kdtrees_references(structure_
 def test_structure_table_lists_time_memory_and_tests(structure_rows):
     table = stability.structures_table(list(structure_rows.values()))
     assert "| teapot-stadium | grid |" in table and "tests/ray" in table and "px ≠ naive" in table
+
+
+@pytest.fixture(scope="module")
+def rows_double(scenes):
+    ms = [m for m in stability.methods(["bvh-sah"], ["none"], ["mt", "watertight"], ["fixed", "scaled"],
+                                       ["float", "double"])
+          if (m["tri_test"], m["offset"]) in (("mt", "fixed"), ("watertight", "scaled"))]
+    return stability.run(scenes, ms, threads=2, only=["closed-grid", "scale-1e5", "translated-1e5", "scale-1e-4"],
+                         log=lambda s: None)
+
+
+def pick_p(rows, scene, tri_test, offset, precision):
+    return next(r for r in rows if (r["scene"], r["tri_test"], r["offset"], r["precision"]) ==
+                (scene, tri_test, offset, precision))
+
+
+def test_double_removes_what_float_rounding_causes(rows_double):
+    assert pick_p(rows_double, "scale-1e5", "mt", "fixed", "float")["acne_pct"] > 10
+    assert pick_p(rows_double, "scale-1e5", "mt", "fixed", "double")["acne_pct"] < 0.1
+    assert pick_p(rows_double, "translated-1e5", "watertight", "scaled", "float")["leaks_pct"] > 30
+    assert pick_p(rows_double, "translated-1e5", "watertight", "scaled", "double")["leaks_pct"] < 0.5
+    assert pick_p(rows_double, "closed-grid", "mt", "fixed", "float")["cracks"] > 100
+    assert pick_p(rows_double, "closed-grid", "mt", "fixed", "double")["cracks"] == 0
+
+
+def test_double_does_not_fix_an_epsilon_ten_times_the_room(rows_double):
+    for precision in ("float", "double"):
+        assert pick_p(rows_double, "scale-1e-4", "mt", "fixed", precision)["leaks_pct"] > 30
+
+
+def test_double_is_never_run_with_a_structure_of_float_kernels():
+    ms = stability.methods(["bvh-wide", "bvh-sah"], ["none"], ["mt"], ["fixed"], ["float", "double"])
+    assert {(m["accel"], m["precision"]) for m in ms} == {("bvh-wide", "float"), ("bvh-sah", "float"),
+                                                           ("bvh-sah", "double")}
