@@ -90,16 +90,18 @@ def course_scenes():
 
 @pytest.mark.parametrize("scene", [p for _, p in course_scenes()] or [None],
                          ids=lambda p: "absent" if p is None else f"{p.parent.name}/{p.stem}")
-def test_double_matches_each_course_reference_within_the_conformance_gate(scene):
+def test_double_matches_float_and_each_course_reference_within_the_conformance_gate(scene):
     if scene is None:
         pytest.skip("course scenes not found (../shared/scenes/course or $RTLAB_COURSE_SCENES)")
     root = next(d for d, p in course_scenes() if p == scene)
     with rtlab.Scene.load(scene) as s:
         for cam in s.cameras:
-            ref = root / "ref" / scene.relative_to(root).parent / cam.image_name
-            img = rtlab.compare.to_bytes(s.render(cam.index, accel="bvh-sah", precision="double"))
-            d = rtlab.compare.diff(img, rtlab.compare.read_image(ref))
-            assert d["mae"] <= 1.0 and d["pct_off"] <= 1.0, (cam.image_name, d)
+            ref = rtlab.compare.read_image(root / "ref" / scene.relative_to(root).parent / cam.image_name)
+            single = rtlab.compare.to_bytes(s.render(cam.index, accel="bvh-sah"))
+            double = rtlab.compare.to_bytes(s.render(cam.index, accel="bvh-sah", precision="double"))
+            for against in (ref, single):
+                d = rtlab.compare.diff(double, against)
+                assert d["mae"] <= 1.0 and d["pct_off"] <= 1.0, (cam.image_name, d)
 
 
 @pytest.mark.parametrize("accel", ["mesh-aabb", "bvh-median", "bvh-sah", "bvh-lbvh", "bvh-sbvh", "grid", "kdtree"])
