@@ -25,6 +25,14 @@ def _column(row, name):
     return f"{value:.1f}" if name.endswith("_ms") else f"{value:.2f}" if name.endswith("per_ray") else f"{value:g}"
 
 
+def _mark(row, name, flagged):
+    """" ⚠" for a row that failed its gate (named in flagged), else ""."""
+    if row["gate_ok"]:
+        return ""
+    flagged.append(name)
+    return " ⚠"
+
+
 def _label(name):
     return {"build_ms": "build ms"}.get(name, name.replace("_", " ") + (" MiB" if name.endswith("bytes") else ""))
 
@@ -55,9 +63,7 @@ def long_markdown(rows, variants, baseline, reference, columns=(), own_reference
             r = by.get((s, v))
             if r is None:
                 continue
-            mark = "" if r["gate_ok"] else " ⚠"
-            if not r["gate_ok"]:
-                flagged.append(f"{s} / {v}")
+            mark = _mark(r, f"{s} / {v}", flagged)
             ok = base and statistics.median(r["render_ms"]) > 0
             speed = f"{statistics.median(base['render_ms']) / statistics.median(r['render_ms']):.2f}×" if ok else "—"
             lines.append("| " + " | ".join([s, v, _ms(r) + mark] + [_column(r, c) for c in columns] +
@@ -84,9 +90,7 @@ def markdown(rows, variants, baseline, reference, columns=(), own_reference=""):
             if r is None:
                 cells.append("—")
                 continue
-            mark = "" if r["gate_ok"] else " ⚠"
-            if not r["gate_ok"]:
-                flagged.append(f"{s} / {v}")
+            mark = _mark(r, f"{s} / {v}", flagged)
             cells.append(_ms(r) + mark)
         cells += [_column(by[(s, v)], c) if (s, v) in by else "—" for c in columns for v in variants]
         base = by.get((s, baseline))
@@ -114,9 +118,7 @@ def frames_markdown(rows, variants, repetitions):
             r = by.get((s, v))
             if r is None:
                 continue
-            mark = "" if r["gate_ok"] else " ⚠"
-            if not r["gate_ok"]:
-                flagged.append(f"{s} / {v}")
+            mark = _mark(r, f"{s} / {v}", flagged)
             lines.append(f"| {s} | {v} | {r['frames']} | {_range(r['sequence_ms'])} | {_range(r['alone_ms'])} | "
                          f"{r['saved_pct']:.0f} % | {r['reused']} | {r['identical_frames']}{mark} |")
     lines += ["", f"Wall ms of the whole sequence in one process (parse, layout, build, render; no image writes, no "

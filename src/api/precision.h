@@ -2,7 +2,8 @@
  * compiled with rtl_real = double (math/real.h) and its public functions
  * named rtld_* (api/double_names.h). A scene renders in double through
  * its twin: the same file loaded by the double core. Only librtlab (the
- * float core) has this module. */
+ * float core) has precision.c; the double core sees these declarations
+ * and an IF_TWIN that does nothing. */
 #ifndef RTL_PRECISION_H
 #define RTL_PRECISION_H
 
@@ -34,6 +35,18 @@ typedef struct rtl_double_core {
 } rtl_double_core;
 
 extern const rtl_double_core rtl_double;
+
+/* In a getter: return expr, the twin's answer, while the scene's last
+ * commit was the twin's. Nothing in the double core, which has no twins. */
+#ifndef RTL_DOUBLE
+#define IF_TWIN(s, expr)                                                                                               \
+    do {                                                                                                               \
+        if ((s) && (s)->twin_active)                                                                                   \
+            return expr;                                                                                               \
+    } while (0)
+#else
+#define IF_TWIN(s, expr) ((void)0)
+#endif
 
 /* s's twin, loaded on first use (NULL, with the error recorded, when the
  * double core cannot load it). */

@@ -22,16 +22,7 @@
 /* precision double: librtlab routes a scene's commits and renders to its
  * twin in librtlab_double (api/precision.h); the getters then answer for
  * the twin. The double core itself has no such routing. */
-#ifndef RTL_DOUBLE
 #include "api/precision.h"
-#define IF_TWIN(s, expr)                                                                                               \
-    do {                                                                                                               \
-        if ((s) && (s)->twin_active)                                                                                   \
-            return expr;                                                                                               \
-    } while (0)
-#else
-#define IF_TWIN(s, expr) ((void)0)
-#endif
 
 #define RTL_STR_(x) #x
 #define RTL_STR(x) RTL_STR_(x)

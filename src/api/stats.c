@@ -2,6 +2,7 @@
 
 #include <stdio.h>
 
+#include "api/precision.h"
 #include "scene/scene.h"
 
 static void add(rtl_context *s, const char *name, double value)
@@ -60,17 +61,6 @@ void rtl_stats_update(rtl_context *s)
         add(s, "render.prim_tests_per_ray", rays > 0 ? c->prim_tests / rays : 0);
     }
 }
-
-#ifndef RTL_DOUBLE
-#include "api/precision.h"
-#define IF_TWIN(s, expr)                                                                                               \
-    do {                                                                                                               \
-        if ((s) && (s)->twin_active)                                                                                   \
-            return expr;                                                                                               \
-    } while (0)
-#else
-#define IF_TWIN(s, expr) ((void)0)
-#endif
 
 int rtl_scene_stat_count(const rtl_scene *s)
 {
