@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #include "math/real.h"
 
@@ -52,40 +53,21 @@ static inline rtl_vec3 v3_max(rtl_vec3 a, rtl_vec3 b)
 static inline rtl_real v3_comp(rtl_vec3 a, int axis) { return axis == 0 ? a.x : axis == 1 ? a.y : a.z; }
 static inline int v3_isfinite(rtl_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
 /* A real's bits as an integer and back: reals of one sign are ordered as
- * their bits are, so adding k to the bits steps k reals away from 0. */
-static inline rtl_real_bits rtl_real_to_bits(rtl_real f)
-{
-    union {
-        rtl_real f;
-        rtl_real_bits u;
-    } b = {f};
-    return b.u;
-}
-static inline rtl_real rtl_bits_to_real(rtl_real_bits u)
-{
-    union {
-        rtl_real_bits u;
-        rtl_real f;
-    } b = {u};
-    return b.f;
-}
-/* The same for float whatever rtl_real is: the bit tricks of math/fast.h. */
-static inline uint32_t rtl_float_bits(float f)
-{
-    union {
-        float f;
-        uint32_t u;
-    } b = {f};
-    return b.u;
-}
-static inline float rtl_bits_float(uint32_t u)
-{
-    union {
-        uint32_t u;
-        float f;
-    } b = {u};
-    return b.f;
-}
+ * their bits are, so adding k to the bits steps k reals away from 0. The
+ * float pair serves math/fast.h's bit tricks whatever rtl_real is. memcpy
+ * compiles to a register move. */
+#define RTL_PUN(name, From, To)                                                                                        \
+    static inline To name(From x)                                                                                      \
+    {                                                                                                                  \
+        To y;                                                                                                          \
+        memcpy(&y, &x, sizeof y);                                                                                      \
+        return y;                                                                                                      \
+    }
+RTL_PUN(rtl_real_to_bits, rtl_real, rtl_real_bits)
+RTL_PUN(rtl_bits_to_real, rtl_real_bits, rtl_real)
+RTL_PUN(rtl_float_bits, float, uint32_t)
+RTL_PUN(rtl_bits_float, uint32_t, float)
+#undef RTL_PUN
 /* The next real above t >= 0 (nextafter(t, INFINITY) without the libm
  * call): lets "t <= best" be tested as "t < next_up(best)". */
 static inline rtl_real rtl_next_up(rtl_real t)
