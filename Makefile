@@ -112,7 +112,14 @@ test-sanitize: deps
 	ninja -C $(ASAN_BUILD)
 	RTLAB_MAX_COST=5e8 RTLAB_RAY_SAMPLE=2000 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	  meson test -C $(ASAN_BUILD) --print-errorlogs --timeout-multiplier 4; status=$$?; \
-	$(PYTHON) tests/summary.py $(ASAN_BUILD)/meson-logs/testlog.json && exit $$status
+	$(PYTHON) tests/summary.py $(ASAN_BUILD)/meson-logs/testlog.json || exit 1; [ $$status -eq 0 ] || exit $$status
+	# The double core (precision double) and the knobs are reached only
+	# through the API, so their sanitized run is the Python tests on the
+	# sanitized library, the runtimes preloaded into Python.
+	LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-name=libubsan.so)" ASAN_OPTIONS=detect_leaks=0 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 PYTHONPATH=$(CURDIR)/python \
+	  RTLAB_BUILD_DIR=$(abspath $(ASAN_BUILD)) $(PYTHON) -m pytest -q -p no:cacheprovider \
+	  tests/python/test_precision.py tests/python/test_knobs.py
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) $(OUT)
