@@ -54,10 +54,6 @@ def run_cell(scene_path, settings, repetitions):
     return out
 
 
-def _images(scene, settings):
-    return [compare.to_bytes(scene.render(cam.index, **settings)) for cam in scene.cameras]
-
-
 def _frames_in_one_run(paths, settings):
     """Every frame's images, each scene loaded as the next of the one
     before, and what was reused; frames = the sequence's length unless the
@@ -68,7 +64,7 @@ def _frames_in_one_run(paths, settings):
         scene.commit(**settings)
         if first_build is None:
             first_build = scene.layout_ms + scene.build_ms
-        images.append(_images(scene, settings))
+        images.append(compare.images(scene, settings))
         reused += scene.reused
         saved += scene.reused_ms
     return images, reused, saved, first_build
@@ -79,7 +75,7 @@ def _frames_alone(paths, settings):
     for path in paths:
         with Scene.load(path) as scene:
             scene.commit(**settings)
-            images.append(_images(scene, settings))
+            images.append(compare.images(scene, settings))
     return images
 
 
@@ -88,7 +84,6 @@ def run_frames_cell(paths, settings, repetitions):
     run, then frame by frame alone, each timed whole (wall ms, in this
     process: parse, layout, build, render). The last repetition's frames
     are compared with their alone renders. Plain values in and out."""
-    import numpy as np
     with Scene.load(paths[0]) as warm:  # the PLY files into the page cache
         warm.commit(**settings)
     one_ms, alone_ms = [], []
@@ -100,8 +95,9 @@ def run_frames_cell(paths, settings, repetitions):
         t2 = time.perf_counter()
         one_ms.append((t1 - t0) * 1e3)
         alone_ms.append((t2 - t1) * 1e3)
-    diffs = [compare.diff(a, b) for x, y in zip(seq, alone) for a, b in zip(x, y)]
-    identical = sum(all(np.array_equal(a, b) for a, b in zip(x, y)) for x, y in zip(seq, alone))
+    frames = [[compare.diff(a, b) for a, b in zip(x, y)] for x, y in zip(seq, alone)]
+    diffs = [d for frame in frames for d in frame]
+    identical = sum(all(d["identical"] for d in frame) for frame in frames)
     return {"frames": len(paths), "sequence_ms": one_ms, "alone_ms": alone_ms, "reused": reused, "saved_ms": saved,
             "build_ms": first_build, "identical_frames": identical, "mae": max(d["mae"] for d in diffs),
             "pct_off": max(d["pct_off"] for d in diffs), "psnr": min(d["psnr"] for d in diffs)}
@@ -173,9 +169,7 @@ def run_cheapest(conf, runner, course_override, log):
     for (label, _, _), c in zip(scenes, runner(jobs)):
         best, d = c["chosen"], c["default"]
         r = best or d
-        # The confirmed times where the chosen setting was timed again
-        # against the defaults (cheapest.Search.confirm).
-        ms, dms = r.get("confirmed_ms", r["ms"]), d.get("confirmed_ms", d["ms"])
+        ms, dms = cheapest.timed_ms(r), cheapest.timed_ms(d)
         rows.append({"scene": label, "variant": best["label"] if best else "none within tolerance",
                      "settings": r["settings"], "build_ms": r["build_ms"], "render_ms": r["render_ms"],
                      "render_ms_median": ms, "default_ms": dms, "mae": r["mae"], "pct_off": r["px8"],

@@ -53,6 +53,16 @@ def knob_values(scene):
             "precision": ["float", "double"]}
 
 
+def timed_ms(row):
+    """A row's render ms: as timed again against the defaults where the
+    search confirmed it (Search.confirm), else as the search measured it."""
+    return row.get("confirmed_ms", row["ms"])
+
+
+def key(knobs):
+    return tuple(sorted(knobs.items()))
+
+
 def label(knobs):
     """The knobs that differ from their defaults, e.g. "scale=0.5 max_depth=2"; "defaults" when none."""
     changed = [f"{k}={v}" for k, v in knobs.items() if DEFAULTS.get(k) != v]
@@ -79,7 +89,7 @@ class Search:
     """The evaluations of one scene under fixed base settings (accel, threads)."""
 
     def __init__(self, scene_path, base, repetitions, tolerance, ref_dir=None, knobs=None, log=print):
-        self.path, self.base, self.reps, self.tol, self.log = Path(scene_path), dict(base), repetitions, tolerance, log
+        self.base, self.reps, self.tol, self.log = dict(base), repetitions, tolerance, log
         self.scene = Scene.load(scene_path)
         self.values = knob_values(self.scene)
         unknown = set(knobs or ()) - set(self.values)
@@ -104,37 +114,30 @@ class Search:
         return {**self.base, **{k: v for k, v in knobs.items() if DEFAULTS.get(k) != v}}
 
     def _images(self, knobs):
-        st = self._settings(knobs)
-        return [compare.to_bytes(self.scene.render(c.index, **st)) for c in self.scene.cameras]
+        return compare.images(self.scene, self._settings(knobs))
 
     def evaluate(self, knobs):
         """{"knobs", "ms" (median of the per-repetition totals over the
         cameras), "render_ms", "build_ms", "mae", "px8", "psnr", "within"};
         each setting is measured once."""
-        key = tuple(sorted(knobs.items()))
-        if key in self.tried or key in self.refused:
-            return self.tried.get(key)
+        k = key(knobs)
+        if k in self.tried or k in self.refused:
+            return self.tried.get(k)
         st = self._settings(knobs)
         try:
             build_ms = self.scene.commit(**st)
         except RtlabError as e:  # e.g. precision double with a structure of float kernels
-            self.refused[key] = str(e)
+            self.refused[k] = str(e)
             self.log(f"  {label(knobs):48s} refused: {e}")
             return None
         images = self._images(knobs)  # also the warm-up
-        totals = []
-        for _ in range(self.reps):
-            total = 0.0
-            for c in self.scene.cameras:
-                self.scene.render(c.index, **st)
-                total += self.scene.last_render_ms
-            totals.append(total)
+        totals = [self._repetition(st) for _ in range(self.reps)]
         diffs = [compare.diff(a, b) for a, b in zip(images, self.refs)]
         r = {"knobs": dict(knobs), "label": label(knobs), "settings": st, "ms": statistics.median(totals),
              "render_ms": totals, "build_ms": build_ms, "mae": max(d["mae"] for d in diffs),
              "px8": max(d["pct_off"] for d in diffs), "psnr": min(d["psnr"] for d in diffs)}
         r["within"] = r["mae"] <= self.tol["mae"] and r["px8"] <= self.tol["px8"]
-        self.tried[key] = r
+        self.tried[k] = r
         self.log(f"  {r['label']:48s} {r['ms']:9.1f} ms  MAE {r['mae']:.3f}  px8 {r['px8']:.3f} %"
                  f"{'' if r['within'] else '  (beyond tolerance)'}")
         return r
@@ -175,15 +178,20 @@ class Search:
                     break
         return best
 
-    def _once(self, knobs):
-        """One repetition's render ms over the cameras (after a commit)."""
-        st = self._settings(knobs)
-        self.scene.commit(**st)
+    def _repetition(self, st):
+        """One repetition's render ms over the cameras, settings committed."""
         total = 0.0
         for c in self.scene.cameras:
             self.scene.render(c.index, **st)
             total += self.scene.last_render_ms
         return total
+
+    def _once(self, knobs):
+        """A repetition of knobs' setting, committed first (confirm switches
+        between two settings)."""
+        st = self._settings(knobs)
+        self.scene.commit(**st)
+        return self._repetition(st)
 
     def confirm(self, chosen, margin, rounds=5):
         """The chosen setting timed again against the defaults, in turn,
@@ -191,7 +199,7 @@ class Search:
         measurement of the search (which made the defaults look slow); the
         defaults' row instead when chosen is not faster by the margin.
         Both rows get "confirmed_ms"."""
-        default = self.tried[tuple(sorted(DEFAULTS.items()))]
+        default = self.tried[key(DEFAULTS)]
         if chosen is None or chosen is default:
             return chosen
         times = {id(default): [], id(chosen): []}
@@ -236,7 +244,7 @@ def search(scene_path, base=None, tolerance=None, repetitions=3, mode="auto", ex
             f"against the {'course reference' if s.reference == 'course' else 'render at the defaults'}")
         s.exhaustive() if exhaustive else s.greedy(margin)
         chosen = s.confirm(s.prune(s.best(margin), margin), margin)
-        default = s.tried[tuple(sorted(DEFAULTS.items()))]
+        default = s.tried[key(DEFAULTS)]
         return chosen, default, sorted(s.tried.values(), key=lambda r: r["ms"]), s.reference
     finally:
         s.close()
@@ -326,7 +334,7 @@ def main(argv=None):
     if chosen is None:
         print(f"{args.scene}: no setting tried is within tolerance (not even the defaults)")
         return 2
-    ms, dms = chosen.get("confirmed_ms", chosen["ms"]), default.get("confirmed_ms", default["ms"])
+    ms, dms = timed_ms(chosen), timed_ms(default)
     print(f"{args.scene}: cheapest within tolerance: {chosen['label']}: {ms:.1f} ms against {dms:.1f} ms at the "
           f"defaults ({dms / ms:.2f}×, timed again in turn)\n"
           f"results: {out}/results.csv, results.json, table.md")

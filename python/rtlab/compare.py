@@ -19,6 +19,12 @@ def to_bytes(radiance):
     return np.where(v > 0, out, 0).astype(np.uint8)
 
 
+def images(scene, settings):
+    """Every camera of a loaded rtlab.Scene rendered with settings, as the
+    8-bit images this module compares."""
+    return [to_bytes(scene.render(cam.index, **settings)) for cam in scene.cameras]
+
+
 def read_image(path):
     """An image file as H x W x 3 uint8 (alpha dropped)."""
     buf = oiio.ImageBuf(str(path))

@@ -340,11 +340,11 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     if (err || (err = commit_geometry(s, st, bugs)))
         return err;
     rtl_context *ctx = s->ctx;
-    /* frames changes only what auto picks. */
+    /* frames changes only what a policy (auto) picks, not a structure. */
     char key[sizeof ctx->accel_key];
     snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str, st->sah_bins,
              st->tri_test_str, st->levels_str, st->simd_str, st->grid_lambda_str, st->sbvh_budget_str,
-             st->kd_traverse_str, st->kd_isect_str, strcmp(st->accel->name, "auto") ? "" : st->frames_str,
+             st->kd_traverse_str, st->kd_isect_str, st->accel->choose ? st->frames_str : "",
              ctx->geom_key);
     if (ctx->accel && !strcmp(key, ctx->accel_key))
         return RTL_ERROR_NONE;

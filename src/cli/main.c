@@ -23,7 +23,7 @@ typedef struct options {
     int nscenes;
     const char *video;         /* --video: the frames assembled here */
     double fps;
-    char **frames;             /* the images written, in order (with --video) */
+    char **frames;             /* the images written, in order: --video's frames, and repeats warned of */
     int nframes, cap_frames;
     const char *output_dir;
     const char *camera;

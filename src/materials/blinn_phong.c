@@ -13,7 +13,7 @@ rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)
         const rtl_point_light *l = &sc->lights[i];
         rtl_vec3 to_light = v3_sub(l->position, s->p);
         rtl_real d2 = v3_dot(to_light, to_light);
-        rtl_vec3 wi = v3_scale(to_light, tr->fast ? rtl_fast_rsqrt(d2) : RTL_R(1.0) / rtl_sqrt(d2));
+        rtl_vec3 wi = v3_scale(to_light, rtl_shading_rsqrt(tr, d2));
         rtl_real cos_theta = v3_dot(s->n, wi);
         /* A light behind the surface lights neither term. */
         if (cos_theta <= RTL_R(0.0))

@@ -36,8 +36,12 @@ typedef struct rtl_tracer {
     int fast;      /* fast-math (math/fast.h) on the shading path */
 } rtl_tracer;
 
-/* A unit vector the way the shading path makes them: exactly, or with
- * fast-math by the approximate reciprocal square root. */
+/* 1/sqrt(x) and unit vectors the way the shading path makes them:
+ * exactly, or with fast-math by the approximate reciprocal square root. */
+static inline rtl_real rtl_shading_rsqrt(const rtl_tracer *tr, rtl_real x)
+{
+    return tr->fast ? rtl_fast_rsqrt((float)x) : RTL_R(1.0) / rtl_sqrt(x);
+}
 static inline rtl_vec3 rtl_shading_normalize(const rtl_tracer *tr, rtl_vec3 v)
 {
     return tr->fast ? v3_normalize_fast(v) : v3_normalize(v);

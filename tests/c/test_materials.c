@@ -4,6 +4,8 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include <math.h>
+
 #include "materials/shading.h"
 
 static void dielectric_fresnel_at_normal_incidence(void **state)
@@ -73,6 +75,27 @@ static void refraction_reports_total_internal_reflection(void **state)
     assert_false(rtl_refract(wo, v3(0, 1, 0), 1.5f, &d));
 }
 
+/* The error bounds src/math/fast.h states, over the ranges shading uses. */
+static void fast_math_stays_within_its_stated_errors(void **state)
+{
+    (void)state;
+    double rsqrt = 0, lg = 0, ex = 0, pw = 0;
+    for (float x = 1e-3f; x < 1e3f; x *= 1.0001f) {
+        rsqrt = fmax(rsqrt, fabs(rtl_fast_rsqrt(x) * sqrt(x) - 1));
+        lg = fmax(lg, fabs(rtl_fast_log2(x) - log2(x)));
+    }
+    for (float x = -20; x < 20; x += 0.0007f)
+        ex = fmax(ex, fabs(rtl_fast_exp2(x) / exp2(x) - 1));
+    for (float x = 0.5f; x <= 1.0f; x += 1e-4f) /* cos_h where a highlight of exponent 100 shows */
+        if (pow(x, 100) > 1e-6)
+            pw = fmax(pw, fabs(rtl_fast_pow(x, 100) / pow(x, 100) - 1));
+    assert_true(rsqrt < 2e-3);
+    assert_true(lg < 2e-4);
+    assert_true(ex < 1.3e-4);
+    assert_true(pw < 1.5e-2);
+    assert_true(rtl_fast_pow(0, 10) == 0 && rtl_fast_pow(0, 0) == 1); /* as powf */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -84,6 +107,7 @@ int main(void)
         cmocka_unit_test(refraction_obeys_snells_law),
         cmocka_unit_test(refraction_at_normal_incidence_goes_straight),
         cmocka_unit_test(refraction_reports_total_internal_reflection),
+        cmocka_unit_test(fast_math_stays_within_its_stated_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
