@@ -77,6 +77,7 @@ core_sources = files(
   'src/render/milestones.c',
   'src/render/render.c',
   'src/render/trace.c',
+  'src/sample/sampler.c',
   'src/scene/geometry.c',
   'src/scene/scene.c',
   'src/util/alloc.c',

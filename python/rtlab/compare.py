@@ -1,7 +1,8 @@
 """Image comparison through OpenImageIO: what the ablation tables report.
 
 Images are compared as the 8-bit PNGs a user would look at: radiance is
-clamped and rounded exactly as librtlab's PNG writer does.
+clamped and truncated exactly as librtlab's PNG writer does (as the
+course's references are).
 """
 import numpy as np
 import OpenImageIO as oiio
@@ -12,9 +13,9 @@ OFF_BY = 8
 
 def to_bytes(radiance):
     """Radiance (0..255 units, float) to uint8 as rtl_image_write's PNG does:
-    NaN and negatives to 0, 255 and above to 255, else rounded half up."""
+    NaN and negatives to 0, 255 and above to 255, else truncated."""
     v = np.asarray(radiance, dtype=np.float32)
-    out = np.floor(v + np.float32(0.5))
+    out = np.floor(v)
     out = np.where(v >= 255, 255, out)
     return np.where(v > 0, out, 0).astype(np.uint8)
 
@@ -63,3 +64,46 @@ def diff(a, b):
     identical = r.maxerror == 0
     return {"mae": r.meanerror * 255.0, "pct_off": 100.0 * r.nfail / npixels,
             "psnr": float("inf") if identical else r.PSNR, "identical": bool(identical)}
+
+
+# The noise gate of sampled images (HW3): two correct renders with other
+# seeds differ by noise alone, and so does a correct render from the
+# instructor's. A render passes when its distance from the reference is
+# within NOISE_MAE_FACTOR x its distance from another seed's + NOISE_MAE_SLACK,
+# its mean signed difference is within NOISE_BIAS (a brightness error hides
+# in noise, not in the mean), and, after NOISE_BLOCK x NOISE_BLOCK pixel
+# blocks are averaged (most noise goes, a wrong shadow or blur stays), at
+# most NOISE_BLOCKS_PCT % of the blocks are off by more than OFF_BY.
+NOISE_MAE_FACTOR = 1.25
+NOISE_MAE_SLACK = 0.25
+NOISE_BIAS = 0.3
+NOISE_BLOCK = 4
+NOISE_BLOCKS_PCT = 0.5
+
+
+def _blocks(img):
+    h, w = (img.shape[0] // NOISE_BLOCK) * NOISE_BLOCK, (img.shape[1] // NOISE_BLOCK) * NOISE_BLOCK
+    v = img[:h, :w].astype(np.float64)
+    return v.reshape(h // NOISE_BLOCK, NOISE_BLOCK, w // NOISE_BLOCK, NOISE_BLOCK, -1).mean(axis=(1, 3))
+
+
+def noise_gate(seed1, seed2, ref):
+    """The noise gate of three H x W x 3 uint8 images: a render, the same
+    render with another seed, and the reference. Returns {"mae": MAE(seed1,
+    ref), "noise": MAE(seed1, seed2), "bias": mean(seed1 - ref), "blocks_pct":
+    % of 4x4 block means off by more than OFF_BY in a channel, "passed",
+    "why": what failed, "" when it passed}."""
+    if seed1.shape != ref.shape or seed2.shape != ref.shape:
+        raise ValueError("image sizes differ")
+    a, b, r = (x.astype(np.float64) for x in (seed1, seed2, ref))
+    mae, noise = float(np.abs(a - r).mean()), float(np.abs(a - b).mean())
+    bias = float((a - r).mean())
+    blocks = float(100.0 * (np.abs(_blocks(seed1) - _blocks(ref)) > OFF_BY).any(axis=2).mean())
+    why = []
+    if mae > NOISE_MAE_FACTOR * noise + NOISE_MAE_SLACK:
+        why.append(f"MAE {mae:.3f} > {NOISE_MAE_FACTOR} x noise {noise:.3f} + {NOISE_MAE_SLACK}")
+    if abs(bias) > NOISE_BIAS:
+        why.append(f"mean difference {bias:+.3f} beyond +-{NOISE_BIAS}")
+    if blocks > NOISE_BLOCKS_PCT:
+        why.append(f"{blocks:.2f} % of {NOISE_BLOCK}x{NOISE_BLOCK} blocks off by more than {OFF_BY}")
+    return {"mae": mae, "noise": noise, "bias": bias, "blocks_pct": blocks, "passed": not why, "why": "; ".join(why)}

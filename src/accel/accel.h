@@ -28,6 +28,7 @@ typedef enum rtl_ray_kind {
     RTL_RAY_SHADOW,
     RTL_RAY_REFLECTION,
     RTL_RAY_REFRACTION,
+    RTL_RAY_AREA_SHADOW, /* a shadow ray to a point on an area light */
     RTL_RAY_KINDS
 } rtl_ray_kind;
 
@@ -85,6 +86,12 @@ typedef enum rtl_split_axis { RTL_AXIS_LONGEST, RTL_AXIS_RANDOM } rtl_split_axis
  * every triangle. */
 typedef enum rtl_levels { RTL_LEVELS_AUTO, RTL_LEVELS_1, RTL_LEVELS_2 } rtl_levels;
 
+/* The "motion" setting: how a structure bounds what moves. SWEPT: every
+ * box of a moving object covers it over the whole exposure (every
+ * structure); LERP: the binary BVHs' top level keeps each node's boxes at
+ * time 0 and 1 and tests the box interpolated at the ray's time. */
+typedef enum rtl_motion_mode { RTL_MOTION_SWEPT, RTL_MOTION_LERP } rtl_motion_mode;
+
 typedef struct rtl_build_options {
     rtl_split_axis split_axis; /* bvh-median */
     int sah_bins;              /* bvh-sah, bvh-wide */
@@ -96,6 +103,7 @@ typedef struct rtl_build_options {
     rtl_real grid_lambda;         /* grid: cells per primitive, about; 0: RTL_GRID_LAMBDA */
     rtl_real sbvh_budget;         /* bvh-sbvh: extra references per primitive at most; 0: RTL_SBVH_BUDGET */
     rtl_real kd_traverse, kd_isect; /* kdtree: the SAH's step and test costs; 0: RTL_KD_* */
+    rtl_motion_mode motion;       /* the binary BVHs' top level */
 } rtl_build_options;
 
 /* The defaults of those settings (docs/accelerators.md says why). */

@@ -37,15 +37,52 @@ static inline rtl_aabb rtl_tri_box(const rtl_geometry *g, uint32_t t)
     return rtl_pad_box(rtl_tri_exact_box(&g->tris[t]), RTL_TRI_PAD_REL(g), RTL_R(0.0));
 }
 
-/* The world box of m's image under x (a mesh box carried to the world):
- * its eight corners, padded by the transform's error. */
-static inline rtl_aabb rtl_xform_box(const rtl_xform *x, rtl_aabb m)
+/* b and b moved by the whole of x's motion: every place a moving object
+ * takes during the exposure lies in it (a translation sweeps a box
+ * linearly). A static x's box is b itself. */
+static inline rtl_aabb rtl_sweep_box(const rtl_xform *x, rtl_aabb b)
+{
+    return x->moving ? rtl_aabb_union(b, (rtl_aabb){v3_add(b.lo, x->motion), v3_add(b.hi, x->motion)}) : b;
+}
+
+/* m's image under x at time 0 (a mesh box carried to the world): its
+ * eight corners, unpadded. */
+static inline rtl_aabb rtl_xform_box_at0(const rtl_xform *x, rtl_aabb m)
 {
     rtl_aabb b = rtl_aabb_empty();
     for (int c = 0; c < 8; c++)
         b = rtl_aabb_grow(b, rtl_affine_point(&x->to_world, v3(c & 1 ? m.hi.x : m.lo.x, c & 2 ? m.hi.y : m.lo.y,
                                                                 c & 4 ? m.hi.z : m.lo.z)));
-    return rtl_pad_box(b, RTL_R(1e-5), x->error);
+    return b;
+}
+
+/* The world box of m's image under x over the whole exposure, padded by
+ * the transform's error. */
+static inline rtl_aabb rtl_xform_box(const rtl_xform *x, rtl_aabb m)
+{
+    return rtl_pad_box(rtl_sweep_box(x, rtl_xform_box_at0(x, m)), RTL_R(1e-5), x->error);
+}
+
+/* A box at time 0 (a) of something that moves by x, padded for the
+ * exposure: *b0 at time 0, *b1 at time 1 (the same when x is static),
+ * each by the pad of the swept box, so that a box interpolated between
+ * them holds the object wherever the ray's time puts it (--motion lerp). */
+static inline void rtl_box_ends(const rtl_xform *x, rtl_aabb a, rtl_aabb *b0, rtl_aabb *b1)
+{
+    rtl_real pad = rtl_pad_of(rtl_sweep_box(x, a), RTL_R(1e-5), x->error);
+    *b0 = rtl_aabb_expand(a, pad);
+    *b1 = x->moving ? rtl_aabb_expand((rtl_aabb){v3_add(a.lo, x->motion), v3_add(a.hi, x->motion)}, pad) : *b0;
+}
+
+/* An ellipsoid's unpadded box at time 0: see rtl_sphere_box. */
+static inline rtl_aabb rtl_sphere_box_at0(const rtl_sphere_geom *sp, const rtl_xform *x)
+{
+    const rtl_real(*m)[4] = x->to_world.m;
+    rtl_vec3 c = rtl_affine_point(&x->to_world, sp->c);
+    rtl_vec3 h = v3(sp->r * rtl_sqrt(m[0][0] * m[0][0] + m[0][1] * m[0][1] + m[0][2] * m[0][2]),
+                    sp->r * rtl_sqrt(m[1][0] * m[1][0] + m[1][1] * m[1][1] + m[1][2] * m[1][2]),
+                    sp->r * rtl_sqrt(m[2][0] * m[2][0] + m[2][1] * m[2][1] + m[2][2] * m[2][2]));
+    return (rtl_aabb){v3_sub(c, h), v3_add(c, h)};
 }
 
 /* Sphere i in world space; an ellipsoid's box from its matrix: the centre
@@ -59,12 +96,7 @@ static inline rtl_aabb rtl_sphere_box(const rtl_geometry *g, uint32_t i)
         return rtl_pad_box((rtl_aabb){v3_sub(sp->c, r), v3_add(sp->c, r)}, RTL_R(1e-5), RTL_R(0.0));
     }
     const rtl_xform *x = &g->xforms[g->sphere_xform[i]];
-    const rtl_real(*m)[4] = x->to_world.m;
-    rtl_vec3 c = rtl_affine_point(&x->to_world, sp->c);
-    rtl_vec3 h = v3(sp->r * rtl_sqrt(m[0][0] * m[0][0] + m[0][1] * m[0][1] + m[0][2] * m[0][2]),
-                    sp->r * rtl_sqrt(m[1][0] * m[1][0] + m[1][1] * m[1][1] + m[1][2] * m[1][2]),
-                    sp->r * rtl_sqrt(m[2][0] * m[2][0] + m[2][1] * m[2][1] + m[2][2] * m[2][2]));
-    return rtl_pad_box((rtl_aabb){v3_sub(c, h), v3_add(c, h)}, RTL_R(1e-5), x->error);
+    return rtl_pad_box(rtl_sweep_box(x, rtl_sphere_box_at0(sp, x)), RTL_R(1e-5), x->error);
 }
 
 /* Mesh m's box in its own space. */

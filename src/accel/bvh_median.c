@@ -8,7 +8,7 @@ static void *median_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
     const rtl_bvh_params p = {.method = RTL_SPLIT_MEDIAN, .axis = opt->split_axis, .max_leaf = 4, .seed = 0x5eed,
                               .threads = opt->threads};
-    return rtl_two_level_build(g, &p, opt->levels);
+    return rtl_two_level_build(g, &p, opt);
 }
 
 const rtl_accel_type rtl_accel_bvh_median = {

@@ -9,7 +9,7 @@ static void *sah_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
     const rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .axis = RTL_AXIS_LONGEST, .bins = opt->sah_bins, .max_leaf = 16,
                               .threads = opt->threads};
-    return rtl_two_level_build(g, &p, opt->levels);
+    return rtl_two_level_build(g, &p, opt);
 }
 
 const rtl_accel_type rtl_accel_bvh_sah = {

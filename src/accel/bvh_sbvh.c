@@ -12,7 +12,7 @@ static void *sbvh_build(const rtl_geometry *g, const rtl_build_options *opt)
 {
     const rtl_bvh_params p = {.method = RTL_SPLIT_SPATIAL, .max_leaf = 16, .threads = opt->threads,
                               .budget = opt->sbvh_budget > 0 ? opt->sbvh_budget : RTL_SBVH_BUDGET};
-    return rtl_two_level_build(g, &p, opt->levels);
+    return rtl_two_level_build(g, &p, opt);
 }
 
 const rtl_accel_type rtl_accel_bvh_sbvh = {

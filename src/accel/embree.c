@@ -144,7 +144,10 @@ static unsigned attach_spheres(const embree_accel *e, RTCScene scene, const floa
     return id;
 }
 
-/* Attaches an instance of `inner` under transform x (NULL: identity). */
+/* Attaches an instance of `inner` under transform x (NULL: identity). A
+ * moving one gets Embree's own motion blur: two time steps, M and M
+ * followed by the motion, which Embree interpolates linearly (exactly the
+ * translation by time x motion) and bounds by its motion-blur BVH. */
 static unsigned attach_instance(const embree_accel *e, RTCScene inner, const rtl_xform *x)
 {
     float m[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
@@ -152,6 +155,13 @@ static unsigned attach_instance(const embree_accel *e, RTCScene inner, const rtl
         memcpy(m, x->to_world.m, sizeof m);
     RTCGeometry geo = rtcNewGeometry(e->device, RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(geo, inner);
+    if (x && x->moving) {
+        float m1[12];
+        memcpy(m1, m, sizeof m1);
+        m1[3] += x->motion.x, m1[7] += x->motion.y, m1[11] += x->motion.z;
+        rtcSetGeometryTimeStepCount(geo, 2);
+        rtcSetGeometryTransform(geo, 1, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m1);
+    }
     rtcSetGeometryTransform(geo, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m);
     rtcCommitGeometry(geo);
     unsigned id = rtcAttachGeometry(e->scene, geo);
@@ -255,7 +265,7 @@ static void fill_ray(struct RTCRay *ray, const rtl_ray *r, float tmin, float tma
     ray->dir_x = r->d.x, ray->dir_y = r->d.y, ray->dir_z = r->d.z;
     ray->tnear = tmin;
     ray->tfar = tmax;
-    ray->time = 0.0f;
+    ray->time = (float)r->time;
     ray->mask = 0xffffffffu;
     ray->id = 0;
     ray->flags = 0;

@@ -32,6 +32,10 @@ typedef struct top_item {
  * a leaf's triangles are adjacent in memory as in a mesh's tree. */
 typedef struct two_level {
     rtl_bvh top;
+    /* --motion lerp, over geometry that moves: per top node, its box at
+     * time 1 less its box at time 0 (the node's own); NULL: every box is
+     * swept over the exposure. */
+    rtl_bvh_node *top_delta;
     top_item *items;   /* per top leaf slot */
     rtl_tri_geom *tris; /* per top leaf slot; set for triangle items */
     mesh_bvh *meshes;  /* per geometry mesh; empty for meshes whose triangles are top items */
@@ -98,6 +102,7 @@ void rtl_two_level_release(void *impl)
         free(tl->meshes[i].prims);
     }
     rtl_bvh_free(&tl->top);
+    free(tl->top_delta);
     free(tl->items);
     free(tl->tris);
     free(tl->meshes);
@@ -174,8 +179,69 @@ static int lay_out_top(two_level *tl, const rtl_geometry *g, const rtl_bvh_param
     return 1;
 }
 
-void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p, rtl_levels levels)
+/* Item k's padded boxes at time 0 and 1 (--motion lerp). */
+static void item_ends(const rtl_geometry *g, const two_level *tl, uint32_t k, rtl_aabb *b0, rtl_aabb *b1)
 {
+    const top_item *it = &tl->items[k];
+    if (it->m && it->xform >= 0) {
+        const rtl_xform *x = &g->xforms[it->xform];
+        rtl_box_ends(x, rtl_xform_box_at0(x, rtl_bvh_node_box(&it->m->bvh.nodes[0])), b0, b1);
+    } else if (it->m) {
+        *b0 = *b1 = rtl_bvh_node_box(&it->m->bvh.nodes[0]);
+    } else if (it->inst != RTL_NO_INST) {
+        *b0 = *b1 = rtl_tri_box(g, it->index);
+    } else if (g->sphere_xform[it->index] >= 0) {
+        const rtl_xform *x = &g->xforms[g->sphere_xform[it->index]];
+        rtl_box_ends(x, rtl_sphere_box_at0(&g->spheres[it->index], x), b0, b1);
+    } else {
+        *b0 = *b1 = rtl_sphere_box(g, it->index);
+    }
+}
+
+static void set_node_box(rtl_bvh_node *n, rtl_aabb b)
+{
+    n->lo[0] = b.lo.x, n->lo[1] = b.lo.y, n->lo[2] = b.lo.z;
+    n->hi[0] = b.hi.x, n->hi[1] = b.hi.y, n->hi[2] = b.hi.z;
+}
+
+/* Refits node i of the top tree (built over swept boxes, which keep its
+ * topology) to its items at time 0, its delta to them at time 1. */
+static void refit_ends(const rtl_geometry *g, two_level *tl, uint32_t i, rtl_aabb *b0, rtl_aabb *b1)
+{
+    rtl_bvh_node *n = &tl->top.nodes[i];
+    *b0 = *b1 = rtl_aabb_empty();
+    if (n->count) {
+        for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++) {
+            rtl_aabb a0, a1;
+            item_ends(g, tl, k, &a0, &a1);
+            *b0 = rtl_aabb_union(*b0, a0), *b1 = rtl_aabb_union(*b1, a1);
+        }
+    } else {
+        for (uint32_t c = 0; c < 2; c++) {
+            rtl_aabb a0, a1;
+            refit_ends(g, tl, n->left_or_first + c, &a0, &a1);
+            *b0 = rtl_aabb_union(*b0, a0), *b1 = rtl_aabb_union(*b1, a1);
+        }
+    }
+    set_node_box(n, *b0);
+    set_node_box(&tl->top_delta[i], (rtl_aabb){v3_sub(b1->lo, b0->lo), v3_sub(b1->hi, b0->hi)});
+}
+
+/* --motion lerp: the top level made time-aware, when anything moves. */
+static int make_lerp(const rtl_geometry *g, two_level *tl)
+{
+    if (!rtl_geometry_moving(g) || !tl->top.nnodes)
+        return 1;
+    if (!(tl->top_delta = rtl_alloc_large(tl->top.nnodes * sizeof *tl->top_delta)))
+        return 0;
+    rtl_aabb b0, b1;
+    refit_ends(g, tl, 0, &b0, &b1);
+    return 1;
+}
+
+void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p, const rtl_build_options *opt)
+{
+    rtl_levels levels = opt->levels;
     two_level *tl = calloc(1, sizeof *tl);
     uint32_t n = count_items(g, levels), added = 0;
     rtl_aabb *boxes = rtl_alloc_large((n ? n : 1) * sizeof *boxes);
@@ -192,7 +258,8 @@ void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p, rtl_le
     const top_parts parts = {g, items, boxes};
     rtl_bvh_params tp = *p;
     tp.part = top_part, tp.part_ctx = &parts;
-    ok = ok && rtl_bvh_build(&tl->top, boxes, n, &tp) && lay_out_top(tl, g, p, items);
+    ok = ok && rtl_bvh_build(&tl->top, boxes, n, &tp) && lay_out_top(tl, g, p, items) &&
+         (opt->motion != RTL_MOTION_LERP || make_lerp(g, tl));
     free(boxes);
     free(items);
     if (!ok) {
@@ -212,16 +279,22 @@ typedef struct stack_entry {
 
 /* Visits the leaves of bvh that the ray may reach nearer than *tmax,
  * nearer child first, calling leaf(ctx, node) for each; leaf returns 1 to
- * stop (any-hit found) and may lower *tmax (closest hit). The macro keeps
- * one traversal for both trees and both queries while letting the compiler
- * inline each leaf routine. */
-#define TRAVERSE(bvh, ri, tmin, tmax, boxes, LEAF)                                                           \
+ * stop (any-hit found) and may lower *tmax (closest hit). SLAB(bvh, i, ri,
+ * tmin, tmax) is node i's slab test: its box (NODE_SLAB), or its box at
+ * the ray's time (LERP_SLAB). The macro keeps one traversal for both
+ * trees, both queries and both kinds of box while letting the compiler
+ * inline each leaf routine and box test. */
+/* One label per use: a function may walk its tree in two ways. */
+#define TRAVERSE_CAT_(a, b) a##b
+#define TRAVERSE_LABEL_(line) TRAVERSE_CAT_(traverse_done_, line)
+#define TRAVERSE_DONE_ TRAVERSE_LABEL_(__LINE__)
+#define TRAVERSE(bvh, ri, tmin, tmax, boxes, LEAF, SLAB)                                                       \
     do {                                                                                                     \
         stack_entry stack_[RTL_BVH_MAX_DEPTH];                                                               \
         int sp_ = 0;                                                                                         \
         uint32_t node_ = 0;                                                                                  \
         (boxes)++;                                                                                           \
-        if ((bvh)->nnodes == 0 || rtl_slab((bvh)->nodes[0].lo, (ri), (tmin), *(tmax)) == INFINITY)           \
+        if ((bvh)->nnodes == 0 || SLAB(bvh, 0, ri, tmin, *(tmax)) == INFINITY)                          \
             break;                                                                                           \
         for (;;) {                                                                                           \
             const rtl_bvh_node *n_ = &(bvh)->nodes[node_];                                                   \
@@ -230,8 +303,8 @@ typedef struct stack_entry {
                     break;                                                                                   \
             } else {                                                                                         \
                 uint32_t a_ = n_->left_or_first, b_ = a_ + 1;                                                \
-                rtl_real ta_ = rtl_slab((bvh)->nodes[a_].lo, (ri), (tmin), *(tmax));                            \
-                rtl_real tb_ = rtl_slab((bvh)->nodes[b_].lo, (ri), (tmin), *(tmax));                            \
+                rtl_real ta_ = SLAB(bvh, a_, ri, tmin, *(tmax));                                                \
+                rtl_real tb_ = SLAB(bvh, b_, ri, tmin, *(tmax));                                                \
                 (boxes) += 2;                                                                                \
                 if (tb_ < ta_) {                                                                             \
                     rtl_real tt_ = ta_;                                                                         \
@@ -248,14 +321,29 @@ typedef struct stack_entry {
             /* Pop, skipping subtrees that now lie beyond the closest hit. */                               \
             do {                                                                                             \
                 if (sp_ == 0)                                                                                \
-                    goto done_;                                                                              \
+                    goto TRAVERSE_DONE_;                                                                              \
                 --sp_;                                                                                       \
             } while (stack_[sp_].t > *(tmax));                                                               \
             node_ = stack_[sp_].node;                                                                        \
         }                                                                                                    \
-    done_:;                                                                                                  \
+    TRAVERSE_DONE_:;                                                                                                  \
     } while (0)
 
+#define NODE_SLAB(bvh, i, ri, tmin, tmax) rtl_slab((bvh)->nodes[i].lo, (ri), (tmin), (tmax))
+/* Expects the query's context as c, whose tl and r it reads. */
+#define LERP_SLAB(bvh, i, ri, tmin, tmax) lerp_slab(c->tl, (i), c->r->time, (ri), (tmin), (tmax))
+
+/* --motion lerp: top node i's box at time t, interpolated between its
+ * boxes at time 0 (the node's) and 1 (node + delta), as Embree's motion
+ * blur BVH does: tight at every time where a swept box covers all. */
+static inline rtl_real lerp_slab(const struct two_level *tl, uint32_t i, rtl_real t, const rtl_ray_inv *ri,
+                                 rtl_real tmin, rtl_real tmax)
+{
+    const rtl_bvh_node *n = &tl->top.nodes[i], *d = &tl->top_delta[i];
+    const rtl_real b[8] = {n->lo[0] + t * d->lo[0], n->lo[1] + t * d->lo[1], n->lo[2] + t * d->lo[2], 0,
+                           n->hi[0] + t * d->hi[0], n->hi[1] + t * d->hi[1], n->hi[2] + t * d->hi[2], 0};
+    return rtl_slab(b, ri, tmin, tmax);
+}
 
 /* A mesh walked for one instance: the ray in the mesh's space (with its
  * slab form), and what turns a stored index into the instance's id. */
@@ -338,7 +426,7 @@ static void mesh_closest(closest_ctx *c, const walk *w)
 {
     const rtl_ray_inv *ri = w->ri;
 #define MESH_LEAF(node) (mesh_leaf_closest(c, w, (node)), 0)
-    TRAVERSE(&w->m->bvh, ri, w->q->tmin, &c->tmax, c->boxes, MESH_LEAF);
+    TRAVERSE(&w->m->bvh, ri, w->q->tmin, &c->tmax, c->boxes, MESH_LEAF, NODE_SLAB);
 #undef MESH_LEAF
 }
 
@@ -377,13 +465,16 @@ static int top_leaf_closest(closest_ctx *c, const rtl_bvh_node *n)
 int rtl_two_level_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q,
                           rtl_hit *hit)
 {
-    closest_ctx c = {g, impl, r, rtl_ray_inv_make(r), q, hit, 0, q->tmax, 0, 0};
-#define TOP_LEAF(node) top_leaf_closest(&c, (node))
-    TRAVERSE(&c.tl->top, &c.ri, q->tmin, &c.tmax, c.boxes, TOP_LEAF);
+    closest_ctx cc = {g, impl, r, rtl_ray_inv_make(r), q, hit, 0, q->tmax, 0, 0}, *c = &cc;
+#define TOP_LEAF(node) top_leaf_closest(c, (node))
+    if (c->tl->top_delta)
+        TRAVERSE(&c->tl->top, &c->ri, q->tmin, &c->tmax, c->boxes, TOP_LEAF, LERP_SLAB);
+    else
+        TRAVERSE(&c->tl->top, &c->ri, q->tmin, &c->tmax, c->boxes, TOP_LEAF, NODE_SLAB);
 #undef TOP_LEAF
-    RTL_COUNT(q->counters, box_tests, c.boxes);
-    RTL_COUNT(q->counters, prim_tests, c.prims);
-    return c.found;
+    RTL_COUNT(q->counters, box_tests, c->boxes);
+    RTL_COUNT(q->counters, prim_tests, c->prims);
+    return c->found;
 }
 
 typedef struct any_ctx {
@@ -421,7 +512,7 @@ static int mesh_any(any_ctx *c, const walk *w)
     int hit = 0;
     const rtl_ray_inv *ri = w->ri;
 #define MESH_LEAF(node) (hit = mesh_leaf_any(c, w, (node)))
-    TRAVERSE(&w->m->bvh, ri, w->q->tmin, &c->tmax, c->boxes, MESH_LEAF);
+    TRAVERSE(&w->m->bvh, ri, w->q->tmin, &c->tmax, c->boxes, MESH_LEAF, NODE_SLAB);
 #undef MESH_LEAF
     return hit;
 }
@@ -457,13 +548,16 @@ static int top_leaf_any(any_ctx *c, const rtl_bvh_node *n)
 
 int rtl_two_level_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
 {
-    any_ctx c = {g, impl, r, rtl_ray_inv_make(r), q, q->tmax, 0, 0};
+    any_ctx cc = {g, impl, r, rtl_ray_inv_make(r), q, q->tmax, 0, 0}, *c = &cc;
     int hit = 0;
-#define TOP_LEAF(node) (hit = top_leaf_any(&c, (node)))
-    TRAVERSE(&c.tl->top, &c.ri, q->tmin, &c.tmax, c.boxes, TOP_LEAF);
+#define TOP_LEAF(node) (hit = top_leaf_any(c, (node)))
+    if (c->tl->top_delta)
+        TRAVERSE(&c->tl->top, &c->ri, q->tmin, &c->tmax, c->boxes, TOP_LEAF, LERP_SLAB);
+    else
+        TRAVERSE(&c->tl->top, &c->ri, q->tmin, &c->tmax, c->boxes, TOP_LEAF, NODE_SLAB);
 #undef TOP_LEAF
-    RTL_COUNT(q->counters, box_tests, c.boxes);
-    RTL_COUNT(q->counters, prim_tests, c.prims);
+    RTL_COUNT(q->counters, box_tests, c->boxes);
+    RTL_COUNT(q->counters, prim_tests, c->prims);
     return hit;
 }
 

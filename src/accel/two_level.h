@@ -10,7 +10,7 @@
 
 #include "accel/bvh.h"
 
-void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *params, rtl_levels levels);
+void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *params, const rtl_build_options *opt);
 int rtl_two_level_closest(const void *impl, const rtl_geometry *g, const rtl_ray *ray, const rtl_query *q,
                           rtl_hit *hit);
 int rtl_two_level_any(const void *impl, const rtl_geometry *g, const rtl_ray *ray, const rtl_query *q);

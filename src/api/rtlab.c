@@ -122,7 +122,8 @@ static int same_objects(const rtl_scene *a, const rtl_scene *b)
     for (uint32_t i = 0; i < a->nobjects; i++) {
         const rtl_object *x = &a->objects[i], *y = &b->objects[i];
         if (x->kind != y->kind || x->material != y->material || x->shape != y->shape || x->first != y->first ||
-            x->xf_first != y->xf_first || x->xf_count != y->xf_count || x->base != y->base || x->reset != y->reset)
+            x->xf_first != y->xf_first || x->xf_count != y->xf_count || x->base != y->base || x->reset != y->reset ||
+            x->motion.x != y->motion.x || x->motion.y != y->motion.y || x->motion.z != y->motion.z)
             return 0;
     }
     for (uint32_t i = 0; i < a->nmeshes; i++) {
@@ -342,16 +343,16 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     rtl_context *ctx = s->ctx;
     /* frames changes only what a policy (auto) picks, not a structure. */
     char key[sizeof ctx->accel_key];
-    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str, st->sah_bins,
-             st->tri_test_str, st->levels_str, st->simd_str, st->grid_lambda_str, st->sbvh_budget_str,
-             st->kd_traverse_str, st->kd_isect_str, st->accel->choose ? st->frames_str : "",
+    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str,
+             st->sah_bins, st->tri_test_str, st->levels_str, st->simd_str, st->grid_lambda_str, st->sbvh_budget_str,
+             st->kd_traverse_str, st->kd_isect_str, st->accel->choose ? st->frames_str : "", st->motion_str,
              ctx->geom_key);
     if (ctx->accel && !strcmp(key, ctx->accel_key))
         return RTL_ERROR_NONE;
     rtl_context_drop(ctx, 0);
     const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT, st->levels,
                                    st->simd, st->threads, render_rays(s, st), st->grid_lambda, st->sbvh_budget,
-                                   st->kd_traverse, st->kd_isect};
+                                   st->kd_traverse, st->kd_isect, (rtl_motion_mode)st->motion};
     double t0 = rtl_now_ms();
     ctx->accel = rtl_accel_build(st->accel, ctx->geom, &opt);
     ctx->build_ms = rtl_now_ms() - t0;
@@ -386,7 +387,9 @@ static rtl_render_params render_params(const struct rtl_settings *st)
                                .tri_test = st->tri_test,
                                .offset = st->offset,
                                .max_depth = st->max_depth,
-                               .fast = st->fast_math};
+                               .fast = st->fast_math,
+                               .spp = st->spp,
+                               .seed = st->seed};
 }
 
 /* Ray queries without a picture (heatmap, bench) follow the full
@@ -394,7 +397,7 @@ static rtl_render_params render_params(const struct rtl_settings *st)
 static rtl_render_params query_params(const struct rtl_settings *st, int stats)
 {
     rtl_render_params p = render_params(st);
-    p.stats = stats, p.stage = RTL_STAGE_SMOOTH, p.bugs = 0, p.fast = 0;
+    p.stats = stats, p.stage = RTL_STAGE_GLOSSY, p.bugs = 0, p.fast = 0;
     return p;
 }
 

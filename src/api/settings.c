@@ -72,7 +72,7 @@ static rtl_error set_bugs(struct rtl_settings *s, const char *v)
         for (int i = 0; i < RTL_BUG_KINDS && found < 0; i++)
             found = !strcmp(name, rtl_bugs[i].name) ? i : -1;
         if (found < 0 && strcmp(name, "none")) {
-            char valid[256] = "none";
+            char valid[384] = "none";
             for (int i = 0; i < RTL_BUG_KINDS; i++) {
                 strncat(valid, ", ", sizeof valid - strlen(valid) - 1);
                 strncat(valid, rtl_bugs[i].name, sizeof valid - strlen(valid) - 1);
@@ -99,6 +99,41 @@ static rtl_error set_max_depth(struct rtl_settings *s, const char *v)
     s->max_depth = (int)n;
     snprintf(s->max_depth_str, sizeof s->max_depth_str, "%s", n < 0 ? "scene" : v);
     return RTL_ERROR_NONE;
+}
+
+/* A whole number in [lo, hi], or `word` for -1 (when word is not NULL). */
+static rtl_error set_count(const char *key, const char *word, long long lo, long long hi, const char *v, long long *out,
+                           char *str)
+{
+    char *end;
+    long long n = strtoll(v, &end, 10);
+    if (word && !strcmp(v, word))
+        n = -1;
+    else if (end == v || *end || n < lo || n > hi)
+        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "%s: '%s' is not %s%s%s%lld..%lld", key, v, word ? "'" : "",
+                        word ? word : "", word ? "' or " : "", lo, hi);
+    *out = n;
+    snprintf(str, 16, "%s", n < 0 ? word : v);
+    return RTL_ERROR_NONE;
+}
+
+/* "scene" (every camera's NumSamples), or samples per pixel for all. */
+static rtl_error set_spp(struct rtl_settings *s, const char *v)
+{
+    long long n = 0;
+    rtl_error err = set_count("spp", "scene", 1, 1048576, v, &n, s->spp_str);
+    if (!err)
+        s->spp = (int)n;
+    return err;
+}
+
+static rtl_error set_seed(struct rtl_settings *s, const char *v)
+{
+    long long n = 0;
+    rtl_error err = set_count("seed", NULL, 0, 4294967295ll, v, &n, s->seed_str);
+    if (!err)
+        s->seed = (uint32_t)n;
+    return err;
 }
 
 static rtl_error set_sah_bins(struct rtl_settings *s, const char *v)
@@ -134,6 +169,7 @@ static const char *const instances_names[] = {"shared", "flatten", NULL};
 static const char *const levels_names[] = {"auto", "1", "2", NULL};
 static const char *const simd_names[] = {"auto", "sse", "avx2", "avx512", NULL};
 static const char *const precision_names[] = {"float", "double", NULL};
+static const char *const motion_names[] = {"swept", "lerp", NULL};
 
 #define FIELD(name) offsetof(struct rtl_settings, name)
 #define CHOICE(key_, names, field, dflt_)                                                                    \
@@ -155,7 +191,7 @@ static const struct setting {
 } table[] = {
     PARSED("accel", set_accel, accel_str, "auto"),
     PARSED("threads", set_threads, threads_str, "0"),
-    CHOICE("cull", cull_names, cull, "none"),
+    CHOICE("cull", cull_names, cull, "primary"),
     CHOICE("split-axis", split_axis_names, split_axis, "longest"),
     PARSED("sah-bins", set_sah_bins, sah_bins_str, "16"),
     REAL("grid-lambda", grid_lambda, "4", "a cell density", 0.01, 1000),
@@ -164,11 +200,14 @@ static const struct setting {
     REAL("kd-isect-cost", kd_isect, "80", "a cost", 1e-3, 1e4),
     REAL("frames", frames, "1", "a frame count", 1, 1e6),
     PARSED("max-depth", set_max_depth, max_depth_str, "scene"),
+    PARSED("spp", set_spp, spp_str, "scene"),
+    PARSED("seed", set_seed, seed_str, "1"),
+    CHOICE("motion", motion_names, motion, "swept"),
     CHOICE("fast-math", off_on_names, fast_math, "off"),
     REAL("scale", scale, "1", "a resolution scale", 0.01, 1),
     CHOICE("precision", precision_names, precision, "float"),
     CHOICE("stats", off_on_names, stats, "off"),
-    PARSED("stage", set_stage, stage_str, "smooth"),
+    PARSED("stage", set_stage, stage_str, "glossy"),
     PARSED("bug", set_bugs, bugs_str, "none"),
     CHOICE("tri-test", tri_test_names, tri_test, "mt"),
     CHOICE("offset", offset_names, offset, "fixed"),
@@ -195,6 +234,9 @@ CHOICE_STR_IS_16(frames_str);
 CHOICE_STR_IS_16(fast_math_str);
 CHOICE_STR_IS_16(scale_str);
 CHOICE_STR_IS_16(precision_str);
+CHOICE_STR_IS_16(motion_str);
+CHOICE_STR_IS_16(spp_str);
+CHOICE_STR_IS_16(seed_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };
 

@@ -19,6 +19,9 @@ struct rtl_settings {
     float kd_traverse, kd_isect;
     float frames; /* renders the structure is to serve (auto weighs its build by them) */
     int max_depth;  /* recursion cap; -1: the scene's MaxRecursionDepth */
+    int spp;        /* samples per pixel; -1: each camera's NumSamples */
+    uint32_t seed;  /* of every random number a render draws */
+    int motion;     /* rtl_motion_mode */
     int fast_math;  /* 0 off, 1 on */
     float scale;    /* of the resolution rendered, resampled to the camera's */
     int precision;  /* 0 float, 1 double (librtlab_double) */
@@ -43,6 +46,9 @@ struct rtl_settings {
     char kd_isect_str[16];
     char frames_str[16];
     char max_depth_str[16];
+    char spp_str[16];
+    char seed_str[16];
+    char motion_str[16];
     char fast_math_str[16];
     char scale_str[16];
     char precision_str[16];

@@ -47,7 +47,8 @@ void rtl_stats_update(rtl_context *s)
     }
     if (s->have_render_counters) {
         const rtl_counters *c = &s->render_counters;
-        static const char *const kinds[RTL_RAY_KINDS] = {"primary", "shadow", "reflection", "refraction"};
+        static const char *const kinds[RTL_RAY_KINDS] = {"primary", "shadow", "reflection", "refraction",
+                                                                   "area_shadow"};
         double rays = 0;
         char name[40];
         for (int k = 0; k < RTL_RAY_KINDS; k++) {

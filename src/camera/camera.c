@@ -22,6 +22,8 @@ int rtl_camera_init_gaze(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze, rtl_vec3 
     cam->dist = near_dist;
     cam->width = width;
     cam->height = height;
+    cam->num_samples = 1;
+    cam->aperture = cam->focus = RTL_R(0.0);
     return 1;
 }
 
@@ -34,14 +36,27 @@ int rtl_camera_init_look_at(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze_point, 
     return rtl_camera_init_gaze(cam, pos, v3_sub(gaze_point, pos), up, lrbt, near_dist, width, height);
 }
 
-rtl_ray rtl_camera_ray(const rtl_camera *cam, int i, int j)
+rtl_ray rtl_camera_ray_at(const rtl_camera *cam, rtl_real x, rtl_real y, rtl_real lu, rtl_real lv, rtl_real time)
 {
-    rtl_real su = cam->l + (cam->r - cam->l) * ((rtl_real)i + RTL_R(0.5)) / (rtl_real)cam->width;
-    rtl_real sv = cam->t - (cam->t - cam->b) * ((rtl_real)j + RTL_R(0.5)) / (rtl_real)cam->height;
+    rtl_real su = cam->l + (cam->r - cam->l) * x / (rtl_real)cam->width;
+    rtl_real sv = cam->t - (cam->t - cam->b) * y / (rtl_real)cam->height;
     rtl_vec3 d = v3_scale(cam->w, -cam->dist);
     d = v3_madd(d, cam->u, su);
     d = v3_madd(d, cam->v, sv);
-    return (rtl_ray){cam->e, d};
+    if (!(cam->aperture > RTL_R(0.0)))
+        return (rtl_ray){cam->e, d, time};
+    /* d reaches the near plane at distance dist along the gaze, so the
+     * focus point is d scaled to the focus distance. */
+    rtl_vec3 focus = v3_madd(cam->e, d, cam->focus / cam->dist);
+    rtl_vec3 o = v3_madd(v3_madd(cam->e, cam->u, (lu - RTL_R(0.5)) * cam->aperture), cam->v,
+                         (lv - RTL_R(0.5)) * cam->aperture);
+    return (rtl_ray){o, v3_sub(focus, o), time};
+}
+
+rtl_ray rtl_camera_ray(const rtl_camera *cam, int i, int j)
+{
+    return rtl_camera_ray_at(cam, (rtl_real)i + RTL_R(0.5), (rtl_real)j + RTL_R(0.5), RTL_R(0.5), RTL_R(0.5),
+                             RTL_R(0.0));
 }
 
 int rtl_camera_set_image_name(rtl_camera *cam, const char *name)

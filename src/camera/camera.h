@@ -1,5 +1,7 @@
 /* The course camera: an eye, an orthonormal frame and a near-plane window
- * (l r b t at distance d), one ray through each pixel centre. */
+ * (l r b t at distance d); one ray through each pixel centre, or, with
+ * samples, rays through points of the pixel, from points of a thin lens,
+ * at times in the exposure. */
 #ifndef RTL_CAMERA_H
 #define RTL_CAMERA_H
 
@@ -13,6 +15,8 @@ typedef struct rtl_camera {
     rtl_vec3 u_raw;       /* up x w before normalising (the unnormalized-u bug) */
     rtl_real l, r, b, t, dist;
     int width, height;
+    int num_samples;          /* NumSamples: samples per pixel (1: the centre) */
+    rtl_real aperture, focus; /* ApertureSize (0: a pinhole) and FocusDistance */
 } rtl_camera;
 
 /* The Gaze + Up + NearPlane form. Fails (returns 0) when gaze or up is zero
@@ -27,6 +31,14 @@ int rtl_camera_init_look_at(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze_point, 
 
 /* The ray through the centre of pixel (i = column, j = row from the top). */
 rtl_ray rtl_camera_ray(const rtl_camera *cam, int i, int j);
+
+/* The ray through image point (x, y) (pixel i's centre is x = i + 0.5),
+ * from lens point (lu, lv) in [0, 1)^2, at time `time`. A thin lens, as the
+ * course defines it: the aperture a square of edge ApertureSize centred on
+ * the eye in the u-v plane, every ray through (x, y) meeting the others
+ * FocusDistance along the gaze. Without an aperture the ray is the
+ * pinhole's, and the lens point is not used. */
+rtl_ray rtl_camera_ray_at(const rtl_camera *cam, rtl_real x, rtl_real y, rtl_real lu, rtl_real lv, rtl_real time);
 
 /* Stores the base name of name (what follows the last '/' or '\\');
  * returns 0 when nothing usable is left ("", ".", ".."). */

@@ -54,7 +54,7 @@ static void usage(FILE *f)
                "                   [--instances MODE] [--levels N] [--simd ISA] [--seconds S] scene.json\n"
                "Bench traces without shading and prints one line of ray throughput per accelerator.\n\n"
                "  --accel NAME       acceleration structure (see --list-accels; default auto)\n"
-               "  --cull MODE        back-face culling: none, primary (camera rays) or all (default none)\n"
+               "  --cull MODE        back-face culling: none, primary (camera rays) or all (default primary)\n"
                "  --split-axis AXIS  bvh-median split axis: longest or random (default longest)\n"
                "  --sah-bins N       bvh-sah bins per axis, 2..64 (default 16)\n"
                "  --grid-lambda L    grid cells per primitive, about (default 4)\n"
@@ -66,6 +66,12 @@ static void usage(FILE *f)
                "                     (a few ulps of the hit point: holds at any scene scale)\n"
                "  --max-depth N      cap the recursion at N bounces, below the scene's MaxRecursionDepth\n"
                "                     (default scene)\n"
+               "  --spp N            samples per pixel for every camera, overriding NumSamples (default\n"
+               "                     scene: each camera's NumSamples)\n"
+               "  --seed S           of every random number a render draws, 0..4294967295 (default 1):\n"
+               "                     the same seed gives the same image on any thread count\n"
+               "  --motion MODE      moving objects' boxes: swept (each box covers the whole exposure;\n"
+               "                     default) or lerp (top-level boxes at time 0 and 1, interpolated)\n"
                "  --fast-math on     approximate pow and normalisation in shading (default off)\n"
                "  --scale S          trace S x the resolution (0 < S <= 1), resampled bilinearly to the\n"
                "                     camera's: a preview (default 1)\n"
@@ -81,7 +87,7 @@ static void usage(FILE *f)
                "  --allow-unsupported  render a scene that uses what rtlab does not implement, without\n"
                "                     it, with a warning for each such element\n"
                "  --stats            print accelerator and ray statistics after each camera\n"
-               "  --stage NAME       stop shading at a course milestone (see --list-stages; default smooth)\n"
+               "  --stage NAME       stop shading at a course milestone (see --list-stages; default glossy)\n"
                "  --bug NAMES        reproduce classic mistakes, comma-separated (see --list-bugs)\n"
                "  --heatmap WHAT     write NAME-heatmap-WHAT.png instead: BVH nodes (nodes) or primitive\n"
                "                     tests (tests) per camera ray, false colour with a scale\n"
@@ -494,6 +500,8 @@ int main(int argc, char **argv)
         {"allow-unsupported", no_argument, NULL, OPT_ALLOW_UNSUPPORTED},
         {"levels", required_argument, NULL, OPT_SETTING}, {"simd", required_argument, NULL, OPT_SETTING},
         {"video", required_argument, NULL, OPT_VIDEO},   {"fps", required_argument, NULL, OPT_FPS},
+        {"spp", required_argument, NULL, OPT_SETTING},   {"seed", required_argument, NULL, OPT_SETTING},
+        {"motion", required_argument, NULL, OPT_SETTING},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0, .fps = 30};

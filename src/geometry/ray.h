@@ -7,8 +7,9 @@
 #include "math/vec3.h"
 
 typedef struct rtl_ray {
-    rtl_vec3 o; /* origin */
-    rtl_vec3 d; /* direction, not necessarily unit length */
+    rtl_vec3 o;    /* origin */
+    rtl_vec3 d;    /* direction, not necessarily unit length */
+    rtl_real time; /* in the exposure, [0, 1): where moving objects stand; every ray a ray spawns keeps it */
 } rtl_ray;
 
 /* prim is a scene-wide primitive id (see scene/geometry.h); u, v are the

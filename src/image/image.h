@@ -20,14 +20,18 @@ struct rtl_image *rtl_image_resized(const struct rtl_image *src, int width, int 
 rtl_error rtl_png_write(const struct rtl_image *img, const char *path);
 rtl_error rtl_exr_write(const struct rtl_image *img, const char *path);
 
-/* 8-bit value of one channel: clamped to [0,255], rounded to nearest. */
+/* 8-bit value of one channel: clamped to [0,255] and truncated, as the
+ * course's references are: rendered to float and compared in the mid
+ * range (30..200), every hw1, hw2 and hw3 reference tried sits 0.00-0.02
+ * below rtlab's radiance on average when truncated and 0.5 when rounded
+ * (docs/scene-format.md, "Output"). */
 static inline unsigned char rtl_to_byte(float v)
 {
     if (!(v > 0.0f)) /* also maps NaN to 0 */
         return 0;
     if (v >= 255.0f)
         return 255;
-    return (unsigned char)(v + 0.5f);
+    return (unsigned char)v;
 }
 
 #endif

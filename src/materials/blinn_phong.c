@@ -1,34 +1,60 @@
-/* Blinn-Phong with point lights and hard shadows: the course's local model,
- * and the base term of every other material. */
+/* Blinn-Phong with point lights and area lights, behind hard shadow rays:
+ * the course's local model, and the base term of every other material. */
 #include "materials/shading.h"
+
+/* The diffuse and specular light arriving from a point at `at` of
+ * intensity `intensity` (W/sr: falls off as 1/d^2), unless the segment to
+ * it is blocked. */
+static rtl_vec3 light_from(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at, rtl_vec3 intensity,
+                           rtl_ray_kind kind)
+{
+    const rtl_material *m = s->material;
+    rtl_vec3 to_light = v3_sub(at, s->p);
+    rtl_real d2 = v3_dot(to_light, to_light);
+    rtl_vec3 wi = v3_scale(to_light, rtl_shading_rsqrt(tr, d2));
+    rtl_real cos_theta = v3_dot(s->n, wi);
+    /* A light behind the surface lights neither term. */
+    if (cos_theta <= RTL_R(0.0))
+        return v3(0, 0, 0);
+    if (tr->stage >= RTL_STAGE_SHADOWS) {
+        rtl_vec3 from = tr->bugs & RTL_BUG_NO_SHADOW_EPSILON ? s->p : rtl_spawn_ray(tr, s, wi).o;
+        if (rtl_occluded(tr, from, at, rtl_spawn_time(tr, s), kind))
+            return v3(0, 0, 0);
+    }
+    rtl_vec3 e = v3_scale(intensity, RTL_R(1.0) / d2);
+    rtl_vec3 h = rtl_shading_normalize(tr, v3_add(wi, s->wo));
+    rtl_real cos_h = rtl_maxf(RTL_R(0.0), v3_dot(s->n, h)), spec = RTL_R(0.0);
+    if (tr->stage >= RTL_STAGE_SPECULAR)
+        spec = tr->fast ? rtl_fast_pow(cos_h, m->phong_exponent) : rtl_pow(cos_h, m->phong_exponent);
+    return v3_mul(v3_add(v3_scale(m->diffuse, cos_theta), v3_scale(m->specular, spec)), e);
+}
+
+/* One point of area light a for this sample, shaded as a point light of
+ * intensity Radiance * Size^2 * |cos theta_light| (the course's rule: the
+ * square lights both of its sides). */
+static rtl_vec3 area_light_from(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, int i)
+{
+    rtl_real xi1 = RTL_R(0.5), xi2 = RTL_R(0.5);
+    if (tr->stage >= RTL_STAGE_AREA)
+        rtl_surface_sample(tr, s, RTL_DIM_AREA + (uint32_t)i, &xi1, &xi2);
+    rtl_vec3 at = v3_madd(v3_madd(a->position, a->u, (xi1 - RTL_R(0.5)) * a->size), a->v, (xi2 - RTL_R(0.5)) * a->size);
+    rtl_vec3 to_surface = v3_sub(s->p, at);
+    rtl_real d = v3_len(to_surface);
+    rtl_real cos_l = tr->bugs & RTL_BUG_AREA_LIGHT_NO_COSINE ? RTL_R(1.0)
+                     : d > RTL_R(0.0)                     ? rtl_fabs(v3_dot(a->normal, to_surface)) / d
+                                                          : RTL_R(0.0);
+    return light_from(tr, s, at, v3_scale(a->radiance, a->size * a->size * cos_l), RTL_RAY_AREA_SHADOW);
+}
 
 rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)
 {
     const struct rtl_scene *sc = tr->scene;
-    const rtl_material *m = s->material;
-    rtl_vec3 c = v3_mul(m->ambient, sc->ambient_light);
+    rtl_vec3 c = v3_mul(s->material->ambient, sc->ambient_light);
     if (tr->stage < RTL_STAGE_DIFFUSE)
         return c;
-    for (int i = 0; i < sc->nlights; i++) {
-        const rtl_point_light *l = &sc->lights[i];
-        rtl_vec3 to_light = v3_sub(l->position, s->p);
-        rtl_real d2 = v3_dot(to_light, to_light);
-        rtl_vec3 wi = v3_scale(to_light, rtl_shading_rsqrt(tr, d2));
-        rtl_real cos_theta = v3_dot(s->n, wi);
-        /* A light behind the surface lights neither term. */
-        if (cos_theta <= RTL_R(0.0))
-            continue;
-        if (tr->stage >= RTL_STAGE_SHADOWS) {
-            rtl_vec3 from = tr->bugs & RTL_BUG_NO_SHADOW_EPSILON ? s->p : rtl_spawn_ray(tr, s, wi).o;
-            if (rtl_occluded(tr, from, l->position))
-                continue;
-        }
-        rtl_vec3 e = v3_scale(l->intensity, RTL_R(1.0) / d2);
-        rtl_vec3 h = rtl_shading_normalize(tr, v3_add(wi, s->wo));
-        rtl_real cos_h = rtl_maxf(RTL_R(0.0), v3_dot(s->n, h)), spec = RTL_R(0.0);
-        if (tr->stage >= RTL_STAGE_SPECULAR)
-            spec = tr->fast ? rtl_fast_pow(cos_h, m->phong_exponent) : rtl_pow(cos_h, m->phong_exponent);
-        c = v3_add(c, v3_mul(v3_add(v3_scale(m->diffuse, cos_theta), v3_scale(m->specular, spec)), e));
-    }
+    for (int i = 0; i < sc->nlights; i++)
+        c = v3_add(c, light_from(tr, s, sc->lights[i].position, sc->lights[i].intensity, RTL_RAY_SHADOW));
+    for (int i = 0; i < sc->nareas; i++)
+        c = v3_add(c, area_light_from(tr, s, &sc->area_lights[i], i));
     return c;
 }

@@ -42,7 +42,7 @@ rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int de
     rtl_real cos_i = rtl_minf(RTL_R(1.0), rtl_maxf(RTL_R(0.0), v3_dot(s->n, s->wo)));
     rtl_real fr = rtl_fresnel_dielectric(cos_i, eta_i, eta_t);
 
-    rtl_ray refl = rtl_spawn_ray(tr, s, v3_reflect(v3_neg(s->wo), s->n));
+    rtl_ray refl = rtl_reflection_ray(tr, s);
     c = v3_add(c, v3_scale(rtl_trace(tr, &refl, RTL_RAY_REFLECTION, depth + 1, absorption), fr));
     rtl_vec3 dir;
     if (fr >= RTL_R(1.0) || !rtl_refract(s->wo, s->n, eta_i / eta_t, &dir))

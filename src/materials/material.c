@@ -1,5 +1,19 @@
 #include "materials/shading.h"
 
+rtl_ray rtl_reflection_ray(const rtl_tracer *tr, const rtl_surface *s)
+{
+    rtl_vec3 r = v3_reflect(v3_neg(s->wo), s->n);
+    rtl_real rough = s->material->roughness;
+    if (!(rough > RTL_R(0.0)) || tr->stage < RTL_STAGE_GLOSSY)
+        return rtl_spawn_ray(tr, s, r);
+    rtl_vec3 u, v;
+    rtl_real xi1, xi2;
+    v3_basis(v3_normalize(r), &u, &v);
+    rtl_surface_sample(tr, s, RTL_DIM_GLOSSY, &xi1, &xi2);
+    rtl_vec3 d = v3_madd(v3_madd(r, u, rough * (xi1 - RTL_R(0.5))), v, rough * (xi2 - RTL_R(0.5)));
+    return rtl_spawn_ray_front(tr, s, v3_normalize(d));
+}
+
 rtl_vec3 rtl_shade(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption)
 {
     /* Below its milestone a material is plain Blinn-Phong. */

@@ -19,6 +19,7 @@ typedef struct rtl_material {
     rtl_real refraction_index; /* eta; conductors: the real part n */
     rtl_real absorption_index; /* conductors: the imaginary part k */
     rtl_vec3 absorption;    /* dielectrics: Beer's law coefficient per unit length */
+    rtl_real roughness;     /* mirrors, conductors, dielectrics: glossy reflection (0: perfect) */
 } rtl_material;
 
 #endif

@@ -6,6 +6,6 @@ rtl_vec3 rtl_shade_mirror(const rtl_tracer *tr, const rtl_surface *s, int depth,
     rtl_vec3 c = rtl_shade_blinn_phong(tr, s);
     if (depth >= tr->max_depth)
         return c;
-    rtl_ray r = rtl_spawn_ray(tr, s, v3_reflect(v3_neg(s->wo), s->n));
+    rtl_ray r = rtl_reflection_ray(tr, s);
     return v3_add(c, v3_mul(s->material->mirror, rtl_trace(tr, &r, RTL_RAY_REFLECTION, depth + 1, absorption)));
 }

@@ -11,6 +11,14 @@ rtl_vec3 rtl_shade_mirror(const rtl_tracer *tr, const rtl_surface *s, int depth,
 rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
 rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
 
+/* The reflection ray of a reflecting material: the mirror direction of
+ * wo about n, perturbed for a rough material (from the glossy stage on)
+ * as the course defines it: normalize(r + roughness * ((xi1 - 1/2) u +
+ * (xi2 - 1/2) v)), with u, v perpendicular to r and (xi1, xi2) this
+ * sample's glossy point of the bounce; a perturbed one starts on the
+ * front (rtl_spawn_ray_front). */
+rtl_ray rtl_reflection_ray(const rtl_tracer *tr, const rtl_surface *s);
+
 /* Dispatches on s->material->kind. */
 rtl_vec3 rtl_shade(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
 

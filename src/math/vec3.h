@@ -78,6 +78,23 @@ static inline rtl_real rtl_next_up(rtl_real t)
 }
 
 /* Mirror direction d about unit normal n. */
+/* Two unit vectors u, v with (u, v, n) orthonormal, for unit n: the
+ * course's construction (n with its smallest-magnitude component set to 1,
+ * crossed with n), which fixes how an area light's square and a glossy
+ * lobe's offsets turn about n. */
+static inline void v3_basis(rtl_vec3 n, rtl_vec3 *u, rtl_vec3 *v)
+{
+    rtl_vec3 a = v3(rtl_fabs(n.x), rtl_fabs(n.y), rtl_fabs(n.z)), np = n;
+    if (a.x <= a.y && a.x <= a.z)
+        np.x = RTL_R(1.0);
+    else if (a.y <= a.z)
+        np.y = RTL_R(1.0);
+    else
+        np.z = RTL_R(1.0);
+    *u = v3_normalize(v3_cross(n, np));
+    *v = v3_cross(n, *u);
+}
+
 static inline rtl_vec3 v3_reflect(rtl_vec3 d, rtl_vec3 n) { return v3_madd(d, n, -RTL_R(2.0) * v3_dot(d, n)); }
 
 #endif

@@ -194,12 +194,21 @@ static int parse_faces(rtl_json *p, const cJSON *m, const char *path, uint32_t m
     return ply ? faces_ply(p, ply, sub, mesh) : faces_inline(p, faces, sub, mesh);
 }
 
+/* Where an object stands: its Transformations, and the translation
+ * MotionBlur adds over the exposure (none when absent). */
+static int placement(rtl_json *p, const cJSON *o, const char *path, rtl_object *obj)
+{
+    const rtl_vec3 still = v3(0, 0, 0);
+    return rtl_parse_transform_list(p, o, path, &obj->xf_first, &obj->xf_count) &&
+           rtl_json_get_vec3(p, o, path, "MotionBlur", &obj->motion, &still);
+}
+
 static int parse_mesh(rtl_json *p, const cJSON *m, const char *path, const cJSON **ids, rtl_object *obj)
 {
-    static const char *const known[] = {"_id", "_shadingMode", "Material", "Faces", "Transformations", NULL};
+    static const char *const known[] = {"_id", "_shadingMode", "Material", "Faces", "Transformations", "MotionBlur", NULL};
     if (!rtl_json_expect_object(p, m, path) || !rtl_json_check_keys(p, m, path, "Mesh", known) ||
         !material_ref(p, m, path, ids, &obj->material) ||
-        !rtl_parse_transform_list(p, m, path, &obj->xf_first, &obj->xf_count))
+        !placement(p, m, path, obj))
         return 0;
     obj->kind = RTL_OBJ_MESH;
     const char *mode = rtl_json_string(p, m, path, "_shadingMode", 0);
@@ -216,10 +225,10 @@ static int parse_mesh(rtl_json *p, const cJSON *m, const char *path, const cJSON
 
 static int parse_triangle(rtl_json *p, const cJSON *t, const char *path, const cJSON **ids, rtl_object *obj)
 {
-    static const char *const known[] = {"_id", "Material", "Indices", "Transformations", NULL};
+    static const char *const known[] = {"_id", "Material", "Indices", "Transformations", "MotionBlur", NULL};
     if (!rtl_json_expect_object(p, t, path) || !rtl_json_check_keys(p, t, path, "Triangle", known) ||
         !material_ref(p, t, path, ids, &obj->material) ||
-        !rtl_parse_transform_list(p, t, path, &obj->xf_first, &obj->xf_count))
+        !placement(p, t, path, obj))
         return 0;
     obj->kind = RTL_OBJ_TRIANGLE;
     rtl_json_path sub;
@@ -241,9 +250,9 @@ static int parse_triangle(rtl_json *p, const cJSON *t, const char *path, const c
  * object is in (a base may come later in the file). */
 static int parse_instance(rtl_json *p, const cJSON *mi, const char *path, const cJSON **ids, rtl_object *obj)
 {
-    static const char *const known[] = {"_id", "_baseMeshId", "_resetTransform", "Material", "Transformations", NULL};
+    static const char *const known[] = {"_id", "_baseMeshId", "_resetTransform", "Material", "Transformations", "MotionBlur", NULL};
     if (!rtl_json_expect_object(p, mi, path) || !rtl_json_check_keys(p, mi, path, "MeshInstance", known) ||
-        !rtl_parse_transform_list(p, mi, path, &obj->xf_first, &obj->xf_count))
+        !placement(p, mi, path, obj))
         return 0;
     obj->kind = RTL_OBJ_INSTANCE;
     obj->material = UINT32_MAX; /* the base's, unless given */
@@ -268,14 +277,14 @@ static int parse_instance(rtl_json *p, const cJSON *mi, const char *path, const 
 
 static int parse_sphere(rtl_json *p, const cJSON *sp, const char *path, const cJSON **ids, rtl_object *obj)
 {
-    static const char *const known[] = {"_id", "Material", "Center", "Radius", "Transformations", NULL};
+    static const char *const known[] = {"_id", "Material", "Center", "Radius", "Transformations", "MotionBlur", NULL};
     struct rtl_scene *s = p->s;
     uint32_t c = 0;
     rtl_real r = 0;
     if (!rtl_json_expect_object(p, sp, path) || !rtl_json_check_keys(p, sp, path, "Sphere", known) ||
         !material_ref(p, sp, path, ids, &obj->material) || !vertex_ref(p, sp, path, "Center", &c) ||
         !rtl_json_get_float(p, sp, path, "Radius", &r, NULL) ||
-        !rtl_parse_transform_list(p, sp, path, &obj->xf_first, &obj->xf_count))
+        !placement(p, sp, path, obj))
         return 0;
     if (!(r > 0)) {
         rtl_json_path sub;

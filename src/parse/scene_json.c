@@ -21,6 +21,7 @@
 #define MAX_SCENE_BYTES ((size_t)1 << 30)
 #define MAX_IMAGE_SIDE 32768
 #define MAX_IMAGE_PIXELS ((long long)1 << 28)
+#define MAX_SAMPLES 1048576
 
 /* ---- scene parameters, cameras, lights -------------------------------- */
 
@@ -85,11 +86,35 @@ static int near_plane(const rtl_json *p, const cJSON *c, const char *path, rtl_r
     return 1;
 }
 
+/* NumSamples, and the thin lens (ApertureSize, FocusDistance): what
+ * sampled rendering reads of a camera. */
+static int parse_lens(rtl_json *p, const cJSON *c, const char *path, rtl_camera *cam)
+{
+    rtl_json_path sub;
+    const cJSON *ns = rtl_json_key(c, "NumSamples");
+    long long n = 1;
+    rtl_json_join(sub, path, "NumSamples");
+    if (ns && !rtl_json_get_ints(p, ns, sub, &n, 1, 1, MAX_SAMPLES))
+        return 0;
+    cam->num_samples = (int)n;
+    const rtl_real zero = RTL_R(0.0);
+    if (!rtl_json_get_float(p, c, path, "ApertureSize", &cam->aperture, &zero) ||
+        !rtl_json_get_float(p, c, path, "FocusDistance", &cam->focus, &zero))
+        return 0;
+    if (!(cam->aperture >= 0))
+        return rtl_json_join(sub, path, "ApertureSize"), rtl_json_fail(p, sub, "must not be negative");
+    if (cam->aperture > 0 && !(cam->focus > 0))
+        return rtl_json_join(sub, path, "FocusDistance"),
+               rtl_json_fail(p, sub, "%s (an aperture needs a focus distance)",
+                             rtl_json_key(c, "FocusDistance") ? "must be positive" : "missing required key");
+    return 1;
+}
+
 static int parse_camera(rtl_json *p, const cJSON *c, const char *path, rtl_camera *cam)
 {
     static const char *const known[] = {"_id",       "_type",           "Position",  "Gaze", "Up",   "NearPlane",
                                         "NearDistance", "ImageResolution", "ImageName", "GazePoint", "FovY",
-                                        "Transformations", NULL};
+                                        "Transformations", "NumSamples", "ApertureSize", "FocusDistance", NULL};
     long long res[2] = {0, 0};
     if (!rtl_json_expect_object(p, c, path) || !rtl_json_check_keys(p, c, path, "Camera", known) ||
         !parse_camera_image(p, c, path, cam, res))
@@ -123,7 +148,9 @@ static int parse_camera(rtl_json *p, const cJSON *c, const char *path, rtl_camer
             return 0;
         ok = rtl_camera_init_gaze(cam, pos, rtl_mat4_dir(&m, gaze), up, lrbt, dist, (int)res[0], (int)res[1]);
     }
-    return ok ? 1 : rtl_json_fail(p, path, "gaze and up must be non-zero and not parallel");
+    if (!ok)
+        return rtl_json_fail(p, path, "gaze and up must be non-zero and not parallel");
+    return parse_lens(p, c, path, cam);
 }
 
 static int parse_cameras(rtl_json *p, const cJSON *sc)
@@ -163,9 +190,57 @@ static int parse_point_light(rtl_json *p, const cJSON *l, const char *path, rtl_
     return 1;
 }
 
+static int parse_area_light(rtl_json *p, const cJSON *l, const char *path, rtl_area_light *a)
+{
+    static const char *const known[] = {"_id", "Position", "Normal", "Size", "Radiance", NULL};
+    if (!rtl_json_expect_object(p, l, path) || !rtl_json_check_keys(p, l, path, "AreaLight", known) ||
+        !rtl_json_get_vec3(p, l, path, "Position", &a->position, NULL) ||
+        !rtl_json_get_vec3(p, l, path, "Normal", &a->normal, NULL) ||
+        !rtl_json_get_float(p, l, path, "Size", &a->size, NULL) ||
+        !rtl_json_get_vec3(p, l, path, "Radiance", &a->radiance, NULL))
+        return 0;
+    rtl_json_path sub;
+    if (!(a->size > 0))
+        return rtl_json_join(sub, path, "Size"), rtl_json_fail(p, sub, "must be positive");
+    if (!(v3_len(a->normal) > 0))
+        return rtl_json_join(sub, path, "Normal"), rtl_json_fail(p, sub, "must not be zero");
+    a->normal = v3_normalize(a->normal);
+    v3_basis(a->normal, &a->u, &a->v);
+    return 1;
+}
+
+/* Every element of key under Lights, read by one parser into an array. */
+static int parse_light_list(rtl_json *p, const cJSON *lights, const char *key, size_t size, void **out, int *count,
+                            int (*parse)(rtl_json *, const cJSON *, const char *, void *))
+{
+    const cJSON *list = rtl_json_key(lights, key);
+    int n = rtl_json_count(list);
+    if (n && !(*out = calloc((size_t)n, size)))
+        return rtl_json_oom(p, "Scene.Lights");
+    int i = 0;
+    RTL_JSON_EACH(list, l)
+    {
+        rtl_json_path path;
+        rtl_json_item_path(path, "Scene.Lights", key, list, i);
+        if (!parse(p, l, path, (char *)*out + (size_t)i * size))
+            return 0;
+        *count = ++i;
+    }
+    return 1;
+}
+
+static int point_light_item(rtl_json *p, const cJSON *l, const char *path, void *out)
+{
+    return parse_point_light(p, l, path, out);
+}
+static int area_light_item(rtl_json *p, const cJSON *l, const char *path, void *out)
+{
+    return parse_area_light(p, l, path, out);
+}
+
 static int parse_lights(rtl_json *p, const cJSON *sc)
 {
-    static const char *const known[] = {"AmbientLight", "PointLight", NULL};
+    static const char *const known[] = {"AmbientLight", "PointLight", "AreaLight", NULL};
     struct rtl_scene *s = p->s;
     const rtl_vec3 black = v3(0, 0, 0);
     const cJSON *lights = rtl_json_key(sc, "Lights");
@@ -177,30 +252,35 @@ static int parse_lights(rtl_json *p, const cJSON *sc)
         !rtl_json_check_keys(p, lights, "Scene.Lights", "Lights", known) ||
         !rtl_json_get_vec3(p, lights, "Scene.Lights", "AmbientLight", &s->ambient_light, &black))
         return 0;
-    const cJSON *list = rtl_json_key(lights, "PointLight");
-    int n = rtl_json_count(list);
-    if (n && !(s->lights = calloc((size_t)n, sizeof *s->lights)))
-        return rtl_json_oom(p, "Scene.Lights");
-    int i = 0;
-    RTL_JSON_EACH(list, l)
-    {
-        rtl_json_path path;
-        rtl_json_item_path(path, "Scene.Lights", "PointLight", list, i);
-        if (!parse_point_light(p, l, path, &s->lights[i]))
-            return 0;
-        s->nlights = ++i;
-    }
-    return 1;
+    return parse_light_list(p, lights, "PointLight", sizeof *s->lights, (void **)&s->lights, &s->nlights,
+                            point_light_item) &&
+           parse_light_list(p, lights, "AreaLight", sizeof *s->area_lights, (void **)&s->area_lights, &s->nareas,
+                            area_light_item);
 }
 
 /* ---- materials -------------------------------------------------------- */
+
+/* Roughness: glossy reflection. */
+static int parse_roughness(rtl_json *p, const cJSON *m, const char *path, rtl_material *mat)
+{
+    const rtl_real zero = RTL_R(0.0);
+    rtl_json_path sub;
+    rtl_json_join(sub, path, "Roughness");
+    if (!rtl_json_get_float(p, m, path, "Roughness", &mat->roughness, &zero))
+        return 0;
+    /* A Blinn-Phong material reflects no rays, so its roughness has
+     * nothing to change, as its MirrorReflectance has not. */
+    if (!(mat->roughness >= 0))
+        return rtl_json_fail(p, sub, "must not be negative");
+    return 1;
+}
 
 static int parse_material(rtl_json *p, const cJSON *m, const char *path, rtl_material *mat)
 {
     static const char *const known[] = {"_id",           "_type",           "AmbientReflectance",
                                         "DiffuseReflectance", "SpecularReflectance", "PhongExponent",
                                         "MirrorReflectance",  "RefractionIndex",     "AbsorptionIndex",
-                                        "AbsorptionCoefficient", NULL};
+                                        "AbsorptionCoefficient", "Roughness", NULL};
     const rtl_vec3 black = v3(0, 0, 0);
     const rtl_real phong = DEFAULT_PHONG, one = RTL_R(1.0), zero = RTL_R(0.0);
     if (!rtl_json_expect_object(p, m, path))
@@ -232,7 +312,8 @@ static int parse_material(rtl_json *p, const cJSON *m, const char *path, rtl_mat
            rtl_json_get_float(p, m, path, "PhongExponent", &mat->phong_exponent, &phong) &&
            rtl_json_get_float(p, m, path, "RefractionIndex", &mat->refraction_index, &one) &&
            rtl_json_get_float(p, m, path, "AbsorptionIndex", &mat->absorption_index, &zero) &&
-           rtl_json_get_vec3(p, m, path, "AbsorptionCoefficient", &mat->absorption, &black);
+           rtl_json_get_vec3(p, m, path, "AbsorptionCoefficient", &mat->absorption, &black) &&
+           parse_roughness(p, m, path, mat);
 }
 
 /* Materials keep their file order; objects refer to them by _id, which

@@ -4,26 +4,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* The value as one number; 0 when it is not exactly one. */
-static int one_number(const cJSON *v, double *out)
-{
-    if (cJSON_IsNumber(v))
-        return *out = v->valuedouble, 1;
-    if (!cJSON_IsString(v))
-        return 0;
-    char *end;
-    *out = strtod(v->valuestring, &end);
-    while (*end == ' ' || *end == '\t')
-        end++;
-    return end != v->valuestring && !*end;
-}
-
-static int is_number(const cJSON *v, double x)
-{
-    double d;
-    return one_number(v, &d) && d == x;
-}
-
 /* A string of numbers that are all zero ("0 0 0"). */
 static int all_zero(const cJSON *v)
 {
@@ -59,18 +39,10 @@ static int blank(const cJSON *v)
 }
 
 static int harmless_always(const cJSON *v, const cJSON *parent) { return (void)v, (void)parent, 1; }
-static int harmless_one(const cJSON *v, const cJSON *parent) { return (void)parent, is_number(v, 1.0); }
 static int harmless_zero(const cJSON *v, const cJSON *parent) { return (void)parent, all_zero(v); }
 static int harmless_blank(const cJSON *v, const cJSON *parent) { return (void)parent, blank(v); }
 static int harmless_right(const cJSON *v, const cJSON *parent) { return (void)parent, is_text(v, "right"); }
 static int harmless_false(const cJSON *v, const cJSON *parent) { return (void)parent, is_text(v, "false"); }
-/* A focus distance without an aperture focuses nothing. */
-static int harmless_focus(const cJSON *v, const cJSON *parent)
-{
-    (void)v;
-    const cJSON *aperture = cJSON_GetObjectItemCaseSensitive(parent, "ApertureSize");
-    return !aperture || cJSON_IsNull(aperture) || all_zero(aperture);
-}
 
 typedef struct rule {
     const char *element, *key; /* element "*": any object kind */
@@ -84,16 +56,11 @@ static const rule rules[] = {
     {"Scene", "TexCoordData", "texture coordinates", harmless_always}, /* nothing reads them without Textures */
     {"Scene", "Textures", "textures", NULL},
     {"Scene", "BRDFs", "BRDF models", NULL},
-    {"Camera", "NumSamples", "samples per pixel (rtlab traces one ray through each pixel's centre)", harmless_one},
-    {"Camera", "ApertureSize", "depth of field", harmless_zero},
-    {"Camera", "FocusDistance", "depth of field", harmless_focus},
     {"Camera", "Tonemap", "tone mapping (rtlab writes radiance clamped to 0..255)", NULL},
     {"Camera", "Handedness", "a left-handed camera", harmless_right},
-    {"Lights", "AreaLight", "area lights", NULL},
     {"Lights", "DirectionalLight", "directional lights", NULL},
     {"Lights", "SpotLight", "spot lights", NULL},
     {"Lights", "SphericalDirectionalLight", "environment lights", NULL},
-    {"Material", "Roughness", "glossy reflection", harmless_zero},
     {"Material", "_degamma", "degamma of colours", harmless_false},
     {"Material", "BRDF", "BRDF models", NULL},
     {"Objects", "LightMesh", "emissive meshes", NULL},
@@ -101,7 +68,7 @@ static const rule rules[] = {
     {"Faces", "_vertexOffset", "vertex index offsets", harmless_zero},
     {"Faces", "_textureOffset", "texture coordinates", harmless_always},
     {"*", "Textures", "textures", harmless_blank},
-    {"*", "MotionBlur", "motion blur", harmless_zero},
+    {"Plane", "MotionBlur", "motion blur of a plane", harmless_zero},
 };
 
 static int is_object_kind(const char *element)

@@ -70,7 +70,7 @@ static void frame(const struct rtl_scene *s, const rtl_context *ctx, const rtl_c
             if (isnan(origins[i].x))
                 continue;
             for (int l = 0; l < s->nlights; l++) {
-                rtl_occluded(&tr, origins[i], s->lights[l].position);
+                rtl_occluded(&tr, origins[i], s->lights[l].position, RTL_R(0.0), RTL_RAY_SHADOW);
                 shadow++;
             }
         }

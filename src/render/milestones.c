@@ -9,7 +9,13 @@ const rtl_switch_info rtl_stages[RTL_STAGE_COUNT] = {
     {"mirror", "+ mirror reflection, up to MaxRecursionDepth bounces"},
     {"conductor", "+ conductors: Fresnel-weighted, tinted reflection"},
     {"dielectric", "+ dielectrics: Fresnel reflection and refraction, Beer's law"},
-    {"smooth", "+ smooth shading of smooth meshes (the full renderer)"},
+    {"smooth", "+ smooth shading of smooth meshes (homework 2's full renderer)"},
+    {"centre", "HW3: NumSamples samples a pixel, every one through its centre (area lights at their centre)"},
+    {"jittered", "+ samples jittered, one in each cell of the pixel's strata"},
+    {"area-light", "+ soft shadows: a point on each area light per sample"},
+    {"dof", "+ depth of field: a point on the thin lens per sample"},
+    {"motion", "+ motion blur: a time in the exposure per sample"},
+    {"glossy", "+ glossy reflection of rough materials (the full renderer)"},
 };
 
 const rtl_switch_info rtl_bugs[RTL_BUG_KINDS] = {
@@ -20,4 +26,7 @@ const rtl_switch_info rtl_bugs[RTL_BUG_KINDS] = {
     {"normals-by-m", "normals transformed by M, not by its inverse transpose: wrong shading on scaled objects"},
     {"reversed-transforms", "an object's Transformations applied last first: \"t1 r1\" rotates, then translates"},
     {"ignore-reset", "_resetTransform ignored: a MeshInstance always applies its base's transform first"},
+    {"time-per-ray", "every spawned ray draws a new time: a moving object's shadows and reflections smear apart from it"},
+    {"correlated-samples", "one random stream for pixel, lens and light: the strata line up into patterns"},
+    {"area-light-no-cosine", "the area light's cosine left out: too bright at grazing angles, light behind it too"},
 };

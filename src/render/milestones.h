@@ -5,7 +5,11 @@
 #ifndef RTL_MILESTONES_H
 #define RTL_MILESTONES_H
 
-/* Each stage adds to the one before; SMOOTH is the full renderer. */
+/* Each stage adds to the one before; GLOSSY is the full renderer. The
+ * stages up to SMOOTH are the Whitted tracer of homeworks 1 and 2 (one ray
+ * through each pixel's centre); the ones after add homework 3's sampling
+ * one kind at a time, each random dimension taking its domain's centre
+ * (time 0: objects where their transform puts them) until its stage. */
 typedef enum rtl_stage {
     RTL_STAGE_HIT,
     RTL_STAGE_AMBIENT,
@@ -16,6 +20,12 @@ typedef enum rtl_stage {
     RTL_STAGE_CONDUCTOR,
     RTL_STAGE_DIELECTRIC,
     RTL_STAGE_SMOOTH,
+    RTL_STAGE_CENTRE,   /* HW3: NumSamples rays, all through the pixel's centre */
+    RTL_STAGE_JITTERED, /* + jittered in the pixel's strata */
+    RTL_STAGE_AREA,     /* + a point on each area light per sample */
+    RTL_STAGE_DOF,      /* + a point on the lens */
+    RTL_STAGE_MOTION,   /* + a time in the exposure */
+    RTL_STAGE_GLOSSY,   /* + glossy reflection: the full renderer */
     RTL_STAGE_COUNT
 } rtl_stage;
 
@@ -28,9 +38,12 @@ typedef enum rtl_bug {
     RTL_BUG_NORMALS_BY_M = 1 << 4,
     RTL_BUG_REVERSED_TRANSFORMS = 1 << 5,
     RTL_BUG_IGNORE_RESET = 1 << 6,
+    RTL_BUG_TIME_PER_RAY = 1 << 7,
+    RTL_BUG_CORRELATED_SAMPLES = 1 << 8,
+    RTL_BUG_AREA_LIGHT_NO_COSINE = 1 << 9,
 } rtl_bug;
 
-enum { RTL_BUG_KINDS = 7 };
+enum { RTL_BUG_KINDS = 10 };
 
 /* The bugs that live in the geometry's layout (scene/geometry.h) rather
  * than in shading: changing them rebuilds the geometry at commit. */

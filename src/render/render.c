@@ -10,15 +10,58 @@
  * and 16x16 ones made bunny_with_plane's two-thread render 5 % slower. */
 enum { TILE = 32 };
 
+int rtl_render_spp(const rtl_camera *cam, const rtl_render_params *p)
+{
+    return p->spp > 0 ? p->spp : cam->num_samples;
+}
+
+/* What a pixel's samples draw, fixed per camera: the stages before a
+ * dimension's leave it at its domain's centre (time 0). */
+typedef struct pixel_plan {
+    uint32_t spp;
+    uint32_t seed;
+    int jitter, lens, time, correlated;
+} pixel_plan;
+
+static pixel_plan plan_pixels(const rtl_camera *cam, const rtl_render_params *p, int moving)
+{
+    pixel_plan pl = {(uint32_t)rtl_render_spp(cam, p), p->seed, 0, 0, 0, !!(p->bugs & RTL_BUG_CORRELATED_SAMPLES)};
+    pl.jitter = pl.spp > 1 && p->stage >= RTL_STAGE_JITTERED;
+    pl.lens = cam->aperture > RTL_R(0.0) && p->stage >= RTL_STAGE_DOF;
+    pl.time = moving && p->stage >= RTL_STAGE_MOTION;
+    return pl;
+}
+
+/* Pixel (x, y)'s samples, averaged. */
+static rtl_vec3 render_pixel(const rtl_tracer *tr, const rtl_camera *cam, const pixel_plan *pl, int x, int y)
+{
+    rtl_pixel_sampler *ps = tr->sampler;
+    rtl_vec3 sum = v3(0, 0, 0);
+    for (uint32_t i = 0; i < pl->spp; i++) {
+        rtl_sampler_start(ps, pl->seed, (uint64_t)y * (uint64_t)cam->width + (uint64_t)x, pl->spp, i);
+        ps->correlated = pl->correlated;
+        rtl_real px = RTL_R(0.5), py = RTL_R(0.5), lu = RTL_R(0.5), lv = RTL_R(0.5), t = RTL_R(0.0);
+        if (pl->jitter)
+            rtl_sample_2d(ps, RTL_DIM_PIXEL, &px, &py);
+        if (pl->lens)
+            rtl_sample_2d(ps, RTL_DIM_LENS, &lu, &lv);
+        if (pl->time)
+            t = rtl_sample_1d(ps, RTL_DIM_TIME);
+        rtl_ray r = rtl_camera_ray_at(cam, (rtl_real)x + px, (rtl_real)y + py, lu, lv, t);
+        rtl_vec3 c = rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0));
+        sum = pl->spp == 1 ? c : v3_add(sum, c);
+    }
+    return pl->spp == 1 ? sum : v3_scale(sum, RTL_R(1.0) / (rtl_real)pl->spp);
+}
+
 /* Pixels are float in either precision: the image's type (rtl_image). */
-static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, int tx, int ty, float *out)
+static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, const pixel_plan *pl, int tx, int ty, float *out)
 {
     int x1 = tx + TILE < cam->width ? tx + TILE : cam->width;
     int y1 = ty + TILE < cam->height ? ty + TILE : cam->height;
     for (int y = ty; y < y1; y++)
         for (int x = tx; x < x1; x++) {
-            rtl_ray r = rtl_camera_ray(cam, x, y);
-            rtl_vec3 c = rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0));
+            rtl_vec3 c = render_pixel(tr, cam, pl, x, y);
             float *px = out + ((size_t)y * cam->width + x) * 3;
             px[0] = (float)c.x;
             px[1] = (float)c.y;
@@ -73,15 +116,18 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
         return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for statistics");
     atomic_store(&ctx->progress_done, 0);
     atomic_store(&ctx->progress_total, ntiles);
+    const pixel_plan plan = plan_pixels(cam, p, rtl_geometry_moving(ctx->geom));
 #pragma omp parallel num_threads(threads)
     {
+        rtl_pixel_sampler sampler;
         rtl_tracer tr = rtl_tracer_make(scene, ctx, p, per_thread ? &per_thread[omp_get_thread_num()] : NULL);
+        tr.sampler = &sampler;
         /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */
 #pragma omp for schedule(dynamic, 1)
         for (long t = 0; t < ntiles; t++) {
             if (atomic_load_explicit(&ctx->cancel, memory_order_relaxed))
                 continue;
-            render_tile(&tr, cam, (int)(t % tiles_x) * TILE, (int)(t / tiles_x) * TILE, img->data);
+            render_tile(&tr, cam, &plan, (int)(t % tiles_x) * TILE, (int)(t / tiles_x) * TILE, img->data);
             atomic_fetch_add_explicit(&ctx->progress_done, 1, memory_order_relaxed);
         }
     }

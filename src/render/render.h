@@ -16,6 +16,8 @@ typedef struct rtl_render_params {
     rtl_offset_mode offset;
     int max_depth; /* cap on the scene's MaxRecursionDepth; -1: none */
     int fast;      /* fast-math: approximate pow and normalisation in shading */
+    int spp;       /* samples per pixel for every camera; <= 0: each camera's NumSamples */
+    uint32_t seed; /* of every random number (sample/sampler.h) */
 } rtl_render_params;
 
 /* The tracer a thread of a render with these parameters uses: the
@@ -25,13 +27,19 @@ rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_context *ctx
                            rtl_counters *counters);
 
 /* Traces every pixel of the camera into img, at img's size: the camera's,
- * or smaller (the scale setting), the same window sampled more coarsely. Every pixel
- * is computed by the same code from the same inputs whichever thread takes
- * its tile, so the image does not depend on the thread count. With
+ * or smaller (the scale setting), the same window sampled more coarsely.
+ * A pixel is the mean of its samples (equal weights, a box filter), each
+ * drawn from (seed, pixel, sample) alone (sample/sampler.h); one sample is
+ * the ray through the pixel's centre. Every pixel is computed by the same
+ * code from the same inputs whichever thread takes its tile, so the image
+ * does not depend on the thread count or the tile order. With
  * p->stats, the threads' counters are summed into *counters. Progress
  * and the cancel flag are the context's. Fails only when cancelled. */
 rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int camera, const rtl_render_params *p,
                             struct rtl_image *img, rtl_counters *counters);
+
+/* The samples a pixel of camera cam takes under p. */
+int rtl_render_spp(const rtl_camera *cam, const rtl_render_params *p);
 
 /* Threads a parallel region should use for a `threads` setting. */
 int rtl_thread_count(int threads);

@@ -7,11 +7,12 @@ typedef struct hit_on {
     const rtl_instance *inst; /* NULL for spheres and planes */
     uint32_t stored;
     const rtl_xform *xform;   /* NULL: none */
+    rtl_real time;            /* the ray's: where a moving object stood */
 } hit_on;
 
-static hit_on hit_target(const rtl_geometry *g, const rtl_hit *hit)
+static hit_on hit_target(const rtl_geometry *g, const rtl_hit *hit, rtl_real time)
 {
-    hit_on h = {NULL, 0, NULL};
+    hit_on h = {NULL, 0, NULL, time};
     uint32_t prim = hit->prim;
     if (prim < g->ntris) {
         /* A structure that left inst unset or zero (a student's new one)
@@ -57,7 +58,7 @@ static void hit_normals(const rtl_tracer *tr, const rtl_hit *h, const hit_on *on
         }
     } else if (prim < g->ntris + g->nspheres) {
         const rtl_sphere_geom *s = &g->spheres[prim - g->ntris];
-        rtl_vec3 local = on->xform ? rtl_affine_point(&on->xform->to_object, p) : p;
+        rtl_vec3 local = on->xform ? rtl_xform_point_in(on->xform, p, on->time) : p;
         *ng = *ns = on->xform ? world_normal(tr, on, v3_sub(local, s->c)) : v3_scale(v3_sub(p, s->c), RTL_R(1.0) / s->r);
     } else {
         *ng = *ns = g->planes[prim - g->ntris - g->nspheres].n;
@@ -68,7 +69,7 @@ static rtl_real max_abs(rtl_vec3 a) { return rtl_maxf(rtl_fabs(a.x), rtl_maxf(rt
 
 static rtl_vec3 to_world(const hit_on *on, rtl_vec3 p)
 {
-    return on->xform ? rtl_affine_point(&on->xform->to_world, p) : p;
+    return on->xform ? rtl_xform_point_out(on->xform, p, on->time) : p;
 }
 
 /* The hit point. o + t d carries the rounding of t times |d| and of |o|,
@@ -94,7 +95,7 @@ static rtl_vec3 hit_point(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hi
     }
     if (prim < g->ntris + g->nspheres) {
         const rtl_sphere_geom *s = &g->spheres[prim - g->ntris];
-        rtl_vec3 local = on->xform ? rtl_affine_point(&on->xform->to_object, p) : p;
+        rtl_vec3 local = on->xform ? rtl_xform_point_in(on->xform, p, on->time) : p;
         rtl_vec3 r = v3_sub(local, s->c);
         rtl_real l = v3_len(r);
         rtl_vec3 c = to_world(on, s->c), top = to_world(on, v3_add(s->c, v3(s->r, s->r, s->r)));
@@ -120,7 +121,9 @@ static const rtl_material *hit_material(const rtl_tracer *tr, const hit_on *on, 
 rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h)
 {
     rtl_surface s;
-    hit_on on = hit_target(tr->geom, h);
+    hit_on on = hit_target(tr->geom, h, ray->time);
+    s.time = ray->time;
+    s.depth = 0;
     s.p = hit_point(tr, ray, h, &on, &s.size);
     s.wo = rtl_shading_normalize(tr, v3_neg(ray->d));
     rtl_vec3 ng, ns;
@@ -162,6 +165,7 @@ rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, 
     if (tr->stage == RTL_STAGE_HIT)
         return v3(RTL_R(255.0), RTL_R(255.0), RTL_R(255.0));
     rtl_surface s = rtl_surface_at(tr, ray, &h);
+    s.depth = depth;
     rtl_vec3 c = rtl_shade(tr, &s, depth, absorption);
     if (absorption.x != RTL_R(0.0) || absorption.y != RTL_R(0.0) || absorption.z != RTL_R(0.0)) {
         /* Beer's law over the distance travelled inside the medium. */
@@ -171,20 +175,48 @@ rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, 
     return c;
 }
 
-int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to)
+int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to, rtl_real time, rtl_ray_kind kind)
 {
-    rtl_ray r = {from, v3_sub(to, from)};
+    rtl_ray r = {from, v3_sub(to, from), time};
     /* The segment is closed at the light: a surface through the light
      * blocks it, as in the course's renders (hw2 mirror_room has a light
      * on its ceiling plane, and its reference shows no light from it). */
-    rtl_query q = query_for(tr, &r, RTL_RAY_SHADOW, rtl_next_up(RTL_R(1.0)));
+    rtl_query q = query_for(tr, &r, kind, rtl_next_up(RTL_R(1.0)));
     return rtl_accel_any(tr->accel, &r, &q);
+}
+
+rtl_real rtl_spawn_time(const rtl_tracer *tr, const rtl_surface *s)
+{
+    if (!(tr->bugs & RTL_BUG_TIME_PER_RAY) || !tr->sampler)
+        return s->time;
+    rtl_pixel_sampler *ps = tr->sampler;
+    return rtl_sample_hash(ps->key, (uint64_t)ps->index << 20 | ps->spawned++, RTL_DIM_TIME);
+}
+
+/* The ray leaving on side (+1: the side of s->ng, -1: the other). */
+static rtl_ray spawn_on(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir, rtl_real side)
+{
+    rtl_real time = rtl_spawn_time(tr, s);
+    if (tr->offset == RTL_OFFSET_SCALED)
+        return (rtl_ray){rtl_offset_scaled(s->p, v3_scale(s->ng, side), s->size), dir, time};
+    return (rtl_ray){v3_madd(s->p, s->ng, side * tr->scene->shadow_eps), dir, time};
 }
 
 rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)
 {
-    rtl_real side = v3_dot(dir, s->ng) >= RTL_R(0.0) ? RTL_R(1.0) : -RTL_R(1.0);
-    if (tr->offset == RTL_OFFSET_SCALED)
-        return (rtl_ray){rtl_offset_scaled(s->p, v3_scale(s->ng, side), s->size), dir};
-    return (rtl_ray){v3_madd(s->p, s->ng, side * tr->scene->shadow_eps), dir};
+    return spawn_on(tr, s, dir, v3_dot(dir, s->ng) >= RTL_R(0.0) ? RTL_R(1.0) : -RTL_R(1.0));
+}
+
+rtl_ray rtl_spawn_ray_front(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)
+{
+    return spawn_on(tr, s, dir, RTL_R(1.0));
+}
+
+void rtl_surface_sample(const rtl_tracer *tr, const rtl_surface *s, uint32_t slot, rtl_real *a, rtl_real *b)
+{
+    if (!tr->sampler) {
+        *a = *b = RTL_R(0.5);
+        return;
+    }
+    rtl_sample_2d(tr->sampler, rtl_dim_bounce(s->depth, slot, tr->scene->nareas), a, b);
 }

@@ -6,6 +6,7 @@
 #include "accel/accel.h"
 #include "math/fast.h"
 #include "render/milestones.h"
+#include "sample/sampler.h"
 #include "scene/scene.h"
 
 typedef enum rtl_cull_mode { RTL_CULL_NONE, RTL_CULL_PRIMARY, RTL_CULL_ALL } rtl_cull_mode;
@@ -28,12 +29,16 @@ typedef struct rtl_tracer {
     const rtl_accel *accel;
     rtl_cull_mode cull;
     rtl_counters *counters; /* NULL: statistics off */
-    rtl_stage stage;        /* RTL_STAGE_SMOOTH: the full renderer */
+    rtl_stage stage;        /* RTL_STAGE_GLOSSY: the full renderer */
     unsigned bugs;          /* rtl_bug bits; 0 normally */
     rtl_tri_test tri_test;
     rtl_offset_mode offset;
     int max_depth; /* the scene's MaxRecursionDepth, or the max-depth setting's cap below it */
     int fast;      /* fast-math (math/fast.h) on the shading path */
+    /* The sample being traced (its thread's): the random numbers of area
+     * lights and glossy bounces. NULL: none (ray queries without a
+     * picture), and those take the centre of their domain. */
+    rtl_pixel_sampler *sampler;
 } rtl_tracer;
 
 /* 1/sqrt(x) and unit vectors the way the shading path makes them:
@@ -56,6 +61,8 @@ typedef struct rtl_surface {
     rtl_vec3 wo;    /* unit direction back towards the ray's origin */
     const rtl_material *material;
     rtl_real size;     /* the primitive's largest coordinate magnitude (scaled offsets only) */
+    rtl_real time;     /* the ray's, which the rays it spawns keep */
+    int depth;         /* bounces before this hit (0: a camera ray's) */
 } rtl_surface;
 
 /* Radiance arriving along ray. depth counts the bounces so far (0 for
@@ -70,11 +77,28 @@ int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind,
  * material. */
 rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit);
 
-/* Whether anything blocks the segment from `from` to `to`, `to` included. */
-int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to);
+/* Whether anything blocks the segment from `from` to `to`, `to` included,
+ * with objects where they stand at `time`; kind: RTL_RAY_SHADOW (to a point
+ * light) or RTL_RAY_AREA_SHADOW, for the statistics. */
+int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to, rtl_real time, rtl_ray_kind kind);
+
+/* The time of a ray the surface spawns: the surface's (its ray's), or,
+ * under the time-per-ray bug, a new one. */
+rtl_real rtl_spawn_time(const rtl_tracer *tr, const rtl_surface *s);
+
+/* This sample's point of bounce dimension slot (sample/sampler.h) at the
+ * surface's depth, or the centre (0.5, 0.5) without a sampler. */
+void rtl_surface_sample(const rtl_tracer *tr, const rtl_surface *s, uint32_t slot, rtl_real *a, rtl_real *b);
 
 /* A secondary ray leaving the surface along dir, its origin moved to the
  * side of the geometric normal that dir points to, as tr->offset says. */
 rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir);
+
+/* The same, its origin on the side the surface was met from whatever dir
+ * is: a glossy reflection's, which the perturbation may tip below the
+ * surface; the course's renders start it outside all the same, so that it
+ * meets the surface again (measured on cornellbox_brushed_metal, whose
+ * roughness-5 conductor is 1-2 levels too dark otherwise). */
+rtl_ray rtl_spawn_ray_front(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir);
 
 #endif

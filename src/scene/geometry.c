@@ -116,7 +116,7 @@ static int add_mesh(builder *b, const rtl_mesh *sm, const rtl_mat4 *m, const rtl
     return 1;
 }
 
-static uint32_t add_xform(builder *b, const rtl_mat4 *m, const rtl_mat4 *inv)
+static uint32_t add_xform(builder *b, const rtl_mat4 *m, const rtl_mat4 *inv, rtl_vec3 motion)
 {
     rtl_geometry *g = b->g;
     rtl_mat4 nm = normal_matrix(m, inv, b->opt->bugs);
@@ -125,8 +125,9 @@ static uint32_t add_xform(builder *b, const rtl_mat4 *m, const rtl_mat4 *inv)
     /* Rounding o and d into the object's space moves a point by a few
      * ulps of the largest coordinate involved, magnified by the condition
      * number; 1e-5 is some 80 ulps of rtl_real. */
+    int moving = motion.x != 0 || motion.y != 0 || motion.z != 0;
     g->xforms[g->nxforms] = (rtl_xform){rtl_affine_from(inv), rtl_affine_from(m), rtl_affine_from(&nm),
-                                        (rtl_real)(1e-5 * cond * (b->world_size + shift))};
+                                        (rtl_real)(1e-5 * cond * (b->world_size + shift)), motion, moving};
     return g->nxforms++;
 }
 
@@ -182,7 +183,10 @@ static int plan(builder *b, const uint32_t *users, uint8_t *baked, uint32_t *nst
         const rtl_object *obj = &s->objects[o];
         if (obj->kind > RTL_OBJ_INSTANCE || !s->meshes[obj->shape].count)
             continue;
-        baked[o] = b->opt->flatten || obj->kind == RTL_OBJ_TRIANGLE || (RTL_BAKE && users[obj->shape] <= 1);
+        /* A moving object keeps its transform: where it stands depends on
+         * the ray's time, so no world-space copy can stand for it. */
+        baked[o] = !rtl_object_moves(obj) &&
+                   (b->opt->flatten || obj->kind == RTL_OBJ_TRIANGLE || (RTL_BAKE && users[obj->shape] <= 1));
         if (!baked[o] && counted[obj->shape]++)
             continue;
         *nstored += s->meshes[obj->shape].count;
@@ -201,7 +205,8 @@ static void survey(builder *b, const rtl_mat4 *mats, const rtl_aabb *mesh_box, u
         const rtl_object *obj = &s->objects[o];
         if (obj->kind == RTL_OBJ_MESH || obj->kind == RTL_OBJ_INSTANCE)
             users[obj->shape]++;
-        b->world_size = fmax(b->world_size, shape_size(s, obj, &mats[o], mesh_box));
+        double moved = fmax(fabs(obj->motion.x), fmax(fabs(obj->motion.y), fabs(obj->motion.z)));
+        b->world_size = fmax(b->world_size, shape_size(s, obj, &mats[o], mesh_box) + moved);
     }
     for (int c = 0; c < s->ncameras; c++) {
         rtl_vec3 e = s->cameras[c].e;
@@ -216,7 +221,7 @@ static int place_triangles(builder *b, const rtl_object *obj, const rtl_mat4 *m,
 {
     rtl_geometry *g = b->g;
     const rtl_mesh *sm = &b->s->meshes[obj->shape];
-    int identity = rtl_mat4_is_identity(m), ok = 1;
+    int identity = rtl_mat4_is_identity(m) && !rtl_object_moves(obj), ok = 1;
     if (!sm->count)
         return 1;
     rtl_instance in = {0, obj->material, obj->first, -1};
@@ -229,25 +234,28 @@ static int place_triangles(builder *b, const rtl_object *obj, const rtl_mat4 *m,
             ok = add_mesh(b, sm, NULL, NULL);
         }
         in.mesh = shared[obj->shape];
-        in.xform = identity ? -1 : (int32_t)add_xform(b, m, inv);
+        in.xform = identity ? -1 : (int32_t)add_xform(b, m, inv, obj->motion);
     }
     g->instances[g->ninstances++] = in;
     return ok;
 }
 
 /* A sphere under a similarity stays a sphere; under anything else it is an
- * ellipsoid, kept in its own space with its transform. */
+ * ellipsoid, kept in its own space with its transform, and so is a moving
+ * sphere. */
 static void place_sphere(builder *b, const rtl_object *obj, const rtl_mat4 *m, const rtl_mat4 *inv)
 {
     rtl_geometry *g = b->g;
     rtl_sphere_geom sp = b->s->spheres[obj->shape];
     int32_t x = -1;
-    if (!rtl_mat4_is_identity(m)) {
+    if (rtl_object_moves(obj)) {
+        x = (int32_t)add_xform(b, m, inv, obj->motion);
+    } else if (!rtl_mat4_is_identity(m)) {
         double scale = rtl_mat4_similarity_scale(m);
         if (scale > 0.0)
             sp = (rtl_sphere_geom){rtl_mat4_point(m, sp.c), (rtl_real)(scale * sp.r)};
         else
-            x = (int32_t)add_xform(b, m, inv);
+            x = (int32_t)add_xform(b, m, inv, v3(0, 0, 0));
     }
     g->spheres[g->nspheres] = sp;
     g->sphere_xform[g->nspheres] = x;
@@ -421,4 +429,12 @@ double rtl_geometry_bytes(const rtl_geometry *g)
            (double)g->ninstances * sizeof *g->instances + (double)g->nxforms * sizeof *g->xforms +
            (double)g->nspheres * (sizeof *g->spheres + sizeof *g->sphere_xform + sizeof *g->sphere_material) +
            (double)g->nplanes * (sizeof *g->planes + sizeof *g->plane_material);
+}
+
+int rtl_geometry_moving(const rtl_geometry *g)
+{
+    for (uint32_t i = 0; i < g->nxforms; i++)
+        if (g->xforms[i].moving)
+            return 1;
+    return 0;
 }

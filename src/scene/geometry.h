@@ -94,6 +94,9 @@ static inline uint32_t rtl_instance_stored(const rtl_geometry *g, const rtl_inst
     return g->meshes[inst->mesh].first + (id - inst->first);
 }
 
+/* Whether anything moves (a transform with MotionBlur): rays need times. */
+int rtl_geometry_moving(const rtl_geometry *g);
+
 /* Bytes of the arrays above, for --stats. */
 double rtl_geometry_bytes(const rtl_geometry *g);
 

@@ -18,6 +18,11 @@ typedef struct rtl_xform {
     /* World-space bound on how far the rtl_real round trip through M^-1 and
      * M can move a point (accel/bounds.h pads world boxes by it). */
     rtl_real error;
+    /* MotionBlur: the world-space translation the object makes over the
+     * exposure; at time t it stands at M followed by t * motion. moving:
+     * motion is not zero (a static object pays nothing for it). */
+    rtl_vec3 motion;
+    int moving;
 } rtl_xform;
 
 /* One drawn Mesh, Triangle or MeshInstance. Its triangles are primitive
@@ -30,9 +35,23 @@ typedef struct rtl_instance {
     int32_t xform;     /* index into the geometry's xforms; -1: none */
 } rtl_instance;
 
+/* A world ray in the object's space at the ray's time. A moving object
+ * moved by t * motion is the same as the ray moved back by it. */
 static inline rtl_ray rtl_xform_ray(const rtl_xform *x, const rtl_ray *r)
 {
-    return (rtl_ray){rtl_affine_point(&x->to_object, r->o), rtl_affine_dir(&x->to_object, r->d)};
+    rtl_vec3 o = x->moving ? v3_madd(r->o, x->motion, -r->time) : r->o;
+    return (rtl_ray){rtl_affine_point(&x->to_object, o), rtl_affine_dir(&x->to_object, r->d), r->time};
+}
+
+/* A point of the object's space in the world at time t, and back. */
+static inline rtl_vec3 rtl_xform_point_out(const rtl_xform *x, rtl_vec3 p, rtl_real t)
+{
+    rtl_vec3 w = rtl_affine_point(&x->to_world, p);
+    return x->moving ? v3_madd(w, x->motion, t) : w;
+}
+static inline rtl_vec3 rtl_xform_point_in(const rtl_xform *x, rtl_vec3 w, rtl_real t)
+{
+    return rtl_affine_point(&x->to_object, x->moving ? v3_madd(w, x->motion, -t) : w);
 }
 
 #endif

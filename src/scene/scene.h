@@ -36,11 +36,21 @@ typedef struct rtl_object {
     uint32_t xf_first, xf_count; /* its Transformations: xf_list[xf_first ..], first applied first */
     int32_t base;               /* INSTANCE: the object it instances; -1 otherwise */
     uint8_t reset;              /* INSTANCE: _resetTransform */
+    rtl_vec3 motion;            /* MotionBlur: world translation over the exposure (zero: none) */
 } rtl_object;
+
+static inline int rtl_object_moves(const rtl_object *o) { return o->motion.x != 0 || o->motion.y != 0 || o->motion.z != 0; }
 
 typedef struct rtl_point_light {
     rtl_vec3 position, intensity;
 } rtl_point_light;
+
+/* A square emitter of edge size centred at position, facing normal, with
+ * u and v the square's edges' directions (rtl_v3_basis of the normal). */
+typedef struct rtl_area_light {
+    rtl_vec3 position, normal, u, v, radiance;
+    rtl_real size;
+} rtl_area_light;
 
 struct rtl_scene {
     char path[4096];
@@ -55,6 +65,8 @@ struct rtl_scene {
     int ncameras;
     rtl_point_light *lights; /* likewise */
     int nlights;
+    rtl_area_light *area_lights;
+    int nareas;
     rtl_material *materials;
     int nmaterials;
 

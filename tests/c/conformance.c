@@ -174,7 +174,7 @@ static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *
                     malloc(n * sizeof *sm->origins), malloc(n * nl)};
     if (!sm->rays || !sm->found || !sm->hits || !sm->origins || !sm->blocked)
         return 0;
-    const rtl_tracer tr = {.scene = s, .geom = s->ctx->geom, .accel = naive, .stage = RTL_STAGE_SMOOTH};
+    const rtl_tracer tr = {.scene = s, .geom = s->ctx->geom, .accel = naive, .stage = RTL_STAGE_GLOSSY};
     for (long i = 0; i < n; i++) {
         long p = i * step;
         rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
@@ -184,7 +184,7 @@ static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *
         rtl_surface sf = rtl_surface_at(&tr, &sm->rays[i], &sm->hits[i]);
         rtl_vec3 o = sm->origins[i] = rtl_spawn_ray(&tr, &sf, sf.ng).o;
         for (int l = 0; l < s->nlights; l++) {
-            rtl_ray sr = {o, v3_sub(s->lights[l].position, o)};
+            rtl_ray sr = {o, v3_sub(s->lights[l].position, o), 0};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
             sm->blocked[i * nl + l] = (unsigned char)rtl_accel_any(naive, &sr, &sq);
         }
@@ -216,7 +216,7 @@ static long gate_variant_rays(const rtl_scene *s, const sampled *sm, const rtl_a
             continue;
         }
         for (int l = 0; hit && l < s->nlights; l++) {
-            rtl_ray sr = {sm->origins[i], v3_sub(s->lights[l].position, sm->origins[i])};
+            rtl_ray sr = {sm->origins[i], v3_sub(s->lights[l].position, sm->origins[i]), 0};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
             bad += rtl_accel_any(acc, &sr, &sq) != sm->blocked[i * nl + l];
             ++*rays;
@@ -259,7 +259,7 @@ static void gate_rays(rtl_scene *s, int cam)
     rtl_accel_release(naive);
 }
 
-/* Channel values of a and b that round to different bytes. */
+/* Channel values of a and b that become different bytes. */
 static size_t bytes_differ(const rtl_image *a, const rtl_image *b)
 {
     size_t n = (size_t)a->width * a->height * 3, d = 0;

@@ -56,7 +56,7 @@ static rtl_object *add_object(struct rtl_scene *s, rtl_object_kind kind, uint32_
 {
     assert_true(s->nobjects < CAP_OBJECTS);
     rtl_object *o = &s->objects[s->nobjects++];
-    *o = (rtl_object){kind, 0, shape, 0, s->nxf_list, 0, -1, 0};
+    *o = (rtl_object){kind, 0, shape, 0, s->nxf_list, 0, -1, 0, {0, 0, 0}};
     return o;
 }
 
@@ -227,7 +227,7 @@ static rtl_ray random_ray(void)
 {
     rtl_vec3 o = v3(frand(-8, 8), frand(-8, 8), frand(-8, 8));
     rtl_vec3 target = v3(frand(-5, 5), frand(-5, 5), frand(-5, 5));
-    return (rtl_ray){o, v3_sub(target, o)};
+    return (rtl_ray){o, v3_sub(target, o), 0};
 }
 
 /* Rays aimed at grid vertices and edges from above. */
@@ -236,7 +236,15 @@ static rtl_ray grid_ray(void)
     float x = (float)(int)frand(0, 20), y = (float)(int)frand(0, 20);
     if (frand(0, 1) < 0.5f)
         x += 0.5f; /* on an edge */
-    return (rtl_ray){v3(x + frand(-0.3f, 0.3f), y, 5), v3(frand(-0.3f, 0.3f) * 0, 0, -1)};
+    return (rtl_ray){v3(x + frand(-0.3f, 0.3f), y, 5), v3(frand(-0.3f, 0.3f) * 0, 0, -1), 0};
+}
+
+/* A random ray at a random time of the exposure. */
+static rtl_ray timed_ray(void)
+{
+    rtl_ray r = random_ray();
+    r.time = frand(0, 1);
+    return r;
 }
 
 static const rtl_build_options opt_longest = {.split_axis = RTL_AXIS_LONGEST, .sah_bins = 16};
@@ -452,6 +460,72 @@ static void flattened_instances_agree_with_shared_ones(void **state)
     rtl_scene_destroy(s);
 }
 
+/* Gives every third object of s (meshes, loose triangles, instances and
+ * spheres alike) a random MotionBlur. */
+static void set_moving(struct rtl_scene *s)
+{
+    for (uint32_t o = 0; o < s->nobjects; o += 3)
+        s->objects[o].motion = v3(frand(-2, 2), frand(-2, 2), frand(-2, 2));
+}
+
+static void every_accelerator_matches_naive_with_moving_objects(void **state)
+{
+    (void)state;
+    for (int flatten = 0; flatten < 2; flatten++) {
+        rng_state = 51 + (uint64_t)flatten;
+        struct rtl_scene *s = make_instanced_scene(4, 50, 4);
+        set_moving(s);
+        rtl_geometry *g = lay_out(s, flatten);
+        assert_true(rtl_geometry_moving(g));
+        assert_true(gate(g, 3000, timed_ray, 0, &opt_longest) > 500);
+        rtl_geometry_free(g);
+        rtl_scene_destroy(s);
+    }
+}
+
+static void every_accelerator_matches_naive_with_moving_objects_lerped(void **state)
+{
+    (void)state;
+    rng_state = 55;
+    struct rtl_scene *s = make_scene(400, 4, 20, 20, random_tri);
+    set_moving(s);
+    rtl_geometry *g = lay_out(s, 0);
+    rtl_build_options opt = opt_longest;
+    opt.motion = RTL_MOTION_LERP;
+    assert_true(gate(g, 3000, timed_ray, 1, &opt) > 500);
+    rtl_geometry_free(g);
+    rtl_scene_destroy(s);
+}
+
+/* A moving sphere stands at its place plus time x motion: a ray down the
+ * z axis meets a sphere moved from x = -1 to x = 1 only mid-exposure. */
+static void a_moving_sphere_stands_where_its_time_puts_it(void **state)
+{
+    (void)state;
+    struct rtl_scene *s = scene_new();
+    add_sphere(s, v3(-1, 0, 0), 0.25f);
+    s->objects[0].motion = v3(2, 0, 0);
+    rtl_geometry *g = lay_out(s, 0);
+    for (int a = 0; a < rtl_accel_type_count(); a++) {
+        const rtl_accel_type *t = rtl_accel_type_at(a);
+        if (t->choose)
+            continue;
+        rtl_accel *acc = rtl_accel_build(t, g, &opt_longest);
+        assert_non_null(acc);
+        rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
+        rtl_hit h;
+        for (int k = 0; k <= 4; k++) {
+            rtl_ray r = {v3(0, 0, 5), v3(0, 0, -1), 0.25f * (float)k};
+            int hit = rtl_accel_closest(acc, &r, &q, &h);
+            if (hit != (k == 2))
+                fail_msg("%s: time %g %s", t->name, r.time, hit ? "hit" : "missed");
+        }
+        rtl_accel_release(acc);
+    }
+    rtl_geometry_free(g);
+    rtl_scene_destroy(s);
+}
+
 /* Embree has its own (watertight) triangle test, so it is held to
  * agreement with naive on nearly every ray, not to the last bit. */
 static void embree_agrees_with_naive(void **state)
@@ -465,12 +539,13 @@ static void embree_agrees_with_naive(void **state)
         skip(); /* built without Embree */
     rng_state = 31;
     struct rtl_scene *s = make_scene(2000, 4, 50, 20, random_tri);
+    set_moving(s); /* through Embree's own motion blur */
     rtl_geometry *g = lay_out(s, 0);
     rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g, &opt_longest), *e = rtl_accel_build(t, g, &opt_longest);
     assert_non_null(e);
     int bad = 0, hits = 0, n = 5000;
     for (int i = 0; i < n; i++) {
-        rtl_ray r = random_ray();
+        rtl_ray r = timed_ray();
         int cull = i % 2;
         rtl_query q = {.tmin = 0.0f, .tmax = INFINITY, .cull = cull};
         rtl_hit w, h;
@@ -789,7 +864,7 @@ static const float unit_box[8] = {-1, -1, -1, 0, 1, 1, 1, 0};
 
 static float slab(rtl_vec3 o, rtl_vec3 d)
 {
-    rtl_ray r = {o, d};
+    rtl_ray r = {o, d, 0};
     rtl_ray_inv ri = rtl_ray_inv_make(&r);
     return rtl_slab(unit_box, &ri, 0.0f, INFINITY);
 }
@@ -846,6 +921,9 @@ int main(void)
         cmocka_unit_test(every_accelerator_matches_naive_through_transformed_instances),
         cmocka_unit_test(culling_through_instances_matches_naive),
         cmocka_unit_test(flattened_instances_agree_with_shared_ones),
+        cmocka_unit_test(every_accelerator_matches_naive_with_moving_objects),
+        cmocka_unit_test(every_accelerator_matches_naive_with_moving_objects_lerped),
+        cmocka_unit_test(a_moving_sphere_stands_where_its_time_puts_it),
         cmocka_unit_test(embree_agrees_with_naive),
         cmocka_unit_test(bvh_leaves_cover_every_item_once),
         cmocka_unit_test(bvh_is_the_same_on_any_thread_count),

@@ -16,7 +16,7 @@ static const rtl_sphere_geom unit_sphere = {{0, 0, -5}, 1};
 static void sphere_hit_from_outside_returns_near_root(void **state)
 {
     (void)state;
-    rtl_ray r = {{0, 0, 0}, {0, 0, -1}};
+    rtl_ray r = {{0, 0, 0}, {0, 0, -1}, 0};
     float t;
     assert_true(rtl_sphere_intersect(&unit_sphere, &r, 0, INFINITY, &t));
     assert_float_equal(t, 4.0f, 1e-5f);
@@ -25,7 +25,7 @@ static void sphere_hit_from_outside_returns_near_root(void **state)
 static void sphere_hit_from_inside_returns_far_root(void **state)
 {
     (void)state;
-    rtl_ray r = {{0, 0, -5}, {0, 0, -1}};
+    rtl_ray r = {{0, 0, -5}, {0, 0, -1}, 0};
     float t;
     assert_true(rtl_sphere_intersect(&unit_sphere, &r, 0, INFINITY, &t));
     assert_float_equal(t, 1.0f, 1e-5f);
@@ -34,7 +34,7 @@ static void sphere_hit_from_inside_returns_far_root(void **state)
 static void sphere_missed_by_ray_passing_beside(void **state)
 {
     (void)state;
-    rtl_ray r = {{0, 1.5f, 0}, {0, 0, -1}};
+    rtl_ray r = {{0, 1.5f, 0}, {0, 0, -1}, 0};
     float t;
     assert_false(rtl_sphere_intersect(&unit_sphere, &r, 0, INFINITY, &t));
 }
@@ -42,7 +42,7 @@ static void sphere_missed_by_ray_passing_beside(void **state)
 static void sphere_behind_origin_is_not_hit(void **state)
 {
     (void)state;
-    rtl_ray r = {{0, 0, 0}, {0, 0, 1}};
+    rtl_ray r = {{0, 0, 0}, {0, 0, 1}, 0};
     float t;
     assert_false(rtl_sphere_intersect(&unit_sphere, &r, 0, INFINITY, &t));
 }
@@ -50,7 +50,7 @@ static void sphere_behind_origin_is_not_hit(void **state)
 static void sphere_beyond_tmax_is_not_hit(void **state)
 {
     (void)state;
-    rtl_ray r = {{0, 0, 0}, {0, 0, -1}};
+    rtl_ray r = {{0, 0, 0}, {0, 0, -1}, 0};
     float t;
     assert_false(rtl_sphere_intersect(&unit_sphere, &r, 0, 3.9f, &t));
 }
@@ -58,7 +58,7 @@ static void sphere_beyond_tmax_is_not_hit(void **state)
 static void sphere_hit_with_unnormalised_direction_scales_t(void **state)
 {
     (void)state;
-    rtl_ray r = {{0, 0, 0}, {0, 0, -2}};
+    rtl_ray r = {{0, 0, 0}, {0, 0, -2}, 0};
     float t;
     assert_true(rtl_sphere_intersect(&unit_sphere, &r, 0, INFINITY, &t));
     assert_float_equal(t, 2.0f, 1e-5f);
@@ -70,7 +70,7 @@ static void triangle_hit_reports_t_and_barycentrics(void **state)
 {
     (void)state;
     rtl_tri_geom g = unit_tri();
-    rtl_ray r = {{0.25f, 0.5f, 0}, {0, 0, -1}};
+    rtl_ray r = {{0.25f, 0.5f, 0}, {0, 0, -1}, 0};
     float t, u, v;
     assert_true(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, 0, &t, &u, &v));
     assert_float_equal(t, 1.0f, 1e-6f);
@@ -82,7 +82,7 @@ static void triangle_missed_outside_its_edges(void **state)
 {
     (void)state;
     rtl_tri_geom g = unit_tri();
-    rtl_ray r = {{0.75f, 0.75f, 0}, {0, 0, -1}};
+    rtl_ray r = {{0.75f, 0.75f, 0}, {0, 0, -1}, 0};
     float t, u, v;
     assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, 0, &t, &u, &v));
 }
@@ -91,7 +91,7 @@ static void triangle_epsilon_widens_edges(void **state)
 {
     (void)state;
     rtl_tri_geom g = unit_tri();
-    rtl_ray r = {{-1e-4f, 0.5f, 0}, {0, 0, -1}};
+    rtl_ray r = {{-1e-4f, 0.5f, 0}, {0, 0, -1}, 0};
     float t, u, v;
     assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, 0, &t, &u, &v));
     assert_true(rtl_tri_intersect(&g, &r, 0, INFINITY, 1e-3f, 0, &t, &u, &v));
@@ -101,7 +101,7 @@ static void triangle_is_hit_from_its_back(void **state)
 {
     (void)state;
     rtl_tri_geom g = unit_tri();
-    rtl_ray r = {{0.25f, 0.25f, -2}, {0, 0, 1}};
+    rtl_ray r = {{0.25f, 0.25f, -2}, {0, 0, 1}, 0};
     float t, u, v;
     assert_true(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, 0, &t, &u, &v));
     assert_float_equal(t, 1.0f, 1e-6f);
@@ -111,7 +111,7 @@ static void culling_drops_a_triangle_seen_from_its_back(void **state)
 {
     (void)state;
     rtl_tri_geom g = unit_tri();
-    rtl_ray back = {{0.25f, 0.25f, -2}, {0, 0, 1}}, front = {{0.25f, 0.25f, 0}, {0, 0, -1}};
+    rtl_ray back = {{0.25f, 0.25f, -2}, {0, 0, 1}, 0}, front = {{0.25f, 0.25f, 0}, {0, 0, -1}, 0};
     float t, u, v;
     assert_false(rtl_tri_intersect(&g, &back, 0, INFINITY, 0, 1, &t, &u, &v));
     assert_true(rtl_tri_intersect(&g, &front, 0, INFINITY, 0, 1, &t, &u, &v));
@@ -121,7 +121,7 @@ static void triangle_parallel_ray_misses(void **state)
 {
     (void)state;
     rtl_tri_geom g = unit_tri();
-    rtl_ray r = {{0.25f, 0.25f, -1}, {1, 0, 0}};
+    rtl_ray r = {{0.25f, 0.25f, -1}, {1, 0, 0}, 0};
     float t, u, v;
     assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 0, 0, &t, &u, &v));
 }
@@ -130,7 +130,7 @@ static void degenerate_triangle_never_hits(void **state)
 {
     (void)state;
     rtl_tri_geom g = rtl_tri_geom_make(v3(0, 0, -1), v3(1, 0, -1), v3(2, 0, -1));
-    rtl_ray r = {{0.5f, 0, 0}, {0, 0, -1}};
+    rtl_ray r = {{0.5f, 0, 0}, {0, 0, -1}, 0};
     float t, u, v;
     assert_false(rtl_tri_intersect(&g, &r, 0, INFINITY, 1e-6f, 0, &t, &u, &v));
 }
@@ -156,7 +156,7 @@ static const rtl_vec3 ua = {0, 0, -1}, ub = {1, 0, -1}, uc = {0, 1, -1};
 static void watertight_hit_reports_t_and_barycentrics(void **state)
 {
     (void)state;
-    rtl_ray r = {{0.25f, 0.5f, 0}, {0, 0, -1}};
+    rtl_ray r = {{0.25f, 0.5f, 0}, {0, 0, -1}, 0};
     float t, u, v;
     assert_true(watertight(ua, ub, uc, &r, 0, &t, &u, &v));
     assert_float_equal(t, 1.0f, 1e-6f);
@@ -167,7 +167,7 @@ static void watertight_hit_reports_t_and_barycentrics(void **state)
 static void watertight_missed_outside_its_edges_whatever_the_epsilon(void **state)
 {
     (void)state;
-    rtl_ray outside = {{0.75f, 0.75f, 0}, {0, 0, -1}}, just_outside = {{-1e-4f, 0.5f, 0}, {0, 0, -1}};
+    rtl_ray outside = {{0.75f, 0.75f, 0}, {0, 0, -1}, 0}, just_outside = {{-1e-4f, 0.5f, 0}, {0, 0, -1}, 0};
     float t, u, v;
     assert_false(watertight(ua, ub, uc, &outside, 0, &t, &u, &v));
     assert_false(watertight(ua, ub, uc, &just_outside, 0, &t, &u, &v));
@@ -183,7 +183,7 @@ static void watertight_hits_any_ray_direction_axis(void **state)
     for (int i = 0; i < 3; i++)
         for (int sgn = -1; sgn <= 1; sgn += 2) {
             rtl_vec3 d = v3_scale(dirs[i], (float)sgn);
-            rtl_ray r = {v3_madd(centre, d, -2.0f), d};
+            rtl_ray r = {v3_madd(centre, d, -2.0f), d, 0};
             float t, u, v;
             assert_true(watertight(a, b, c, &r, 0, &t, &u, &v));
             assert_float_equal(t, 2.0f, 1e-5f);
@@ -195,7 +195,7 @@ static void watertight_hits_any_ray_direction_axis(void **state)
 static void watertight_culling_drops_only_the_back(void **state)
 {
     (void)state;
-    rtl_ray back = {{0.25f, 0.25f, -2}, {0, 0, 1}}, front = {{0.25f, 0.25f, 0}, {0, 0, -1}};
+    rtl_ray back = {{0.25f, 0.25f, -2}, {0, 0, 1}, 0}, front = {{0.25f, 0.25f, 0}, {0, 0, -1}, 0};
     float t, u, v;
     assert_true(watertight(ua, ub, uc, &back, 0, &t, &u, &v));
     assert_false(watertight(ua, ub, uc, &back, 1, &t, &u, &v));
@@ -205,7 +205,7 @@ static void watertight_culling_drops_only_the_back(void **state)
 static void watertight_degenerate_triangle_never_hits(void **state)
 {
     (void)state;
-    rtl_ray r = {{0.5f, 0, 0}, {0, 0, -1}};
+    rtl_ray r = {{0.5f, 0, 0}, {0, 0, -1}, 0};
     float t, u, v;
     assert_false(watertight(v3(0, 0, -1), v3(1, 0, -1), v3(2, 0, -1), &r, 0, &t, &u, &v));
     assert_false(watertight(ua, ua, ua, &r, 0, &t, &u, &v));
@@ -229,7 +229,7 @@ static int shared_edge_leaks(int use_watertight, float eps, int n)
     for (int i = 0; i < n;) {
         rtl_vec3 a = vrand(), b = vrand(), c = vrand(), d = vrand();
         rtl_vec3 p = v3_madd(a, v3_sub(c, a), frand(0, 1));
-        rtl_ray r = {v3(frand(-2, 2), frand(-2, 2), frand(0, 3)), {0, 0, 0}};
+        rtl_ray r = {v3(frand(-2, 2), frand(-2, 2), frand(0, 3)), {0, 0, 0}, 0};
         r.d = v3_sub(p, r.o);
         rtl_vec3 n1 = v3_cross(v3_sub(b, a), v3_sub(c, a)), n2 = v3_cross(v3_sub(c, a), v3_sub(d, a));
         if (v3_dot(n1, r.d) * v3_dot(n2, r.d) <= 0.0f)
@@ -270,7 +270,7 @@ static void watertight_no_ray_slips_through_a_shared_vertex(void **state)
         rim[k] = v3(0.1f + cosf(phi), -0.2f + sinf(phi), -4 + frand(-0.3f, 0.3f));
     }
     for (int i = 0; i < 20000; i++) {
-        rtl_ray r = {v3(frand(-1, 1), frand(-1, 1), frand(0, 2)), {0, 0, 0}};
+        rtl_ray r = {v3(frand(-1, 1), frand(-1, 1), frand(0, 2)), {0, 0, 0}, 0};
         r.d = v3_sub(centre, r.o);
         int hit = 0;
         for (int k = 0; k < SPOKES && !hit; k++) {
@@ -314,7 +314,7 @@ static const rtl_plane_geom floor_plane = {{0, -1, 0}, {0, 1, 0}};
 static void plane_hit_from_above(void **state)
 {
     (void)state;
-    rtl_ray r = {{0, 0, 0}, {0, -1, -1}};
+    rtl_ray r = {{0, 0, 0}, {0, -1, -1}, 0};
     float t;
     assert_true(rtl_plane_intersect(&floor_plane, &r, 0, INFINITY, &t));
     assert_float_equal(t, 1.0f, 1e-6f);
@@ -323,7 +323,7 @@ static void plane_hit_from_above(void **state)
 static void plane_parallel_ray_misses(void **state)
 {
     (void)state;
-    rtl_ray r = {{0, 0, 0}, {0, 0, -1}};
+    rtl_ray r = {{0, 0, 0}, {0, 0, -1}, 0};
     float t;
     assert_false(rtl_plane_intersect(&floor_plane, &r, 0, INFINITY, &t));
 }
@@ -331,7 +331,7 @@ static void plane_parallel_ray_misses(void **state)
 static void plane_behind_origin_is_not_hit(void **state)
 {
     (void)state;
-    rtl_ray r = {{0, 0, 0}, {0, 1, 0}};
+    rtl_ray r = {{0, 0, 0}, {0, 1, 0}, 0};
     float t;
     assert_false(rtl_plane_intersect(&floor_plane, &r, 0, INFINITY, &t));
 }

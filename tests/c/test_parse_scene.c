@@ -63,15 +63,15 @@ static void look_at_camera_is_accepted(void **state)
     rtl_scene_release(s);
 }
 
-/* Two cameras with NumSamples n. */
+/* Two cameras with Handedness n. */
 static const char *two_cameras(const char *n)
 {
     static char c2[1024];
     snprintf(c2, sizeof c2,
-             "\"Camera\": [{\"NumSamples\": \"%s\", \"_id\": \"1\", \"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\","
+             "\"Camera\": [{\"Handedness\": \"%s\", \"_id\": \"1\", \"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\","
              " \"Up\": \"0 1 0\", \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\","
              " \"ImageResolution\": \"8 8\", \"ImageName\": \"a.png\"},"
-             " {\"NumSamples\": \"%s\", \"_id\": \"2\", \"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\","
+             " {\"Handedness\": \"%s\", \"_id\": \"2\", \"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\","
              " \"Up\": \"0 1 0\", \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\","
              " \"ImageResolution\": \"8 8\", \"ImageName\": \"b.png\"}]",
              n, n);
@@ -81,11 +81,11 @@ static const char *two_cameras(const char *n)
 static void unsupported_key_is_listed_once_per_key_not_a_load_error(void **state)
 {
     (void)state;
-    rtl_scene *s = rtl_scene_load(fixture_scene(two_cameras("4"), MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
+    rtl_scene *s = rtl_scene_load(fixture_scene(two_cameras("left"), MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
     assert_non_null(s);
     assert_int_equal(rtl_scene_unsupported_count(s), 1);
     const char *line = rtl_scene_unsupported(s, 0);
-    assert_non_null(strstr(line, "Scene.Cameras.Camera[0].NumSamples: not supported: samples per pixel"));
+    assert_non_null(strstr(line, "Scene.Cameras.Camera[0].Handedness: not supported: a left-handed camera"));
     assert_non_null(strstr(line, "(2 times)"));
     rtl_scene_release(s);
 }
@@ -93,7 +93,7 @@ static void unsupported_key_is_listed_once_per_key_not_a_load_error(void **state
 static void key_whose_value_cannot_change_the_image_is_accepted(void **state)
 {
     (void)state;
-    rtl_scene *s = rtl_scene_load(fixture_scene(two_cameras("1"), MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
+    rtl_scene *s = rtl_scene_load(fixture_scene(two_cameras("right"), MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
     assert_non_null(s);
     assert_int_equal(rtl_scene_unsupported_count(s), 0);
     rtl_scene_release(s);
@@ -113,11 +113,11 @@ static void misspelt_key_is_unsupported_by_name(void **state)
 static void later_homework_light_is_unsupported_by_name(void **state)
 {
     (void)state;
-    const char *lights = "\"AmbientLight\": \"25 25 25\", \"AreaLight\": {\"Position\": \"0 1 0\"}";
+    const char *lights = "\"AmbientLight\": \"25 25 25\", \"SpotLight\": {\"Position\": \"0 1 0\"}";
     rtl_scene *s = rtl_scene_load(fixture_scene_lit(CAMERA_OK, lights, MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
     assert_non_null(s);
     assert_int_equal(rtl_scene_unsupported_count(s), 1);
-    assert_non_null(strstr(rtl_scene_unsupported(s, 0), "Scene.Lights.AreaLight: not supported: area lights"));
+    assert_non_null(strstr(rtl_scene_unsupported(s, 0), "Scene.Lights.SpotLight: not supported: spot lights"));
     rtl_scene_release(s);
 }
 

@@ -333,7 +333,7 @@ static void culling_and_build_settings_are_validated(void **state)
     rtl_settings_release(st);
 }
 
-static void culling_all_drops_a_triangle_seen_from_behind(void **state)
+static void culling_primary_drops_a_triangle_seen_from_behind(void **state)
 {
     (void)state;
     /* The only triangle faces away from the camera (clockwise as seen). */
@@ -341,6 +341,7 @@ static void culling_all_drops_a_triangle_seen_from_behind(void **state)
     const char *verts = "\"_data\": \"-9 -9 -2 9 -9 -2 0 9 -2\"";
     rtl_scene *s = rtl_scene_load(fixture_scene(CAMERA_OK, MATERIALS_OK, verts, objects));
     rtl_settings *st = rtl_settings_new();
+    rtl_settings_set(st, "cull", "none");
     rtl_image *seen = rtl_render(s, 0, st);
     rtl_settings_set(st, "cull", "primary");
     rtl_image *culled = rtl_render(s, 0, st);
@@ -546,7 +547,7 @@ int main(void)
         cmocka_unit_test(auto_names_its_choice_and_reason),
         cmocka_unit_test(bench_hits_and_checksum_agree_across_accelerators),
         cmocka_unit_test(culling_and_build_settings_are_validated),
-        cmocka_unit_test(culling_all_drops_a_triangle_seen_from_behind),
+        cmocka_unit_test(culling_primary_drops_a_triangle_seen_from_behind),
         cmocka_unit_test(robustness_settings_default_to_the_course_rules),
         cmocka_unit_test(watertight_renders_what_moller_trumbore_renders_away_from_edges),
         cmocka_unit_test(scaled_offset_keeps_a_far_floor_free_of_shadow_acne),

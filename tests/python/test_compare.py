@@ -29,9 +29,9 @@ def test_a_difference_of_eight_is_not_off():
     assert compare.diff(a, b)["pct_off"] == 1.0
 
 
-def test_to_bytes_clamps_and_rounds_like_the_png_writer():
-    v = np.array([-5, np.nan, 0.49, 0.5, 1.5, 254.49, 254.5, 255, 1e9], dtype=np.float32)
-    assert compare.to_bytes(v).tolist() == [0, 0, 0, 1, 2, 254, 255, 255, 255]
+def test_to_bytes_clamps_and_truncates_like_the_png_writer():
+    v = np.array([-5, np.nan, 0.49, 0.99, 1.5, 254.49, 254.99, 255, 1e9], dtype=np.float32)
+    assert compare.to_bytes(v).tolist() == [0, 0, 0, 0, 1, 254, 254, 255, 255]
 
 
 def test_written_and_read_images_round_trip(tmp_path):

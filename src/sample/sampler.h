@@ -1,0 +1,67 @@
+/* Random numbers for sampled rendering (distribution ray tracing): a pure
+ * function of (seed, pixel, sample index, dimension), never a stream, so
+ * that an image depends on its seed alone, whichever thread renders a
+ * pixel and in whatever order (pbrt-v4's hashed samplers work so).
+ *
+ * Each dimension of a pixel's samples is stratified across them: sample i
+ * falls in stratum perm_d(i) of that dimension, where perm_d is a random
+ * permutation of the pixel's strata drawn for each dimension (the course's
+ * "shuffle the strata", done by Kensler's hashed permutation instead of a
+ * stored array), and jittered within it. A square count N takes a
+ * sqrt(N) x sqrt(N) grid in every 2D dimension; any other count takes N
+ * strata along each axis of a 2D dimension, independently permuted (Latin
+ * hypercube, "N-rooks"), which stratifies each axis but not the square. */
+#ifndef RTL_SAMPLER_H
+#define RTL_SAMPLER_H
+
+#include <stdint.h>
+
+#include "math/real.h"
+
+/* The dimensions a sample asks for, by what they place. A bounce's
+ * dimensions follow the fixed ones, RTL_DIM_PER_BOUNCE of them a bounce:
+ * its glossy direction, then one per area light (rtl_dim_light). */
+enum {
+    RTL_DIM_PIXEL,  /* 2D: where in the pixel */
+    RTL_DIM_LENS,   /* 2D: where on the aperture */
+    RTL_DIM_TIME,   /* 1D: when in the exposure */
+    RTL_DIM_BOUNCE, /* first bounce dimension */
+};
+enum { RTL_DIM_GLOSSY = 0, RTL_DIM_AREA = 1 };
+
+/* One pixel's sample being drawn. */
+typedef struct rtl_pixel_sampler {
+    uint64_t key;   /* the hash of (seed, pixel) */
+    uint32_t spp;   /* samples of the pixel */
+    uint32_t root;  /* sqrt(spp) when spp is square, else 0 */
+    uint32_t index; /* this sample's */
+    int correlated; /* the correlated-samples bug: every dimension asks dimension 0 */
+    uint32_t spawned; /* rays the time-per-ray bug has drawn a time for in this sample */
+} rtl_pixel_sampler;
+
+/* Starts pixel `pixel`'s sample `index` of `spp`. */
+void rtl_sampler_start(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint32_t spp, uint32_t index);
+
+/* The dimension of bounce `depth`'s slot (RTL_DIM_GLOSSY, or RTL_DIM_AREA
+ * + the area light's index) in a scene of `nareas` area lights. */
+static inline uint32_t rtl_dim_bounce(int depth, uint32_t slot, int nareas)
+{
+    return RTL_DIM_BOUNCE + (uint32_t)depth * (uint32_t)(RTL_DIM_AREA + nareas) + slot;
+}
+
+/* This sample's value of 1D dimension dim, in [0, 1). */
+rtl_real rtl_sample_1d(const rtl_pixel_sampler *s, uint32_t dim);
+
+/* This sample's point of 2D dimension dim, in [0, 1)^2. */
+void rtl_sample_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a, rtl_real *b);
+
+/* A value in [0, 1) from a hash of (seed, index, dim) alone, not
+ * stratified: what the time-per-ray bug draws for every spawned ray. */
+rtl_real rtl_sample_hash(uint64_t key, uint64_t index, uint32_t dim);
+
+/* i's place in a random permutation of [0, n) chosen by key (Kensler,
+ * "Correlated Multi-Jittered Sampling", 2013): a bijection of the
+ * smallest power of two above n, walked until it lands below n. */
+uint32_t rtl_permute(uint32_t i, uint32_t n, uint32_t key);
+
+#endif
