@@ -10,7 +10,8 @@ PACKAGES := $(shell grep -v '^\#' debian-packages.txt)
 # The course scenes, when present beside the checkout (as in CI).
 RTLAB_COURSE_SCENES ?= $(abspath ../shared/scenes/course/hw1)
 RTLAB_COURSE_SCENES_HW2 ?= $(abspath ../shared/scenes/course/hw2)
-export RTLAB_COURSE_SCENES RTLAB_COURSE_SCENES_HW2
+RTLAB_COURSE_SCENES_HW3 ?= $(abspath ../shared/scenes/course/hw3)
+export RTLAB_COURSE_SCENES RTLAB_COURSE_SCENES_HW2 RTLAB_COURSE_SCENES_HW3
 
 .PHONY: all deps build demo test test-unit test-python test-sanitize ablate notebooks figures milestones fuzz stability clean
 
@@ -83,7 +84,7 @@ fuzz: deps
 	CC=clang meson setup $$([ -f $(FUZZ_BUILD)/build.ninja ] && echo --reconfigure) $(FUZZ_BUILD) -Dfuzz=true \
 	  -Dbuildtype=debugoptimized -Db_sanitize=address,undefined -Db_lundef=false -Dembree=disabled \
 	  -Dfuzz_seconds=$(FUZZ_SECONDS) -Dcourse_scenes="$(RTLAB_COURSE_SCENES)" \
-	  -Dcourse_scenes_hw2="$(RTLAB_COURSE_SCENES_HW2)"
+	  -Dcourse_scenes_hw2="$(RTLAB_COURSE_SCENES_HW2)" -Dcourse_scenes_hw3="$(RTLAB_COURSE_SCENES_HW3)"
 	ninja -C $(FUZZ_BUILD) fuzz
 
 # The milestone contact sheet: make milestones (writes build/milestones/demo.png)
@@ -106,11 +107,12 @@ test-unit: build
 
 # The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 # Sanitized code runs several times slower, so conformance renders naive
-# and mesh-aabb images only for the small scenes and samples fewer rays.
+# and mesh-aabb images only for the small scenes, samples fewer rays, and
+# renders HW3 at 4 samples a pixel (its structure gate at 1).
 test-sanitize: deps
 	[ -f $(ASAN_BUILD)/build.ninja ] || meson setup $(ASAN_BUILD) -Dbuildtype=debugoptimized -Db_sanitize=address,undefined -Db_lundef=false
 	ninja -C $(ASAN_BUILD)
-	RTLAB_MAX_COST=5e8 RTLAB_RAY_SAMPLE=2000 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	RTLAB_MAX_COST=5e8 RTLAB_RAY_SAMPLE=2000 RTLAB_HW3_SPP=4 RTLAB_GATE_SPP=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	  meson test -C $(ASAN_BUILD) --print-errorlogs --timeout-multiplier 4; status=$$?; \
 	$(PYTHON) tests/summary.py $(ASAN_BUILD)/meson-logs/testlog.json || exit 1; [ $$status -eq 0 ] || exit $$status
 	# The double core (precision double) and the knobs are reached only

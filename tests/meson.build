@@ -1,6 +1,6 @@
 cmocka_dep = dependency('cmocka')
 
-unit_tests = ['geometry', 'camera', 'materials', 'parse_scene', 'transforms', 'ply', 'render', 'accel', 'milestones']
+unit_tests = ['geometry', 'camera', 'sample', 'materials', 'parse_scene', 'transforms', 'ply', 'render', 'sampled', 'accel', 'milestones']
 foreach t : unit_tests
   exe = executable('test_' + t, 'c/test_' + t + '.c', dependencies : [core_dep, cmocka_dep],
     c_args : ['-DRTLAB_SOURCE_ROOT="@0@"'.format(meson.project_source_root())])
@@ -15,10 +15,15 @@ course_scenes_hw2 = get_option('course_scenes_hw2')
 if course_scenes_hw2 == ''
   course_scenes_hw2 = meson.project_source_root() / '..' / 'shared' / 'scenes' / 'course' / 'hw2'
 endif
+course_scenes_hw3 = get_option('course_scenes_hw3')
+if course_scenes_hw3 == ''
+  course_scenes_hw3 = meson.project_source_root() / '..' / 'shared' / 'scenes' / 'course' / 'hw3'
+endif
 conformance = executable('conformance', 'c/conformance.c', dependencies : [core_dep])
-test('conformance', conformance, suite : 'conformance', timeout : 1800, is_parallel : false,
+test('conformance', conformance, suite : 'conformance', timeout : 3600, is_parallel : false,
   env : {'RTLAB_COURSE_SCENES_DEFAULT' : course_scenes,
          'RTLAB_COURSE_SCENES_HW2_DEFAULT' : course_scenes_hw2,
+         'RTLAB_COURSE_SCENES_HW3_DEFAULT' : course_scenes_hw3,
          'RTLAB_CONFORMANCE_OUT' : meson.current_build_dir()})
 
 

@@ -323,14 +323,16 @@ static rtl_error commit_geometry(rtl_scene *s, const struct rtl_settings *st, un
 }
 
 /* About the rays the structure will serve: a render of every camera
- * traces one per pixel and a shadow ray per light, and a sequence renders
- * `frames` such scenes on it (auto weighs the build against them). */
+ * traces one per sample of each pixel and a shadow ray per light, and a
+ * sequence renders `frames` such scenes on it (auto weighs the build
+ * against them). */
 static double render_rays(const rtl_scene *s, const struct rtl_settings *st)
 {
-    double pixels = 0;
+    double samples = 0;
     for (int c = 0; c < s->ncameras; c++)
-        pixels += (double)s->cameras[c].width * s->cameras[c].height;
-    return pixels * (1 + s->nlights) * st->frames;
+        samples += (double)s->cameras[c].width * s->cameras[c].height *
+                   (st->spp > 0 ? st->spp : s->cameras[c].num_samples);
+    return samples * (1 + s->nlights + s->nareas) * st->frames;
 }
 
 /* The settings that decide what the accelerator looks like; a commit with
@@ -341,12 +343,12 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     if (err || (err = commit_geometry(s, st, bugs)))
         return err;
     rtl_context *ctx = s->ctx;
-    /* frames changes only what a policy (auto) picks, not a structure. */
+    /* frames and spp change only what a policy (auto) picks, not a structure. */
     char key[sizeof ctx->accel_key];
-    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str,
+    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str,
              st->sah_bins, st->tri_test_str, st->levels_str, st->simd_str, st->grid_lambda_str, st->sbvh_budget_str,
-             st->kd_traverse_str, st->kd_isect_str, st->accel->choose ? st->frames_str : "", st->motion_str,
-             ctx->geom_key);
+             st->kd_traverse_str, st->kd_isect_str, st->accel->choose ? st->frames_str : "",
+             st->accel->choose ? st->spp_str : "", st->motion_str, ctx->geom_key);
     if (ctx->accel && !strcmp(key, ctx->accel_key))
         return RTL_ERROR_NONE;
     rtl_context_drop(ctx, 0);

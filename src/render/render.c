@@ -119,7 +119,7 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
     const pixel_plan plan = plan_pixels(cam, p, rtl_geometry_moving(ctx->geom));
 #pragma omp parallel num_threads(threads)
     {
-        rtl_pixel_sampler sampler;
+        rtl_pixel_sampler sampler = {0};
         rtl_tracer tr = rtl_tracer_make(scene, ctx, p, per_thread ? &per_thread[omp_get_thread_num()] : NULL);
         tr.sampler = &sampler;
         /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */

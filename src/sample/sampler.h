@@ -35,11 +35,16 @@ typedef struct rtl_pixel_sampler {
     uint32_t spp;   /* samples of the pixel */
     uint32_t root;  /* sqrt(spp) when spp is square, else 0 */
     uint32_t index; /* this sample's */
+    /* Division by root as a multiplication (exact for these sizes), and
+     * reciprocals: the sampler runs for every dimension of every sample. */
+    uint64_t root_magic;
+    rtl_real inv_spp, inv_root;
     int correlated; /* the correlated-samples bug: every dimension asks dimension 0 */
     uint32_t spawned; /* rays the time-per-ray bug has drawn a time for in this sample */
 } rtl_pixel_sampler;
 
-/* Starts pixel `pixel`'s sample `index` of `spp`. */
+/* Starts pixel `pixel`'s sample `index` of `spp`. s is zeroed before its
+ * first start (it keeps what depends on spp alone from one to the next). */
 void rtl_sampler_start(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint32_t spp, uint32_t index);
 
 /* The dimension of bounce `depth`'s slot (RTL_DIM_GLOSSY, or RTL_DIM_AREA

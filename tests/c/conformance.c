@@ -14,12 +14,28 @@
  * instances flattened, which must pass the same accuracy gate; and each of
  * the transformation bugs must change at least one hw2 image.
  *
+ * HW3 images are averages of random samples, so they are judged by the
+ * noise gate (docs/scene-format.md, "Judging sampled images"): each camera
+ * is rendered with seeds 1 and 2 at its own NumSamples, and passes when
+ * MAE(seed 1, reference) <= 1.25 MAE(seed 1, seed 2) + 0.25, the mean
+ * signed difference from the reference is within +-0.3, and at most 0.5 %
+ * of 4 x 4 pixel blocks, averaged, are off by more than 8. Their structure
+ * gate renders at RTLAB_GATE_SPP samples (every structure, both instance
+ * layouts and both motion modes the same bytes as the reference
+ * structure's), and samples rays at times across the exposure.
+ *
  * Environment:
  *   RTLAB_COURSE_SCENES  the hw1 folder; else RTLAB_COURSE_SCENES_DEFAULT,
  *                        which meson sets
- *   RTLAB_COURSE_SCENES_HW2  likewise the hw2 folder (..._HW2_DEFAULT); a
+ *   RTLAB_COURSE_SCENES_HW2, RTLAB_COURSE_SCENES_HW3  likewise the hw2 and
+ *                        hw3 folders (..._HW2_DEFAULT, ..._HW3_DEFAULT); a
  *                        folder that is absent is skipped with a message, and
- *                        the test is skipped (exit 77) when both are
+ *                        the test is skipped (exit 77) when all are
+ *   RTLAB_HW3_SPP        samples per pixel of the HW3 renders instead of
+ *                        each camera's (the sanitized build's budget); the
+ *                        noise gate is then printed but not applied, the
+ *                        references being made at the full count
+ *   RTLAB_GATE_SPP       samples per pixel of the HW3 structure gate (2)
  *   RTLAB_ACCEL          accelerator whose renders are compared with the
  *                        references (default bvh-sah)
  *   RTLAB_GATE           1 (default) or 0: run the accelerator gate
@@ -52,7 +68,8 @@ static int gate, failures, passes, pending;
 /* How many hw2 images each transformation bug changed. */
 static const char *const hw2_bugs[] = {"normals-by-m", "reversed-transforms", "ignore-reset"};
 enum { NBUGS = sizeof hw2_bugs / sizeof hw2_bugs[0] };
-static int bug_changed[NBUGS], hw2_images, in_hw2;
+static int bug_changed[NBUGS], hw2_images, in_hw2, in_hw3;
+static int hw3_spp, gate_spp = 2;
 
 static void report(int ok) { ok ? passes++ : failures++; }
 
@@ -120,16 +137,32 @@ static void compare_with_reference(const char *name, const char *method, const r
     report(ok);
 }
 
+/* The settings of HW3's structure gate: few samples, and `key` = `value`. */
+static rtl_settings *gate_settings(const char *accel, const char *key, const char *value)
+{
+    rtl_settings *st = settings_for(accel);
+    char spp[16];
+    snprintf(spp, sizeof spp, "%d", gate_spp);
+    if (in_hw3)
+        rtl_settings_set(st, "spp", spp);
+    if (key)
+        rtl_settings_set(st, key, value);
+    return st;
+}
+
 /* Every other accelerator must produce the same bytes; the brute-force
- * ones only where the scene is small enough to render that way. */
+ * ones only where the scene is small enough to render that way. For HW3,
+ * want is the reference structure's render at the gate's samples, and the
+ * other instance layout and motion mode must give it too. */
 static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
 {
     const char *name = rtl_scene_camera_image_name(s, cam);
     double cost = (double)want->width * want->height * (double)rtl_scene_primitive_count(s);
     size_t n = (size_t)want->width * want->height * 3;
-    for (int a = 0; a < rtl_accel_count(); a++) {
+    static const char *const hw3_variants[][2] = {{NULL, NULL}, {"instances", "flatten"}, {"motion", "lerp"}};
+    for (int a = 0, k = 0; a < rtl_accel_count(); k = in_hw3 && k + 1 < 3 ? k + 1 : (a++, 0)) {
         const char *other = rtl_accel_name(a);
-        if (!strcmp(other, ref_accel) || !strcmp(other, "auto"))
+        if ((!strcmp(other, ref_accel) && !k) || !strcmp(other, "auto"))
             continue;
         if ((!strcmp(other, "naive") || !strcmp(other, "mesh-aabb")) && cost > max_cost) {
             printf("pend  %-36s %-10s %.1e pixel-primitives is over RTLAB_MAX_COST (rays sampled below)\n", name,
@@ -137,16 +170,19 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
             pending++;
             continue;
         }
-        rtl_settings *st = settings_for(other);
+        rtl_settings *st = gate_settings(other, hw3_variants[k][0], hw3_variants[k][1]);
         rtl_image *img = rtl_render(s, cam, st);
         size_t differ = img ? 0 : n;
         for (size_t i = 0; img && i < n; i++)
             differ += rtl_to_byte(img->data[i]) != rtl_to_byte(want->data[i]);
         /* Embree's own triangle and sphere tests may decide grazing rays
-         * and shared edges the other way: it is held to 0.1 %, not to 0. */
-        int exact = strcmp(other, "embree") != 0, ok = exact ? !differ : differ <= n / 1000;
-        printf("%s  %-36s %-10s %zu of %zu channel values differ from %s\n", !ok ? "FAIL" : differ ? "near" : "same",
-               name, other, differ, n, ref_accel);
+         * and shared edges the other way: it is held to 0.1 %, not to 0;
+         * so is a flattened layout, whose baked triangles round apart. */
+        int exact = strcmp(other, "embree") != 0 && k != 1, ok = exact ? !differ : differ <= n / 1000;
+        char label[64];
+        snprintf(label, sizeof label, "%s%s%s", other, k ? " " : "", k ? hw3_variants[k][1] : "");
+        printf("%s  %-36s %-16s %zu of %zu channel values differ from %s\n", !ok ? "FAIL" : differ ? "near" : "same",
+               name, label, differ, n, ref_accel);
         report(ok);
         rtl_image_release(img);
         rtl_settings_release(st);
@@ -179,12 +215,14 @@ static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *
         long p = i * step;
         rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
         sm->rays[i] = rtl_camera_ray(c, (int)(p % c->width), (int)(p / c->width));
+        /* Times across the exposure, where anything moves. */
+        sm->rays[i].time = (rtl_real)(i % 101) / RTL_R(101.0);
         if (!(sm->found[i] = rtl_accel_closest(naive, &sm->rays[i], &q, &sm->hits[i])))
             continue;
         rtl_surface sf = rtl_surface_at(&tr, &sm->rays[i], &sm->hits[i]);
         rtl_vec3 o = sm->origins[i] = rtl_spawn_ray(&tr, &sf, sf.ng).o;
         for (int l = 0; l < s->nlights; l++) {
-            rtl_ray sr = {o, v3_sub(s->lights[l].position, o), 0};
+            rtl_ray sr = {o, v3_sub(s->lights[l].position, o), sm->rays[i].time};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
             sm->blocked[i * nl + l] = (unsigned char)rtl_accel_any(naive, &sr, &sq);
         }
@@ -216,7 +254,7 @@ static long gate_variant_rays(const rtl_scene *s, const sampled *sm, const rtl_a
             continue;
         }
         for (int l = 0; hit && l < s->nlights; l++) {
-            rtl_ray sr = {sm->origins[i], v3_sub(s->lights[l].position, sm->origins[i]), 0};
+            rtl_ray sr = {sm->origins[i], v3_sub(s->lights[l].position, sm->origins[i]), sm->rays[i].time};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
             bad += rtl_accel_any(acc, &sr, &sq) != sm->blocked[i * nl + l];
             ++*rays;
@@ -243,17 +281,20 @@ static void gate_rays(rtl_scene *s, int cam)
         if (!strcmp(t->name, "naive") || t->choose)
             continue;
         gate_variant v[GATE_MAX_VARIANTS];
-        for (int k = 0, n = gate_variants(t, opt, v); k < n; k++) {
-            rtl_accel *acc = rtl_accel_build(t, g, &v[k].opt);
-            long rays = 0, bad = acc ? gate_variant_rays(s, &sm, acc, &rays) : 0;
-            /* Embree has its own triangle test: it is held to agreement, not to
-             * the last bit (docs/accelerators.md). */
-            int exact = strcmp(t->name, "embree") != 0, ok = acc && (exact ? bad == 0 : bad <= rays / 1000);
-            printf("%s  %-36s %-26s %ld of %ld sampled rays disagree with naive\n", ok ? "rays" : "FAIL",
-                   rtl_scene_camera_image_name(s, cam), v[k].label, bad, rays);
-            report(ok);
-            rtl_accel_release(acc);
-        }
+        /* Where anything moves, both motion modes. */
+        for (int m = 0; m < (rtl_geometry_moving(g) ? 2 : 1); m++)
+            for (int k = 0, n = gate_variants(t, opt, v); k < n; k++) {
+                v[k].opt.motion = m ? RTL_MOTION_LERP : RTL_MOTION_SWEPT;
+                rtl_accel *acc = rtl_accel_build(t, g, &v[k].opt);
+                long rays = 0, bad = acc ? gate_variant_rays(s, &sm, acc, &rays) : 0;
+                /* Embree has its own triangle test: it is held to agreement, not to
+                 * the last bit (docs/accelerators.md). */
+                int exact = strcmp(t->name, "embree") != 0, ok = acc && (exact ? bad == 0 : bad <= rays / 1000);
+                printf("%s  %-36s %-26s%s %ld of %ld sampled rays disagree with naive\n", ok ? "rays" : "FAIL",
+                       rtl_scene_camera_image_name(s, cam), v[k].label, m ? " lerp" : "", bad, rays);
+                report(ok);
+                rtl_accel_release(acc);
+            }
     }
     sampled_free(&sm);
     rtl_accel_release(naive);
@@ -308,6 +349,79 @@ static void check_bugs(rtl_scene *s, int cam, const rtl_image *good)
     }
 }
 
+/* The noise gate's three numbers and its verdict, of 8-bit renders with
+ * seeds 1 and 2 against the reference (see the top of this file). */
+static void noise_gate(const char *name, const rtl_image *a, const rtl_image *b, const unsigned char *ref)
+{
+    int w = a->width, h = a->height, bw = w / 4, bh = h / 4;
+    size_t n = (size_t)w * h * 3, off = 0;
+    double mae = 0, noise = 0, bias = 0;
+    for (size_t i = 0; i < n; i++) {
+        int x = rtl_to_byte(a->data[i]), y = rtl_to_byte(b->data[i]);
+        mae += abs(x - ref[i]), noise += abs(x - y), bias += x - ref[i];
+    }
+    mae /= (double)n, noise /= (double)n, bias /= (double)n;
+    for (int by = 0; by < bh; by++)
+        for (int bx = 0; bx < bw; bx++) {
+            int worst = 0;
+            for (int c = 0; c < 3; c++) {
+                int d = 0;
+                for (int y = 4 * by; y < 4 * by + 4; y++)
+                    for (int x = 4 * bx; x < 4 * bx + 4; x++) {
+                        size_t i = ((size_t)y * w + x) * 3 + c;
+                        d += rtl_to_byte(a->data[i]) - ref[i];
+                    }
+                worst = abs(d) > worst ? abs(d) : worst;
+            }
+            off += worst > 8 * 16;
+        }
+    double blocks = bw && bh ? 100.0 * off / ((double)bw * bh) : 0;
+    int ok = mae <= 1.25 * noise + 0.25 && fabs(bias) <= 0.3 && blocks <= 0.5;
+    printf("%s  %-36s MAE %6.3f  seeds apart %6.3f  bias %+6.3f  blocks>8 %5.2f%%  render %8.1f ms%s\n",
+           hw3_spp ? "info" : ok ? "ok  " : "FAIL", name, mae, noise, bias, blocks, a->render_ms,
+           hw3_spp ? " (fewer samples than the reference's: not gated)" : "");
+    report(ok || hw3_spp);
+}
+
+/* A HW3 camera: the noise gate at the camera's samples (or RTLAB_HW3_SPP),
+ * then the structure gate at the gate's. */
+static void check_sampled_camera(rtl_scene *s, int cam, const unsigned char *want)
+{
+    const char *name = rtl_scene_camera_image_name(s, cam);
+    char spp[16];
+    snprintf(spp, sizeof spp, "%d", hw3_spp);
+    rtl_image *img[2] = {NULL, NULL};
+    for (int k = 0; k < 2; k++) {
+        rtl_settings *st = settings_for(ref_accel);
+        rtl_settings_set(st, "seed", k ? "2" : "1");
+        if (hw3_spp)
+            rtl_settings_set(st, "spp", spp);
+        img[k] = rtl_render(s, cam, st);
+        rtl_settings_release(st);
+    }
+    if (img[0] && img[1]) {
+        noise_gate(name, img[0], img[1], want);
+        if (out_dir) {
+            char out[8192];
+            snprintf(out, sizeof out, "%s/%s", out_dir, name);
+            rtl_image_write(img[0], out);
+        }
+    } else {
+        printf("FAIL  %-36s %s\n", name, rtl_get_error_message());
+        report(0);
+    }
+    rtl_settings *st = gate_settings(ref_accel, NULL, NULL);
+    rtl_image *few = gate ? rtl_render(s, cam, st) : NULL;
+    if (few) {
+        gate_images(s, cam, few);
+        gate_rays(s, cam);
+    }
+    rtl_image_release(few);
+    rtl_settings_release(st);
+    rtl_image_release(img[0]);
+    rtl_image_release(img[1]);
+}
+
 static void check_camera(rtl_scene *s, int cam, const char *rel_dir, const rtl_settings *st)
 {
     char ref[8192];
@@ -315,7 +429,16 @@ static void check_camera(rtl_scene *s, int cam, const char *rel_dir, const rtl_s
     snprintf(ref, sizeof ref, "%s/ref/%s%s%s", root, rel_dir, *rel_dir ? "/" : "", name);
     int w, h;
     unsigned char *want = read_png(ref, &w, &h);
-    rtl_image *img = want ? rtl_render(s, cam, st) : NULL;
+    rtl_image *img = want && !in_hw3 ? rtl_render(s, cam, st) : NULL;
+    if (want && in_hw3) {
+        if (rtl_scene_camera_width(s, cam) == w && rtl_scene_camera_height(s, cam) == h)
+            check_sampled_camera(s, cam, want);
+        else
+            printf("FAIL  %-36s size differs from the reference\n", name), report(0);
+        free(want);
+        fflush(stdout);
+        return;
+    }
     if (!want || !img || w != img->width || h != img->height) {
         printf("FAIL  %-36s %s\n", name,
                !want ? "no reference image" : !img ? rtl_get_error_message() : "size differs from the reference");
@@ -384,7 +507,7 @@ static const char *course_folder(const char *var, const char *fallback)
     if (!dir || !*dir || stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
         printf("SKIP: %s: the course scenes are absent (%s=%s); point it at a folder such as "
                "../shared/scenes/course/%s\n",
-               var, var, dir ? dir : "", strstr(var, "HW2") ? "hw2" : "hw1");
+               var, var, dir ? dir : "", strstr(var, "HW3") ? "hw3" : strstr(var, "HW2") ? "hw2" : "hw1");
         return NULL;
     }
     return dir;
@@ -394,19 +517,24 @@ int main(void)
 {
     const char *hw1 = course_folder("RTLAB_COURSE_SCENES", "RTLAB_COURSE_SCENES_DEFAULT");
     const char *hw2 = course_folder("RTLAB_COURSE_SCENES_HW2", "RTLAB_COURSE_SCENES_HW2_DEFAULT");
-    if (!hw1 && !hw2)
+    const char *hw3 = course_folder("RTLAB_COURSE_SCENES_HW3", "RTLAB_COURSE_SCENES_HW3_DEFAULT");
+    if (!hw1 && !hw2 && !hw3)
         return 77;
+    if (getenv("RTLAB_HW3_SPP"))
+        hw3_spp = atoi(getenv("RTLAB_HW3_SPP")) > 0 ? atoi(getenv("RTLAB_HW3_SPP")) : 0;
+    if (getenv("RTLAB_GATE_SPP") && atoi(getenv("RTLAB_GATE_SPP")) > 0)
+        gate_spp = atoi(getenv("RTLAB_GATE_SPP"));
     ref_accel = getenv("RTLAB_ACCEL") ? getenv("RTLAB_ACCEL") : "bvh-sah";
     out_dir = getenv("RTLAB_CONFORMANCE_OUT");
     gate = !getenv("RTLAB_GATE") || strcmp(getenv("RTLAB_GATE"), "0");
     max_cost = getenv("RTLAB_MAX_COST") ? atof(getenv("RTLAB_MAX_COST")) : 2e10;
     if (getenv("RTLAB_RAY_SAMPLE") && atol(getenv("RTLAB_RAY_SAMPLE")) > 0)
         ray_sample = atol(getenv("RTLAB_RAY_SAMPLE"));
-    const char *roots[2] = {hw1, hw2};
-    for (int r = 0; r < 2; r++) {
+    const char *roots[3] = {hw1, hw2, hw3};
+    for (int r = 0; r < 3; r++) {
         if (!(root = roots[r]))
             continue;
-        in_hw2 = r == 1;
+        in_hw2 = r == 1, in_hw3 = r == 2;
         printf("conformance: scenes under %s, reference accelerator %s, gate %s\n", root, ref_accel,
                gate ? "on" : "off");
         if (nftw(root, visit, 16, FTW_PHYS) != 0) {

@@ -32,6 +32,34 @@ static void gaze_camera_rays_pass_through_pixel_centres(void **state)
     assert_dir(rtl_camera_ray(&c, 1, 1).d, v3(0.5f, -0.5f, -1));
 }
 
+/* Every ray through one image point, from anywhere on the lens, meets
+ * the others FocusDistance along the gaze. */
+static void thin_lens_rays_through_a_pixel_meet_at_the_focus_distance(void **state)
+{
+    (void)state;
+    rtl_camera c = gaze_camera();
+    c.aperture = 0.5f, c.focus = 4;
+    rtl_ray a = rtl_camera_ray_at(&c, 0.3f, 1.7f, 0.0f, 0.0f, 0), b = rtl_camera_ray_at(&c, 0.3f, 1.7f, 0.9f, 0.6f, 0);
+    rtl_vec3 pa = v3_madd(a.o, a.d, 4.0f / -a.d.z), pb = v3_madd(b.o, b.d, (4.0f - b.o.z) / -b.d.z);
+    assert_float_equal(pa.x, pb.x, 1e-5f);
+    assert_float_equal(pa.y, pb.y, 1e-5f);
+    assert_float_equal(pa.z, -4.0f, 1e-5f);
+    /* The origins lie on the aperture square, in the u-v plane. */
+    assert_float_equal(a.o.x, -0.25f, 1e-6f);
+    assert_float_equal(b.o.y, 0.05f, 1e-6f);
+    assert_float_equal(b.o.z, 0.0f, 0);
+}
+
+static void pinhole_ray_at_the_centre_is_the_centre_ray_and_keeps_its_time(void **state)
+{
+    (void)state;
+    rtl_camera c = gaze_camera();
+    rtl_ray a = rtl_camera_ray(&c, 1, 0), b = rtl_camera_ray_at(&c, 1.5f, 0.5f, 0.1f, 0.9f, 0.25f);
+    assert_memory_equal(&a.o, &b.o, sizeof a.o);
+    assert_memory_equal(&a.d, &b.d, sizeof a.d);
+    assert_float_equal(b.time, 0.25f, 0);
+}
+
 static void gaze_camera_rays_start_at_the_eye(void **state)
 {
     (void)state;
@@ -104,6 +132,8 @@ int main(void)
         cmocka_unit_test(look_at_camera_window_follows_fov_and_aspect),
         cmocka_unit_test(look_at_camera_centre_ray_hits_the_gaze_point),
         cmocka_unit_test(image_name_is_reduced_to_its_base_name),
+        cmocka_unit_test(thin_lens_rays_through_a_pixel_meet_at_the_focus_distance),
+        cmocka_unit_test(pinhole_ray_at_the_centre_is_the_centre_ray_and_keeps_its_time),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -52,7 +52,7 @@ t_list_accels() {
 }
 t_bench_prints_one_line_per_accelerator_with_equal_hits() {
     out=$("$RTLAB" bench --accel all --seconds 0 "$SRC/experiments/scenes/demo.json") || return 1
-    re='^bench scene=demo accel=[a-z-]+ threads=[0-9]+ cull=none tri_test=mt instances=shared levels=auto simd=[a-z0-9]+ prims=1039 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ checksum=[0-9]+$'
+    re='^bench scene=demo accel=[a-z-]+ threads=[0-9]+ cull=primary tri_test=mt instances=shared levels=auto simd=[a-z0-9]+ prims=1039 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ checksum=[0-9]+$'
     [ "$(grep -cE "$re" <<<"$out")" -ge 4 ] || { echo "$out"; return 1; }
     # Exact structures agree on every hit: one distinct hits/checksum pair.
     [ "$(grep -v accel=embree <<<"$out" | grep -o 'hits=.*' | sort -u | wc -l)" -eq 1 ]
@@ -60,7 +60,7 @@ t_bench_prints_one_line_per_accelerator_with_equal_hits() {
 t_bench_rejects_unknown_accel() { ! "$RTLAB" bench --accel octree "$SRC/experiments/scenes/demo.json" 2>/dev/null; }
 t_stats_are_printed_grouped() {
     out=$("$RTLAB" --stats --accel bvh-sah -o "$WORK/o6" "$SRC/experiments/scenes/demo.json") &&
-    grep -q 'Statistics (bvh-sah, cull none)' <<<"$out" && grep -q 'sah cost' <<<"$out" &&
+    grep -q 'Statistics (bvh-sah, cull primary)' <<<"$out" && grep -q 'sah cost' <<<"$out" &&
     grep -qE 'rays primary +172800' <<<"$out"
 }
 t_auto_says_what_it_chose() {
@@ -78,9 +78,9 @@ t_watertight_scaled_render_writes_the_image() {
     [ -s "$WORK/o6/demo_small.png" ]
 }
 t_allow_unsupported_renders_with_a_warning_even_when_quiet() {
-    "$RTLAB" --quiet --allow-unsupported -o "$WORK/o10" "$SRC/tests/bad/unsupported_area_light.json" 2>"$WORK/au.err" &&
+    "$RTLAB" --quiet --allow-unsupported -o "$WORK/o10" "$SRC/tests/bad/unsupported_spot_light.json" 2>"$WORK/au.err" &&
     [ -s "$WORK/o10/bad.png" ] && [ "$(wc -l <"$WORK/au.err")" -eq 1 ] &&
-    grep -q 'warning: .*Scene.Lights.AreaLight: not supported: area lights.*; rendered without it' "$WORK/au.err"
+    grep -q 'warning: .*Scene.Lights.SpotLight: not supported: spot lights.*; rendered without it' "$WORK/au.err"
 }
 t_instances_flatten_renders_and_a_bad_mode_is_one_line() {
     "$RTLAB" --quiet --instances flatten -o "$WORK/o11" "$SRC/experiments/scenes/demo_small.json" &&

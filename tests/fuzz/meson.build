@@ -12,5 +12,5 @@ if get_option('fuzz')
   endforeach
   run_target('fuzz', depends : fuzzers,
     command : [find_program('run.sh'), meson.project_build_root(), get_option('fuzz_seconds').to_string(),
-               meson.project_source_root(), course_scenes, course_scenes_hw2])
+               meson.project_source_root(), course_scenes, course_scenes_hw2, course_scenes_hw3])
 endif

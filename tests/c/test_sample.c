@@ -1,0 +1,138 @@
+/* The sampler: values in [0, 1), one sample in every stratum of every
+ * dimension, dimensions decorrelated, and a pure function of its inputs. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <string.h>
+
+#include "sample/sampler.h"
+
+static void permutation_is_a_bijection_of_every_size(void **state)
+{
+    (void)state;
+    for (uint32_t n = 1; n <= 300; n++) {
+        unsigned char seen[300] = {0};
+        for (uint32_t i = 0; i < n; i++) {
+            uint32_t p = rtl_permute(i, n, 0x9e3779b9u * n);
+            assert_true(p < n);
+            assert_false(seen[p]);
+            seen[p] = 1;
+        }
+    }
+}
+
+static void every_1d_stratum_gets_one_sample(void **state)
+{
+    (void)state;
+    enum { N = 100 };
+    unsigned char seen[N] = {0};
+    rtl_pixel_sampler s = {0};
+    for (uint32_t i = 0; i < N; i++) {
+        rtl_sampler_start(&s, 1, 77, N, i);
+        float v = rtl_sample_1d(&s, RTL_DIM_TIME);
+        assert_true(v >= 0.0f && v < 1.0f);
+        assert_false(seen[(int)(v * N)]);
+        seen[(int)(v * N)] = 1;
+    }
+}
+
+/* A square count: one sample in each cell of the sqrt(N) x sqrt(N) grid,
+ * in every 2D dimension. */
+static void every_cell_of_a_square_count_gets_one_sample(void **state)
+{
+    (void)state;
+    enum { ROOT = 6, N = ROOT * ROOT };
+    for (uint32_t dim = 0; dim < 8; dim += 1 + (dim == RTL_DIM_LENS)) {
+        unsigned char seen[N] = {0};
+        rtl_pixel_sampler s = {0};
+        for (uint32_t i = 0; i < N; i++) {
+            rtl_sampler_start(&s, 3, 5, N, i);
+            float a, b;
+            rtl_sample_2d(&s, dim, &a, &b);
+            assert_true(a >= 0.0f && a < 1.0f && b >= 0.0f && b < 1.0f);
+            int cell = (int)(b * ROOT) * ROOT + (int)(a * ROOT);
+            assert_false(seen[cell]);
+            seen[cell] = 1;
+        }
+    }
+}
+
+/* Any other count: N strata along each axis (a Latin hypercube). */
+static void a_non_square_count_is_stratified_along_each_axis(void **state)
+{
+    (void)state;
+    enum { N = 12 };
+    unsigned char xs[N] = {0}, ys[N] = {0};
+    rtl_pixel_sampler s = {0};
+    for (uint32_t i = 0; i < N; i++) {
+        rtl_sampler_start(&s, 3, 5, N, i);
+        float a, b;
+        rtl_sample_2d(&s, RTL_DIM_PIXEL, &a, &b);
+        assert_false(xs[(int)(a * N)]++);
+        assert_false(ys[(int)(b * N)]++);
+    }
+}
+
+/* The pixel's and the lens's strata are shuffled apart: sample i is not
+ * in the same cell of both (which would line the strata up). */
+static void dimensions_are_decorrelated(void **state)
+{
+    (void)state;
+    enum { N = 64 };
+    int same = 0;
+    rtl_pixel_sampler s = {0};
+    for (uint32_t i = 0; i < N; i++) {
+        rtl_sampler_start(&s, 1, 9, N, i);
+        float a, b, c, d;
+        rtl_sample_2d(&s, RTL_DIM_PIXEL, &a, &b);
+        rtl_sample_2d(&s, RTL_DIM_LENS, &c, &d);
+        same += (int)(a * 8) == (int)(c * 8) && (int)(b * 8) == (int)(d * 8);
+    }
+    assert_true(same < 8);
+}
+
+static void correlated_samples_bug_gives_every_dimension_the_same_point(void **state)
+{
+    (void)state;
+    rtl_pixel_sampler s = {0};
+    rtl_sampler_start(&s, 1, 9, 16, 3);
+    s.correlated = 1;
+    float a, b, c, d;
+    rtl_sample_2d(&s, RTL_DIM_PIXEL, &a, &b);
+    rtl_sample_2d(&s, rtl_dim_bounce(2, RTL_DIM_AREA, 1), &c, &d);
+    assert_float_equal(a, c, 0);
+    assert_float_equal(b, d, 0);
+}
+
+/* The same (seed, pixel, sample, dimension) gives the same value, whatever
+ * was drawn before; another seed or pixel another value. */
+static void a_sample_depends_on_its_inputs_alone(void **state)
+{
+    (void)state;
+    rtl_pixel_sampler s = {0}, t = {0};
+    rtl_sampler_start(&s, 1, 1000, 25, 7);
+    float a = rtl_sample_1d(&s, 11);
+    rtl_sampler_start(&t, 1, 5, 36, 2);
+    (void)rtl_sample_1d(&t, 11);
+    rtl_sampler_start(&t, 1, 1000, 25, 7);
+    assert_float_equal(rtl_sample_1d(&t, 11), a, 0);
+    rtl_sampler_start(&t, 2, 1000, 25, 7);
+    assert_true(rtl_sample_1d(&t, 11) != a);
+    rtl_sampler_start(&t, 1, 1001, 25, 7);
+    assert_true(rtl_sample_1d(&t, 11) != a);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(permutation_is_a_bijection_of_every_size),
+        cmocka_unit_test(every_1d_stratum_gets_one_sample),
+        cmocka_unit_test(every_cell_of_a_square_count_gets_one_sample),
+        cmocka_unit_test(a_non_square_count_is_stratified_along_each_axis),
+        cmocka_unit_test(dimensions_are_decorrelated),
+        cmocka_unit_test(correlated_samples_bug_gives_every_dimension_the_same_point),
+        cmocka_unit_test(a_sample_depends_on_its_inputs_alone),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
