@@ -87,9 +87,11 @@ fuzz: deps
 	  -Dcourse_scenes_hw2="$(RTLAB_COURSE_SCENES_HW2)" -Dcourse_scenes_hw3="$(RTLAB_COURSE_SCENES_HW3)"
 	ninja -C $(FUZZ_BUILD) fuzz
 
-# The milestone contact sheet: make milestones (writes build/milestones/demo.png)
+# The milestone contact sheet: make milestones (writes build/milestones/demo.png);
+# MILESTONES=experiments/milestones/hw3.toml for homework 3's
+MILESTONES ?= experiments/milestones/demo.toml
 milestones: build
-	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.milestones experiments/milestones/demo.toml
+	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.milestones $(MILESTONES)
 
 # The stability table (docs/stability.md): every adversarial scene of
 # experiments/stability with every method; STABILITY_ARGS narrows it, e.g.

@@ -5,12 +5,16 @@ the course scenes: a scene JSON plus its mesh as a binary little-endian PLY.
     /usr/bin/python3 experiments/generate.py bumpy-sphere --triangles 1000000 -o build/generated
     /usr/bin/python3 experiments/generate.py terrain --triangles 2000000 -o build/generated
     /usr/bin/python3 experiments/generate.py instances --copies 1000 --triangles 5000 -o build/generated
+    /usr/bin/python3 experiments/generate.py instances --copies 400 --motion 3 --spp 4 -o build/generated
     /usr/bin/python3 experiments/generate.py stability --scene thin-diagonal -o build/generated
     /usr/bin/python3 experiments/generate.py orbit --frames 60 --triangles 20000 -o build/generated/orbit
 
 instances: one bumpy-sphere mesh drawn by --copies MeshInstances on a grid,
 each turned, scaled and moved (what instancing is for: flattened, it is
-copies x triangles). stability: one scene of the stability study
+copies x triangles); with --motion L each moves L during the exposure
+(MotionBlur, along x or z in turn: the swept boxes overlap where the
+instances at time 0 and 1 do not) and the camera takes --spp samples.
+stability: one scene of the stability study
 (experiments/stability/generate.py, which defines them), for an ablation
 to list. orbit: --frames scene files of one bumpy sphere (one PLY they
 all read) seen by a camera going once round it, frame k at 360 k / N
@@ -99,7 +103,7 @@ def scene_json(name, ply, camera, smooth):
                              "Faces": {"_plyFile": ply}}}}}
 
 
-def instanced(scene, copies):
+def instanced(scene, copies, motion=0.0, spp=1):
     """Draws the scene's mesh again as `copies` MeshInstances on a square
     grid in x-z, each turned about y, scaled and moved; a floor under them;
     the camera over the field."""
@@ -113,6 +117,8 @@ def instanced(scene, copies):
         xf["Scaling"].append({"_id": str(k + 1), "_data": f"{scale:g} {scale:g} {scale:g}"})
         xf["Translation"].append({"_id": str(k + 1), "_data": f"{2.5 * (i - side / 2):g} 0 {-2.5 * j:g}"})
         instances.append({"_id": str(k + 2), "_baseMeshId": "1", "Transformations": f"r{k + 1} s{k + 1} t{k + 1}"})
+        if motion:
+            instances[-1]["MotionBlur"] = f"{motion:g} 0 0" if k % 2 else f"0 0 {motion:g}"
     sc = scene["Scene"]
     sc["Transformations"] = xf
     sc["Objects"]["MeshInstance"] = instances
@@ -122,6 +128,8 @@ def instanced(scene, copies):
     cam = sc["Cameras"]["Camera"]
     cam.update({"Position": f"0 {0.45 * far:g} {0.35 * far + 3:g}", "GazePoint": f"0 0 {-0.45 * far:g}",
                 "ImageResolution": "640 480"})
+    if spp > 1:
+        cam["NumSamples"] = str(spp)
     sc["Lights"]["PointLight"]["Position"] = f"{far:g} {far:g} {far:g}"
     sc["Lights"]["PointLight"]["Intensity"] = f"{3000 * far * far:g} {3000 * far * far:g} {3000 * far * far:g}"
     return scene
@@ -169,6 +177,8 @@ def main():
     ap.add_argument("--triangles", type=int, help="of the mesh (default 1000000; instances: 5000)")
     ap.add_argument("--copies", type=int, default=1000, help="instances: MeshInstances of the mesh")
     ap.add_argument("--flat", action="store_true", help="flat shading (default smooth)")
+    ap.add_argument("--motion", type=float, default=0.0, help="instances: how far each moves in the exposure")
+    ap.add_argument("--spp", type=int, default=1, help="instances: the camera's NumSamples")
     ap.add_argument("--name-only", action="store_true", help="print the scene's file name, write nothing")
     ap.add_argument("-o", "--output", type=Path, default=Path("."))
     args = ap.parse_args()
@@ -184,6 +194,8 @@ def main():
     triangles = args.triangles or (5000 if args.kind == "instances" else 1_000_000)
     xyz, faces, camera = (terrain if args.kind == "terrain" else bumpy_sphere)(triangles)
     name = f"{args.kind}-{len(faces) // 3}" + (f"x{args.copies}" if args.kind == "instances" else "")
+    if args.kind == "instances" and args.motion:
+        name += f"-motion{args.motion:g}-spp{args.spp}"
     if args.name_only:
         print(name + ".json")
         return
@@ -191,7 +203,7 @@ def main():
     write_ply(args.output / (name + ".ply"), xyz, faces)
     scene = scene_json(name, name + ".ply", camera, not args.flat)
     if args.kind == "instances":
-        scene = instanced(scene, args.copies)
+        scene = instanced(scene, args.copies, args.motion, args.spp)
     (args.output / (name + ".json")).write_text(json.dumps(scene, indent=2) + "\n")
     print(args.output / (name + ".json"))
 

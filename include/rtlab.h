@@ -89,7 +89,8 @@ RTL_API const char *rtl_bug_description(int index);
  *   threads     0 (all cores) or a count            "0"
  *   cull        none | primary | all: skip triangles
  *               facing away from camera rays only,
- *               or from every ray                   "none"
+ *               or from every ray; the course's
+ *               references cull camera rays         "primary"
  *   split-axis  longest | random (bvh-median)       "longest"
  *   sah-bins    2..64 (bvh-sah, bvh-wide)           "16"
  *   grid-lambda 0.01..1000: the grid's cells per
@@ -114,13 +115,25 @@ RTL_API const char *rtl_bug_description(int index);
  *               core compiled with rtl_real = double;
  *               it has every structure but bvh-wide's
  *               and embree (float kernels)          "float"
+ *   spp         scene | 1..1048576: samples per pixel
+ *               for every camera, in place of each
+ *               camera's NumSamples                 "scene"
+ *   seed        0..4294967295: of every random number
+ *               a render draws; an image depends on
+ *               it alone (not on threads or order)  "1"
+ *   motion      swept | lerp: how the binary BVHs'
+ *               top level bounds moving objects: a
+ *               box over the whole exposure, or
+ *               boxes at time 0 and 1 interpolated
+ *               at the ray's time (the other
+ *               structures always sweep)            "swept"
  *   frames      1..1000000: renders the committed
  *               structure will serve (a sequence's
  *               length); auto weighs its build
  *               against all their rays              "1"
  *   stats       off | on: count rays and tests      "off"
  *   stage       a name from rtl_stage_name(): stop
- *               shading at that course milestone    "smooth" (all)
+ *               shading at that course milestone    "glossy" (all)
  *   bug         none, or names from rtl_bug_name()
  *               joined by commas: classic mistakes  "none"
  *   tri-test    mt (Moller-Trumbore, edges widened by
@@ -232,6 +245,8 @@ RTL_API const char *rtl_scene_camera_id(const rtl_scene *scene, int camera);
 RTL_API const char *rtl_scene_camera_image_name(const rtl_scene *scene, int camera);
 RTL_API int rtl_scene_camera_width(const rtl_scene *scene, int camera);
 RTL_API int rtl_scene_camera_height(const rtl_scene *scene, int camera);
+/* NumSamples: the samples per pixel the camera asks for (1 when absent). */
+RTL_API int rtl_scene_camera_samples(const rtl_scene *scene, int camera);
 
 /* Lays out the geometry (instances shared or flattened, transformation
  * bugs) and builds the accelerator the settings name over it (a no-op when

@@ -34,23 +34,40 @@ from .scene import Scene, accelerators, build_info, sequence, version
 from .table import cheapest_markdown, frames_markdown, long_markdown, markdown
 
 
-def run_cell(scene_path, settings, repetitions):
+def sampled(cam, settings):
+    """Whether a camera's image is an average of random samples."""
+    spp = settings.get("spp", "scene")
+    return (cam.samples if spp == "scene" else int(spp)) > 1
+
+
+def run_cell(scene_path, settings, repetitions, noise=False):
     """One scene x variant, every camera. Returns a list of per-camera dicts
     (image as uint8 bytes). A plain function of plain values, so a Dask
-    worker can run it."""
+    worker can run it. With noise, a sampled camera is rendered once more
+    with the next seed (pixels2), for the noise gate: that render, with the
+    counters on, gives the statistics, and a sampled render, long enough
+    to warm itself, gets no warm-up."""
     out = []
     with Scene.load(scene_path) as scene:
         build_ms = scene.commit(**settings)
         for cam in scene.cameras:
-            scene.render(cam.index, **settings)  # warm-up
+            gated = noise and sampled(cam, settings)
+            if not gated:
+                scene.render(cam.index, **settings)  # warm-up
             times, img = [], None
             for _ in range(repetitions):
                 img = compare.to_bytes(scene.render(cam.index, **settings))
                 times.append(scene.last_render_ms)
-            # One more render with the counters on, untimed, for the statistics.
-            scene.render(cam.index, stats=True, **settings)
-            out.append({"camera": cam.image_name, "build_ms": build_ms, "render_ms": times,
-                        "shape": list(img.shape), "pixels": img.tobytes(), "stats": scene.stats()})
+            cell = {"camera": cam.image_name, "build_ms": build_ms, "render_ms": times, "shape": list(img.shape),
+                    "pixels": img.tobytes()}
+            if gated:
+                seed2 = str(int(settings.get("seed", 1)) + 1)
+                cell["pixels2"] = compare.to_bytes(scene.render(cam.index, **{**settings, "seed": seed2,
+                                                                              "stats": True})).tobytes()
+            else:
+                # One more render with the counters on, untimed, for the statistics.
+                scene.render(cam.index, stats=True, **settings)
+            out.append({**cell, "stats": scene.stats()})
     return out
 
 
@@ -116,12 +133,14 @@ def dask_runner(address):
     return run
 
 
-def _pixels(cell):
+def _pixels(cell, key="pixels"):
     import numpy as np
-    return np.frombuffer(cell["pixels"], dtype=np.uint8).reshape(cell["shape"])
+    return np.frombuffer(cell[key], dtype=np.uint8).reshape(cell["shape"])
 
 
 def _gate(conf, variant, metrics, reference):
+    if "passed" in metrics:  # the noise gate of a sampled image
+        return metrics["passed"]
     if reference == "course":
         return metrics["mae"] <= 1.0 and metrics["pct_off"] <= 1.0
     return metrics["identical"] or metrics["pct_off"] <= conf.variant(variant).gate_pct
@@ -191,7 +210,8 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
     if conf.kind == "cheapest":
         return run_cheapest(conf, runner, course_override, log)
     scenes = cfg.scene_list(conf, course_override, log)
-    jobs = [(run_cell, str(path), v.settings, conf.repetitions) for _, path, _ in scenes for v in conf.variants]
+    jobs = [(run_cell, str(path), v.settings, conf.repetitions, conf.reference_for(ref is not None) == "course")
+            for _, path, ref in scenes for v in conf.variants]
     log(f"{conf.name}: {len(scenes)} scene(s) x {len(conf.variants)} variant(s), {conf.repetitions} timed run(s) each")
     cells = iter(runner(jobs))
     rows = []
@@ -209,6 +229,8 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
                 cell = results[v.name][i]
                 img = _pixels(cell)
                 m = compare.diff(img, ref)
+                if "pixels2" in cell:
+                    m.update(compare.noise_gate(img, _pixels(cell, "pixels2"), ref))
                 if image_dir:
                     d = Path(image_dir) / v.name
                     d.mkdir(parents=True, exist_ok=True)
@@ -217,9 +239,11 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
                              "build_ms": cell["build_ms"], "render_ms": cell["render_ms"],
                              "render_ms_median": statistics.median(cell["render_ms"]), "mae": m["mae"],
                              "pct_off": m["pct_off"], "psnr": m["psnr"], "identical_to_reference": m["identical"],
-                             "gate_ok": _gate(conf, v.name, m, reference), "stats": cell["stats"]})
+                             "gate_ok": _gate(conf, v.name, m, reference), "stats": cell["stats"],
+                             **{k: m[k] for k in ("noise", "bias", "blocks_pct") if k in m}})
+                noise = f" (seeds apart {m['noise']:.3f}, bias {m['bias']:+.3f})" if "noise" in m else ""
                 log(f"  {scene_label:32s} {v.name:14s} build {cell['build_ms']:8.1f} ms  render "
-                    f"{statistics.median(cell['render_ms']):8.1f} ms  MAE {m['mae']:.3f}"
+                    f"{statistics.median(cell['render_ms']):8.1f} ms  MAE {m['mae']:.3f}{noise}"
                     f"{'' if rows[-1]['gate_ok'] else '  DIFFERS FROM REFERENCE'}")
     return rows
 
@@ -262,9 +286,11 @@ def write_results(out_dir, conf, rows, table):
     # whole sequences both ways instead of renders.
     timed = ["sequence_ms", "alone_ms"] if conf.kind == "frames" else ["render_ms"]
     counts = ["frames", "reused", "identical_frames", "saved_pct"] if conf.kind == "frames" else []
+    # The noise gate's numbers, where a sampled image was judged by it.
+    noise = [k for k in ("noise", "bias", "blocks_pct") if any(k in r for r in rows)]
     fields = ["scene", "variant", "settings", "threads", "build_ms", *counts,
-              *(f"{t}_{s}" for t in timed for s in ("median", "min", "max")), "mae", "pct_off", "psnr", "gate_ok",
-              "git_revision", "cpu", "build"]
+              *(f"{t}_{s}" for t in timed for s in ("median", "min", "max")), "mae", "pct_off", "psnr", *noise,
+              "gate_ok", "git_revision", "cpu", "build"]
     with open(out_dir / "results.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
@@ -273,7 +299,8 @@ def write_results(out_dir, conf, rows, table):
                    "threads": r["settings"].get("threads", meta["cpus"]), "build_ms": f"{r['build_ms']:.3f}",
                    "mae": f"{r['mae']:.4f}", "pct_off": f"{r['pct_off']:.4f}", "psnr": f"{r['psnr']:.3f}",
                    "gate_ok": r["gate_ok"], "git_revision": meta["git_revision"], "cpu": meta["cpu"],
-                   "build": meta["build"], **{c: round(r[c], 2) for c in counts}}
+                   "build": meta["build"], **{c: round(r[c], 2) for c in counts},
+                   **{k: f"{r[k]:.4f}" for k in noise if k in r}}
             for t in timed:
                 row.update({f"{t}_median": f"{statistics.median(r[t]):.3f}", f"{t}_min": f"{min(r[t]):.3f}",
                             f"{t}_max": f"{max(r[t]):.3f}"})

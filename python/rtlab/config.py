@@ -4,7 +4,7 @@ course's milestones; docs/ablations.md describes the keys.
 
     name = "hw2-bvh"
     title = "..."
-    course = "hw1"                     # which homework's folder course_scenes are in: hw1 or hw2
+    course = "hw1"                     # which homework's folder course_scenes are in: hw1, hw2 or hw3
     course_scenes = ["bunny.json"]     # relative to $RTLAB_COURSE_SCENES (hw2: $RTLAB_COURSE_SCENES_HW2);
                                        # "hw2:spheres.json" names another homework's scene
     scenes = ["demo.json"]             # relative to experiments/scenes
@@ -40,7 +40,7 @@ from pathlib import Path
 
 SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost",
             "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "precision", "stage", "bug", "tri_test", "offset",
-            "instances", "levels", "simd"}
+            "instances", "levels", "simd", "spp", "seed", "motion"}
 KINDS = ("images", "frames", "cheapest")
 # The settings rtlab.cheapest searches: those that change the image for speed.
 KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision")
@@ -49,7 +49,7 @@ OWN_SCENES = ROOT / "experiments" / "scenes"
 GENERATED = ROOT / "build" / "generated"
 # The course's homework folders: the environment variable, and the default
 # beside the checkout.
-COURSES = {"hw1": "RTLAB_COURSE_SCENES", "hw2": "RTLAB_COURSE_SCENES_HW2"}
+COURSES = {"hw1": "RTLAB_COURSE_SCENES", "hw2": "RTLAB_COURSE_SCENES_HW2", "hw3": "RTLAB_COURSE_SCENES_HW3"}
 
 
 class ConfigError(ValueError):

@@ -4,8 +4,12 @@ asked, with each teaching bug), as one labelled PNG grid.
     python3 -m rtlab.milestones experiments/milestones/demo.toml [--out sheet.png]
 
 Config keys: name, scene (relative to experiments/scenes) or course_scene
-(relative to $RTLAB_COURSE_SCENES), stages (default all), bugs (default
-none), columns (default 3), accel (default auto).
+(relative to $RTLAB_COURSE_SCENES; "hw3:NAME" names another homework's),
+stages (default all), bugs (default none), columns (default 3), accel
+(default auto); tiles, a list of [stage or "bug:NAME", course scene]
+pairs drawn after the stages (each on the scene that shows it: homework
+3's); and
+settings, a table of render settings for every tile (spp, scale).
 """
 import argparse
 import sys
@@ -56,15 +60,31 @@ def grid(tiles, columns, fill=0):
     return sheet
 
 
-def contact_sheet(scene_path, stage_list=None, bug_list=(), columns=3, accel="auto", camera=0):
-    """The grid as H x W x 3 uint8: one tile per stage, then one per bug."""
-    tiles = []
-    with Scene.load(scene_path) as scene:
-        for st in stage_list or stages():
-            tiles.append(labelled(compare.to_bytes(scene.render(camera, accel=accel, stage=st)), st))
-        for bug in bug_list:
-            tiles.append(labelled(compare.to_bytes(scene.render(camera, accel=accel, bug=bug)), "bug: " + bug))
+def contact_sheet(scene_path, stage_list=None, bug_list=(), columns=3, accel="auto", camera=0, pairs=(),
+                  settings=None):
+    """The grid as H x W x 3 uint8: one tile per stage, then one per bug,
+    then one per (stage, scene path) pair."""
+    tiles, settings = [], {"accel": accel, **(settings or {})}
+    if scene_path:
+        with Scene.load(scene_path) as scene:
+            for st in stage_list or stages():
+                tiles.append(labelled(compare.to_bytes(scene.render(camera, **settings, stage=st)), st))
+            for bug in bug_list:
+                tiles.append(labelled(compare.to_bytes(scene.render(camera, **settings, bug=bug)), "bug: " + bug))
+    for st, path in pairs:
+        switch = {"bug": st[4:]} if st.startswith("bug:") else {"stage": st}
+        with Scene.load(path) as scene:
+            tiles.append(labelled(compare.to_bytes(scene.render(camera, **settings, **switch)),
+                                  f"{st}: {Path(path).stem}"))
     return grid(tiles, columns)
+
+
+def _course_scene(entry, path):
+    hw, _, name = entry.rpartition(":")
+    hw = hw or "hw1"
+    if hw not in cfg.COURSES:
+        raise cfg.ConfigError(f"{path}: {entry}: '{hw}' is not one of {', '.join(cfg.COURSES)}")
+    return cfg.course_dir(None, hw) / name
 
 
 def load(path):
@@ -75,10 +95,20 @@ def load(path):
         raise cfg.ConfigError(f"{path}: {e}") from None
     get = lambda k, kind, d=None, req=False: cfg._get(data, k, kind, "", path, default=d, required=req)
     name = get("name", str, req=True)
-    if ("scene" in data) == ("course_scene" in data):
+    if ("scene" in data) == ("course_scene" in data) and "tiles" not in data:
         raise cfg.ConfigError(f"{path}: scene: give exactly one of scene and course_scene")
-    scene = cfg.OWN_SCENES / get("scene", str) if "scene" in data else cfg.course_dir() / get("course_scene", str)
-    st, bg = get("stages", list, stages()), get("bugs", list, [])
+    scene = (cfg.OWN_SCENES / get("scene", str) if "scene" in data
+             else _course_scene(get("course_scene", str), path) if "course_scene" in data else None)
+    st, bg = get("stages", list, stages() if scene else []), get("bugs", list, [])
+    pairs = []
+    for i, t in enumerate(get("tiles", list, [])):
+        if not (isinstance(t, list) and len(t) == 2 and all(isinstance(x, str) for x in t)):
+            raise cfg.ConfigError(f"{path}: tiles[{i}]: expected [stage, course scene]")
+        if t[0] not in stages() and t[0].removeprefix("bug:") not in (bugs() if t[0].startswith("bug:") else []):
+            raise cfg.ConfigError(f"{path}: tiles[{i}]: {t[0]!r} is not one of: {', '.join(stages())}, "
+                                  f"or bug:NAME of: {', '.join(bugs())}")
+        pairs.append((t[0], _course_scene(t[1], path)))
+    settings = get("settings", dict, {})
     for key, lst, valid in (("stages", st, stages()), ("bugs", bg, bugs())):
         for i, v in enumerate(lst):
             if v not in valid:
@@ -87,7 +117,7 @@ def load(path):
     if columns < 1:
         raise cfg.ConfigError(f"{path}: columns: must be at least 1")
     return {"name": name, "scene": scene, "stages": st, "bugs": bg, "columns": columns,
-            "accel": get("accel", str, "auto")}
+            "accel": get("accel", str, "auto"), "tiles": pairs, "settings": settings}
 
 
 def main(argv=None):
@@ -99,7 +129,8 @@ def main(argv=None):
         c = load(args.config)
         out = args.out or Path(__file__).resolve().parent.parent.parent / "build" / "milestones" / (c["name"] + ".png")
         out.parent.mkdir(parents=True, exist_ok=True)
-        compare.write_image(out, contact_sheet(c["scene"], c["stages"], c["bugs"], c["columns"], c["accel"]))
+        compare.write_image(out, contact_sheet(c["scene"], c["stages"], c["bugs"], c["columns"], c["accel"],
+                                               pairs=c["tiles"], settings=c["settings"]))
     except (cfg.ConfigError, RtlabError, OSError) as e:
         print(f"rtlab-milestones: {e}", file=sys.stderr)
         return 1

@@ -29,6 +29,7 @@
 #define rtl_scene_camera_count rtld_scene_camera_count
 #define rtl_scene_camera_find rtld_scene_camera_find
 #define rtl_scene_camera_height rtld_scene_camera_height
+#define rtl_scene_camera_samples rtld_scene_camera_samples
 #define rtl_scene_camera_id rtld_scene_camera_id
 #define rtl_scene_camera_image_name rtld_scene_camera_image_name
 #define rtl_scene_camera_width rtld_scene_camera_width

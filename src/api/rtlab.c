@@ -268,6 +268,12 @@ int rtl_scene_camera_height(const rtl_scene *s, int i)
     return c ? c->height : 0;
 }
 
+int rtl_scene_camera_samples(const rtl_scene *s, int i)
+{
+    const rtl_camera *c = camera_at(s, i);
+    return c ? c->num_samples : 0;
+}
+
 double rtl_scene_progress(const rtl_scene *s)
 {
     if (!s)

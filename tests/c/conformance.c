@@ -65,10 +65,12 @@ static const char *root, *ref_accel, *out_dir;
 static double max_cost;
 static long ray_sample = 20000;
 static int gate, failures, passes, pending;
-/* How many hw2 images each transformation bug changed. */
-static const char *const hw2_bugs[] = {"normals-by-m", "reversed-transforms", "ignore-reset"};
-enum { NBUGS = sizeof hw2_bugs / sizeof hw2_bugs[0] };
-static int bug_changed[NBUGS], hw2_images, in_hw2, in_hw3;
+/* How many hw2 images each transformation bug changed, and hw3 images
+ * each sampling bug (at the gate's samples). */
+static const char *const hw_bugs[2][3] = {{"normals-by-m", "reversed-transforms", "ignore-reset"},
+                                         {"time-per-ray", "correlated-samples", "area-light-no-cosine"}};
+enum { NBUGS = 3 };
+static int bug_changed[2][NBUGS], hw_images[2], in_hw2, in_hw3;
 static int hw3_spp, gate_spp = 2;
 
 static void report(int ok) { ok ? passes++ : failures++; }
@@ -191,7 +193,8 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
 
 /* Naive's answers on the sampled rays, found once per camera and held
  * against every accelerator and variant: camera rays through a grid of
- * pixels, and a shadow ray from each hit to each light. */
+ * pixels, and a shadow ray from each hit to each point light and to each
+ * area light's centre. */
 typedef struct sampled {
     long n;
     rtl_ray *rays;
@@ -201,11 +204,18 @@ typedef struct sampled {
     unsigned char *blocked; /* n x lights */
 } sampled;
 
+/* The shadow rays' targets: each point light, and each area light's centre. */
+static int light_count(const rtl_scene *s) { return s->nlights + s->nareas; }
+static rtl_vec3 light_at(const rtl_scene *s, int l)
+{
+    return l < s->nlights ? s->lights[l].position : s->area_lights[l - s->nlights].position;
+}
+
 static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *sm)
 {
     const rtl_camera *c = &s->cameras[cam];
     long npix = (long)c->width * c->height, step = npix / ray_sample > 0 ? npix / ray_sample : 1;
-    long n = (npix + step - 1) / step, nl = s->nlights > 0 ? s->nlights : 1;
+    long n = (npix + step - 1) / step, nl = light_count(s) > 0 ? light_count(s) : 1;
     *sm = (sampled){n, malloc(n * sizeof *sm->rays), malloc(n * sizeof *sm->found), malloc(n * sizeof *sm->hits),
                     malloc(n * sizeof *sm->origins), malloc(n * nl)};
     if (!sm->rays || !sm->found || !sm->hits || !sm->origins || !sm->blocked)
@@ -221,8 +231,8 @@ static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *
             continue;
         rtl_surface sf = rtl_surface_at(&tr, &sm->rays[i], &sm->hits[i]);
         rtl_vec3 o = sm->origins[i] = rtl_spawn_ray(&tr, &sf, sf.ng).o;
-        for (int l = 0; l < s->nlights; l++) {
-            rtl_ray sr = {o, v3_sub(s->lights[l].position, o), sm->rays[i].time};
+        for (int l = 0; l < light_count(s); l++) {
+            rtl_ray sr = {o, v3_sub(light_at(s, l), o), sm->rays[i].time};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
             sm->blocked[i * nl + l] = (unsigned char)rtl_accel_any(naive, &sr, &sq);
         }
@@ -242,7 +252,7 @@ static void sampled_free(sampled *sm)
 /* The sampled queries on which acc disagrees with naive. */
 static long gate_variant_rays(const rtl_scene *s, const sampled *sm, const rtl_accel *acc, long *rays)
 {
-    long bad = 0, nl = s->nlights > 0 ? s->nlights : 1;
+    long bad = 0, nl = light_count(s) > 0 ? light_count(s) : 1;
     for (long i = 0; i < sm->n; i++) {
         rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
         rtl_hit got;
@@ -253,8 +263,8 @@ static long gate_variant_rays(const rtl_scene *s, const sampled *sm, const rtl_a
             bad++;
             continue;
         }
-        for (int l = 0; hit && l < s->nlights; l++) {
-            rtl_ray sr = {sm->origins[i], v3_sub(s->lights[l].position, sm->origins[i]), sm->rays[i].time};
+        for (int l = 0; hit && l < light_count(s); l++) {
+            rtl_ray sr = {sm->origins[i], v3_sub(light_at(s, l), sm->origins[i]), sm->rays[i].time};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
             bad += rtl_accel_any(acc, &sr, &sq) != sm->blocked[i * nl + l];
             ++*rays;
@@ -333,17 +343,17 @@ static void check_flatten(rtl_scene *s, int cam, const rtl_image *shared, const 
     rtl_settings_release(st);
 }
 
-/* Which of the transformation bugs change this (hw2) image. */
-static void check_bugs(rtl_scene *s, int cam, const rtl_image *good)
+/* Which of the homework's bugs (hw 0: hw2's, 1: hw3's) change this image. */
+static void check_bugs(rtl_scene *s, int cam, const rtl_image *good, int hw)
 {
-    hw2_images++;
+    hw_images[hw]++;
     for (int b = 0; b < NBUGS; b++) {
-        rtl_settings *st = settings_for(ref_accel);
-        rtl_settings_set(st, "bug", hw2_bugs[b]);
+        rtl_settings *st = gate_settings(ref_accel, "bug", hw_bugs[hw][b]);
         rtl_image *img = rtl_render(s, cam, st);
         size_t d = img ? bytes_differ(img, good) : 0;
-        printf("bug   %-36s %-20s %zu channel values change\n", rtl_scene_camera_image_name(s, cam), hw2_bugs[b], d);
-        bug_changed[b] += d > 0;
+        printf("bug   %-36s %-20s %zu channel values change\n", rtl_scene_camera_image_name(s, cam), hw_bugs[hw][b],
+               d);
+        bug_changed[hw][b] += d > 0;
         rtl_image_release(img);
         rtl_settings_release(st);
     }
@@ -415,6 +425,7 @@ static void check_sampled_camera(rtl_scene *s, int cam, const unsigned char *wan
     if (few) {
         gate_images(s, cam, few);
         gate_rays(s, cam);
+        check_bugs(s, cam, few, 1);
     }
     rtl_image_release(few);
     rtl_settings_release(st);
@@ -467,7 +478,7 @@ static void check_camera(rtl_scene *s, int cam, const char *rel_dir, const rtl_s
         }
         check_flatten(s, cam, img, want);
         if (in_hw2)
-            check_bugs(s, cam, img);
+            check_bugs(s, cam, img, 0);
     }
     fflush(stdout);
     rtl_image_release(img);
@@ -542,12 +553,13 @@ int main(void)
             return 1;
         }
     }
-    /* Each classic HW2 mistake shows on some hw2 course image. */
-    for (int b = 0; hw2 && b < NBUGS; b++) {
-        printf("%s  bug %-20s changes %d of %d hw2 images\n", bug_changed[b] ? "ok  " : "FAIL", hw2_bugs[b],
-               bug_changed[b], hw2_images);
-        report(bug_changed[b] > 0);
-    }
+    /* Each classic HW2 and HW3 mistake shows on some course image of its homework. */
+    for (int hw = 0; hw < 2; hw++)
+        for (int b = 0; (hw ? hw3 && gate : hw2 != NULL) && b < NBUGS; b++) {
+            printf("%s  bug %-20s changes %d of %d hw%d images\n", bug_changed[hw][b] ? "ok  " : "FAIL",
+                   hw_bugs[hw][b], bug_changed[hw][b], hw_images[hw], hw + 2);
+            report(bug_changed[hw][b] > 0);
+        }
     printf("conformance: %d passed, %d failed, %d pending\n", passes, failures, pending);
     return failures ? 1 : 0;
 }
