@@ -418,12 +418,15 @@ static int bench_one(const options *o, rtl_scene *scene, rtl_settings *st, const
     }
     const char *base = strrchr(o->scene, '/') ? strrchr(o->scene, '/') + 1 : o->scene;
     int len = strlen(base) > 5 && !strcmp(base + strlen(base) - 5, ".json") ? (int)strlen(base) - 5 : (int)strlen(base);
+    /* The sampled case says its samples; the default line is unchanged. */
+    const char *spp = rtl_settings_get(st, "spp");
+    int sampled = strcmp(spp, "scene") && strcmp(spp, "1");
     printf("bench scene=%.*s accel=%s threads=%d cull=%s tri_test=%s instances=%s levels=%s simd=%s prims=%lld "
-           "build_ms=%.2f primary_mrays=%.3f shadow_mrays=%.3f hits=%lld checksum=%llu\n",
+           "%s%s%sbuild_ms=%.2f primary_mrays=%.3f shadow_mrays=%.3f hits=%lld checksum=%llu\n",
            len, base, accel, r.threads, rtl_settings_get(st, "cull"), rtl_settings_get(st, "tri-test"),
            rtl_settings_get(st, "instances"), rtl_settings_get(st, "levels"), simd_used(scene),
-           rtl_scene_primitive_count(scene), r.build_ms,
-           r.primary_mrays, r.shadow_mrays, r.hits, r.checksum);
+           rtl_scene_primitive_count(scene), sampled ? "spp=" : "", sampled ? spp : "", sampled ? " " : "",
+           r.build_ms, r.primary_mrays, r.shadow_mrays, r.hits, r.checksum);
     fflush(stdout);
     return 0;
 }

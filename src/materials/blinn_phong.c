@@ -22,10 +22,15 @@ static rtl_vec3 light_from(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 
             return v3(0, 0, 0);
     }
     rtl_vec3 e = v3_scale(intensity, RTL_R(1.0) / d2);
-    rtl_vec3 h = rtl_shading_normalize(tr, v3_add(wi, s->wo));
-    rtl_real cos_h = rtl_maxf(RTL_R(0.0), v3_dot(s->n, h)), spec = RTL_R(0.0);
-    if (tr->stage >= RTL_STAGE_SPECULAR)
+    rtl_real spec = RTL_R(0.0);
+    /* A material without specular reflectance skips the half vector and
+     * the power: ks x (n.h)^p is exactly 0 for it (the power is at most 1). */
+    if (tr->stage >= RTL_STAGE_SPECULAR && (m->specular.x != RTL_R(0.0) || m->specular.y != RTL_R(0.0) ||
+                                            m->specular.z != RTL_R(0.0))) {
+        rtl_vec3 h = rtl_shading_normalize(tr, v3_add(wi, s->wo));
+        rtl_real cos_h = rtl_maxf(RTL_R(0.0), v3_dot(s->n, h));
         spec = tr->fast ? rtl_fast_pow(cos_h, m->phong_exponent) : rtl_pow(cos_h, m->phong_exponent);
+    }
     return v3_mul(v3_add(v3_scale(m->diffuse, cos_theta), v3_scale(m->specular, spec)), e);
 }
 

@@ -1,5 +1,7 @@
 /* Two passes per frame, each timed on its own: every camera ray (closest
- * hit), then a shadow ray from every hit to every light (any hit). */
+ * hit), then a shadow ray from every hit to every light (any hit). The
+ * sampled case (the spp setting above 1) makes spp such frames, frame k
+ * of pixel sample k's rays, drawn as a render draws them. */
 #include "render/bench.h"
 
 #include <omp.h>
@@ -19,8 +21,16 @@ typedef struct pass_result {
  * (../shared/tools/embree-bench): camera rays to their closest hits; then,
  * untimed, a shadow-ray origin at each hit (NaN x: none); then a shadow
  * ray from each origin to each light. hits[] holds the primary hits. */
-static void frame(const struct rtl_scene *s, const rtl_context *ctx, const rtl_camera *cam, const rtl_render_params *p, rtl_vec3 *origins,
-                  rtl_hit *hit, pass_result *r)
+/* Pixel i's ray of sample k: through its centre, or as a render draws it
+ * (with ps, the thread's sampler). */
+static rtl_ray bench_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, long i, uint32_t k)
+{
+    int x = (int)(i % cam->width), y = (int)(i / cam->width);
+    return pl ? rtl_pixel_sample_ray(cam, pl, ps, x, y, k) : rtl_camera_ray(cam, x, y);
+}
+
+static void frame(const struct rtl_scene *s, const rtl_context *ctx, const rtl_camera *cam, const rtl_render_params *p,
+                  const rtl_pixel_plan *pl, uint32_t k, rtl_vec3 *origins, rtl_hit *hit, pass_result *r)
 {
     long n = (long)cam->width * cam->height;
     int threads = rtl_thread_count(p->threads);
@@ -35,9 +45,10 @@ static void frame(const struct rtl_scene *s, const rtl_context *ctx, const rtl_c
 #pragma omp parallel num_threads(threads) reduction(+ : hits, sum)
     {
         const rtl_tracer tr = rtl_tracer_make(s, ctx, p, NULL);
+        rtl_pixel_sampler ps = {0};
 #pragma omp for schedule(dynamic, chunk)
         for (long i = 0; i < n; i++) {
-            rtl_ray ray = rtl_camera_ray(cam, (int)(i % cam->width), (int)(i / cam->width));
+            rtl_ray ray = bench_ray(cam, pl, &ps, i, k);
             if (rtl_closest_hit(&tr, &ray, RTL_RAY_PRIMARY, &hit[i])) {
                 hits++;
                 sum += (unsigned long long)(i + 1) * (hit[i].prim + 1ull);
@@ -50,12 +61,13 @@ static void frame(const struct rtl_scene *s, const rtl_context *ctx, const rtl_c
 #pragma omp parallel num_threads(threads)
     {
         const rtl_tracer tr = rtl_tracer_make(s, ctx, p, NULL);
+        rtl_pixel_sampler ps = {0};
 #pragma omp for schedule(static)
         for (long i = 0; i < n; i++) {
             origins[i].x = NAN;
             if (hit[i].prim == RTL_NO_PRIM)
                 continue;
-            rtl_ray ray = rtl_camera_ray(cam, (int)(i % cam->width), (int)(i / cam->width));
+            rtl_ray ray = bench_ray(cam, pl, &ps, i, k);
             rtl_surface sf = rtl_surface_at(&tr, &ray, &hit[i]);
             /* Towards the side the ray came from: ng faces the ray. */
             origins[i] = rtl_spawn_ray(&tr, &sf, sf.ng).o;
@@ -65,12 +77,14 @@ static void frame(const struct rtl_scene *s, const rtl_context *ctx, const rtl_c
 #pragma omp parallel num_threads(threads) reduction(+ : shadow)
     {
         const rtl_tracer tr = rtl_tracer_make(s, ctx, p, NULL);
+        rtl_pixel_sampler ps = {0};
 #pragma omp for schedule(dynamic, chunk)
         for (long i = 0; i < n; i++) {
             if (isnan(origins[i].x))
                 continue;
-            for (int l = 0; l < s->nlights; l++) {
-                rtl_occluded(&tr, origins[i], s->lights[l].position, RTL_R(0.0), RTL_RAY_SHADOW);
+            rtl_real time = pl ? bench_ray(cam, pl, &ps, i, k).time : RTL_R(0.0);
+            for (int l = 0; l < s->nlights + s->nareas; l++) {
+                rtl_occluded(&tr, origins[i], rtl_scene_light_centre(s, l), time, RTL_RAY_SHADOW);
                 shadow++;
             }
         }
@@ -91,7 +105,13 @@ static rtl_error all_cameras(const struct rtl_scene *s, rtl_context *ctx, int ca
     for (int c = camera < 0 ? 0 : camera; c < (camera < 0 ? s->ncameras : camera + 1); c++) {
         if (atomic_load(&ctx->cancel))
             return rtl_fail(RTL_ERROR_CANCELLED, "%s: benchmark cancelled", s->path);
-        frame(s, ctx, &s->cameras[c], p, origins, hits, r);
+        const rtl_camera *cam = &s->cameras[c];
+        /* Sampled only when asked: by default the rays of Embree's
+         * benchmark, one through each pixel's centre. */
+        rtl_pixel_plan plan = rtl_pixel_plan_make(cam, p, rtl_geometry_moving(ctx->geom));
+        const rtl_pixel_plan *pl = p->spp > 1 ? &plan : NULL;
+        for (uint32_t k = 0; k < (pl ? pl->spp : 1); k++)
+            frame(s, ctx, cam, p, pl, k, origins, hits, r);
     }
     return RTL_ERROR_NONE;
 }

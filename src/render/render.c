@@ -15,39 +15,37 @@ int rtl_render_spp(const rtl_camera *cam, const rtl_render_params *p)
     return p->spp > 0 ? p->spp : cam->num_samples;
 }
 
-/* What a pixel's samples draw, fixed per camera: the stages before a
- * dimension's leave it at its domain's centre (time 0). */
-typedef struct pixel_plan {
-    uint32_t spp;
-    uint32_t seed;
-    int jitter, lens, time, correlated;
-} pixel_plan;
-
-static pixel_plan plan_pixels(const rtl_camera *cam, const rtl_render_params *p, int moving)
+rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_params *p, int moving)
 {
-    pixel_plan pl = {(uint32_t)rtl_render_spp(cam, p), p->seed, 0, 0, 0, !!(p->bugs & RTL_BUG_CORRELATED_SAMPLES)};
+    rtl_pixel_plan pl = {(uint32_t)rtl_render_spp(cam, p), p->seed, 0, 0, 0, !!(p->bugs & RTL_BUG_CORRELATED_SAMPLES)};
     pl.jitter = pl.spp > 1 && p->stage >= RTL_STAGE_JITTERED;
     pl.lens = cam->aperture > RTL_R(0.0) && p->stage >= RTL_STAGE_DOF;
     pl.time = moving && p->stage >= RTL_STAGE_MOTION;
     return pl;
 }
 
+rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, int x, int y,
+                             uint32_t i)
+{
+    rtl_sampler_start(ps, pl->seed, (uint64_t)y * (uint64_t)cam->width + (uint64_t)x, pl->spp, i);
+    ps->correlated = pl->correlated;
+    rtl_real px = RTL_R(0.5), py = RTL_R(0.5), lu = RTL_R(0.5), lv = RTL_R(0.5), t = RTL_R(0.0);
+    if (pl->jitter)
+        rtl_sample_2d(ps, RTL_DIM_PIXEL, &px, &py);
+    if (pl->lens)
+        rtl_sample_2d(ps, RTL_DIM_LENS, &lu, &lv);
+    if (pl->time)
+        t = rtl_sample_1d(ps, RTL_DIM_TIME);
+    return rtl_camera_ray_at(cam, (rtl_real)x + px, (rtl_real)y + py, lu, lv, t);
+}
+
 /* Pixel (x, y)'s samples, averaged. */
-static rtl_vec3 render_pixel(const rtl_tracer *tr, const rtl_camera *cam, const pixel_plan *pl, int x, int y)
+static rtl_vec3 render_pixel(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x, int y)
 {
     rtl_pixel_sampler *ps = tr->sampler;
     rtl_vec3 sum = v3(0, 0, 0);
     for (uint32_t i = 0; i < pl->spp; i++) {
-        rtl_sampler_start(ps, pl->seed, (uint64_t)y * (uint64_t)cam->width + (uint64_t)x, pl->spp, i);
-        ps->correlated = pl->correlated;
-        rtl_real px = RTL_R(0.5), py = RTL_R(0.5), lu = RTL_R(0.5), lv = RTL_R(0.5), t = RTL_R(0.0);
-        if (pl->jitter)
-            rtl_sample_2d(ps, RTL_DIM_PIXEL, &px, &py);
-        if (pl->lens)
-            rtl_sample_2d(ps, RTL_DIM_LENS, &lu, &lv);
-        if (pl->time)
-            t = rtl_sample_1d(ps, RTL_DIM_TIME);
-        rtl_ray r = rtl_camera_ray_at(cam, (rtl_real)x + px, (rtl_real)y + py, lu, lv, t);
+        rtl_ray r = rtl_pixel_sample_ray(cam, pl, ps, x, y, i);
         rtl_vec3 c = rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0));
         sum = pl->spp == 1 ? c : v3_add(sum, c);
     }
@@ -55,7 +53,8 @@ static rtl_vec3 render_pixel(const rtl_tracer *tr, const rtl_camera *cam, const 
 }
 
 /* Pixels are float in either precision: the image's type (rtl_image). */
-static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, const pixel_plan *pl, int tx, int ty, float *out)
+static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int tx, int ty,
+                        float *out)
 {
     int x1 = tx + TILE < cam->width ? tx + TILE : cam->width;
     int y1 = ty + TILE < cam->height ? ty + TILE : cam->height;
@@ -116,7 +115,7 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
         return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for statistics");
     atomic_store(&ctx->progress_done, 0);
     atomic_store(&ctx->progress_total, ntiles);
-    const pixel_plan plan = plan_pixels(cam, p, rtl_geometry_moving(ctx->geom));
+    const rtl_pixel_plan plan = rtl_pixel_plan_make(cam, p, rtl_geometry_moving(ctx->geom));
 #pragma omp parallel num_threads(threads)
     {
         rtl_pixel_sampler sampler = {0};

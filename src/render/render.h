@@ -41,6 +41,21 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
 /* The samples a pixel of camera cam takes under p. */
 int rtl_render_spp(const rtl_camera *cam, const rtl_render_params *p);
 
+/* What a camera's pixel samples draw: the stages before a dimension's
+ * leave it at its domain's centre (time 0). moving: the geometry moves. */
+typedef struct rtl_pixel_plan {
+    uint32_t spp;
+    uint32_t seed;
+    int jitter, lens, time, correlated;
+} rtl_pixel_plan;
+
+rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_params *p, int moving);
+
+/* The camera ray of pixel (x, y)'s sample i, with ps started on it (the
+ * sample's later dimensions are drawn from ps). */
+rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, int x, int y,
+                             uint32_t i);
+
 /* Threads a parallel region should use for a `threads` setting. */
 int rtl_thread_count(int threads);
 

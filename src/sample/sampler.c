@@ -93,8 +93,9 @@ rtl_real rtl_sample_1d(const rtl_pixel_sampler *s, uint32_t dim)
 void rtl_sample_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a, rtl_real *b)
 {
     uint64_t k = dim_key(s, dim);
+    /* Both jitters from one hash: its top 24 bits and the 24 below them. */
     uint64_t h = mix64(k + s->index);
-    rtl_real ja = unit(h), jb = unit(mix64(h));
+    rtl_real ja = unit(h), jb = unit(h << 24);
     if (s->root) {
         uint32_t cell = rtl_permute(s->index, s->spp, (uint32_t)k), row = div_by(cell, s->root_magic);
         *a = ((rtl_real)(cell - row * s->root) + ja) * s->inv_root;

@@ -120,6 +120,14 @@ struct rtl_scene {
 
 static inline uint32_t rtl_scene_nprims(const struct rtl_scene *s) { return s->ntris + s->nspheres + s->nplanes; }
 
+/* Light l's position for a shadow ray that stands for it: point light l,
+ * or for l >= nlights area light l - nlights's centre (what benchmarks
+ * and the conformance gate aim at; renders sample the square). */
+static inline rtl_vec3 rtl_scene_light_centre(const struct rtl_scene *s, int l)
+{
+    return l < s->nlights ? s->lights[l].position : s->area_lights[l - s->nlights].position;
+}
+
 /* The matrix that takes object o (a mesh, triangle, instance, sphere or
  * plane) from its own space to the world: its Transformations composed,
  * first applied first, then for an instance its base's unless

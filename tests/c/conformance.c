@@ -206,10 +206,6 @@ typedef struct sampled {
 
 /* The shadow rays' targets: each point light, and each area light's centre. */
 static int light_count(const rtl_scene *s) { return s->nlights + s->nareas; }
-static rtl_vec3 light_at(const rtl_scene *s, int l)
-{
-    return l < s->nlights ? s->lights[l].position : s->area_lights[l - s->nlights].position;
-}
 
 static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *sm)
 {
@@ -232,7 +228,7 @@ static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *
         rtl_surface sf = rtl_surface_at(&tr, &sm->rays[i], &sm->hits[i]);
         rtl_vec3 o = sm->origins[i] = rtl_spawn_ray(&tr, &sf, sf.ng).o;
         for (int l = 0; l < light_count(s); l++) {
-            rtl_ray sr = {o, v3_sub(light_at(s, l), o), sm->rays[i].time};
+            rtl_ray sr = {o, v3_sub(rtl_scene_light_centre(s, l), o), sm->rays[i].time};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
             sm->blocked[i * nl + l] = (unsigned char)rtl_accel_any(naive, &sr, &sq);
         }
@@ -264,7 +260,7 @@ static long gate_variant_rays(const rtl_scene *s, const sampled *sm, const rtl_a
             continue;
         }
         for (int l = 0; hit && l < light_count(s); l++) {
-            rtl_ray sr = {sm->origins[i], v3_sub(light_at(s, l), sm->origins[i]), sm->rays[i].time};
+            rtl_ray sr = {sm->origins[i], v3_sub(rtl_scene_light_centre(s, l), sm->origins[i]), sm->rays[i].time};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
             bad += rtl_accel_any(acc, &sr, &sq) != sm->blocked[i * nl + l];
             ++*rays;
