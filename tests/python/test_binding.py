@@ -1,5 +1,6 @@
 """The ctypes binding: a Pythonic surface over librtlab."""
 import gc
+import json
 import re
 
 import numpy as np
@@ -163,3 +164,28 @@ def test_auto_explains_its_choice():
 def test_version_and_build_info():
     assert rtlab.version().count(".") == 2
     assert "stats=" in rtlab.build_info()
+
+
+def test_sampling_settings_reach_the_render_and_seed_alone_decides_it(tmp_path):
+    scene_json = {"Scene": {
+        "Cameras": {"Camera": {"_id": "1", "Position": "0 0 2", "Gaze": "0 0 -1", "Up": "0 1 0",
+                               "NearPlane": "-1 1 -1 1", "NearDistance": "1", "ImageResolution": "12 12",
+                               "NumSamples": "9", "ApertureSize": "0.2", "FocusDistance": "2",
+                               "ImageName": "s.png"}},
+        "Lights": {"AmbientLight": "10 10 10",
+                   "AreaLight": {"Position": "0 2 1", "Normal": "0 -1 0", "Size": "1", "Radiance": "800 800 800"}},
+        "Materials": {"Material": {"_id": "1", "DiffuseReflectance": "1 1 1"}},
+        "VertexData": {"_data": "0 0 0 -3 -1 -3 3 -1 -3 0 -1 3"},
+        "Objects": {"Sphere": {"Material": "1", "Center": "1", "Radius": "0.5", "MotionBlur": "0.3 0 0"},
+                    "Triangle": {"Material": "1", "Indices": "2 4 3"}}}}
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(scene_json))
+    with rtlab.Scene.load(path) as scene:
+        assert scene.cameras[0].samples == 9
+        a, b = scene.render(threads=1), scene.render(threads=2, accel="bvh-sah")
+        assert (a == b).all()
+        assert not (scene.render(seed=5) == a).all()
+        assert not (scene.render(spp=4) == a).all()
+        assert (scene.render(motion="lerp", accel="bvh-sah") == a).all()
+        with pytest.raises(rtlab.RtlabError, match="spp: '0' is not 'scene' or 1..1048576"):
+            scene.render(spp=0)

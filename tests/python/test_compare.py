@@ -38,3 +38,35 @@ def test_written_and_read_images_round_trip(tmp_path):
     a = np.random.default_rng(2).integers(0, 256, (7, 9, 3), dtype=np.uint8)
     compare.write_image(tmp_path / "a.png", a)
     assert np.array_equal(compare.read_image(tmp_path / "a.png"), a)
+
+
+def _noisy(ref, seed, sigma=6.0):
+    noise = np.random.default_rng(seed).normal(0, sigma, ref.shape)
+    return np.clip(np.floor(ref + noise), 0, 255).astype(np.uint8)
+
+
+def _ref():
+    y, x = np.mgrid[0:64, 0:64]
+    return np.stack([x * 3, y * 3, (x + y) * 1.5], axis=2).astype(np.float64) + 20
+
+
+def test_noise_gate_passes_a_render_that_differs_from_the_reference_by_noise_alone():
+    ref = _ref()
+    g = compare.noise_gate(_noisy(ref, 1), _noisy(ref, 2), _noisy(ref, 3))
+    assert g["passed"], g["why"]
+    assert g["noise"] > 3 and abs(g["bias"]) < 0.3
+
+
+def test_noise_gate_finds_a_brightness_error_hidden_in_noise():
+    ref = _ref()
+    brighter = lambda s: np.clip(_noisy(ref, s).astype(int) + 1, 0, 255).astype(np.uint8)
+    g = compare.noise_gate(brighter(1), brighter(2), _noisy(ref, 3))
+    assert not g["passed"] and "mean difference" in g["why"]
+
+
+def test_noise_gate_finds_a_wrong_shadow_that_block_means_keep():
+    ref = _ref()
+    a, b = _noisy(ref, 1), _noisy(ref, 2)
+    a[8:24, 8:24] //= 2  # a shadow the reference does not have
+    g = compare.noise_gate(a, b, _noisy(ref, 3))
+    assert not g["passed"] and "blocks" in g["why"]

@@ -32,7 +32,7 @@ def test_good_config_is_read_with_defaults(tmp_path):
 
 def test_every_milestone_config_in_experiments_is_valid():
     names = {p.stem for p in (ROOT / "experiments").glob("*.toml")}
-    assert {"hw1", "hw2", "hw2-threads", "hw2-culling", "hw2-mesh-aabb", "hw2-bvh", "hw2-instancing"} <= names
+    assert {"hw1", "hw2", "hw2-threads", "hw2-culling", "hw2-mesh-aabb", "hw2-bvh", "hw2-instancing", "hw3"} <= names
     for p in (ROOT / "experiments").glob("*.toml"):
         c = config.load(p)
         assert c.name == p.stem
@@ -48,7 +48,7 @@ def test_every_milestone_config_in_experiments_is_valid():
     (lambda t: t.replace('reference = "variant:a"', 'reference = "course"'), "reference: \"course\" needs"),
     (lambda t: t.replace('name = "t"', 'name = "t"\nbaseline = "c"'), "baseline: 'c' is not a variant"),
     (lambda t: t.replace('accel = "naive"', "accel = true"), "variant[0].accel: expected a string"),
-    (lambda t: t.replace('name = "t"', 'name = "t"\ncourse = "hw3"'), "course: expected one of hw1, hw2"),
+    (lambda t: t.replace('name = "t"', 'name = "t"\ncourse = "hw3"'), "course: expected one of hw1, hw2, hw3"),
     (lambda t: t.replace('name = "t"', 'name = "t"\nown_reference = "variant:z"'), "own_reference: expected"),
     (lambda t: t.replace('name = "t"', 'name = "t"\ncolumns = [3]'), "columns[0]: expected a string"),
     (lambda t: t.replace('name = "t"', 'name = "t"\nlayout = "tall"'), "layout: expected \"wide\" or \"long\""),
@@ -159,3 +159,10 @@ def test_generated_sequences_of_one_mesh_keep_to_folders_of_their_own(tmp_path, 
                                                    '--triangles 200", "orbit --frames 3 --triangles 200"]')))
     (_, two), (_, three) = config.sequence_list(c, log=lambda *a: None)
     assert len(two) == 2 and len(three) == 3 and two[0].parent != three[0].parent
+
+
+def test_sampling_settings_are_variant_keys_and_hw3_a_homework(tmp_path):
+    text = GOOD.replace('accel = "bvh-sah"', 'accel = "bvh-sah"\nspp = "4"\nseed = 7\nmotion = "lerp"')
+    c = config.load(write(tmp_path, text))
+    assert c.variants[1].settings == {"accel": "bvh-sah", "spp": "4", "seed": 7, "motion": "lerp"}
+    assert config.load(ROOT / "experiments" / "hw3.toml").course == "hw3"

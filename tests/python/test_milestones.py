@@ -24,7 +24,23 @@ def test_sheet_has_one_labelled_tile_per_stage_and_bug():
 
 def test_milestone_config_in_experiments_is_valid():
     c = milestones.load(ROOT / "experiments" / "milestones" / "demo.toml")
-    assert c["stages"] == milestones.stages() and c["scene"].exists()
+    # Homeworks 1 and 2's stages, up to smooth: the demo has nothing sampled.
+    assert c["stages"] == milestones.stages()[:milestones.stages().index("smooth") + 1] and c["scene"].exists()
+
+
+def test_hw3_sheet_shows_every_hw3_stage_and_bug_on_a_hw3_scene():
+    c = milestones.load(ROOT / "experiments" / "milestones" / "hw3.toml")
+    hw3 = milestones.stages()[milestones.stages().index("smooth") + 1:]
+    assert set(hw3) <= {st for st, _ in c["tiles"]}
+    assert {"bug:time-per-ray", "bug:correlated-samples", "bug:area-light-no-cosine"} <= {st for st, _ in c["tiles"]}
+    assert all(p.parent.name in ("hw3", "ramazan_tokay") for _, p in c["tiles"])
+
+
+def test_a_tile_of_an_unknown_stage_is_refused_by_name(tmp_path):
+    p = tmp_path / "m.toml"
+    p.write_text('name = "m"\ntiles = [["blurry", "hw3:spheres_dof.json"]]\n')
+    with pytest.raises(config.ConfigError, match=r"m.toml: tiles\[0\]: 'blurry' is not one of"):
+        milestones.load(p)
 
 
 def test_malformed_milestone_config_names_the_key(tmp_path):
