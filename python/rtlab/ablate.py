@@ -20,17 +20,15 @@ every frame must be byte-identical to its scene rendered alone.
 import argparse
 import csv
 import json
-import os
-import platform
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 from . import cheapest, compare, config as cfg
 from .errors import RtlabError
-from .scene import Scene, accelerators, build_info, sequence, version
+from .results import machine
+from .scene import Scene, accelerators, sequence
 from .table import cheapest_markdown, frames_markdown, long_markdown, markdown
 
 
@@ -246,23 +244,6 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
                     f"{statistics.median(cell['render_ms']):8.1f} ms  MAE {m['mae']:.3f}{noise}"
                     f"{'' if rows[-1]['gate_ok'] else '  DIFFERS FROM REFERENCE'}")
     return rows
-
-
-def machine():
-    cpu = platform.processor()
-    try:
-        with open("/proc/cpuinfo") as f:
-            cpu = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), cpu)
-    except OSError:
-        pass
-    root = Path(__file__).resolve().parent.parent.parent
-    try:
-        rev = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
-                             timeout=10).stdout.strip() or "unknown"
-    except (OSError, subprocess.SubprocessError):
-        rev = "unknown"
-    return {"host": platform.node(), "system": platform.platform(), "cpu": cpu, "cpus": os.cpu_count(),
-            "rtlab": version(), "build": build_info(), "git_revision": rev, "python": platform.python_version()}
 
 
 def write_results(out_dir, conf, rows, table):

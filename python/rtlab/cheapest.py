@@ -33,6 +33,7 @@ from pathlib import Path
 from . import compare
 from .config import KNOBS, parse_tolerance
 from .errors import RtlabError
+from .results import machine
 from .scene import Scene
 
 DEFAULTS = {"scale": "1", "max_depth": "scene", "cull": "none", "fast_math": "off", "tri_test": "mt",
@@ -283,7 +284,6 @@ def csv_rows(scene, rows, chosen, meta):
 def write_results(out_dir, scene_path, rows, chosen, table, tolerance, reference):
     import csv
 
-    from .ablate import machine
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     meta = machine()

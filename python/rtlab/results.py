@@ -1,10 +1,33 @@
-"""Reading rtlab-ablate's results.json files back, for the notebooks."""
+"""rtlab-ablate's results.json files: what they say of the machine and
+the build that made them, and reading them back for the notebooks."""
 import json
 import math
 import os
+import platform
+import subprocess
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent.parent
+
+
+def machine():
+    """The machine, build and revision a result was measured on."""
+    # Imported here: reading results (the notebooks) loads no library.
+    from .scene import build_info, version
+
+    cpu = platform.processor()
+    try:
+        with open("/proc/cpuinfo") as f:
+            cpu = next((line.split(":", 1)[1].strip() for line in f if line.startswith("model name")), cpu)
+    except OSError:
+        pass
+    try:
+        rev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True,
+                             timeout=10).stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        rev = "unknown"
+    return {"host": platform.node(), "system": platform.platform(), "cpu": cpu, "cpus": os.cpu_count(),
+            "rtlab": version(), "build": build_info(), "git_revision": rev, "python": platform.python_version()}
 
 
 def results_dir():
