@@ -109,3 +109,22 @@ def test_every_structure_of_the_double_core_renders_naives_image(accel):
     with rtlab.Scene.load(DEMO) as s:
         want = rtlab.compare.to_bytes(s.render(accel="naive", precision="double"))
         assert np.array_equal(rtlab.compare.to_bytes(s.render(accel=accel, precision="double")), want)
+
+
+def hw3_scenes():
+    d = config.course_dir(None, "hw3")
+    return sorted(p for p in d.rglob("*.json") if "ref" not in p.relative_to(d).parts)
+
+
+@pytest.mark.parametrize("scene", hw3_scenes() or [None], ids=lambda p: "absent" if p is None else p.stem)
+def test_double_renders_each_hw3_scene_within_the_noise_gate_of_float(scene):
+    """Few samples, half size: double draws float's random numbers, so it is
+    held to float's render of the same seed, within the two seeds' noise."""
+    if scene is None:
+        pytest.skip("HW3 course scenes not found (../shared/scenes/course/hw3 or $RTLAB_COURSE_SCENES_HW3)")
+    few = {"accel": "bvh-sah", "spp": "4", "scale": "0.5"}
+    with rtlab.Scene.load(scene) as s:
+        single = rtlab.compare.to_bytes(s.render(**few))
+        double = [rtlab.compare.to_bytes(s.render(**few, precision="double", seed=k)) for k in (1, 2)]
+    g = rtlab.compare.noise_gate(double[0], double[1], single)
+    assert g["passed"], g["why"]
