@@ -30,12 +30,15 @@ $(BUILD)/build.ninja:
 build: deps $(BUILD)/build.ninja
 	ninja -C $(BUILD)
 
-# The demo scene, then an animation rendered in one run (its geometry
-# built once), and a video of it where ffmpeg is installed.
+# The demo scene, its sampled sibling (homework 3's features), then an
+# animation rendered in one run (its geometry built once), and a video of
+# it where ffmpeg is installed.
 DEMO_ORBIT = $(BUILD)/generated/demo-orbit
 demo: build
 	$(BUILD)/rtlab -o $(OUT) experiments/scenes/demo.json
 	@echo "demo image: $(OUT)/demo.png"
+	$(BUILD)/rtlab -o $(OUT) experiments/scenes/demo_sampled.json
+	@echo "sampled demo (16 samples: an area light, depth of field, motion blur, rough gold): $(OUT)/demo_sampled.png"
 	$(PYTHON) experiments/generate.py orbit --frames 24 --triangles 20000 -o $(DEMO_ORBIT) > /dev/null
 	@if command -v ffmpeg > /dev/null; then video="--video $(OUT)/orbit.mp4"; fi; \
 	$(BUILD)/rtlab -o $(OUT)/orbit $$video $(DEMO_ORBIT)/orbit-*-f*.json | tail -2

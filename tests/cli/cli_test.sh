@@ -57,6 +57,20 @@ t_bench_prints_one_line_per_accelerator_with_equal_hits() {
     # Exact structures agree on every hit: one distinct hits/checksum pair.
     [ "$(grep -v accel=embree <<<"$out" | grep -o 'hits=.*' | sort -u | wc -l)" -eq 1 ]
 }
+t_sampling_flags_are_settings_and_a_seed_decides_the_image() {
+    "$RTLAB" --quiet -o "$WORK/s1" "$SRC/experiments/scenes/demo_sampled.json" &&
+    "$RTLAB" --quiet -t 1 -o "$WORK/s2" "$SRC/experiments/scenes/demo_sampled.json" &&
+    "$RTLAB" --quiet --seed 9 -o "$WORK/s3" "$SRC/experiments/scenes/demo_sampled.json" &&
+    cmp -s "$WORK/s1/demo_sampled.png" "$WORK/s2/demo_sampled.png" &&
+    ! cmp -s "$WORK/s1/demo_sampled.png" "$WORK/s3/demo_sampled.png" &&
+    ! "$RTLAB" --spp 0 "$SRC/experiments/scenes/demo_sampled.json" 2>"$WORK/spp.err" &&
+    [ "$(wc -l <"$WORK/spp.err")" -eq 1 ] && grep -q "spp: '0' is not 'scene' or 1..1048576" "$WORK/spp.err" &&
+    ! "$RTLAB" --motion blur "$SRC/experiments/scenes/demo_sampled.json" 2>/dev/null
+}
+t_bench_has_a_sampled_case() {
+    "$RTLAB" bench --accel bvh-sah --spp 4 --seconds 0 "$SRC/experiments/scenes/demo_sampled.json" |
+        grep -qE ' spp=4 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ '
+}
 t_bench_rejects_unknown_accel() { ! "$RTLAB" bench --accel octree "$SRC/experiments/scenes/demo.json" 2>/dev/null; }
 t_stats_are_printed_grouped() {
     out=$("$RTLAB" --stats --accel bvh-sah -o "$WORK/o6" "$SRC/experiments/scenes/demo.json") &&
