@@ -236,7 +236,8 @@ static void *embree_build(const rtl_geometry *g, const rtl_build_options *opt)
         rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "embree: cannot create a device or its buffers");
         return NULL;
     }
-    memcpy(e->vertices, g->vertices, (size_t)g->nvertices * sizeof(rtl_vec3));
+    if (g->nvertices) /* a scene of spheres alone has none, and no array */
+        memcpy(e->vertices, g->vertices, (size_t)g->nvertices * sizeof(rtl_vec3));
     e->scene = new_scene(e);
     add_instances(e, g);
     add_spheres(e, g);
