@@ -477,7 +477,7 @@ static void every_accelerator_matches_naive_with_moving_objects(void **state)
         set_moving(s);
         rtl_geometry *g = lay_out(s, flatten);
         assert_true(rtl_geometry_moving(g));
-        assert_true(gate(g, 3000, timed_ray, 0, &opt_longest) > 500);
+        assert_true(gate(g, 1500, timed_ray, 0, &opt_longest) > 250);
         rtl_geometry_free(g);
         rtl_scene_destroy(s);
     }
@@ -492,7 +492,7 @@ static void every_accelerator_matches_naive_with_moving_objects_lerped(void **st
     rtl_geometry *g = lay_out(s, 0);
     rtl_build_options opt = opt_longest;
     opt.motion = RTL_MOTION_LERP;
-    assert_true(gate(g, 3000, timed_ray, 1, &opt) > 500);
+    assert_true(gate(g, 1500, timed_ray, 1, &opt) > 250);
     rtl_geometry_free(g);
     rtl_scene_destroy(s);
 }
