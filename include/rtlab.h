@@ -80,6 +80,11 @@ RTL_API int rtl_bug_count(void);
 RTL_API const char *rtl_bug_name(int index);
 RTL_API const char *rtl_bug_description(int index);
 
+/* The samplers the "sampler" setting names, for --list-samplers. */
+RTL_API int rtl_sampler_count(void);
+RTL_API const char *rtl_sampler_name(int index);
+RTL_API const char *rtl_sampler_description(int index);
+
 /* ---- settings --------------------------------------------------------- */
 
 /* A set of named render settings; a fresh one holds the defaults:
@@ -118,6 +123,10 @@ RTL_API const char *rtl_bug_description(int index);
  *   spp         scene | 1..1048576: samples per pixel
  *               for every camera, in place of each
  *               camera's NumSamples                 "scene"
+ *   sampler     a name from rtl_sampler_name(): how
+ *               each dimension's values are placed
+ *               (stratified, independent, halton,
+ *               sobol)                              "stratified"
  *   seed        0..4294967295: of every random number
  *               a render draws; an image depends on
  *               it alone (not on threads or order)  "1"

@@ -40,7 +40,7 @@ from pathlib import Path
 
 SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost",
             "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "precision", "stage", "bug", "tri_test", "offset",
-            "instances", "levels", "simd", "spp", "seed", "motion"}
+            "instances", "levels", "simd", "spp", "seed", "motion", "sampler"}
 KINDS = ("images", "frames", "cheapest")
 # The settings rtlab.cheapest searches: those that change the image for speed.
 KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision")

@@ -55,6 +55,9 @@
 #define rtl_settings_new rtld_settings_new
 #define rtl_settings_release rtld_settings_release
 #define rtl_settings_set rtld_settings_set
+#define rtl_sampler_count rtld_sampler_count
+#define rtl_sampler_description rtld_sampler_description
+#define rtl_sampler_name rtld_sampler_name
 #define rtl_stage_count rtld_stage_count
 #define rtl_stage_description rtld_stage_description
 #define rtl_stage_name rtld_stage_name

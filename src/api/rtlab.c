@@ -85,6 +85,13 @@ const char *rtl_accel_description(int i)
     return t ? t->description : NULL;
 }
 
+int rtl_sampler_count(void) { return rtl_sampler_type_count(); }
+const char *rtl_sampler_name(int i) { return rtl_sampler_type_at(i) ? rtl_sampler_type_at(i)->name : NULL; }
+const char *rtl_sampler_description(int i)
+{
+    return rtl_sampler_type_at(i) ? rtl_sampler_type_at(i)->description : NULL;
+}
+
 int rtl_stage_count(void) { return RTL_STAGE_COUNT; }
 const char *rtl_stage_name(int i) { return i >= 0 && i < RTL_STAGE_COUNT ? rtl_stages[i].name : NULL; }
 const char *rtl_stage_description(int i) { return i >= 0 && i < RTL_STAGE_COUNT ? rtl_stages[i].description : NULL; }
@@ -397,6 +404,7 @@ static rtl_render_params render_params(const struct rtl_settings *st)
                                .max_depth = st->max_depth,
                                .fast = st->fast_math,
                                .spp = st->spp,
+                               .sampler = st->sampler,
                                .seed = st->seed};
 }
 

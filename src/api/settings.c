@@ -127,6 +127,19 @@ static rtl_error set_spp(struct rtl_settings *s, const char *v)
     return err;
 }
 
+static rtl_error set_sampler(struct rtl_settings *s, const char *v)
+{
+    const char *names[16];
+    int n = rtl_sampler_type_count() < 15 ? rtl_sampler_type_count() : 15, i;
+    for (i = 0; i < n; i++)
+        names[i] = rtl_sampler_type_at(i)->name;
+    names[n] = NULL;
+    rtl_error err = set_choice("sampler", names, v, &i, s->sampler_str, sizeof s->sampler_str);
+    if (!err)
+        s->sampler = rtl_sampler_type_at(i);
+    return err;
+}
+
 static rtl_error set_seed(struct rtl_settings *s, const char *v)
 {
     long long n = 0;
@@ -202,6 +215,7 @@ static const struct setting {
     PARSED("max-depth", set_max_depth, max_depth_str, "scene"),
     PARSED("spp", set_spp, spp_str, "scene"),
     PARSED("seed", set_seed, seed_str, "1"),
+    PARSED("sampler", set_sampler, sampler_str, "stratified"),
     CHOICE("motion", motion_names, motion, "swept"),
     CHOICE("fast-math", off_on_names, fast_math, "off"),
     REAL("scale", scale, "1", "a resolution scale", 0.01, 1),
@@ -237,6 +251,7 @@ CHOICE_STR_IS_16(precision_str);
 CHOICE_STR_IS_16(motion_str);
 CHOICE_STR_IS_16(spp_str);
 CHOICE_STR_IS_16(seed_str);
+CHOICE_STR_IS_16(sampler_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };
 

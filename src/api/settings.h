@@ -20,6 +20,7 @@ struct rtl_settings {
     float frames; /* renders the structure is to serve (auto weighs its build by them) */
     int max_depth;  /* recursion cap; -1: the scene's MaxRecursionDepth */
     int spp;        /* samples per pixel; -1: each camera's NumSamples */
+    const rtl_sampler_type *sampler;
     uint32_t seed;  /* of every random number a render draws */
     int motion;     /* rtl_motion_mode */
     int fast_math;  /* 0 off, 1 on */
@@ -47,6 +48,7 @@ struct rtl_settings {
     char frames_str[16];
     char max_depth_str[16];
     char spp_str[16];
+    char sampler_str[16];
     char seed_str[16];
     char motion_str[16];
     char fast_math_str[16];

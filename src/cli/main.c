@@ -68,6 +68,8 @@ static void usage(FILE *f)
                "                     (default scene)\n"
                "  --spp N            samples per pixel for every camera, overriding NumSamples (default\n"
                "                     scene: each camera's NumSamples)\n"
+               "  --sampler NAME     how each sampled dimension's values are placed (see --list-samplers;\n"
+               "                     default stratified)\n"
                "  --seed S           of every random number a render draws, 0..4294967295 (default 1):\n"
                "                     the same seed gives the same image on any thread count\n"
                "  --motion MODE      moving objects' boxes: swept (each box covers the whole exposure;\n"
@@ -102,6 +104,7 @@ static void usage(FILE *f)
                "  --list-accels      list the acceleration structures\n"
                "  --list-stages      list the milestones --stage takes\n"
                "  --list-bugs        list the mistakes --bug reproduces\n"
+               "  --list-samplers    list the samplers --sampler chooses from\n"
                "  --seconds S        bench: time at least S seconds per accelerator (default 1)\n"
                "  --version, --help\n");
 }
@@ -479,7 +482,7 @@ int main(int argc, char **argv)
     enum {
         OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP,
         OPT_SETTING, OPT_STATS, OPT_SECONDS, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS,
-        OPT_ALLOW_UNSUPPORTED, OPT_VIDEO, OPT_FPS
+        OPT_ALLOW_UNSUPPORTED, OPT_VIDEO, OPT_FPS, OPT_LIST_SAMPLERS
     };
     /* An OPT_SETTING flag sets the setting of its own name (settings.c
      * validates it). */
@@ -504,7 +507,8 @@ int main(int argc, char **argv)
         {"levels", required_argument, NULL, OPT_SETTING}, {"simd", required_argument, NULL, OPT_SETTING},
         {"video", required_argument, NULL, OPT_VIDEO},   {"fps", required_argument, NULL, OPT_FPS},
         {"spp", required_argument, NULL, OPT_SETTING},   {"seed", required_argument, NULL, OPT_SETTING},
-        {"motion", required_argument, NULL, OPT_SETTING},
+        {"motion", required_argument, NULL, OPT_SETTING}, {"sampler", required_argument, NULL, OPT_SETTING},
+        {"list-samplers", no_argument, NULL, OPT_LIST_SAMPLERS},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0, .fps = 30};
@@ -540,6 +544,10 @@ int main(int argc, char **argv)
             return 0;
         case OPT_LIST_BUGS:
             list(rtl_bug_count, rtl_bug_name, rtl_bug_description);
+            rtl_settings_release(st);
+            return 0;
+        case OPT_LIST_SAMPLERS:
+            list(rtl_sampler_count, rtl_sampler_name, rtl_sampler_description);
             rtl_settings_release(st);
             return 0;
         case OPT_ALLOW_UNSUPPORTED: ok = set(st, "allow-unsupported", "on"); break;

@@ -17,7 +17,8 @@ int rtl_render_spp(const rtl_camera *cam, const rtl_render_params *p)
 
 rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_params *p, int moving)
 {
-    rtl_pixel_plan pl = {(uint32_t)rtl_render_spp(cam, p), p->seed, 0, 0, 0, !!(p->bugs & RTL_BUG_CORRELATED_SAMPLES)};
+    rtl_pixel_plan pl = {p->sampler, (uint32_t)rtl_render_spp(cam, p), p->seed, 0, 0, 0,
+                         !!(p->bugs & RTL_BUG_CORRELATED_SAMPLES)};
     pl.jitter = pl.spp > 1 && p->stage >= RTL_STAGE_JITTERED;
     pl.lens = cam->aperture > RTL_R(0.0) && p->stage >= RTL_STAGE_DOF;
     pl.time = moving && p->stage >= RTL_STAGE_MOTION;
@@ -28,6 +29,7 @@ rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rt
                              uint32_t i)
 {
     rtl_sampler_start(ps, pl->seed, (uint64_t)y * (uint64_t)cam->width + (uint64_t)x, pl->spp, i);
+    ps->type = pl->sampler;
     ps->correlated = pl->correlated;
     rtl_real px = RTL_R(0.5), py = RTL_R(0.5), lu = RTL_R(0.5), lv = RTL_R(0.5), t = RTL_R(0.0);
     if (pl->jitter)

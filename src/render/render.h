@@ -17,6 +17,7 @@ typedef struct rtl_render_params {
     int max_depth; /* cap on the scene's MaxRecursionDepth; -1: none */
     int fast;      /* fast-math: approximate pow and normalisation in shading */
     int spp;       /* samples per pixel for every camera; <= 0: each camera's NumSamples */
+    const rtl_sampler_type *sampler; /* NULL: stratified */
     uint32_t seed; /* of every random number (sample/sampler.h) */
 } rtl_render_params;
 
@@ -44,6 +45,7 @@ int rtl_render_spp(const rtl_camera *cam, const rtl_render_params *p);
 /* What a camera's pixel samples draw: the stages before a dimension's
  * leave it at its domain's centre (time 0). moving: the geometry moves. */
 typedef struct rtl_pixel_plan {
+    const rtl_sampler_type *sampler;
     uint32_t spp;
     uint32_t seed;
     int jitter, lens, time, correlated;

@@ -1,30 +1,30 @@
 #include "sample/sampler.h"
 
-/* SplitMix64's finaliser (Steele, Lea and Flood): every input bit moves
- * every output bit, and it is a bijection, so distinct inputs never
- * collide before they are mixed into one another. */
-static inline uint64_t mix64(uint64_t x)
-{
-    x ^= x >> 30;
-    x *= 0xbf58476d1ce4e5b9ull;
-    x ^= x >> 27;
-    x *= 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
-}
+#include <string.h>
 
-static inline uint64_t dim_key(const rtl_pixel_sampler *s, uint32_t dim)
-{
-    return mix64(s->key ^ (((uint64_t)(s->correlated ? 0 : dim) + 1) * 0x9e3779b97f4a7c15ull));
-}
+#include "sample/hash.h"
 
-/* 24 bits: the most a float holds below 1, and the same value in both
- * precisions, so that float and double renders draw the same samples. */
-static inline rtl_real unit(uint64_t h) { return (rtl_real)(h >> 40) * (RTL_R(1.0) / RTL_R(16777216.0)); }
-
-/* x / d for x < 2^21 and d <= 2^21 with magic = floor(2^42 / d) + 1:
- * the error x (magic - 2^42 / d) / 2^42 stays below 1/d. */
-static inline uint32_t div_by(uint32_t x, uint64_t magic) { return (uint32_t)(((uint64_t)x * magic) >> 42); }
+/* Division by root as a multiplication: stratified.c's div_by. */
 static inline uint64_t magic_of(uint32_t d) { return ((uint64_t)1 << 42) / d + 1; }
+
+static const rtl_sampler_type *const registry[] = {
+    &rtl_sampler_stratified,
+    &rtl_sampler_independent,
+    &rtl_sampler_halton,
+    &rtl_sampler_sobol,
+};
+enum { NSAMPLERS = sizeof registry / sizeof registry[0] };
+
+int rtl_sampler_type_count(void) { return NSAMPLERS; }
+const rtl_sampler_type *rtl_sampler_type_at(int i) { return i >= 0 && i < NSAMPLERS ? registry[i] : NULL; }
+
+const rtl_sampler_type *rtl_sampler_find(const char *name)
+{
+    for (int i = 0; i < NSAMPLERS; i++)
+        if (!strcmp(registry[i]->name, name))
+            return registry[i];
+    return NULL;
+}
 
 void rtl_sampler_start(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint32_t spp, uint32_t index)
 {
@@ -40,7 +40,7 @@ void rtl_sampler_start(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint
         s->inv_spp = RTL_R(1.0) / (rtl_real)spp;
         s->inv_root = RTL_R(1.0) / (rtl_real)root;
     }
-    s->key = mix64(mix64(seed + 0x632be59bd9b4e019ull) ^ pixel);
+    s->key = rtl_mix64(rtl_mix64(seed + 0x632be59bd9b4e019ull) ^ pixel);
     s->index = index;
     s->correlated = 0;
     s->spawned = 0;
@@ -84,29 +84,15 @@ uint32_t rtl_permute(uint32_t i, uint32_t n, uint32_t key)
 
 rtl_real rtl_sample_1d(const rtl_pixel_sampler *s, uint32_t dim)
 {
-    uint64_t k = dim_key(s, dim);
-    uint32_t stratum = rtl_permute(s->index, s->spp, (uint32_t)k);
-    rtl_real jitter = unit(mix64(k + s->index));
-    return ((rtl_real)stratum + jitter) * s->inv_spp;
+    return (s->type ? s->type : &rtl_sampler_stratified)->get1d(s, dim);
 }
 
 void rtl_sample_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a, rtl_real *b)
 {
-    uint64_t k = dim_key(s, dim);
-    /* Both jitters from one hash: its top 24 bits and the 24 below them. */
-    uint64_t h = mix64(k + s->index);
-    rtl_real ja = unit(h), jb = unit(h << 24);
-    if (s->root) {
-        uint32_t cell = rtl_permute(s->index, s->spp, (uint32_t)k), row = div_by(cell, s->root_magic);
-        *a = ((rtl_real)(cell - row * s->root) + ja) * s->inv_root;
-        *b = ((rtl_real)row + jb) * s->inv_root;
-        return;
-    }
-    *a = ((rtl_real)rtl_permute(s->index, s->spp, (uint32_t)k) + ja) * s->inv_spp;
-    *b = ((rtl_real)rtl_permute(s->index, s->spp, (uint32_t)(k >> 32)) + jb) * s->inv_spp;
+    (s->type ? s->type : &rtl_sampler_stratified)->get2d(s, dim, a, b);
 }
 
 rtl_real rtl_sample_hash(uint64_t key, uint64_t index, uint32_t dim)
 {
-    return unit(mix64(mix64(key ^ index) + dim));
+    return rtl_unit24(rtl_mix64(rtl_mix64(key ^ index) + dim));
 }

@@ -1,16 +1,11 @@
 /* Random numbers for sampled rendering (distribution ray tracing): a pure
  * function of (seed, pixel, sample index, dimension), never a stream, so
  * that an image depends on its seed alone, whichever thread renders a
- * pixel and in whatever order (pbrt-v4's hashed samplers work so).
- *
- * Each dimension of a pixel's samples is stratified across them: sample i
- * falls in stratum perm_d(i) of that dimension, where perm_d is a random
- * permutation of the pixel's strata drawn for each dimension (the course's
- * "shuffle the strata", done by Kensler's hashed permutation instead of a
- * stored array), and jittered within it. A square count N takes a
- * sqrt(N) x sqrt(N) grid in every 2D dimension; any other count takes N
- * strata along each axis of a 2D dimension, independently permuted (Latin
- * hypercube, "N-rooks"), which stratifies each axis but not the square. */
+ * pixel and in whatever order (pbrt-v4's hashed samplers work so). The
+ * renderer asks for a dimension by what it places (the pixel, the lens,
+ * the time, a bounce's light point or glossy direction) and never sees
+ * which sampler answers: stratified (stratified.c, the default),
+ * independent, halton, sobol. */
 #ifndef RTL_SAMPLER_H
 #define RTL_SAMPLER_H
 
@@ -29,8 +24,27 @@ enum {
 };
 enum { RTL_DIM_GLOSSY = 0, RTL_DIM_AREA = 1 };
 
+struct rtl_pixel_sampler;
+
+/* A sampler: how the values of a sample's dimensions are placed. One file
+ * each in this folder, registered by name in sampler.c, chosen by the
+ * "sampler" setting. Every one is a pure function of (seed, pixel, sample
+ * index, dimension), so an image depends on the seed alone. */
+typedef struct rtl_sampler_type {
+    const char *name;
+    const char *description; /* one line, for --list-samplers */
+    rtl_real (*get1d)(const struct rtl_pixel_sampler *s, uint32_t dim);
+    void (*get2d)(const struct rtl_pixel_sampler *s, uint32_t dim, rtl_real *a, rtl_real *b);
+} rtl_sampler_type;
+
+int rtl_sampler_type_count(void);
+const rtl_sampler_type *rtl_sampler_type_at(int index);
+/* NULL for an unknown name. */
+const rtl_sampler_type *rtl_sampler_find(const char *name);
+
 /* One pixel's sample being drawn. */
 typedef struct rtl_pixel_sampler {
+    const rtl_sampler_type *type; /* NULL: stratified */
     uint64_t key;   /* the hash of (seed, pixel) */
     uint32_t spp;   /* samples of the pixel */
     uint32_t root;  /* sqrt(spp) when spp is square, else 0 */
@@ -43,8 +57,9 @@ typedef struct rtl_pixel_sampler {
     uint32_t spawned; /* rays the time-per-ray bug has drawn a time for in this sample */
 } rtl_pixel_sampler;
 
-/* Starts pixel `pixel`'s sample `index` of `spp`. s is zeroed before its
- * first start (it keeps what depends on spp alone from one to the next). */
+/* Starts pixel `pixel`'s sample `index` of `spp`. s is zeroed (and its
+ * type set) before its first start: it keeps what depends on spp alone
+ * from one to the next. */
 void rtl_sampler_start(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint32_t spp, uint32_t index);
 
 /* The dimension of bounce `depth`'s slot (RTL_DIM_GLOSSY, or RTL_DIM_AREA
@@ -59,6 +74,9 @@ rtl_real rtl_sample_1d(const rtl_pixel_sampler *s, uint32_t dim);
 
 /* This sample's point of 2D dimension dim, in [0, 1)^2. */
 void rtl_sample_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a, rtl_real *b);
+
+extern const rtl_sampler_type rtl_sampler_stratified, rtl_sampler_independent, rtl_sampler_halton,
+    rtl_sampler_sobol;
 
 /* A value in [0, 1) from a hash of (seed, index, dim) alone, not
  * stratified: what the time-per-ray bug draws for every spawned ray. */

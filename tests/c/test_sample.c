@@ -123,6 +123,53 @@ static void a_sample_depends_on_its_inputs_alone(void **state)
     assert_true(rtl_sample_1d(&t, 11) != a);
 }
 
+/* Every sampler: values in [0, 1) and one per 1/N stratum of a 1D
+ * dimension at a power-of-two count (stratified by its strata, halton and
+ * sobol by their base-2 digits), the same values for the same inputs. */
+static void every_sampler_stratifies_1d_and_repeats_itself(void **state)
+{
+    (void)state;
+    enum { N = 16 };
+    for (int t = 0; t < rtl_sampler_type_count(); t++) {
+        const rtl_sampler_type *type = rtl_sampler_type_at(t);
+        unsigned char seen[N] = {0};
+        int clash = 0;
+        for (uint32_t i = 0; i < N; i++) {
+            rtl_pixel_sampler s = {.type = type}, again = {.type = type};
+            rtl_sampler_start(&s, 4, 321, N, i);
+            rtl_sampler_start(&again, 4, 321, N, i);
+            float v = rtl_sample_1d(&s, RTL_DIM_TIME), a, b;
+            rtl_sample_2d(&s, RTL_DIM_LENS, &a, &b);
+            if (!(v >= 0 && v < 1 && a >= 0 && a < 1 && b >= 0 && b < 1))
+                fail_msg("%s: a value outside [0, 1)", type->name);
+            assert_float_equal(rtl_sample_1d(&again, RTL_DIM_TIME), v, 0);
+            clash += seen[(int)(v * N)]++ > 0;
+        }
+        if (strcmp(type->name, "independent") && clash)
+            fail_msg("%s: %d samples share a stratum", type->name, clash);
+    }
+}
+
+/* Owen-scrambled Sobol points form a (0, 4, 2)-net at 16 samples: one in
+ * every 4 x 4 cell, every 16 x 1 and every 1 x 16 strip. */
+static void sobol_points_are_a_net_in_every_2d_dimension(void **state)
+{
+    (void)state;
+    enum { N = 16 };
+    for (uint32_t dim = 0; dim < 6; dim++) {
+        unsigned char sq[N] = {0}, col[N] = {0}, row[N] = {0};
+        for (uint32_t i = 0; i < N; i++) {
+            rtl_pixel_sampler s = {.type = &rtl_sampler_sobol};
+            rtl_sampler_start(&s, 8, 99, N, i);
+            float a, b;
+            rtl_sample_2d(&s, dim, &a, &b);
+            assert_false(sq[(int)(b * 4) * 4 + (int)(a * 4)]++);
+            assert_false(col[(int)(a * N)]++);
+            assert_false(row[(int)(b * N)]++);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -133,6 +180,8 @@ int main(void)
         cmocka_unit_test(dimensions_are_decorrelated),
         cmocka_unit_test(correlated_samples_bug_gives_every_dimension_the_same_point),
         cmocka_unit_test(a_sample_depends_on_its_inputs_alone),
+        cmocka_unit_test(every_sampler_stratifies_1d_and_repeats_itself),
+        cmocka_unit_test(sobol_points_are_a_net_in_every_2d_dimension),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -111,6 +111,28 @@ static void a_seed_gives_the_same_image_on_any_thread_count_and_accelerator(void
     rtl_scene_release(s);
 }
 
+/* Every sampler is reproducible from the seed alone, and each places the
+ * samples its own way. */
+static void every_sampler_gives_the_same_image_on_any_thread_count(void **state)
+{
+    (void)state;
+    rtl_scene *s = hw3_scene();
+    rtl_image *prev = NULL;
+    for (int i = 0; i < rtl_sampler_count(); i++) {
+        const char *name = rtl_sampler_name(i);
+        rtl_image *one = render(s, "sampler", name, "threads", "1", NULL), *two = render(s, "sampler", name, "threads", "2", NULL);
+        if (!same(one, two))
+            fail_msg("sampler %s: 1 and 2 threads differ", name);
+        if (prev && same(prev, one))
+            fail_msg("sampler %s renders what the one before does", name);
+        rtl_image_release(two);
+        rtl_image_release(prev);
+        prev = one;
+    }
+    rtl_image_release(prev);
+    rtl_scene_release(s);
+}
+
 static void another_seed_or_sample_count_changes_the_image(void **state)
 {
     (void)state;
@@ -270,6 +292,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(a_seed_gives_the_same_image_on_any_thread_count_and_accelerator),
         cmocka_unit_test(another_seed_or_sample_count_changes_the_image),
+        cmocka_unit_test(every_sampler_gives_the_same_image_on_any_thread_count),
         cmocka_unit_test(spp_overrides_num_samples_and_stats_count_each_light_kind),
         cmocka_unit_test(one_sample_is_the_ray_through_the_pixel_centre),
         cmocka_unit_test(area_light_at_its_centre_lights_as_a_point_light_of_radiance_times_area),

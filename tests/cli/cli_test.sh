@@ -67,6 +67,10 @@ t_sampling_flags_are_settings_and_a_seed_decides_the_image() {
     [ "$(wc -l <"$WORK/spp.err")" -eq 1 ] && grep -q "spp: '0' is not 'scene' or 1..1048576" "$WORK/spp.err" &&
     ! "$RTLAB" --motion blur "$SRC/experiments/scenes/demo_sampled.json" 2>/dev/null
 }
+t_list_samplers_names_four() {
+    out=$("$RTLAB" --list-samplers) && for n in stratified independent halton sobol; do grep -q "^$n " <<<"$out" || return 1; done &&
+    ! "$RTLAB" --sampler blue-noise "$SRC/experiments/scenes/demo_sampled.json" 2>/dev/null
+}
 t_bench_has_a_sampled_case() {
     "$RTLAB" bench --accel bvh-sah --spp 4 --seconds 0 "$SRC/experiments/scenes/demo_sampled.json" |
         grep -qE ' spp=4 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ '

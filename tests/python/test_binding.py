@@ -187,5 +187,7 @@ def test_sampling_settings_reach_the_render_and_seed_alone_decides_it(tmp_path):
         assert not (scene.render(seed=5) == a).all()
         assert not (scene.render(spp=4) == a).all()
         assert (scene.render(motion="lerp", accel="bvh-sah") == a).all()
+        assert not (scene.render(sampler="sobol") == a).all()
+        assert (scene.render(sampler="sobol", threads=1) == scene.render(sampler="sobol", threads=2)).all()
         with pytest.raises(rtlab.RtlabError, match="spp: '0' is not 'scene' or 1..1048576"):
             scene.render(spp=0)

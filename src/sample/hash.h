@@ -1,0 +1,37 @@
+/* The hashing every sampler draws from: a pure function of its inputs. */
+#ifndef RTL_SAMPLE_HASH_H
+#define RTL_SAMPLE_HASH_H
+
+#include <stdint.h>
+
+#include "sample/sampler.h"
+
+/* SplitMix64's finaliser (Steele, Lea and Flood): every input bit moves
+ * every output bit, and it is a bijection, so distinct inputs never
+ * collide before they are mixed into one another. */
+static inline uint64_t rtl_mix64(uint64_t x)
+{
+    x ^= x >> 30;
+    x *= 0xbf58476d1ce4e5b9ull;
+    x ^= x >> 27;
+    x *= 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+
+/* The key of a dimension of a pixel's samples; under the
+ * correlated-samples bug every dimension has dimension 0's. */
+static inline uint64_t rtl_dim_key(const rtl_pixel_sampler *s, uint32_t dim)
+{
+    return rtl_mix64(s->key ^ (((uint64_t)(s->correlated ? 0 : dim) + 1) * 0x9e3779b97f4a7c15ull));
+}
+
+/* The top 24 bits of h in [0, 1): the most a float holds below 1, and the
+ * same value in both precisions, so that float and double renders draw
+ * the same samples. */
+static inline rtl_real rtl_unit24(uint64_t h) { return (rtl_real)(h >> 40) * (RTL_R(1.0) / RTL_R(16777216.0)); }
+
+/* A 32-bit fraction (bits of the binary point's right) in [0, 1), rounded
+ * down to 24 bits as rtl_unit24. */
+static inline rtl_real rtl_unit32(uint32_t x) { return rtl_unit24((uint64_t)x << 32); }
+
+#endif
