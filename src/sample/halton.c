@@ -1,26 +1,47 @@
-/* halton: the Halton points of bases 2 and 3 (bases 2 for 1D dimensions)
+/* halton: the Halton points of bases 2 and 3 (base 2 for 1D dimensions)
  * in every dimension, each digit scrambled by a random permutation per
  * digit position, pixel and dimension (pbrt's PermuteDigits), and the
  * pixel's point indices shuffled per dimension so that dimensions are
  * decorrelated ("padded", as pbrt's padded samplers): every dimension gets
  * the best-distributed bases instead of the large primes a plain Halton
- * sequence gives its later dimensions. */
+ * sequence gives its later dimensions. Only the digits that tell a pixel's
+ * n points apart are permuted; below them a uniform jitter stands for the
+ * permuted zeros a full-precision scramble would give (they are uniform
+ * too). */
 #include "sample/hash.h"
 
-/* The radical inverse of i < n in base b, digit k permuted by rtl_permute
- * keyed by (key, k), over the digits that tell n points apart; below them
- * a uniform jitter stands for the permuted zeros a full-precision scramble
- * would give (they are uniform too), at the cost of one hash. */
-static rtl_real scrambled_radical_inverse(uint32_t i, uint32_t n, uint32_t b, uint64_t key)
+static inline uint32_t reverse_bits(uint32_t x)
 {
-    double inv = 1.0 / b, scale = inv, v = 0.0;
-    const uint64_t point = rtl_mix64(key ^ ((uint64_t)i + 1) * 0x5851f42d4c957f2dull);
-    for (uint32_t k = 0, span = 1; span < n || k == 0; k++, span *= b, scale *= inv) {
-        uint32_t digit = i % b;
-        i /= b;
-        v += scale * rtl_permute(digit, b, (uint32_t)rtl_mix64(key + k));
+    x = (x >> 16) | (x << 16);
+    x = ((x & 0xff00ff00u) >> 8) | ((x & 0x00ff00ffu) << 8);
+    x = ((x & 0xf0f0f0f0u) >> 4) | ((x & 0x0f0f0f0fu) << 4);
+    x = ((x & 0xccccccccu) >> 2) | ((x & 0x33333333u) << 2);
+    return ((x & 0xaaaaaaaau) >> 1) | ((x & 0x55555555u) << 1);
+}
+
+/* Base 2: a permutation of a binary digit is an xor with a random bit, so
+ * the k digits are the reversed index xor k random bits. */
+static rtl_real scrambled_base2(uint32_t i, uint32_t n, uint64_t key, uint64_t point)
+{
+    uint32_t k = 1;
+    while (k < 31 && (1u << k) < n)
+        k++;
+    uint32_t digits = (reverse_bits(i) >> (32 - k)) ^ ((uint32_t)key & ((1u << k) - 1));
+    return ((rtl_real)digits + rtl_unit24(point)) / (rtl_real)(1u << k);
+}
+
+/* Base 3: digit j's permutation is one of the six of {0, 1, 2}, chosen by
+ * three bits of one hash. */
+static rtl_real scrambled_base3(uint32_t i, uint32_t n, uint64_t key, uint64_t point)
+{
+    static const unsigned char perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    double v = 0.0, scale = 1.0 / 3.0;
+    uint32_t span = 1;
+    for (uint32_t j = 0; j < 20 && (span < n || j == 0); j++, span *= 3, scale /= 3.0) {
+        v += scale * perms[(key >> (3 * j)) % 6][i % 3];
+        i /= 3;
     }
-    v += scale * b * (double)rtl_unit24(point);
+    v += scale * 3.0 * (double)rtl_unit24(point);
     rtl_real r = (rtl_real)v;
     return r < RTL_R(1.0) ? r : RTL_R(1.0) - RTL_REAL_EPSILON / RTL_R(2.0);
 }
@@ -28,15 +49,17 @@ static rtl_real scrambled_radical_inverse(uint32_t i, uint32_t n, uint32_t b, ui
 static rtl_real halton_1d(const rtl_pixel_sampler *s, uint32_t dim)
 {
     uint64_t k = rtl_dim_key(s, dim);
-    return scrambled_radical_inverse(rtl_permute(s->index, s->spp, (uint32_t)k), s->spp, 2, k);
+    uint32_t i = rtl_permute(s->index, s->spp, (uint32_t)k);
+    return scrambled_base2(i, s->spp, rtl_mix64(k + 1), rtl_mix64(k + s->index));
 }
 
 static void halton_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a, rtl_real *b)
 {
     uint64_t k = rtl_dim_key(s, dim);
     uint32_t i = rtl_permute(s->index, s->spp, (uint32_t)k);
-    *a = scrambled_radical_inverse(i, s->spp, 2, rtl_mix64(k + 1));
-    *b = scrambled_radical_inverse(i, s->spp, 3, rtl_mix64(k + 2));
+    uint64_t point = rtl_mix64(k + s->index);
+    *a = scrambled_base2(i, s->spp, rtl_mix64(k + 1), point);
+    *b = scrambled_base3(i, s->spp, rtl_mix64(k + 2), point << 24);
 }
 
 const rtl_sampler_type rtl_sampler_halton = {
