@@ -3,6 +3,8 @@
  * indices shuffled by an Owen scramble of their own (Burley, "Practical
  * Hash-based Owen Scrambling", JCGT 2020): stratified in every power-of-two
  * elementary interval of each 2D dimension, and decorrelated across them. */
+#include <pthread.h>
+
 #include "sample/hash.h"
 
 static inline uint32_t reverse_bits(uint32_t x)
@@ -29,14 +31,33 @@ static inline uint32_t owen_scramble(uint32_t x, uint32_t seed)
 }
 
 /* Sobol's second dimension: direction numbers from the primitive
- * polynomial x + 1 (v_k = v_{k-1} ^ v_{k-1} >> 1), as bits of a fraction. */
+ * polynomial x + 1 (v_k = v_{k-1} ^ v_{k-1} >> 1), as bits of a fraction.
+ * The map is linear over GF(2), so it is the xor of one table entry per
+ * byte of i: four loads instead of a loop over i's 32 bits (the shuffled
+ * indices use them all). */
+static uint32_t second_bytes[4][256];
+static pthread_once_t second_once = PTHREAD_ONCE_INIT;
+
+static void second_bytes_make(void)
+{
+    uint32_t v[32];
+    v[0] = 1u << 31;
+    for (int k = 1; k < 32; k++)
+        v[k] = v[k - 1] ^ (v[k - 1] >> 1);
+    for (int b = 0; b < 4; b++)
+        for (uint32_t x = 0; x < 256; x++) {
+            uint32_t y = 0;
+            for (int j = 0; j < 8; j++)
+                if (x >> j & 1)
+                    y ^= v[8 * b + j];
+            second_bytes[b][x] = y;
+        }
+}
+
 static inline uint32_t sobol_second(uint32_t i)
 {
-    uint32_t x = 0;
-    for (uint32_t v = 1u << 31; i; i >>= 1, v ^= v >> 1)
-        if (i & 1)
-            x ^= v;
-    return x;
+    return second_bytes[0][i & 0xff] ^ second_bytes[1][i >> 8 & 0xff] ^ second_bytes[2][i >> 16 & 0xff] ^
+           second_bytes[3][i >> 24];
 }
 
 static rtl_real sobol_1d(const rtl_pixel_sampler *s, uint32_t dim)
@@ -48,6 +69,7 @@ static rtl_real sobol_1d(const rtl_pixel_sampler *s, uint32_t dim)
 
 static void sobol_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a, rtl_real *b)
 {
+    pthread_once(&second_once, second_bytes_make);
     uint64_t k = rtl_dim_key(s, dim), k2 = rtl_mix64(k);
     uint32_t i = owen_scramble(s->index, (uint32_t)k);
     *a = rtl_unit32(owen_scramble(reverse_bits(i), (uint32_t)(k >> 32)));
