@@ -10,15 +10,6 @@
  * too). */
 #include "sample/hash.h"
 
-static inline uint32_t reverse_bits(uint32_t x)
-{
-    x = (x >> 16) | (x << 16);
-    x = ((x & 0xff00ff00u) >> 8) | ((x & 0x00ff00ffu) << 8);
-    x = ((x & 0xf0f0f0f0u) >> 4) | ((x & 0x0f0f0f0fu) << 4);
-    x = ((x & 0xccccccccu) >> 2) | ((x & 0x33333333u) << 2);
-    return ((x & 0xaaaaaaaau) >> 1) | ((x & 0x55555555u) << 1);
-}
-
 /* Base 2: a permutation of a binary digit is an xor with a random bit, so
  * the k digits are the reversed index xor k random bits. */
 static rtl_real scrambled_base2(uint32_t i, uint32_t n, uint64_t key, uint64_t point)
@@ -26,7 +17,7 @@ static rtl_real scrambled_base2(uint32_t i, uint32_t n, uint64_t key, uint64_t p
     uint32_t k = 1;
     while (k < 31 && (1u << k) < n)
         k++;
-    uint32_t digits = (reverse_bits(i) >> (32 - k)) ^ ((uint32_t)key & ((1u << k) - 1));
+    uint32_t digits = (rtl_reverse_bits(i) >> (32 - k)) ^ ((uint32_t)key & ((1u << k) - 1));
     return ((rtl_real)digits + rtl_unit24(point)) / (rtl_real)(1u << k);
 }
 

@@ -25,6 +25,16 @@ static inline uint64_t rtl_dim_key(const rtl_pixel_sampler *s, uint32_t dim)
     return rtl_mix64(s->key ^ (((uint64_t)(s->correlated ? 0 : dim) + 1) * 0x9e3779b97f4a7c15ull));
 }
 
+/* x's bits in reverse order: a base-2 radical inverse as a fraction's bits. */
+static inline uint32_t rtl_reverse_bits(uint32_t x)
+{
+    x = (x >> 16) | (x << 16);
+    x = ((x & 0xff00ff00u) >> 8) | ((x & 0x00ff00ffu) << 8);
+    x = ((x & 0xf0f0f0f0u) >> 4) | ((x & 0x0f0f0f0fu) << 4);
+    x = ((x & 0xccccccccu) >> 2) | ((x & 0x33333333u) << 2);
+    return ((x & 0xaaaaaaaau) >> 1) | ((x & 0x55555555u) << 1);
+}
+
 /* The top 24 bits of h in [0, 1): the most a float holds below 1, and the
  * same value in both precisions, so that float and double renders draw
  * the same samples. */
