@@ -351,8 +351,10 @@ typedef struct rtl_bench_result {
 /* Commits the settings' accelerator, then traces frames of one camera
  * (camera >= 0) or of every camera (camera == -1): a closest-hit ray
  * through each pixel centre, then from each hit one shadow ray to each
- * point light (offset by ShadowRayEpsilon towards the side the ray came
- * from). Only the rays are timed, as in Embree's own benchmark: the
+ * point light and each area light's centre (offset by ShadowRayEpsilon
+ * towards the side the ray came from). With the spp setting above 1, a
+ * frame is spp such passes, pass k of each pixel's sample k as a render
+ * draws it (jittered, through the lens, at its time). Only the rays are timed, as in Embree's own benchmark: the
  * shadow-ray origins are computed between the two timed passes. One
  * warm-up frame, then frames until min_seconds have passed. */
 RTL_API rtl_error rtl_bench(rtl_scene *scene, int camera, const rtl_settings *settings, double min_seconds,
