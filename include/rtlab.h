@@ -127,6 +127,17 @@ RTL_API const char *rtl_sampler_description(int index);
  *               each dimension's values are placed
  *               (stratified, independent, halton,
  *               sobol)                              "stratified"
+ *   adaptive    0..255: 0, or the target of adaptive
+ *               sampling: a pixel stops once the
+ *               standard error of its mean (each
+ *               channel's, clamped samples, 0..255
+ *               units) is at most this; the sample
+ *               count is the cap                    "0" (off)
+ *   adaptive-min 1..1048576: samples every pixel
+ *               takes before the first test (then
+ *               rounds that double the count)       "16"
+ *   light-samples 1..1024: shadow rays to each area
+ *               light per hit, averaged             "1"
  *   seed        0..4294967295: of every random number
  *               a render draws; an image depends on
  *               it alone (not on threads or order)  "1"
@@ -280,8 +291,9 @@ RTL_API const char *rtl_scene_accel_note(const rtl_scene *scene);
  * however many instances share it); "geometry.*" the committed layout (triangles,
  * stored_triangles, meshes, transformed_instances, bytes); "render.*" the
  * last render made with stats on (rays.primary, rays.shadow,
- * rays.reflection, rays.refraction, box_tests, prim_tests,
- * box_tests_per_ray, prim_tests_per_ray). Names are owned by the scene and
+ * rays.reflection, rays.refraction, rays.area_shadow, box_tests,
+ * prim_tests, box_tests_per_ray, prim_tests_per_ray, and
+ * samples_per_pixel.mean, .min, .max). Names are owned by the scene and
  * valid until its next commit or render. */
 RTL_API int rtl_scene_stat_count(const rtl_scene *scene);
 RTL_API const char *rtl_scene_stat_name(const rtl_scene *scene, int index);
@@ -314,9 +326,19 @@ RTL_API float *rtl_image_data(rtl_image *image);
 /* Milliseconds of tracing and shading that produced the image. */
 RTL_API double rtl_image_render_ms(const rtl_image *image);
 
+/* A sampled render's per-pixel record (NULL for one sample a pixel, or a
+ * heat map): samples, width*height counts (under the adaptive setting
+ * they differ); variance, width*height*3, the variance of each channel's
+ * mean (sample variance / count, in 0..255 units squared; 0 where a pixel
+ * took one sample). Owned by the image, like its data. */
+RTL_API const float *rtl_image_samples(const rtl_image *image);
+RTL_API const float *rtl_image_variance(const rtl_image *image);
+
 /* Writes the image to path: OpenEXR (linear 32-bit float RGB, value/255,
- * so 1.0 is PNG white) when path ends in ".exr", else 8-bit PNG (clamped to
- * [0,255] and rounded). The data goes to a temporary file in the same folder
+ * so 1.0 is PNG white; a sampled render adds the channels "samples" and
+ * "variance.R/G/B", the latter over 255^2) when path ends in ".exr", else
+ * 8-bit PNG (clamped to [0,255] and truncated, as the course's references
+ * are). The data goes to a temporary file in the same folder
  * that is renamed over path only when complete, so an existing image is
  * never left half-written. */
 RTL_API rtl_error rtl_image_write(const rtl_image *image, const char *path);
@@ -325,8 +347,10 @@ RTL_API void rtl_image_release(rtl_image *image);
 
 /* A false-colour image of what each camera ray's closest-hit query cost:
  * what = "nodes" (ray-box tests: BVH nodes visited) or "tests" (ray-
- * primitive tests), with a colour bar on the right labelled 0, half and
- * *top, the count at its top (the most any ray cost). Values are 0..255
+ * primitive tests); or, what = "spp", of the samples each pixel of a real
+ * render under these settings took (adaptive sampling's record; fails for
+ * one sample a pixel). A colour bar on the right is labelled 0, half and
+ * *top, the count at its top (the most any ray or pixel took). Values are 0..255
  * colours; write it with rtl_image_write(). */
 RTL_API rtl_image *rtl_render_heatmap(rtl_scene *scene, int camera, const rtl_settings *settings, const char *what,
                                       double *top);

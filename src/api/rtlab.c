@@ -405,7 +405,10 @@ static rtl_render_params render_params(const struct rtl_settings *st)
                                .fast = st->fast_math,
                                .spp = st->spp,
                                .sampler = st->sampler,
-                               .seed = st->seed};
+                               .seed = st->seed,
+                               .adaptive = st->adaptive,
+                               .adaptive_min = st->adaptive_min,
+                               .light_samples = st->light_samples};
 }
 
 /* Ray queries without a picture (heatmap, bench) follow the full
@@ -464,6 +467,21 @@ rtl_error rtl_scene_commit(rtl_scene *s, const rtl_settings *settings)
     return commit(s, st, st->bugs);
 }
 
+/* Mean, min and max of the samples img's pixels took (1 without a record). */
+static void samples_per_pixel(const struct rtl_image *img, double out[3])
+{
+    out[0] = out[1] = out[2] = 1.0;
+    if (!img->samples)
+        return;
+    size_t n = (size_t)img->width * img->height;
+    double sum = 0, lo = img->samples[0], hi = lo;
+    for (size_t i = 0; i < n; i++) {
+        double v = img->samples[i];
+        sum += v, lo = v < lo ? v : lo, hi = v > hi ? v : hi;
+    }
+    out[0] = sum / (double)n, out[1] = lo, out[2] = hi;
+}
+
 rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
 {
     rtl_error_clear();
@@ -497,6 +515,7 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
         rtl_image_release(img);
         return NULL;
     }
+    samples_per_pixel(img, s->ctx->render_spp);
     if (w != cam->width || h != cam->height) {
         struct rtl_image *full = rtl_image_resized(img, cam->width, cam->height);
         rtl_image_release(img);
@@ -516,10 +535,18 @@ rtl_image *rtl_render_heatmap(rtl_scene *s, int camera, const rtl_settings *sett
 {
     rtl_error_clear();
     int nodes = what && !strcmp(what, "nodes"), tests = what && !strcmp(what, "tests");
-    if (!s || !camera_at(s, camera) || !top || !(nodes || tests)) {
+    int spp = what && !strcmp(what, "spp");
+    if (!s || !camera_at(s, camera) || !top || !(nodes || tests || spp)) {
         rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_render_heatmap: %s",
-                 !(nodes || tests) ? "what must be nodes or tests" : "NULL argument or camera out of range");
+                 !(nodes || tests || spp) ? "what must be nodes, tests or spp" : "NULL argument or camera out of range");
         return NULL;
+    }
+    if (spp) {
+        /* The counts of a real render, with every setting it would take. */
+        rtl_image *render = rtl_render(s, camera, settings);
+        rtl_image *img = render ? rtl_heatmap_of_samples(render, top) : NULL;
+        rtl_image_release(render);
+        return img;
     }
     struct rtl_settings local;
     const struct rtl_settings *st = settings_or_defaults(settings, &local);

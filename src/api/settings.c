@@ -160,6 +160,24 @@ static rtl_error set_sah_bins(struct rtl_settings *s, const char *v)
     return RTL_ERROR_NONE;
 }
 
+static rtl_error set_adaptive_min(struct rtl_settings *s, const char *v)
+{
+    long long n;
+    rtl_error err = set_count("adaptive-min", NULL, 1, 1048576, v, &n, s->adaptive_min_str);
+    if (!err)
+        s->adaptive_min = (int)n;
+    return err;
+}
+
+static rtl_error set_light_samples(struct rtl_settings *s, const char *v)
+{
+    long long n;
+    rtl_error err = set_count("light-samples", NULL, 1, 1024, v, &n, s->light_samples_str);
+    if (!err)
+        s->light_samples = (int)n;
+    return err;
+}
+
 /* A number in [lo, hi], stored as a float and as given. */
 static rtl_error set_real(const char *key, const char *what, double lo, double hi, const char *v, float *out, char *str)
 {
@@ -216,6 +234,9 @@ static const struct setting {
     PARSED("spp", set_spp, spp_str, "scene"),
     PARSED("seed", set_seed, seed_str, "1"),
     PARSED("sampler", set_sampler, sampler_str, "stratified"),
+    REAL("adaptive", adaptive, "0", "a standard-error target in levels of 255 (0: off)", 0, 255),
+    PARSED("adaptive-min", set_adaptive_min, adaptive_min_str, "16"),
+    PARSED("light-samples", set_light_samples, light_samples_str, "1"),
     CHOICE("motion", motion_names, motion, "swept"),
     CHOICE("fast-math", off_on_names, fast_math, "off"),
     REAL("scale", scale, "1", "a resolution scale", 0.01, 1),
@@ -252,6 +273,9 @@ CHOICE_STR_IS_16(motion_str);
 CHOICE_STR_IS_16(spp_str);
 CHOICE_STR_IS_16(seed_str);
 CHOICE_STR_IS_16(sampler_str);
+CHOICE_STR_IS_16(adaptive_str);
+CHOICE_STR_IS_16(adaptive_min_str);
+CHOICE_STR_IS_16(light_samples_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };
 

@@ -22,6 +22,9 @@ struct rtl_settings {
     int spp;        /* samples per pixel; -1: each camera's NumSamples */
     const rtl_sampler_type *sampler;
     uint32_t seed;  /* of every random number a render draws */
+    float adaptive; /* the standard-error target; 0: uniform sampling */
+    int adaptive_min; /* samples before the first test */
+    int light_samples; /* shadow rays per area light per hit */
     int motion;     /* rtl_motion_mode */
     int fast_math;  /* 0 off, 1 on */
     float scale;    /* of the resolution rendered, resampled to the camera's */
@@ -50,6 +53,9 @@ struct rtl_settings {
     char spp_str[16];
     char sampler_str[16];
     char seed_str[16];
+    char adaptive_str[16];
+    char adaptive_min_str[16];
+    char light_samples_str[16];
     char motion_str[16];
     char fast_math_str[16];
     char scale_str[16];

@@ -60,6 +60,9 @@ void rtl_stats_update(rtl_context *s)
         add(s, "render.prim_tests", (double)c->prim_tests);
         add(s, "render.box_tests_per_ray", rays > 0 ? c->box_tests / rays : 0);
         add(s, "render.prim_tests_per_ray", rays > 0 ? c->prim_tests / rays : 0);
+        add(s, "render.samples_per_pixel.mean", s->render_spp[0]);
+        add(s, "render.samples_per_pixel.min", s->render_spp[1]);
+        add(s, "render.samples_per_pixel.max", s->render_spp[2]);
     }
 }
 

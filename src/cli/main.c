@@ -70,6 +70,11 @@ static void usage(FILE *f)
                "                     scene: each camera's NumSamples)\n"
                "  --sampler NAME     how each sampled dimension's values are placed (see --list-samplers;\n"
                "                     default stratified)\n"
+               "  --adaptive T       adaptive sampling: a pixel stops once the standard error of its mean\n"
+               "                     is at most T levels of 255 (0, the default: off); the sample count\n"
+               "                     is the cap\n"
+               "  --adaptive-min N   samples every pixel takes before its first test (default 16)\n"
+               "  --light-samples K  shadow rays to each area light per hit (default 1)\n"
                "  --seed S           of every random number a render draws, 0..4294967295 (default 1):\n"
                "                     the same seed gives the same image on any thread count\n"
                "  --motion MODE      moving objects' boxes: swept (each box covers the whole exposure;\n"
@@ -92,7 +97,8 @@ static void usage(FILE *f)
                "  --stage NAME       stop shading at a course milestone (see --list-stages; default glossy)\n"
                "  --bug NAMES        reproduce classic mistakes, comma-separated (see --list-bugs)\n"
                "  --heatmap WHAT     write NAME-heatmap-WHAT.png instead: BVH nodes (nodes) or primitive\n"
-               "                     tests (tests) per camera ray, false colour with a scale\n"
+               "                     tests (tests) per camera ray, or samples per pixel of the render\n"
+               "                     (spp), false colour with a scale\n"
                "  -t, --threads N    render threads (default: all cores)\n"
                "  -o, --output DIR   folder for the images (default: current folder)\n"
                "  --camera ID        render only the camera with this _id\n"
@@ -227,9 +233,11 @@ static int heatmap_camera(options *o, rtl_scene *scene, int cam, const rtl_setti
         return 1;
     }
     if (!o->quiet)
-        printf("%s: %s per camera ray, colour bar 0..%.0f (%s)\n", path,
-               !strcmp(o->heatmap, "nodes") ? "ray-box tests" : "ray-primitive tests", top,
-               rtl_settings_get(st, "accel"));
+        printf("%s: %s, colour bar 0..%.0f (%s)\n", path,
+               !strcmp(o->heatmap, "nodes")   ? "ray-box tests per camera ray"
+               : !strcmp(o->heatmap, "tests") ? "ray-primitive tests per camera ray"
+                                              : "samples per pixel",
+               top, rtl_settings_get(st, "accel"));
     rtl_image_release(img);
     return 0;
 }
@@ -509,6 +517,8 @@ int main(int argc, char **argv)
         {"spp", required_argument, NULL, OPT_SETTING},   {"seed", required_argument, NULL, OPT_SETTING},
         {"motion", required_argument, NULL, OPT_SETTING}, {"sampler", required_argument, NULL, OPT_SETTING},
         {"list-samplers", no_argument, NULL, OPT_LIST_SAMPLERS},
+        {"adaptive", required_argument, NULL, OPT_SETTING}, {"adaptive-min", required_argument, NULL, OPT_SETTING},
+        {"light-samples", required_argument, NULL, OPT_SETTING},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0, .fps = 30};
@@ -533,8 +543,8 @@ int main(int argc, char **argv)
             break;
         case OPT_HEATMAP:
             o.heatmap = optarg;
-            if (strcmp(optarg, "nodes") && strcmp(optarg, "tests")) {
-                fprintf(stderr, "rtlab: --heatmap: '%s' is not one of: nodes, tests\n", optarg);
+            if (strcmp(optarg, "nodes") && strcmp(optarg, "tests") && strcmp(optarg, "spp")) {
+                fprintf(stderr, "rtlab: --heatmap: '%s' is not one of: nodes, tests, spp\n", optarg);
                 ok = 0;
             }
             break;

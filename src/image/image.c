@@ -39,30 +39,56 @@ static void sample_at(int i, int n, int m, int *lo, float *w)
     *w = m > 1 ? x - (float)*lo : 0.0f;
 }
 
+/* One plane of ch floats a pixel, resampled from sw x sh to w x h. */
+static void resize_plane(const float *src, int sw, int sh, int ch, float *dst, int w, int h)
+{
+    for (int y = 0; y < h; y++) {
+        int y0;
+        float wy;
+        sample_at(y, h, sh, &y0, &wy);
+        int y1 = y0 + (sh > 1);
+        for (int x = 0; x < w; x++) {
+            int x0;
+            float wx;
+            sample_at(x, w, sw, &x0, &wx);
+            int x1 = x0 + (sw > 1);
+            const float *a = src + ((size_t)y0 * sw + x0) * ch, *b = src + ((size_t)y0 * sw + x1) * ch;
+            const float *c = src + ((size_t)y1 * sw + x0) * ch, *d = src + ((size_t)y1 * sw + x1) * ch;
+            float *o = dst + ((size_t)y * w + x) * ch;
+            for (int k = 0; k < ch; k++) {
+                float top = a[k] + (b[k] - a[k]) * wx, bottom = c[k] + (d[k] - c[k]) * wx;
+                o[k] = top + (bottom - top) * wy;
+            }
+        }
+    }
+}
+
+int rtl_image_alloc_samples(struct rtl_image *img)
+{
+    size_t n = (size_t)img->width * (size_t)img->height;
+    if (!img->samples)
+        img->samples = rtl_calloc_large(n, sizeof *img->samples);
+    if (!img->variance)
+        img->variance = rtl_calloc_large(n * 3, sizeof *img->variance);
+    if (img->samples && img->variance)
+        return 1;
+    rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for a %dx%d image's sample counts", img->width, img->height);
+    return 0;
+}
+
 struct rtl_image *rtl_image_resized(const struct rtl_image *src, int width, int height)
 {
     struct rtl_image *img = rtl_image_alloc(width, height);
     if (!img)
         return NULL;
-    int sw = src->width, sh = src->height;
-    for (int y = 0; y < height; y++) {
-        int y0;
-        float wy;
-        sample_at(y, height, sh, &y0, &wy);
-        int y1 = y0 + (sh > 1);
-        for (int x = 0; x < width; x++) {
-            int x0;
-            float wx;
-            sample_at(x, width, sw, &x0, &wx);
-            int x1 = x0 + (sw > 1);
-            const float *a = src->data + ((size_t)y0 * sw + x0) * 3, *b = src->data + ((size_t)y0 * sw + x1) * 3;
-            const float *c = src->data + ((size_t)y1 * sw + x0) * 3, *d = src->data + ((size_t)y1 * sw + x1) * 3;
-            float *o = img->data + ((size_t)y * width + x) * 3;
-            for (int k = 0; k < 3; k++) {
-                float top = a[k] + (b[k] - a[k]) * wx, bottom = c[k] + (d[k] - c[k]) * wx;
-                o[k] = top + (bottom - top) * wy;
-            }
+    resize_plane(src->data, src->width, src->height, 3, img->data, width, height);
+    if (src->samples) {
+        if (!rtl_image_alloc_samples(img)) {
+            rtl_image_release(img);
+            return NULL;
         }
+        resize_plane(src->samples, src->width, src->height, 1, img->samples, width, height);
+        resize_plane(src->variance, src->width, src->height, 3, img->variance, width, height);
     }
     return img;
 }
@@ -104,11 +130,15 @@ int rtl_image_width(const rtl_image *img) { return img ? img->width : 0; }
 int rtl_image_height(const rtl_image *img) { return img ? img->height : 0; }
 float *rtl_image_data(rtl_image *img) { return img ? img->data : NULL; }
 double rtl_image_render_ms(const rtl_image *img) { return img ? img->render_ms : 0.0; }
+const float *rtl_image_samples(const rtl_image *img) { return img ? img->samples : NULL; }
+const float *rtl_image_variance(const rtl_image *img) { return img ? img->variance : NULL; }
 
 void rtl_image_release(rtl_image *img)
 {
     if (!img)
         return;
     free(img->data);
+    free(img->samples);
+    free(img->variance);
     free(img);
 }

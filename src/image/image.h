@@ -7,10 +7,17 @@
 struct rtl_image {
     int width, height;
     float *data; /* width*height*3, RGB, top row first, course 0..255 units */
+    /* A sampled render's (NULL otherwise): each pixel's sample count, and
+     * the variance of its mean per channel (the sample variance over the
+     * count, 0..255 units squared). */
+    float *samples, *variance;
     double render_ms;
 };
 
 struct rtl_image *rtl_image_alloc(int width, int height);
+
+/* Gives img its (zeroed) samples and variance planes; 0 on no memory. */
+int rtl_image_alloc_samples(struct rtl_image *img);
 
 /* src resampled to width x height by bilinear interpolation between pixel
  * centres (edges clamped); NULL on no memory. */

@@ -34,14 +34,15 @@ static rtl_vec3 light_from(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 
     return v3_mul(v3_add(v3_scale(m->diffuse, cos_theta), v3_scale(m->specular, spec)), e);
 }
 
-/* One point of area light a for this sample, shaded as a point light of
+/* One point of area light a (its point in bounce dimension slot, or the
+ * centre before the area-light stage), shaded as a point light of
  * intensity Radiance * Size^2 * |cos theta_light| (the course's rule: the
  * square lights both of its sides). */
-static rtl_vec3 area_light_from(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, int i)
+static rtl_vec3 area_point_from(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, uint32_t slot)
 {
     rtl_real xi1 = RTL_R(0.5), xi2 = RTL_R(0.5);
     if (tr->stage >= RTL_STAGE_AREA)
-        rtl_surface_sample(tr, s, RTL_DIM_AREA + (uint32_t)i, &xi1, &xi2);
+        rtl_surface_sample(tr, s, slot, &xi1, &xi2);
     rtl_vec3 at = v3_madd(v3_madd(a->position, a->u, (xi1 - RTL_R(0.5)) * a->size), a->v, (xi2 - RTL_R(0.5)) * a->size);
     rtl_vec3 to_surface = v3_sub(s->p, at);
     rtl_real d = v3_len(to_surface);
@@ -49,6 +50,20 @@ static rtl_vec3 area_light_from(const rtl_tracer *tr, const rtl_surface *s, cons
                      : d > RTL_R(0.0)                     ? rtl_fabs(v3_dot(a->normal, to_surface)) / d
                                                           : RTL_R(0.0);
     return light_from(tr, s, at, v3_scale(a->radiance, a->size * a->size * cos_l), RTL_RAY_AREA_SHADOW);
+}
+
+/* Area light i's light: the mean of light_samples shadow rays to it (one
+ * at the centre before the area-light stage: they would all agree). */
+static rtl_vec3 area_light_from(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, int i)
+{
+    int per = tr->light_samples > 1 ? tr->light_samples : 1, k_n = tr->stage >= RTL_STAGE_AREA ? per : 1;
+    uint32_t slot = RTL_DIM_AREA + (uint32_t)i * (uint32_t)per;
+    if (k_n == 1)
+        return area_point_from(tr, s, a, slot);
+    rtl_vec3 sum = v3(0, 0, 0);
+    for (int k = 0; k < k_n; k++)
+        sum = v3_add(sum, area_point_from(tr, s, a, slot + (uint32_t)k));
+    return v3_scale(sum, RTL_R(1.0) / (rtl_real)k_n);
 }
 
 rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)

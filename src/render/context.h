@@ -31,6 +31,7 @@ typedef struct rtl_context {
     /* Statistics of the accelerator and of the last render with stats on. */
     rtl_counters render_counters;
     int have_render_counters;
+    double render_spp[3]; /* the last such render's samples per pixel: mean, min, max */
     rtl_stat stats[40];
     int nstats;
 

@@ -62,6 +62,25 @@ static void colour_bar(struct rtl_image *img, int x0, int bar_w, double top)
     label(img, lx, h - margin - 5 * scale, 0, scale);
 }
 
+/* The picture of w x h counts: false colour from 0 to the largest, with
+ * the bar on the right; *top gets the largest (1 if all are 0). */
+static struct rtl_image *picture(const float *count, int w, int h, double *top)
+{
+    int bar = w / 6 > 48 ? w / 6 : 48;
+    struct rtl_image *img = rtl_image_alloc(w + bar, h);
+    if (!img)
+        return NULL;
+    float most = 0;
+    for (size_t i = 0; i < (size_t)w * h; i++)
+        most = count[i] > most ? count[i] : most;
+    *top = most > 0 ? most : 1;
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+            put(img, x, y, colour((rtl_real)(count[(size_t)y * w + x] / *top)));
+    colour_bar(img, w, bar, *top);
+    return img;
+}
+
 struct rtl_image *rtl_heatmap_render(const struct rtl_scene *s, const rtl_context *ctx, int camera,
                                      const rtl_render_params *p, rtl_heat_kind kind, double *top)
 {
@@ -70,17 +89,13 @@ struct rtl_image *rtl_heatmap_render(const struct rtl_scene *s, const rtl_contex
         return NULL;
     }
     const rtl_camera *cam = &s->cameras[camera];
-    int w = cam->width, h = cam->height, bar = w / 6 > 48 ? w / 6 : 48;
-    rtl_real *cost = malloc((size_t)w * h * sizeof *cost);
-    struct rtl_image *img = cost ? rtl_image_alloc(w + bar, h) : NULL;
-    if (!img) {
-        free(cost);
-        if (!cost)
-            rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "heatmap: out of memory");
+    int w = cam->width, h = cam->height;
+    float *cost = malloc((size_t)w * h * sizeof *cost);
+    if (!cost) {
+        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "heatmap: out of memory");
         return NULL;
     }
-    rtl_real most = 0;
-#pragma omp parallel for schedule(dynamic, 16) num_threads(rtl_thread_count(p->threads)) reduction(max : most)
+#pragma omp parallel for schedule(dynamic, 16) num_threads(rtl_thread_count(p->threads))
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
             rtl_counters c = {0};
@@ -88,15 +103,19 @@ struct rtl_image *rtl_heatmap_render(const struct rtl_scene *s, const rtl_contex
             rtl_ray r = rtl_camera_ray(cam, x, y);
             rtl_hit hit;
             rtl_closest_hit(&tr, &r, RTL_RAY_PRIMARY, &hit);
-            rtl_real v = (rtl_real)(kind == RTL_HEAT_NODES ? c.box_tests : c.prim_tests);
-            cost[(size_t)y * w + x] = v;
-            most = v > most ? v : most;
+            cost[(size_t)y * w + x] = (float)(kind == RTL_HEAT_NODES ? c.box_tests : c.prim_tests);
         }
-    *top = most > 0 ? most : 1;
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++)
-            put(img, x, y, colour(cost[(size_t)y * w + x] / (rtl_real)*top));
-    colour_bar(img, w, bar, *top);
+    struct rtl_image *img = picture(cost, w, h, top);
     free(cost);
     return img;
+}
+
+struct rtl_image *rtl_heatmap_of_samples(const struct rtl_image *render, double *top)
+{
+    if (!render->samples) {
+        rtl_fail(RTL_ERROR_INVALID_ARGUMENT,
+                 "heatmap spp: the render took one sample a pixel (NumSamples or spp 1): no counts to map");
+        return NULL;
+    }
+    return picture(render->samples, render->width, render->height, top);
 }

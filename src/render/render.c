@@ -22,6 +22,8 @@ rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_param
     pl.jitter = pl.spp > 1 && p->stage >= RTL_STAGE_JITTERED;
     pl.lens = cam->aperture > RTL_R(0.0) && p->stage >= RTL_STAGE_DOF;
     pl.time = moving && p->stage >= RTL_STAGE_MOTION;
+    pl.adaptive = pl.spp > 1 ? p->adaptive : 0.0f;
+    pl.min_spp = p->adaptive_min > 0 ? (uint32_t)p->adaptive_min : 1;
     return pl;
 }
 
@@ -41,32 +43,85 @@ rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rt
     return rtl_camera_ray_at(cam, (rtl_real)x + px, (rtl_real)y + py, lu, lv, t);
 }
 
-/* Pixel (x, y)'s samples, averaged. */
-static rtl_vec3 render_pixel(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x, int y)
+/* What a pixel's samples sum to: the colour (in rtl_real, the mean's
+ * own arithmetic), and in double the squares of the colour and of its
+ * clamped value, for the variance and the adaptive test. */
+typedef struct pixel_sums {
+    rtl_vec3 sum;
+    double s1[3], s2[3], c1[3], c2[3];
+    uint32_t n;
+} pixel_sums;
+
+static void add_sample(pixel_sums *ps, rtl_vec3 c)
 {
-    rtl_pixel_sampler *ps = tr->sampler;
-    rtl_vec3 sum = v3(0, 0, 0);
-    for (uint32_t i = 0; i < pl->spp; i++) {
-        rtl_ray r = rtl_pixel_sample_ray(cam, pl, ps, x, y, i);
-        rtl_vec3 c = rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0));
-        sum = pl->spp == 1 ? c : v3_add(sum, c);
+    ps->sum = ps->n ? v3_add(ps->sum, c) : c;
+    const rtl_real v[3] = {c.x, c.y, c.z};
+    for (int k = 0; k < 3; k++) {
+        double x = (double)v[k], cl = x < 0.0 ? 0.0 : x > 255.0 ? 255.0 : x;
+        ps->s1[k] += x, ps->s2[k] += x * x;
+        ps->c1[k] += cl, ps->c2[k] += cl * cl;
     }
-    return pl->spp == 1 ? sum : v3_scale(sum, RTL_R(1.0) / (rtl_real)pl->spp);
+    ps->n++;
+}
+
+/* The sample variance over n of sums s1, s2 of n values: the variance of
+ * their mean. */
+static double mean_variance(double s1, double s2, uint32_t n)
+{
+    if (n < 2)
+        return 0.0;
+    double v = (s2 - s1 * s1 / n) / (n - 1);
+    return v > 0.0 ? v / n : 0.0;
+}
+
+/* Whether the pixel's clamped mean is still less certain than target
+ * (a standard error, levels of 255) in some channel. */
+static int above_target(const pixel_sums *ps, float target)
+{
+    double t2 = (double)target * (double)target;
+    for (int k = 0; k < 3; k++)
+        if (mean_variance(ps->c1[k], ps->c2[k], ps->n) > t2)
+            return 1;
+    return 0;
+}
+
+/* Pixel (x, y)'s samples: all spp of them, or under adaptive sampling
+ * rounds that double the count while the error is above the target. */
+static pixel_sums render_pixel(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x, int y)
+{
+    pixel_sums ps = {0};
+    uint32_t n = pl->adaptive > 0.0f && pl->min_spp < pl->spp ? pl->min_spp : pl->spp;
+    for (;;) {
+        for (uint32_t i = ps.n; i < n; i++) {
+            rtl_ray r = rtl_pixel_sample_ray(cam, pl, tr->sampler, x, y, i);
+            add_sample(&ps, rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0)));
+        }
+        if (n >= pl->spp || !above_target(&ps, pl->adaptive))
+            return ps;
+        n = n > pl->spp / 2 ? pl->spp : 2 * n;
+    }
 }
 
 /* Pixels are float in either precision: the image's type (rtl_image). */
 static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int tx, int ty,
-                        float *out)
+                        struct rtl_image *img)
 {
     int x1 = tx + TILE < cam->width ? tx + TILE : cam->width;
     int y1 = ty + TILE < cam->height ? ty + TILE : cam->height;
     for (int y = ty; y < y1; y++)
         for (int x = tx; x < x1; x++) {
-            rtl_vec3 c = render_pixel(tr, cam, pl, x, y);
-            float *px = out + ((size_t)y * cam->width + x) * 3;
+            pixel_sums ps = render_pixel(tr, cam, pl, x, y);
+            rtl_vec3 c = ps.n == 1 ? ps.sum : v3_scale(ps.sum, RTL_R(1.0) / (rtl_real)ps.n);
+            size_t at = (size_t)y * cam->width + x;
+            float *px = img->data + at * 3;
             px[0] = (float)c.x;
             px[1] = (float)c.y;
             px[2] = (float)c.z;
+            if (img->samples) {
+                img->samples[at] = (float)ps.n;
+                for (int k = 0; k < 3; k++)
+                    img->variance[at * 3 + k] = (float)mean_variance(ps.s1[k], ps.s2[k], ps.n);
+            }
         }
 }
 
@@ -86,7 +141,8 @@ rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_context *ctx
                         .offset = p->offset,
                         .max_depth = p->max_depth >= 0 && p->max_depth < scene->max_depth ? p->max_depth
                                                                                             : scene->max_depth,
-                        .fast = p->fast};
+                        .fast = p->fast,
+                        .light_samples = p->light_samples > 1 ? p->light_samples : 1};
 }
 
 void rtl_counters_sum(rtl_counters *total, const rtl_counters *per_thread, int n)
@@ -118,6 +174,10 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
     atomic_store(&ctx->progress_done, 0);
     atomic_store(&ctx->progress_total, ntiles);
     const rtl_pixel_plan plan = rtl_pixel_plan_make(cam, p, rtl_geometry_moving(ctx->geom));
+    if (plan.spp > 1 && !rtl_image_alloc_samples(img)) {
+        free(per_thread);
+        return rtl_get_error();
+    }
 #pragma omp parallel num_threads(threads)
     {
         rtl_pixel_sampler sampler = {0};
@@ -128,7 +188,7 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
         for (long t = 0; t < ntiles; t++) {
             if (atomic_load_explicit(&ctx->cancel, memory_order_relaxed))
                 continue;
-            render_tile(&tr, cam, &plan, (int)(t % tiles_x) * TILE, (int)(t / tiles_x) * TILE, img->data);
+            render_tile(&tr, cam, &plan, (int)(t % tiles_x) * TILE, (int)(t / tiles_x) * TILE, img);
             atomic_fetch_add_explicit(&ctx->progress_done, 1, memory_order_relaxed);
         }
     }

@@ -19,6 +19,9 @@ typedef struct rtl_render_params {
     int spp;       /* samples per pixel for every camera; <= 0: each camera's NumSamples */
     const rtl_sampler_type *sampler; /* NULL: stratified */
     uint32_t seed; /* of every random number (sample/sampler.h) */
+    float adaptive;    /* standard-error target of adaptive sampling; 0: off */
+    int adaptive_min;  /* samples a pixel takes before its first test */
+    int light_samples; /* shadow rays per area light per hit; <= 1: one */
 } rtl_render_params;
 
 /* The tracer a thread of a render with these parameters uses: the
@@ -31,11 +34,16 @@ rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_context *ctx
  * or smaller (the scale setting), the same window sampled more coarsely.
  * A pixel is the mean of its samples (equal weights, a box filter), each
  * drawn from (seed, pixel, sample) alone (sample/sampler.h); one sample is
- * the ray through the pixel's centre. Every pixel is computed by the same
+ * the ray through the pixel's centre. Under p->adaptive a pixel takes
+ * p->adaptive_min samples, then doubles its count while the standard
+ * error of its mean is above the target, up to the sample count (its
+ * samples are the first of the cap's sequence). A sampled render fills
+ * img's samples and variance planes (allocated here). Every pixel is computed by the same
  * code from the same inputs whichever thread takes its tile, so the image
- * does not depend on the thread count or the tile order. With
+ * does not depend on the thread count or the tile order. Fails when
+ * cancelled or out of memory. With
  * p->stats, the threads' counters are summed into *counters. Progress
- * and the cancel flag are the context's. Fails only when cancelled. */
+ * and the cancel flag are the context's. */
 rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int camera, const rtl_render_params *p,
                             struct rtl_image *img, rtl_counters *counters);
 
@@ -46,9 +54,11 @@ int rtl_render_spp(const rtl_camera *cam, const rtl_render_params *p);
  * leave it at its domain's centre (time 0). moving: the geometry moves. */
 typedef struct rtl_pixel_plan {
     const rtl_sampler_type *sampler;
-    uint32_t spp;
+    uint32_t spp; /* the cap, under adaptive sampling */
     uint32_t seed;
     int jitter, lens, time, correlated;
+    float adaptive;    /* the target; 0: every pixel takes spp */
+    uint32_t min_spp;  /* adaptive: the first round's */
 } rtl_pixel_plan;
 
 rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_params *p, int moving);

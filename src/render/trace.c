@@ -218,5 +218,5 @@ void rtl_surface_sample(const rtl_tracer *tr, const rtl_surface *s, uint32_t slo
         *a = *b = RTL_R(0.5);
         return;
     }
-    rtl_sample_2d(tr->sampler, rtl_dim_bounce(s->depth, slot, tr->scene->nareas), a, b);
+    rtl_sample_2d(tr->sampler, rtl_dim_bounce(s->depth, slot, tr->scene->nareas * (tr->light_samples > 1 ? tr->light_samples : 1)), a, b);
 }

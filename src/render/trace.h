@@ -35,6 +35,7 @@ typedef struct rtl_tracer {
     rtl_offset_mode offset;
     int max_depth; /* the scene's MaxRecursionDepth, or the max-depth setting's cap below it */
     int fast;      /* fast-math (math/fast.h) on the shading path */
+    int light_samples; /* shadow rays per area light per hit (>= 1) */
     /* The sample being traced (its thread's): the random numbers of area
      * lights and glossy bounces. NULL: none (ray queries without a
      * picture), and those take the centre of their domain. */
@@ -87,7 +88,8 @@ int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to, rtl_real time
 rtl_real rtl_spawn_time(const rtl_tracer *tr, const rtl_surface *s);
 
 /* This sample's point of bounce dimension slot (sample/sampler.h) at the
- * surface's depth, or the centre (0.5, 0.5) without a sampler. */
+ * surface's depth, or the centre (0.5, 0.5) without a sampler. Area
+ * light i's k-th light sample is slot RTL_DIM_AREA + i * light_samples + k. */
 void rtl_surface_sample(const rtl_tracer *tr, const rtl_surface *s, uint32_t slot, rtl_real *a, rtl_real *b);
 
 /* A secondary ray leaving the surface along dir, its origin moved to the

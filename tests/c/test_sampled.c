@@ -287,6 +287,124 @@ static void motion_blur_of_a_plane_is_refused_by_name(void **state)
     rtl_scene_release(s);
 }
 
+/* ---- adaptive sampling and light samples ---------------------------- */
+
+static int same_samples(rtl_image *a, rtl_image *b)
+{
+    return !memcmp(rtl_image_samples(a), rtl_image_samples(b), W * W * sizeof(float));
+}
+
+/* Flat, fully lit floor stops after the first round; the soft shadow's
+ * edge and the moving sphere take more, up to the cap. */
+static void adaptive_sampling_takes_fewer_samples_where_a_pixel_is_certain(void **state)
+{
+    (void)state;
+    rtl_scene *s = hw3_scene();
+    rtl_image *uniform = render(s, "spp", "64", NULL);
+    rtl_image *adaptive = render(s, "spp", "64", "adaptive", "1", "stats", "on", NULL);
+    assert_false(same(uniform, adaptive));
+    assert_true(stat_of(s, "render.samples_per_pixel.min") == 16);
+    assert_true(stat_of(s, "render.samples_per_pixel.max") == 64);
+    assert_true(stat_of(s, "render.samples_per_pixel.mean") < 60);
+    assert_true(stat_of(s, "render.rays.primary") == stat_of(s, "render.samples_per_pixel.mean") * W * W);
+    rtl_image_release(uniform);
+    rtl_image_release(adaptive);
+    rtl_scene_release(s);
+}
+
+static void adaptive_sampling_gives_the_same_image_on_any_thread_count(void **state)
+{
+    (void)state;
+    rtl_scene *s = hw3_scene();
+    rtl_image *one = render(s, "spp", "64", "adaptive", "1", "threads", "1", NULL);
+    rtl_image *two = render(s, "spp", "64", "adaptive", "1", "threads", "2", NULL);
+    assert_true(same(one, two) && same_samples(one, two));
+    rtl_image_release(one);
+    rtl_image_release(two);
+    rtl_scene_release(s);
+}
+
+/* A pixel's counts only double from the minimum, never past the cap. */
+static void adaptive_counts_double_from_the_minimum_up_to_the_cap(void **state)
+{
+    (void)state;
+    rtl_scene *s = hw3_scene();
+    rtl_image *img = render(s, "spp", "40", "adaptive", "0.5", "adaptive-min", "5", NULL);
+    const float *n = rtl_image_samples(img);
+    for (int i = 0; i < W * W; i++)
+        if (n[i] != 5 && n[i] != 10 && n[i] != 20 && n[i] != 40)
+            fail_msg("pixel %d took %g samples", i, n[i]);
+    rtl_image_release(img);
+    rtl_scene_release(s);
+}
+
+/* Every sampled render records each pixel's count and the variance of
+ * its mean; one sample a pixel records none. */
+static void a_sampled_render_records_counts_and_variance(void **state)
+{
+    (void)state;
+    rtl_scene *s = hw3_scene();
+    rtl_image *img = render(s, NULL), *one = render(s, "spp", "1", NULL);
+    const float *n = rtl_image_samples(img), *v = rtl_image_variance(img);
+    assert_non_null(n);
+    double most = 0;
+    for (int i = 0; i < W * W; i++) {
+        assert_true(n[i] == 16);
+        for (int k = 0; k < 3; k++) {
+            assert_true(v[i * 3 + k] >= 0);
+            most = v[i * 3 + k] > most ? v[i * 3 + k] : most;
+        }
+    }
+    assert_true(most > 0);
+    assert_null(rtl_image_samples(one));
+    assert_null(rtl_image_variance(one));
+    rtl_image_release(img);
+    rtl_image_release(one);
+    rtl_scene_release(s);
+}
+
+static void the_samples_heatmap_maps_a_sampled_renders_counts(void **state)
+{
+    (void)state;
+    rtl_scene *s = hw3_scene();
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, "adaptive", "1"), RTL_ERROR_NONE);
+    assert_int_equal(rtl_settings_set(st, "spp", "64"), RTL_ERROR_NONE);
+    double top = 0;
+    rtl_image *heat = rtl_render_heatmap(s, 0, st, "spp", &top);
+    assert_non_null(heat);
+    assert_true(top == 64);
+    assert_true(rtl_image_width(heat) > W);
+    rtl_image_release(heat);
+    assert_int_equal(rtl_settings_set(st, "spp", "1"), RTL_ERROR_NONE);
+    assert_null(rtl_render_heatmap(s, 0, st, "spp", &top));
+    assert_non_null(strstr(rtl_get_error_message(), "one sample a pixel"));
+    rtl_settings_release(st);
+    rtl_scene_release(s);
+}
+
+/* K shadow rays to the area light per hit: one is the default, and K
+ * multiply the area-light shadow rays (a perfect mirror, so that the
+ * same rays hit the same points; a little fewer than K times, since some
+ * points of the light lie below a hit's horizon) and change the image. */
+static void light_samples_send_k_shadow_rays_to_each_area_light(void **state)
+{
+    (void)state;
+    rtl_scene *s = scene(", \"NumSamples\": \"4\"", "0 -1 0", "2000 2000 2000", "0 0 0", "0");
+    rtl_image *a = render(s, "stats", "on", NULL);
+    double one = stat_of(s, "render.rays.area_shadow");
+    rtl_image *b = render(s, "light-samples", "1", NULL), *c = render(s, "light-samples", "4", "stats", "on", NULL);
+    assert_true(one > 0);
+    double four = stat_of(s, "render.rays.area_shadow");
+    assert_true(four > 3.6 * one && four <= 4 * one);
+    assert_true(same(a, b));
+    assert_false(same(a, c));
+    rtl_image_release(a);
+    rtl_image_release(b);
+    rtl_image_release(c);
+    rtl_scene_release(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -302,6 +420,12 @@ int main(void)
         cmocka_unit_test(roughness_blurs_the_reflection_and_zero_is_the_mirror),
         cmocka_unit_test(an_aperture_needs_a_focus_distance),
         cmocka_unit_test(motion_blur_of_a_plane_is_refused_by_name),
+        cmocka_unit_test(adaptive_sampling_takes_fewer_samples_where_a_pixel_is_certain),
+        cmocka_unit_test(adaptive_sampling_gives_the_same_image_on_any_thread_count),
+        cmocka_unit_test(adaptive_counts_double_from_the_minimum_up_to_the_cap),
+        cmocka_unit_test(a_sampled_render_records_counts_and_variance),
+        cmocka_unit_test(the_samples_heatmap_maps_a_sampled_renders_counts),
+        cmocka_unit_test(light_samples_send_k_shadow_rays_to_each_area_light),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
