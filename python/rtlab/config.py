@@ -40,7 +40,8 @@ from pathlib import Path
 
 SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost",
             "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "precision", "stage", "bug", "tri_test", "offset",
-            "instances", "levels", "simd", "spp", "seed", "motion", "sampler"}
+            "instances", "levels", "simd", "spp", "seed", "motion", "sampler", "adaptive", "adaptive_min",
+            "light_samples"}
 KINDS = ("images", "frames", "cheapest")
 # The settings rtlab.cheapest searches: those that change the image for speed.
 KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision")
@@ -136,8 +137,8 @@ def _variant(v, i, path):
                           f"{', '.join(sorted(SETTINGS))})")
     settings = {k: v[k] for k in SETTINGS if k in v}
     for k, val in settings.items():
-        if not isinstance(val, (str, int)) or isinstance(val, bool):
-            raise ConfigError(f"{path}: {where}{k}: expected a string or an integer, got {val!r}")
+        if not isinstance(val, (str, int, float)) or isinstance(val, bool):
+            raise ConfigError(f"{path}: {where}{k}: expected a string or a number, got {val!r}")
     gate = _get(v, "gate_pct", (int, float), where, path, default=0.0)
     return Variant(name, settings, float(gate), _get(v, "optional", bool, where, path, default=False))
 

@@ -61,15 +61,40 @@ class _ImageOwner:
             self.handle = None
 
 
-def _as_array(img):
-    """The rtl_image's own buffer as an H x W x 3 float32 array; the image
-    is released with the array's last view."""
+class Image(np.ndarray):
+    """A render: an H x W x 3 float32 array of radiance (0..255 units), with
+    what its pixels' samples were. samples: H x W counts, variance: H x W x 3
+    variances of each channel's mean (sample variance / count), both None
+    for one sample a pixel; render_ms: the tracing time."""
+
+    samples = None
+    variance = None
+    render_ms = 0.0
+
+
+def _plane(img, ptr, n, owner, shape):
+    """n floats at ptr (the image's own), as an array of shape, or None."""
+    if not ptr:
+        return None
+    buf = (ctypes.c_float * n).from_address(ctypes.addressof(ptr.contents))
+    buf._rtlab_owner = owner
+    return np.frombuffer(buf, dtype=np.float32).reshape(shape)
+
+
+def _as_array(img, with_samples=False):
+    """The rtl_image's own buffer as an H x W x 3 float32 array (an Image,
+    with its samples and variance, when with_samples); the image is
+    released with the last view of any of them."""
     owner = _ImageOwner(img)
     w, h = lib.rtl_image_width(img), lib.rtl_image_height(img)
-    ptr = lib.rtl_image_data(img)
-    buf = (ctypes.c_float * (w * h * 3)).from_address(ctypes.addressof(ptr.contents))
-    buf._rtlab_owner = owner
-    return np.frombuffer(buf, dtype=np.float32).reshape(h, w, 3)
+    rgb = _plane(img, lib.rtl_image_data(img), w * h * 3, owner, (h, w, 3))
+    if not with_samples:
+        return rgb
+    out = rgb.view(Image)
+    out.samples = _plane(img, lib.rtl_image_samples(img), w * h, owner, (h, w))
+    out.variance = _plane(img, lib.rtl_image_variance(img), w * h * 3, owner, (h, w, 3))
+    out.render_ms = lib.rtl_image_render_ms(img)
+    return out
 
 
 def accelerators():
@@ -209,20 +234,23 @@ class Scene:
     def render(self, camera=0, **settings):
         """Renders one camera (index or _id) with settings such as accel,
         cull, threads, split_axis, sah_bins, stats, instances, levels,
-        simd, allow_unsupported. Returns an H x W x 3
-        float32 array of radiance (0..255 units) that is the library's own
-        buffer, not a copy; the buffer is freed with the last view of it."""
+        simd, allow_unsupported, and the sampling ones: spp, seed, sampler,
+        adaptive, adaptive_min, light_samples. Returns an Image: an
+        H x W x 3 float32 array of radiance (0..255 units) that is the
+        library's own buffer, not a copy (freed with the last view of it),
+        with .samples and .variance per pixel for a sampled render."""
         index = self._camera_index(camera)
         with _Settings(settings) as st:
             img = lib.rtl_render(self._h(), index, st.handle)
         if not img:
             raise _error()
         self.last_render_ms = lib.rtl_image_render_ms(img)
-        return _as_array(img)
+        return _as_array(img, with_samples=True)
 
     def heatmap(self, what="nodes", camera=0, **settings):
-        """(image, top): the false-colour cost picture of rtlab --heatmap
-        (what = "nodes" or "tests"), H x W' x 3 float32 colours, and the
+        """(image, top): the false-colour picture of rtlab --heatmap (what =
+        "nodes" or "tests": the cost of each camera ray; "spp": the samples
+        each pixel of the render took), H x W' x 3 float32 colours, and the
         count at the top of its colour bar."""
         index = self._camera_index(camera)
         top = ctypes.c_double()

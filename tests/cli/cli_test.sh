@@ -71,6 +71,42 @@ t_list_samplers_names_four() {
     out=$("$RTLAB" --list-samplers) && for n in stratified independent halton sobol; do grep -q "^$n " <<<"$out" || return 1; done &&
     ! "$RTLAB" --sampler blue-noise "$SRC/experiments/scenes/demo_sampled.json" 2>/dev/null
 }
+t_adaptive_sampling_changes_the_image_the_same_on_any_thread_count() {
+    local d="$SRC/experiments/scenes/demo_sampled.json"
+    "$RTLAB" --quiet --spp 64 -o "$WORK/ad0" "$d" &&
+    "$RTLAB" --quiet --spp 64 --adaptive 2 -o "$WORK/ad1" "$d" &&
+    "$RTLAB" --quiet --spp 64 --adaptive 2 -t 1 -o "$WORK/ad2" "$d" &&
+    ! cmp -s "$WORK/ad0/demo_sampled.png" "$WORK/ad1/demo_sampled.png" &&
+    cmp -s "$WORK/ad1/demo_sampled.png" "$WORK/ad2/demo_sampled.png" &&
+    ! "$RTLAB" --adaptive -1 "$d" 2>"$WORK/ad.err" && [ "$(wc -l <"$WORK/ad.err")" -eq 1 ] &&
+    grep -q "adaptive: '-1' is not" "$WORK/ad.err"
+}
+t_stats_show_samples_per_pixel() {
+    out=$("$RTLAB" --stats --spp 64 --adaptive 2 -o "$WORK/ad3" "$SRC/experiments/scenes/demo_sampled.json") &&
+    grep -qE 'samples per pixel min +16$' <<<"$out" && grep -qE 'samples per pixel max +64$' <<<"$out" &&
+    mean=$(awk '/samples per pixel mean/ {print $NF}' <<<"$out") && awk -v m="$mean" 'BEGIN {exit !(m > 16 && m < 64)}'
+}
+t_heatmap_spp_maps_the_samples_each_pixel_took() {
+    out=$("$RTLAB" --heatmap spp --spp 64 --adaptive 2 -o "$WORK/ad4" "$SRC/experiments/scenes/demo_sampled.json") &&
+    [ -s "$WORK/ad4/demo_sampled-heatmap-spp.png" ] && grep -q 'samples per pixel, colour bar 0..64' <<<"$out" &&
+    ! "$RTLAB" --heatmap spp -o "$WORK/ad4" "$SRC/experiments/scenes/demo.json" 2>"$WORK/hs.err" &&
+    grep -q 'one sample a pixel' "$WORK/hs.err"
+}
+t_exr_of_a_sampled_render_has_samples_and_variance_channels() {
+    "$RTLAB" --quiet --exr --spp 8 -o "$WORK/ad5" "$SRC/experiments/scenes/demo_sampled.json" &&
+    head -c 2000 "$WORK/ad5/demo_sampled.exr" | grep -qa 'variance.R' &&
+    head -c 2000 "$WORK/ad5/demo_sampled.exr" | grep -qa 'samples' &&
+    "$RTLAB" --quiet --exr -o "$WORK/ad6" "$SRC/experiments/scenes/demo.json" &&
+    ! head -c 2000 "$WORK/ad6/demo.exr" | grep -qa 'variance'
+}
+t_light_samples_change_the_image() {
+    local d="$SRC/experiments/scenes/demo_sampled.json"
+    "$RTLAB" --quiet -o "$WORK/ls1" "$d" && "$RTLAB" --quiet --light-samples 1 -o "$WORK/ls2" "$d" &&
+    "$RTLAB" --quiet --light-samples 4 -o "$WORK/ls3" "$d" &&
+    cmp -s "$WORK/ls1/demo_sampled.png" "$WORK/ls2/demo_sampled.png" &&
+    ! cmp -s "$WORK/ls1/demo_sampled.png" "$WORK/ls3/demo_sampled.png" &&
+    ! "$RTLAB" --light-samples 0 "$d" 2>/dev/null
+}
 t_bench_has_a_sampled_case() {
     "$RTLAB" bench --accel bvh-sah --spp 4 --seconds 0 "$SRC/experiments/scenes/demo_sampled.json" |
         grep -qE ' spp=4 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ '

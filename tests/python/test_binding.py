@@ -166,7 +166,7 @@ def test_version_and_build_info():
     assert "stats=" in rtlab.build_info()
 
 
-def test_sampling_settings_reach_the_render_and_seed_alone_decides_it(tmp_path):
+def _sampled_scene(tmp_path):
     scene_json = {"Scene": {
         "Cameras": {"Camera": {"_id": "1", "Position": "0 0 2", "Gaze": "0 0 -1", "Up": "0 1 0",
                                "NearPlane": "-1 1 -1 1", "NearDistance": "1", "ImageResolution": "12 12",
@@ -180,7 +180,11 @@ def test_sampling_settings_reach_the_render_and_seed_alone_decides_it(tmp_path):
                     "Triangle": {"Material": "1", "Indices": "2 4 3"}}}}
     path = tmp_path / "s.json"
     path.write_text(json.dumps(scene_json))
-    with rtlab.Scene.load(path) as scene:
+    return path
+
+
+def test_sampling_settings_reach_the_render_and_seed_alone_decides_it(tmp_path):
+    with rtlab.Scene.load(_sampled_scene(tmp_path)) as scene:
         assert scene.cameras[0].samples == 9
         a, b = scene.render(threads=1), scene.render(threads=2, accel="bvh-sah")
         assert (a == b).all()
@@ -191,3 +195,32 @@ def test_sampling_settings_reach_the_render_and_seed_alone_decides_it(tmp_path):
         assert (scene.render(sampler="sobol", threads=1) == scene.render(sampler="sobol", threads=2)).all()
         with pytest.raises(rtlab.RtlabError, match="spp: '0' is not 'scene' or 1..1048576"):
             scene.render(spp=0)
+
+
+def test_a_sampled_render_carries_each_pixels_samples_and_variance(tmp_path):
+    with rtlab.Scene.load(_sampled_scene(tmp_path)) as scene:
+        img = scene.render(spp=16)
+        assert isinstance(img, rtlab.Image) and img.render_ms > 0
+        assert img.samples.shape == (12, 12) and (img.samples == 16).all()
+        assert img.variance.shape == (12, 12, 3) and (img.variance >= 0).all() and img.variance.max() > 0
+        one = scene.render(spp=1)
+        assert one.samples is None and one.variance is None
+
+
+def test_variance_is_that_of_the_mean_and_falls_with_the_samples(tmp_path):
+    with rtlab.Scene.load(_sampled_scene(tmp_path)) as scene:
+        few, many = scene.render(spp=16, sampler="independent"), scene.render(spp=256, sampler="independent")
+        # The variance of a mean falls as 1/n: 16 times the samples, about a
+        # sixteenth of the variance (summed over the image, noisy pixels).
+        ratio = float(few.variance.sum() / many.variance.sum())
+        assert 10 < ratio < 25
+
+
+def test_adaptive_sampling_through_python_records_fewer_samples(tmp_path):
+    with rtlab.Scene.load(_sampled_scene(tmp_path)) as scene:
+        img = scene.render(spp=64, adaptive=2.0, adaptive_min=8)
+        assert img.samples.min() == 8 and img.samples.max() <= 64 and img.samples.mean() < 64
+        again = scene.render(spp=64, adaptive=2.0, adaptive_min=8, threads=1)
+        assert (again == img).all() and (again.samples == img.samples).all()
+        heat, top = scene.heatmap("spp", spp=64, adaptive=2.0, adaptive_min=8)
+        assert top == img.samples.max() and heat.shape[0] == 12
