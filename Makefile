@@ -69,11 +69,15 @@ notebooks: build
 	  --out $(BUILD)/notebook-inputs/smoke --quiet > /dev/null; test $$? -le 2
 	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-cheapest.toml \
 	  --out $(BUILD)/notebook-inputs/smoke-cheapest --quiet > /dev/null; test $$? -le 2
+	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-convergence.toml \
+	  --out $(BUILD)/notebook-inputs/smoke-convergence --quiet > /dev/null
 	cd notebooks && RTLAB_RESULTS=$(abspath $(BUILD))/notebook-inputs RTLAB_FIGURES=$(abspath $(BUILD))/notebook-figures \
-	  $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb structures.ipynb
+	  $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb structures.ipynb \
+	  convergence.ipynb
 
 figures: build
-	cd notebooks && $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb structures.ipynb
+	cd notebooks && $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb structures.ipynb \
+	  convergence.ipynb
 
 test-python: build
 	$(PYTEST) tests/python

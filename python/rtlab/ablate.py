@@ -12,6 +12,10 @@ A config with kind = "cheapest" searches, per scene, the fastest setting
 of the knobs that trade accuracy for speed whose images stay within the
 config's tolerance of the reference (python/rtlab/cheapest.py).
 
+A config with kind = "convergence" renders each variant (a sampler, an
+adaptive target) at 1, 4, 16, ... samples against a converged image of
+rtlab's own (python/rtlab/converge.py).
+
 A config with kind = "frames" measures sequences instead (an animation's
 frames): each sequence x variant is rendered in one run, each scene loaded
 as the next of the one before, and frame by frame alone, both timed whole;
@@ -25,7 +29,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import cheapest, compare, config as cfg
+from . import cheapest, compare, config as cfg, converge
 from .errors import RtlabError
 from .results import machine
 from .scene import Scene, accelerators, sequence
@@ -207,6 +211,8 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
         return run_frames(conf, runner, log)
     if conf.kind == "cheapest":
         return run_cheapest(conf, runner, course_override, log)
+    if conf.kind == "convergence":
+        return converge.run_experiment(conf, runner, course_override, log)
     scenes = cfg.scene_list(conf, course_override, log)
     jobs = [(run_cell, str(path), v.settings, conf.repetitions, conf.reference_for(ref is not None) == "course")
             for _, path, ref in scenes for v in conf.variants]
@@ -263,6 +269,15 @@ def write_results(out_dir, conf, rows, table):
                 w.writerows(cheapest.csv_rows(r["scene"], r["tried"], {"label": r["variant"]} if r["gate_ok"] else None, meta))
         (out_dir / "table.md").write_text(table)
         return
+    if conf.kind == "convergence":
+        with open(out_dir / "results.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=converge.CSV_FIELDS + ["git_revision", "cpu", "build"],
+                               extrasaction="ignore")
+            w.writeheader()
+            w.writerows({**r, "git_revision": meta["git_revision"], "cpu": meta["cpu"], "build": meta["build"]}
+                        for r in rows)
+        (out_dir / "table.md").write_text(table)
+        return
     # Times as median, min and max of their list; the frames kind times
     # whole sequences both ways instead of renders.
     timed = ["sequence_ms", "alone_ms"] if conf.kind == "frames" else ["render_ms"]
@@ -316,6 +331,8 @@ def main(argv=None):
         table = frames_markdown(rows, [v.name for v in conf.variants], conf.repetitions)
     elif conf.kind == "cheapest":
         table = cheapest_markdown(rows, conf.tolerance, conf.variants[0].settings)
+    elif conf.kind == "convergence":
+        table = converge.experiment_markdown(rows)
     else:
         table = (long_markdown if conf.layout == "long" else markdown)(rows, [v.name for v in conf.variants],
                                                                        conf.baseline, conf.reference, conf.columns,

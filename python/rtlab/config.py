@@ -22,6 +22,11 @@ course's milestones; docs/ablations.md describes the keys.
                                        # one [[variant]]'s settings
     search = "exhaustive"              # cheapest: auto (default), greedy or exhaustive
     knobs = ["scale", "max_depth"]     # cheapest: the knobs searched (default all)
+                                       # kind = "convergence": each variant (a sampler, adaptive target, ...)
+                                       # at 1, 4, 16, ... samples against a converged image of rtlab's own
+    max_spp = 400                      # convergence: the largest sample count (default: beyond x NumSamples)
+    beyond = 4                         # convergence: the largest count over NumSamples when max_spp is unset
+    factor = 16                        # convergence: the converged image's samples over NumSamples
     baseline = "mesh-aabb"             # speed-ups are against this variant
     [[variant]]
     name = "mesh-aabb"
@@ -42,7 +47,7 @@ SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda",
             "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "precision", "stage", "bug", "tri_test", "offset",
             "instances", "levels", "simd", "spp", "seed", "motion", "sampler", "adaptive", "adaptive_min",
             "light_samples"}
-KINDS = ("images", "frames", "cheapest")
+KINDS = ("images", "frames", "cheapest", "convergence")
 # The settings rtlab.cheapest searches: those that change the image for speed.
 KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision")
 ROOT = Path(__file__).resolve().parent.parent.parent
@@ -87,6 +92,9 @@ class Config:
     search: str = "auto"
     knobs: list = field(default_factory=list)
     extra: dict = field(default_factory=dict)
+    max_spp: int = 0  # convergence: 0 means beyond x each camera's NumSamples
+    factor: int = 16
+    beyond: float = 4.0
 
     def reference_for(self, scene_is_course):
         """What a scene's images are checked against: the course's image,
@@ -153,7 +161,8 @@ def load(path):
     except OSError as e:
         raise ConfigError(f"{path}: {e.strerror}") from None
     known = {"name", "title", "course", "course_scenes", "scenes", "generated", "variant", "repetitions", "reference",
-             "own_reference", "baseline", "notes", "columns", "layout", "kind", "tolerance", "search", "knobs"}
+             "own_reference", "baseline", "notes", "columns", "layout", "kind", "tolerance", "search", "knobs",
+             "max_spp", "factor", "beyond"}
     unknown = set(data) - known
     if unknown:
         raise ConfigError(f"{path}: {sorted(unknown)[0]}: unknown key (valid: {', '.join(sorted(known))})")
@@ -212,22 +221,36 @@ def load(path):
     # reference a sequence has; the cheapest search against the course's
     # image (or, for other scenes, the render at the defaults).
     frames = kind == "frames"
-    reference = _get(data, "reference", str, "", path, default={"frames": "alone", "cheapest": "course"}.get(kind),
+    reference = _get(data, "reference", str, "", path,
+                     default={"frames": "alone", "cheapest": "course", "convergence": "converged"}.get(kind),
                      required=kind == "images")
+    max_spp = _get(data, "max_spp", int, "", path, default=0)
+    factor = _get(data, "factor", int, "", path, default=16)
+    beyond = float(_get(data, "beyond", (int, float), "", path, default=4))
+    if kind == "convergence":
+        if reference != "converged":
+            raise ConfigError(f"{path}: reference: a convergence experiment measures each render against a "
+                              f"converged image of rtlab's own: expected \"converged\", got {reference!r}")
+        for key, value, least in (("max_spp", max_spp, 0), ("factor", factor, 1), ("beyond", beyond, 1)):
+            if value < least:
+                raise ConfigError(f"{path}: {key}: must be at least {least}, got {value}")
+    elif reference == "converged":
+        raise ConfigError(f"{path}: reference: \"converged\" is a convergence experiment's (kind = \"convergence\")")
     if kind == "cheapest" and reference != "course":
         raise ConfigError(f"{path}: reference: a cheapest experiment compares with the course's image (other "
                           f"scenes: the render at the defaults): expected \"course\", got {reference!r}")
     if frames and reference != "alone":
         raise ConfigError(f"{path}: reference: a frames experiment checks each frame against its scene rendered "
                           f"alone: expected \"alone\", got {reference!r}")
-    if not frames and reference != "course" and not (reference.startswith("variant:") and reference[8:] in names):
+    if kind in ("images", "cheapest") and reference != "course" and not (reference.startswith("variant:")
+                                                                           and reference[8:] in names):
         raise ConfigError(f"{path}: reference: expected \"course\" or \"variant:NAME\" with NAME one of {names}, "
                           f"got {reference!r}")
     own_reference = _get(data, "own_reference", str, "", path, default="")
     if own_reference and not (own_reference.startswith("variant:") and own_reference[8:] in names):
         raise ConfigError(f"{path}: own_reference: expected \"variant:NAME\" with NAME one of {names}, "
                           f"got {own_reference!r}")
-    if reference == "course" and (own or generated) and not own_reference and kind != "cheapest":
+    if reference == "course" and (own or generated) and not own_reference and kind == "images":
         raise ConfigError(f"{path}: reference: \"course\" needs course references, but scenes or generated lists "
                           f"other scenes (give own_reference)")
     baseline = _get(data, "baseline", str, "", path, default=names[0])
@@ -236,7 +259,7 @@ def load(path):
     return Config(path, _get(data, "name", str, "", path, required=True),
                   _get(data, "title", str, "", path, default=""), course, own, variants, reps, reference, baseline,
                   _get(data, "notes", str, "", path, default=""), homework, generated, own_reference, columns, layout,
-                  kind, tolerance, search, knobs)
+                  kind, tolerance, search, knobs, max_spp=max_spp, factor=factor, beyond=beyond)
 
 
 def course_dir(override=None, homework="hw1"):

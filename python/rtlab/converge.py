@@ -35,12 +35,12 @@ CONVERGED_SEED = 1000003
 
 
 def sample_counts(own, most):
-    """1, 4, 16, ... up to `most` (which ends the list even when it is not a power of 4)."""
+    """1, 4, 16, ... below `most`, the scene's own count, and `most`."""
     counts, n = [], 1
     while n < most:
         counts.append(n)
         n *= 4
-    return counts + [most]
+    return sorted(set(counts + [min(own, most), most]))
 
 
 def _clamped(img):
@@ -62,44 +62,138 @@ def slope(counts, errors):
 
 def converged(scene, path, camera, spp, settings, cache_dir):
     """The scene at spp samples (stratified, another seed), cached by the
-    scene file's contents, the camera and the samples."""
-    digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+    scene file's contents, the camera, the samples and the settings that
+    change the image."""
+    shown = {k: v for k, v in sorted(settings.items()) if k not in ("accel", "threads", "sampler", "seed")}
+    digest = hashlib.sha256(Path(path).read_bytes() + repr(shown).encode()).hexdigest()[:16]
     f = Path(cache_dir) / f"{Path(path).stem}-{digest}-cam{camera}-spp{spp}.npy"
     if f.exists():
         return np.load(f)
-    img = np.array(scene.render(camera, **settings, spp=str(spp), seed=str(CONVERGED_SEED), sampler="stratified"))
+    img = np.array(scene.render(camera, **{**settings, "adaptive": "0"}, spp=str(spp), seed=str(CONVERGED_SEED),
+                                sampler="stratified"))
     f.parent.mkdir(parents=True, exist_ok=True)
     np.save(f, img)
     return img
 
 
-def run(path, samplers=SAMPLERS, max_spp=None, factor=16, camera=0, settings=None, cache_dir=None, log=print):
-    """Rows {sampler, spp, render_ms, rmse, mae_ref} and the summary
-    {sampler: slope}, with the converged image's estimated own RMSE."""
-    settings = dict(settings or {})
+def reference_image(path, camera_image, ref_dir=None):
+    """The course's reference for a camera: in ref_dir, or in ref/ beside
+    the scene (or beside its folder, as hw3/ref/ramazan_tokay/ holds the
+    images of hw3/ramazan_tokay/); None where there is none."""
+    path = Path(path)
+    for d in ([Path(ref_dir)] if ref_dir else []) + [path.parent / "ref", path.parent.parent / "ref" / path.parent.name]:
+        if (d / camera_image).exists():
+            return compare.read_image(d / camera_image)
+    return None
+
+
+def run_scene(path, variants, max_spp=None, factor=16, camera=0, base=None, cache_dir=None, repetitions=1,
+              ref_dir=None, beyond=4.0, log=print):
+    """Every variant ({name: settings}, e.g. a sampler each) at each sample
+    count. Rows {variant, spp, render_ms, rmse, mae_ref, mean_spp} and the
+    scene's info: its own samples, the converged image's, that image's
+    estimated own RMSE, and the reference's RMSE from it (the floor). Plain
+    values in and out, so a Dask worker can run it."""
+    base = dict(base or {})
     cache_dir = cache_dir or ROOT / "build" / "converged"
     with Scene.load(path) as scene:
         cam = scene.cameras[camera]
         own = cam.samples
-        ref_path = Path(path).parent / "ref" / cam.image_name
-        ref = compare.read_image(ref_path) if ref_path.exists() else None
-        truth = converged(scene, path, camera, own * factor, settings, cache_dir)
-        counts = sample_counts(own, max_spp or 4 * own)
-        rows, slopes = [], {}
-        for name in samplers:
-            errors = []
+        ref = reference_image(path, cam.image_name, ref_dir)
+        truth = converged(scene, path, camera, own * factor, base, cache_dir)
+        counts = sample_counts(own, max_spp or max(1, round(beyond * own)))
+        rows = []
+        for name, settings in variants.items():
             for n in counts:
-                img = scene.render(camera, **settings, spp=str(n), sampler=name)
+                times = []
+                for _ in range(max(1, repetitions)):
+                    img = scene.render(camera, **{**base, **settings}, spp=str(n))
+                    times.append(img.render_ms)
                 e = rmse(img, truth)
-                errors.append(e)
                 mae = float(np.abs(compare.to_bytes(img).astype(float) - ref).mean()) if ref is not None else None
-                rows.append({"sampler": name, "spp": n, "render_ms": scene.last_render_ms, "rmse": e, "mae_ref": mae})
-                log(f"  {name:12s} {n:6d} spp  {scene.last_render_ms:9.1f} ms  RMSE {e:8.4f}"
+                mean_spp = float(img.samples.mean()) if img.samples is not None else 1.0
+                rows.append({"variant": name, "spp": n, "render_ms": float(np.median(times)), "rmse": e,
+                             "mae_ref": mae, "mean_spp": mean_spp})
+                log(f"  {name:12s} {n:6d} spp  {rows[-1]['render_ms']:9.1f} ms  RMSE {e:8.4f}"
+                    + (f"  mean spp {mean_spp:.1f}" if mean_spp != n else "")
                     + (f"  MAE to the reference {mae:.3f}" if mae is not None else ""))
-            slopes[name] = slope(counts, errors)
-        own_rmse = rmse(scene.render(camera, **settings, spp=str(own), sampler="stratified"), truth)
-    return rows, slopes, {"own_spp": own, "converged_spp": own * factor,
-                          "converged_rmse_estimate": own_rmse / math.sqrt(factor)}
+        own_rmse = rmse(scene.render(camera, **base, spp=str(own), sampler="stratified", adaptive="0"), truth)
+    # The reference is 8-bit and truncated: its values + 0.5 estimate the
+    # radiance (what is left of the 8 bits is 1/sqrt(12) = 0.29 RMS).
+    floor = rmse(ref.astype(np.float64) + 0.5, truth) if ref is not None else None
+    return rows, {"own_spp": own, "converged_spp": own * factor,
+                  "converged_rmse_estimate": own_rmse / math.sqrt(factor), "reference_rmse": floor}
+
+
+def slopes_of(rows):
+    """{variant: fitted slope of log RMSE against log samples}."""
+    out = {}
+    for name in dict.fromkeys(r["variant"] for r in rows):
+        mine = [r for r in rows if r["variant"] == name]
+        out[name] = slope([r["spp"] for r in mine], [r["rmse"] for r in mine])
+    return out
+
+
+def run(path, samplers=SAMPLERS, max_spp=None, factor=16, camera=0, settings=None, cache_dir=None, log=print):
+    """The command's run: a variant per sampler. Rows (with "sampler"), the
+    slopes {sampler: slope} and the scene's info."""
+    rows, info = run_scene(path, {name: {"sampler": name} for name in samplers}, max_spp, factor, camera, settings,
+                           cache_dir, log=log)
+    for r in rows:
+        r["sampler"] = r["variant"]
+    return rows, slopes_of(rows), info
+
+
+def scene_cell(scene_path, variants, max_spp, factor, repetitions, ref_dir, beyond=4.0):
+    """One scene of a convergence experiment (plain values, for Dask)."""
+    rows, info = run_scene(scene_path, variants, max_spp or None, factor, 0, None, None, repetitions, ref_dir,
+                           beyond, log=lambda *a: None)
+    return {"rows": rows, "info": info}
+
+
+def run_experiment(conf, runner, course_override=None, log=print):
+    """The rows of a kind = "convergence" config: a row per scene, variant
+    and sample count, with the scene's info (the converged image's noise
+    and the reference's floor) on each."""
+    from . import config as cfg
+    scenes = cfg.scene_list(conf, course_override, log)
+    variants = {v.name: v.settings for v in conf.variants}
+    log(f"{conf.name}: {len(scenes)} scene(s) x {len(variants)} variant(s), converged at {conf.factor} x NumSamples")
+    jobs = [(scene_cell, str(path), variants, conf.max_spp, conf.factor, conf.repetitions,
+             str(ref) if ref is not None else None, conf.beyond) for _, path, ref in scenes]
+    out = []
+    for (label, _, _), cell in zip(scenes, runner(jobs)):
+        slopes = slopes_of(cell["rows"])
+        for r in cell["rows"]:
+            out.append({"scene": label, **r, "slope": slopes[r["variant"]], **cell["info"], "gate_ok": True})
+            log(f"  {label:32s} {r['variant']:14s} {r['spp']:6d} spp {r['render_ms']:9.1f} ms  RMSE {r['rmse']:.4f}")
+    return out
+
+
+CSV_FIELDS = ["scene", "variant", "spp", "mean_spp", "render_ms", "rmse", "mae_ref", "slope", "own_spp",
+              "converged_spp", "converged_rmse_estimate", "reference_rmse"]
+
+
+def experiment_markdown(rows):
+    """A row per scene and variant: the slope, the error and time at the
+    scene's own samples and at the most, and the floors."""
+    lines = ["| scene | variant | slope | RMSE at own spp | ms at own spp | RMSE at most spp | ms at most spp "
+             "| converged's own RMSE | reference's RMSE |", "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for scene in dict.fromkeys(r["scene"] for r in rows):
+        mine = [r for r in rows if r["scene"] == scene]
+        for name in dict.fromkeys(r["variant"] for r in mine):
+            v = [r for r in mine if r["variant"] == name]
+            # The scene's own count, or the largest below it measured.
+            own = max((r for r in v if r["spp"] <= r["own_spp"]), key=lambda r: r["spp"])
+            most = max(v, key=lambda r: r["spp"])
+            ref = f"{own['reference_rmse']:.3f}" if own["reference_rmse"] is not None else "-"
+            lines.append(f"| {scene} | {name} | {own['slope']:.2f} | {own['rmse']:.3f} | {own['render_ms']:.0f} | "
+                         f"{most['rmse']:.3f} ({most['spp']}) | {most['render_ms']:.0f} | "
+                         f"{own['converged_rmse_estimate']:.3f} | {ref} |")
+    lines += ["", "RMSE (0-255, clamped) against rtlab's own image at factor x NumSamples (stratified, another seed), "
+              "whose own RMSE is estimated as the stratified render's at NumSamples over sqrt(factor); the "
+              "reference's RMSE is the course image's (8-bit + 0.5) from it; slope: log RMSE against log samples."]
+    return "\n".join(lines) + "\n"
 
 
 def markdown(rows, slopes, info):
@@ -134,6 +228,8 @@ def main(argv=None):
     try:
         rows, slopes, info = run(args.scene, args.samplers.split(","), args.max_spp, args.factor, args.camera,
                                  {"accel": args.accel, "threads": str(args.threads)})
+        if info["reference_rmse"] is not None:
+            print(f"the course reference's RMSE from the converged image: {info['reference_rmse']:.3f}")
     except (RtlabError, OSError) as e:
         print(f"rtlab.converge: {e}", file=sys.stderr)
         return 1
@@ -142,7 +238,8 @@ def main(argv=None):
     if args.out:
         args.out.mkdir(parents=True, exist_ok=True)
         with open(args.out / "results.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=["sampler", "spp", "render_ms", "rmse", "mae_ref"])
+            w = csv.DictWriter(f, fieldnames=["sampler", "spp", "mean_spp", "render_ms", "rmse", "mae_ref"],
+                               extrasaction="ignore")
             w.writeheader()
             w.writerows(rows)
         (args.out / "table.md").write_text(table + "\n")

@@ -166,3 +166,30 @@ def test_sampling_settings_are_variant_keys_and_hw3_a_homework(tmp_path):
     c = config.load(write(tmp_path, text))
     assert c.variants[1].settings == {"accel": "bvh-sah", "spp": "4", "seed": 7, "motion": "lerp"}
     assert config.load(ROOT / "experiments" / "hw3.toml").course == "hw3"
+
+
+CONV = """
+name = "c"
+scenes = ["demo_sampled.json"]
+kind = "convergence"
+[[variant]]
+name = "sobol"
+sampler = "sobol"
+"""
+
+
+def test_a_convergence_experiment_measures_against_its_converged_image(tmp_path):
+    c = config.load(write(tmp_path, CONV))
+    assert c.reference == "converged" and c.factor == 16 and c.beyond == 4 and c.max_spp == 0
+    assert config.load(ROOT / "experiments" / "convergence.toml").course == "hw3"
+
+
+@pytest.mark.parametrize("edit, message", [
+    ('kind = "convergence"\nreference = "course"', 'reference: a convergence experiment'),
+    ('kind = "convergence"\nbeyond = 0.5', 'beyond: must be at least 1'),
+    ('kind = "convergence"\nfactor = 0', 'factor: must be at least 1'),
+    ('kind = "images"\nreference = "converged"', 'reference: "converged" is a convergence'),
+])
+def test_a_convergence_key_out_of_place_is_refused_by_name(tmp_path, edit, message):
+    with pytest.raises(config.ConfigError, match=message):
+        config.load(write(tmp_path, CONV.replace('kind = "convergence"', edit)))

@@ -1,4 +1,5 @@
 """rtlab.converge: error against a converged image, falling with the samples."""
+import json
 import math
 
 import pytest
@@ -10,8 +11,9 @@ from conftest import ROOT
 SAMPLED = ROOT / "experiments" / "scenes" / "demo_sampled.json"
 
 
-def test_sample_counts_go_up_by_four_to_the_largest():
-    assert converge.sample_counts(100, 400) == [1, 4, 16, 64, 256, 400]
+def test_sample_counts_go_up_by_four_to_the_largest_through_the_scenes_own():
+    assert converge.sample_counts(100, 400) == [1, 4, 16, 64, 100, 256, 400]
+    assert converge.sample_counts(900, 900) == [1, 4, 16, 64, 256, 900]
     assert converge.sample_counts(16, 64) == [1, 4, 16, 64]
 
 
@@ -44,3 +46,47 @@ def test_the_converged_image_is_cached(tmp_path):
               log=lambda *_: None)
     converge.run(SAMPLED, **kw)
     assert len(list(tmp_path.glob("demo_sampled-*-spp32.npy"))) == 1
+
+
+CONVERGENCE = """
+name = "conv"
+scenes = ["demo_sampled.json"]
+kind = "convergence"
+max_spp = 4
+factor = 2
+repetitions = 1
+[[variant]]
+name = "stratified"
+sampler = "stratified"
+[[variant]]
+name = "sobol, adaptive"
+sampler = "sobol"
+adaptive = 3
+adaptive_min = 2
+"""
+
+
+def test_a_convergence_experiment_writes_each_variants_error_at_each_count(tmp_path):
+    from rtlab import ablate
+    (tmp_path / "conv.toml").write_text(CONVERGENCE)
+    out = tmp_path / "out"
+    assert ablate.main([str(tmp_path / "conv.toml"), "--out", str(out), "--quiet"]) == 0
+    rows = json.loads((out / "results.json").read_text())["rows"]
+    assert [(r["variant"], r["spp"]) for r in rows] == [("stratified", 1), ("stratified", 4),
+                                                         ("sobol, adaptive", 1), ("sobol, adaptive", 4)]
+    assert all(r["rmse"] > 0 and r["converged_spp"] == 32 and r["reference_rmse"] is None for r in rows)
+    assert rows[3]["mean_spp"] < 4 and rows[1]["mean_spp"] == 4
+    header = (out / "results.csv").read_text().splitlines()[0].split(",")
+    assert header[:6] == ["scene", "variant", "spp", "mean_spp", "render_ms", "rmse"]
+    assert "| demo_sampled | sobol, adaptive |" in (out / "table.md").read_text()
+
+
+def test_the_course_reference_is_found_beside_the_scene_or_beside_its_folder(tmp_path):
+    import numpy as np
+    from rtlab import compare
+    (tmp_path / "ref" / "sub").mkdir(parents=True)
+    (tmp_path / "sub").mkdir()
+    compare.write_image(tmp_path / "ref" / "sub" / "a.png", np.full((2, 2, 3), 7, np.uint8))
+    found = converge.reference_image(tmp_path / "sub" / "a.json", "a.png")
+    assert found is not None and found.max() == 7
+    assert converge.reference_image(tmp_path / "sub" / "a.json", "b.png") is None
