@@ -69,6 +69,8 @@ notebooks: build
 	  --out $(BUILD)/notebook-inputs/smoke --quiet > /dev/null; test $$? -le 2
 	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-cheapest.toml \
 	  --out $(BUILD)/notebook-inputs/smoke-cheapest --quiet > /dev/null; test $$? -le 2
+	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-cheapest-sampled.toml \
+	  --out $(BUILD)/notebook-inputs/smoke-cheapest-sampled --quiet > /dev/null; test $$? -le 2
 	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-convergence.toml \
 	  --out $(BUILD)/notebook-inputs/smoke-convergence --quiet > /dev/null
 	cd notebooks && RTLAB_RESULTS=$(abspath $(BUILD))/notebook-inputs RTLAB_FIGURES=$(abspath $(BUILD))/notebook-figures \

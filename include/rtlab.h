@@ -254,6 +254,9 @@ RTL_API long long rtl_scene_primitive_count(const rtl_scene *scene);
 /* The scene's MaxRecursionDepth (what the max-depth setting caps). */
 RTL_API int rtl_scene_max_recursion_depth(const rtl_scene *scene);
 
+/* The scene's AreaLights (what the light-samples setting multiplies). */
+RTL_API int rtl_scene_area_light_count(const rtl_scene *scene);
+
 /* Wall-clock milliseconds spent in rtl_scene_load (JSON and PLY). */
 RTL_API double rtl_scene_parse_ms(const rtl_scene *scene);
 

@@ -6,7 +6,10 @@ reference, and the table of what was tried.
                               [--out DIR]
 
 The knobs are the settings that change the image for speed: scale,
-max_depth, cull, fast_math, tri_test, offset, precision. Each evaluation renders every
+max_depth, cull, fast_math, tri_test, offset, precision, and where the
+scene samples (NumSamples above 1) spp (its own count down to a
+sixteenth), sampler, adaptive (a target; the count stays the cap) and,
+with area lights, light_samples. Each evaluation renders every
 camera `repetitions` times (after a warm-up) and compares it with the
 reference: the course's image (ref/ beside the scene, or --reference DIR),
 else the scene rendered at the defaults. A setting is within tolerance
@@ -37,21 +40,32 @@ from .results import machine
 from .scene import Scene
 
 DEFAULTS = {"scale": "1", "max_depth": "scene", "cull": "none", "fast_math": "off", "tri_test": "mt",
-            "offset": "fixed", "precision": "float"}
+            "offset": "fixed", "precision": "float", "spp": "scene", "sampler": "stratified", "adaptive": "0",
+            "light_samples": "1"}
 assert tuple(DEFAULTS) == KNOBS
 
 
 def knob_values(scene):
     """Each knob's values, its default first, in the order the greedy
-    search tries them (the largest savings first)."""
+    search tries them (the largest savings first). The sampling knobs
+    only where the scene samples (a camera's NumSamples above 1), and
+    light samples only where it has area lights: elsewhere they change
+    nothing."""
     depth = scene.max_recursion_depth
+    own = max(c.samples for c in scene.cameras)
+    fewer = list(dict.fromkeys(str(own // d) for d in (2, 4, 8, 16) if own // d >= 1))
+    sampled = own > 1
     return {"scale": ["1", "0.75", "0.5", "0.25"],
             "max_depth": ["scene"] + [str(d) for d in range(depth - 1, -1, -1)],
             "cull": ["none", "primary", "all"],
             "fast_math": ["off", "on"],
             "tri_test": ["mt", "watertight"],
             "offset": ["fixed", "scaled"],
-            "precision": ["float", "double"]}
+            "precision": ["float", "double"],
+            "spp": ["scene"] + (fewer if sampled else []),
+            "sampler": ["stratified"] + (["sobol", "halton", "independent"] if sampled else []),
+            "adaptive": ["0"] + (["4", "2", "1", "0.5"] if sampled else []),
+            "light_samples": ["1"] + (["2", "4"] if sampled and scene.area_light_count else [])}
 
 
 def timed_ms(row):
@@ -70,22 +84,6 @@ def label(knobs):
     return " ".join(changed) or "defaults"
 
 
-def course_reference(scene_path, image_name, ref_dir=None):
-    """The course's image for a camera: ref_dir/IMAGE, or ref/ beside the
-    scene or beside one of its two parent folders (hw1/ref/akif_uslu/ for
-    hw1/akif_uslu/x.json); None when there is none."""
-    if ref_dir:
-        p = Path(ref_dir) / image_name
-        return p if p.exists() else None
-    folder, rel = Path(scene_path).resolve().parent, Path()
-    for _ in range(3):
-        p = folder / "ref" / rel / image_name
-        if p.exists():
-            return p
-        rel, folder = Path(folder.name) / rel, folder.parent
-    return None
-
-
 class Search:
     """The evaluations of one scene under fixed base settings (accel, threads)."""
 
@@ -100,7 +98,7 @@ class Search:
         if knobs:
             self.values = {k: v for k, v in self.values.items() if k in knobs}
         self.tried, self.refused = {}, {}
-        refs = [course_reference(scene_path, c.image_name, ref_dir) for c in self.scene.cameras]
+        refs = [compare.course_reference(scene_path, c.image_name, ref_dir) for c in self.scene.cameras]
         if all(refs):
             self.reference = "course"
             self.refs = [compare.read_image(r) for r in refs]

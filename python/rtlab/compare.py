@@ -4,6 +4,8 @@ Images are compared as the 8-bit PNGs a user would look at: radiance is
 clamped and truncated exactly as librtlab's PNG writer does (as the
 course's references are).
 """
+from pathlib import Path
+
 import numpy as np
 import OpenImageIO as oiio
 
@@ -107,3 +109,19 @@ def noise_gate(seed1, seed2, ref):
     if blocks > NOISE_BLOCKS_PCT:
         why.append(f"{blocks:.2f} % of {NOISE_BLOCK}x{NOISE_BLOCK} blocks off by more than {OFF_BY}")
     return {"mae": mae, "noise": noise, "bias": bias, "blocks_pct": blocks, "passed": not why, "why": "; ".join(why)}
+
+
+def course_reference(scene_path, image_name, ref_dir=None):
+    """The course's image for a camera: ref_dir/IMAGE, or ref/ beside the
+    scene or beside one of its two parent folders (hw1/ref/akif_uslu/ for
+    hw1/akif_uslu/x.json); None when there is none."""
+    if ref_dir:
+        p = Path(ref_dir) / image_name
+        return p if p.exists() else None
+    folder, rel = Path(scene_path).resolve().parent, Path()
+    for _ in range(3):
+        p = folder / "ref" / rel / image_name
+        if p.exists():
+            return p
+        rel, folder = Path(folder.name) / rel, folder.parent
+    return None

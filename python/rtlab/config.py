@@ -32,7 +32,8 @@ course's milestones; docs/ablations.md describes the keys.
     name = "mesh-aabb"
     accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, grid_lambda,
                                        # sbvh_budget, kd_traverse_cost, kd_isect_cost, frames, max_depth, fast_math,
-                                       # scale, precision, stage, bug, tri_test, offset, instances, levels, simd
+                                       # scale, precision, stage, bug, tri_test, offset, instances, levels, simd,
+                                       # spp, seed, motion, sampler, adaptive, adaptive_min, light_samples
 """
 import os
 import re
@@ -49,7 +50,8 @@ SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda",
             "light_samples"}
 KINDS = ("images", "frames", "cheapest", "convergence")
 # The settings rtlab.cheapest searches: those that change the image for speed.
-KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision")
+KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision", "spp", "sampler", "adaptive",
+         "light_samples")
 ROOT = Path(__file__).resolve().parent.parent.parent
 OWN_SCENES = ROOT / "experiments" / "scenes"
 GENERATED = ROOT / "build" / "generated"

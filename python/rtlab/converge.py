@@ -2,6 +2,10 @@
 
     python3 -m rtlab.converge SCENE.json [--samplers stratified,independent,halton,sobol]
                               [--max-spp N] [--factor F] [--accel NAME] [--threads N] [--camera C] [--out DIR]
+    python3 -m rtlab.converge SCENE.json --adaptive [--samplers sobol] [--cap 4] [--adaptive-min 16] [--factor F]
+
+The second form finds the time adaptive sampling needs to reach the error
+uniform sampling has at the scene's own count (adaptive_at_equal_error).
 
 For each sampler, renders the camera at 1, 4, 16, ... samples a pixel, up
 to four times its own NumSamples (or --max-spp), and measures each
@@ -76,17 +80,6 @@ def converged(scene, path, camera, spp, settings, cache_dir):
     return img
 
 
-def reference_image(path, camera_image, ref_dir=None):
-    """The course's reference for a camera: in ref_dir, or in ref/ beside
-    the scene (or beside its folder, as hw3/ref/ramazan_tokay/ holds the
-    images of hw3/ramazan_tokay/); None where there is none."""
-    path = Path(path)
-    for d in ([Path(ref_dir)] if ref_dir else []) + [path.parent / "ref", path.parent.parent / "ref" / path.parent.name]:
-        if (d / camera_image).exists():
-            return compare.read_image(d / camera_image)
-    return None
-
-
 def run_scene(path, variants, max_spp=None, factor=16, camera=0, base=None, cache_dir=None, repetitions=1,
               ref_dir=None, beyond=4.0, log=print):
     """Every variant ({name: settings}, e.g. a sampler each) at each sample
@@ -99,7 +92,8 @@ def run_scene(path, variants, max_spp=None, factor=16, camera=0, base=None, cach
     with Scene.load(path) as scene:
         cam = scene.cameras[camera]
         own = cam.samples
-        ref = reference_image(path, cam.image_name, ref_dir)
+        ref_path = compare.course_reference(path, cam.image_name, ref_dir)
+        ref = compare.read_image(ref_path) if ref_path else None
         truth = converged(scene, path, camera, own * factor, base, cache_dir)
         counts = sample_counts(own, max_spp or max(1, round(beyond * own)))
         rows = []
@@ -196,6 +190,55 @@ def experiment_markdown(rows):
     return "\n".join(lines) + "\n"
 
 
+def adaptive_at_equal_error(path, sampler="sobol", cap=4, adaptive_min=16, factor=16, camera=0, settings=None,
+                            cache_dir=None, steps=4, log=print):
+    """The time adaptive sampling needs to reach the error of uniform
+    sampling at the scene's own count (the default sampler, stratified):
+    adaptive with `sampler`, at most cap x NumSamples a pixel, its target
+    searched (doubled or halved, then bisected `steps` times on a log
+    scale) for the largest whose RMSE against the converged image is at
+    most uniform's. Returns {uniform_ms, uniform_rmse, target, adaptive_ms,
+    adaptive_rmse, mean_spp, tried: [(target, ms, rmse, mean spp)]}, the
+    adaptive fields None when no target tried reached it."""
+    settings = dict(settings or {})
+    cache_dir = cache_dir or ROOT / "build" / "converged"
+    with Scene.load(path) as scene:
+        own = scene.cameras[camera].samples
+        truth = converged(scene, path, camera, own * factor, settings, cache_dir)
+        img = scene.render(camera, **settings, spp=str(own), sampler="stratified", adaptive="0")
+        out = {"uniform_ms": img.render_ms, "uniform_rmse": rmse(img, truth), "own_spp": own, "cap_spp": cap * own,
+               "sampler": sampler, "tried": []}
+        log(f"  uniform, {own} spp (stratified): {img.render_ms:9.1f} ms  RMSE {out['uniform_rmse']:.4f}")
+
+        def trial(target):
+            a = scene.render(camera, **settings, spp=str(cap * own), sampler=sampler, adaptive=f"{target:.6g}",
+                             adaptive_min=str(min(adaptive_min, cap * own)))
+            t = (target, a.render_ms, rmse(a, truth), float(a.samples.mean()))
+            out["tried"].append(t)
+            log(f"  adaptive {target:8.4g}: {t[1]:9.1f} ms  RMSE {t[2]:.4f}  mean spp {t[3]:.1f}")
+            return t[2] <= out["uniform_rmse"]
+
+        # A standard error per pixel about uniform's RMSE is where to start.
+        target = max(out["uniform_rmse"], 1e-3)
+        good, bad = (target, None) if trial(target) else (None, target)
+        for _ in range(8):
+            if good is not None and bad is not None:
+                break
+            if good is None:
+                target = bad / 2
+                good, bad = (target, bad) if trial(target) else (None, target)
+            else:
+                target = good * 2
+                good, bad = (good, target) if not trial(target) else (target, None)
+        for _ in range(steps if good is not None and bad is not None else 0):
+            mid = math.sqrt(good * bad)
+            good, bad = (mid, bad) if trial(mid) else (good, mid)
+    best = next((t for t in out["tried"] if good is not None and t[0] == good), None)
+    out.update({"target": best[0] if best else None, "adaptive_ms": best[1] if best else None,
+                "adaptive_rmse": best[2] if best else None, "mean_spp": best[3] if best else None})
+    return out
+
+
 def markdown(rows, slopes, info):
     counts = sorted({r["spp"] for r in rows})
     head = "| sampler | " + " | ".join(f"{n} spp" for n in counts) + " | slope |"
@@ -221,10 +264,17 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--camera", type=int, default=0)
     ap.add_argument("--out", type=Path, help="folder for results.csv and table.md")
+    ap.add_argument("--adaptive", action="store_true",
+                    help="instead: the time adaptive sampling (the first of --samplers, at most --cap x "
+                         "NumSamples) needs to reach uniform sampling's error at NumSamples")
+    ap.add_argument("--cap", type=int, default=4, help="--adaptive: the sample cap over NumSamples (default 4)")
+    ap.add_argument("--adaptive-min", type=int, default=16, help="--adaptive: samples before the first test")
     args = ap.parse_args(argv)
     if args.factor < 1 or (args.max_spp is not None and args.max_spp < 1):
         print("rtlab.converge: --factor and --max-spp must be at least 1", file=sys.stderr)
         return 1
+    if args.adaptive:
+        return _main_adaptive(args)
     try:
         rows, slopes, info = run(args.scene, args.samplers.split(","), args.max_spp, args.factor, args.camera,
                                  {"accel": args.accel, "threads": str(args.threads)})
@@ -243,6 +293,24 @@ def main(argv=None):
             w.writeheader()
             w.writerows(rows)
         (args.out / "table.md").write_text(table + "\n")
+    return 0
+
+
+def _main_adaptive(args):
+    try:
+        r = adaptive_at_equal_error(args.scene, args.samplers.split(",")[0], args.cap, args.adaptive_min, args.factor,
+                                    args.camera, {"accel": args.accel, "threads": str(args.threads)})
+    except (RtlabError, OSError) as e:
+        print(f"rtlab.converge: {e}", file=sys.stderr)
+        return 1
+    print(f"\n## {args.scene.stem}: adaptive ({r['sampler']}, at most {r['cap_spp']} spp) against uniform "
+          f"({r['own_spp']} spp, stratified)\n")
+    if r["target"] is None:
+        print(f"no target tried reached uniform's RMSE {r['uniform_rmse']:.4f} in {r['uniform_ms']:.0f} ms")
+        return 2
+    print(f"uniform: {r['uniform_ms']:.0f} ms, RMSE {r['uniform_rmse']:.4f}; adaptive {r['target']:.4g}: "
+          f"{r['adaptive_ms']:.0f} ms, RMSE {r['adaptive_rmse']:.4f}, mean {r['mean_spp']:.1f} spp: "
+          f"{r['adaptive_ms'] / r['uniform_ms']:.2f} x uniform's time")
     return 0
 
 

@@ -224,6 +224,8 @@ double rtl_scene_parse_ms(const rtl_scene *s) { return s ? s->parse_ms : 0.0; }
 
 int rtl_scene_max_recursion_depth(const rtl_scene *s) { return s ? s->max_depth : 0; }
 
+int rtl_scene_area_light_count(const rtl_scene *s) { return s ? s->nareas : 0; }
+
 double rtl_scene_build_ms(const rtl_scene *s)
 {
     IF_TWIN(s, rtl_double.scene_build_ms(s->twin));

@@ -162,7 +162,7 @@ static rtl_error set_sah_bins(struct rtl_settings *s, const char *v)
 
 static rtl_error set_adaptive_min(struct rtl_settings *s, const char *v)
 {
-    long long n;
+    long long n = 0;
     rtl_error err = set_count("adaptive-min", NULL, 1, 1048576, v, &n, s->adaptive_min_str);
     if (!err)
         s->adaptive_min = (int)n;
@@ -171,7 +171,7 @@ static rtl_error set_adaptive_min(struct rtl_settings *s, const char *v)
 
 static rtl_error set_light_samples(struct rtl_settings *s, const char *v)
 {
-    long long n;
+    long long n = 0;
     rtl_error err = set_count("light-samples", NULL, 1, 1024, v, &n, s->light_samples_str);
     if (!err)
         s->light_samples = (int)n;

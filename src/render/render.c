@@ -17,8 +17,10 @@ int rtl_render_spp(const rtl_camera *cam, const rtl_render_params *p)
 
 rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_params *p, int moving)
 {
-    rtl_pixel_plan pl = {p->sampler, (uint32_t)rtl_render_spp(cam, p), p->seed, 0, 0, 0,
-                         !!(p->bugs & RTL_BUG_CORRELATED_SAMPLES)};
+    rtl_pixel_plan pl = {.sampler = p->sampler,
+                         .spp = (uint32_t)rtl_render_spp(cam, p),
+                         .seed = p->seed,
+                         .correlated = !!(p->bugs & RTL_BUG_CORRELATED_SAMPLES)};
     pl.jitter = pl.spp > 1 && p->stage >= RTL_STAGE_JITTERED;
     pl.lens = cam->aperture > RTL_R(0.0) && p->stage >= RTL_STAGE_DOF;
     pl.time = moving && p->stage >= RTL_STAGE_MOTION;

@@ -69,3 +69,32 @@ def test_a_choice_no_faster_when_timed_again_in_turn_gives_way_to_the_defaults(m
     chosen, default, _, _ = cheapest.search(DEMO, BASE, config.parse_tolerance("mae=255,px8=100"), repetitions=1,
                                             knobs=["scale"], **QUIET)
     assert chosen is default and chosen["confirmed_ms"] == 10.0
+
+
+SAMPLED = ROOT / "experiments" / "scenes" / "demo_sampled.json"  # 16 samples, an area light
+
+
+def test_the_sampling_knobs_are_offered_only_where_the_scene_samples():
+    from rtlab import Scene
+    with Scene.load(DEMO) as plain, Scene.load(SAMPLED) as sampled:
+        one, many = cheapest.knob_values(plain), cheapest.knob_values(sampled)
+    for k in ("spp", "sampler", "adaptive", "light_samples"):
+        assert one[k] == [cheapest.DEFAULTS[k]], k
+    assert many["spp"] == ["scene", "8", "4", "2", "1"] and many["light_samples"] == ["1", "2", "4"]
+    assert "sobol" in many["sampler"] and "1" in many["adaptive"]
+
+
+def test_on_a_sampled_scene_a_loose_tolerance_takes_the_fewest_samples():
+    chosen, default, _, _ = cheapest.search(SAMPLED, BASE, config.parse_tolerance("mae=255,px8=100"), repetitions=1,
+                                            knobs=["spp"], **QUIET)
+    assert chosen["knobs"]["spp"] == "1" and timed_faster(chosen, default)
+
+
+def test_on_a_sampled_scene_no_error_allowed_keeps_every_sample():
+    chosen, _, rows, _ = cheapest.search(SAMPLED, BASE, config.parse_tolerance("mae=0,px8=0"), repetitions=1,
+                                         knobs=["spp"], **QUIET)
+    assert chosen["knobs"]["spp"] == "scene" and all(not r["within"] for r in rows if r["knobs"]["spp"] != "scene")
+
+
+def timed_faster(chosen, default):
+    return cheapest.timed_ms(chosen) < cheapest.timed_ms(default)

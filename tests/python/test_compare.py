@@ -70,3 +70,11 @@ def test_noise_gate_finds_a_wrong_shadow_that_block_means_keep():
     a[8:24, 8:24] //= 2  # a shadow the reference does not have
     g = compare.noise_gate(a, b, _noisy(ref, 3))
     assert not g["passed"] and "blocks" in g["why"]
+
+
+def test_a_course_reference_is_found_beside_the_scene_or_beside_its_folder(tmp_path):
+    (tmp_path / "ref" / "sub").mkdir(parents=True)
+    (tmp_path / "sub").mkdir()
+    compare.write_image(tmp_path / "ref" / "sub" / "a.png", np.full((2, 2, 3), 7, np.uint8))
+    assert compare.course_reference(tmp_path / "sub" / "a.json", "a.png") == tmp_path / "ref" / "sub" / "a.png"
+    assert compare.course_reference(tmp_path / "sub" / "a.json", "b.png") is None

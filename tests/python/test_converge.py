@@ -81,12 +81,10 @@ def test_a_convergence_experiment_writes_each_variants_error_at_each_count(tmp_p
     assert "| demo_sampled | sobol, adaptive |" in (out / "table.md").read_text()
 
 
-def test_the_course_reference_is_found_beside_the_scene_or_beside_its_folder(tmp_path):
-    import numpy as np
-    from rtlab import compare
-    (tmp_path / "ref" / "sub").mkdir(parents=True)
-    (tmp_path / "sub").mkdir()
-    compare.write_image(tmp_path / "ref" / "sub" / "a.png", np.full((2, 2, 3), 7, np.uint8))
-    found = converge.reference_image(tmp_path / "sub" / "a.json", "a.png")
-    assert found is not None and found.max() == 7
-    assert converge.reference_image(tmp_path / "sub" / "a.json", "b.png") is None
+def test_adaptive_at_equal_error_finds_a_target_no_worse_than_uniform(tmp_path):
+    r = converge.adaptive_at_equal_error(SAMPLED, sampler="sobol", cap=4, adaptive_min=4, factor=2, steps=1,
+                                         settings={"accel": "bvh-sah"}, cache_dir=tmp_path, log=lambda *_: None)
+    assert r["own_spp"] == 16 and r["cap_spp"] == 64 and len(r["tried"]) >= 2
+    assert r["target"] is not None and r["adaptive_rmse"] <= r["uniform_rmse"]
+    # The search keeps the largest target that reached uniform's error.
+    assert all(t[2] > r["uniform_rmse"] for t in r["tried"] if t[0] > r["target"])
