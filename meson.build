@@ -72,6 +72,7 @@ core_sources = files(
   'src/parse/transforms.c',
   'src/parse/unsupported.c',
   'src/render/bench.c',
+  'src/render/adaptive.c',
   'src/render/context.c',
   'src/render/heatmap.c',
   'src/render/milestones.c',

@@ -2,7 +2,8 @@
 
     python3 -m rtlab.converge SCENE.json [--samplers stratified,independent,halton,sobol]
                               [--max-spp N] [--factor F] [--accel NAME] [--threads N] [--camera C] [--out DIR]
-    python3 -m rtlab.converge SCENE.json --adaptive [--samplers sobol] [--cap 4] [--adaptive-min 16] [--factor F]
+    python3 -m rtlab.converge SCENE.json --adaptive [--samplers S (default sobol)] [--cap 4] [--adaptive-min 16]
+                              [--factor F]
 
 The second form finds the time adaptive sampling needs to reach the error
 uniform sampling has at the scene's own count (adaptive_at_equal_error).
@@ -298,7 +299,9 @@ def main(argv=None):
 
 def _main_adaptive(args):
     try:
-        r = adaptive_at_equal_error(args.scene, args.samplers.split(",")[0], args.cap, args.adaptive_min, args.factor,
+        # Adaptive rounds double the samples: sobol's prefixes are then nets.
+        sampler = args.samplers.split(",")[0] if args.samplers != ",".join(SAMPLERS) else "sobol"
+        r = adaptive_at_equal_error(args.scene, sampler, args.cap, args.adaptive_min, args.factor,
                                     args.camera, {"accel": args.accel, "threads": str(args.threads)})
     except (RtlabError, OSError) as e:
         print(f"rtlab.converge: {e}", file=sys.stderr)

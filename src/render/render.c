@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "render/adaptive.h"
 #include "util/error.h"
 
 /* 32x32 tiles: each claim of a tile moves a cache line between the cores,
@@ -45,16 +46,7 @@ rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rt
     return rtl_camera_ray_at(cam, (rtl_real)x + px, (rtl_real)y + py, lu, lv, t);
 }
 
-/* What a pixel's samples sum to: the colour (in rtl_real, the mean's
- * own arithmetic), and in double the squares of the colour and of its
- * clamped value, for the variance and the adaptive test. */
-typedef struct pixel_sums {
-    rtl_vec3 sum;
-    double s1[3], s2[3], c1[3], c2[3];
-    uint32_t n;
-} pixel_sums;
-
-static void add_sample(pixel_sums *ps, rtl_vec3 c)
+static void add_sample(rtl_pixel_sums *ps, rtl_vec3 c)
 {
     ps->sum = ps->n ? v3_add(ps->sum, c) : c;
     const rtl_real v[3] = {c.x, c.y, c.z};
@@ -64,6 +56,15 @@ static void add_sample(pixel_sums *ps, rtl_vec3 c)
         ps->c1[k] += cl, ps->c2[k] += cl * cl;
     }
     ps->n++;
+}
+
+void rtl_pixel_add_samples(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x, int y,
+                           uint32_t upto, rtl_pixel_sums *ps)
+{
+    for (uint32_t i = ps->n; i < upto; i++) {
+        rtl_ray r = rtl_pixel_sample_ray(cam, pl, tr->sampler, x, y, i);
+        add_sample(ps, rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0)));
+    }
 }
 
 /* The sample variance over n of sums s1, s2 of n values: the variance of
@@ -76,9 +77,7 @@ static double mean_variance(double s1, double s2, uint32_t n)
     return v > 0.0 ? v / n : 0.0;
 }
 
-/* Whether the pixel's clamped mean is still less certain than target
- * (a standard error, levels of 255) in some channel. */
-static int above_target(const pixel_sums *ps, float target)
+int rtl_pixel_above(const rtl_pixel_sums *ps, float target)
 {
     double t2 = (double)target * (double)target;
     for (int k = 0; k < 3; k++)
@@ -87,44 +86,60 @@ static int above_target(const pixel_sums *ps, float target)
     return 0;
 }
 
-/* Pixel (x, y)'s samples: all spp of them, or under adaptive sampling
- * rounds that double the count while the error is above the target. */
-static pixel_sums render_pixel(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x, int y)
+void rtl_pixel_store(struct rtl_image *img, int x, int y, const rtl_pixel_sums *ps)
 {
-    pixel_sums ps = {0};
-    uint32_t n = pl->adaptive > 0.0f && pl->min_spp < pl->spp ? pl->min_spp : pl->spp;
-    for (;;) {
-        for (uint32_t i = ps.n; i < n; i++) {
-            rtl_ray r = rtl_pixel_sample_ray(cam, pl, tr->sampler, x, y, i);
-            add_sample(&ps, rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0)));
-        }
-        if (n >= pl->spp || !above_target(&ps, pl->adaptive))
-            return ps;
-        n = n > pl->spp / 2 ? pl->spp : 2 * n;
+    rtl_vec3 c = ps->n == 1 ? ps->sum : v3_scale(ps->sum, RTL_R(1.0) / (rtl_real)ps->n);
+    size_t at = (size_t)y * img->width + x;
+    float *px = img->data + at * 3;
+    px[0] = (float)c.x;
+    px[1] = (float)c.y;
+    px[2] = (float)c.z;
+    if (img->samples) {
+        img->samples[at] = (float)ps->n;
+        for (int k = 0; k < 3; k++)
+            img->variance[at * 3 + k] = (float)mean_variance(ps->s1[k], ps->s2[k], ps->n);
     }
 }
 
-/* Pixels are float in either precision: the image's type (rtl_image). */
-static void render_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int tx, int ty,
-                        struct rtl_image *img)
+/* A tile of the uniform render: every pixel's every sample. */
+static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0,
+                         int x1, int y1, void *img)
 {
-    int x1 = tx + TILE < cam->width ? tx + TILE : cam->width;
-    int y1 = ty + TILE < cam->height ? ty + TILE : cam->height;
-    for (int y = ty; y < y1; y++)
-        for (int x = tx; x < x1; x++) {
-            pixel_sums ps = render_pixel(tr, cam, pl, x, y);
-            rtl_vec3 c = ps.n == 1 ? ps.sum : v3_scale(ps.sum, RTL_R(1.0) / (rtl_real)ps.n);
-            size_t at = (size_t)y * cam->width + x;
-            float *px = img->data + at * 3;
-            px[0] = (float)c.x;
-            px[1] = (float)c.y;
-            px[2] = (float)c.z;
-            if (img->samples) {
-                img->samples[at] = (float)ps.n;
-                for (int k = 0; k < 3; k++)
-                    img->variance[at * 3 + k] = (float)mean_variance(ps.s1[k], ps.s2[k], ps.n);
-            }
+    for (int y = y0; y < y1; y++)
+        for (int x = x0; x < x1; x++) {
+            rtl_pixel_sums ps = {0};
+            rtl_pixel_add_samples(tr, cam, pl, x, y, pl->spp, &ps);
+            rtl_pixel_store(img, x, y, &ps);
         }
+}
+
+long rtl_tile_count(const rtl_camera *cam)
+{
+    return (long)((cam->width + TILE - 1) / TILE) * ((cam->height + TILE - 1) / TILE);
+}
+
+void rtl_render_tiles(const struct rtl_scene *scene, rtl_context *ctx, const rtl_render_params *p,
+                      const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_counters *per_thread, rtl_tile_fn fn,
+                      void *arg)
+{
+    int tiles_x = (cam->width + TILE - 1) / TILE;
+    long ntiles = rtl_tile_count(cam);
+#pragma omp parallel num_threads(rtl_thread_count(p->threads))
+    {
+        rtl_pixel_sampler sampler = {0};
+        rtl_tracer tr = rtl_tracer_make(scene, ctx, p, per_thread ? &per_thread[omp_get_thread_num()] : NULL);
+        tr.sampler = &sampler;
+        /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */
+#pragma omp for schedule(dynamic, 1)
+        for (long t = 0; t < ntiles; t++) {
+            if (atomic_load_explicit(&ctx->cancel, memory_order_relaxed))
+                continue;
+            int x0 = (int)(t % tiles_x) * TILE, y0 = (int)(t / tiles_x) * TILE;
+            fn(&tr, cam, pl, x0, y0, x0 + TILE < cam->width ? x0 + TILE : cam->width,
+               y0 + TILE < cam->height ? y0 + TILE : cam->height, arg);
+            atomic_fetch_add_explicit(&ctx->progress_done, 1, memory_order_relaxed);
+        }
+    }
 }
 
 int rtl_thread_count(int threads) { return threads > 0 ? threads : omp_get_num_procs(); }
@@ -167,37 +182,24 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
     /* The same window, sampled at the image's size. */
     bugged.width = img->width, bugged.height = img->height;
     const rtl_camera *cam = &bugged;
-    int tiles_x = (cam->width + TILE - 1) / TILE, tiles_y = (cam->height + TILE - 1) / TILE;
-    long ntiles = (long)tiles_x * tiles_y;
     int threads = rtl_thread_count(p->threads);
     rtl_counters *per_thread = p->stats ? calloc((size_t)threads, sizeof *per_thread) : NULL;
     if (p->stats && !per_thread)
         return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for statistics");
     atomic_store(&ctx->progress_done, 0);
-    atomic_store(&ctx->progress_total, ntiles);
+    atomic_store(&ctx->progress_total, rtl_tile_count(cam));
     const rtl_pixel_plan plan = rtl_pixel_plan_make(cam, p, rtl_geometry_moving(ctx->geom));
-    if (plan.spp > 1 && !rtl_image_alloc_samples(img)) {
-        free(per_thread);
-        return rtl_get_error();
-    }
-#pragma omp parallel num_threads(threads)
-    {
-        rtl_pixel_sampler sampler = {0};
-        rtl_tracer tr = rtl_tracer_make(scene, ctx, p, per_thread ? &per_thread[omp_get_thread_num()] : NULL);
-        tr.sampler = &sampler;
-        /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */
-#pragma omp for schedule(dynamic, 1)
-        for (long t = 0; t < ntiles; t++) {
-            if (atomic_load_explicit(&ctx->cancel, memory_order_relaxed))
-                continue;
-            render_tile(&tr, cam, &plan, (int)(t % tiles_x) * TILE, (int)(t / tiles_x) * TILE, img);
-            atomic_fetch_add_explicit(&ctx->progress_done, 1, memory_order_relaxed);
-        }
-    }
+    rtl_error err = RTL_ERROR_NONE;
+    if (plan.spp > 1 && !rtl_image_alloc_samples(img))
+        err = rtl_get_error();
+    else if (plan.adaptive > 0.0f && plan.min_spp < plan.spp)
+        err = rtl_render_adaptive(scene, ctx, p, cam, &plan, img, per_thread);
+    else
+        rtl_render_tiles(scene, ctx, p, cam, &plan, per_thread, uniform_tile, img);
     if (per_thread)
         rtl_counters_sum(counters, per_thread, threads);
     free(per_thread);
     if (atomic_exchange(&ctx->cancel, 0))
         return rtl_fail(RTL_ERROR_CANCELLED, "%s: render cancelled", scene->path);
-    return RTL_ERROR_NONE;
+    return err;
 }

@@ -34,10 +34,9 @@ rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_context *ctx
  * or smaller (the scale setting), the same window sampled more coarsely.
  * A pixel is the mean of its samples (equal weights, a box filter), each
  * drawn from (seed, pixel, sample) alone (sample/sampler.h); one sample is
- * the ray through the pixel's centre. Under p->adaptive a pixel takes
- * p->adaptive_min samples, then doubles its count while the standard
- * error of its mean is above the target, up to the sample count (its
- * samples are the first of the cap's sequence). A sampled render fills
+ * the ray through the pixel's centre. Under p->adaptive, rounds over the
+ * whole image (render/adaptive.h) give each pixel the first of the
+ * cap's samples. A sampled render fills
  * img's samples and variance planes (allocated here). Every pixel is computed by the same
  * code from the same inputs whichever thread takes its tile, so the image
  * does not depend on the thread count or the tile order. Fails when
@@ -67,6 +66,42 @@ rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_param
  * sample's later dimensions are drawn from ps). */
 rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, int x, int y,
                              uint32_t i);
+
+/* What a pixel's samples sum to: the colour (in rtl_real, the mean's own
+ * arithmetic), and in double the sums and squares of the colour and of
+ * its value clamped to 0..255, for the variance and the adaptive test. */
+typedef struct rtl_pixel_sums {
+    rtl_vec3 sum;
+    double s1[3], s2[3], c1[3], c2[3];
+    uint32_t n;
+} rtl_pixel_sums;
+
+/* Traces pixel (x, y)'s samples ps->n .. upto-1 into ps. */
+void rtl_pixel_add_samples(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x, int y,
+                           uint32_t upto, rtl_pixel_sums *ps);
+
+/* Whether the standard error of the pixel's clamped mean is above target
+ * (levels of 255) in some channel. */
+int rtl_pixel_above(const rtl_pixel_sums *ps, float target);
+
+/* The pixel's mean into img, with its count and variance where img keeps
+ * them. */
+void rtl_pixel_store(struct rtl_image *img, int x, int y, const rtl_pixel_sums *ps);
+
+/* Work on the pixels [x0, x1) x [y0, y1) of a tile, by a thread's tracer. */
+typedef void (*rtl_tile_fn)(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0,
+                            int x1, int y1, void *arg);
+
+/* fn on every tile of the camera's image, over the threads of p (each
+ * with its tracer and sampler, counting into per_thread[thread] when not
+ * NULL); a tile done adds one to the context's progress, and a cancelled
+ * render skips the rest. */
+void rtl_render_tiles(const struct rtl_scene *scene, rtl_context *ctx, const rtl_render_params *p,
+                      const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_counters *per_thread, rtl_tile_fn fn,
+                      void *arg);
+
+/* The tiles of the camera's image. */
+long rtl_tile_count(const rtl_camera *cam);
 
 /* Threads a parallel region should use for a `threads` setting. */
 int rtl_thread_count(int threads);

@@ -301,7 +301,7 @@ static void adaptive_sampling_takes_fewer_samples_where_a_pixel_is_certain(void 
     (void)state;
     rtl_scene *s = hw3_scene();
     rtl_image *uniform = render(s, "spp", "64", NULL);
-    rtl_image *adaptive = render(s, "spp", "64", "adaptive", "1", "stats", "on", NULL);
+    rtl_image *adaptive = render(s, "spp", "64", "adaptive", "4", "stats", "on", NULL);
     assert_false(same(uniform, adaptive));
     assert_true(stat_of(s, "render.samples_per_pixel.min") == 16);
     assert_true(stat_of(s, "render.samples_per_pixel.max") == 64);
