@@ -136,6 +136,10 @@ RTL_API const char *rtl_sampler_description(int index);
  *   adaptive-min 1..1048576: samples every pixel
  *               takes before the first test (then
  *               rounds that double the count)       "16"
+ *   adaptive-window 0..8: a pixel samples on while
+ *               one within this many pixels is
+ *               above the target (0: its own test
+ *               alone)                              "1"
  *   light-samples 1..1024: shadow rays to each area
  *               light per hit, averaged             "1"
  *   seed        0..4294967295: of every random number

@@ -56,6 +56,10 @@ def rmse(a, b):
     return float(np.sqrt(np.mean((_clamped(a) - _clamped(b)) ** 2)))
 
 
+def mae(a, b):
+    return float(np.mean(np.abs(_clamped(a) - _clamped(b))))
+
+
 def slope(counts, errors):
     """Least-squares slope of log error against log samples (nan if fewer than 2 points)."""
     pts = [(math.log(n), math.log(e)) for n, e in zip(counts, errors) if e > 0]
@@ -196,31 +200,33 @@ def adaptive_at_equal_error(path, sampler="sobol", cap=4, adaptive_min=16, facto
     """The time adaptive sampling needs to reach the error of uniform
     sampling at the scene's own count (the default sampler, stratified):
     adaptive with `sampler`, at most cap x NumSamples a pixel, its target
-    searched (doubled or halved, then bisected `steps` times on a log
-    scale) for the largest whose RMSE against the converged image is at
-    most uniform's. Returns {uniform_ms, uniform_rmse, target, adaptive_ms,
-    adaptive_rmse, mean_spp, tried: [(target, ms, rmse, mean spp)]}, the
-    adaptive fields None when no target tried reached it."""
+    searched (from 4 x uniform's RMSE, doubled or halved, then bisected
+    `steps` times on a log scale) for the largest whose RMSE and MAE
+    against the converged image are both at most uniform's: RMSE alone,
+    ruled by a few noisy pixels, would let the flat rest stay noisier.
+    Returns {uniform_ms, uniform_rmse, uniform_mae, target, adaptive_ms,
+    adaptive_rmse, adaptive_mae, mean_spp, tried: [(target, ms, rmse, mae,
+    mean spp)]}, the adaptive fields None when no target reached it."""
     settings = dict(settings or {})
     cache_dir = cache_dir or ROOT / "build" / "converged"
     with Scene.load(path) as scene:
         own = scene.cameras[camera].samples
         truth = converged(scene, path, camera, own * factor, settings, cache_dir)
         img = scene.render(camera, **settings, spp=str(own), sampler="stratified", adaptive="0")
-        out = {"uniform_ms": img.render_ms, "uniform_rmse": rmse(img, truth), "own_spp": own, "cap_spp": cap * own,
-               "sampler": sampler, "tried": []}
-        log(f"  uniform, {own} spp (stratified): {img.render_ms:9.1f} ms  RMSE {out['uniform_rmse']:.4f}")
+        out = {"uniform_ms": img.render_ms, "uniform_rmse": rmse(img, truth), "uniform_mae": mae(img, truth),
+               "own_spp": own, "cap_spp": cap * own, "sampler": sampler, "tried": []}
+        log(f"  uniform, {own} spp (stratified): {img.render_ms:9.1f} ms  RMSE {out['uniform_rmse']:.4f}  "
+            f"MAE {out['uniform_mae']:.4f}")
 
         def trial(target):
             a = scene.render(camera, **settings, spp=str(cap * own), sampler=sampler, adaptive=f"{target:.6g}",
                              adaptive_min=str(min(adaptive_min, cap * own)))
-            t = (target, a.render_ms, rmse(a, truth), float(a.samples.mean()))
+            t = (target, a.render_ms, rmse(a, truth), mae(a, truth), float(a.samples.mean()))
             out["tried"].append(t)
-            log(f"  adaptive {target:8.4g}: {t[1]:9.1f} ms  RMSE {t[2]:.4f}  mean spp {t[3]:.1f}")
-            return t[2] <= out["uniform_rmse"]
+            log(f"  adaptive {target:8.4g}: {t[1]:9.1f} ms  RMSE {t[2]:.4f}  MAE {t[3]:.4f}  mean spp {t[4]:.1f}")
+            return t[2] <= out["uniform_rmse"] and t[3] <= out["uniform_mae"]
 
-        # A standard error per pixel about uniform's RMSE is where to start.
-        target = max(out["uniform_rmse"], 1e-3)
+        target = max(4 * out["uniform_rmse"], 1e-3)
         good, bad = (target, None) if trial(target) else (None, target)
         for _ in range(8):
             if good is not None and bad is not None:
@@ -236,7 +242,8 @@ def adaptive_at_equal_error(path, sampler="sobol", cap=4, adaptive_min=16, facto
             good, bad = (mid, bad) if trial(mid) else (good, mid)
     best = next((t for t in out["tried"] if good is not None and t[0] == good), None)
     out.update({"target": best[0] if best else None, "adaptive_ms": best[1] if best else None,
-                "adaptive_rmse": best[2] if best else None, "mean_spp": best[3] if best else None})
+                "adaptive_rmse": best[2] if best else None, "adaptive_mae": best[3] if best else None,
+                "mean_spp": best[4] if best else None})
     return out
 
 
@@ -311,9 +318,9 @@ def _main_adaptive(args):
     if r["target"] is None:
         print(f"no target tried reached uniform's RMSE {r['uniform_rmse']:.4f} in {r['uniform_ms']:.0f} ms")
         return 2
-    print(f"uniform: {r['uniform_ms']:.0f} ms, RMSE {r['uniform_rmse']:.4f}; adaptive {r['target']:.4g}: "
-          f"{r['adaptive_ms']:.0f} ms, RMSE {r['adaptive_rmse']:.4f}, mean {r['mean_spp']:.1f} spp: "
-          f"{r['adaptive_ms'] / r['uniform_ms']:.2f} x uniform's time")
+    print(f"uniform: {r['uniform_ms']:.0f} ms, RMSE {r['uniform_rmse']:.4f}, MAE {r['uniform_mae']:.4f}; adaptive "
+          f"{r['target']:.4g}: {r['adaptive_ms']:.0f} ms, RMSE {r['adaptive_rmse']:.4f}, MAE {r['adaptive_mae']:.4f}, "
+          f"mean {r['mean_spp']:.1f} spp: {r['adaptive_ms'] / r['uniform_ms']:.2f} x uniform's time")
     return 0
 
 

@@ -410,6 +410,7 @@ static rtl_render_params render_params(const struct rtl_settings *st)
                                .seed = st->seed,
                                .adaptive = st->adaptive,
                                .adaptive_min = st->adaptive_min,
+                               .adaptive_window = st->adaptive_window,
                                .light_samples = st->light_samples};
 }
 

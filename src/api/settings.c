@@ -169,6 +169,15 @@ static rtl_error set_adaptive_min(struct rtl_settings *s, const char *v)
     return err;
 }
 
+static rtl_error set_adaptive_window(struct rtl_settings *s, const char *v)
+{
+    long long n = 0;
+    rtl_error err = set_count("adaptive-window", NULL, 0, 8, v, &n, s->adaptive_window_str);
+    if (!err)
+        s->adaptive_window = (int)n;
+    return err;
+}
+
 static rtl_error set_light_samples(struct rtl_settings *s, const char *v)
 {
     long long n = 0;
@@ -236,6 +245,7 @@ static const struct setting {
     PARSED("sampler", set_sampler, sampler_str, "stratified"),
     REAL("adaptive", adaptive, "0", "a standard-error target in levels of 255 (0: off)", 0, 255),
     PARSED("adaptive-min", set_adaptive_min, adaptive_min_str, "16"),
+    PARSED("adaptive-window", set_adaptive_window, adaptive_window_str, "1"),
     PARSED("light-samples", set_light_samples, light_samples_str, "1"),
     CHOICE("motion", motion_names, motion, "swept"),
     CHOICE("fast-math", off_on_names, fast_math, "off"),
@@ -275,6 +285,7 @@ CHOICE_STR_IS_16(seed_str);
 CHOICE_STR_IS_16(sampler_str);
 CHOICE_STR_IS_16(adaptive_str);
 CHOICE_STR_IS_16(adaptive_min_str);
+CHOICE_STR_IS_16(adaptive_window_str);
 CHOICE_STR_IS_16(light_samples_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };

@@ -24,6 +24,7 @@ struct rtl_settings {
     uint32_t seed;  /* of every random number a render draws */
     float adaptive; /* the standard-error target; 0: uniform sampling */
     int adaptive_min; /* samples before the first test */
+    int adaptive_window; /* a pixel samples on while any within this many pixels is uncertain */
     int light_samples; /* shadow rays per area light per hit */
     int motion;     /* rtl_motion_mode */
     int fast_math;  /* 0 off, 1 on */
@@ -55,6 +56,7 @@ struct rtl_settings {
     char seed_str[16];
     char adaptive_str[16];
     char adaptive_min_str[16];
+    char adaptive_window_str[16];
     char light_samples_str[16];
     char motion_str[16];
     char fast_math_str[16];

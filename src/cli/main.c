@@ -74,6 +74,8 @@ static void usage(FILE *f)
                "                     is at most T levels of 255 (0, the default: off); the sample count\n"
                "                     is the cap\n"
                "  --adaptive-min N   samples every pixel takes before its first test (default 16)\n"
+               "  --adaptive-window R  a pixel samples on while one within R pixels is above the target\n"
+               "                     (default 1: the 3x3 around it; 0: its own test alone)\n"
                "  --light-samples K  shadow rays to each area light per hit (default 1)\n"
                "  --seed S           of every random number a render draws, 0..4294967295 (default 1):\n"
                "                     the same seed gives the same image on any thread count\n"
@@ -518,6 +520,7 @@ int main(int argc, char **argv)
         {"motion", required_argument, NULL, OPT_SETTING}, {"sampler", required_argument, NULL, OPT_SETTING},
         {"list-samplers", no_argument, NULL, OPT_LIST_SAMPLERS},
         {"adaptive", required_argument, NULL, OPT_SETTING}, {"adaptive-min", required_argument, NULL, OPT_SETTING},
+        {"adaptive-window", required_argument, NULL, OPT_SETTING},
         {"light-samples", required_argument, NULL, OPT_SETTING},
         {NULL, 0, NULL, 0},
     };

@@ -27,10 +27,10 @@ static void round_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pi
         }
 }
 
-/* active = some pixel of the 3 x 3 around it is above the target; the
- * number of active pixels. */
+/* active = some pixel within r of it (a (2r+1)^2 square) is above the
+ * target; the number of active pixels. */
 static size_t next_active(const rtl_pixel_sums *sums, unsigned char *above, unsigned char *active, int w, int h,
-                          float target)
+                          float target, int r)
 {
     for (size_t i = 0; i < (size_t)w * h; i++)
         above[i] = (unsigned char)rtl_pixel_above(&sums[i], target);
@@ -38,8 +38,8 @@ static size_t next_active(const rtl_pixel_sums *sums, unsigned char *above, unsi
     for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++) {
             unsigned char a = 0;
-            for (int dy = -1; dy <= 1 && !a; dy++)
-                for (int dx = -1; dx <= 1 && !a; dx++) {
+            for (int dy = -r; dy <= r && !a; dy++)
+                for (int dx = -r; dx <= r && !a; dx++) {
                     int u = x + dx, v = y + dy;
                     a = u >= 0 && v >= 0 && u < w && v < h && above[(size_t)v * w + u];
                 }
@@ -76,7 +76,7 @@ rtl_error rtl_render_adaptive(const struct rtl_scene *scene, rtl_context *ctx, c
     for (;;) {
         rtl_render_tiles(scene, ctx, p, cam, plan, per_thread, round_tile, &r);
         if (r.upto >= plan->spp || atomic_load(&ctx->cancel) ||
-            !next_active(sums, above, active, w, h, plan->adaptive))
+            !next_active(sums, above, active, w, h, plan->adaptive, plan->window))
             break;
         r.upto = r.upto > plan->spp / 2 ? plan->spp : 2 * r.upto;
     }

@@ -9,7 +9,8 @@
  * under plan's target: every pixel takes plan->min_spp samples; then,
  * round by round, a pixel takes twice its samples (up to plan->spp, the
  * cap) while the standard error of its clamped mean, or of any pixel's
- * next to it (3 x 3), is above the target. Looking at the neighbours is
+ * within plan->window of it (default 1: the 3 x 3 around it), is above
+ * the target. Looking at the neighbours is
  * what keeps a pixel whose first samples all missed a small light or a
  * defocused edge (zero variance, wrong mean) from stopping where its
  * neighbours see the feature. The rounds are the same whatever the

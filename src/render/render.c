@@ -27,6 +27,7 @@ rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_param
     pl.time = moving && p->stage >= RTL_STAGE_MOTION;
     pl.adaptive = pl.spp > 1 ? p->adaptive : 0.0f;
     pl.min_spp = p->adaptive_min > 0 ? (uint32_t)p->adaptive_min : 1;
+    pl.window = p->adaptive_window > 0 ? p->adaptive_window : 0;
     return pl;
 }
 

@@ -21,6 +21,7 @@ typedef struct rtl_render_params {
     uint32_t seed; /* of every random number (sample/sampler.h) */
     float adaptive;    /* standard-error target of adaptive sampling; 0: off */
     int adaptive_min;  /* samples a pixel takes before its first test */
+    int adaptive_window; /* a pixel samples on while one within this many pixels is uncertain */
     int light_samples; /* shadow rays per area light per hit; <= 1: one */
 } rtl_render_params;
 
@@ -58,6 +59,7 @@ typedef struct rtl_pixel_plan {
     int jitter, lens, time, correlated;
     float adaptive;    /* the target; 0: every pixel takes spp */
     uint32_t min_spp;  /* adaptive: the first round's */
+    int window;        /* adaptive: the neighbourhood's radius (0: the pixel alone) */
 } rtl_pixel_plan;
 
 rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_params *p, int moving);

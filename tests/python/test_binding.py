@@ -224,3 +224,21 @@ def test_adaptive_sampling_through_python_records_fewer_samples(tmp_path):
         assert (again == img).all() and (again.samples == img.samples).all()
         heat, top = scene.heatmap("spp", spp=64, adaptive=2.0, adaptive_min=8)
         assert top == img.samples.max() and heat.shape[0] == 12
+
+
+SLIT = ROOT / "experiments" / "scenes" / "adaptive_slit.json"  # a floor lit through a slit: 5 % of the light
+
+
+def _unlit_at_the_minimum(img, band, minimum):
+    return int(((img.samples == minimum) & band & (np.asarray(img)[..., 0] < 6)).sum())
+
+
+def test_adaptive_sampling_looks_at_neighbours_so_pixels_that_missed_the_light_sample_on():
+    with rtlab.Scene.load(SLIT) as scene:
+        band = np.asarray(scene.render(spp=256))[..., 0] > 20
+        alone = scene.render(spp=64, adaptive=1, adaptive_min=16, adaptive_window=0, sampler="sobol")
+        around = scene.render(spp=64, adaptive=1, adaptive_min=16, sampler="sobol")
+        # Alone, a pixel whose 16 light samples all missed the slit's light
+        # has no variance and stops, unlit; its neighbours see the light.
+        assert _unlit_at_the_minimum(alone, band, 16) > band.sum() / 10
+        assert _unlit_at_the_minimum(around, band, 16) == 0

@@ -85,6 +85,6 @@ def test_adaptive_at_equal_error_finds_a_target_no_worse_than_uniform(tmp_path):
     r = converge.adaptive_at_equal_error(SAMPLED, sampler="sobol", cap=4, adaptive_min=4, factor=2, steps=1,
                                          settings={"accel": "bvh-sah"}, cache_dir=tmp_path, log=lambda *_: None)
     assert r["own_spp"] == 16 and r["cap_spp"] == 64 and len(r["tried"]) >= 2
-    assert r["target"] is not None and r["adaptive_rmse"] <= r["uniform_rmse"]
+    assert r["target"] is not None and r["adaptive_rmse"] <= r["uniform_rmse"] and r["adaptive_mae"] <= r["uniform_mae"]
     # The search keeps the largest target that reached uniform's error.
-    assert all(t[2] > r["uniform_rmse"] for t in r["tried"] if t[0] > r["target"])
+    assert all(t[2] > r["uniform_rmse"] or t[3] > r["uniform_mae"] for t in r["tried"] if t[0] > r["target"])
