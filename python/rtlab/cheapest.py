@@ -7,8 +7,8 @@ reference, and the table of what was tried.
 
 The knobs are the settings that change the image for speed: scale,
 max_depth, cull, fast_math, tri_test, offset, precision, and where the
-scene samples (NumSamples above 1) spp (its own count down to a
-sixteenth), sampler, adaptive (a target; the count stays the cap) and,
+scene samples (NumSamples above 1) spp (the powers of two below its own
+count, down to a sixteenth of it), sampler, adaptive (a target; the count stays the cap) and,
 with area lights, light_samples. Each evaluation renders every
 camera `repetitions` times (after a warm-up) and compares it with the
 reference: the course's image (ref/ beside the scene, or --reference DIR),
@@ -53,7 +53,13 @@ def knob_values(scene):
     nothing."""
     depth = scene.max_recursion_depth
     own = max(c.samples for c in scene.cameras)
-    fewer = list(dict.fromkeys(str(own // d) for d in (2, 4, 8, 16) if own // d >= 1))
+    # Powers of two below the scene's count, down to a sixteenth of it:
+    # where the low-discrepancy samplers' points are whole nets.
+    fewer, n = [], 1
+    while n < own:
+        if 16 * n >= own:
+            fewer.insert(0, str(n))
+        n *= 2
     sampled = own > 1
     return {"scale": ["1", "0.75", "0.5", "0.25"],
             "max_depth": ["scene"] + [str(d) for d in range(depth - 1, -1, -1)],

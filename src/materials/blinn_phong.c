@@ -34,15 +34,16 @@ static rtl_vec3 light_from(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 
     return v3_mul(v3_add(v3_scale(m->diffuse, cos_theta), v3_scale(m->specular, spec)), e);
 }
 
-/* One point of area light a (its point in bounce dimension slot, or the
- * centre before the area-light stage), shaded as a point light of
- * intensity Radiance * Size^2 * |cos theta_light| (the course's rule: the
- * square lights both of its sides). */
-static rtl_vec3 area_point_from(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, uint32_t slot)
+/* Point k of `parts` of area light a for this sample (the centre before
+ * the area-light stage), shaded as a point light of intensity Radiance *
+ * Size^2 * |cos theta_light| (the course's rule: the square lights both
+ * of its sides). */
+static rtl_vec3 area_point_from(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, int i,
+                                uint32_t parts, uint32_t k)
 {
     rtl_real xi1 = RTL_R(0.5), xi2 = RTL_R(0.5);
     if (tr->stage >= RTL_STAGE_AREA)
-        rtl_surface_sample(tr, s, slot, &xi1, &xi2);
+        rtl_surface_sample_part(tr, s, RTL_DIM_AREA + (uint32_t)i, parts, k, &xi1, &xi2);
     rtl_vec3 at = v3_madd(v3_madd(a->position, a->u, (xi1 - RTL_R(0.5)) * a->size), a->v, (xi2 - RTL_R(0.5)) * a->size);
     rtl_vec3 to_surface = v3_sub(s->p, at);
     rtl_real d = v3_len(to_surface);
@@ -52,18 +53,18 @@ static rtl_vec3 area_point_from(const rtl_tracer *tr, const rtl_surface *s, cons
     return light_from(tr, s, at, v3_scale(a->radiance, a->size * a->size * cos_l), RTL_RAY_AREA_SHADOW);
 }
 
-/* Area light i's light: the mean of light_samples shadow rays to it (one
- * at the centre before the area-light stage: they would all agree). */
+/* Area light i's light: the mean of light_samples shadow rays to it, the
+ * parts of one sample (the pixel's samples' parts stratified together),
+ * or one at the centre before the area-light stage: they would agree. */
 static rtl_vec3 area_light_from(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, int i)
 {
-    int per = tr->light_samples > 1 ? tr->light_samples : 1, k_n = tr->stage >= RTL_STAGE_AREA ? per : 1;
-    uint32_t slot = RTL_DIM_AREA + (uint32_t)i * (uint32_t)per;
-    if (k_n == 1)
-        return area_point_from(tr, s, a, slot);
+    uint32_t parts = tr->stage >= RTL_STAGE_AREA && tr->light_samples > 1 ? (uint32_t)tr->light_samples : 1;
+    if (parts == 1)
+        return area_point_from(tr, s, a, i, 1, 0);
     rtl_vec3 sum = v3(0, 0, 0);
-    for (int k = 0; k < k_n; k++)
-        sum = v3_add(sum, area_point_from(tr, s, a, slot + (uint32_t)k));
-    return v3_scale(sum, RTL_R(1.0) / (rtl_real)k_n);
+    for (uint32_t k = 0; k < parts; k++)
+        sum = v3_add(sum, area_point_from(tr, s, a, i, parts, k));
+    return v3_scale(sum, RTL_R(1.0) / (rtl_real)parts);
 }
 
 rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)

@@ -191,7 +191,11 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
     atomic_store(&ctx->progress_total, rtl_tile_count(cam));
     const rtl_pixel_plan plan = rtl_pixel_plan_make(cam, p, rtl_geometry_moving(ctx->geom));
     rtl_error err = RTL_ERROR_NONE;
-    if (plan.spp > 1 && !rtl_image_alloc_samples(img))
+    /* A hit's light samples are parts of its sample (rtl_sampler_split). */
+    if ((uint64_t)plan.spp * (uint64_t)(p->light_samples > 1 ? p->light_samples : 1) > (1u << 21))
+        err = rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "light-samples: %d x %u samples a pixel is more than 2097152",
+                       p->light_samples, plan.spp);
+    else if (plan.spp > 1 && !rtl_image_alloc_samples(img))
         err = rtl_get_error();
     else if (plan.adaptive > 0.0f && plan.min_spp < plan.spp)
         err = rtl_render_adaptive(scene, ctx, p, cam, &plan, img, per_thread);

@@ -214,9 +214,22 @@ rtl_ray rtl_spawn_ray_front(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3
 
 void rtl_surface_sample(const rtl_tracer *tr, const rtl_surface *s, uint32_t slot, rtl_real *a, rtl_real *b)
 {
+    rtl_surface_sample_part(tr, s, slot, 1, 0, a, b);
+}
+
+void rtl_surface_sample_part(const rtl_tracer *tr, const rtl_surface *s, uint32_t slot, uint32_t parts, uint32_t k,
+                             rtl_real *a, rtl_real *b)
+{
     if (!tr->sampler) {
         *a = *b = RTL_R(0.5);
         return;
     }
-    rtl_sample_2d(tr->sampler, rtl_dim_bounce(s->depth, slot, tr->scene->nareas * (tr->light_samples > 1 ? tr->light_samples : 1)), a, b);
+    uint32_t dim = rtl_dim_bounce(s->depth, slot, tr->scene->nareas);
+    if (parts <= 1) {
+        rtl_sample_2d(tr->sampler, dim, a, b);
+        return;
+    }
+    rtl_pixel_sampler part;
+    rtl_sampler_split(tr->sampler, parts, k, &part);
+    rtl_sample_2d(&part, dim, a, b);
 }

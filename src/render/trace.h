@@ -88,9 +88,13 @@ int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to, rtl_real time
 rtl_real rtl_spawn_time(const rtl_tracer *tr, const rtl_surface *s);
 
 /* This sample's point of bounce dimension slot (sample/sampler.h) at the
- * surface's depth, or the centre (0.5, 0.5) without a sampler. Area
- * light i's k-th light sample is slot RTL_DIM_AREA + i * light_samples + k. */
+ * surface's depth, or the centre (0.5, 0.5) without a sampler. */
 void rtl_surface_sample(const rtl_tracer *tr, const rtl_surface *s, uint32_t slot, rtl_real *a, rtl_real *b);
+
+/* The same for part k of `parts` of the sample (rtl_sampler_split): a
+ * hit's k-th light sample of an area light. */
+void rtl_surface_sample_part(const rtl_tracer *tr, const rtl_surface *s, uint32_t slot, uint32_t parts, uint32_t k,
+                             rtl_real *a, rtl_real *b);
 
 /* A secondary ray leaving the surface along dir, its origin moved to the
  * side of the geometric normal that dir points to, as tr->offset says. */

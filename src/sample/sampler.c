@@ -1,5 +1,6 @@
 #include "sample/sampler.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "sample/hash.h"
@@ -26,24 +27,38 @@ const rtl_sampler_type *rtl_sampler_find(const char *name)
     return NULL;
 }
 
+/* What depends on the sample count alone. */
+static void set_count(rtl_pixel_sampler *s, uint32_t spp)
+{
+    uint32_t root = (uint32_t)sqrt((double)spp);
+    while (root * root > spp)
+        root--;
+    while ((root + 1) * (root + 1) <= spp)
+        root++;
+    s->spp = spp;
+    s->root = root * root == spp ? root : 0;
+    s->root_magic = magic_of(root ? root : 1);
+    s->inv_spp = RTL_R(1.0) / (rtl_real)spp;
+    s->inv_root = RTL_R(1.0) / (rtl_real)root;
+}
+
 void rtl_sampler_start(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint32_t spp, uint32_t index)
 {
     spp = spp ? spp : 1;
     /* The same counts every sample of a pixel: worked out once. */
-    if (s->spp != spp || !s->root_magic) {
-        uint32_t root = 0;
-        while ((root + 1) * (root + 1) <= spp)
-            root++;
-        s->spp = spp;
-        s->root = root * root == spp ? root : 0;
-        s->root_magic = magic_of(root ? root : 1);
-        s->inv_spp = RTL_R(1.0) / (rtl_real)spp;
-        s->inv_root = RTL_R(1.0) / (rtl_real)root;
-    }
+    if (s->spp != spp || !s->root_magic)
+        set_count(s, spp);
     s->key = rtl_mix64(rtl_mix64(seed + 0x632be59bd9b4e019ull) ^ pixel);
     s->index = index;
     s->correlated = 0;
     s->spawned = 0;
+}
+
+void rtl_sampler_split(const rtl_pixel_sampler *s, uint32_t parts, uint32_t k, rtl_pixel_sampler *out)
+{
+    *out = *s;
+    set_count(out, s->spp * parts);
+    out->index = s->index * parts + k;
 }
 
 uint32_t rtl_permute(uint32_t i, uint32_t n, uint32_t key)

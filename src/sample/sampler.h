@@ -62,6 +62,12 @@ typedef struct rtl_pixel_sampler {
  * from one to the next. */
 void rtl_sampler_start(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint32_t spp, uint32_t index);
 
+/* Sample k of `parts` within s's sample: the sample s->index * parts + k
+ * of s->spp * parts, so that the parts of all the pixel's samples are
+ * placed together (the light samples of a hit: K x N of them stratified
+ * as one set, not K sets of N). s->spp * parts must stay at most 2^21. */
+void rtl_sampler_split(const rtl_pixel_sampler *s, uint32_t parts, uint32_t k, rtl_pixel_sampler *out);
+
 /* The dimension of bounce `depth`'s slot (RTL_DIM_GLOSSY, or RTL_DIM_AREA
  * + the area light's index) in a scene of `nareas` area lights. */
 static inline uint32_t rtl_dim_bounce(int depth, uint32_t slot, int nareas)

@@ -9,6 +9,7 @@
 
 #include "fixtures.h"
 #include "rtlab.h"
+#include "sample/sampler.h"
 
 #define W 16
 #define CAMERA(extra)                                                                                    \
@@ -386,7 +387,8 @@ static void the_samples_heatmap_maps_a_sampled_renders_counts(void **state)
 /* K shadow rays to the area light per hit: one is the default, and K
  * multiply the area-light shadow rays (a perfect mirror, so that the
  * same rays hit the same points; a little fewer than K times, since some
- * points of the light lie below a hit's horizon) and change the image. */
+ * points of the light lie below a hit's horizon) and change the image;
+ * K x the samples may not pass 2^21. */
 static void light_samples_send_k_shadow_rays_to_each_area_light(void **state)
 {
     (void)state;
@@ -399,10 +401,36 @@ static void light_samples_send_k_shadow_rays_to_each_area_light(void **state)
     assert_true(four > 3.6 * one && four <= 4 * one);
     assert_true(same(a, b));
     assert_false(same(a, c));
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, "light-samples", "1024"), RTL_ERROR_NONE);
+    assert_int_equal(rtl_settings_set(st, "spp", "4096"), RTL_ERROR_NONE);
+    assert_null(rtl_render(s, 0, st));
+    assert_non_null(strstr(rtl_get_error_message(), "light-samples: 1024 x 4096 samples a pixel"));
+    rtl_settings_release(st);
     rtl_image_release(a);
     rtl_image_release(b);
     rtl_image_release(c);
     rtl_scene_release(s);
+}
+
+/* A hit's K light samples are parts of its sample: over a pixel's N
+ * samples, K x N points of the light stratified as one set. */
+static void light_samples_of_all_a_pixels_samples_are_stratified_together(void **state)
+{
+    (void)state;
+    rtl_pixel_sampler s = {0}, part;
+    int hits[16] = {0};
+    for (uint32_t i = 0; i < 4; i++) {
+        rtl_sampler_start(&s, 1, 7, 4, i);
+        for (uint32_t k = 0; k < 4; k++) {
+            rtl_real a, b;
+            rtl_sampler_split(&s, 4, k, &part);
+            rtl_sample_2d(&part, RTL_DIM_BOUNCE + 1, &a, &b);
+            hits[(int)(a * 4) + 4 * (int)(b * 4)]++;
+        }
+    }
+    for (int c = 0; c < 16; c++)
+        assert_int_equal(hits[c], 1);
 }
 
 int main(void)
@@ -426,6 +454,7 @@ int main(void)
         cmocka_unit_test(a_sampled_render_records_counts_and_variance),
         cmocka_unit_test(the_samples_heatmap_maps_a_sampled_renders_counts),
         cmocka_unit_test(light_samples_send_k_shadow_rays_to_each_area_light),
+        cmocka_unit_test(light_samples_of_all_a_pixels_samples_are_stratified_together),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
