@@ -42,14 +42,17 @@ def figures_dir():
     return d
 
 
-def load(folder=None):
+def load(folder=None, kinds=None):
     """{experiment name: results.json contents} for every results.json
-    under folder (sorted by name)."""
+    under folder (sorted by name), of the given kinds only (e.g. ("images",
+    "cheapest"); default all: a convergence run's rows are errors per
+    sample count, not timed images)."""
     folder = Path(folder or results_dir())
     found = {}
     for p in sorted(folder.rglob("results.json")):
         data = json.loads(p.read_text())
-        found[data["experiment"]] = data
+        if kinds is None or data.get("kind", "images") in kinds:
+            found[data["experiment"]] = data
     return found
 
 

@@ -20,11 +20,14 @@
 #define rtl_image_height rtld_image_height
 #define rtl_image_release rtld_image_release
 #define rtl_image_render_ms rtld_image_render_ms
+#define rtl_image_samples rtld_image_samples
+#define rtl_image_variance rtld_image_variance
 #define rtl_image_width rtld_image_width
 #define rtl_image_write rtld_image_write
 #define rtl_render rtld_render
 #define rtl_render_heatmap rtld_render_heatmap
 #define rtl_scene_accel_note rtld_scene_accel_note
+#define rtl_scene_area_light_count rtld_scene_area_light_count
 #define rtl_scene_build_ms rtld_scene_build_ms
 #define rtl_scene_camera_count rtld_scene_camera_count
 #define rtl_scene_camera_find rtld_scene_camera_find
