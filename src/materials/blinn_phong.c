@@ -17,8 +17,11 @@ static rtl_vec3 light_from(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 
     if (cos_theta <= RTL_R(0.0))
         return v3(0, 0, 0);
     if (tr->stage >= RTL_STAGE_SHADOWS) {
-        rtl_vec3 from = tr->bugs & RTL_BUG_NO_SHADOW_EPSILON ? s->p : rtl_spawn_ray(tr, s, wi).o;
-        if (rtl_occluded(tr, from, at, rtl_spawn_time(tr, s), kind))
+        /* One spawned ray: its origin and its time (the time-per-ray bug
+         * draws one time a spawned ray, not two). */
+        rtl_ray shadow = rtl_spawn_ray(tr, s, wi);
+        rtl_vec3 from = tr->bugs & RTL_BUG_NO_SHADOW_EPSILON ? s->p : shadow.o;
+        if (rtl_occluded(tr, from, at, shadow.time, kind))
             return v3(0, 0, 0);
     }
     rtl_vec3 e = v3_scale(intensity, RTL_R(1.0) / d2);
