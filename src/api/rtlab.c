@@ -518,7 +518,8 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
         rtl_image_release(img);
         return NULL;
     }
-    samples_per_pixel(img, s->ctx->render_spp);
+    if (st->stats)
+        samples_per_pixel(img, s->ctx->render_spp);
     if (w != cam->width || h != cam->height) {
         struct rtl_image *full = rtl_image_resized(img, cam->width, cam->height);
         rtl_image_release(img);

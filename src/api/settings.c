@@ -160,33 +160,6 @@ static rtl_error set_sah_bins(struct rtl_settings *s, const char *v)
     return RTL_ERROR_NONE;
 }
 
-static rtl_error set_adaptive_min(struct rtl_settings *s, const char *v)
-{
-    long long n = 0;
-    rtl_error err = set_count("adaptive-min", NULL, 1, 1048576, v, &n, s->adaptive_min_str);
-    if (!err)
-        s->adaptive_min = (int)n;
-    return err;
-}
-
-static rtl_error set_adaptive_window(struct rtl_settings *s, const char *v)
-{
-    long long n = 0;
-    rtl_error err = set_count("adaptive-window", NULL, 0, 8, v, &n, s->adaptive_window_str);
-    if (!err)
-        s->adaptive_window = (int)n;
-    return err;
-}
-
-static rtl_error set_light_samples(struct rtl_settings *s, const char *v)
-{
-    long long n = 0;
-    rtl_error err = set_count("light-samples", NULL, 1, 1024, v, &n, s->light_samples_str);
-    if (!err)
-        s->light_samples = (int)n;
-    return err;
-}
-
 /* A number in [lo, hi], stored as a float and as given. */
 static rtl_error set_real(const char *key, const char *what, double lo, double hi, const char *v, float *out, char *str)
 {
@@ -215,6 +188,9 @@ static const char *const motion_names[] = {"swept", "lerp", NULL};
 #define CHOICE(key_, names, field, dflt_)                                                                    \
     {.key = key_, .choices = names, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_}
 #define PARSED(key_, fn, field, dflt_) {.key = key_, .set = fn, .str_offset = FIELD(field), .dflt = dflt_}
+#define COUNT(key_, field, dflt_, lo_, hi_)                                                                   \
+    {.key = key_, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_, .whole = 1,     \
+     .lo = lo_, .hi = hi_}
 #define REAL(key_, field, dflt_, what_, lo_, hi_)                                                              \
     {.key = key_, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_, .what = what_,    \
      .lo = lo_, .hi = hi_}
@@ -225,7 +201,9 @@ static const struct setting {
     const char *const *choices;
     size_t value_offset, str_offset;
     const char *dflt;
-    /* A number (set and choices NULL): what it is, and its range. */
+    /* A number (set and choices NULL): what it is, and its range; whole:
+     * an int in [lo, hi] (what unused). */
+    int whole;
     const char *what;
     double lo, hi;
 } table[] = {
@@ -244,9 +222,9 @@ static const struct setting {
     PARSED("seed", set_seed, seed_str, "1"),
     PARSED("sampler", set_sampler, sampler_str, "stratified"),
     REAL("adaptive", adaptive, "0", "a standard-error target in levels of 255 (0: off)", 0, 255),
-    PARSED("adaptive-min", set_adaptive_min, adaptive_min_str, "16"),
-    PARSED("adaptive-window", set_adaptive_window, adaptive_window_str, "1"),
-    PARSED("light-samples", set_light_samples, light_samples_str, "1"),
+    COUNT("adaptive-min", adaptive_min, "16", 1, 1048576),
+    COUNT("adaptive-window", adaptive_window, "1", 0, 8),
+    COUNT("light-samples", light_samples, "1", 1, 1024),
     CHOICE("motion", motion_names, motion, "swept"),
     CHOICE("fast-math", off_on_names, fast_math, "off"),
     REAL("scale", scale, "1", "a resolution scale", 0.01, 1),
@@ -294,6 +272,13 @@ static rtl_error set_one(struct rtl_settings *s, const struct setting *t, const 
 {
     if (t->set)
         return t->set(s, v);
+    if (t->whole) {
+        long long n = 0;
+        rtl_error err = set_count(t->key, NULL, (long long)t->lo, (long long)t->hi, v, &n, (char *)s + t->str_offset);
+        if (!err)
+            *(int *)((char *)s + t->value_offset) = (int)n;
+        return err;
+    }
     if (!t->choices) /* every number's string field is 16 bytes too */
         return set_real(t->key, t->what, t->lo, t->hi, v, (float *)((char *)s + t->value_offset),
                         (char *)s + t->str_offset);

@@ -49,10 +49,13 @@ static size_t next_active(const rtl_pixel_sums *sums, unsigned char *above, unsi
     return n;
 }
 
+/* The next round's count: twice this one's, or the cap. */
+static uint32_t next_count(uint32_t c, uint32_t cap) { return c > cap / 2 ? cap : 2 * c; }
+
 static int rounds_of(const rtl_pixel_plan *pl)
 {
     int n = 1;
-    for (uint32_t c = pl->min_spp; c < pl->spp; c = c > pl->spp / 2 ? pl->spp : 2 * c)
+    for (uint32_t c = pl->min_spp; c < pl->spp; c = next_count(c, pl->spp))
         n++;
     return n;
 }
@@ -78,7 +81,7 @@ rtl_error rtl_render_adaptive(const struct rtl_scene *scene, rtl_context *ctx, c
         if (r.upto >= plan->spp || atomic_load(&ctx->cancel) ||
             !next_active(sums, above, active, w, h, plan->adaptive, plan->window))
             break;
-        r.upto = r.upto > plan->spp / 2 ? plan->spp : 2 * r.upto;
+        r.upto = next_count(r.upto, plan->spp);
     }
     atomic_store(&ctx->progress_done, atomic_load(&ctx->progress_total));
     for (int y = 0; y < h; y++)
