@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
 # rtlab's structures against Embree 3 at its best (../shared/tools/embree-bench:
-# one BVH over every triangle, its single-ray API), on the same scenes, the
-# same primary rays and the same light, in one run and alternately, so that
-# this machine's drift hits both alike. Prints a markdown table of medians
-# over the rounds and the ratio rtlab / Embree; docs/performance.md shows it.
+# one BVH over every triangle; its single-ray API, and its packets of 8 and
+# 16), on the same scenes, the same primary rays and the same light, in one
+# run and alternately, so that this machine's drift hits both alike. Prints
+# a markdown table per packet width of medians over the rounds and the
+# ratio rtlab / Embree, and a table of the packets at their best (each
+# side's faster width); docs/performance.md shows them.
 #
 #   experiments/bench_vs_embree.sh [ROUNDS]     (default 3)
-#   ACCELS="bvh-sah bvh-wide" SCENES="bunny scienceTree" experiments/bench_vs_embree.sh 1
+#   ACCELS="bvh-sah bvh-wide" SCENES="bunny scienceTree" WIDTHS="1 16" experiments/bench_vs_embree.sh 1
 #
+# WIDTHS: 1 (single rays), 8, 16 (rtlab bench --packet W against
+# embree-bench's rtcIntersectW/rtcOccludedW); default "1 8 16".
 # SCENES are hw1 course scenes (default: bunny scienceTree akif_uslu/low_poly_smooth
 # akif_uslu/ton_Roosendaal_smooth) plus sphere1m, experiments/generate.py's
 # 1M-triangle bumpy sphere (written under build/generated). A scene with
@@ -16,6 +20,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ROUNDS=${1:-3}
 ACCELS=${ACCELS:-"bvh-sah bvh-wide"}
+WIDTHS=${WIDTHS:-"1 8 16"}
 SCENES=${SCENES:-"bunny scienceTree akif_uslu/low_poly_smooth akif_uslu/ton_Roosendaal_smooth sphere1m"}
 COURSE=${RTLAB_COURSE_SCENES:-../shared/scenes/course/hw1}
 BENCH=../shared/tools/embree-bench/run.sh
@@ -63,13 +68,17 @@ for s in $SCENES; do
         line=$(RUNS=1 EMBREE_BENCH_ARGS="--light $light --min-time $SECONDS_PER" "$BENCH" "$WORK/$name.json" 2>/dev/null |
                grep '^embree ')
         for t in 1 2; do
-            p=$(sed -n "s/.* primary_mrays_${t}t=\([0-9.]*\).*/\1/p" <<<"$line")
-            sh=$(sed -n "s/.* shadow_mrays_${t}t=\([0-9.]*\).*/\1/p" <<<"$line")
-            printf '%s\tembree\t%s\t%s\t%s\n' "$name" "$t" "$p" "$sh" >>"$rows"
-            for a in $ACCELS; do
-                out=$("$RTLAB" bench --accel "$a" -t "$t" --seconds "$SECONDS_PER" "$WORK/$name.json")
-                printf '%s\t%s\t%s\t%s\t%s\n' "$name" "$a" "$t" "$(sed -n 's/.* primary_mrays=\([0-9.]*\).*/\1/p' <<<"$out")" \
-                    "$(sed -n 's/.* shadow_mrays=\([0-9.]*\).*/\1/p' <<<"$out")" >>"$rows"
+            for w in $WIDTHS; do
+                tag=$([ "$w" = 1 ] && echo "" || echo "$w")
+                p=$(sed -n "s/.* primary${tag}_mrays_${t}t=\([0-9.]*\).*/\1/p" <<<"$line")
+                sh=$(sed -n "s/.* shadow${tag}_mrays_${t}t=\([0-9.]*\).*/\1/p" <<<"$line")
+                printf '%s\tembree\t%s\t%s\t%s\t%s\n' "$name" "$t" "$w" "$p" "$sh" >>"$rows"
+                for a in $ACCELS; do
+                    out=$("$RTLAB" bench --accel "$a" -t "$t" --packet "$w" --seconds "$SECONDS_PER" "$WORK/$name.json")
+                    printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$a" "$t" "$w" \
+                        "$(sed -n 's/.* primary_mrays=\([0-9.]*\).*/\1/p' <<<"$out")" \
+                        "$(sed -n 's/.* shadow_mrays=\([0-9.]*\).*/\1/p' <<<"$out")" >>"$rows"
+                done
             done
         done
     done
@@ -80,22 +89,38 @@ import statistics, sys
 from collections import defaultdict
 path, rounds, accels = sys.argv[1], sys.argv[2], sys.argv[3:]
 runs = defaultdict(list)
-scenes = []
+scenes, widths = [], []
 for line in open(path):
-    scene, impl, t, p, s = line.split("\t")
-    runs[scene, impl, t].append((float(p), float(s)))
+    scene, impl, t, w, p, s = line.split("\t")
+    runs[scene, impl, t, w].append((float(p), float(s)))
     scenes.append(scene) if scene not in scenes else None
+    widths.append(w) if w not in widths else None
 med = {k: (statistics.median(p for p, _ in v), statistics.median(s for _, s in v)) for k, v in runs.items()}
-head = ["scene", "threads", "embree primary"] + [f"{a} primary (×)" for a in accels] + ["embree shadow"] + \
-       [f"{a} shadow (×)" for a in accels]
-print("| " + " | ".join(head) + " |")
-print("|---|---:|" + "---:|" * (len(head) - 2))
-for scene in scenes:
-    for t in ("1", "2"):
-        e = med[scene, "embree", t]
-        cells = [scene, t, f"{e[0]:.2f}"]
-        cells += [f"{med[scene, a, t][0]:.2f} ({med[scene, a, t][0] / e[0]:.2f})" for a in accels]
-        cells += [f"{e[1]:.2f}"] + [f"{med[scene, a, t][1]:.2f} ({med[scene, a, t][1] / e[1]:.2f})" for a in accels]
-        print("| " + " | ".join(cells) + " |")
+
+
+def table(title, rate):
+    """rate(scene, impl, t) -> (primary, shadow) or None."""
+    print(f"\n{title}\n")
+    head = ["scene", "threads", "embree primary"] + [f"{a} primary (×)" for a in accels] + ["embree shadow"] + \
+           [f"{a} shadow (×)" for a in accels]
+    print("| " + " | ".join(head) + " |")
+    print("|---|---:|" + "---:|" * (len(head) - 2))
+    for scene in scenes:
+        for t in ("1", "2"):
+            e = rate(scene, "embree", t)
+            r = {a: rate(scene, a, t) for a in accels}
+            cells = [scene, t, f"{e[0]:.2f}"] + [f"{r[a][0]:.2f} ({r[a][0] / e[0]:.2f})" for a in accels]
+            cells += [f"{e[1]:.2f}"] + [f"{r[a][1]:.2f} ({r[a][1] / e[1]:.2f})" for a in accels]
+            print("| " + " | ".join(cells) + " |")
+
+
+for w in widths:
+    table("Single rays" if w == "1" else f"Packets of {w} (rtlab bench --packet {w}; Embree rtcIntersect{w}/rtcOccluded{w})",
+          lambda scene, impl, t, w=w: med[scene, impl, t, w])
+packets = [w for w in widths if w != "1"]
+if len(packets) > 1:
+    def best(scene, impl, t):
+        return tuple(max(med[scene, impl, t, w][k] for w in packets) for k in (0, 1))
+    table(f"Packets at their best (each side's faster of widths {', '.join(packets)}, per column)", best)
 print(f"\nMillions of rays per second, medians of {rounds} alternating rounds; (×) is rtlab / Embree.")
 PY

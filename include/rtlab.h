@@ -367,7 +367,8 @@ RTL_API rtl_image *rtl_render_heatmap(rtl_scene *scene, int camera, const rtl_se
 /* What rtl_bench() measured: ray throughput without shading. hits counts
  * camera rays that hit anything in one frame; checksum is the sum over
  * those rays of (pixel index + 1) * (primitive id + 1), modulo 2^64, so two
- * accelerators that agree on every hit give the same checksum. */
+ * accelerators that agree on every hit give the same checksum; occluded
+ * counts the shadow rays of one frame that something blocks. */
 typedef struct rtl_bench_result {
     double build_ms;
     double primary_mrays, shadow_mrays; /* millions of rays per second */
@@ -377,6 +378,7 @@ typedef struct rtl_bench_result {
     int threads;    /* threads the frames ran on */
     int frames;     /* timed frames, after one warm-up frame */
     double seconds; /* time of the timed frames */
+    long long occluded;
 } rtl_bench_result;
 
 /* Commits the settings' accelerator, then traces frames of one camera

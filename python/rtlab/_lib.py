@@ -16,7 +16,8 @@ class BenchResult(ctypes.Structure):
     _fields_ = [("build_ms", c_double), ("primary_mrays", c_double), ("shadow_mrays", c_double),
                 ("primary_rays", ctypes.c_longlong), ("shadow_rays", ctypes.c_longlong),
                 ("hits", ctypes.c_longlong), ("checksum", ctypes.c_ulonglong), ("threads", c_int),
-                ("frames", c_int), ("seconds", c_double)]
+                ("frames", c_int), ("seconds", c_double),
+                ("occluded", ctypes.c_longlong)]
 
 
 # name: (restype, argtypes)

@@ -34,7 +34,7 @@ course's milestones; docs/ablations.md describes the keys.
                                        # sbvh_budget, kd_traverse_cost, kd_isect_cost, frames, max_depth, fast_math,
                                        # scale, precision, stage, bug, tri_test, offset, instances, levels, simd,
                                        # spp, seed, motion, sampler, adaptive, adaptive_min, adaptive_window,
-                                       # light_samples
+                                       # light_samples, render (packets or recursive), packet (bench)
 """
 import os
 import re
@@ -48,7 +48,7 @@ from pathlib import Path
 SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost",
             "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "precision", "stage", "bug", "tri_test", "offset",
             "instances", "levels", "simd", "spp", "seed", "motion", "sampler", "adaptive", "adaptive_min",
-            "adaptive_window", "light_samples"}
+            "adaptive_window", "light_samples", "render", "packet"}
 KINDS = ("images", "frames", "cheapest", "convergence")
 # The settings rtlab.cheapest searches: those that change the image for speed.
 KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision", "spp", "sampler", "adaptive",

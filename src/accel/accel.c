@@ -95,9 +95,9 @@ rtl_accel *rtl_accel_build(const rtl_accel_type *type, const rtl_geometry *g, co
         free(a);
         return NULL;
     }
-    a->closest = type->closest, a->any = type->any;
+    a->q = (rtl_queries){type->closest, type->any, NULL, NULL};
     if (type->bind)
-        type->bind(a->impl, &a->closest, &a->any);
+        type->bind(a->impl, &a->q);
     return a;
 }
 
@@ -109,10 +109,9 @@ void rtl_accel_release(rtl_accel *accel)
     free(accel);
 }
 
-int rtl_accel_closest(const rtl_accel *a, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
+/* The planes, after the structure's closest hit (found or not). */
+static int planes_closest(const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, int found, rtl_hit *hit)
 {
-    const rtl_geometry *g = a->geom;
-    int found = a->closest(a->impl, g, r, q, hit);
     uint32_t base = g->ntris + g->nspheres;
     for (uint32_t i = 0; i < g->nplanes; i++) {
         rtl_real t;
@@ -126,9 +125,13 @@ int rtl_accel_closest(const rtl_accel *a, const rtl_ray *r, const rtl_query *q, 
     return found;
 }
 
-int rtl_accel_any(const rtl_accel *a, const rtl_ray *r, const rtl_query *q)
+int rtl_accel_closest(const rtl_accel *a, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
 {
-    const rtl_geometry *g = a->geom;
+    return planes_closest(a->geom, r, q, a->q.closest(a->impl, a->geom, r, q, hit), hit);
+}
+
+static int planes_any(const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
+{
     rtl_real t;
     for (uint32_t i = 0; i < g->nplanes; i++)
         if (rtl_plane_intersect(&g->planes[i], r, q->tmin, q->tmax, &t)) {
@@ -136,7 +139,50 @@ int rtl_accel_any(const rtl_accel *a, const rtl_ray *r, const rtl_query *q)
             return 1;
         }
     RTL_COUNT(q->counters, prim_tests, g->nplanes);
-    return a->any(a->impl, g, r, q);
+    return 0;
+}
+
+int rtl_accel_any(const rtl_accel *a, const rtl_ray *r, const rtl_query *q)
+{
+    return planes_any(a->geom, r, q) || a->q.any(a->impl, a->geom, r, q);
+}
+
+unsigned rtl_accel_closest_n(const rtl_accel *a, const rtl_ray *rays, unsigned active, const rtl_query *q,
+                             rtl_hit *hits)
+{
+    unsigned found = 0;
+    if (a->q.closest_n) {
+        found = a->q.closest_n(a->impl, a->geom, rays, active, q, hits);
+    } else {
+        for (unsigned m = active; m; m &= m - 1) {
+            int i = __builtin_ctz(m);
+            found |= (unsigned)a->q.closest(a->impl, a->geom, &rays[i], q, &hits[i]) << i;
+        }
+    }
+    if (a->geom->nplanes)
+        for (unsigned m = active; m; m &= m - 1) {
+            int i = __builtin_ctz(m);
+            found |= (unsigned)planes_closest(a->geom, &rays[i], q, found >> i & 1, &hits[i]) << i;
+        }
+    return found;
+}
+
+unsigned rtl_accel_any_n(const rtl_accel *a, const rtl_ray *rays, unsigned active, const rtl_query *q)
+{
+    unsigned hit = 0;
+    if (a->geom->nplanes)
+        for (unsigned m = active; m; m &= m - 1) {
+            int i = __builtin_ctz(m);
+            hit |= (unsigned)planes_any(a->geom, &rays[i], q) << i;
+        }
+    active &= ~hit;
+    if (a->q.any_n && active)
+        return hit | a->q.any_n(a->impl, a->geom, rays, active, q);
+    for (unsigned m = active; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        hit |= (unsigned)a->q.any(a->impl, a->geom, &rays[i], q) << i;
+    }
+    return hit;
 }
 
 int rtl_prim_tri_watertight(const rtl_geometry *g, uint32_t t, const rtl_ray *r, const rtl_query *q, rtl_real tmax,

@@ -118,6 +118,27 @@ typedef int (*rtl_query_fn)(const void *impl, const rtl_geometry *g, const rtl_r
                             rtl_hit *hit);
 typedef int (*rtl_any_fn)(const void *impl, const rtl_geometry *g, const rtl_ray *ray, const rtl_query *q);
 
+/* Packets: rays[i] for each bit i of active (at most RTL_RAYS_MAX rays),
+ * all with one query. The result has bit i set where ray i found a hit
+ * (closest: hits[i] filled, as the single query would fill it; any: it
+ * is occluded). A structure without packet queries answers them a ray at
+ * a time; with them, every ray must get the hit it gets alone. The query
+ * is Moller-Trumbore's (watertight 0): the watertight test's shear is a
+ * ray's own, and its rays go one at a time (rtl_closest_hits). */
+enum { RTL_RAYS_MAX = 16 };
+typedef unsigned (*rtl_closest_n_fn)(const void *impl, const rtl_geometry *g, const rtl_ray *rays, unsigned active,
+                                     const rtl_query *q, rtl_hit *hits);
+typedef unsigned (*rtl_any_n_fn)(const void *impl, const rtl_geometry *g, const rtl_ray *rays, unsigned active,
+                                 const rtl_query *q);
+
+/* The queries a built structure answers. */
+typedef struct rtl_queries {
+    rtl_query_fn closest;
+    rtl_any_fn any;
+    rtl_closest_n_fn closest_n; /* NULL: a ray at a time */
+    rtl_any_n_fn any_n;
+} rtl_queries;
+
 typedef struct rtl_accel_type {
     const char *name;
     const char *description; /* one line, for --list-accels */
@@ -132,8 +153,8 @@ typedef struct rtl_accel_type {
     void (*release)(void *impl);
     /* Optional: the queries to call for this structure in place of closest
      * and any, e.g. kernels chosen for the CPU at build (one indirect call
-     * a ray fewer than dispatching inside closest). */
-    void (*bind)(const void *impl, rtl_query_fn *closest, rtl_any_fn *any);
+     * a ray fewer than dispatching inside closest), and its packet queries. */
+    void (*bind)(const void *impl, rtl_queries *out);
     /* The build options that select different code in it (RTL_USES_*),
      * each of which the correctness gate checks. */
     unsigned uses;
@@ -146,8 +167,7 @@ typedef struct rtl_accel_type {
 typedef struct rtl_accel {
     const rtl_accel_type *type;
     void *impl;
-    rtl_query_fn closest; /* the type's, or what its bind chose */
-    rtl_any_fn any;
+    rtl_queries q; /* the type's, or what its bind chose */
     const rtl_geometry *geom; /* what it was built over; must outlive it */
     char note[320];           /* e.g. what auto chose and why */
 } rtl_accel;
@@ -165,5 +185,11 @@ void rtl_accel_release(rtl_accel *accel);
 /* The queries the renderer uses: the accelerator plus the planes. */
 int rtl_accel_closest(const rtl_accel *accel, const rtl_ray *ray, const rtl_query *q, rtl_hit *hit);
 int rtl_accel_any(const rtl_accel *accel, const rtl_ray *ray, const rtl_query *q);
+
+/* The same for a packet (rtl_closest_n_fn, rtl_any_n_fn): the structure's
+ * packet queries, or one ray at a time where it has none. */
+unsigned rtl_accel_closest_n(const rtl_accel *accel, const rtl_ray *rays, unsigned active, const rtl_query *q,
+                             rtl_hit *hits);
+unsigned rtl_accel_any_n(const rtl_accel *accel, const rtl_ray *rays, unsigned active, const rtl_query *q);
 
 #endif

@@ -343,11 +343,10 @@ int rtl_wide_accel_any(const void *impl, const rtl_geometry *g, const rtl_ray *r
 }
 
 /* The chosen instruction set's kernels, called straight from the queries. */
-void rtl_wide_accel_bind(const void *impl, rtl_query_fn *closest, rtl_any_fn *any)
+void rtl_wide_accel_bind(const void *impl, rtl_queries *out)
 {
     const wide_accel *a = impl;
-    *closest = a->k->closest;
-    *any = a->k->any;
+    *out = (rtl_queries){a->k->closest, a->k->any, a->k->closest_n, a->k->any_n};
 }
 
 /* The SAH cost model of the statistics and of levels auto: a node's test

@@ -101,6 +101,8 @@ typedef struct rtl_wide_kernels {
     const char *name;
     rtl_query_fn closest;
     rtl_any_fn any;
+    rtl_closest_n_fn closest_n; /* packets (bvh_wide_packets.h) */
+    rtl_any_n_fn any_n;
 } rtl_wide_kernels;
 
 extern const rtl_wide_kernels rtl_wide_sse, rtl_wide_avx2, rtl_wide_avx512;
@@ -111,7 +113,7 @@ extern const rtl_wide_kernels rtl_wide_sse, rtl_wide_avx2, rtl_wide_avx512;
 void *rtl_wide_accel_build(const rtl_geometry *g, const rtl_build_options *opt, int spatial);
 int rtl_wide_accel_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit);
 int rtl_wide_accel_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q);
-void rtl_wide_accel_bind(const void *impl, rtl_query_fn *closest, rtl_any_fn *any);
+void rtl_wide_accel_bind(const void *impl, rtl_queries *out);
 void rtl_wide_accel_stats(const void *impl, const rtl_geometry *g, rtl_accel_stats *out);
 void rtl_wide_accel_release(void *impl);
 

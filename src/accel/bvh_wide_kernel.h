@@ -378,6 +378,8 @@ static int KERNEL(any)(const void *impl, const rtl_geometry *g, const rtl_ray *r
     return hit;
 }
 
+#include "accel/bvh_wide_packets.h"
+
 #undef VEC
 #undef VSET1
 #undef VLOAD

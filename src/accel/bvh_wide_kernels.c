@@ -12,7 +12,7 @@
 #include "accel/bvh_wide_kernel.h"
 #undef KERNEL
 #undef WIDE_AVX
-const rtl_wide_kernels rtl_wide_sse = {"sse", closest_sse, any_sse};
+const rtl_wide_kernels rtl_wide_sse = {"sse", closest_sse, any_sse, closest_n_sse, any_n_sse};
 
 #ifdef __clang__
 #pragma clang attribute push(__attribute__((target("avx2,fma"))), apply_to = function)
@@ -30,7 +30,7 @@ const rtl_wide_kernels rtl_wide_sse = {"sse", closest_sse, any_sse};
 #else
 #pragma GCC pop_options
 #endif
-const rtl_wide_kernels rtl_wide_avx2 = {"avx2", closest_avx2, any_avx2};
+const rtl_wide_kernels rtl_wide_avx2 = {"avx2", closest_avx2, any_avx2, closest_n_avx2, any_n_avx2};
 
 /* The AVX2 kernels again with AVX-512's encoding: 32 vector registers and
  * masked compares for the compiler to use. */
@@ -50,4 +50,4 @@ const rtl_wide_kernels rtl_wide_avx2 = {"avx2", closest_avx2, any_avx2};
 #else
 #pragma GCC pop_options
 #endif
-const rtl_wide_kernels rtl_wide_avx512 = {"avx512", closest_avx512, any_avx512};
+const rtl_wide_kernels rtl_wide_avx512 = {"avx512", closest_avx512, any_avx512, closest_n_avx512, any_n_avx512};

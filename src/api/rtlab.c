@@ -411,7 +411,9 @@ static rtl_render_params render_params(const struct rtl_settings *st)
                                .adaptive = st->adaptive,
                                .adaptive_min = st->adaptive_min,
                                .adaptive_window = st->adaptive_window,
-                               .light_samples = st->light_samples};
+                               .light_samples = st->light_samples,
+                               .packet = st->packet == 2 ? 16 : st->packet == 1 ? 8 : 1,
+                               .render = st->render};
 }
 
 /* Ray queries without a picture (heatmap, bench) follow the full

@@ -183,6 +183,8 @@ static const char *const levels_names[] = {"auto", "1", "2", NULL};
 static const char *const simd_names[] = {"auto", "sse", "avx2", "avx512", NULL};
 static const char *const precision_names[] = {"float", "double", NULL};
 static const char *const motion_names[] = {"swept", "lerp", NULL};
+static const char *const packet_names[] = {"1", "8", "16", NULL};
+static const char *const render_names[] = {"recursive", "packets", NULL};
 
 #define FIELD(name) offsetof(struct rtl_settings, name)
 #define CHOICE(key_, names, field, dflt_)                                                                    \
@@ -225,6 +227,8 @@ static const struct setting {
     COUNT("adaptive-min", adaptive_min, "16", 1, 1048576),
     COUNT("adaptive-window", adaptive_window, "1", 0, 8),
     COUNT("light-samples", light_samples, "1", 1, 1024),
+    CHOICE("packet", packet_names, packet, "1"),
+    CHOICE("render", render_names, render, "packets"),
     CHOICE("motion", motion_names, motion, "swept"),
     CHOICE("fast-math", off_on_names, fast_math, "off"),
     REAL("scale", scale, "1", "a resolution scale", 0.01, 1),
@@ -265,6 +269,8 @@ CHOICE_STR_IS_16(adaptive_str);
 CHOICE_STR_IS_16(adaptive_min_str);
 CHOICE_STR_IS_16(adaptive_window_str);
 CHOICE_STR_IS_16(light_samples_str);
+CHOICE_STR_IS_16(packet_str);
+CHOICE_STR_IS_16(render_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };
 

@@ -26,6 +26,8 @@ struct rtl_settings {
     int adaptive_min; /* samples before the first test */
     int adaptive_window; /* a pixel samples on while any within this many pixels is uncertain */
     int light_samples; /* shadow rays per area light per hit */
+    int packet;     /* 0: single rays, 1: packets of 8, 2: of 16 (bench) */
+    int render;     /* rtl_render_path */
     int motion;     /* rtl_motion_mode */
     int fast_math;  /* 0 off, 1 on */
     float scale;    /* of the resolution rendered, resampled to the camera's */
@@ -58,6 +60,8 @@ struct rtl_settings {
     char adaptive_min_str[16];
     char adaptive_window_str[16];
     char light_samples_str[16];
+    char packet_str[16];
+    char render_str[16];
     char motion_str[16];
     char fast_math_str[16];
     char scale_str[16];

@@ -51,7 +51,7 @@ static void usage(FILE *f)
                "animation's frames; a folder: its .json files, frame9 before frame10) in one run,\n"
                "reusing the geometry and structure of the one before when they are the same.\n\n"
                "       rtlab bench [--accel NAME|all] [--threads N] [--cull MODE] [--tri-test TEST]\n"
-               "                   [--instances MODE] [--levels N] [--simd ISA] [--seconds S] scene.json\n"
+               "                   [--instances MODE] [--levels N] [--simd ISA] [--packet W] [--seconds S] scene.json\n"
                "Bench traces without shading and prints one line of ray throughput per accelerator.\n\n"
                "  --accel NAME       acceleration structure (see --list-accels; default auto)\n"
                "  --cull MODE        back-face culling: none, primary (camera rays) or all (default primary)\n"
@@ -77,6 +77,8 @@ static void usage(FILE *f)
                "  --adaptive-window R  a pixel samples on while one within R pixels is above the target\n"
                "                     (default 1: the 3x3 around it; 0: its own test alone)\n"
                "  --light-samples K  shadow rays to each area light per hit (default 1)\n"
+               "  --render PATH      packets (a 4x4 pixel block's camera rays of one sample traced\n"
+               "                     together; default) or recursive (each camera ray alone): the same image\n"
                "  --seed S           of every random number a render draws, 0..4294967295 (default 1):\n"
                "                     the same seed gives the same image on any thread count\n"
                "  --motion MODE      moving objects' boxes: swept (each box covers the whole exposure;\n"
@@ -114,6 +116,8 @@ static void usage(FILE *f)
                "  --list-bugs        list the mistakes --bug reproduces\n"
                "  --list-samplers    list the samplers --sampler chooses from\n"
                "  --seconds S        bench: time at least S seconds per accelerator (default 1)\n"
+               "  --packet W         bench: trace in packets of W rays, 1 (single rays, default), 8 or 16\n"
+               "                     (camera rays over 4x2 or 4x4 pixel blocks, shadow rays W hits at a time)\n"
                "  --version, --help\n");
 }
 
@@ -434,12 +438,15 @@ static int bench_one(const options *o, rtl_scene *scene, rtl_settings *st, const
     /* The sampled case says its samples; the default line is unchanged. */
     const char *spp = rtl_settings_get(st, "spp");
     int sampled = strcmp(spp, "scene") && strcmp(spp, "1");
+    const char *packet = rtl_settings_get(st, "packet");
+    int packets = strcmp(packet, "1");
     printf("bench scene=%.*s accel=%s threads=%d cull=%s tri_test=%s instances=%s levels=%s simd=%s prims=%lld "
-           "%s%s%sbuild_ms=%.2f primary_mrays=%.3f shadow_mrays=%.3f hits=%lld checksum=%llu\n",
+           "%s%s%s%s%s%sbuild_ms=%.2f primary_mrays=%.3f shadow_mrays=%.3f hits=%lld checksum=%llu occluded=%lld\n",
            len, base, accel, r.threads, rtl_settings_get(st, "cull"), rtl_settings_get(st, "tri-test"),
            rtl_settings_get(st, "instances"), rtl_settings_get(st, "levels"), simd_used(scene),
            rtl_scene_primitive_count(scene), sampled ? "spp=" : "", sampled ? spp : "", sampled ? " " : "",
-           r.build_ms, r.primary_mrays, r.shadow_mrays, r.hits, r.checksum);
+           packets ? "packet=" : "", packets ? packet : "", packets ? " " : "",
+           r.build_ms, r.primary_mrays, r.shadow_mrays, r.hits, r.checksum, r.occluded);
     fflush(stdout);
     return 0;
 }
@@ -522,6 +529,7 @@ int main(int argc, char **argv)
         {"adaptive", required_argument, NULL, OPT_SETTING}, {"adaptive-min", required_argument, NULL, OPT_SETTING},
         {"adaptive-window", required_argument, NULL, OPT_SETTING},
         {"light-samples", required_argument, NULL, OPT_SETTING},
+        {"packet", required_argument, NULL, OPT_SETTING}, {"render", required_argument, NULL, OPT_SETTING},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0, .fps = 30};

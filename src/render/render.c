@@ -114,6 +114,42 @@ static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_
         }
 }
 
+/* A tile of the uniform render with camera rays in packets: each 4x4
+ * pixel block's rays of one sample index traced together, then each hit
+ * shaded as the recursive path shades it, with its pixel's sampler state.
+ * A pixel still adds its samples in their order: the same image, bit for
+ * bit. */
+static void packet_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0, int x1,
+                        int y1, void *img)
+{
+    enum { BW = 4, BH = RTL_RAYS_MAX / 4 };
+    for (int by = y0; by < y1; by += BH)
+        for (int bx = x0; bx < x1; bx += BW) {
+            rtl_pixel_sums sums[RTL_RAYS_MAX] = {0};
+            rtl_pixel_sampler ps[RTL_RAYS_MAX];
+            rtl_ray rays[RTL_RAYS_MAX];
+            rtl_hit hits[RTL_RAYS_MAX];
+            unsigned active = 0;
+            for (int j = 0; j < RTL_RAYS_MAX; j++)
+                active |= (unsigned)(bx + j % BW < x1 && by + j / BW < y1) << j;
+            for (uint32_t i = 0; i < pl->spp; i++) {
+                for (unsigned m = active; m; m &= m - 1) {
+                    int j = __builtin_ctz(m);
+                    ps[j] = *tr->sampler;
+                    rays[j] = rtl_pixel_sample_ray(cam, pl, &ps[j], bx + j % BW, by + j / BW, i);
+                }
+                unsigned found = rtl_closest_hits(tr, rays, active, RTL_RAY_PRIMARY, hits);
+                for (unsigned m = active; m; m &= m - 1) {
+                    int j = __builtin_ctz(m);
+                    *tr->sampler = ps[j];
+                    add_sample(&sums[j], rtl_trace_hit(tr, &rays[j], found >> j & 1 ? &hits[j] : NULL, 0, v3(0, 0, 0)));
+                }
+            }
+            for (unsigned m = active; m; m &= m - 1)
+                rtl_pixel_store(img, bx + __builtin_ctz(m) % BW, by + __builtin_ctz(m) / BW, &sums[__builtin_ctz(m)]);
+        }
+}
+
 long rtl_tile_count(const rtl_camera *cam)
 {
     return (long)((cam->width + TILE - 1) / TILE) * ((cam->height + TILE - 1) / TILE);
@@ -200,7 +236,8 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
     else if (plan.adaptive > 0.0f && plan.min_spp < plan.spp)
         err = rtl_render_adaptive(scene, ctx, p, cam, &plan, img, per_thread);
     else
-        rtl_render_tiles(scene, ctx, p, cam, &plan, per_thread, uniform_tile, img);
+        rtl_render_tiles(scene, ctx, p, cam, &plan, per_thread, p->render == RTL_RENDER_PACKETS ? packet_tile : uniform_tile,
+                         img);
     if (per_thread)
         rtl_counters_sum(counters, per_thread, threads);
     free(per_thread);

@@ -6,6 +6,10 @@
 #include "render/context.h"
 #include "render/trace.h"
 
+/* The render setting: each camera ray alone, or a pixel block's camera
+ * rays of one sample index as a packet (the same image either way). */
+typedef enum rtl_render_path { RTL_RENDER_RECURSIVE, RTL_RENDER_PACKETS } rtl_render_path;
+
 typedef struct rtl_render_params {
     int threads; /* 0: one per core */
     rtl_cull_mode cull;
@@ -23,6 +27,8 @@ typedef struct rtl_render_params {
     int adaptive_min;  /* samples a pixel takes before its first test */
     int adaptive_window; /* a pixel samples on while one within this many pixels is uncertain */
     int light_samples; /* shadow rays per area light per hit; <= 1: one */
+    int packet;        /* rays a packet query takes (1, 8 or 16): the benchmark's */
+    int render;        /* rtl_render_path */
 } rtl_render_params;
 
 /* The tracer a thread of a render with these parameters uses: the

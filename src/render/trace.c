@@ -158,10 +158,17 @@ int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind,
 
 rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption)
 {
-    const struct rtl_scene *sc = tr->scene;
     rtl_hit h;
-    if (!rtl_closest_hit(tr, ray, kind, &h))
+    int found = rtl_closest_hit(tr, ray, kind, &h);
+    return rtl_trace_hit(tr, ray, found ? &h : NULL, depth, absorption);
+}
+
+rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit, int depth, rtl_vec3 absorption)
+{
+    const struct rtl_scene *sc = tr->scene;
+    if (!hit)
         return sc->background;
+    const rtl_hit h = *hit;
     if (tr->stage == RTL_STAGE_HIT)
         return v3(RTL_R(255.0), RTL_R(255.0), RTL_R(255.0));
     rtl_surface s = rtl_surface_at(tr, ray, &h);
@@ -175,14 +182,53 @@ rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, 
     return c;
 }
 
+/* The segment is closed at the light: a surface through the light blocks
+ * it, as in the course's renders (hw2 mirror_room has a light on its
+ * ceiling plane, and its reference shows no light from it). */
+#define SEGMENT_END rtl_next_up(RTL_R(1.0))
+
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to, rtl_real time, rtl_ray_kind kind)
 {
     rtl_ray r = {from, v3_sub(to, from), time};
-    /* The segment is closed at the light: a surface through the light
-     * blocks it, as in the course's renders (hw2 mirror_room has a light
-     * on its ceiling plane, and its reference shows no light from it). */
-    rtl_query q = query_for(tr, &r, kind, rtl_next_up(RTL_R(1.0)));
+    rtl_query q = query_for(tr, &r, kind, SEGMENT_END);
     return rtl_accel_any(tr->accel, &r, &q);
+}
+
+/* The watertight test's shear is a ray's own: its packets go a ray at a
+ * time. */
+unsigned rtl_closest_hits(const rtl_tracer *tr, const rtl_ray *rays, unsigned active, rtl_ray_kind kind,
+                          rtl_hit *hits)
+{
+    unsigned found = 0;
+    if (!active)
+        return 0;
+    if (tr->tri_test == RTL_TRI_WATERTIGHT) {
+        for (unsigned m = active; m; m &= m - 1)
+            found |= (unsigned)rtl_closest_hit(tr, &rays[__builtin_ctz(m)], kind, &hits[__builtin_ctz(m)])
+                     << __builtin_ctz(m);
+        return found;
+    }
+    rtl_query q = query_for(tr, &rays[__builtin_ctz(active)], kind, INFINITY);
+    RTL_COUNT(tr->counters, rays[kind], (uint64_t)__builtin_popcount(active) - 1);
+    return rtl_accel_closest_n(tr->accel, rays, active, &q, hits);
+}
+
+unsigned rtl_occluded_n(const rtl_tracer *tr, const rtl_ray *rays, unsigned active, rtl_ray_kind kind)
+{
+    unsigned hit = 0;
+    if (!active)
+        return 0;
+    if (tr->tri_test == RTL_TRI_WATERTIGHT) {
+        for (unsigned m = active; m; m &= m - 1) {
+            const rtl_ray *r = &rays[__builtin_ctz(m)];
+            rtl_query q = query_for(tr, r, kind, SEGMENT_END);
+            hit |= (unsigned)rtl_accel_any(tr->accel, r, &q) << __builtin_ctz(m);
+        }
+        return hit;
+    }
+    rtl_query q = query_for(tr, &rays[__builtin_ctz(active)], kind, SEGMENT_END);
+    RTL_COUNT(tr->counters, rays[kind], (uint64_t)__builtin_popcount(active) - 1);
+    return rtl_accel_any_n(tr->accel, rays, active, &q);
 }
 
 rtl_real rtl_spawn_time(const rtl_tracer *tr, const rtl_surface *s)

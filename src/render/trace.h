@@ -71,6 +71,10 @@ typedef struct rtl_surface {
  * the ray travels through (zero outside dielectrics). */
 rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption);
 
+/* The same for a ray whose closest hit is already found (NULL: none), as
+ * a packet finds its rays' (render setting packets). */
+rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit, int depth, rtl_vec3 absorption);
+
 /* The closest hit along ray, with the culling and counting its kind gets. */
 int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_hit *hit);
 
@@ -82,6 +86,14 @@ rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_h
  * with objects where they stand at `time`; kind: RTL_RAY_SHADOW (to a point
  * light) or RTL_RAY_AREA_SHADOW, for the statistics. */
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to, rtl_real time, rtl_ray_kind kind);
+
+/* The same for a packet (accel/accel.h): rays[i] for each bit i of active,
+ * at most RTL_RAYS_MAX; a bit of the result for each ray that hit. A
+ * shadow ray of the packet is the segment o to o + d, as rtl_occluded
+ * makes it. Each ray gets the answer it gets alone. */
+unsigned rtl_closest_hits(const rtl_tracer *tr, const rtl_ray *rays, unsigned active, rtl_ray_kind kind,
+                          rtl_hit *hits);
+unsigned rtl_occluded_n(const rtl_tracer *tr, const rtl_ray *rays, unsigned active, rtl_ray_kind kind);
 
 /* The time of a ray the surface spawns: the surface's (its ray's), or,
  * under the time-per-ray bug, a new one. */

@@ -250,6 +250,45 @@ static rtl_ray timed_ray(void)
 static const rtl_build_options opt_longest = {.split_axis = RTL_AXIS_LONGEST, .sah_bins = 16};
 static const rtl_build_options opt_random = {.split_axis = RTL_AXIS_RANDOM, .sah_bins = 16};
 
+/* The structure's packet queries on n rays sharing q (a random subset of
+ * them active) against naive a ray at a time. */
+static void gate_packet(const rtl_accel *naive, const rtl_accel *acc, const rtl_ray *rays, int n, const rtl_query *q,
+                        const char *label, int i)
+{
+    unsigned active = ((1u << n) - 1) & ((unsigned)(frand(0, 1) * 65536.0f) | (frand(0, 1) < 0.5f ? 0xffffu : 1u));
+    rtl_hit got[RTL_RAYS_MAX];
+    unsigned found = rtl_accel_closest_n(acc, rays, active, q, got), any = rtl_accel_any_n(acc, rays, active, q);
+    if ((found | any) & ~active)
+        fail_msg("%s packet at ray %d: a ray outside the packet answered", label, i);
+    for (int j = 0; j < n; j++) {
+        if (!(active >> j & 1))
+            continue;
+        rtl_hit want;
+        int w = rtl_accel_closest(naive, &rays[j], q, &want), h = found >> j & 1;
+        if (w != h || (w && (want.prim != got[j].prim || want.t != got[j].t || want.inst != got[j].inst)))
+            fail_msg("%s%s packet at ray %d, lane %d: naive %s prim %u t %.9g, got %s prim %u t %.9g", label,
+                     q->watertight ? " watertight" : "", i, j, w ? "hit" : "miss", want.prim, want.t,
+                     h ? "hit" : "miss", got[j].prim, got[j].t);
+        if (rtl_accel_any(naive, &rays[j], q) != (int)(any >> j & 1))
+            fail_msg("%s packet at ray %d, lane %d: any-hit differs from naive", label, i, j);
+    }
+}
+
+/* 16 rays about r, as a pixel block's camera rays or a tile's shadow rays
+ * are: nearby origins, nearby directions (signs mostly shared), and, for
+ * a ray with a time, times of their own. */
+static void coherent_packet(const rtl_ray *r, rtl_ray *out)
+{
+    float spread = frand(0, 1) < 0.5f ? 0.0f : 0.3f, len = v3_len(r->d);
+    for (int j = 0; j < RTL_RAYS_MAX; j++) {
+        out[j] = *r;
+        out[j].o = v3_add(r->o, v3(frand(-spread, spread), frand(-spread, spread), frand(-spread, spread)));
+        out[j].d = v3_add(r->d, v3_scale(v3(frand(-1, 1), frand(-1, 1), frand(-1, 1)), 0.05f * len));
+        if (r->time != 0.0f)
+            out[j].time = frand(0, 1);
+    }
+}
+
 /* Checks one accelerator against naive on nrays rays; returns how many
  * rays hit anything. */
 static int gate_one(const rtl_geometry *g, const rtl_accel *naive, const gate_variant *v, const rtl_accel_type *t,
@@ -259,8 +298,10 @@ static int gate_one(const rtl_geometry *g, const rtl_accel *naive, const gate_va
     if (!acc)
         fail_msg("%s: %s", v->label, rtl_get_error_message());
     int hits = 0;
+    rtl_ray packet[RTL_RAYS_MAX];
     for (int i = 0; i < nrays; i++) {
         rtl_ray r = ray();
+        packet[i % RTL_RAYS_MAX] = r;
         float tmax = frand(0, 1) < 0.5f ? INFINITY : frand(0.1f, 20.0f);
         /* Both triangle tests: every structure must match naive with either. */
         for (int wt = 0; wt < 2; wt++) {
@@ -276,6 +317,17 @@ static int gate_one(const rtl_geometry *g, const rtl_accel *naive, const gate_va
             if (rtl_accel_any(naive, &r, &q) != rtl_accel_any(acc, &r, &q))
                 fail_msg("%s%s ray %d: any-hit differs from naive", v->label, wt ? " watertight" : "", i);
             hits += w && !wt;
+            /* Packets: the last 16 rays as they came (incoherent), and
+             * every 16th ray's coherent neighbours. */
+            if (wt)
+                continue;
+            if (i % RTL_RAYS_MAX == RTL_RAYS_MAX - 1)
+                gate_packet(naive, acc, packet, RTL_RAYS_MAX, &q, v->label, i);
+            if (i % RTL_RAYS_MAX == 0) {
+                rtl_ray near[RTL_RAYS_MAX];
+                coherent_packet(&r, near);
+                gate_packet(naive, acc, near, RTL_RAYS_MAX, &q, v->label, i);
+            }
         }
     }
     rtl_accel_release(acc);

@@ -52,10 +52,43 @@ t_list_accels() {
 }
 t_bench_prints_one_line_per_accelerator_with_equal_hits() {
     out=$("$RTLAB" bench --accel all --seconds 0 "$SRC/experiments/scenes/demo.json") || return 1
-    re='^bench scene=demo accel=[a-z-]+ threads=[0-9]+ cull=primary tri_test=mt instances=shared levels=auto simd=[a-z0-9]+ prims=1039 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ checksum=[0-9]+$'
+    re='^bench scene=demo accel=[a-z-]+ threads=[0-9]+ cull=primary tri_test=mt instances=shared levels=auto simd=[a-z0-9]+ prims=1039 build_ms=[0-9.]+ primary_mrays=[0-9.]+ shadow_mrays=[0-9.]+ hits=[0-9]+ checksum=[0-9]+ occluded=[0-9]+$'
     [ "$(grep -cE "$re" <<<"$out")" -ge 4 ] || { echo "$out"; return 1; }
     # Exact structures agree on every hit: one distinct hits/checksum pair.
     [ "$(grep -v accel=embree <<<"$out" | grep -o 'hits=.*' | sort -u | wc -l)" -eq 1 ]
+}
+t_bench_packets_find_what_single_rays_find() {
+    # Camera rays in 4x2 and 4x4 blocks, shadow rays 8 and 16 at a time:
+    # each structure finds the hits, checksum and occluded count it finds
+    # one ray at a time, still and moving (demo_sampled), at 2 samples.
+    # (Structures may differ from each other here: levels 1 bakes the
+    # instances, and a baked triangle rounds differently.)
+    for d in demo demo_sampled; do
+        one=$("$RTLAB" bench --accel all --spp 2 --seconds 0 "$SRC/experiments/scenes/$d.json" |
+              sed 's/.* accel=\([a-z-]*\) .* hits=/\1 /') || return 1
+        for w in 8 16; do
+            out=$("$RTLAB" bench --accel all --spp 2 --packet $w --seconds 0 "$SRC/experiments/scenes/$d.json") || return 1
+            [ "$(grep -c " packet=$w " <<<"$out")" -ge 4 ] || { echo "$out"; return 1; }
+            [ "$(sed 's/.* accel=\([a-z-]*\) .* hits=/\1 /' <<<"$out")" = "$one" ] || { echo "$one"; echo "$out"; return 1; }
+        done
+    done
+    ! "$RTLAB" bench --packet 4 "$SRC/experiments/scenes/demo.json" 2>/dev/null
+}
+t_camera_packets_render_the_recursive_paths_image() {
+    # Still, moving, sampled, instanced (moving instances under a
+    # transform): byte for byte, on a structure with packet queries and on
+    # one without.
+    /usr/bin/python3 "$SRC/experiments/generate.py" instances --triangles 300 --copies 20 --motion 1 --spp 2 \
+        -o "$WORK/pinst" >/dev/null || return 1
+    for d in "$SRC/experiments/scenes/demo.json" "$SRC/experiments/scenes/demo_sampled.json" "$WORK"/pinst/*.json; do
+        for a in bvh-wide bvh-sah; do
+            rm -rf "$WORK/rr" "$WORK/rp"
+            "$RTLAB" --quiet --accel $a --spp 2 --render recursive -o "$WORK/rr" "$d" &&
+            "$RTLAB" --quiet --accel $a --spp 2 --render packets -o "$WORK/rp" "$d" || return 1
+            for f in "$WORK"/rr/*.png; do cmp "$f" "$WORK/rp/$(basename "$f")" || return 1; done
+        done
+    done
+    ! "$RTLAB" --render wavefront "$SRC/experiments/scenes/demo.json" 2>/dev/null
 }
 t_sampling_flags_are_settings_and_a_seed_decides_the_image() {
     "$RTLAB" --quiet -o "$WORK/s1" "$SRC/experiments/scenes/demo_sampled.json" &&

@@ -1,0 +1,435 @@
+/* bvh-wide's packet traversal: up to RTL_RAYS_MAX rays through one walk of
+ * the tree. Included by bvh_wide_kernel.h, once per instruction set, with
+ * its macros and its single-ray functions (which a packet falls back on).
+ *
+ * An inner node is tested once for the whole packet, against the packet's
+ * frustum in interval arithmetic: the range of its rays' origins and of
+ * their inverse directions, whose signs must agree. That bound holds every
+ * ray's own entry and exit distance, so a child that any ray enters passes
+ * it. A leaf is entered only by the rays whose own box test (the
+ * single-ray test's arithmetic, eight or four rays at a time) passes, and
+ * each of them tests its triangles as it would alone: every ray gets the
+ * hit it gets alone, because a closest hit does not depend on the order in
+ * which boxes are visited (ties go to the lower id, accel/prim.h). Rays
+ * whose signs differ go one at a time. */
+
+#if WIDE_AVX
+#define VSUB _mm256_sub_ps
+#define VDIV _mm256_div_ps
+#define VAND _mm256_and_ps
+#define VOR _mm256_or_ps
+#define VANDNOT _mm256_andnot_ps
+#define VCMPLT(a, b) _mm256_cmp_ps(a, b, _CMP_LT_OQ)
+#define VSIGNS(a) (unsigned)_mm256_movemask_ps(a)
+/* Every lane: the least (greatest) of v's lanes. */
+static inline __m256 KERNEL(all_min)(__m256 v)
+{
+    v = _mm256_min_ps(v, _mm256_permute2f128_ps(v, v, 1));
+    v = _mm256_min_ps(v, _mm256_shuffle_ps(v, v, 0x4e));
+    return _mm256_min_ps(v, _mm256_shuffle_ps(v, v, 0xb1));
+}
+static inline __m256 KERNEL(all_max)(__m256 v)
+{
+    v = _mm256_max_ps(v, _mm256_permute2f128_ps(v, v, 1));
+    v = _mm256_max_ps(v, _mm256_shuffle_ps(v, v, 0x4e));
+    return _mm256_max_ps(v, _mm256_shuffle_ps(v, v, 0xb1));
+}
+#else
+#define VSUB _mm_sub_ps
+#define VDIV _mm_div_ps
+#define VAND _mm_and_ps
+#define VOR _mm_or_ps
+#define VANDNOT _mm_andnot_ps
+#define VCMPLT _mm_cmplt_ps
+#define VSIGNS(a) (unsigned)_mm_movemask_ps(a)
+static inline __m128 KERNEL(all_min)(__m128 v)
+{
+    v = _mm_min_ps(v, _mm_shuffle_ps(v, v, 0x4e));
+    return _mm_min_ps(v, _mm_shuffle_ps(v, v, 0xb1));
+}
+static inline __m128 KERNEL(all_max)(__m128 v)
+{
+    v = _mm_max_ps(v, _mm_shuffle_ps(v, v, 0x4e));
+    return _mm_max_ps(v, _mm_shuffle_ps(v, v, 0xb1));
+}
+#endif
+
+/* The packet in the space of the tree it walks. Lanes not in the walk have
+ * inv = oi = 0 and tmax = -inf: every box test fails for them. */
+typedef struct KERNEL(rays) {
+    float inv[3][RTL_RAYS_MAX] __attribute__((aligned(32)));
+    float oi[3][RTL_RAYS_MAX] __attribute__((aligned(32)));
+    float tmax[RTL_RAYS_MAX] __attribute__((aligned(32)));
+    VEC ilo[3], ihi[3]; /* the range of inv on each axis */
+    VEC on[3], of[3];   /* the origin bound that gives the least entry and the greatest exit distance */
+    int near[3];
+    int lanes; /* rays to test, rounded up to LANES */
+    const rtl_ray *r[RTL_RAYS_MAX];
+    rtl_wide_closest *c[RTL_RAYS_MAX]; /* closest hits: each ray's state */
+    const rtl_query *q;
+    uint64_t boxes, prims;
+} KERNEL(rays);
+
+/* Fills p's box-test form of the rays in active (p->r) and their frustum;
+ * 0 when their directions' signs differ (no one near plane per axis).
+ * inv and oi are box_ray_make's, a lane a ray. */
+static int KERNEL(rays_make)(KERNEL(rays) *p, unsigned active)
+{
+    float o[3][RTL_RAYS_MAX] __attribute__((aligned(32))), d[3][RTL_RAYS_MAX] __attribute__((aligned(32)));
+    int top = 32 - __builtin_clz(active);
+    p->lanes = (top + LANES - 1) / LANES * LANES;
+    for (int i = 0; i < p->lanes; i++) {
+        const rtl_ray *r = p->r[active >> i & 1 ? i : __builtin_ctz(active)];
+        o[0][i] = r->o.x, o[1][i] = r->o.y, o[2][i] = r->o.z;
+        d[0][i] = r->d.x, d[1][i] = r->d.y, d[2][i] = r->d.z;
+        p->tmax[i] = !(active >> i & 1) ? -INFINITY : p->c[i] ? p->c[i]->tmax : p->q->tmax;
+    }
+    const VEC sign = VSET1(-0.0f), tiny = VSET1(1e-18f), one = VSET1(1.0f);
+    int signs = 0;
+    for (int a = 0; a < 3; a++) {
+        VEC ilo = VSET1(INFINITY), ihi = VSET1(-INFINITY), olo = ilo, ohi = ihi;
+        unsigned neg = 0;
+        for (int h = 0; h < p->lanes; h += LANES) {
+            /* Lanes out of the walk copy a ray that is in it: they widen nothing. */
+            VEC dv = VLOAD(d[a] + h), ov = VLOAD(o[a] + h);
+            VEC small = VCMPLT(VANDNOT(sign, dv), tiny);
+            VEC dd = VOR(VANDNOT(small, dv), VAND(small, VOR(VAND(sign, dv), tiny)));
+            VEC inv = VDIV(one, dd);
+            VSTORE(p->inv[a] + h, inv);
+            VSTORE(p->oi[a] + h, VMUL(ov, inv));
+            ilo = VMIN(ilo, inv), ihi = VMAX(ihi, inv), olo = VMIN(olo, ov), ohi = VMAX(ohi, ov);
+            neg |= VSIGNS(dv) << h;
+        }
+        neg &= active;
+        if (neg && neg != active)
+            return 0;
+        signs |= (neg != 0) << a;
+        p->near[a] = 2 * a + (neg != 0);
+        p->ilo[a] = KERNEL(all_min)(ilo), p->ihi[a] = KERNEL(all_max)(ihi);
+        olo = KERNEL(all_min)(olo), ohi = KERNEL(all_max)(ohi);
+        p->on[a] = neg ? olo : ohi, p->of[a] = neg ? ohi : olo;
+    }
+    for (unsigned m = ~active & ((1u << p->lanes) - 1); m; m &= m - 1)
+        for (int a = 0; a < 3; a++)
+            p->inv[a][__builtin_ctz(m)] = p->oi[a][__builtin_ctz(m)] = 0.0f;
+    return 1;
+}
+
+/* A bit per child of n that some ray of the packet may enter before tmax,
+ * and a lower bound on their entry distances: (b - o) inv over the
+ * intervals of o and inv, whose corners bound it. The bounds round
+ * differently from a ray's own distances, by a few ulps of b, o and the
+ * product: both ends are widened by 2^-18 of themselves, far beyond that
+ * and far within the boxes' padding. */
+static inline unsigned KERNEL(frustum_hits)(const rtl_wide_node *n, const KERNEL(rays) *p, VEC tmin, VEC tmax,
+                                            float *t)
+{
+    const VEC widen = VSET1(1.0f + 0x1p-18f), shrink = VSET1(1.0f - 0x1p-18f);
+    unsigned mask = 0;
+    for (int h = 0; h < RTL_WIDE; h += LANES) {
+        VEC t0 = tmin, t1 = tmax;
+        for (int a = 0; a < 3; a++) {
+            VEC d = VSUB(VLOAD(n->b[p->near[a]] + h), p->on[a]);
+            t0 = VMAX(VMIN(VMUL(d, p->ilo[a]), VMUL(d, p->ihi[a])), t0);
+            d = VSUB(VLOAD(n->b[p->near[a] ^ 1] + h), p->of[a]);
+            t1 = VMIN(VMAX(VMUL(d, p->ilo[a]), VMUL(d, p->ihi[a])), t1);
+        }
+        t0 = VMUL(t0, shrink);
+        VSTORE(t + h, t0);
+        mask |= VHITS(t0, VMUL(t1, widen)) << h;
+    }
+    return mask;
+}
+
+/* The rays that pass the single-ray box test (node_hits' arithmetic) of
+ * child k of n: the ones that would enter it alone. */
+static inline unsigned KERNEL(rays_enter)(const KERNEL(rays) *p, const rtl_wide_node *n, int k, VEC tmin)
+{
+    const VEC widen = VSET1(1.0f + 0x1p-20f);
+    VEC bn[3], bf[3];
+    for (int a = 0; a < 3; a++)
+        bn[a] = VSET1(n->b[p->near[a]][k]), bf[a] = VSET1(n->b[p->near[a] ^ 1][k]);
+    unsigned mask = 0;
+    for (int h = 0; h < p->lanes; h += LANES) {
+        VEC t0 = VMAX(VPLANE(bn[0], VLOAD(p->inv[0] + h), VLOAD(p->oi[0] + h)), tmin);
+        t0 = VMAX(VPLANE(bn[1], VLOAD(p->inv[1] + h), VLOAD(p->oi[1] + h)), t0);
+        t0 = VMAX(VPLANE(bn[2], VLOAD(p->inv[2] + h), VLOAD(p->oi[2] + h)), t0);
+        VEC t1 = VMIN(VPLANE(bf[0], VLOAD(p->inv[0] + h), VLOAD(p->oi[0] + h)), VLOAD(p->tmax + h));
+        t1 = VMIN(VPLANE(bf[1], VLOAD(p->inv[1] + h), VLOAD(p->oi[1] + h)), t1);
+        t1 = VMIN(VPLANE(bf[2], VLOAD(p->inv[2] + h), VLOAD(p->oi[2] + h)), t1);
+        mask |= VHITS(t0, VMUL(t1, widen)) << h;
+    }
+    return mask;
+}
+
+typedef struct KERNEL(pentry) {
+    uint32_t ref;
+    float t;
+    unsigned rays;
+} KERNEL(pentry);
+
+/* The children of n that the packet's rays (live) may enter, nearest
+ * first by the frustum's bound; a leaf child with the rays that enter it
+ * alone, an inner child with all of live. Returns how many. */
+static inline int KERNEL(children)(const rtl_wide_node *n, KERNEL(rays) *p, VEC tmin, float tfar, unsigned live,
+                                   KERNEL(pentry) *e, int sorted)
+{
+    float tn[RTL_WIDE];
+    unsigned hits = KERNEL(frustum_hits)(n, p, tmin, VSET1(tfar), tn);
+    p->boxes += RTL_WIDE;
+    int ne = 0;
+    for (; hits; hits &= hits - 1) {
+        int k = __builtin_ctz(hits);
+        unsigned rays = live & KERNEL(rays_enter)(p, n, k, tmin);
+        p->boxes += (uint64_t)__builtin_popcount(live);
+        if (!rays)
+            continue;
+        int j = ne++;
+        for (; sorted && j > 0 && e[j - 1].t > tn[k]; j--)
+            e[j] = e[j - 1];
+        e[j] = (KERNEL(pentry)){n->child[k], tn[k], rays};
+    }
+    return ne;
+}
+
+/* ---- closest hits ------------------------------------------------------ */
+
+static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                   KERNEL(rays) *p, unsigned active, uint32_t id_delta, uint32_t inst);
+
+/* An instance's mesh tree for the rays of a leaf, carried into its space:
+ * as a packet again where their signs still agree. */
+static __attribute__((noinline)) void KERNEL(mesh_closest_n)(const rtl_wide *wd, const rtl_geometry *g,
+                                                             const rtl_wide_object *ob, KERNEL(rays) *p,
+                                                             unsigned rays)
+{
+    const rtl_instance *in = &g->instances[ob->index];
+    KERNEL(rays) sub;
+    rtl_ray local[RTL_RAYS_MAX];
+    for (unsigned m = rays; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        local[i] = in->xform < 0 ? *p->r[i] : rtl_xform_ray(&g->xforms[in->xform], p->r[i]);
+        sub.r[i] = &local[i], sub.c[i] = p->c[i];
+    }
+    sub.q = p->q, sub.boxes = sub.prims = 0;
+    KERNEL(walk_closest_n)(wd, &wd->meshes[ob->tree], g, &sub, rays, in->first - g->meshes[in->mesh].first, ob->index);
+    p->boxes += sub.boxes, p->prims += sub.prims;
+}
+
+static void KERNEL(leaf_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                   KERNEL(rays) *p, const rtl_wide_leaf *lf, unsigned rays, uint32_t id_delta,
+                                   uint32_t inst)
+{
+    for (unsigned m = rays; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        const rtl_wide_ray w = {p->r[i], p->q, id_delta, inst};
+        for (uint32_t k = lf->first_packet; k < lf->first_packet + lf->npackets; k++)
+            KERNEL(packet_closest)(&t->packets[k], g, &w, p->c[i]);
+    }
+    for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects; o++) {
+        const rtl_wide_object *ob = &t->objects[o];
+        if (ob->tree >= 0) {
+            KERNEL(mesh_closest_n)(wd, g, ob, p, rays);
+            continue;
+        }
+        for (unsigned m = rays; m; m &= m - 1) {
+            rtl_wide_closest *c = p->c[__builtin_ctz(m)];
+            c->prims++;
+            if (rtl_sphere_closest(g, ob->index, p->r[__builtin_ctz(m)], p->q, c->found, c->hit))
+                c->found = 1, c->tmax = c->hit->t;
+        }
+    }
+    for (unsigned m = rays; m; m &= m - 1)
+        p->tmax[__builtin_ctz(m)] = p->c[__builtin_ctz(m)]->tmax;
+}
+
+static float KERNEL(farthest)(const KERNEL(rays) *p, unsigned active)
+{
+    float f = -INFINITY;
+    for (; active; active &= active - 1)
+        f = p->tmax[__builtin_ctz(active)] > f ? p->tmax[__builtin_ctz(active)] : f;
+    return f;
+}
+
+/* Nearest child first; an entry beyond every ray's closest hit when popped
+ * is skipped. */
+static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                   KERNEL(rays) *p, unsigned active, uint32_t id_delta, uint32_t inst)
+{
+    if (__builtin_popcount(active) < 2 || !KERNEL(rays_make)(p, active)) {
+        for (; active; active &= active - 1) {
+            int i = __builtin_ctz(active);
+            const rtl_wide_ray w = {p->r[i], p->q, id_delta, inst};
+            KERNEL(walk_closest)(wd, t, g, &w, p->c[i]);
+        }
+        return;
+    }
+    const VEC tmin = VSET1(p->q->tmin);
+    KERNEL(pentry) stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1], e[RTL_WIDE];
+    int sp = 0;
+    float tfar = KERNEL(farthest)(p, active);
+    KERNEL(pentry) cur = {t->root, 0.0f, active};
+    for (;;) {
+        if (!(cur.ref & RTL_WIDE_LEAF)) {
+            int ne = KERNEL(children)(&t->nodes[cur.ref], p, tmin, tfar, cur.rays, e, 1);
+            if (ne) {
+                for (int i = ne - 1; i > 0; i--)
+                    stack[sp++] = e[i];
+                cur = e[0];
+                continue;
+            }
+        } else if (cur.ref != RTL_WIDE_EMPTY) {
+            KERNEL(leaf_closest_n)(wd, t, g, p, &t->leaves[cur.ref & ~RTL_WIDE_LEAF], cur.rays, id_delta, inst);
+            tfar = KERNEL(farthest)(p, active);
+        }
+        do {
+            if (sp == 0)
+                return;
+            --sp;
+        } while (stack[sp].t > tfar);
+        cur = stack[sp];
+    }
+}
+
+static unsigned KERNEL(closest_n)(const void *impl, const rtl_geometry *g, const rtl_ray *rays, unsigned active,
+                                  const rtl_query *q, rtl_hit *hits)
+{
+    const rtl_wide *wd = impl;
+    rtl_wide_closest c[RTL_RAYS_MAX];
+    KERNEL(rays) p;
+    p.q = q, p.boxes = p.prims = 0;
+    for (unsigned m = active; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        c[i] = (rtl_wide_closest){&hits[i], 0, q->tmax, 0, 0};
+        p.r[i] = &rays[i], p.c[i] = &c[i];
+    }
+    KERNEL(walk_closest_n)(wd, &wd->world, g, &p, active, 0, RTL_NO_INST);
+    unsigned found = 0;
+    for (unsigned m = active; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        found |= (unsigned)c[i].found << i;
+        p.boxes += c[i].boxes, p.prims += c[i].prims;
+    }
+    RTL_COUNT(q->counters, box_tests, p.boxes);
+    RTL_COUNT(q->counters, prim_tests, p.prims);
+    return found;
+}
+
+/* ---- any hit: the rays still unoccluded walk on ------------------------- */
+
+static unsigned KERNEL(walk_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                   KERNEL(rays) *p, unsigned active);
+
+static __attribute__((noinline)) unsigned KERNEL(mesh_any_n)(const rtl_wide *wd, const rtl_geometry *g,
+                                                             const rtl_wide_object *ob, KERNEL(rays) *p,
+                                                             unsigned rays)
+{
+    const rtl_instance *in = &g->instances[ob->index];
+    KERNEL(rays) sub;
+    rtl_ray local[RTL_RAYS_MAX];
+    for (unsigned m = rays; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        local[i] = in->xform < 0 ? *p->r[i] : rtl_xform_ray(&g->xforms[in->xform], p->r[i]);
+        sub.r[i] = &local[i], sub.c[i] = NULL;
+    }
+    sub.q = p->q, sub.boxes = sub.prims = 0;
+    unsigned hit = KERNEL(walk_any_n)(wd, &wd->meshes[ob->tree], g, &sub, rays);
+    p->boxes += sub.boxes, p->prims += sub.prims;
+    return hit;
+}
+
+/* The rays of `rays` that a primitive of the leaf occludes. */
+static unsigned KERNEL(leaf_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                   KERNEL(rays) *p, const rtl_wide_leaf *lf, unsigned rays)
+{
+    unsigned hit = 0;
+    for (unsigned m = rays; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        const rtl_wide_ray w = {p->r[i], p->q, 0, RTL_NO_INST};
+        for (uint32_t k = lf->first_packet; k < lf->first_packet + lf->npackets; k++) {
+            p->prims += t->packets[k].count;
+            if (KERNEL(packet_any)(&t->packets[k], g, &w)) {
+                hit |= 1u << i;
+                break;
+            }
+        }
+    }
+    for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects && (rays & ~hit); o++) {
+        const rtl_wide_object *ob = &t->objects[o];
+        if (ob->tree >= 0) {
+            hit |= KERNEL(mesh_any_n)(wd, g, ob, p, rays & ~hit);
+            continue;
+        }
+        for (unsigned m = rays & ~hit; m; m &= m - 1) {
+            p->prims++;
+            hit |= (unsigned)rtl_sphere_any(g, ob->index, p->r[__builtin_ctz(m)], p->q) << __builtin_ctz(m);
+        }
+    }
+    return hit;
+}
+
+static unsigned KERNEL(walk_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                   KERNEL(rays) *p, unsigned active)
+{
+    if (__builtin_popcount(active) < 2 || !KERNEL(rays_make)(p, active)) {
+        unsigned hit = 0;
+        for (; active; active &= active - 1) {
+            int i = __builtin_ctz(active);
+            const rtl_wide_ray w = {p->r[i], p->q, 0, RTL_NO_INST};
+            hit |= (unsigned)KERNEL(walk_any)(wd, t, g, &w, &p->boxes, &p->prims) << i;
+        }
+        return hit;
+    }
+    const VEC tmin = VSET1(p->q->tmin);
+    const float tfar = p->q->tmax;
+    KERNEL(pentry) stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1], e[RTL_WIDE];
+    int sp = 0;
+    unsigned live = active;
+    KERNEL(pentry) cur = {t->root, 0.0f, active};
+    for (;;) {
+        if (!(cur.ref & RTL_WIDE_LEAF)) {
+            int ne = KERNEL(children)(&t->nodes[cur.ref], p, tmin, tfar, cur.rays, e, 0);
+            if (ne) {
+                for (int i = ne - 1; i > 0; i--)
+                    stack[sp++] = e[i];
+                cur = e[0];
+                continue;
+            }
+        } else if (cur.ref != RTL_WIDE_EMPTY) {
+            unsigned hit = KERNEL(leaf_any_n)(wd, t, g, p, &t->leaves[cur.ref & ~RTL_WIDE_LEAF], cur.rays);
+            for (unsigned m = hit; m; m &= m - 1)
+                p->tmax[__builtin_ctz(m)] = -INFINITY;
+            if (!(live &= ~hit))
+                return active;
+        }
+        do {
+            if (sp == 0)
+                return active & ~live;
+            cur = stack[--sp];
+        } while (!(cur.rays &= live));
+    }
+}
+
+static unsigned KERNEL(any_n)(const void *impl, const rtl_geometry *g, const rtl_ray *rays, unsigned active,
+                              const rtl_query *q)
+{
+    const rtl_wide *wd = impl;
+    KERNEL(rays) p;
+    p.q = q, p.boxes = p.prims = 0;
+    for (unsigned m = active; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        p.r[i] = &rays[i], p.c[i] = NULL;
+    }
+    unsigned hit = KERNEL(walk_any_n)(wd, &wd->world, g, &p, active);
+    RTL_COUNT(q->counters, box_tests, p.boxes);
+    RTL_COUNT(q->counters, prim_tests, p.prims);
+    return hit;
+}
+
+#undef VSUB
+#undef VDIV
+#undef VAND
+#undef VOR
+#undef VANDNOT
+#undef VCMPLT
+#undef VSIGNS
