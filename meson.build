@@ -106,7 +106,8 @@ core_args += '-DRTL_BUILD_INFO="buildtype=@0@ native=@1@"'.format(get_option('bu
 double_args = core_args
 # bvh-wide's kernels are x86-64 SIMD, chosen at run time from the CPU.
 if host_machine.cpu_family() == 'x86_64'
-  core_sources += files('src/accel/bvh_wide.c', 'src/accel/bvh_wide_kernels.c', 'src/accel/bvh_wide_sbvh.c')
+  core_sources += files('src/accel/bvh_wide.c', 'src/accel/bvh_wide_kernels.c', 'src/accel/bvh_wide_sbvh.c',
+                       'src/accel/bvh_wide_q.c')
   core_args += '-DRTL_HAVE_WIDE'
 endif
 if embree_dep.found()

@@ -48,7 +48,7 @@ ROBUST = {"accel": "naive", "cull": "none", "tri_test": "watertight", "offset": 
 AXES = ("accel", "cull", "tri_test", "offset", "precision")
 # Structures whose kernels are float only: the double core (precision
 # double, include/rtlab.h) has every other one.
-FLOAT_ONLY = {"bvh-wide", "bvh-wide-sbvh", "embree"}
+FLOAT_ONLY = {"bvh-wide", "bvh-wide-sbvh", "bvh-wide-q", "embree"}
 OFF_BY = 8 / 255.0
 
 

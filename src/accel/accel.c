@@ -12,7 +12,7 @@ static const rtl_accel_type *const registry[] = {
     &rtl_accel_naive, &rtl_accel_mesh_aabb, &rtl_accel_bvh_median, &rtl_accel_bvh_sah, &rtl_accel_bvh_lbvh,
     &rtl_accel_bvh_sbvh,
 #ifdef RTL_HAVE_WIDE
-    &rtl_accel_bvh_wide, &rtl_accel_bvh_wide_sbvh,
+    &rtl_accel_bvh_wide, &rtl_accel_bvh_wide_sbvh, &rtl_accel_bvh_wide_q,
 #endif
     &rtl_accel_grid,
     &rtl_accel_kdtree,

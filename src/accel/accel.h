@@ -70,6 +70,7 @@ typedef struct rtl_accel_stats {
     double nodes, leaves, max_depth;
     double mean_leaf_prims, max_leaf_prims;
     double bytes;
+    double node_bytes; /* of the inner nodes alone, where a structure reports them; 0: not reported */
     double sah_cost;  /* root-normalised, traversal and intersection cost 1 */
     double simd_bits; /* width of the vectors the traversal runs on; 0: scalar */
     double refs_per_prim; /* structures that list a primitive in several places (grid, kdtree); 0: none */

@@ -181,9 +181,74 @@ static void count_leaves(const rtl_bvh *bin, const item *items, uint32_t *leaves
     }
 }
 
+/* ---- compressed nodes (bvh-wide-q) ------------------------------------- */
+
+/* A quantised plane as every kernel decodes it: a multiply, then an add
+ * (the project builds with -ffp-contract=off: no fused multiply-add). */
+static float decode(float origin, float scale, int q) { return origin + (float)q * scale; }
+
+/* The largest q whose plane is at or below x (a lo plane). */
+static uint8_t quantise_lo(float origin, float scale, float x)
+{
+    int q = scale > 0.0f ? (int)floorf((x - origin) / scale) : 0;
+    q = q < 0 ? 0 : q > 255 ? 255 : q;
+    while (q > 0 && decode(origin, scale, q) > x)
+        q--;
+    return (uint8_t)q;
+}
+
+/* The smallest q whose plane is at or above x (a hi plane); 255 reaches
+ * the parent's hi (quantise_node's scale). */
+static uint8_t quantise_hi(float origin, float scale, float x)
+{
+    int q = scale > 0.0f ? (int)ceilf((x - origin) / scale) : 0;
+    q = q < 0 ? 0 : q > 255 ? 255 : q;
+    while (q < 255 && decode(origin, scale, q) < x)
+        q++;
+    return (uint8_t)q;
+}
+
+static void quantise_node(const rtl_wide_node *n, rtl_wide_qnode *out)
+{
+    for (int a = 0; a < 3; a++) {
+        float lo = INFINITY, hi = -INFINITY;
+        for (int k = 0; k < RTL_WIDE; k++)
+            if (n->child[k] != RTL_WIDE_EMPTY) {
+                lo = n->b[2 * a][k] < lo ? n->b[2 * a][k] : lo;
+                hi = n->b[2 * a + 1][k] > hi ? n->b[2 * a + 1][k] : hi;
+            }
+        float scale = (hi - lo) / 255.0f;
+        while (decode(lo, scale, 255) < hi)
+            scale = nextafterf(scale, INFINITY);
+        out->origin[a] = lo, out->scale[a] = scale;
+        for (int k = 0; k < RTL_WIDE; k++) {
+            int empty = n->child[k] == RTL_WIDE_EMPTY;
+            out->q[2 * a][k] = empty ? 255 : quantise_lo(lo, scale, n->b[2 * a][k]);
+            out->q[2 * a + 1][k] = empty ? 0 : quantise_hi(lo, scale, n->b[2 * a + 1][k]);
+        }
+    }
+    memcpy(out->child, n->child, sizeof out->child);
+}
+
+/* Replaces t's float nodes by compressed ones. */
+static int compress_tree(rtl_wide_tree *t)
+{
+    if (!t->nnodes)
+        return 1;
+    rtl_wide_qnode *q = rtl_alloc_large((size_t)t->nnodes * sizeof *q);
+    if (!q)
+        return 0;
+    for (uint32_t i = 0; i < t->nnodes; i++)
+        quantise_node(&t->nodes[i], &q[i]);
+    free(t->nodes);
+    t->nodes = NULL, t->qnodes = q;
+    return 1;
+}
+
 static void free_tree(rtl_wide_tree *t)
 {
     free(t->nodes);
+    free(t->qnodes);
     free(t->leaves);
     free(t->packets);
     free(t->objects);
@@ -206,7 +271,8 @@ static void item_part(const void *ctx, uint32_t k, rtl_aabb box, int axis, const
         rtl_box_chop_boxes(box, axis, planes, n, out);
 }
 
-static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_params *p, rtl_wide_tree *t)
+static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_params *p, int compressed,
+                      rtl_wide_tree *t)
 {
     rtl_bvh bin;
     memset(t, 0, sizeof *t);
@@ -232,6 +298,7 @@ static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_p
         t->box = rtl_bvh_node_box(&bin.nodes[0]);
     }
     rtl_bvh_free(&bin);
+    ok = ok && (!compressed || compress_tree(t));
     if (!ok)
         free_tree(t);
     return ok;
@@ -241,11 +308,19 @@ static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_p
 
 static const rtl_wide_kernels *const kernels[RTL_ISA_COUNT] = {&rtl_wide_sse, &rtl_wide_avx2, &rtl_wide_avx512};
 
+static const rtl_wide_kernels *const kernels_q[RTL_ISA_COUNT] = {&rtl_wide_sse_q, &rtl_wide_avx2_q,
+                                                                  &rtl_wide_avx512_q};
+
 typedef struct wide_accel {
     rtl_wide w; /* first: the kernels take the structure as an rtl_wide */
     const rtl_wide_kernels *k;
-    int spatial;
+    unsigned flags; /* RTL_WIDE_* */
 } wide_accel;
+
+static const char *name_of(unsigned flags)
+{
+    return flags & RTL_WIDE_SPATIAL ? "bvh-wide-sbvh" : flags & RTL_WIDE_COMPRESSED ? "bvh-wide-q" : "bvh-wide";
+}
 
 void rtl_wide_accel_release(void *impl)
 {
@@ -269,7 +344,8 @@ static int mesh_tree(wide_accel *a, const rtl_geometry *g, uint32_t mesh, const 
     if (t->root != RTL_WIDE_EMPTY)
         return 1; /* another instance built it */
     item_list l = {0};
-    int ok = add_triangles(&l, g, m, m->first, RTL_NO_INST, p) && build_tree(g, &l, p, t);
+    int ok = add_triangles(&l, g, m, m->first, RTL_NO_INST, p) &&
+             build_tree(g, &l, p, a->flags & RTL_WIDE_COMPRESSED, t);
     free(l.items);
     free(l.boxes);
     return ok;
@@ -300,12 +376,13 @@ static int world_items(wide_accel *a, const rtl_geometry *g, const rtl_build_opt
 /* Leaves of up to 8 triangles, priced as packets of 4, each at the cost of
  * 2 single tests: an estimate of the packet test's time, not tuned. With
  * spatial, the binary tree is bvh-sbvh's (whose costs are per reference). */
-void *rtl_wide_accel_build(const rtl_geometry *g, const rtl_build_options *opt, int spatial)
+void *rtl_wide_accel_build(const rtl_geometry *g, const rtl_build_options *opt, unsigned flags)
 {
+    int spatial = flags & RTL_WIDE_SPATIAL;
     rtl_isa isa = opt->simd ? (rtl_isa)(opt->simd - 1) : (rtl_isa)rtl_cpu_best();
     if (!rtl_cpu_has(isa)) {
-        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "%s: this CPU has no %s (simd: use auto or sse)",
-                 spatial ? "bvh-wide-sbvh" : "bvh-wide", rtl_isa_name(isa));
+        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "%s: this CPU has no %s (simd: use auto or sse)", name_of(flags),
+                 rtl_isa_name(isa));
         return NULL;
     }
     const rtl_bvh_params p = {.method = spatial ? RTL_SPLIT_SPATIAL : RTL_SPLIT_SAH, .axis = RTL_AXIS_LONGEST,
@@ -318,13 +395,15 @@ void *rtl_wide_accel_build(const rtl_geometry *g, const rtl_build_options *opt, 
     for (uint32_t m = 0; ok && m < g->nmeshes; m++)
         a->w.meshes[m].root = RTL_WIDE_EMPTY;
     if (a)
-        a->w.nmeshes = g->nmeshes, a->w.isa = isa, a->k = kernels[isa], a->spatial = spatial;
-    ok = ok && world_items(a, g, opt, &p, &l) && build_tree(g, &l, &p, &a->w.world);
+        a->w.nmeshes = g->nmeshes, a->w.isa = isa, a->flags = flags;
+    if (a)
+        a->k = flags & RTL_WIDE_COMPRESSED ? kernels_q[isa] : kernels[isa];
+    ok = ok && world_items(a, g, opt, &p, &l) && build_tree(g, &l, &p, flags & RTL_WIDE_COMPRESSED, &a->w.world);
     free(l.items);
     free(l.boxes);
     if (!ok) {
         rtl_wide_accel_release(a);
-        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building %s", spatial ? "bvh-wide-sbvh" : "bvh-wide");
+        rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory building %s", name_of(flags));
         return NULL;
     }
     return a;
@@ -359,9 +438,18 @@ enum { INSTANCE_ENTRY = 2 };
 
 static double half_area(rtl_aabb b) { return b.hi.x >= b.lo.x ? rtl_aabb_half_area(b) : 0.0; }
 
-static rtl_aabb child_box(const rtl_wide_node *n, int k)
+/* Child k of node i as the traversal sees it: exact, or decoded. */
+static rtl_aabb child_box(const rtl_wide_tree *t, uint32_t i, int k)
 {
-    return (rtl_aabb){v3(n->b[0][k], n->b[2][k], n->b[4][k]), v3(n->b[1][k], n->b[3][k], n->b[5][k])};
+    if (t->nodes) {
+        const rtl_wide_node *n = &t->nodes[i];
+        return (rtl_aabb){v3(n->b[0][k], n->b[2][k], n->b[4][k]), v3(n->b[1][k], n->b[3][k], n->b[5][k])};
+    }
+    const rtl_wide_qnode *n = &t->qnodes[i];
+    float b[6];
+    for (int r = 0; r < 6; r++)
+        b[r] = decode(n->origin[r / 2], n->scale[r / 2], n->q[r][k]);
+    return (rtl_aabb){v3(b[0], b[2], b[4]), v3(b[1], b[3], b[5])};
 }
 
 static double ref_cost(const wide_accel *a, const rtl_geometry *g, const rtl_wide_tree *t, uint32_t ref, double area,
@@ -397,10 +485,10 @@ static double ref_cost(const wide_accel *a, const rtl_geometry *g, const rtl_wid
         return 0;
     if (ref & RTL_WIDE_LEAF)
         return leaf_cost(a, g, t, &t->leaves[ref & ~RTL_WIDE_LEAF], area, scale);
-    const rtl_wide_node *n = &t->nodes[ref];
+    const uint32_t *child = t->nodes ? t->nodes[ref].child : t->qnodes[ref].child;
     double c = area;
     for (int k = 0; k < RTL_WIDE; k++)
-        c += ref_cost(a, g, t, n->child[k], half_area(child_box(n, k)) * scale, scale);
+        c += ref_cost(a, g, t, child[k], half_area(child_box(t, ref, k)) * scale, scale);
     return c;
 }
 
@@ -420,7 +508,9 @@ static void tree_counts(const rtl_wide_tree *t, rtl_accel_stats *out)
         out->max_leaf_prims = n > out->max_leaf_prims ? n : out->max_leaf_prims;
     }
     out->max_depth = t->depth > out->max_depth ? t->depth : out->max_depth;
-    out->bytes += (double)t->nnodes * sizeof *t->nodes + (double)t->nleaves * sizeof *t->leaves +
+    double node = t->nodes ? sizeof *t->nodes : sizeof *t->qnodes;
+    out->node_bytes += t->nnodes * node;
+    out->bytes += t->nnodes * node + (double)t->nleaves * sizeof *t->leaves +
                   (double)t->npackets * sizeof *t->packets + (double)t->nobjects * sizeof *t->objects;
 }
 
@@ -435,7 +525,7 @@ void rtl_wide_accel_stats(const void *impl, const rtl_geometry *g, rtl_accel_sta
     for (uint32_t m = 0; m < a->w.nmeshes; m++)
         tree_counts(&a->w.meshes[m], out);
     out->mean_leaf_prims = out->leaves ? out->mean_leaf_prims / out->leaves : 0;
-    if (a->spatial) {
+    if (a->flags & RTL_WIDE_SPATIAL) {
         double refs = w->nrefs, items = w->nitems;
         for (uint32_t m = 0; m < a->w.nmeshes; m++)
             refs += a->w.meshes[m].nrefs, items += a->w.meshes[m].nitems;

@@ -34,6 +34,21 @@ typedef struct rtl_wide_node {
     uint32_t child[RTL_WIDE];
 } __attribute__((aligned(32))) rtl_wide_node;
 
+/* The compressed node of bvh-wide-q: each child plane quantised to 8 bits
+ * of its parent's box, as in the compressed wide BVHs of Ylitie, Karras
+ * and Laine (2017) and Embree's compressed nodes: plane r of child k is
+ * origin[r / 2] + q[r][k] * scale[r / 2], computed as a multiply then an
+ * add (in every kernel, so that the builder can check it), and never
+ * inside the exact box: a lo plane decodes at or below the child's lo, a
+ * hi plane at or above its hi. An empty child decodes inverted (lo above
+ * hi) or, on a flat axis, to the plane itself; its reference is
+ * RTL_WIDE_EMPTY either way. 104 bytes against the float node's 224. */
+typedef struct rtl_wide_qnode {
+    float origin[3], scale[3];
+    uint8_t q[6][RTL_WIDE]; /* rows as rtl_wide_node's b */
+    uint32_t child[RTL_WIDE];
+} rtl_wide_qnode;
+
 /* 4 triangles in Moller-Trumbore form; unused lanes are degenerate (all
  * zero: det 0, never hit). */
 typedef struct rtl_wide_packet {
@@ -56,7 +71,8 @@ typedef struct rtl_wide_leaf {
 } rtl_wide_leaf;
 
 typedef struct rtl_wide_tree {
-    rtl_wide_node *nodes; /* root at 0 */
+    rtl_wide_node *nodes; /* root at 0; NULL in a compressed tree */
+    rtl_wide_qnode *qnodes; /* the compressed tree's (bvh-wide-q); else NULL */
     uint32_t nnodes;
     rtl_wide_leaf *leaves;
     uint32_t nleaves;
@@ -106,11 +122,15 @@ typedef struct rtl_wide_kernels {
 } rtl_wide_kernels;
 
 extern const rtl_wide_kernels rtl_wide_sse, rtl_wide_avx2, rtl_wide_avx512;
+extern const rtl_wide_kernels rtl_wide_sse_q, rtl_wide_avx2_q, rtl_wide_avx512_q; /* over compressed nodes */
 
-/* The structure's function table, shared by bvh-wide and bvh-wide-sbvh
- * (bvh_wide_sbvh.c), which differ in the binary tree collapsed: the SAH
- * tree, or with spatial the spatial-split tree of bvh-sbvh. */
-void *rtl_wide_accel_build(const rtl_geometry *g, const rtl_build_options *opt, int spatial);
+/* The structure's function table, shared by bvh-wide, bvh-wide-sbvh
+ * (bvh_wide_sbvh.c) and bvh-wide-q (bvh_wide_q.c), which differ in the
+ * binary tree collapsed (the SAH tree, or with RTL_WIDE_SPATIAL the
+ * spatial-split tree of bvh-sbvh) and in the nodes (RTL_WIDE_COMPRESSED:
+ * rtl_wide_qnode). */
+enum { RTL_WIDE_SPATIAL = 1, RTL_WIDE_COMPRESSED = 2 };
+void *rtl_wide_accel_build(const rtl_geometry *g, const rtl_build_options *opt, unsigned flags);
 int rtl_wide_accel_closest(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit);
 int rtl_wide_accel_any(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q);
 void rtl_wide_accel_bind(const void *impl, rtl_queries *out);

@@ -3,6 +3,8 @@
  *   KERNEL(name)   this set's name for a function (name_sse, name_avx2, ...)
  *   WIDE_AVX       1: a node's 8 boxes in one 256-bit vector, with FMA;
  *                  0: two SSE halves
+ *   WIDE_Q         1: the tree's nodes are compressed (rtl_wide_qnode,
+ *                  bvh-wide-q), decoded here; 0: float nodes
  * No include guard: it is meant to be included more than once. */
 
 #if WIDE_AVX
@@ -28,6 +30,47 @@
 #define VSTORE _mm_storeu_ps
 #define LANES 4
 #endif
+
+#if WIDE_Q
+#define NODE_T rtl_wide_qnode
+#define NODES(t) ((t)->qnodes)
+#else
+#define NODE_T rtl_wide_node
+#define NODES(t) ((t)->nodes)
+#endif
+
+/* Row r of node n (accel/bvh_wide.h), children h to h + LANES - 1: read,
+ * or decoded as the builder checked it, a multiply then an add. */
+static inline VEC KERNEL(planes)(const NODE_T *n, int r, int h)
+{
+#if WIDE_Q
+#if WIDE_AVX
+    uint64_t bytes;
+    memcpy(&bytes, n->q[r] + h, sizeof bytes);
+    VEC q = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_cvtsi64_si128((long long)bytes)));
+    return _mm256_add_ps(VSET1(n->origin[r >> 1]), _mm256_mul_ps(q, VSET1(n->scale[r >> 1])));
+#else
+    uint32_t bytes;
+    memcpy(&bytes, n->q[r] + h, sizeof bytes);
+    const __m128i zero = _mm_setzero_si128();
+    __m128i b = _mm_cvtsi32_si128((int)bytes);
+    VEC q = _mm_cvtepi32_ps(_mm_unpacklo_epi16(_mm_unpacklo_epi8(b, zero), zero));
+    return _mm_add_ps(VSET1(n->origin[r >> 1]), _mm_mul_ps(q, VSET1(n->scale[r >> 1])));
+#endif
+#else
+    return VLOAD(n->b[r] + h);
+#endif
+}
+
+/* The same for one child k. */
+static inline float KERNEL(plane)(const NODE_T *n, int r, int k)
+{
+#if WIDE_Q
+    return n->origin[r >> 1] + (float)n->q[r][k] * n->scale[r >> 1];
+#else
+    return n->b[r][k];
+#endif
+}
 
 /* ---- one node: the entry distance of each child box ------------------- */
 
@@ -76,18 +119,18 @@ static inline KERNEL(box_ray) KERNEL(box_ray_make)(const rtl_ray *r)
  * o * inv: the far distance is widened by 2^-20 of itself, and the boxes
  * are padded by far more than the rest (accel/bounds.h), so that a box is
  * never missed where its primitive would be hit. */
-static inline unsigned KERNEL(node_hits)(const rtl_wide_node *n, const KERNEL(box_ray) *br, VEC tmin, VEC tmax,
+static inline unsigned KERNEL(node_hits)(const NODE_T *n, const KERNEL(box_ray) *br, VEC tmin, VEC tmax,
                                          float *t)
 {
     const VEC widen = VSET1(1.0f + 0x1p-20f);
     unsigned mask = 0;
     for (int h = 0; h < RTL_WIDE; h += LANES) {
-        VEC t0 = VMAX(VPLANE(VLOAD(n->b[br->near[0]] + h), br->inv[0], br->oi[0]), tmin);
-        t0 = VMAX(VPLANE(VLOAD(n->b[br->near[1]] + h), br->inv[1], br->oi[1]), t0);
-        t0 = VMAX(VPLANE(VLOAD(n->b[br->near[2]] + h), br->inv[2], br->oi[2]), t0);
-        VEC t1 = VMIN(VPLANE(VLOAD(n->b[br->near[0] ^ 1] + h), br->inv[0], br->oi[0]), tmax);
-        t1 = VMIN(VPLANE(VLOAD(n->b[br->near[1] ^ 1] + h), br->inv[1], br->oi[1]), t1);
-        t1 = VMIN(VPLANE(VLOAD(n->b[br->near[2] ^ 1] + h), br->inv[2], br->oi[2]), t1);
+        VEC t0 = VMAX(VPLANE(KERNEL(planes)(n, br->near[0], h), br->inv[0], br->oi[0]), tmin);
+        t0 = VMAX(VPLANE(KERNEL(planes)(n, br->near[1], h), br->inv[1], br->oi[1]), t0);
+        t0 = VMAX(VPLANE(KERNEL(planes)(n, br->near[2], h), br->inv[2], br->oi[2]), t0);
+        VEC t1 = VMIN(VPLANE(KERNEL(planes)(n, br->near[0] ^ 1, h), br->inv[0], br->oi[0]), tmax);
+        t1 = VMIN(VPLANE(KERNEL(planes)(n, br->near[1] ^ 1, h), br->inv[1], br->oi[1]), t1);
+        t1 = VMIN(VPLANE(KERNEL(planes)(n, br->near[2] ^ 1, h), br->inv[2], br->oi[2]), t1);
         VSTORE(t + h, t0);
         mask |= VHITS(t0, VMUL(t1, widen)) << h;
     }
@@ -197,7 +240,7 @@ typedef struct KERNEL(entry) {
 /* Pushes the hit children of a node but the nearest, farthest first, and
  * returns the nearest: the common cases of one and two children without
  * a sort (a mispredicted branch costs more than the test of a node). */
-static inline uint32_t KERNEL(order)(const rtl_wide_node *n, unsigned hits, const float *tn, KERNEL(entry) *stack,
+static inline uint32_t KERNEL(order)(const NODE_T *n, unsigned hits, const float *tn, KERNEL(entry) *stack,
                                      int *sp)
 {
     int a = __builtin_ctz(hits);
@@ -237,7 +280,7 @@ static inline void KERNEL(walk_closest)(const rtl_wide *wd, const rtl_wide_tree 
     uint32_t ref = t->root;
     for (;;) {
         if (!(ref & RTL_WIDE_LEAF)) {
-            const rtl_wide_node *n = &t->nodes[ref];
+            const NODE_T *n = &NODES(t)[ref];
             float tn[RTL_WIDE];
             unsigned hits = KERNEL(node_hits)(n, &br, tmin, VSET1(c->tmax), tn);
             c->boxes += RTL_WIDE;
@@ -334,7 +377,7 @@ static inline int KERNEL(walk_any)(const rtl_wide *wd, const rtl_wide_tree *t, c
     uint32_t ref = t->root;
     for (;;) {
         if (!(ref & RTL_WIDE_LEAF)) {
-            const rtl_wide_node *n = &t->nodes[ref];
+            const NODE_T *n = &NODES(t)[ref];
             float tn[RTL_WIDE];
             unsigned hits = KERNEL(node_hits)(n, &br, tmin, tmax, tn);
             *boxes += RTL_WIDE;
@@ -380,6 +423,8 @@ static int KERNEL(any)(const void *impl, const rtl_geometry *g, const rtl_ray *r
 
 #include "accel/bvh_wide_packets.h"
 
+#undef NODE_T
+#undef NODES
 #undef VEC
 #undef VSET1
 #undef VLOAD

@@ -121,7 +121,7 @@ static int KERNEL(rays_make)(KERNEL(rays) *p, unsigned active)
  * differently from a ray's own distances, by a few ulps of b, o and the
  * product: both ends are widened by 2^-18 of themselves, far beyond that
  * and far within the boxes' padding. */
-static inline unsigned KERNEL(frustum_hits)(const rtl_wide_node *n, const KERNEL(rays) *p, VEC tmin, VEC tmax,
+static inline unsigned KERNEL(frustum_hits)(const NODE_T *n, const KERNEL(rays) *p, VEC tmin, VEC tmax,
                                             float *t)
 {
     const VEC widen = VSET1(1.0f + 0x1p-18f), shrink = VSET1(1.0f - 0x1p-18f);
@@ -129,9 +129,9 @@ static inline unsigned KERNEL(frustum_hits)(const rtl_wide_node *n, const KERNEL
     for (int h = 0; h < RTL_WIDE; h += LANES) {
         VEC t0 = tmin, t1 = tmax;
         for (int a = 0; a < 3; a++) {
-            VEC d = VSUB(VLOAD(n->b[p->near[a]] + h), p->on[a]);
+            VEC d = VSUB(KERNEL(planes)(n, p->near[a], h), p->on[a]);
             t0 = VMAX(VMIN(VMUL(d, p->ilo[a]), VMUL(d, p->ihi[a])), t0);
-            d = VSUB(VLOAD(n->b[p->near[a] ^ 1] + h), p->of[a]);
+            d = VSUB(KERNEL(planes)(n, p->near[a] ^ 1, h), p->of[a]);
             t1 = VMIN(VMAX(VMUL(d, p->ilo[a]), VMUL(d, p->ihi[a])), t1);
         }
         t0 = VMUL(t0, shrink);
@@ -143,12 +143,12 @@ static inline unsigned KERNEL(frustum_hits)(const rtl_wide_node *n, const KERNEL
 
 /* The rays that pass the single-ray box test (node_hits' arithmetic) of
  * child k of n: the ones that would enter it alone. */
-static inline unsigned KERNEL(rays_enter)(const KERNEL(rays) *p, const rtl_wide_node *n, int k, VEC tmin)
+static inline unsigned KERNEL(rays_enter)(const KERNEL(rays) *p, const NODE_T *n, int k, VEC tmin)
 {
     const VEC widen = VSET1(1.0f + 0x1p-20f);
     VEC bn[3], bf[3];
     for (int a = 0; a < 3; a++)
-        bn[a] = VSET1(n->b[p->near[a]][k]), bf[a] = VSET1(n->b[p->near[a] ^ 1][k]);
+        bn[a] = VSET1(KERNEL(plane)(n, p->near[a], k)), bf[a] = VSET1(KERNEL(plane)(n, p->near[a] ^ 1, k));
     unsigned mask = 0;
     for (int h = 0; h < p->lanes; h += LANES) {
         VEC t0 = VMAX(VPLANE(bn[0], VLOAD(p->inv[0] + h), VLOAD(p->oi[0] + h)), tmin);
@@ -171,7 +171,7 @@ typedef struct KERNEL(pentry) {
 /* The children of n that the packet's rays (live) may enter, nearest
  * first by the frustum's bound; a leaf child with the rays that enter it
  * alone, an inner child with all of live. Returns how many. */
-static inline int KERNEL(children)(const rtl_wide_node *n, KERNEL(rays) *p, VEC tmin, float tfar, unsigned live,
+static inline int KERNEL(children)(const NODE_T *n, KERNEL(rays) *p, VEC tmin, float tfar, unsigned live,
                                    KERNEL(pentry) *e, int sorted)
 {
     float tn[RTL_WIDE];
@@ -271,7 +271,7 @@ static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
     KERNEL(pentry) cur = {t->root, 0.0f, active};
     for (;;) {
         if (!(cur.ref & RTL_WIDE_LEAF)) {
-            int ne = KERNEL(children)(&t->nodes[cur.ref], p, tmin, tfar, cur.rays, e, 1);
+            int ne = KERNEL(children)(&NODES(t)[cur.ref], p, tmin, tfar, cur.rays, e, 1);
             if (ne) {
                 for (int i = ne - 1; i > 0; i--)
                     stack[sp++] = e[i];
@@ -388,7 +388,7 @@ static unsigned KERNEL(walk_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
     KERNEL(pentry) cur = {t->root, 0.0f, active};
     for (;;) {
         if (!(cur.ref & RTL_WIDE_LEAF)) {
-            int ne = KERNEL(children)(&t->nodes[cur.ref], p, tmin, tfar, cur.rays, e, 0);
+            int ne = KERNEL(children)(&NODES(t)[cur.ref], p, tmin, tfar, cur.rays, e, 0);
             if (ne) {
                 for (int i = ne - 1; i > 0; i--)
                     stack[sp++] = e[i];

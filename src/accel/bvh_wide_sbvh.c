@@ -5,7 +5,7 @@
 #include "accel/bvh_wide.h"
 #include "accel/registry.h"
 
-static void *wide_sbvh_build(const rtl_geometry *g, const rtl_build_options *opt) { return rtl_wide_accel_build(g, opt, 1); }
+static void *wide_sbvh_build(const rtl_geometry *g, const rtl_build_options *opt) { return rtl_wide_accel_build(g, opt, RTL_WIDE_SPATIAL); }
 
 const rtl_accel_type rtl_accel_bvh_wide_sbvh = {
     .name = "bvh-wide-sbvh",

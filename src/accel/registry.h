@@ -12,6 +12,7 @@ extern const rtl_accel_type rtl_accel_bvh_lbvh;  /* bvh_lbvh.c */
 extern const rtl_accel_type rtl_accel_bvh_sbvh;  /* bvh_sbvh.c */
 extern const rtl_accel_type rtl_accel_bvh_wide;  /* bvh_wide.c, on x86-64 */
 extern const rtl_accel_type rtl_accel_bvh_wide_sbvh; /* bvh_wide_sbvh.c, on x86-64 */
+extern const rtl_accel_type rtl_accel_bvh_wide_q;    /* bvh_wide_q.c, on x86-64 */
 extern const rtl_accel_type rtl_accel_grid;      /* grid.c */
 extern const rtl_accel_type rtl_accel_kdtree;    /* kdtree.c */
 extern const rtl_accel_type rtl_accel_embree;    /* embree.c, when built with Embree */

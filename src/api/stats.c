@@ -26,6 +26,10 @@ void rtl_stats_update(rtl_context *s)
         add(s, "accel.mean_leaf_items", a.mean_leaf_prims);
         add(s, "accel.max_leaf_items", a.max_leaf_prims);
         add(s, "accel.bytes", a.bytes);
+        if (s->geom && s->geom->ntris + s->geom->nspheres)
+            add(s, "accel.bytes_per_prim", a.bytes / (s->geom->ntris + s->geom->nspheres));
+        if (a.node_bytes > 0)
+            add(s, "accel.node_bytes", a.node_bytes);
         add(s, "accel.sah_cost", a.sah_cost);
         if (a.simd_bits > 0)
             add(s, "accel.simd_bits", a.simd_bits);

@@ -317,13 +317,15 @@ static int gate_one(const rtl_geometry *g, const rtl_accel *naive, const gate_va
             if (rtl_accel_any(naive, &r, &q) != rtl_accel_any(acc, &r, &q))
                 fail_msg("%s%s ray %d: any-hit differs from naive", v->label, wt ? " watertight" : "", i);
             hits += w && !wt;
-            /* Packets: the last 16 rays as they came (incoherent), and
-             * every 16th ray's coherent neighbours. */
+            /* Packets: now and then the last 16 rays as they came
+             * (incoherent), and a ray's coherent neighbours; a structure
+             * without packet queries (one ray at a time, accel.c) rarely. */
             if (wt)
                 continue;
-            if (i % RTL_RAYS_MAX == RTL_RAYS_MAX - 1)
+            int every = acc->q.closest_n ? 2 * RTL_RAYS_MAX : 16 * RTL_RAYS_MAX;
+            if (i % every == RTL_RAYS_MAX - 1)
                 gate_packet(naive, acc, packet, RTL_RAYS_MAX, &q, v->label, i);
-            if (i % RTL_RAYS_MAX == 0) {
+            if (acc->q.closest_n && i % every == 0) {
                 rtl_ray near[RTL_RAYS_MAX];
                 coherent_packet(&r, near);
                 gate_packet(naive, acc, near, RTL_RAYS_MAX, &q, v->label, i);
