@@ -2,6 +2,44 @@
  * the course's local model, and the base term of every other material. */
 #include "materials/shading.h"
 
+/* The way from the surface to a light point at `at`: its unit direction,
+ * squared distance and cosine; 0 when the light is behind the surface,
+ * where it lights neither term. */
+typedef struct light_way {
+    rtl_vec3 wi;
+    rtl_real d2, cos_theta;
+} light_way;
+
+static int light_way_of(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at, light_way *w)
+{
+    rtl_vec3 to_light = v3_sub(at, s->p);
+    w->d2 = v3_dot(to_light, to_light);
+    w->wi = v3_scale(to_light, rtl_shading_rsqrt(tr, w->d2));
+    w->cos_theta = v3_dot(s->n, w->wi);
+    return w->cos_theta > RTL_R(0.0);
+}
+
+/* The shadow segment to it, as rtl_occluded traces it: one spawned ray
+ * gives its origin and its time (the time-per-ray bug draws one time a
+ * spawned ray, not two). */
+static rtl_ray shadow_segment(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at, const light_way *w)
+{
+    rtl_ray shadow = rtl_spawn_ray(tr, s, w->wi);
+    rtl_vec3 from = tr->bugs & RTL_BUG_NO_SHADOW_EPSILON ? s->p : shadow.o;
+    return (rtl_ray){from, v3_sub(at, from), shadow.time};
+}
+
+/* Whether the segment to `at` is blocked: traced now, or, for a camera
+ * ray's hit whose shadow rays went ahead as packets, the next answer. */
+static int blocked(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at, const light_way *w, rtl_ray_kind kind)
+{
+    rtl_shadow_answers *ans = tr->answers;
+    if (s->depth == 0 && ans && ans->next < ans->n)
+        return (int)(ans->bits >> ans->next++ & 1);
+    rtl_ray seg = shadow_segment(tr, s, at, w);
+    return rtl_occluded(tr, seg.o, at, seg.time, kind);
+}
+
 /* The diffuse and specular light arriving from a point at `at` of
  * intensity `intensity` (W/sr: falls off as 1/d^2), unless the segment to
  * it is blocked. */
@@ -9,40 +47,30 @@ static rtl_vec3 light_from(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 
                            rtl_ray_kind kind)
 {
     const rtl_material *m = s->material;
-    rtl_vec3 to_light = v3_sub(at, s->p);
-    rtl_real d2 = v3_dot(to_light, to_light);
-    rtl_vec3 wi = v3_scale(to_light, rtl_shading_rsqrt(tr, d2));
-    rtl_real cos_theta = v3_dot(s->n, wi);
-    /* A light behind the surface lights neither term. */
-    if (cos_theta <= RTL_R(0.0))
+    light_way w;
+    if (!light_way_of(tr, s, at, &w))
         return v3(0, 0, 0);
-    if (tr->stage >= RTL_STAGE_SHADOWS) {
-        /* One spawned ray: its origin and its time (the time-per-ray bug
-         * draws one time a spawned ray, not two). */
-        rtl_ray shadow = rtl_spawn_ray(tr, s, wi);
-        rtl_vec3 from = tr->bugs & RTL_BUG_NO_SHADOW_EPSILON ? s->p : shadow.o;
-        if (rtl_occluded(tr, from, at, shadow.time, kind))
-            return v3(0, 0, 0);
-    }
-    rtl_vec3 e = v3_scale(intensity, RTL_R(1.0) / d2);
+    if (tr->stage >= RTL_STAGE_SHADOWS && blocked(tr, s, at, &w, kind))
+        return v3(0, 0, 0);
+    rtl_vec3 e = v3_scale(intensity, RTL_R(1.0) / w.d2);
     rtl_real spec = RTL_R(0.0);
     /* A material without specular reflectance skips the half vector and
      * the power: ks x (n.h)^p is exactly 0 for it (the power is at most 1). */
     if (tr->stage >= RTL_STAGE_SPECULAR && (m->specular.x != RTL_R(0.0) || m->specular.y != RTL_R(0.0) ||
                                             m->specular.z != RTL_R(0.0))) {
-        rtl_vec3 h = rtl_shading_normalize(tr, v3_add(wi, s->wo));
+        rtl_vec3 h = rtl_shading_normalize(tr, v3_add(w.wi, s->wo));
         rtl_real cos_h = rtl_maxf(RTL_R(0.0), v3_dot(s->n, h));
         spec = tr->fast ? rtl_fast_pow(cos_h, m->phong_exponent) : rtl_pow(cos_h, m->phong_exponent);
     }
-    return v3_mul(v3_add(v3_scale(m->diffuse, cos_theta), v3_scale(m->specular, spec)), e);
+    return v3_mul(v3_add(v3_scale(m->diffuse, w.cos_theta), v3_scale(m->specular, spec)), e);
 }
 
 /* Point k of `parts` of area light a for this sample (the centre before
- * the area-light stage), shaded as a point light of intensity Radiance *
+ * the area-light stage), and its intensity as a point light: Radiance *
  * Size^2 * |cos theta_light| (the course's rule: the square lights both
  * of its sides). */
-static rtl_vec3 area_point_from(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, int i,
-                                uint32_t parts, uint32_t k)
+static rtl_vec3 area_point(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, int i, uint32_t parts,
+                           uint32_t k, rtl_vec3 *intensity)
 {
     rtl_real xi1 = RTL_R(0.5), xi2 = RTL_R(0.5);
     if (tr->stage >= RTL_STAGE_AREA)
@@ -53,7 +81,20 @@ static rtl_vec3 area_point_from(const rtl_tracer *tr, const rtl_surface *s, cons
     rtl_real cos_l = tr->bugs & RTL_BUG_AREA_LIGHT_NO_COSINE ? RTL_R(1.0)
                      : d > RTL_R(0.0)                     ? rtl_fabs(v3_dot(a->normal, to_surface)) / d
                                                           : RTL_R(0.0);
-    return light_from(tr, s, at, v3_scale(a->radiance, a->size * a->size * cos_l), RTL_RAY_AREA_SHADOW);
+    *intensity = v3_scale(a->radiance, a->size * a->size * cos_l);
+    return at;
+}
+
+static rtl_vec3 area_point_from(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, int i,
+                                uint32_t parts, uint32_t k)
+{
+    rtl_vec3 intensity, at = area_point(tr, s, a, i, parts, k, &intensity);
+    return light_from(tr, s, at, intensity, RTL_RAY_AREA_SHADOW);
+}
+
+static uint32_t area_parts(const rtl_tracer *tr)
+{
+    return tr->stage >= RTL_STAGE_AREA && tr->light_samples > 1 ? (uint32_t)tr->light_samples : 1;
 }
 
 /* Area light i's light: the mean of light_samples shadow rays to it, the
@@ -61,7 +102,7 @@ static rtl_vec3 area_point_from(const rtl_tracer *tr, const rtl_surface *s, cons
  * or one at the centre before the area-light stage: they would agree. */
 static rtl_vec3 area_light_from(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, int i)
 {
-    uint32_t parts = tr->stage >= RTL_STAGE_AREA && tr->light_samples > 1 ? (uint32_t)tr->light_samples : 1;
+    uint32_t parts = area_parts(tr);
     if (parts == 1)
         return area_point_from(tr, s, a, i, 1, 0);
     rtl_vec3 sum = v3(0, 0, 0);
@@ -81,4 +122,40 @@ rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)
     for (int i = 0; i < sc->nareas; i++)
         c = v3_add(c, area_light_from(tr, s, &sc->area_lights[i], i));
     return c;
+}
+
+/* Appends a shadow segment when the light at `at` faces the surface; -1
+ * once more than max. */
+static int add_segment(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at, int slot, int n, int max,
+                       rtl_ray *out, int *slots)
+{
+    light_way w;
+    if (n < 0 || !light_way_of(tr, s, at, &w))
+        return n;
+    if (n == max)
+        return -1;
+    out[n] = shadow_segment(tr, s, at, &w);
+    slots[n] = slot;
+    return n + 1;
+}
+
+int rtl_shadow_slots(const rtl_tracer *tr)
+{
+    return tr->scene->nlights + tr->scene->nareas * (int)area_parts(tr);
+}
+
+int rtl_blinn_phong_shadow_rays(const rtl_tracer *tr, const rtl_surface *s, rtl_ray *out, int *slots, int max)
+{
+    const struct rtl_scene *sc = tr->scene;
+    if (tr->stage < RTL_STAGE_SHADOWS)
+        return 0;
+    int n = 0, parts = (int)area_parts(tr);
+    for (int i = 0; i < sc->nlights; i++)
+        n = add_segment(tr, s, sc->lights[i].position, i, n, max, out, slots);
+    for (int i = 0; i < sc->nareas; i++)
+        for (int k = 0; k < parts; k++) {
+            rtl_vec3 intensity, at = area_point(tr, s, &sc->area_lights[i], i, (uint32_t)parts, (uint32_t)k, &intensity);
+            n = add_segment(tr, s, at, sc->nlights + i * parts + k, n, max, out, slots);
+        }
+    return n;
 }

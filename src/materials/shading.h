@@ -7,6 +7,20 @@
 /* Ambient plus, per point light that the surface sees, Blinn-Phong diffuse
  * and specular; what every kind adds its own term to. */
 rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s);
+
+/* The shadow segments rtl_shade_blinn_phong(tr, s) traces, in its order,
+ * into out (at most max), each with its light's slot: point light i is
+ * slot i, part k of area light i slot nlights + i x parts + k, of
+ * rtl_shadow_slots(tr); -1 when there are more than max. Without the
+ * time-per-ray bug they depend on the sampler state only through the
+ * sample's dimensions, so the shading that follows with the same state
+ * traces the same ones. */
+int rtl_blinn_phong_shadow_rays(const rtl_tracer *tr, const rtl_surface *s, rtl_ray *out, int *slots, int max);
+int rtl_shadow_slots(const rtl_tracer *tr);
+
+/* The same for rtl_shade(tr, s, ...): those of its Blinn-Phong term, where
+ * its material has one. */
+int rtl_shadow_rays(const rtl_tracer *tr, const rtl_surface *s, rtl_ray *out, int *slots, int max);
 rtl_vec3 rtl_shade_mirror(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
 rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
 rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "materials/shading.h"
 #include "render/adaptive.h"
 #include "util/error.h"
 
@@ -114,11 +115,86 @@ static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_
         }
 }
 
-/* A tile of the uniform render with camera rays in packets: each 4x4
- * pixel block's rays of one sample index traced together, then each hit
- * shaded as the recursive path shades it, with its pixel's sampler state.
- * A pixel still adds its samples in their order: the same image, bit for
- * bit. */
+enum { SHADOW_SLOTS = 64 };
+
+/* The shadow segments of a block's camera hits (surf, for the pixels in
+ * hits), traced ahead of their shading: one packet per light point, the
+ * block's segments to it. Pixel j's answers go to bits[j], count[j] of
+ * them (0: none, its shading traces its own). */
+static void shadows_ahead(const rtl_tracer *tr, const rtl_surface *surf, unsigned hits, const rtl_pixel_sampler *ps,
+                          uint64_t *bits, int *count)
+{
+    rtl_ray seg[RTL_RAYS_MAX][SHADOW_SLOTS];
+    int slot[RTL_RAYS_MAX][SHADOW_SLOTS], at[RTL_RAYS_MAX] = {0};
+    for (unsigned m = hits; m; m &= m - 1) {
+        int j = __builtin_ctz(m);
+        *tr->sampler = ps[j];
+        count[j] = rtl_shadow_rays(tr, &surf[j], seg[j], slot[j], SHADOW_SLOTS);
+        count[j] = count[j] < 0 ? 0 : count[j];
+        bits[j] = 0;
+    }
+    for (int sl = 0, n = rtl_shadow_slots(tr); sl < n; sl++) {
+        rtl_ray rays[RTL_RAYS_MAX];
+        int idx[RTL_RAYS_MAX];
+        unsigned active = 0;
+        for (unsigned m = hits; m; m &= m - 1) {
+            int j = __builtin_ctz(m);
+            if (at[j] < count[j] && slot[j][at[j]] == sl)
+                rays[j] = seg[j][at[j]], idx[j] = at[j]++, active |= 1u << j;
+        }
+        unsigned blocked = rtl_occluded_n(tr, rays, active, sl < tr->scene->nlights ? RTL_RAY_SHADOW : RTL_RAY_AREA_SHADOW);
+        for (; blocked; blocked &= blocked - 1)
+            bits[__builtin_ctz(blocked)] |= 1ull << idx[__builtin_ctz(blocked)];
+    }
+}
+
+/* One sample index of a 4-wide block's pixels (active) with camera rays
+ * in a packet: their rays, their hits, their hits' shadow rays ahead of
+ * the shading (where each hit's segments are known before it is shaded:
+ * not under the time-per-ray bug, whose times depend on the order of
+ * spawning), then each hit shaded as the recursive path shades it, with
+ * its pixel's sampler state. */
+static void packet_sample(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int bx, int by,
+                          unsigned active, uint32_t i, rtl_pixel_sums *sums)
+{
+    rtl_pixel_sampler ps[RTL_RAYS_MAX];
+    rtl_ray rays[RTL_RAYS_MAX];
+    rtl_hit hits[RTL_RAYS_MAX];
+    rtl_surface surf[RTL_RAYS_MAX];
+    uint64_t bits[RTL_RAYS_MAX];
+    int count[RTL_RAYS_MAX] = {0};
+    for (unsigned m = active; m; m &= m - 1) {
+        int j = __builtin_ctz(m);
+        ps[j] = *tr->sampler;
+        rays[j] = rtl_pixel_sample_ray(cam, pl, &ps[j], bx + j % 4, by + j / 4, i);
+    }
+    unsigned found = rtl_closest_hits(tr, rays, active, RTL_RAY_PRIMARY, hits);
+    int shade = tr->stage != RTL_STAGE_HIT;
+    for (unsigned m = shade ? found : 0; m; m &= m - 1) {
+        int j = __builtin_ctz(m);
+        *tr->sampler = ps[j];
+        surf[j] = rtl_surface_at(tr, &rays[j], &hits[j]);
+        surf[j].depth = 0;
+    }
+    if (shade && !(tr->bugs & RTL_BUG_TIME_PER_RAY) && rtl_shadow_slots(tr) <= SHADOW_SLOTS)
+        shadows_ahead(tr, surf, found, ps, bits, count);
+    for (unsigned m = active; m; m &= m - 1) {
+        int j = __builtin_ctz(m);
+        *tr->sampler = ps[j];
+        *tr->answers = (rtl_shadow_answers){bits[j], count[j], 0};
+        rtl_vec3 c = shade && found >> j & 1 ? rtl_trace_surface(tr, &rays[j], &hits[j], &surf[j], v3(0, 0, 0))
+                                             : rtl_trace_hit(tr, &rays[j], found >> j & 1 ? &hits[j] : NULL, 0,
+                                                             v3(0, 0, 0));
+        tr->answers->n = 0;
+        add_sample(&sums[j], c);
+    }
+}
+
+/* A tile of the uniform render with camera rays in packets (render
+ * packets): each 4x4 pixel block's rays of one sample index traced
+ * together. A pixel still adds its samples in their order, and each ray
+ * is the one the recursive path traces with its hit: the same image, bit
+ * for bit. */
 static void packet_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0, int x1,
                         int y1, void *img)
 {
@@ -126,25 +202,11 @@ static void packet_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_p
     for (int by = y0; by < y1; by += BH)
         for (int bx = x0; bx < x1; bx += BW) {
             rtl_pixel_sums sums[RTL_RAYS_MAX] = {0};
-            rtl_pixel_sampler ps[RTL_RAYS_MAX];
-            rtl_ray rays[RTL_RAYS_MAX];
-            rtl_hit hits[RTL_RAYS_MAX];
             unsigned active = 0;
             for (int j = 0; j < RTL_RAYS_MAX; j++)
                 active |= (unsigned)(bx + j % BW < x1 && by + j / BW < y1) << j;
-            for (uint32_t i = 0; i < pl->spp; i++) {
-                for (unsigned m = active; m; m &= m - 1) {
-                    int j = __builtin_ctz(m);
-                    ps[j] = *tr->sampler;
-                    rays[j] = rtl_pixel_sample_ray(cam, pl, &ps[j], bx + j % BW, by + j / BW, i);
-                }
-                unsigned found = rtl_closest_hits(tr, rays, active, RTL_RAY_PRIMARY, hits);
-                for (unsigned m = active; m; m &= m - 1) {
-                    int j = __builtin_ctz(m);
-                    *tr->sampler = ps[j];
-                    add_sample(&sums[j], rtl_trace_hit(tr, &rays[j], found >> j & 1 ? &hits[j] : NULL, 0, v3(0, 0, 0)));
-                }
-            }
+            for (uint32_t i = 0; i < pl->spp; i++)
+                packet_sample(tr, cam, pl, bx, by, active, i, sums);
             for (unsigned m = active; m; m &= m - 1)
                 rtl_pixel_store(img, bx + __builtin_ctz(m) % BW, by + __builtin_ctz(m) / BW, &sums[__builtin_ctz(m)]);
         }
@@ -164,8 +226,9 @@ void rtl_render_tiles(const struct rtl_scene *scene, rtl_context *ctx, const rtl
 #pragma omp parallel num_threads(rtl_thread_count(p->threads))
     {
         rtl_pixel_sampler sampler = {0};
+        rtl_shadow_answers answers = {0};
         rtl_tracer tr = rtl_tracer_make(scene, ctx, p, per_thread ? &per_thread[omp_get_thread_num()] : NULL);
-        tr.sampler = &sampler;
+        tr.sampler = &sampler, tr.answers = &answers;
         /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */
 #pragma omp for schedule(dynamic, 1)
         for (long t = 0; t < ntiles; t++) {

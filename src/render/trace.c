@@ -168,15 +168,20 @@ rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *
     const struct rtl_scene *sc = tr->scene;
     if (!hit)
         return sc->background;
-    const rtl_hit h = *hit;
     if (tr->stage == RTL_STAGE_HIT)
         return v3(RTL_R(255.0), RTL_R(255.0), RTL_R(255.0));
-    rtl_surface s = rtl_surface_at(tr, ray, &h);
+    rtl_surface s = rtl_surface_at(tr, ray, hit);
     s.depth = depth;
-    rtl_vec3 c = rtl_shade(tr, &s, depth, absorption);
+    return rtl_trace_surface(tr, ray, hit, &s, absorption);
+}
+
+rtl_vec3 rtl_trace_surface(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, const rtl_surface *s,
+                           rtl_vec3 absorption)
+{
+    rtl_vec3 c = rtl_shade(tr, s, s->depth, absorption);
     if (absorption.x != RTL_R(0.0) || absorption.y != RTL_R(0.0) || absorption.z != RTL_R(0.0)) {
         /* Beer's law over the distance travelled inside the medium. */
-        rtl_real dist = h.t * v3_len(ray->d);
+        rtl_real dist = h->t * v3_len(ray->d);
         c = v3_mul(c, v3(rtl_exp(-absorption.x * dist), rtl_exp(-absorption.y * dist), rtl_exp(-absorption.z * dist)));
     }
     return c;

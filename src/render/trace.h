@@ -40,7 +40,18 @@ typedef struct rtl_tracer {
      * lights and glossy bounces. NULL: none (ray queries without a
      * picture), and those take the centre of their domain. */
     rtl_pixel_sampler *sampler;
+    /* The answers of a camera ray's hit's shadow rays, traced ahead as
+     * packets (render packets); NULL: every shadow ray is traced where
+     * it arises. */
+    struct rtl_shadow_answers *answers;
 } rtl_tracer;
+
+/* Bit k of bits: whether the k-th shadow segment of the hit is blocked;
+ * next: the one Blinn-Phong asks for next (materials/blinn_phong.c). */
+typedef struct rtl_shadow_answers {
+    uint64_t bits;
+    int n, next;
+} rtl_shadow_answers;
 
 /* 1/sqrt(x) and unit vectors the way the shading path makes them:
  * exactly, or with fast-math by the approximate reciprocal square root. */
@@ -74,6 +85,10 @@ rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, 
 /* The same for a ray whose closest hit is already found (NULL: none), as
  * a packet finds its rays' (render setting packets). */
 rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit, int depth, rtl_vec3 absorption);
+
+/* The same from the hit's surface (rtl_surface_at, its depth set). */
+rtl_vec3 rtl_trace_surface(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, const rtl_surface *s,
+                           rtl_vec3 absorption);
 
 /* The closest hit along ray, with the culling and counting its kind gets. */
 int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_hit *hit);

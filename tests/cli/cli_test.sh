@@ -88,6 +88,22 @@ t_camera_packets_render_the_recursive_paths_image() {
             for f in "$WORK"/rr/*.png; do cmp "$f" "$WORK/rp/$(basename "$f")" || return 1; done
         done
     done
+    # The shadow rays that go ahead of the shading: several per hit (light
+    # samples), origins off the bug's epsilon, and the time-per-ray bug,
+    # under which they are traced where they arise.
+    d="$SRC/experiments/scenes/demo_sampled.json"
+    for extra in "--light-samples 3" "--bug no-shadow-epsilon" "--bug time-per-ray" "--stage shadows"; do
+        rm -rf "$WORK/rr" "$WORK/rp"
+        # shellcheck disable=SC2086
+        "$RTLAB" --quiet --spp 2 $extra --render recursive -o "$WORK/rr" "$d" &&
+        "$RTLAB" --quiet --spp 2 $extra --render packets -o "$WORK/rp" "$d" &&
+        cmp "$WORK/rr/demo_sampled.png" "$WORK/rp/demo_sampled.png" || return 1
+    done
+    # The same rays of every kind, counted (box tests differ: a packet's
+    # frustum test counts 8).
+    r=$("$RTLAB" --stats --spp 2 --render recursive -o "$WORK/rr" "$d" 2>&1 | grep -E '^ +rays ') &&
+    p=$("$RTLAB" --stats --spp 2 --render packets -o "$WORK/rp" "$d" 2>&1 | grep -E '^ +rays ') &&
+    [ "$(wc -l <<<"$r")" -eq 5 ] && [ "$r" = "$p" ] || { echo "$r"; echo "$p"; return 1; }
     ! "$RTLAB" --render wavefront "$SRC/experiments/scenes/demo.json" 2>/dev/null
 }
 t_sampling_flags_are_settings_and_a_seed_decides_the_image() {
