@@ -30,11 +30,12 @@ static rtl_ray shadow_segment(const rtl_tracer *tr, const rtl_surface *s, rtl_ve
 }
 
 /* Whether the segment to `at` is blocked: traced now, or, for a camera
- * ray's hit whose shadow rays went ahead as packets, the next answer. */
+ * ray's hit whose point-light shadow rays went ahead as packets, the next
+ * answer. */
 static int blocked(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at, const light_way *w, rtl_ray_kind kind)
 {
     rtl_shadow_answers *ans = tr->answers;
-    if (s->depth == 0 && ans && ans->next < ans->n)
+    if (kind == RTL_RAY_SHADOW && s->depth == 0 && ans && ans->next < ans->n)
         return (int)(ans->bits >> ans->next++ & 1);
     rtl_ray seg = shadow_segment(tr, s, at, w);
     return rtl_occluded(tr, seg.o, at, seg.time, kind);
@@ -92,17 +93,12 @@ static rtl_vec3 area_point_from(const rtl_tracer *tr, const rtl_surface *s, cons
     return light_from(tr, s, at, intensity, RTL_RAY_AREA_SHADOW);
 }
 
-static uint32_t area_parts(const rtl_tracer *tr)
-{
-    return tr->stage >= RTL_STAGE_AREA && tr->light_samples > 1 ? (uint32_t)tr->light_samples : 1;
-}
-
 /* Area light i's light: the mean of light_samples shadow rays to it, the
  * parts of one sample (the pixel's samples' parts stratified together),
  * or one at the centre before the area-light stage: they would agree. */
 static rtl_vec3 area_light_from(const rtl_tracer *tr, const rtl_surface *s, const rtl_area_light *a, int i)
 {
-    uint32_t parts = area_parts(tr);
+    uint32_t parts = tr->stage >= RTL_STAGE_AREA && tr->light_samples > 1 ? (uint32_t)tr->light_samples : 1;
     if (parts == 1)
         return area_point_from(tr, s, a, i, 1, 0);
     rtl_vec3 sum = v3(0, 0, 0);
@@ -139,23 +135,13 @@ static int add_segment(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at, 
     return n + 1;
 }
 
-int rtl_shadow_slots(const rtl_tracer *tr)
-{
-    return tr->scene->nlights + tr->scene->nareas * (int)area_parts(tr);
-}
-
 int rtl_blinn_phong_shadow_rays(const rtl_tracer *tr, const rtl_surface *s, rtl_ray *out, int *slots, int max)
 {
     const struct rtl_scene *sc = tr->scene;
     if (tr->stage < RTL_STAGE_SHADOWS)
         return 0;
-    int n = 0, parts = (int)area_parts(tr);
+    int n = 0;
     for (int i = 0; i < sc->nlights; i++)
         n = add_segment(tr, s, sc->lights[i].position, i, n, max, out, slots);
-    for (int i = 0; i < sc->nareas; i++)
-        for (int k = 0; k < parts; k++) {
-            rtl_vec3 intensity, at = area_point(tr, s, &sc->area_lights[i], i, (uint32_t)parts, (uint32_t)k, &intensity);
-            n = add_segment(tr, s, at, sc->nlights + i * parts + k, n, max, out, slots);
-        }
     return n;
 }

@@ -8,15 +8,14 @@
  * and specular; what every kind adds its own term to. */
 rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s);
 
-/* The shadow segments rtl_shade_blinn_phong(tr, s) traces, in its order,
- * into out (at most max), each with its light's slot: point light i is
- * slot i, part k of area light i slot nlights + i x parts + k, of
- * rtl_shadow_slots(tr); -1 when there are more than max. Without the
- * time-per-ray bug they depend on the sampler state only through the
- * sample's dimensions, so the shading that follows with the same state
- * traces the same ones. */
+/* The point-light shadow segments rtl_shade_blinn_phong(tr, s) traces,
+ * in its order, into out (at most max), each with its light's index;
+ * -1 when there are more than max. Without the time-per-ray bug they do
+ * not depend on the sampler state, so the shading that follows traces
+ * the same ones. (Area-light segments are not listed: drawing their
+ * points twice, here and in the shading, measured slower than tracing
+ * them where they arise.) */
 int rtl_blinn_phong_shadow_rays(const rtl_tracer *tr, const rtl_surface *s, rtl_ray *out, int *slots, int max);
-int rtl_shadow_slots(const rtl_tracer *tr);
 
 /* The same for rtl_shade(tr, s, ...): those of its Blinn-Phong term, where
  * its material has one. */

@@ -117,9 +117,9 @@ static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_
 
 enum { SHADOW_SLOTS = 64 };
 
-/* The shadow segments of a block's camera hits (surf, for the pixels in
- * hits), traced ahead of their shading: one packet per light point, the
- * block's segments to it. Pixel j's answers go to bits[j], count[j] of
+/* The point-light shadow segments of a block's camera hits (surf, for the
+ * pixels in hits), traced ahead of their shading: one packet per light,
+ * the block's segments to it. Pixel j's answers go to bits[j], count[j] of
  * them (0: none, its shading traces its own). */
 static void shadows_ahead(const rtl_tracer *tr, const rtl_surface *surf, unsigned hits, const rtl_pixel_sampler *ps,
                           uint64_t *bits, int *count)
@@ -133,7 +133,7 @@ static void shadows_ahead(const rtl_tracer *tr, const rtl_surface *surf, unsigne
         count[j] = count[j] < 0 ? 0 : count[j];
         bits[j] = 0;
     }
-    for (int sl = 0, n = rtl_shadow_slots(tr); sl < n; sl++) {
+    for (int sl = 0; sl < tr->scene->nlights; sl++) {
         rtl_ray rays[RTL_RAYS_MAX];
         int idx[RTL_RAYS_MAX];
         unsigned active = 0;
@@ -142,18 +142,18 @@ static void shadows_ahead(const rtl_tracer *tr, const rtl_surface *surf, unsigne
             if (at[j] < count[j] && slot[j][at[j]] == sl)
                 rays[j] = seg[j][at[j]], idx[j] = at[j]++, active |= 1u << j;
         }
-        unsigned blocked = rtl_occluded_n(tr, rays, active, sl < tr->scene->nlights ? RTL_RAY_SHADOW : RTL_RAY_AREA_SHADOW);
+        unsigned blocked = rtl_occluded_n(tr, rays, active, RTL_RAY_SHADOW);
         for (; blocked; blocked &= blocked - 1)
             bits[__builtin_ctz(blocked)] |= 1ull << idx[__builtin_ctz(blocked)];
     }
 }
 
 /* One sample index of a 4-wide block's pixels (active) with camera rays
- * in a packet: their rays, their hits, their hits' shadow rays ahead of
- * the shading (where each hit's segments are known before it is shaded:
- * not under the time-per-ray bug, whose times depend on the order of
- * spawning), then each hit shaded as the recursive path shades it, with
- * its pixel's sampler state. */
+ * in a packet: their rays, their hits, their hits' point-light shadow
+ * rays ahead of the shading (where each hit's segments are known before
+ * it is shaded: not under the time-per-ray bug, whose times depend on the
+ * order of spawning), then each hit shaded as the recursive path shades
+ * it, with its pixel's sampler state. */
 static void packet_sample(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int bx, int by,
                           unsigned active, uint32_t i, rtl_pixel_sums *sums)
 {
@@ -176,7 +176,7 @@ static void packet_sample(const rtl_tracer *tr, const rtl_camera *cam, const rtl
         surf[j] = rtl_surface_at(tr, &rays[j], &hits[j]);
         surf[j].depth = 0;
     }
-    if (shade && !(tr->bugs & RTL_BUG_TIME_PER_RAY) && rtl_shadow_slots(tr) <= SHADOW_SLOTS)
+    if (shade && !(tr->bugs & RTL_BUG_TIME_PER_RAY) && tr->scene->nlights > 0 && tr->scene->nlights <= SHADOW_SLOTS)
         shadows_ahead(tr, surf, found, ps, bits, count);
     for (unsigned m = active; m; m &= m - 1) {
         int j = __builtin_ctz(m);

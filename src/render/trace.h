@@ -40,9 +40,9 @@ typedef struct rtl_tracer {
      * lights and glossy bounces. NULL: none (ray queries without a
      * picture), and those take the centre of their domain. */
     rtl_pixel_sampler *sampler;
-    /* The answers of a camera ray's hit's shadow rays, traced ahead as
-     * packets (render packets); NULL: every shadow ray is traced where
-     * it arises. */
+    /* The answers of a camera ray's hit's point-light shadow rays, traced
+     * ahead as packets (render packets); NULL or none: every shadow ray
+     * is traced where it arises. */
     struct rtl_shadow_answers *answers;
 } rtl_tracer;
 
