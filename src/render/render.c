@@ -299,8 +299,10 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
     else if (plan.adaptive > 0.0f && plan.min_spp < plan.spp)
         err = rtl_render_adaptive(scene, ctx, p, cam, &plan, img, per_thread);
     else
-        rtl_render_tiles(scene, ctx, p, cam, &plan, per_thread, p->render == RTL_RENDER_PACKETS ? packet_tile : uniform_tile,
-                         img);
+        /* Packets pay only where the structure answers them as packets:
+         * naive's one ray at a time measured 4 % slower on hw1 simple. */
+        rtl_render_tiles(scene, ctx, p, cam, &plan, per_thread,
+                         p->render == RTL_RENDER_PACKETS && ctx->accel->q.closest_n ? packet_tile : uniform_tile, img);
     if (per_thread)
         rtl_counters_sum(counters, per_thread, threads);
     free(per_thread);

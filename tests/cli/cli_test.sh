@@ -77,11 +77,11 @@ t_bench_packets_find_what_single_rays_find() {
 t_camera_packets_render_the_recursive_paths_image() {
     # Still, moving, sampled, instanced (moving instances under a
     # transform): byte for byte, on a structure with packet queries and on
-    # one without.
+    # one without (which renders the recursive way under either).
     /usr/bin/python3 "$SRC/experiments/generate.py" instances --triangles 300 --copies 20 --motion 1 --spp 2 \
         -o "$WORK/pinst" >/dev/null || return 1
     for d in "$SRC/experiments/scenes/demo.json" "$SRC/experiments/scenes/demo_sampled.json" "$WORK"/pinst/*.json; do
-        for a in bvh-wide bvh-sah; do
+        for a in bvh-wide bvh-wide-q bvh-sah; do
             rm -rf "$WORK/rr" "$WORK/rp"
             "$RTLAB" --quiet --accel $a --spp 2 --render recursive -o "$WORK/rr" "$d" &&
             "$RTLAB" --quiet --accel $a --spp 2 --render packets -o "$WORK/rp" "$d" || return 1
@@ -95,14 +95,14 @@ t_camera_packets_render_the_recursive_paths_image() {
     for extra in "--light-samples 3" "--bug no-shadow-epsilon" "--bug time-per-ray" "--stage shadows"; do
         rm -rf "$WORK/rr" "$WORK/rp"
         # shellcheck disable=SC2086
-        "$RTLAB" --quiet --spp 2 $extra --render recursive -o "$WORK/rr" "$d" &&
-        "$RTLAB" --quiet --spp 2 $extra --render packets -o "$WORK/rp" "$d" &&
+        "$RTLAB" --quiet --accel bvh-wide --spp 2 $extra --render recursive -o "$WORK/rr" "$d" &&
+        "$RTLAB" --quiet --accel bvh-wide --spp 2 $extra --render packets -o "$WORK/rp" "$d" &&
         cmp "$WORK/rr/demo_sampled.png" "$WORK/rp/demo_sampled.png" || return 1
     done
     # The same rays of every kind, counted (box tests differ: a packet's
     # frustum test counts 8).
-    r=$("$RTLAB" --stats --spp 2 --render recursive -o "$WORK/rr" "$d" 2>&1 | grep -E '^ +rays ') &&
-    p=$("$RTLAB" --stats --spp 2 --render packets -o "$WORK/rp" "$d" 2>&1 | grep -E '^ +rays ') &&
+    r=$("$RTLAB" --stats --accel bvh-wide --spp 2 --render recursive -o "$WORK/rr" "$d" 2>&1 | grep -E '^ +rays ') &&
+    p=$("$RTLAB" --stats --accel bvh-wide --spp 2 --render packets -o "$WORK/rp" "$d" 2>&1 | grep -E '^ +rays ') &&
     [ "$(wc -l <<<"$r")" -eq 5 ] && [ "$r" = "$p" ] || { echo "$r"; echo "$p"; return 1; }
     ! "$RTLAB" --render wavefront "$SRC/experiments/scenes/demo.json" 2>/dev/null
 }
