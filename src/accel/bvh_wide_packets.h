@@ -192,6 +192,21 @@ static inline int KERNEL(children)(const NODE_T *n, KERNEL(rays) *p, VEC tmin, f
     return ne;
 }
 
+/* An inner node's step: its children that the rays of *cur may enter
+ * pushed but the first, which becomes *cur; 0 when there are none. */
+static inline int KERNEL(descend)(const NODE_T *n, KERNEL(rays) *p, VEC tmin, float tfar, int sorted,
+                                  KERNEL(pentry) *stack, int *sp, KERNEL(pentry) *cur)
+{
+    KERNEL(pentry) e[RTL_WIDE];
+    int ne = KERNEL(children)(n, p, tmin, tfar, cur->rays, e, sorted);
+    if (!ne)
+        return 0;
+    for (int i = ne - 1; i > 0; i--)
+        stack[(*sp)++] = e[i];
+    *cur = e[0];
+    return 1;
+}
+
 /* ---- closest hits ------------------------------------------------------ */
 
 static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
@@ -265,19 +280,14 @@ static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
         return;
     }
     const VEC tmin = VSET1(p->q->tmin);
-    KERNEL(pentry) stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1], e[RTL_WIDE];
+    KERNEL(pentry) stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1];
     int sp = 0;
     float tfar = KERNEL(farthest)(p, active);
     KERNEL(pentry) cur = {t->root, 0.0f, active};
     for (;;) {
         if (!(cur.ref & RTL_WIDE_LEAF)) {
-            int ne = KERNEL(children)(&NODES(t)[cur.ref], p, tmin, tfar, cur.rays, e, 1);
-            if (ne) {
-                for (int i = ne - 1; i > 0; i--)
-                    stack[sp++] = e[i];
-                cur = e[0];
+            if (KERNEL(descend)(&NODES(t)[cur.ref], p, tmin, tfar, 1, stack, &sp, &cur))
                 continue;
-            }
         } else if (cur.ref != RTL_WIDE_EMPTY) {
             KERNEL(leaf_closest_n)(wd, t, g, p, &t->leaves[cur.ref & ~RTL_WIDE_LEAF], cur.rays, id_delta, inst);
             tfar = KERNEL(farthest)(p, active);
@@ -382,19 +392,14 @@ static unsigned KERNEL(walk_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
     }
     const VEC tmin = VSET1(p->q->tmin);
     const float tfar = p->q->tmax;
-    KERNEL(pentry) stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1], e[RTL_WIDE];
+    KERNEL(pentry) stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1];
     int sp = 0;
     unsigned live = active;
     KERNEL(pentry) cur = {t->root, 0.0f, active};
     for (;;) {
         if (!(cur.ref & RTL_WIDE_LEAF)) {
-            int ne = KERNEL(children)(&NODES(t)[cur.ref], p, tmin, tfar, cur.rays, e, 0);
-            if (ne) {
-                for (int i = ne - 1; i > 0; i--)
-                    stack[sp++] = e[i];
-                cur = e[0];
+            if (KERNEL(descend)(&NODES(t)[cur.ref], p, tmin, tfar, 0, stack, &sp, &cur))
                 continue;
-            }
         } else if (cur.ref != RTL_WIDE_EMPTY) {
             unsigned hit = KERNEL(leaf_any_n)(wd, t, g, p, &t->leaves[cur.ref & ~RTL_WIDE_LEAF], cur.rays);
             for (unsigned m = hit; m; m &= m - 1)
