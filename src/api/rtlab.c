@@ -360,16 +360,18 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     rtl_context *ctx = s->ctx;
     /* frames and spp change only what a policy (auto) picks, not a structure. */
     char key[sizeof ctx->accel_key];
-    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str,
+    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str,
              st->sah_bins, st->tri_test_str, st->levels_str, st->simd_str, st->grid_lambda_str, st->sbvh_budget_str,
              st->kd_traverse_str, st->kd_isect_str, st->accel->choose ? st->frames_str : "",
-             st->accel->choose ? st->spp_str : "", st->motion_str, ctx->geom_key);
+             st->accel->choose ? st->spp_str : "", st->accel->choose ? st->render_str : "", st->motion_str,
+             ctx->geom_key);
     if (ctx->accel && !strcmp(key, ctx->accel_key))
         return RTL_ERROR_NONE;
     rtl_context_drop(ctx, 0);
     const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT, st->levels,
                                    st->simd, st->threads, render_rays(s, st), st->grid_lambda, st->sbvh_budget,
-                                   st->kd_traverse, st->kd_isect, (rtl_motion_mode)st->motion};
+                                   st->kd_traverse, st->kd_isect, (rtl_motion_mode)st->motion,
+                                   st->render == RTL_RENDER_PACKETS};
     double t0 = rtl_now_ms();
     ctx->accel = rtl_accel_build(st->accel, ctx->geom, &opt);
     ctx->build_ms = rtl_now_ms() - t0;
