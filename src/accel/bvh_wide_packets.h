@@ -207,6 +207,19 @@ static inline int KERNEL(descend)(const NODE_T *n, KERNEL(rays) *p, VEC tmin, fl
     return 1;
 }
 
+/* The rays of p in `rays` carried into instance in's space, as the packet
+ * sub (their states, for closest hits, p's own). */
+static inline void KERNEL(sub_packet)(const rtl_geometry *g, const rtl_instance *in, const KERNEL(rays) *p,
+                                      unsigned rays, rtl_ray *local, KERNEL(rays) *sub)
+{
+    for (unsigned m = rays; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        local[i] = in->xform < 0 ? *p->r[i] : rtl_xform_ray(&g->xforms[in->xform], p->r[i]);
+        sub->r[i] = &local[i], sub->c[i] = p->c[i];
+    }
+    sub->q = p->q, sub->boxes = sub->prims = 0;
+}
+
 /* ---- closest hits ------------------------------------------------------ */
 
 static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
@@ -221,12 +234,7 @@ static __attribute__((noinline)) void KERNEL(mesh_closest_n)(const rtl_wide *wd,
     const rtl_instance *in = &g->instances[ob->index];
     KERNEL(rays) sub;
     rtl_ray local[RTL_RAYS_MAX];
-    for (unsigned m = rays; m; m &= m - 1) {
-        int i = __builtin_ctz(m);
-        local[i] = in->xform < 0 ? *p->r[i] : rtl_xform_ray(&g->xforms[in->xform], p->r[i]);
-        sub.r[i] = &local[i], sub.c[i] = p->c[i];
-    }
-    sub.q = p->q, sub.boxes = sub.prims = 0;
+    KERNEL(sub_packet)(g, in, p, rays, local, &sub);
     KERNEL(walk_closest_n)(wd, &wd->meshes[ob->tree], g, &sub, rays, in->first - g->meshes[in->mesh].first, ob->index);
     p->boxes += sub.boxes, p->prims += sub.prims;
 }
@@ -337,12 +345,7 @@ static __attribute__((noinline)) unsigned KERNEL(mesh_any_n)(const rtl_wide *wd,
     const rtl_instance *in = &g->instances[ob->index];
     KERNEL(rays) sub;
     rtl_ray local[RTL_RAYS_MAX];
-    for (unsigned m = rays; m; m &= m - 1) {
-        int i = __builtin_ctz(m);
-        local[i] = in->xform < 0 ? *p->r[i] : rtl_xform_ray(&g->xforms[in->xform], p->r[i]);
-        sub.r[i] = &local[i], sub.c[i] = NULL;
-    }
-    sub.q = p->q, sub.boxes = sub.prims = 0;
+    KERNEL(sub_packet)(g, in, p, rays, local, &sub);
     unsigned hit = KERNEL(walk_any_n)(wd, &wd->meshes[ob->tree], g, &sub, rays);
     p->boxes += sub.boxes, p->prims += sub.prims;
     return hit;
