@@ -155,6 +155,16 @@ def test_bench_reports_throughput_and_hits():
     assert (a["hits"], a["checksum"]) == (b["hits"], b["checksum"])
 
 
+def test_bench_packets_find_what_single_rays_find():
+    if "bvh-wide" not in rtlab.accelerators():
+        pytest.skip("bvh-wide is not built in (not x86-64)")
+    with rtlab.Scene.load(DEMO) as scene:
+        one = scene.bench(seconds=0, accel="bvh-wide")
+        sixteen = scene.bench(seconds=0, accel="bvh-wide", packet="16")
+    assert one["occluded"] > 0
+    assert [one[k] for k in ("hits", "checksum", "occluded")] == [sixteen[k] for k in ("hits", "checksum", "occluded")]
+
+
 def test_auto_explains_its_choice():
     with rtlab.Scene.load(DEMO) as scene:
         scene.commit(accel="auto")
