@@ -120,28 +120,12 @@ rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)
     return c;
 }
 
-/* Appends a shadow segment when the light at `at` faces the surface; -1
- * once more than max. */
-static int add_segment(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at, int slot, int n, int max,
-                       rtl_ray *out, int *slots)
+int rtl_blinn_phong_shadow_ray(const rtl_tracer *tr, const rtl_surface *s, int light, rtl_ray *out)
 {
+    rtl_vec3 at = tr->scene->lights[light].position;
     light_way w;
-    if (n < 0 || !light_way_of(tr, s, at, &w))
-        return n;
-    if (n == max)
-        return -1;
-    out[n] = shadow_segment(tr, s, at, &w);
-    slots[n] = slot;
-    return n + 1;
-}
-
-int rtl_blinn_phong_shadow_rays(const rtl_tracer *tr, const rtl_surface *s, rtl_ray *out, int *slots, int max)
-{
-    const struct rtl_scene *sc = tr->scene;
-    if (tr->stage < RTL_STAGE_SHADOWS)
+    if (tr->stage < RTL_STAGE_SHADOWS || !light_way_of(tr, s, at, &w))
         return 0;
-    int n = 0;
-    for (int i = 0; i < sc->nlights; i++)
-        n = add_segment(tr, s, sc->lights[i].position, i, n, max, out, slots);
-    return n;
+    *out = shadow_segment(tr, s, at, &w);
+    return 1;
 }

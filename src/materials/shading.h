@@ -8,18 +8,17 @@
  * and specular; what every kind adds its own term to. */
 rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s);
 
-/* The point-light shadow segments rtl_shade_blinn_phong(tr, s) traces,
- * in its order, into out (at most max), each with its light's index;
- * -1 when there are more than max. Without the time-per-ray bug they do
- * not depend on the sampler state, so the shading that follows traces
- * the same ones. (Area-light segments are not listed: drawing their
- * points twice, here and in the shading, measured slower than tracing
- * them where they arise.) */
-int rtl_blinn_phong_shadow_rays(const rtl_tracer *tr, const rtl_surface *s, rtl_ray *out, int *slots, int max);
+/* Whether rtl_shade_blinn_phong(tr, s) traces a shadow segment to point
+ * light `light`, and that segment in *out. Without the time-per-ray bug it
+ * does not depend on the sampler state, so the shading that follows
+ * traces the same one. (Area-light segments are not offered: drawing
+ * their points twice, here and in the shading, measured slower than
+ * tracing them where they arise.) */
+int rtl_blinn_phong_shadow_ray(const rtl_tracer *tr, const rtl_surface *s, int light, rtl_ray *out);
 
-/* The same for rtl_shade(tr, s, ...): those of its Blinn-Phong term, where
- * its material has one. */
-int rtl_shadow_rays(const rtl_tracer *tr, const rtl_surface *s, rtl_ray *out, int *slots, int max);
+/* The same for rtl_shade(tr, s, ...): its Blinn-Phong term's, where its
+ * material has one. */
+int rtl_shadow_ray(const rtl_tracer *tr, const rtl_surface *s, int light, rtl_ray *out);
 rtl_vec3 rtl_shade_mirror(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
 rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
 rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);

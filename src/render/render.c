@@ -115,36 +115,26 @@ static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_
         }
 }
 
+/* Answers a hit can hold (rtl_shadow_answers.bits). */
 enum { SHADOW_SLOTS = 64 };
 
 /* The point-light shadow segments of a block's camera hits (surf, for the
  * pixels in hits), traced ahead of their shading: one packet per light,
- * the block's segments to it. Pixel j's answers go to bits[j], count[j] of
- * them (0: none, its shading traces its own). */
-static void shadows_ahead(const rtl_tracer *tr, const rtl_surface *surf, unsigned hits, const rtl_pixel_sampler *ps,
-                          uint64_t *bits, int *count)
+ * the block's segments to it. Pixel j's answers go to bits[j] in light
+ * order, count[j] of them. */
+static void shadows_ahead(const rtl_tracer *tr, const rtl_surface *surf, unsigned hits, uint64_t *bits, int *count)
 {
-    rtl_ray seg[RTL_RAYS_MAX][SHADOW_SLOTS];
-    int slot[RTL_RAYS_MAX][SHADOW_SLOTS], at[RTL_RAYS_MAX] = {0};
-    for (unsigned m = hits; m; m &= m - 1) {
-        int j = __builtin_ctz(m);
-        *tr->sampler = ps[j];
-        count[j] = rtl_shadow_rays(tr, &surf[j], seg[j], slot[j], SHADOW_SLOTS);
-        count[j] = count[j] < 0 ? 0 : count[j];
-        bits[j] = 0;
-    }
-    for (int sl = 0; sl < tr->scene->nlights; sl++) {
+    for (int l = 0; l < tr->scene->nlights; l++) {
         rtl_ray rays[RTL_RAYS_MAX];
-        int idx[RTL_RAYS_MAX];
         unsigned active = 0;
-        for (unsigned m = hits; m; m &= m - 1) {
-            int j = __builtin_ctz(m);
-            if (at[j] < count[j] && slot[j][at[j]] == sl)
-                rays[j] = seg[j][at[j]], idx[j] = at[j]++, active |= 1u << j;
-        }
+        for (unsigned m = hits; m; m &= m - 1)
+            active |= (unsigned)rtl_shadow_ray(tr, &surf[__builtin_ctz(m)], l, &rays[__builtin_ctz(m)])
+                      << __builtin_ctz(m);
         unsigned blocked = rtl_occluded_n(tr, rays, active, RTL_RAY_SHADOW);
-        for (; blocked; blocked &= blocked - 1)
-            bits[__builtin_ctz(blocked)] |= 1ull << idx[__builtin_ctz(blocked)];
+        for (unsigned m = active; m; m &= m - 1) {
+            int j = __builtin_ctz(m);
+            bits[j] |= (uint64_t)(blocked >> j & 1) << count[j]++;
+        }
     }
 }
 
@@ -161,7 +151,7 @@ static void packet_sample(const rtl_tracer *tr, const rtl_camera *cam, const rtl
     rtl_ray rays[RTL_RAYS_MAX];
     rtl_hit hits[RTL_RAYS_MAX];
     rtl_surface surf[RTL_RAYS_MAX];
-    uint64_t bits[RTL_RAYS_MAX];
+    uint64_t bits[RTL_RAYS_MAX] = {0};
     int count[RTL_RAYS_MAX] = {0};
     for (unsigned m = active; m; m &= m - 1) {
         int j = __builtin_ctz(m);
@@ -177,7 +167,7 @@ static void packet_sample(const rtl_tracer *tr, const rtl_camera *cam, const rtl
         surf[j].depth = 0;
     }
     if (shade && !(tr->bugs & RTL_BUG_TIME_PER_RAY) && tr->scene->nlights > 0 && tr->scene->nlights <= SHADOW_SLOTS)
-        shadows_ahead(tr, surf, found, ps, bits, count);
+        shadows_ahead(tr, surf, found, bits, count);
     for (unsigned m = active; m; m &= m - 1) {
         int j = __builtin_ctz(m);
         *tr->sampler = ps[j];
