@@ -72,12 +72,13 @@ static long long shadow_block(const rtl_tracer *tr, const struct rtl_scene *s, c
                               const long *at, int n, long long *occluded)
 {
     rtl_ray rays[RTL_RAYS_MAX];
+    rtl_real time[RTL_RAYS_MAX];
+    for (int j = 0; j < n; j++)
+        time[j] = pl ? bench_ray(cam, pl, ps, at[j], k).time : RTL_R(0.0);
     for (int l = 0; l < s->nlights + s->nareas; l++) {
         rtl_vec3 to = rtl_scene_light_centre(s, l);
-        for (int j = 0; j < n; j++) {
-            rtl_real time = pl ? bench_ray(cam, pl, ps, at[j], k).time : RTL_R(0.0);
-            rays[j] = (rtl_ray){origins[at[j]], v3_sub(to, origins[at[j]]), time};
-        }
+        for (int j = 0; j < n; j++)
+            rays[j] = (rtl_ray){origins[at[j]], v3_sub(to, origins[at[j]]), time[j]};
         *occluded += __builtin_popcount(rtl_occluded_n(tr, rays, (1u << n) - 1, RTL_RAY_SHADOW));
     }
     return (long long)n * (s->nlights + s->nareas);
@@ -95,7 +96,8 @@ static void frame(const struct rtl_scene *s, const rtl_context *ctx, const rtl_c
     long chunk = n / (16L * threads) > 64 ? n / (16L * threads) : 64;
     long long hits = 0, shadow = 0, occluded = 0;
     unsigned long long sum = 0;
-    long blocks = (long)((cam->width + 3) / 4) * ((cam->height + w / 4 - 1) / (w > 1 ? w / 4 : 1));
+    int bh = w > 1 ? w / 4 : 1; /* a block's rows */
+    long blocks = (long)((cam->width + 3) / 4) * ((cam->height + bh - 1) / bh);
     long bchunk = chunk / w > 4 ? chunk / w : 4;
     double t0 = rtl_now_ms();
 #pragma omp parallel num_threads(threads) reduction(+ : hits, sum)
