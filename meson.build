@@ -78,6 +78,8 @@ core_sources = files(
   'src/render/milestones.c',
   'src/render/render.c',
   'src/render/trace.c',
+  'src/render/queue.c',
+  'src/render/wavefront.c',
   'src/sample/halton.c',
   'src/sample/independent.c',
   'src/sample/sampler.c',

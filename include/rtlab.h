@@ -108,6 +108,15 @@ RTL_API const char *rtl_sampler_description(int index);
  *               and of a primitive test             "1", "80"
  *   max-depth   scene | 0..1000: recursion cap below
  *               the scene's MaxRecursionDepth       "scene"
+ *   render      wavefront: a pixel block's samples
+ *               traced a bounce at a time, each
+ *               kind of ray in packets | recursive:
+ *               each path depth first, alone; the
+ *               same rays, images within one level
+ *               (wavefront needs a structure with
+ *               packet queries, and no adaptive
+ *               sampling or time-per-ray bug; else
+ *               recursive)                          "wavefront"
  *   fast-math   off | on: approximate pow (the Phong
  *               exponent) and normalisations on the
  *               shading path; hits are unchanged    "off"

@@ -1,6 +1,6 @@
 cmocka_dep = dependency('cmocka')
 
-unit_tests = ['geometry', 'camera', 'sample', 'materials', 'parse_scene', 'transforms', 'ply', 'render', 'sampled', 'accel', 'milestones']
+unit_tests = ['geometry', 'camera', 'sample', 'materials', 'parse_scene', 'transforms', 'ply', 'render', 'sampled', 'accel', 'milestones', 'wavefront']
 foreach t : unit_tests
   exe = executable('test_' + t, 'c/test_' + t + '.c', dependencies : [core_dep, cmocka_dep],
     c_args : ['-DRTLAB_SOURCE_ROOT="@0@"'.format(meson.project_source_root())])

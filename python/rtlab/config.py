@@ -34,7 +34,7 @@ course's milestones; docs/ablations.md describes the keys.
                                        # sbvh_budget, kd_traverse_cost, kd_isect_cost, frames, max_depth, fast_math,
                                        # scale, precision, stage, bug, tri_test, offset, instances, levels, simd,
                                        # spp, seed, motion, sampler, adaptive, adaptive_min, adaptive_window,
-                                       # light_samples, render (packets or recursive), packet (bench)
+                                       # light_samples, render (wavefront or recursive), packet (bench)
 """
 import os
 import re

@@ -371,7 +371,7 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT, st->levels,
                                    st->simd, st->threads, render_rays(s, st), st->grid_lambda, st->sbvh_budget,
                                    st->kd_traverse, st->kd_isect, (rtl_motion_mode)st->motion,
-                                   st->render == RTL_RENDER_PACKETS};
+                                   st->render == RTL_RENDER_WAVEFRONT};
     double t0 = rtl_now_ms();
     ctx->accel = rtl_accel_build(st->accel, ctx->geom, &opt);
     ctx->build_ms = rtl_now_ms() - t0;

@@ -184,7 +184,7 @@ static const char *const simd_names[] = {"auto", "sse", "avx2", "avx512", NULL};
 static const char *const precision_names[] = {"float", "double", NULL};
 static const char *const motion_names[] = {"swept", "lerp", NULL};
 static const char *const packet_names[] = {"1", "8", "16", NULL};
-static const char *const render_names[] = {"recursive", "packets", NULL};
+static const char *const render_names[] = {"recursive", "wavefront", NULL};
 
 #define FIELD(name) offsetof(struct rtl_settings, name)
 #define CHOICE(key_, names, field, dflt_)                                                                    \
@@ -228,7 +228,7 @@ static const struct setting {
     COUNT("adaptive-window", adaptive_window, "1", 0, 8),
     COUNT("light-samples", light_samples, "1", 1, 1024),
     CHOICE("packet", packet_names, packet, "1"),
-    CHOICE("render", render_names, render, "packets"),
+    CHOICE("render", render_names, render, "wavefront"),
     CHOICE("motion", motion_names, motion, "swept"),
     CHOICE("fast-math", off_on_names, fast_math, "off"),
     REAL("scale", scale, "1", "a resolution scale", 0.01, 1),

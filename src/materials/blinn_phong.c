@@ -1,6 +1,7 @@
 /* Blinn-Phong with point lights and area lights, behind hard shadow rays:
  * the course's local model, and the base term of every other material. */
 #include "materials/shading.h"
+#include "render/queue.h"
 
 /* The way from the surface to a light point at `at`: its unit direction,
  * squared distance and cosine; 0 when the light is behind the surface,
@@ -29,30 +30,26 @@ static rtl_ray shadow_segment(const rtl_tracer *tr, const rtl_surface *s, rtl_ve
     return (rtl_ray){from, v3_sub(at, from), shadow.time};
 }
 
-/* Whether the segment to `at` is blocked: traced now, or, for a camera
- * ray's hit whose point-light shadow rays went ahead as packets, the next
- * answer. */
-static int blocked(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at, const light_way *w, rtl_ray_kind kind)
-{
-    rtl_shadow_answers *ans = tr->answers;
-    if (kind == RTL_RAY_SHADOW && s->depth == 0 && ans && ans->next < ans->n)
-        return (int)(ans->bits >> ans->next++ & 1);
-    rtl_ray seg = shadow_segment(tr, s, at, w);
-    return rtl_occluded(tr, seg.o, at, seg.time, kind);
-}
-
 /* The diffuse and specular light arriving from a point at `at` of
  * intensity `intensity` (W/sr: falls off as 1/d^2), unless the segment to
- * it is blocked. */
+ * it is blocked. Under the wavefront (tr->defer) the segment is queued
+ * with its light times share (the part of the returned light the caller
+ * keeps), keyed by the light (key) to trace with the other segments to
+ * it, and nothing is returned now. */
 static rtl_vec3 light_from(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at, rtl_vec3 intensity,
-                           rtl_ray_kind kind)
+                           rtl_ray_kind kind, uint32_t key, rtl_real share)
 {
     const rtl_material *m = s->material;
     light_way w;
     if (!light_way_of(tr, s, at, &w))
         return v3(0, 0, 0);
-    if (tr->stage >= RTL_STAGE_SHADOWS && blocked(tr, s, at, &w, kind))
-        return v3(0, 0, 0);
+    int shadows = tr->stage >= RTL_STAGE_SHADOWS;
+    rtl_ray seg = {0};
+    if (shadows) {
+        seg = shadow_segment(tr, s, at, &w);
+        if (!tr->defer && rtl_occluded(tr, seg.o, at, seg.time, kind))
+            return v3(0, 0, 0);
+    }
     rtl_vec3 e = v3_scale(intensity, RTL_R(1.0) / w.d2);
     rtl_real spec = RTL_R(0.0);
     /* A material without specular reflectance skips the half vector and
@@ -63,7 +60,14 @@ static rtl_vec3 light_from(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 
         rtl_real cos_h = rtl_maxf(RTL_R(0.0), v3_dot(s->n, h));
         spec = tr->fast ? rtl_fast_pow(cos_h, m->phong_exponent) : rtl_pow(cos_h, m->phong_exponent);
     }
-    return v3_mul(v3_add(v3_scale(m->diffuse, w.cos_theta), v3_scale(m->specular, spec)), e);
+    rtl_vec3 light = v3_mul(v3_add(v3_scale(m->diffuse, w.cos_theta), v3_scale(m->specular, spec)), e);
+    if (shadows && tr->defer) {
+        if (rtl_queue_shadow(tr->defer, &seg, kind, key, v3_scale(light, share)))
+            return v3(0, 0, 0);
+        if (rtl_occluded(tr, seg.o, at, seg.time, kind)) /* no room in the queue: now */
+            return v3(0, 0, 0);
+    }
+    return light;
 }
 
 /* Point k of `parts` of area light a for this sample (the centre before
@@ -90,7 +94,8 @@ static rtl_vec3 area_point_from(const rtl_tracer *tr, const rtl_surface *s, cons
                                 uint32_t parts, uint32_t k)
 {
     rtl_vec3 intensity, at = area_point(tr, s, a, i, parts, k, &intensity);
-    return light_from(tr, s, at, intensity, RTL_RAY_AREA_SHADOW);
+    return light_from(tr, s, at, intensity, RTL_RAY_AREA_SHADOW, (uint32_t)(tr->scene->nlights + i),
+                      RTL_R(1.0) / (rtl_real)parts);
 }
 
 /* Area light i's light: the mean of light_samples shadow rays to it, the
@@ -114,18 +119,9 @@ rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s)
     if (tr->stage < RTL_STAGE_DIFFUSE)
         return c;
     for (int i = 0; i < sc->nlights; i++)
-        c = v3_add(c, light_from(tr, s, sc->lights[i].position, sc->lights[i].intensity, RTL_RAY_SHADOW));
+        c = v3_add(c, light_from(tr, s, sc->lights[i].position, sc->lights[i].intensity, RTL_RAY_SHADOW,
+                                 (uint32_t)i, RTL_R(1.0)));
     for (int i = 0; i < sc->nareas; i++)
         c = v3_add(c, area_light_from(tr, s, &sc->area_lights[i], i));
     return c;
-}
-
-int rtl_blinn_phong_shadow_ray(const rtl_tracer *tr, const rtl_surface *s, int light, rtl_ray *out)
-{
-    rtl_vec3 at = tr->scene->lights[light].position;
-    light_way w;
-    if (tr->stage < RTL_STAGE_SHADOWS || !light_way_of(tr, s, at, &w))
-        return 0;
-    *out = shadow_segment(tr, s, at, &w);
-    return 1;
 }

@@ -20,5 +20,5 @@ rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int dep
     rtl_real cos_i = rtl_maxf(RTL_R(0.0), v3_dot(s->n, s->wo));
     rtl_real fr = rtl_fresnel_conductor(cos_i, m->refraction_index, m->absorption_index);
     rtl_ray r = rtl_reflection_ray(tr, s);
-    return v3_add(c, v3_scale(v3_mul(m->mirror, rtl_trace(tr, &r, RTL_RAY_REFLECTION, depth + 1, absorption)), fr));
+    return v3_add(c, rtl_bounce(tr, &r, RTL_RAY_REFLECTION, depth + 1, absorption, m->mirror, fr));
 }

@@ -1,6 +1,6 @@
 /* Dielectric: Fresnel-weighted reflection and refraction, total internal
  * reflection, and Beer's law absorption along paths inside the object
- * (applied by rtl_trace() to rays that carry the absorption). Local
+ * (applied by rtl_trace_surface() to rays that carry the absorption). Local
  * (Blinn-Phong) light is added only where a ray enters the object: the
  * course's renders add none at hits met from inside, which shows on a
  * glass mesh with ambient or diffuse reflectance (tests/c/test_render.c). */
@@ -43,10 +43,11 @@ rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int de
     rtl_real fr = rtl_fresnel_dielectric(cos_i, eta_i, eta_t);
 
     rtl_ray refl = rtl_reflection_ray(tr, s);
-    c = v3_add(c, v3_scale(rtl_trace(tr, &refl, RTL_RAY_REFLECTION, depth + 1, absorption), fr));
+    const rtl_vec3 white = v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0));
+    c = v3_add(c, rtl_bounce(tr, &refl, RTL_RAY_REFLECTION, depth + 1, absorption, white, fr));
     rtl_vec3 dir;
     if (fr >= RTL_R(1.0) || !rtl_refract(s->wo, s->n, eta_i / eta_t, &dir))
         return c;
     rtl_ray refr = rtl_spawn_ray(tr, s, dir);
-    return v3_add(c, v3_scale(rtl_trace(tr, &refr, RTL_RAY_REFRACTION, depth + 1, inside), RTL_R(1.0) - fr));
+    return v3_add(c, rtl_bounce(tr, &refr, RTL_RAY_REFRACTION, depth + 1, inside, white, RTL_R(1.0) - fr));
 }

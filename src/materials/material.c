@@ -14,14 +14,6 @@ rtl_ray rtl_reflection_ray(const rtl_tracer *tr, const rtl_surface *s)
     return rtl_spawn_ray_front(tr, s, v3_normalize(d));
 }
 
-int rtl_shadow_ray(const rtl_tracer *tr, const rtl_surface *s, int light, rtl_ray *out)
-{
-    /* rtl_shade_dielectric lights only the front (dielectric.c). */
-    if (s->material->kind == RTL_MAT_DIELECTRIC && tr->stage >= RTL_STAGE_DIELECTRIC && !s->front)
-        return 0;
-    return rtl_blinn_phong_shadow_ray(tr, s, light, out);
-}
-
 rtl_vec3 rtl_shade(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption)
 {
     /* Below its milestone a material is plain Blinn-Phong. */

@@ -7,5 +7,5 @@ rtl_vec3 rtl_shade_mirror(const rtl_tracer *tr, const rtl_surface *s, int depth,
     if (depth >= tr->max_depth)
         return c;
     rtl_ray r = rtl_reflection_ray(tr, s);
-    return v3_add(c, v3_mul(s->material->mirror, rtl_trace(tr, &r, RTL_RAY_REFLECTION, depth + 1, absorption)));
+    return v3_add(c, rtl_bounce(tr, &r, RTL_RAY_REFLECTION, depth + 1, absorption, s->material->mirror, RTL_R(1.0)));
 }

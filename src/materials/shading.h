@@ -8,17 +8,6 @@
  * and specular; what every kind adds its own term to. */
 rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s);
 
-/* Whether rtl_shade_blinn_phong(tr, s) traces a shadow segment to point
- * light `light`, and that segment in *out. Without the time-per-ray bug it
- * does not depend on the sampler state, so the shading that follows
- * traces the same one. (Area-light segments are not offered: drawing
- * their points twice, here and in the shading, measured slower than
- * tracing them where they arise.) */
-int rtl_blinn_phong_shadow_ray(const rtl_tracer *tr, const rtl_surface *s, int light, rtl_ray *out);
-
-/* The same for rtl_shade(tr, s, ...): its Blinn-Phong term's, where its
- * material has one. */
-int rtl_shadow_ray(const rtl_tracer *tr, const rtl_surface *s, int light, rtl_ray *out);
 rtl_vec3 rtl_shade_mirror(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
 rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
 rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);

@@ -4,7 +4,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "materials/shading.h"
 #include "render/adaptive.h"
 #include "util/error.h"
 
@@ -48,7 +47,7 @@ rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rt
     return rtl_camera_ray_at(cam, (rtl_real)x + px, (rtl_real)y + py, lu, lv, t);
 }
 
-static void add_sample(rtl_pixel_sums *ps, rtl_vec3 c)
+void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c)
 {
     ps->sum = ps->n ? v3_add(ps->sum, c) : c;
     const rtl_real v[3] = {c.x, c.y, c.z};
@@ -65,7 +64,7 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, const rtl_camera *cam, const rt
 {
     for (uint32_t i = ps->n; i < upto; i++) {
         rtl_ray r = rtl_pixel_sample_ray(cam, pl, tr->sampler, x, y, i);
-        add_sample(ps, rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0)));
+        rtl_pixel_add(ps, rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0)));
     }
 }
 
@@ -115,93 +114,6 @@ static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_
         }
 }
 
-/* Answers a hit can hold (rtl_shadow_answers.bits). */
-enum { SHADOW_SLOTS = 64 };
-
-/* The point-light shadow segments of a block's camera hits (surf, for the
- * pixels in hits), traced ahead of their shading: one packet per light,
- * the block's segments to it. Pixel j's answers go to bits[j] in light
- * order, count[j] of them. */
-static void shadows_ahead(const rtl_tracer *tr, const rtl_surface *surf, unsigned hits, uint64_t *bits, int *count)
-{
-    for (int l = 0; l < tr->scene->nlights; l++) {
-        rtl_ray rays[RTL_RAYS_MAX];
-        unsigned active = 0;
-        for (unsigned m = hits; m; m &= m - 1)
-            active |= (unsigned)rtl_shadow_ray(tr, &surf[__builtin_ctz(m)], l, &rays[__builtin_ctz(m)])
-                      << __builtin_ctz(m);
-        unsigned blocked = rtl_occluded_n(tr, rays, active, RTL_RAY_SHADOW);
-        for (unsigned m = active; m; m &= m - 1) {
-            int j = __builtin_ctz(m);
-            bits[j] |= (uint64_t)(blocked >> j & 1) << count[j]++;
-        }
-    }
-}
-
-/* One sample index of a 4-wide block's pixels (active) with camera rays
- * in a packet: their rays, their hits, their hits' point-light shadow
- * rays ahead of the shading (where each hit's segments are known before
- * it is shaded: not under the time-per-ray bug, whose times depend on the
- * order of spawning), then each hit shaded as the recursive path shades
- * it, with its pixel's sampler state. */
-static void packet_sample(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int bx, int by,
-                          unsigned active, uint32_t i, rtl_pixel_sums *sums)
-{
-    rtl_pixel_sampler ps[RTL_RAYS_MAX];
-    rtl_ray rays[RTL_RAYS_MAX];
-    rtl_hit hits[RTL_RAYS_MAX];
-    rtl_surface surf[RTL_RAYS_MAX];
-    uint64_t bits[RTL_RAYS_MAX] = {0};
-    int count[RTL_RAYS_MAX] = {0};
-    for (unsigned m = active; m; m &= m - 1) {
-        int j = __builtin_ctz(m);
-        ps[j] = *tr->sampler;
-        rays[j] = rtl_pixel_sample_ray(cam, pl, &ps[j], bx + j % 4, by + j / 4, i);
-    }
-    unsigned found = rtl_closest_hits(tr, rays, active, RTL_RAY_PRIMARY, hits);
-    int shade = tr->stage != RTL_STAGE_HIT;
-    for (unsigned m = shade ? found : 0; m; m &= m - 1) {
-        int j = __builtin_ctz(m);
-        *tr->sampler = ps[j];
-        surf[j] = rtl_surface_at(tr, &rays[j], &hits[j]);
-        surf[j].depth = 0;
-    }
-    if (shade && !(tr->bugs & RTL_BUG_TIME_PER_RAY) && tr->scene->nlights > 0 && tr->scene->nlights <= SHADOW_SLOTS)
-        shadows_ahead(tr, surf, found, bits, count);
-    for (unsigned m = active; m; m &= m - 1) {
-        int j = __builtin_ctz(m);
-        *tr->sampler = ps[j];
-        *tr->answers = (rtl_shadow_answers){bits[j], count[j], 0};
-        rtl_vec3 c = shade && found >> j & 1 ? rtl_trace_surface(tr, &rays[j], &hits[j], &surf[j], v3(0, 0, 0))
-                                             : rtl_trace_hit(tr, &rays[j], found >> j & 1 ? &hits[j] : NULL, 0,
-                                                             v3(0, 0, 0));
-        tr->answers->n = 0;
-        add_sample(&sums[j], c);
-    }
-}
-
-/* A tile of the uniform render with camera rays in packets (render
- * packets): each 4x4 pixel block's rays of one sample index traced
- * together. A pixel still adds its samples in their order, and each ray
- * is the one the recursive path traces with its hit: the same image, bit
- * for bit. */
-static void packet_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0, int x1,
-                        int y1, void *img)
-{
-    enum { BW = 4, BH = RTL_RAYS_MAX / 4 };
-    for (int by = y0; by < y1; by += BH)
-        for (int bx = x0; bx < x1; bx += BW) {
-            rtl_pixel_sums sums[RTL_RAYS_MAX] = {0};
-            unsigned active = 0;
-            for (int j = 0; j < RTL_RAYS_MAX; j++)
-                active |= (unsigned)(bx + j % BW < x1 && by + j / BW < y1) << j;
-            for (uint32_t i = 0; i < pl->spp; i++)
-                packet_sample(tr, cam, pl, bx, by, active, i, sums);
-            for (unsigned m = active; m; m &= m - 1)
-                rtl_pixel_store(img, bx + __builtin_ctz(m) % BW, by + __builtin_ctz(m) / BW, &sums[__builtin_ctz(m)]);
-        }
-}
-
 long rtl_tile_count(const rtl_camera *cam)
 {
     return (long)((cam->width + TILE - 1) / TILE) * ((cam->height + TILE - 1) / TILE);
@@ -213,12 +125,11 @@ void rtl_render_tiles(const struct rtl_scene *scene, rtl_context *ctx, const rtl
 {
     int tiles_x = (cam->width + TILE - 1) / TILE;
     long ntiles = rtl_tile_count(cam);
-#pragma omp parallel num_threads(rtl_thread_count(p->threads))
+#pragma omp parallel num_threads(p->log ? 1 : rtl_thread_count(p->threads))
     {
         rtl_pixel_sampler sampler = {0};
-        rtl_shadow_answers answers = {0};
         rtl_tracer tr = rtl_tracer_make(scene, ctx, p, per_thread ? &per_thread[omp_get_thread_num()] : NULL);
-        tr.sampler = &sampler, tr.answers = &answers;
+        tr.sampler = &sampler;
         /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */
 #pragma omp for schedule(dynamic, 1)
         for (long t = 0; t < ntiles; t++) {
@@ -249,7 +160,8 @@ rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_context *ctx
                         .max_depth = p->max_depth >= 0 && p->max_depth < scene->max_depth ? p->max_depth
                                                                                             : scene->max_depth,
                         .fast = p->fast,
-                        .light_samples = p->light_samples > 1 ? p->light_samples : 1};
+                        .light_samples = p->light_samples > 1 ? p->light_samples : 1,
+                        .log = p->log};
 }
 
 void rtl_counters_sum(rtl_counters *total, const rtl_counters *per_thread, int n)
@@ -289,10 +201,15 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
     else if (plan.adaptive > 0.0f && plan.min_spp < plan.spp)
         err = rtl_render_adaptive(scene, ctx, p, cam, &plan, img, per_thread);
     else
-        /* Packets pay only where the structure answers them as packets:
-         * naive's one ray at a time measured 4 % slower on hw1 simple. */
+        /* The wavefront pays only where the structure answers packets as
+         * packets: naive's one ray at a time measured 4 % slower (hw1
+         * simple) with camera packets alone. */
         rtl_render_tiles(scene, ctx, p, cam, &plan, per_thread,
-                         p->render == RTL_RENDER_PACKETS && ctx->accel->q.closest_n ? packet_tile : uniform_tile, img);
+                         p->render == RTL_RENDER_WAVEFRONT && ctx->accel->q.closest_n &&
+                                 !(p->bugs & RTL_BUG_TIME_PER_RAY)
+                             ? rtl_wavefront_tile
+                             : uniform_tile,
+                         img);
     if (per_thread)
         rtl_counters_sum(counters, per_thread, threads);
     free(per_thread);

@@ -6,9 +6,9 @@
 #include "render/context.h"
 #include "render/trace.h"
 
-/* The render setting: each camera ray alone, or a pixel block's camera
- * rays of one sample index as a packet (the same image either way). */
-typedef enum rtl_render_path { RTL_RENDER_RECURSIVE, RTL_RENDER_PACKETS } rtl_render_path;
+/* The render setting: each path depth first, alone (trace.h), or a
+ * pixel block's samples a bounce at a time (wavefront.c). */
+typedef enum rtl_render_path { RTL_RENDER_RECURSIVE, RTL_RENDER_WAVEFRONT } rtl_render_path;
 
 typedef struct rtl_render_params {
     int threads; /* 0: one per core */
@@ -29,6 +29,7 @@ typedef struct rtl_render_params {
     int light_samples; /* shadow rays per area light per hit; <= 1: one */
     int packet;        /* rays a packet query takes (1, 8 or 16): the benchmark's */
     int render;        /* rtl_render_path */
+    rtl_ray_log *log;  /* NULL, or every ray the render traces (tests; on one thread) */
 } rtl_render_params;
 
 /* The tracer a thread of a render with these parameters uses: the
@@ -84,6 +85,9 @@ typedef struct rtl_pixel_sums {
     uint32_t n;
 } rtl_pixel_sums;
 
+/* One more sample, of colour c, into ps. */
+void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c);
+
 /* Traces pixel (x, y)'s samples ps->n .. upto-1 into ps. */
 void rtl_pixel_add_samples(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x, int y,
                            uint32_t upto, rtl_pixel_sums *ps);
@@ -99,6 +103,16 @@ void rtl_pixel_store(struct rtl_image *img, int x, int y, const rtl_pixel_sums *
 /* Work on the pixels [x0, x1) x [y0, y1) of a tile, by a thread's tracer. */
 typedef void (*rtl_tile_fn)(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0,
                             int x1, int y1, void *arg);
+
+/* The uniform render's tile (every pixel's every sample) the wavefront
+ * way (render/wavefront.c): a 4x4 pixel block's samples a batch at a
+ * time, each bounce's rays of a kind traced in packets, then their
+ * shadow segments grouped by light. The same rays as the recursive path,
+ * with the same hits; each sample's colour sums the same terms in
+ * another order. Not under the time-per-ray bug, whose times follow the
+ * order rays are spawned in. */
+void rtl_wavefront_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0, int x1,
+                        int y1, void *img);
 
 /* fn on every tile of the camera's image, over the threads of p (each
  * with its tracer and sampler, counting into per_thread[thread] when not

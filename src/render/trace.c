@@ -1,6 +1,10 @@
 #include "render/trace.h"
 
+#include <stdlib.h>
+#include <string.h>
+
 #include "materials/shading.h"
+#include "render/queue.h"
 
 /* What a hit is on: for a triangle, its instance and stored triangle. */
 typedef struct hit_on {
@@ -150,10 +154,31 @@ static rtl_query query_for(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kin
     return q;
 }
 
+static void log_ray(rtl_ray_log *log, const rtl_ray *ray, rtl_ray_kind kind, int found, const rtl_hit *hit)
+{
+    if (log->n == log->cap) {
+        size_t cap = log->cap ? 2 * log->cap : 1024;
+        rtl_ray_record *at = realloc(log->at, cap * sizeof *at);
+        if (!at) {
+            log->failed = 1;
+            return;
+        }
+        log->at = at, log->cap = cap;
+    }
+    rtl_ray_record *r = &log->at[log->n++];
+    memset(r, 0, sizeof *r);
+    r->ray = *ray, r->kind = kind, r->found = found;
+    if (found && hit)
+        r->hit = *hit;
+}
+
 int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_hit *hit)
 {
     rtl_query q = query_for(tr, ray, kind, INFINITY);
-    return rtl_accel_closest(tr->accel, ray, &q, hit);
+    int found = rtl_accel_closest(tr->accel, ray, &q, hit);
+    if (tr->log)
+        log_ray(tr->log, ray, kind, found, hit);
+    return found;
 }
 
 rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption)
@@ -178,13 +203,29 @@ rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *
 rtl_vec3 rtl_trace_surface(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, const rtl_surface *s,
                            rtl_vec3 absorption)
 {
-    rtl_vec3 c = rtl_shade(tr, s, s->depth, absorption);
-    if (absorption.x != RTL_R(0.0) || absorption.y != RTL_R(0.0) || absorption.z != RTL_R(0.0)) {
-        /* Beer's law over the distance travelled inside the medium. */
-        rtl_real dist = h->t * v3_len(ray->d);
-        c = v3_mul(c, v3(rtl_exp(-absorption.x * dist), rtl_exp(-absorption.y * dist), rtl_exp(-absorption.z * dist)));
+    if (absorption.x == RTL_R(0.0) && absorption.y == RTL_R(0.0) && absorption.z == RTL_R(0.0))
+        return rtl_shade(tr, s, s->depth, absorption);
+    /* Beer's law over the distance travelled inside the medium: of all
+     * the light the hit sends back, so also of what its queued rays bring. */
+    rtl_real dist = h->t * v3_len(ray->d);
+    rtl_vec3 kept = v3(rtl_exp(-absorption.x * dist), rtl_exp(-absorption.y * dist), rtl_exp(-absorption.z * dist));
+    if (tr->defer)
+        tr->defer->weight = v3_mul(tr->defer->weight, kept);
+    return v3_mul(rtl_shade(tr, s, s->depth, absorption), kept);
+}
+
+rtl_vec3 rtl_bounce(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption,
+                    rtl_vec3 tint, rtl_real share)
+{
+    if (tr->defer) {
+        if (rtl_queue_path(tr->defer, ray, kind, depth, absorption, v3_scale(tint, share)))
+            return v3(0, 0, 0);
+        /* No room: the whole subtree now, its own rays not queued. */
+        rtl_tracer now = *tr;
+        now.defer = NULL;
+        return v3_scale(v3_mul(tint, rtl_trace(&now, ray, kind, depth, absorption)), share);
     }
-    return c;
+    return v3_scale(v3_mul(tint, rtl_trace(tr, ray, kind, depth, absorption)), share);
 }
 
 /* The segment is closed at the light: a surface through the light blocks
@@ -196,7 +237,19 @@ int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to, rtl_real time
 {
     rtl_ray r = {from, v3_sub(to, from), time};
     rtl_query q = query_for(tr, &r, kind, SEGMENT_END);
-    return rtl_accel_any(tr->accel, &r, &q);
+    int blocked = rtl_accel_any(tr->accel, &r, &q);
+    if (tr->log)
+        log_ray(tr->log, &r, kind, blocked, NULL);
+    return blocked;
+}
+
+static void log_rays(const rtl_tracer *tr, const rtl_ray *rays, unsigned active, rtl_ray_kind kind, unsigned found,
+                     const rtl_hit *hits)
+{
+    for (unsigned m = active; tr->log && m; m &= m - 1) {
+        int j = __builtin_ctz(m);
+        log_ray(tr->log, &rays[j], kind, (int)(found >> j & 1), hits ? &hits[j] : NULL);
+    }
 }
 
 /* The watertight test's shear is a ray's own: its packets go a ray at a
@@ -215,7 +268,9 @@ unsigned rtl_closest_hits(const rtl_tracer *tr, const rtl_ray *rays, unsigned ac
     }
     rtl_query q = query_for(tr, &rays[__builtin_ctz(active)], kind, INFINITY);
     RTL_COUNT(tr->counters, rays[kind], (uint64_t)__builtin_popcount(active) - 1);
-    return rtl_accel_closest_n(tr->accel, rays, active, &q, hits);
+    found = rtl_accel_closest_n(tr->accel, rays, active, &q, hits);
+    log_rays(tr, rays, active, kind, found, hits);
+    return found;
 }
 
 unsigned rtl_occluded_n(const rtl_tracer *tr, const rtl_ray *rays, unsigned active, rtl_ray_kind kind)
@@ -227,13 +282,18 @@ unsigned rtl_occluded_n(const rtl_tracer *tr, const rtl_ray *rays, unsigned acti
         for (unsigned m = active; m; m &= m - 1) {
             const rtl_ray *r = &rays[__builtin_ctz(m)];
             rtl_query q = query_for(tr, r, kind, SEGMENT_END);
-            hit |= (unsigned)rtl_accel_any(tr->accel, r, &q) << __builtin_ctz(m);
+            int blocked = rtl_accel_any(tr->accel, r, &q);
+            if (tr->log)
+                log_ray(tr->log, r, kind, blocked, NULL);
+            hit |= (unsigned)blocked << __builtin_ctz(m);
         }
         return hit;
     }
     rtl_query q = query_for(tr, &rays[__builtin_ctz(active)], kind, SEGMENT_END);
     RTL_COUNT(tr->counters, rays[kind], (uint64_t)__builtin_popcount(active) - 1);
-    return rtl_accel_any_n(tr->accel, rays, active, &q);
+    hit = rtl_accel_any_n(tr->accel, rays, active, &q);
+    log_rays(tr, rays, active, kind, hit, NULL);
+    return hit;
 }
 
 rtl_real rtl_spawn_time(const rtl_tracer *tr, const rtl_surface *s)

@@ -40,18 +40,31 @@ typedef struct rtl_tracer {
      * lights and glossy bounces. NULL: none (ray queries without a
      * picture), and those take the centre of their domain. */
     rtl_pixel_sampler *sampler;
-    /* The answers of a camera ray's hit's point-light shadow rays, traced
-     * ahead as packets (render packets); NULL or none: every shadow ray
-     * is traced where it arises. */
-    struct rtl_shadow_answers *answers;
+    /* The wavefront render's queues (render/queue.h): while set, the
+     * shading queues the rays it spawns (rtl_bounce, and Blinn-Phong's
+     * shadow segments) instead of tracing them. NULL: traced at once. */
+    struct rtl_queues *defer;
+    struct rtl_ray_log *log; /* NULL, or every ray traced, with its answer */
 } rtl_tracer;
 
-/* Bit k of bits: whether the k-th shadow segment of the hit is blocked;
- * next: the one Blinn-Phong asks for next (materials/blinn_phong.c). */
-typedef struct rtl_shadow_answers {
-    uint64_t bits;
-    int n, next;
-} rtl_shadow_answers;
+/* A ray traced and what it found: the closest hit (found 1, hit set) or
+ * whether a shadow segment is blocked (found, hit zero). Zeroed before it
+ * is filled, so that records compare with memcmp. */
+typedef struct rtl_ray_record {
+    rtl_ray ray;
+    rtl_ray_kind kind;
+    int found;
+    rtl_hit hit;
+} rtl_ray_record;
+
+/* The rays of a render, for tests that compare two ways of rendering the
+ * same rays (one thread only: nothing orders two threads' appends).
+ * failed: a record was lost for want of memory. */
+typedef struct rtl_ray_log {
+    rtl_ray_record *at;
+    size_t n, cap;
+    int failed;
+} rtl_ray_log;
 
 /* 1/sqrt(x) and unit vectors the way the shading path makes them:
  * exactly, or with fast-math by the approximate reciprocal square root. */
@@ -83,12 +96,18 @@ typedef struct rtl_surface {
 rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption);
 
 /* The same for a ray whose closest hit is already found (NULL: none), as
- * a packet finds its rays' (render setting packets). */
+ * a packet finds its rays' (render setting wavefront). */
 rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit, int depth, rtl_vec3 absorption);
 
 /* The same from the hit's surface (rtl_surface_at, its depth set). */
 rtl_vec3 rtl_trace_surface(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, const rtl_surface *s,
                            rtl_vec3 absorption);
+
+/* A ray the shading at depth - 1 spawns, whose radiance it adds
+ * scaled by tint and by share: traced now (tint x radiance x share), or
+ * queued for the wavefront with that weight (tr->defer; then 0). */
+rtl_vec3 rtl_bounce(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption,
+                    rtl_vec3 tint, rtl_real share);
 
 /* The closest hit along ray, with the culling and counting its kind gets. */
 int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_hit *hit);

@@ -11,8 +11,10 @@
  * sample of camera rays and their shadow rays every accelerator must return
  * naive's closest hit (same primitive, same t) and naive's any-hit answer.
  * A scene with transformed or shared instances is also rendered with
- * instances flattened, which must pass the same accuracy gate; and each of
- * the transformation bugs must change at least one hw2 image.
+ * instances flattened, which must pass the same accuracy gate; each of
+ * the transformation bugs must change at least one hw2 image; and on
+ * bvh-wide the wavefront render must stay within one level of the
+ * recursive one on every channel.
  *
  * HW3 images are averages of random samples, so they are judged by the
  * noise gate (docs/scene-format.md, "Judging sampled images"): each camera
@@ -355,6 +357,32 @@ static void check_bugs(rtl_scene *s, int cam, const rtl_image *good, int hw)
     }
 }
 
+/* The wavefront render against the recursive one, on bvh-wide (which
+ * has packet queries): within one level on every channel (the order of a
+ * sample's additions is all that differs); HW3 at the gate's samples. */
+static void check_render_paths(rtl_scene *s, int cam)
+{
+    rtl_image *img[2];
+    for (int k = 0; k < 2; k++) {
+        rtl_settings *st = gate_settings("bvh-wide", "render", k ? "wavefront" : "recursive");
+        img[k] = rtl_render(s, cam, st);
+        rtl_settings_release(st);
+    }
+    size_t n = img[0] && img[1] ? (size_t)img[0]->width * img[0]->height * 3 : 0, differ = 0, far = 0;
+    for (size_t i = 0; i < n; i++) {
+        int d = rtl_to_byte(img[0]->data[i]) - rtl_to_byte(img[1]->data[i]);
+        differ += d != 0, far += d < -1 || d > 1;
+    }
+    int ok = n && !far;
+    printf("%s  %-36s wavefront        %zu of %zu channel values differ from recursive, %zu by more than one "
+           "level; render %.1f ms, recursive %.1f ms\n",
+           ok ? "ok  " : "FAIL", rtl_scene_camera_image_name(s, cam), differ, n, far, n ? img[1]->render_ms : 0.0,
+           n ? img[0]->render_ms : 0.0);
+    report(ok);
+    rtl_image_release(img[0]);
+    rtl_image_release(img[1]);
+}
+
 /* The noise gate's three numbers and its verdict, of 8-bit renders with
  * seeds 1 and 2 against the reference (see the top of this file). */
 static void noise_gate(const char *name, const rtl_image *a, const rtl_image *b, const unsigned char *ref)
@@ -419,6 +447,7 @@ static void check_sampled_camera(rtl_scene *s, int cam, const unsigned char *wan
     rtl_settings *st = gate_settings(ref_accel, NULL, NULL);
     rtl_image *few = gate ? rtl_render(s, cam, st) : NULL;
     if (few) {
+        check_render_paths(s, cam);
         gate_images(s, cam, few);
         gate_rays(s, cam);
         check_bugs(s, cam, few, 1);
@@ -469,6 +498,7 @@ static void check_camera(rtl_scene *s, int cam, const char *rel_dir, const rtl_s
             rtl_image_write(img, out);
         }
         if (gate) {
+            check_render_paths(s, cam);
             gate_images(s, cam, img);
             gate_rays(s, cam);
         }

@@ -74,37 +74,40 @@ t_bench_packets_find_what_single_rays_find() {
     done
     ! "$RTLAB" bench --packet 4 "$SRC/experiments/scenes/demo.json" 2>/dev/null
 }
-t_camera_packets_render_the_recursive_paths_image() {
+t_wavefront_renders_the_recursive_paths_image() {
     # Still, moving, sampled, instanced (moving instances under a
-    # transform): byte for byte, on a structure with packet queries and on
-    # one without (which renders the recursive way under either).
+    # transform): byte for byte here (a sample's terms summed in another
+    # order may round apart; these scenes' do not), on structures with
+    # packet queries and on one without (which renders the recursive way
+    # under either).
     /usr/bin/python3 "$SRC/experiments/generate.py" instances --triangles 300 --copies 20 --motion 1 --spp 2 \
         -o "$WORK/pinst" >/dev/null || return 1
     for d in "$SRC/experiments/scenes/demo.json" "$SRC/experiments/scenes/demo_sampled.json" "$WORK"/pinst/*.json; do
         for a in bvh-wide bvh-wide-q bvh-sah; do
             rm -rf "$WORK/rr" "$WORK/rp"
             "$RTLAB" --quiet --accel $a --spp 2 --render recursive -o "$WORK/rr" "$d" &&
-            "$RTLAB" --quiet --accel $a --spp 2 --render packets -o "$WORK/rp" "$d" || return 1
+            "$RTLAB" --quiet --accel $a --spp 2 --render wavefront -o "$WORK/rp" "$d" || return 1
             for f in "$WORK"/rr/*.png; do cmp "$f" "$WORK/rp/$(basename "$f")" || return 1; done
         done
     done
-    # The shadow rays that go ahead of the shading: several per hit (light
-    # samples), origins off the bug's epsilon, and the time-per-ray bug,
-    # under which they are traced where they arise.
+    # Several shadow segments per hit (light samples), origins off the
+    # bug's epsilon, the time-per-ray bug (rendered the recursive way), a
+    # stage without shadows, and a depth cap.
     d="$SRC/experiments/scenes/demo_sampled.json"
-    for extra in "--light-samples 3" "--bug no-shadow-epsilon" "--bug time-per-ray" "--stage shadows"; do
+    for extra in "--light-samples 3" "--bug no-shadow-epsilon" "--bug time-per-ray" "--stage specular" \
+                 "--max-depth 1"; do
         rm -rf "$WORK/rr" "$WORK/rp"
         # shellcheck disable=SC2086
         "$RTLAB" --quiet --accel bvh-wide --spp 2 $extra --render recursive -o "$WORK/rr" "$d" &&
-        "$RTLAB" --quiet --accel bvh-wide --spp 2 $extra --render packets -o "$WORK/rp" "$d" &&
+        "$RTLAB" --quiet --accel bvh-wide --spp 2 $extra --render wavefront -o "$WORK/rp" "$d" &&
         cmp "$WORK/rr/demo_sampled.png" "$WORK/rp/demo_sampled.png" || return 1
     done
     # The same rays of every kind, counted (box tests differ: a packet's
     # frustum test counts 8).
     r=$("$RTLAB" --stats --accel bvh-wide --spp 2 --render recursive -o "$WORK/rr" "$d" 2>&1 | grep -E '^ +rays ') &&
-    p=$("$RTLAB" --stats --accel bvh-wide --spp 2 --render packets -o "$WORK/rp" "$d" 2>&1 | grep -E '^ +rays ') &&
+    p=$("$RTLAB" --stats --accel bvh-wide --spp 2 --render wavefront -o "$WORK/rp" "$d" 2>&1 | grep -E '^ +rays ') &&
     [ "$(wc -l <<<"$r")" -eq 5 ] && [ "$r" = "$p" ] || { echo "$r"; echo "$p"; return 1; }
-    ! "$RTLAB" --render wavefront "$SRC/experiments/scenes/demo.json" 2>/dev/null
+    ! "$RTLAB" --render packets "$SRC/experiments/scenes/demo.json" 2>/dev/null
 }
 t_sampling_flags_are_settings_and_a_seed_decides_the_image() {
     "$RTLAB" --quiet -o "$WORK/s1" "$SRC/experiments/scenes/demo_sampled.json" &&

@@ -1,0 +1,147 @@
+/* The wavefront render traces the recursive path's rays: the same rays,
+ * each with the same answer, counted as a multiset (the order differs),
+ * and a picture within one level of it. Small scenes with every kind of
+ * ray: glass with Beer's law, mirrors, conductors, rough conductors,
+ * point and area lights with several light samples, the thin lens,
+ * moving objects and instances under transforms. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fixtures.h"
+#include "image/image.h"
+#include "render/render.h"
+#include "rtlab.h"
+#include "scene/scene.h"
+
+#define DEMO RTLAB_SOURCE_ROOT "/experiments/scenes/demo.json"
+#define DEMO_SAMPLED RTLAB_SOURCE_ROOT "/experiments/scenes/demo_sampled.json"
+
+/* A mesh drawn twice under transforms, one copy moving, beside glass and
+ * a rough mirror, lit by a point light and an area light. */
+static const char instanced_text[] =
+    "{\"Scene\": {\"MaxRecursionDepth\": \"4\", \"Cameras\": {\"Camera\": {\"Position\": \"0 0 4\","
+    " \"Gaze\": \"0 0 -1\", \"Up\": \"0 1 0\", \"NearPlane\": \"-0.8 0.8 -0.8 0.8\", \"NearDistance\": \"1\","
+    " \"ImageResolution\": \"24 24\", \"NumSamples\": \"4\", \"ImageName\": \"i.png\"}},"
+    " \"Lights\": {\"AmbientLight\": \"25 25 25\", \"PointLight\": {\"Position\": \"2 3 5\","
+    " \"Intensity\": \"4000 4000 4000\"}, \"AreaLight\": {\"Position\": \"0 3 1\", \"Normal\": \"0 -1 0\","
+    " \"Size\": \"1\", \"Radiance\": \"3000 3000 3000\"}},"
+    " \"Materials\": {\"Material\": [{\"_id\": \"1\", \"AmbientReflectance\": \"1 1 1\","
+    " \"DiffuseReflectance\": \"0.8 0.6 0.4\", \"SpecularReflectance\": \"0.5 0.5 0.5\", \"PhongExponent\": \"20\"},"
+    " {\"_id\": \"2\", \"_type\": \"dielectric\", \"AmbientReflectance\": \"0 0 0\", \"DiffuseReflectance\": \"0 0 0\","
+    " \"SpecularReflectance\": \"0 0 0\", \"RefractionIndex\": \"1.5\", \"AbsorptionCoefficient\": \"0.3 0.1 0.05\"},"
+    " {\"_id\": \"3\", \"_type\": \"mirror\", \"MirrorReflectance\": \"0.7 0.7 0.7\", \"Roughness\": \"0.2\"}]},"
+    " \"Transformations\": {\"Rotation\": {\"_id\": \"1\", \"_data\": \"40 1 1 0\"},"
+    " \"Translation\": [{\"_id\": \"1\", \"_data\": \"1.2 0 0\"}, {\"_id\": \"2\", \"_data\": \"-1.2 0.3 0\"}]},"
+    " \"VertexData\": {\"_data\": \"-0.5 -0.5 0  0.5 -0.5 0  0 0.5 0.3  0 0 -0.5  0 0 -1  0.8 -0.6 -1.5\"},"
+    " \"Objects\": {\"Mesh\": {\"_id\": \"1\", \"Material\": \"1\", \"_shadingMode\": \"smooth\","
+    " \"Faces\": {\"_data\": \"1 2 3 1 4 2 2 4 3 3 4 1\"}},"
+    " \"MeshInstance\": [{\"_baseMeshId\": \"1\", \"Transformations\": \"r1 t1\"},"
+    " {\"_baseMeshId\": \"1\", \"Transformations\": \"t2\", \"MotionBlur\": \"0 0.3 0\"}],"
+    " \"Sphere\": [{\"Material\": \"2\", \"Center\": \"5\", \"Radius\": \"0.5\"},"
+    " {\"Material\": \"3\", \"Center\": \"6\", \"Radius\": \"0.5\"}]}}}";
+
+/* 1 for a record before b: any fixed order of the bytes will do. */
+static int by_bytes(const void *a, const void *b) { return memcmp(a, b, sizeof(rtl_ray_record)); }
+
+/* Camera 0 of s rendered at w x h on one thread, its rays in *log. */
+static rtl_image *render_logged(rtl_scene *s, rtl_render_path path, int w, int h, int light_samples,
+                                rtl_ray_log *log)
+{
+    rtl_settings *st = rtl_settings_new();
+    assert_int_equal(rtl_settings_set(st, "accel", "bvh-wide"), RTL_ERROR_NONE);
+    assert_int_equal(rtl_scene_commit(s, st), RTL_ERROR_NONE);
+    rtl_settings_release(st);
+    rtl_render_params p = {.threads = 1, .cull = RTL_CULL_PRIMARY, .stage = RTL_STAGE_GLOSSY, .max_depth = -1,
+                           .spp = 3, .seed = 1, .light_samples = light_samples, .render = path, .log = log};
+    rtl_image *img = rtl_image_alloc(w, h);
+    rtl_counters counters = {0};
+    assert_non_null(img);
+    assert_int_equal(rtl_render_camera(s, s->ctx, 0, &p, img, &counters), RTL_ERROR_NONE);
+    assert_false(log->failed);
+    qsort(log->at, log->n, sizeof *log->at, by_bytes);
+    return img;
+}
+
+/* The two paths' logs hold the same records, and every kind of ray the
+ * scene has is among them; the images are within one level. */
+static void same_rays_and_picture(const char *path, int w, int h, int light_samples, int kinds)
+{
+    rtl_scene *s = rtl_scene_load(path);
+    assert_non_null(s);
+    rtl_ray_log rec = {0}, wave = {0};
+    rtl_image *a = render_logged(s, RTL_RENDER_RECURSIVE, w, h, light_samples, &rec);
+    rtl_image *b = render_logged(s, RTL_RENDER_WAVEFRONT, w, h, light_samples, &wave);
+    assert_int_equal(rec.n, wave.n);
+    assert_int_equal(memcmp(rec.at, wave.at, rec.n * sizeof *rec.at), 0);
+    int seen[RTL_RAY_KINDS] = {0}, nkinds = 0;
+    for (size_t i = 0; i < rec.n; i++)
+        nkinds += !seen[rec.at[i].kind]++;
+    assert_int_equal(nkinds, kinds);
+    for (size_t i = 0; i < (size_t)w * h * 3; i++) {
+        int d = rtl_to_byte(a->data[i]) - rtl_to_byte(b->data[i]);
+        assert_true(d >= -1 && d <= 1);
+    }
+    free(rec.at), free(wave.at);
+    rtl_image_release(a), rtl_image_release(b);
+    rtl_scene_release(s);
+}
+
+static void wavefront_traces_the_recursive_rays_of_glass_mirrors_and_point_lights(void **state)
+{
+    (void)state;
+    same_rays_and_picture(DEMO, 40, 30, 1, 4); /* primary, shadow, reflection, refraction */
+}
+
+static void wavefront_traces_the_recursive_rays_of_lens_motion_and_area_light_samples(void **state)
+{
+    (void)state;
+    same_rays_and_picture(DEMO_SAMPLED, 40, 30, 3, 3); /* primary, reflection, area shadow */
+}
+
+static void wavefront_traces_the_recursive_rays_of_moving_transformed_instances(void **state)
+{
+    (void)state;
+    same_rays_and_picture(fixture_write(fixture_dir(), "inst.json", instanced_text, strlen(instanced_text)), 24, 24,
+                          2, 5);
+}
+
+/* The log would be vacuous if the wavefront fell back to the recursive
+ * path: its camera rays come in packets, which a one-ray-at-a-time render
+ * never asks for, so the box tests it counts differ. */
+static void wavefront_is_taken_on_a_structure_with_packets(void **state)
+{
+    (void)state;
+    rtl_scene *s = rtl_scene_load(DEMO);
+    assert_non_null(s);
+    rtl_settings *st = rtl_settings_new();
+    rtl_settings_set(st, "accel", "bvh-wide");
+    assert_int_equal(rtl_scene_commit(s, st), RTL_ERROR_NONE);
+    rtl_settings_release(st);
+    uint64_t boxes[2];
+    for (int k = 0; k < 2; k++) {
+        rtl_render_params p = {.threads = 1, .stats = 1, .cull = RTL_CULL_PRIMARY, .stage = RTL_STAGE_GLOSSY,
+                               .max_depth = -1, .spp = 1, .seed = 1, .render = k ? RTL_RENDER_WAVEFRONT : RTL_RENDER_RECURSIVE};
+        rtl_image *img = rtl_image_alloc(40, 30);
+        rtl_counters c = {0};
+        assert_int_equal(rtl_render_camera(s, s->ctx, 0, &p, img, &c), RTL_ERROR_NONE);
+        boxes[k] = c.box_tests;
+        rtl_image_release(img);
+    }
+    assert_true(boxes[0] != boxes[1]);
+    rtl_scene_release(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(wavefront_traces_the_recursive_rays_of_glass_mirrors_and_point_lights),
+        cmocka_unit_test(wavefront_traces_the_recursive_rays_of_lens_motion_and_area_light_samples),
+        cmocka_unit_test(wavefront_traces_the_recursive_rays_of_moving_transformed_instances),
+        cmocka_unit_test(wavefront_is_taken_on_a_structure_with_packets),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
