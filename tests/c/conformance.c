@@ -14,7 +14,8 @@
  * instances flattened, which must pass the same accuracy gate; each of
  * the transformation bugs must change at least one hw2 image; and on
  * bvh-wide the wavefront render must stay within one level of the
- * recursive one on every channel.
+ * recursive one on every channel, and trace the same rays with the same
+ * answers (logged at 40 x 30 pixels).
  *
  * HW3 images are averages of random samples, so they are judged by the
  * noise gate (docs/scene-format.md, "Judging sampled images"): each camera
@@ -58,6 +59,7 @@
 #include "accel/accel.h"
 #include "image/image.h"
 #include "render/context.h"
+#include "render/render.h"
 #include "render/trace.h"
 #include "rtlab.h"
 #include "variants.h"
@@ -175,6 +177,10 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
             continue;
         }
         rtl_settings *st = gate_settings(other, hw3_variants[k][0], hw3_variants[k][1]);
+        /* The same rays the same way: a structure with packets renders
+         * the wavefront way by default, whose sums may round a level
+         * apart (check_render_paths holds that to one level). */
+        rtl_settings_set(st, "render", "recursive");
         rtl_image *img = rtl_render(s, cam, st);
         size_t differ = img ? 0 : n;
         for (size_t i = 0; img && i < n; i++)
@@ -357,6 +363,48 @@ static void check_bugs(rtl_scene *s, int cam, const rtl_image *good, int hw)
     }
 }
 
+static int record_order(const void *a, const void *b) { return memcmp(a, b, sizeof(rtl_ray_record)); }
+
+/* The rays of the camera's render at 40 x 30 (the same window, coarser),
+ * one thread, 2 samples for HW3, the given path, sorted; NULL on failure. */
+static rtl_ray_log *logged_rays(rtl_scene *s, int cam, rtl_render_path path)
+{
+    rtl_settings *st = settings_for("bvh-wide");
+    rtl_error err = rtl_scene_commit(s, st);
+    rtl_settings_release(st);
+    rtl_ray_log *log = calloc(1, sizeof *log);
+    rtl_image *img = rtl_image_alloc(40, 30);
+    rtl_render_params p = {.threads = 1, .cull = RTL_CULL_PRIMARY, .stage = RTL_STAGE_GLOSSY, .max_depth = -1,
+                           .spp = in_hw3 ? gate_spp : 0, .seed = 1, .light_samples = 1, .render = path, .log = log};
+    rtl_counters c = {0};
+    if (err || !log || !img || rtl_render_camera(s, s->ctx, cam, &p, img, &c) || log->failed) {
+        if (log)
+            free(log->at);
+        free(log);
+        log = NULL;
+    } else {
+        qsort(log->at, log->n, sizeof *log->at, record_order);
+    }
+    rtl_image_release(img);
+    return log;
+}
+
+/* The wavefront's rays are the recursive path's, each with its answer. */
+static void check_render_rays(rtl_scene *s, int cam)
+{
+    rtl_ray_log *a = logged_rays(s, cam, RTL_RENDER_RECURSIVE), *b = logged_rays(s, cam, RTL_RENDER_WAVEFRONT);
+    int ok = a && b && a->n == b->n && !memcmp(a->at, b->at, a->n * sizeof *a->at);
+    printf("%s  %-36s wavefront rays   %zu rays at 40x30, %zu by the recursive path: %s\n", ok ? "ok  " : "FAIL",
+           rtl_scene_camera_image_name(s, cam), b ? b->n : 0, a ? a->n : 0, ok ? "the same, with the same answers" : "they differ");
+    report(ok);
+    for (int k = 0; k < 2; k++) {
+        rtl_ray_log *l = k ? b : a;
+        if (l)
+            free(l->at);
+        free(l);
+    }
+}
+
 /* The wavefront render against the recursive one, on bvh-wide (which
  * has packet queries): within one level on every channel (the order of a
  * sample's additions is all that differs); HW3 at the gate's samples. */
@@ -374,6 +422,7 @@ static void check_render_paths(rtl_scene *s, int cam)
         differ += d != 0, far += d < -1 || d > 1;
     }
     int ok = n && !far;
+    check_render_rays(s, cam);
     printf("%s  %-36s wavefront        %zu of %zu channel values differ from recursive, %zu by more than one "
            "level; render %.1f ms, recursive %.1f ms\n",
            ok ? "ok  " : "FAIL", rtl_scene_camera_image_name(s, cam), differ, n, far, n ? img[1]->render_ms : 0.0,

@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -66,8 +67,8 @@ static rtl_image *render_logged(rtl_scene *s, rtl_render_path path, int w, int h
     return img;
 }
 
-/* The two paths' logs hold the same records, and every kind of ray the
- * scene has is among them; the images are within one level. */
+/* The two paths' logs hold the same records, and (kinds > 0) that many
+ * kinds of ray are among them; the images are within one level. */
 static void same_rays_and_picture(const char *path, int w, int h, int light_samples, int kinds)
 {
     rtl_scene *s = rtl_scene_load(path);
@@ -80,7 +81,8 @@ static void same_rays_and_picture(const char *path, int w, int h, int light_samp
     int seen[RTL_RAY_KINDS] = {0}, nkinds = 0;
     for (size_t i = 0; i < rec.n; i++)
         nkinds += !seen[rec.at[i].kind]++;
-    assert_int_equal(nkinds, kinds);
+    if (kinds)
+        assert_int_equal(nkinds, kinds);
     for (size_t i = 0; i < (size_t)w * h * 3; i++) {
         int d = rtl_to_byte(a->data[i]) - rtl_to_byte(b->data[i]);
         assert_true(d >= -1 && d <= 1);
@@ -107,6 +109,74 @@ static void wavefront_traces_the_recursive_rays_of_moving_transformed_instances(
     (void)state;
     same_rays_and_picture(fixture_write(fixture_dir(), "inst.json", instanced_text, strlen(instanced_text)), 24, 24,
                           2, 5);
+}
+
+/* A small random scene (seeded): a plane, a mesh of random triangles and
+ * spheres, some moving, of random materials (rough or not), under point
+ * lights and maybe an area light, seen through a lens or not. */
+static unsigned next(unsigned *st) { return *st = *st * 1103515245u + 12345u, *st >> 8; }
+static double uniform(unsigned *st, double lo, double hi) { return lo + (hi - lo) * (next(st) % 10000) / 10000.0; }
+
+static int append(char *buf, int at, int cap, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(buf + at, (size_t)(cap - at), fmt, ap);
+    va_end(ap);
+    assert_true(n >= 0 && at + n < cap);
+    return at + n;
+}
+
+static const char *random_scene(unsigned seed)
+{
+    static char text[32768];
+    enum { CAP = sizeof text, NV = 24, NS = 5 };
+    unsigned st = seed;
+    int at = append(text, 0, CAP, "{\"Scene\": {\"MaxRecursionDepth\": \"%u\", \"ShadowRayEpsilon\": \"1e-3\","
+                    " \"Cameras\": {\"Camera\": {\"Position\": \"0 0.5 5\", \"Gaze\": \"0 -0.1 -1\","
+                    " \"Up\": \"0 1 0\", \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1.5\","
+                    " \"ImageResolution\": \"16 16\", \"NumSamples\": \"4\", \"ImageName\": \"r.png\"%s}},",
+                    1 + next(&st) % 5, next(&st) % 2 ? ", \"ApertureSize\": \"0.1\", \"FocusDistance\": \"5\"" : "");
+    at = append(text, at, CAP, " \"Lights\": {\"AmbientLight\": \"20 20 20\", \"PointLight\": [");
+    int nl = 1 + (int)(next(&st) % 2);
+    for (int i = 0; i < nl; i++)
+        at = append(text, at, CAP, "%s{\"_id\": \"%d\", \"Position\": \"%.2f 4 %.2f\", \"Intensity\": \"2000 2000 2000\"}",
+                    i ? ", " : "", i + 1, uniform(&st, -3, 3), uniform(&st, -1, 4));
+    at = append(text, at, CAP, "]%s},", next(&st) % 2 ? ", \"AreaLight\": {\"Position\": \"0 3 0\", \"Normal\": \"0 -1 0\","
+                                                        " \"Size\": \"1.5\", \"Radiance\": \"2000 2000 2000\"}" : "");
+    at = append(text, at, CAP,
+                " \"Materials\": {\"Material\": [{\"_id\": \"1\", \"AmbientReflectance\": \"1 1 1\","
+                " \"DiffuseReflectance\": \"0.7 0.5 0.3\", \"SpecularReflectance\": \"0.4 0.4 0.4\", \"PhongExponent\": \"30\"},"
+                " {\"_id\": \"2\", \"_type\": \"mirror\", \"MirrorReflectance\": \"0.8 0.8 0.8\", \"Roughness\": \"%.2f\"},"
+                " {\"_id\": \"3\", \"_type\": \"conductor\", \"MirrorReflectance\": \"1 0.86 0.57\","
+                " \"RefractionIndex\": \"0.37\", \"AbsorptionIndex\": \"2.82\", \"Roughness\": \"%.2f\"},"
+                " {\"_id\": \"4\", \"_type\": \"dielectric\", \"AmbientReflectance\": \"0 0 0\","
+                " \"DiffuseReflectance\": \"0 0 0\", \"SpecularReflectance\": \"0 0 0\", \"RefractionIndex\": \"1.5\","
+                " \"AbsorptionCoefficient\": \"0.2 0.1 0.05\"}]},",
+                next(&st) % 2 ? uniform(&st, 0.05, 0.5) : 0.0, next(&st) % 2 ? uniform(&st, 0.05, 0.5) : 0.0);
+    at = append(text, at, CAP, " \"VertexData\": {\"_data\": \"0 -1 0");
+    for (int i = 1; i < NV; i++)
+        at = append(text, at, CAP, "  %.2f %.2f %.2f", uniform(&st, -2, 2), uniform(&st, -0.8, 2), uniform(&st, -3, 1));
+    at = append(text, at, CAP, "\"}, \"Objects\": {\"Plane\": {\"Material\": \"1\", \"Point\": \"1\", \"Normal\": \"0 1 0\"},"
+                               " \"Mesh\": {\"Material\": \"%u\", \"Faces\": {\"_data\": \"", 1 + next(&st) % 4);
+    for (int i = 0; i < 6; i++)
+        at = append(text, at, CAP, "%s%u %u %u", i ? " " : "", 2 + next(&st) % (NV - 1), 2 + next(&st) % (NV - 1),
+                    2 + next(&st) % (NV - 1));
+    at = append(text, at, CAP, "\"}}, \"Sphere\": [");
+    for (int i = 0; i < NS; i++) {
+        at = append(text, at, CAP, "%s{\"Material\": \"%u\", \"Center\": \"%u\", \"Radius\": \"%.2f\"", i ? ", " : "",
+                    1 + next(&st) % 4, 2 + next(&st) % (NV - 1), uniform(&st, 0.2, 0.7));
+        at = append(text, at, CAP, next(&st) % 3 ? "}" : ", \"MotionBlur\": \"0.3 0 0\"}");
+    }
+    append(text, at, CAP, "]}}}");
+    return fixture_write(fixture_dir(), "random.json", text, strlen(text));
+}
+
+static void wavefront_traces_the_recursive_rays_of_random_scenes(void **state)
+{
+    (void)state;
+    for (unsigned seed = 1; seed <= 12; seed++)
+        same_rays_and_picture(random_scene(seed), 16, 16, 1 + (int)(seed % 3), 0);
 }
 
 /* The log would be vacuous if the wavefront fell back to the recursive
@@ -141,6 +211,7 @@ int main(void)
         cmocka_unit_test(wavefront_traces_the_recursive_rays_of_glass_mirrors_and_point_lights),
         cmocka_unit_test(wavefront_traces_the_recursive_rays_of_lens_motion_and_area_light_samples),
         cmocka_unit_test(wavefront_traces_the_recursive_rays_of_moving_transformed_instances),
+        cmocka_unit_test(wavefront_traces_the_recursive_rays_of_random_scenes),
         cmocka_unit_test(wavefront_is_taken_on_a_structure_with_packets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
