@@ -143,14 +143,28 @@ static int same_objects(const rtl_scene *a, const rtl_scene *b)
 
 #define SAME_ARRAY(a, b, arr, n) ((a)->n == (b)->n && (!(a)->n || !memcmp((a)->arr, (b)->arr, (a)->n * sizeof *(a)->arr)))
 
+/* Whether the objects' Transformations lists name the same matrices.
+ * Only the entries that they name count: a camera's or a light's own
+ * (composed when the scene is read) change no geometry, and a camera
+ * orbit changes nothing else from frame to frame. */
+static int same_object_transforms(const rtl_scene *a, const rtl_scene *b)
+{
+    if (!SAME_ARRAY(a, b, xf_list, nxf_list))
+        return 0;
+    for (uint32_t i = 0; i < a->nxf_list; i++)
+        if (memcmp(&a->transforms[a->xf_list[i]], &b->transforms[b->xf_list[i]], sizeof *a->transforms))
+            return 0;
+    return 1;
+}
+
 /* Whether two loaded scenes lay out to the same geometry: everything
  * rtl_geometry_build reads. */
 static int same_geometry(const rtl_scene *a, const rtl_scene *b)
 {
     return a->isect_eps == b->isect_eps && a->ntris == b->ntris && SAME_ARRAY(a, b, vertices, nvertices) &&
            SAME_ARRAY(a, b, tri_info, nstored) && SAME_ARRAY(a, b, normals, nnormals) &&
-           SAME_ARRAY(a, b, spheres, nspheres) && SAME_ARRAY(a, b, planes, nplanes) &&
-           SAME_ARRAY(a, b, transforms, ntransforms) && SAME_ARRAY(a, b, xf_list, nxf_list) && same_objects(a, b);
+           SAME_ARRAY(a, b, spheres, nspheres) && SAME_ARRAY(a, b, planes, nplanes) && same_object_transforms(a, b) &&
+           same_objects(a, b);
 }
 
 rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path)

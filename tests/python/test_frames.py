@@ -59,6 +59,32 @@ def test_a_frame_whose_geometry_changed_is_laid_out_and_built_again(frames, tmp_
             assert scene.build_ms > 0
 
 
+def rotated_frames(frames, tmp_path, who):
+    """Three frames of frames[0] whose one difference is a Rotation that
+    `who` (the camera or the mesh) names: an orbit as HW2 writes it."""
+    ply = next(frames[0].parent.glob("*.ply"))
+    (tmp_path / ply.name).symlink_to(ply)
+    paths = []
+    for k, angle in enumerate((0, 20, 40)):
+        data = json.loads(frames[0].read_text())
+        data["Scene"]["Transformations"] = {"Rotation": {"_id": "1", "_data": f"{angle} 0 1 0"}}
+        target = data["Scene"]["Cameras"]["Camera"] if who == "camera" else data["Scene"]["Objects"]["Mesh"]
+        target["Transformations"] = "r1"
+        paths.append(tmp_path / f"rot-{who}-{k}.json")
+        paths[-1].write_text(json.dumps(data))
+    return paths
+
+
+@pytest.mark.parametrize("who, reuse", [("camera", True), ("mesh", False)])
+def test_a_transformation_only_the_camera_names_keeps_the_geometry(frames, tmp_path, who, reuse):
+    seen = [(scene.reused, rtlab.compare.to_bytes(scene.render(accel="bvh-sah")))
+            for scene in rtlab.sequence(rotated_frames(frames, tmp_path, who))]
+    assert [r for r, _ in seen] == [False, reuse, reuse]
+    paths = sorted(tmp_path.glob(f"rot-{who}-*.json"))
+    assert all(np.array_equal(img, alone(p, "bvh-sah")) for (_, img), p in zip(seen, paths))
+    assert not np.array_equal(seen[0][1], seen[1][1])  # the rotation does move something
+
+
 def test_the_predecessor_keeps_working_without_its_structure(frames):
     with rtlab.Scene.load(frames[0]) as first:
         want = rtlab.compare.to_bytes(first.render(accel="bvh-sah"))
