@@ -8,6 +8,7 @@ the course scenes: a scene JSON plus its mesh as a binary little-endian PLY.
     /usr/bin/python3 experiments/generate.py instances --copies 400 --motion 3 --spp 4 -o build/generated
     /usr/bin/python3 experiments/generate.py stability --scene thin-diagonal -o build/generated
     /usr/bin/python3 experiments/generate.py orbit --frames 60 --triangles 20000 -o build/generated/orbit
+    /usr/bin/python3 experiments/generate.py deform --frames 30 --triangles 60000 [--vary-count] -o build/generated/deform
 
 instances: one bumpy-sphere mesh drawn by --copies MeshInstances on a grid,
 each turned, scaled and moved (what instancing is for: flattened, it is
@@ -18,7 +19,12 @@ stability: one scene of the stability study
 (experiments/stability/generate.py, which defines them), for an ablation
 to list. orbit: --frames scene files of one bumpy sphere (one PLY they
 all read) seen by a camera going once round it, frame k at 360 k / N
-degrees: an animation whose geometry never changes. --name-only prints
+degrees: an animation whose geometry never changes. deform: --frames
+scene files of a static terrain (one PLY they all read) under a bumpy
+sphere whose ripples move, each frame's sphere in its own PLY (as the
+course's fluid animation stores its water); with --vary-count the
+sphere's triangle count changes from frame to frame too (no refit can
+follow it). --name-only prints
 the scene's file name (orbit: the first frame's) and writes nothing. Standard library only; 1M triangles take a few seconds.
 """
 import argparse
@@ -30,8 +36,9 @@ from array import array
 from pathlib import Path
 
 
-def bumpy_sphere(triangles):
-    # A UV sphere of nu x nv quads whose radius ripples; 2 nu (nv - 1) triangles.
+def bumpy_sphere(triangles, phase=0.0):
+    # A UV sphere of nu x nv quads whose radius ripples (the ripples moved
+    # along by phase); 2 nu (nv - 1) triangles.
     nv = max(4, int(math.sqrt(triangles / 4)))
     nu = max(4, triangles // (2 * (nv - 1)))
     xyz = array("f")
@@ -39,7 +46,8 @@ def bumpy_sphere(triangles):
         th = math.pi * j / nv
         for i in range(nu):
             ph = 2 * math.pi * i / nu
-            r = 1 + 0.05 * math.sin(9 * th) * math.cos(11 * ph) + 0.02 * math.sin(31 * ph + 17 * th)
+            r = (1 + 0.05 * math.sin(9 * th + phase) * math.cos(11 * ph)
+                 + 0.02 * math.sin(31 * ph + 17 * th + 2 * phase))
             xyz.extend((r * math.sin(th) * math.cos(ph), r * math.cos(th), r * math.sin(th) * math.sin(ph)))
     faces = array("i")
     for j in range(nv):
@@ -169,10 +177,46 @@ def orbit(args):
     print(args.output / (frame(0) + ".json"))
 
 
+def deform(args):
+    """Writes deform-S-M[-vary].ply (the static mesh, a terrain of about
+    2/3 of --triangles) and, per frame K, deform-...-fKKKK.ply (the moving
+    mesh: a bumpy sphere of about 1/3, its ripples moved along; with
+    --vary-count also its size, so that its triangle count changes from
+    frame to frame) and deform-...-fKKKK.json, which reads both."""
+    if args.frames < 1:
+        sys.exit("generate.py: --frames: must be at least 1")
+    total = args.triangles or 60000
+    ground, ground_faces, _ = terrain(2 * total // 3)
+    for k in range(1, len(ground), 3):
+        ground[k] -= 1.4  # under the sphere
+    sizes = [total // 3 * (4 + k % 3) // 4 if args.vary_count else total // 3 for k in range(args.frames)]
+    base = f"deform-{len(ground_faces) // 3}-{sizes[0]}" + ("-vary" if args.vary_count else "")
+    frame = lambda k: f"{base}-f{k:04d}"
+    if args.name_only:
+        print(frame(0) + ".json")
+        return
+    args.output.mkdir(parents=True, exist_ok=True)
+    write_ply(args.output / (base + ".ply"), ground, ground_faces)
+    for k in range(args.frames):
+        xyz, faces, _ = bumpy_sphere(sizes[k], phase=2 * math.pi * k / args.frames)
+        write_ply(args.output / (frame(k) + ".ply"), xyz, faces)
+        scene = scene_json(frame(k), base + ".ply", {"Position": "0 1.2 4.2", "GazePoint": "0 -0.3 0"}, True)
+        sc = scene["Scene"]
+        sc["Cameras"]["Camera"]["ImageResolution"] = "320 240"
+        sc["Materials"]["Material"] = [sc["Materials"]["Material"],
+                                       {"_id": "2", "AmbientReflectance": "1 1 1", "DiffuseReflectance": "0.2 0.35 0.6",
+                                        "SpecularReflectance": "0.6 0.6 0.6", "PhongExponent": "60"}]
+        sc["Objects"]["Mesh"] = [sc["Objects"]["Mesh"], {"_id": "2", "Material": "2", "_shadingMode": "smooth",
+                                                          "Faces": {"_plyFile": frame(k) + ".ply"}}]
+        (args.output / (frame(k) + ".json")).write_text(json.dumps(scene, indent=2) + "\n")
+    print(args.output / (frame(0) + ".json"))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("kind", choices=["bumpy-sphere", "terrain", "instances", "stability", "orbit"])
-    ap.add_argument("--frames", type=int, default=60, help="orbit: frames (scene files)")
+    ap.add_argument("kind", choices=["bumpy-sphere", "terrain", "instances", "stability", "orbit", "deform"])
+    ap.add_argument("--frames", type=int, default=60, help="orbit, deform: frames (scene files)")
+    ap.add_argument("--vary-count", action="store_true", help="deform: the moving mesh's triangle count changes")
     ap.add_argument("--scene", help="stability: the scene's name (experiments/stability/generate.py)")
     ap.add_argument("--triangles", type=int, help="of the mesh (default 1000000; instances: 5000)")
     ap.add_argument("--copies", type=int, default=1000, help="instances: MeshInstances of the mesh")
@@ -191,6 +235,8 @@ def main():
         return
     if args.kind == "orbit":
         return orbit(args)
+    if args.kind == "deform":
+        return deform(args)
     triangles = args.triangles or (5000 if args.kind == "instances" else 1_000_000)
     xyz, faces, camera = (terrain if args.kind == "terrain" else bumpy_sphere)(triangles)
     name = f"{args.kind}-{len(faces) // 3}" + (f"x{args.copies}" if args.kind == "instances" else "")

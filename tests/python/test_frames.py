@@ -169,3 +169,34 @@ def test_a_mesh_file_unchanged_between_frames_is_copied_and_the_read_it_saved_is
         assert first.ply_saved_ms == 0
         with rtlab.Scene.load_next(first, frames[1]) as second:
             assert second.ply_saved_ms > 0
+
+
+def deform_frames(tmp_path, *extra):
+    subprocess.run([sys.executable, str(ROOT / "experiments" / "generate.py"), "deform", "--frames", "3",
+                    "--triangles", "1500", *extra, "-o", str(tmp_path)], check=True, capture_output=True)
+    return sorted(tmp_path.glob("deform-*-f*.json"))
+
+
+def meshes_read(path):
+    return [m["Faces"]["_plyFile"] for m in json.loads(path.read_text())["Scene"]["Objects"]["Mesh"]]
+
+
+def test_deform_frames_share_the_static_mesh_and_move_the_other(tmp_path):
+    frames = deform_frames(tmp_path)
+    static, moving = zip(*(meshes_read(f) for f in frames))
+    assert len(set(static)) == 1 and len(set(moving)) == 3
+    plies = [(tmp_path / m).read_bytes() for m in moving]
+    assert len(set(plies)) == 3 and len({len(p) for p in plies}) == 1  # moved, same size
+    seen = [(scene.primitive_count, rtlab.compare.to_bytes(scene.render(accel="bvh-sah")))
+            for scene in rtlab.sequence(frames)]
+    assert len({n for n, _ in seen}) == 1
+    assert all(np.array_equal(img, alone(f, "bvh-sah")) for (_, img), f in zip(seen, frames))
+    assert not np.array_equal(seen[0][1], seen[1][1])
+
+
+def test_deform_vary_count_changes_the_moving_mesh_triangle_count(tmp_path):
+    counts = []
+    for f in deform_frames(tmp_path, "--vary-count"):
+        with rtlab.Scene.load(f) as s:
+            counts.append(s.primitive_count)
+    assert len(set(counts)) == 3
