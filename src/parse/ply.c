@@ -577,12 +577,14 @@ typedef struct cached_ply {
     off_t size;
     struct timespec mtime;
     double read_ms; /* what reading it took */
+    unsigned used;  /* the last scene that read it */
     rtl_ply_mesh mesh;
 } cached_ply;
 
 struct rtl_ply_cache {
     cached_ply *files;
     int n, cap;
+    unsigned scene; /* the one being read */
 };
 
 rtl_ply_cache *rtl_ply_cache_new(void) { return calloc(1, sizeof(rtl_ply_cache)); }
@@ -597,6 +599,23 @@ void rtl_ply_cache_free(rtl_ply_cache *c)
     }
     free(c->files);
     free(c);
+}
+
+static void drop(rtl_ply_cache *c, int i)
+{
+    free(c->files[i].path);
+    rtl_ply_free(&c->files[i].mesh);
+    c->files[i] = c->files[--c->n];
+}
+
+void rtl_ply_cache_next_scene(rtl_ply_cache *c)
+{
+    if (!c)
+        return;
+    for (int i = c->n - 1; i >= 0; i--)
+        if (c->files[i].used != c->scene)
+            drop(c, i);
+    c->scene++;
 }
 
 static int copy_mesh(const rtl_ply_mesh *from, rtl_ply_mesh *to)
@@ -626,8 +645,13 @@ rtl_error rtl_ply_read_cached(rtl_ply_cache *c, const char *path, rtl_ply_mesh *
     if (!c || stat(path, &st) != 0)
         return rtl_ply_read(path, out); /* which names the error */
     for (int i = 0; i < c->n; i++) {
-        if (!same_file(&c->files[i], path, &st))
+        if (strcmp(c->files[i].path, path))
             continue;
+        if (!same_file(&c->files[i], path, &st)) {
+            drop(c, i); /* rewritten since: read below, kept in its place */
+            break;
+        }
+        c->files[i].used = c->scene;
         double t0 = rtl_now_ms();
         if (!copy_mesh(&c->files[i].mesh, out))
             return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory", path);
@@ -648,7 +672,7 @@ rtl_error rtl_ply_read_cached(rtl_ply_cache *c, const char *path, rtl_ply_mesh *
         c->files = files, c->cap = cap;
     }
     cached_ply *f = &c->files[c->n];
-    *f = (cached_ply){strdup(path), st.st_size, st.st_mtim, read_ms, {0}};
+    *f = (cached_ply){strdup(path), st.st_size, st.st_mtim, read_ms, c->scene, {0}};
     if (f->path && copy_mesh(out, &f->mesh))
         c->n++;
     else

@@ -8,6 +8,7 @@
 
 #include "parse/json_read.h"
 #include "parse/objects.h"
+#include "parse/ply.h"
 #include "parse/transforms.h"
 #include "util/error.h"
 #include "util/file.h"
@@ -469,6 +470,7 @@ struct rtl_scene *rtl_scene_read_json(const char *path) { return rtl_scene_read_
 
 struct rtl_scene *rtl_scene_read_json_cached(const char *path, struct rtl_ply_cache *cache)
 {
+    rtl_ply_cache_next_scene(cache);
     char *text;
     size_t size;
     if (rtl_read_file(path, MAX_SCENE_BYTES, &text, &size))

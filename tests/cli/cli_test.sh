@@ -213,6 +213,17 @@ t_several_scenes_render_in_one_run_as_each_alone() {
     for f in "$WORK"/orbit/orbit-*-f000*.json; do "$RTLAB" --quiet --accel bvh-sah -o "$WORK/o_one" "$f" || return 1; done
     for p in "$WORK"/o_one/*.png; do cmp -s "$p" "$WORK/o_seq/$(basename "$p")" || return 1; done
 }
+# Each frame reads a new moving mesh; under make test-sanitize,
+# LeakSanitizer fails the run on anything left unfreed at its end. A frame
+# that writes an earlier frame's image again is warned of by name.
+t_a_deforming_sequence_renders_each_frame_and_warns_of_a_repeated_image() {
+    /usr/bin/python3 "$SRC/experiments/generate.py" deform --frames 3 --triangles 900 -o "$WORK/deform" >/dev/null || return 1
+    set -- "$WORK"/deform/deform-*-f000*.json
+    out=$("$RTLAB" --accel bvh-sah -o "$WORK/o_deform" "$@" "$1" 2>&1) || { echo "$out"; return 1; }
+    grep -q "^4 of 4 scenes in .*reused for 0," <<<"$out" || { echo "$out"; return 1; }
+    [ "$(grep -c "writes this image again, over an earlier scene's" <<<"$out")" -eq 1 ] || { echo "$out"; return 1; }
+    [ "$(ls "$WORK/o_deform" | wc -l)" -eq 3 ]
+}
 
 t_auto_in_a_sequence_weighs_every_frame_and_says_so_once() {
     [ -d "$WORK/orbit" ] || /usr/bin/python3 "$SRC/experiments/generate.py" orbit --frames 3 --triangles 500 -o "$WORK/orbit" >/dev/null || return 1
