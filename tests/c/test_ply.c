@@ -4,8 +4,12 @@
 #include <stddef.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <fcntl.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "parse/ply.h"
 
@@ -208,6 +212,54 @@ static void non_numeric_ascii_value_is_an_error(void **state)
     assert_error_contains("vertex[1]");
 }
 
+/* A one-triangle ASCII PLY at path whose first vertex's x is the digit
+ * x: the same size whatever x, and its modification time kept at `at`. */
+static void write_tri(const char *path, char x, const struct timespec *at)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "ply\nformat ascii 1.0\n%selement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+            "%c 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", header_xyz, x);
+    fclose(f);
+    const struct timespec times[2] = {*at, *at};
+    assert_int_equal(utimensat(AT_FDCWD, path, times, 0), 0);
+}
+
+static float first_x(rtl_ply_cache *c, const char *path)
+{
+    rtl_ply_mesh m;
+    double saved;
+    assert_int_equal(rtl_ply_read_cached(c, path, &m, &saved), RTL_ERROR_NONE);
+    float x = m.xyz[0];
+    rtl_ply_free(&m);
+    return x;
+}
+
+/* The cache answers from memory only for files the scene before read: a
+ * file rewritten without a change of size or time shows whether it was
+ * still held. */
+static void cache_drops_files_the_scene_before_did_not_read(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rtlab-ply-XXXXXX", a[64], b[64];
+    assert_non_null(mkdtemp(dir));
+    snprintf(a, sizeof a, "%s/a.ply", dir), snprintf(b, sizeof b, "%s/b.ply", dir);
+    const struct timespec at = {1000000000, 0};
+    write_tri(a, '0', &at), write_tri(b, '0', &at);
+    rtl_ply_cache *c = rtl_ply_cache_new();
+    rtl_ply_cache_next_scene(c); /* scene 1 reads both */
+    assert_float_equal(first_x(c, a), 0.0f, 0);
+    assert_float_equal(first_x(c, b), 0.0f, 0);
+    rtl_ply_cache_next_scene(c); /* scene 2 reads a alone */
+    assert_float_equal(first_x(c, a), 0.0f, 0);
+    write_tri(a, '9', &at), write_tri(b, '9', &at);
+    rtl_ply_cache_next_scene(c); /* scene 3: a still held, b dropped */
+    assert_float_equal(first_x(c, a), 0.0f, 0);
+    assert_float_equal(first_x(c, b), 9.0f, 0);
+    rtl_ply_cache_free(c);
+    unlink(a), unlink(b), rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -224,6 +276,7 @@ int main(void)
         cmocka_unit_test(missing_magic_is_an_error),
         cmocka_unit_test(header_without_end_is_an_error),
         cmocka_unit_test(non_numeric_ascii_value_is_an_error),
+        cmocka_unit_test(cache_drops_files_the_scene_before_did_not_read),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
