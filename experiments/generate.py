@@ -156,18 +156,26 @@ def stability_scene(name, out):
     mod.SCENES[name](out)
 
 
-def orbit(args):
-    """Writes orbit-T.ply and orbit-T-fKKKK.json for K < frames."""
-    if args.frames < 1:
-        sys.exit("generate.py: --frames: must be at least 1")
-    xyz, faces, _ = bumpy_sphere(args.triangles or 20000)
-    base = f"orbit-{len(faces) // 3}"
+def frames_named(args, base, xyz, faces):
+    """The name of frame k of a sequence whose frames all read base.ply,
+    as a function of k, having written base.ply; or, with --name-only,
+    None, having printed frame 0's scene file name."""
     frame = lambda k: f"{base}-f{k:04d}"
     if args.name_only:
         print(frame(0) + ".json")
-        return
+        return None
     args.output.mkdir(parents=True, exist_ok=True)
     write_ply(args.output / (base + ".ply"), xyz, faces)
+    return frame
+
+
+def orbit(args):
+    """Writes orbit-T.ply and orbit-T-fKKKK.json for K < frames."""
+    xyz, faces, _ = bumpy_sphere(args.triangles or 20000)
+    base = f"orbit-{len(faces) // 3}"
+    frame = frames_named(args, base, xyz, faces)
+    if frame is None:
+        return
     for k in range(args.frames):
         a = 2 * math.pi * k / args.frames
         camera = {"Position": f"{3.2 * math.sin(a):.6f} 0.6 {3.2 * math.cos(a):.6f}", "GazePoint": "0 0 0"}
@@ -183,20 +191,15 @@ def deform(args):
     mesh: a bumpy sphere of about 1/3, its ripples moved along; with
     --vary-count also its size, so that its triangle count changes from
     frame to frame) and deform-...-fKKKK.json, which reads both."""
-    if args.frames < 1:
-        sys.exit("generate.py: --frames: must be at least 1")
     total = args.triangles or 60000
     ground, ground_faces, _ = terrain(2 * total // 3)
     for k in range(1, len(ground), 3):
         ground[k] -= 1.4  # under the sphere
     sizes = [total // 3 * (4 + k % 3) // 4 if args.vary_count else total // 3 for k in range(args.frames)]
     base = f"deform-{len(ground_faces) // 3}-{sizes[0]}" + ("-vary" if args.vary_count else "")
-    frame = lambda k: f"{base}-f{k:04d}"
-    if args.name_only:
-        print(frame(0) + ".json")
+    frame = frames_named(args, base, ground, ground_faces)
+    if frame is None:
         return
-    args.output.mkdir(parents=True, exist_ok=True)
-    write_ply(args.output / (base + ".ply"), ground, ground_faces)
     for k in range(args.frames):
         xyz, faces, _ = bumpy_sphere(sizes[k], phase=2 * math.pi * k / args.frames)
         write_ply(args.output / (frame(k) + ".ply"), xyz, faces)
@@ -233,6 +236,8 @@ def main():
             stability_scene(args.scene, args.output)
         print(f"{args.scene}.json" if args.name_only else args.output / f"{args.scene}.json")
         return
+    if args.kind in ("orbit", "deform") and args.frames < 1:
+        ap.error("--frames: must be at least 1")
     if args.kind == "orbit":
         return orbit(args)
     if args.kind == "deform":

@@ -251,6 +251,22 @@ class Scene:
         self.last_render_ms = lib.rtl_image_render_ms(img)
         return _as_array(img, with_samples=True)
 
+    def render_file(self, path, camera=0, **settings):
+        """Renders one camera as render() does and writes it to path (PNG,
+        or EXR by the name) with the library's writer, the file rtlab
+        writes: the same bytes."""
+        index = self._camera_index(camera)
+        with _Settings(settings) as st:
+            img = lib.rtl_render(self._h(), index, st.handle)
+        if not img:
+            raise _error()
+        try:
+            self.last_render_ms = lib.rtl_image_render_ms(img)
+            if lib.rtl_image_write(img, str(path).encode()):
+                raise _error()
+        finally:
+            lib.rtl_image_release(img)
+
     def heatmap(self, what="nodes", camera=0, **settings):
         """(image, top): the false-colour picture of rtlab --heatmap (what =
         "nodes" or "tests": the cost of each camera ray; "spp": the samples

@@ -12,15 +12,12 @@ import pytest
 import rtlab
 import rtlab.compare
 
-from conftest import ROOT
+from conftest import ROOT, generate, orbit_frames
 
 
 @pytest.fixture(scope="module")
 def frames(tmp_path_factory):
-    out = tmp_path_factory.mktemp("orbit")
-    subprocess.run([sys.executable, str(ROOT / "experiments" / "generate.py"), "orbit", "--frames", "3",
-                    "--triangles", "800", "-o", str(out)], check=True, capture_output=True)
-    return sorted(out.glob("orbit-*-f*.json"))
+    return orbit_frames(tmp_path_factory.mktemp("orbit"), 3, 800)
 
 
 def alone(path, accel):
@@ -172,8 +169,7 @@ def test_a_mesh_file_unchanged_between_frames_is_copied_and_the_read_it_saved_is
 
 
 def deform_frames(tmp_path, *extra):
-    subprocess.run([sys.executable, str(ROOT / "experiments" / "generate.py"), "deform", "--frames", "3",
-                    "--triangles", "1500", *extra, "-o", str(tmp_path)], check=True, capture_output=True)
+    generate(tmp_path, "deform", "--frames", "3", "--triangles", "1500", *extra)
     return sorted(tmp_path.glob("deform-*-f*.json"))
 
 

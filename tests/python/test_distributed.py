@@ -1,0 +1,77 @@
+"""Renders on a Dask cluster (rtlab.distributed): the frames of a
+sequence spread over two local worker processes come back as the bytes
+a local run writes, also when a worker dies mid-run."""
+import hashlib
+import os
+import signal
+import time
+
+import pytest
+
+import rtlab
+import rtlab.compare
+from rtlab import distributed as rd
+
+from conftest import orbit_frames
+
+dask = pytest.importorskip("distributed")
+
+
+def test_runs_are_consecutive_frames_of_near_equal_size():
+    runs = rd.runs_of(range(7), 3)
+    assert runs == [[0, 1, 2], [3, 4], [5, 6]]
+    assert rd.runs_of(range(2), 5) == [[0], [1]]
+
+
+@pytest.fixture(scope="module")
+def frames(tmp_path_factory):
+    return orbit_frames(tmp_path_factory.mktemp("orbit"), 6, 800)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    with dask.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c, \
+            dask.Client(c) as client:
+        yield client
+
+
+def local_digests(frames, out, **settings):
+    """What one local run writes: each image's sha256."""
+    out.mkdir()
+    digests = {}
+    for scene in rtlab.sequence(frames):
+        for cam in scene.cameras:
+            scene.render_file(out / cam.image_name, cam.index, **settings)
+            digests[cam.image_name] = hashlib.sha256((out / cam.image_name).read_bytes()).hexdigest()
+    return digests
+
+
+def test_a_sequence_on_two_workers_writes_the_local_runs_bytes(frames, cluster, tmp_path):
+    want = local_digests(frames, tmp_path / "local", accel="bvh-sah")
+    got = rd.render_frames(frames, cluster, out_dir=tmp_path / "remote", accel="bvh-sah")
+    assert [os.path.basename(p) for p, _ in got] == list(want)
+    assert {os.path.basename(p): d for p, d in got} == want
+
+
+def test_images_come_back_when_no_folder_is_given(frames, cluster):
+    got = rd.render_frames(frames[:2], cluster, accel="bvh-sah")
+    with rtlab.Scene.load(frames[1]) as s:
+        want = rtlab.compare.to_bytes(s.render(accel="bvh-sah"))
+    assert got[1][0] == frames[1].with_suffix(".png").name and (got[1][1] == want).all()
+
+
+def test_a_worker_killed_mid_run_has_its_frames_rendered_again_the_same(frames, cluster, tmp_path):
+    settings = {"accel": "bvh-sah", "spp": 24}
+    want = local_digests(frames, tmp_path / "local", **settings)
+    pids = cluster.run(os.getpid)
+    futures = [cluster.submit(rd.render_run, run, str(tmp_path / "remote"), settings, pure=False)
+               for run in rd.runs_of([str(f) for f in frames], 2)]
+    (tmp_path / "remote").mkdir()
+    deadline = time.time() + 30
+    while time.time() < deadline and len([w for w, t in cluster.processing().items() if t]) < 2:
+        time.sleep(0.05)
+    victim = next(w for w, t in cluster.processing().items() if t)
+    os.kill(pids[victim], signal.SIGKILL)
+    got = [item for answer in cluster.gather(futures) for item in answer]
+    assert {os.path.basename(p): d for p, d in got} == want
+    assert pids[victim] not in cluster.run(os.getpid).values()  # it did die
