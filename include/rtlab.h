@@ -331,6 +331,14 @@ typedef struct rtl_image rtl_image;
  * is independent of the thread count, bit for bit. NULL on failure. */
 RTL_API rtl_image *rtl_render(rtl_scene *scene, int camera, const rtl_settings *settings);
 
+/* The pixels [x0, x1) x [y0, y1) of rtl_render's image alone, in an image
+ * of (x1 - x0) x (y1 - y0): each the value it has in the whole image, so
+ * that parts rendered apart (on a cluster) put together are the whole.
+ * Fails for a region outside the camera's image, or under scale below 1
+ * or adaptive sampling, whose pixels depend on their neighbours'. */
+RTL_API rtl_image *rtl_render_region(rtl_scene *scene, int camera, const rtl_settings *settings, int x0, int y0,
+                                     int x1, int y1);
+
 RTL_API int rtl_image_width(const rtl_image *image);
 RTL_API int rtl_image_height(const rtl_image *image);
 

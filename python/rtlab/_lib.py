@@ -71,6 +71,7 @@ _PROTOTYPES = {
     "rtl_scene_progress": (c_double, [c_void_p]),
     "rtl_scene_cancel": (None, [c_void_p]),
     "rtl_render": (c_void_p, [c_void_p, c_int, c_void_p]),
+    "rtl_render_region": (c_void_p, [c_void_p, c_int, c_void_p, c_int, c_int, c_int, c_int]),
     "rtl_image_width": (c_int, [c_void_p]),
     "rtl_image_height": (c_int, [c_void_p]),
     "rtl_image_data": (ctypes.POINTER(ctypes.c_float), [c_void_p]),

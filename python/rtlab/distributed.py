@@ -1,11 +1,15 @@
 """Renders on a Dask cluster (dask.distributed): a sequence's frames spread
 over the workers, consecutive frames together so that each worker's run
-reuses geometry and structure from frame to frame as one local run does.
+reuses geometry and structure from frame to frame as one local run does;
+or one heavy frame cut into bands of rows that the workers render and the
+client puts together.
 
     from distributed import Client
     import rtlab.distributed
     written = rtlab.distributed.render_frames(paths, Client("tcp://host:8786"), out_dir="/shared/out",
                                               accel="bvh-wide")
+
+    image = rtlab.distributed.render_tiles("/shared/frame.json", client, spp=900)   # H x W x 3 uint8
 
     python3 -m rtlab.distributed --dask tcp://host:8786 -o /shared/out frame*.json
 
@@ -70,9 +74,35 @@ def render_frames(paths, client, out_dir=None, parts=None, **settings):
     return [item for answer in client.gather(futures) for item in answer]
 
 
+def render_band(path, camera, y0, y1, settings):
+    """On a worker: rows [y0, y1) of the camera's image, as uint8."""
+    import rtlab
+    import rtlab.compare
+    with rtlab.Scene.load(path) as scene:
+        width = scene.cameras[scene._camera_index(camera)].width
+        return rtlab.compare.to_bytes(scene.render_region(0, y0, width, y1, camera, **settings))
+
+
+def render_tiles(path, client, camera=0, bands=None, **settings):
+    """One frame of the scene at `path` in `bands` bands of rows (default:
+    four per worker thread, so that a slow worker holds up less), rendered
+    on the cluster and put together: the H x W x 3 uint8 image a local
+    render gives, byte for byte."""
+    import numpy as np
+    import rtlab
+    path = str(Path(path).resolve())
+    with rtlab.Scene.load(path) as scene:
+        height = scene.cameras[scene._camera_index(camera)].height
+    if bands is None:
+        bands = 4 * (sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()) or 1)
+    rows = runs_of(range(height), bands)
+    futures = [client.submit(render_band, path, camera, r[0], r[-1] + 1, settings, pure=False) for r in rows]
+    return np.concatenate(client.gather(futures), axis=0)
+
+
 def main(argv=None):
-    ap = argparse.ArgumentParser(description="render a sequence of scenes on a Dask cluster")
-    ap.add_argument("scenes", nargs="+", help="the frames, in order")
+    ap = argparse.ArgumentParser(description="render a sequence of scenes, or one scene in bands, on a Dask cluster")
+    ap.add_argument("scenes", nargs="+", help="the frames, in order; one scene: its image in bands of rows")
     ap.add_argument("--dask", metavar="ADDRESS", required=True, help="the Dask scheduler's address")
     ap.add_argument("-o", "--output", default=".", help="folder for the images, which every worker must see")
     ap.add_argument("--accel", help="accelerator (default: the library's)")
@@ -80,6 +110,16 @@ def main(argv=None):
     from distributed import Client
     settings = {"accel": args.accel} if args.accel else {}
     with Client(args.dask) as client:
+        if len(args.scenes) == 1:
+            import rtlab
+            import rtlab.compare
+            with rtlab.Scene.load(args.scenes[0]) as scene:
+                name = scene.cameras[0].image_name
+            target = Path(args.output) / name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            rtlab.compare.write_image(target, render_tiles(args.scenes[0], client, **settings))
+            print(f"{target}")
+            return 0
         for path, digest in render_frames(args.scenes, client, out_dir=args.output, **settings):
             print(f"{path} sha256={digest}")
     return 0

@@ -251,6 +251,18 @@ class Scene:
         self.last_render_ms = lib.rtl_image_render_ms(img)
         return _as_array(img, with_samples=True)
 
+    def render_region(self, x0, y0, x1, y1, camera=0, **settings):
+        """The pixels [x0, x1) x [y0, y1) of render()'s image alone, as an
+        Image of (y1 - y0) x (x1 - x0): each the value it has in the whole
+        image (not under scale below 1 or adaptive sampling)."""
+        index = self._camera_index(camera)
+        with _Settings(settings) as st:
+            img = lib.rtl_render_region(self._h(), index, st.handle, x0, y0, x1, y1)
+        if not img:
+            raise _error()
+        self.last_render_ms = lib.rtl_image_render_ms(img)
+        return _as_array(img, with_samples=True)
+
     def render_file(self, path, camera=0, **settings):
         """Renders one camera as render() does and writes it to path (PNG,
         or EXR by the name) with the library's writer, the file rtlab

@@ -26,6 +26,7 @@
 #define rtl_image_write rtld_image_write
 #define rtl_render rtld_render
 #define rtl_render_heatmap rtld_render_heatmap
+#define rtl_render_region rtld_render_region
 #define rtl_scene_accel_note rtld_scene_accel_note
 #define rtl_scene_area_light_count rtld_scene_area_light_count
 #define rtl_scene_build_ms rtld_scene_build_ms

@@ -11,6 +11,7 @@ void *rtld_scene_load_next(void *prev, const char *path);
 void rtld_scene_release(void *scene);
 rtl_error rtld_scene_commit(void *scene, const void *settings);
 rtl_image *rtld_render(void *scene, int camera, const void *settings);
+rtl_image *rtld_render_region(void *scene, int camera, const void *settings, int x0, int y0, int x1, int y1);
 rtl_image *rtld_render_heatmap(void *scene, int camera, const void *settings, const char *what, double *top);
 rtl_error rtld_bench(void *scene, int camera, const void *settings, double min_seconds, rtl_bench_result *r);
 double rtld_scene_build_ms(const void *scene);
@@ -33,7 +34,7 @@ const char *rtld_accel_name(int i);
 
 const rtl_double_core rtl_double = {
     rtld_scene_load,      rtld_scene_load_next,  rtld_scene_release,    rtld_scene_commit,
-    rtld_render,          rtld_render_heatmap,   rtld_bench,            rtld_scene_build_ms,
+    rtld_render,          rtld_render_region,    rtld_render_heatmap,   rtld_bench,            rtld_scene_build_ms,
     rtld_scene_layout_ms, rtld_scene_accel_note, rtld_scene_stat_count, rtld_scene_stat_name,
     rtld_scene_stat_value, rtld_scene_progress,  rtld_scene_cancel,     rtld_scene_reused,
     rtld_scene_reused_ms,

@@ -20,6 +20,7 @@ typedef struct rtl_double_core {
     void (*scene_release)(void *scene);
     rtl_error (*scene_commit)(void *scene, const void *settings);
     rtl_image *(*render)(void *scene, int camera, const void *settings);
+    rtl_image *(*render_region)(void *scene, int camera, const void *settings, int x0, int y0, int x1, int y1);
     rtl_image *(*render_heatmap)(void *scene, int camera, const void *settings, const char *what, double *top);
     rtl_error (*bench)(void *scene, int camera, const void *settings, double min_seconds, rtl_bench_result *r);
     double (*scene_build_ms)(const void *scene);

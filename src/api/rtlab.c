@@ -503,25 +503,47 @@ static void samples_per_pixel(const struct rtl_image *img, double out[3])
     out[0] = sum / (double)n, out[1] = lo, out[2] = hi;
 }
 
-rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
+/* Why the region win (x0, y0, x1, y1) of camera cam cannot be rendered
+ * under st, or NULL. */
+static const char *region_refused(const rtl_camera *cam, const struct rtl_settings *st, const int *win)
 {
+    if (win[0] < 0 || win[1] < 0 || win[0] >= win[2] || win[1] >= win[3] || win[2] > cam->width ||
+        win[3] > cam->height)
+        return "the region is empty or outside the camera's image";
+    if (st->scale < RTL_R(1.0))
+        return "not with scale below 1 (a pixel resampled from its neighbours)";
+    if (st->adaptive > 0.0f)
+        return "not with adaptive sampling (a pixel samples while its neighbours are uncertain)";
+    return NULL;
+}
+
+/* rtl_render, or with win (x0, y0, x1, y1) rtl_render_region. */
+static rtl_image *render(rtl_scene *s, int camera, const rtl_settings *settings, const int *win)
+{
+    const char *fn = win ? "rtl_render_region" : "rtl_render";
     rtl_error_clear();
     if (!s || !camera_at(s, camera)) {
-        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_render: %s", s ? "camera index out of range" : "NULL scene");
+        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "%s: %s", fn, s ? "camera index out of range" : "NULL scene");
         return NULL;
     }
     struct rtl_settings local;
     const struct rtl_settings *st = settings_or_defaults(settings, &local);
+    const rtl_camera *cam = &s->cameras[camera];
+    const char *why = win ? region_refused(cam, st, win) : NULL;
+    if (why) {
+        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "%s: %d %d %d %d: %s", fn, win[0], win[1], win[2], win[3], why);
+        return NULL;
+    }
     TWIN_ROUTE(s, st, NULL, {
-        rtl_image *img = rtl_double.render(twin, camera, d);
+        rtl_image *img = win ? rtl_double.render_region(twin, camera, d, win[0], win[1], win[2], win[3])
+                             : rtl_double.render(twin, camera, d);
         twin_end(d, !img);
         return img;
     });
     if (commit(s, st, st->bugs))
         return NULL;
-    const rtl_camera *cam = &s->cameras[camera];
     /* scale < 1: fewer pixels traced, then resampled to the camera's. */
-    int w = cam->width, h = cam->height;
+    int w = win ? win[2] - win[0] : cam->width, h = win ? win[3] - win[1] : cam->height;
     if (st->scale < RTL_R(1.0)) {
         w = (int)rtl_lround((rtl_real)w * st->scale), h = (int)rtl_lround((rtl_real)h * st->scale);
         w = w > 0 ? w : 1, h = h > 0 ? h : 1;
@@ -529,7 +551,9 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
     struct rtl_image *img = rtl_image_alloc(w, h);
     if (!img)
         return NULL;
-    const rtl_render_params p = render_params(st);
+    rtl_render_params p = render_params(st);
+    if (win)
+        memcpy(p.window, win, sizeof p.window);
     double t0 = rtl_now_ms();
     rtl_counters counters = {0};
     if (rtl_render_camera(s, s->ctx, camera, &p, img, &counters)) {
@@ -538,7 +562,7 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
     }
     if (st->stats)
         samples_per_pixel(img, s->ctx->render_spp);
-    if (w != cam->width || h != cam->height) {
+    if (!win && (w != cam->width || h != cam->height)) {
         struct rtl_image *full = rtl_image_resized(img, cam->width, cam->height);
         rtl_image_release(img);
         if (!(img = full))
@@ -551,6 +575,17 @@ rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
         rtl_stats_update(s->ctx);
     }
     return img;
+}
+
+rtl_image *rtl_render(rtl_scene *s, int camera, const rtl_settings *settings)
+{
+    return render(s, camera, settings, NULL);
+}
+
+rtl_image *rtl_render_region(rtl_scene *s, int camera, const rtl_settings *settings, int x0, int y0, int x1, int y1)
+{
+    const int win[4] = {x0, y0, x1, y1};
+    return render(s, camera, settings, win);
 }
 
 rtl_image *rtl_render_heatmap(rtl_scene *s, int camera, const rtl_settings *settings, const char *what, double *top)

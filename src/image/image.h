@@ -12,6 +12,7 @@ struct rtl_image {
      * count, 0..255 units squared). */
     float *samples, *variance;
     double render_ms;
+    int x0, y0; /* where its first pixel is in the camera's image (a region's; 0 0 otherwise) */
 };
 
 struct rtl_image *rtl_image_alloc(int width, int height);

@@ -73,7 +73,7 @@ rtl_error rtl_render_adaptive(const struct rtl_scene *scene, rtl_context *ctx, c
         return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for adaptive sampling of a %dx%d image", w, h);
     }
     /* Progress counts the tiles of every round there may be. */
-    atomic_store(&ctx->progress_total, rtl_tile_count(cam) * rounds_of(plan));
+    atomic_store(&ctx->progress_total, rtl_tile_count(cam, p) * rounds_of(plan));
     memset(active, 1, n);
     sample_round r = {sums, active, plan->min_spp, w};
     for (;;) {

@@ -90,7 +90,7 @@ int rtl_pixel_above(const rtl_pixel_sums *ps, float target)
 void rtl_pixel_store(struct rtl_image *img, int x, int y, const rtl_pixel_sums *ps)
 {
     rtl_vec3 c = ps->n == 1 ? ps->sum : v3_scale(ps->sum, RTL_R(1.0) / (rtl_real)ps->n);
-    size_t at = (size_t)y * img->width + x;
+    size_t at = (size_t)(y - img->y0) * img->width + (x - img->x0);
     float *px = img->data + at * 3;
     px[0] = (float)c.x;
     px[1] = (float)c.y;
@@ -114,17 +114,32 @@ static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_
         }
 }
 
-long rtl_tile_count(const rtl_camera *cam)
+/* The tiles' rows and columns [c0, c1) x [r0, r1) that cover the image's
+ * pixels (a region's only, under p->window). */
+static void tile_span(const rtl_camera *cam, const rtl_render_params *p, int *c0, int *r0, int *c1, int *r1)
 {
-    return (long)((cam->width + TILE - 1) / TILE) * ((cam->height + TILE - 1) / TILE);
+    const int *w = p->window;
+    int whole = !w[2];
+    *c0 = whole ? 0 : w[0] / TILE, *r0 = whole ? 0 : w[1] / TILE;
+    *c1 = ((whole ? cam->width : w[2]) + TILE - 1) / TILE, *r1 = ((whole ? cam->height : w[3]) + TILE - 1) / TILE;
+}
+
+long rtl_tile_count(const rtl_camera *cam, const rtl_render_params *p)
+{
+    int c0, r0, c1, r1;
+    tile_span(cam, p, &c0, &r0, &c1, &r1);
+    return (long)(c1 - c0) * (r1 - r0);
 }
 
 void rtl_render_tiles(const struct rtl_scene *scene, rtl_context *ctx, const rtl_render_params *p,
                       const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_counters *per_thread, rtl_tile_fn fn,
                       void *arg)
 {
-    int tiles_x = (cam->width + TILE - 1) / TILE;
-    long ntiles = rtl_tile_count(cam);
+    int c0, r0, c1, r1;
+    tile_span(cam, p, &c0, &r0, &c1, &r1);
+    const int *win = p->window, whole = !win[2];
+    int tiles_x = c1 - c0;
+    long ntiles = rtl_tile_count(cam, p);
 #pragma omp parallel num_threads(p->log ? 1 : rtl_thread_count(p->threads))
     {
         rtl_pixel_sampler sampler = {0};
@@ -135,9 +150,12 @@ void rtl_render_tiles(const struct rtl_scene *scene, rtl_context *ctx, const rtl
         for (long t = 0; t < ntiles; t++) {
             if (atomic_load_explicit(&ctx->cancel, memory_order_relaxed))
                 continue;
-            int x0 = (int)(t % tiles_x) * TILE, y0 = (int)(t / tiles_x) * TILE;
-            fn(&tr, cam, pl, x0, y0, x0 + TILE < cam->width ? x0 + TILE : cam->width,
-               y0 + TILE < cam->height ? y0 + TILE : cam->height, arg);
+            int x0 = (c0 + (int)(t % tiles_x)) * TILE, y0 = (r0 + (int)(t / tiles_x)) * TILE;
+            int x1 = x0 + TILE < cam->width ? x0 + TILE : cam->width, y1 = y0 + TILE < cam->height ? y0 + TILE : cam->height;
+            if (!whole) /* the tile's part in the region */
+                x0 = x0 > win[0] ? x0 : win[0], y0 = y0 > win[1] ? y0 : win[1], x1 = x1 < win[2] ? x1 : win[2],
+                y1 = y1 < win[3] ? y1 : win[3];
+            fn(&tr, cam, pl, x0, y0, x1, y1, arg);
             atomic_fetch_add_explicit(&ctx->progress_done, 1, memory_order_relaxed);
         }
     }
@@ -181,15 +199,19 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
     rtl_camera bugged = scene->cameras[camera];
     if (p->bugs & RTL_BUG_UNNORMALIZED_U)
         bugged.u = bugged.u_raw;
-    /* The same window, sampled at the image's size. */
-    bugged.width = img->width, bugged.height = img->height;
+    /* The same window, sampled at the image's size; a region is part of
+     * the camera's own image. */
+    if (!p->window[2])
+        bugged.width = img->width, bugged.height = img->height;
+    else
+        img->x0 = p->window[0], img->y0 = p->window[1];
     const rtl_camera *cam = &bugged;
     int threads = rtl_thread_count(p->threads);
     rtl_counters *per_thread = p->stats ? calloc((size_t)threads, sizeof *per_thread) : NULL;
     if (p->stats && !per_thread)
         return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "out of memory for statistics");
     atomic_store(&ctx->progress_done, 0);
-    atomic_store(&ctx->progress_total, rtl_tile_count(cam));
+    atomic_store(&ctx->progress_total, rtl_tile_count(cam, p));
     const rtl_pixel_plan plan = rtl_pixel_plan_make(cam, p, rtl_geometry_moving(ctx->geom));
     rtl_error err = RTL_ERROR_NONE;
     /* A hit's light samples are parts of its sample (rtl_sampler_split). */

@@ -30,6 +30,9 @@ typedef struct rtl_render_params {
     int packet;        /* rays a packet query takes (1, 8 or 16): the benchmark's */
     int render;        /* rtl_render_path */
     rtl_ray_log *log;  /* NULL, or every ray the render traces (tests; on one thread) */
+    /* x0, y0, x1, y1: only the camera's pixels [x0, x1) x [y0, y1), into
+     * an image of that size (rtl_render_region); all zero: every pixel. */
+    int window[4];
 } rtl_render_params;
 
 /* The tracer a thread of a render with these parameters uses: the
@@ -122,8 +125,8 @@ void rtl_render_tiles(const struct rtl_scene *scene, rtl_context *ctx, const rtl
                       const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_counters *per_thread, rtl_tile_fn fn,
                       void *arg);
 
-/* The tiles of the camera's image. */
-long rtl_tile_count(const rtl_camera *cam);
+/* The tiles of the camera's image (of its region, under p->window). */
+long rtl_tile_count(const rtl_camera *cam, const rtl_render_params *p);
 
 /* Threads a parallel region should use for a `threads` setting. */
 int rtl_thread_count(int threads);

@@ -37,7 +37,7 @@ static void trace_paths(rtl_tracer *tr, wave *w, const rtl_path *paths, size_t n
         rtl_hit hits[RTL_RAYS_MAX];
         for (int j = 0; j < k; j++)
             rays[j] = paths[b + j].ray;
-        unsigned active = k == 32 ? ~0u : (1u << k) - 1;
+        unsigned active = (1u << k) - 1; /* k <= RTL_RAYS_MAX = 16 */
         unsigned found = rtl_closest_hits(tr, rays, active, paths[b].kind, hits);
         for (int j = 0; j < k; j++) {
             const rtl_path *p = &paths[b + j];

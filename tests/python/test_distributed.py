@@ -12,7 +12,7 @@ import rtlab
 import rtlab.compare
 from rtlab import distributed as rd
 
-from conftest import orbit_frames
+from conftest import ROOT, orbit_frames
 
 dask = pytest.importorskip("distributed")
 
@@ -75,3 +75,35 @@ def test_a_worker_killed_mid_run_has_its_frames_rendered_again_the_same(frames, 
     got = [item for answer in cluster.gather(futures) for item in answer]
     assert {os.path.basename(p): d for p, d in got} == want
     assert pids[victim] not in cluster.run(os.getpid).values()  # it did die
+
+
+SAMPLED = ROOT / "experiments" / "scenes" / "demo_sampled.json"
+
+
+@pytest.mark.parametrize("precision", ["float", "double"])
+def test_a_region_is_that_part_of_the_whole_image(precision):
+    with rtlab.Scene.load(SAMPLED) as s:
+        whole = s.render(spp=3, precision=precision)
+        part = s.render_region(5, 7, 123, 61, spp=3, precision=precision)  # not on tile or block edges
+        assert part.shape == (54, 118, 3)
+        assert (part == whole[7:61, 5:123]).all()
+        assert (part.samples == whole.samples[7:61, 5:123]).all()
+
+
+@pytest.mark.parametrize("region, settings, why", [
+    ((0, 0, 400, 10), {}, "outside the camera's image"),
+    ((10, 10, 10, 20), {}, "empty"),
+    ((0, 0, 10, 10), {"scale": 0.5}, "scale below 1"),
+    ((0, 0, 10, 10), {"adaptive": 1.0}, "adaptive sampling"),
+])
+def test_a_region_that_cannot_be_a_part_is_refused_by_name(region, settings, why):
+    with rtlab.Scene.load(SAMPLED) as s:
+        with pytest.raises(rtlab.RtlabError, match=why):
+            s.render_region(*region, **settings)
+
+
+def test_one_sampled_frame_in_bands_on_two_workers_is_the_local_image(cluster):
+    with rtlab.Scene.load(SAMPLED) as s:
+        want = rtlab.compare.to_bytes(s.render(spp=4))
+    got = rd.render_tiles(SAMPLED, cluster, bands=5, spp=4)
+    assert got.shape == want.shape and (got == want).all()
