@@ -156,6 +156,9 @@ rtlab_dep = declare_dependency(link_with : librtlab, include_directories : inclu
 
 rtlab_exe = executable('rtlab', 'src/cli/main.c', 'src/cli/scene_args.c', 'src/cli/video.c',
   dependencies : [rtlab_dep, threads_dep],
+  # --dask hands the run to this checkout's Python harness.
+  c_args : ['-DRTLAB_PYTHON="/usr/bin/python3"',
+            '-DRTLAB_PYTHON_DIR="@0@"'.format(meson.project_source_root() / 'python')],
   install : true,
   install_rpath : get_option('prefix') / get_option('libdir'))
 
@@ -165,9 +168,10 @@ rtlab_exe = executable('rtlab', 'src/cli/main.c', 'src/cli/scene_args.c', 'src/c
 py = import('python').find_installation('/usr/bin/python3', modules : ['numpy', 'OpenImageIO'], required : false)
 if py.found()
   py.install_sources(files(
-    'python/rtlab/__init__.py', 'python/rtlab/_lib.py', 'python/rtlab/ablate.py', 'python/rtlab/compare.py',
-    'python/rtlab/config.py', 'python/rtlab/errors.py', 'python/rtlab/milestones.py', 'python/rtlab/results.py',
-    'python/rtlab/scene.py', 'python/rtlab/table.py'),
+    'python/rtlab/__init__.py', 'python/rtlab/_lib.py', 'python/rtlab/ablate.py', 'python/rtlab/cheapest.py',
+    'python/rtlab/compare.py', 'python/rtlab/config.py', 'python/rtlab/converge.py', 'python/rtlab/distributed.py',
+    'python/rtlab/errors.py', 'python/rtlab/milestones.py', 'python/rtlab/results.py', 'python/rtlab/scene.py',
+    'python/rtlab/stability.py', 'python/rtlab/sweep.py', 'python/rtlab/table.py'),
     subdir : 'rtlab')
   configure_file(input : 'python/rtlab/_installed.py.in', output : '_installed.py',
     configuration : {'LIBDIR' : get_option('prefix') / get_option('libdir')},

@@ -106,19 +106,29 @@ def main(argv=None):
     ap.add_argument("--dask", metavar="ADDRESS", required=True, help="the Dask scheduler's address")
     ap.add_argument("-o", "--output", default=".", help="folder for the images, which every worker must see")
     ap.add_argument("--accel", help="accelerator (default: the library's)")
+    ap.add_argument("--setting", action="append", default=[], metavar="NAME=VALUE",
+                    help="a render setting (rtlab.h's names), as many as wanted; rtlab --dask passes its own")
     args = ap.parse_args(argv)
     from distributed import Client
     settings = {"accel": args.accel} if args.accel else {}
+    for pair in args.setting:
+        name, sep, value = pair.partition("=")
+        if not sep or not name:
+            ap.error(f"--setting: '{pair}' is not NAME=VALUE")
+        settings[name] = value
     with Client(args.dask) as client:
         if len(args.scenes) == 1:
+            # Each camera in bands; written by OpenImageIO: the pixels of
+            # rtlab's PNG, in OIIO's encoding of them.
             import rtlab
             import rtlab.compare
             with rtlab.Scene.load(args.scenes[0]) as scene:
-                name = scene.cameras[0].image_name
-            target = Path(args.output) / name
-            target.parent.mkdir(parents=True, exist_ok=True)
-            rtlab.compare.write_image(target, render_tiles(args.scenes[0], client, **settings))
-            print(f"{target}")
+                cameras = scene.cameras
+            Path(args.output).mkdir(parents=True, exist_ok=True)
+            for cam in cameras:
+                target = Path(args.output) / cam.image_name
+                rtlab.compare.write_image(target, render_tiles(args.scenes[0], client, cam.index, **settings))
+                print(target)
             return 0
         for path, digest in render_frames(args.scenes, client, out_dir=args.output, **settings):
             print(f"{path} sha256={digest}")

@@ -22,6 +22,10 @@ typedef struct options {
     char *const *scenes;       /* every scene to render, in order */
     int nscenes;
     const char *video;         /* --video: the frames assembled here */
+    const char *dask;          /* --dask: the scheduler the run is handed to */
+    /* The settings given, in order, for --dask to pass on. */
+    const char *given[96][2];
+    int ngiven;
     double fps;
     /* The images written, in order (--video's frames, and repeats warned
      * of): NUL-ended, one after another in one growing block, name_at[i]
@@ -116,6 +120,9 @@ static void usage(FILE *f)
                "  --camera ID        render only the camera with this _id\n"
                "  --exr              write linear float OpenEXR instead of PNG\n"
                "  --quiet            print errors only\n"
+               "  --dask ADDRESS     hand the run to a Dask cluster (python3 -m rtlab.distributed): a\n"
+               "                     sequence's frames in runs of consecutive frames, one scene in bands\n"
+               "                     of rows; the same images (docs/cluster.md)\n"
                "  --video FILE       also assemble the images, in order, into FILE (.mp4 or .gif) with\n"
                "                     ffmpeg; the images stay\n"
                "  --fps N            --video's frame rate (default 30)\n"
@@ -513,12 +520,66 @@ static void list(int (*count)(void), const char *(*name)(int), const char *(*des
         printf("%-*s  %s\n", width, name(i), description(i));
 }
 
-static int set(rtl_settings *st, const char *key, const char *value)
+static int set(options *o, rtl_settings *st, const char *key, const char *value)
 {
-    if (rtl_settings_set(st, key, value) == RTL_ERROR_NONE)
+    if (rtl_settings_set(st, key, value) != RTL_ERROR_NONE) {
+        fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
+        return 0;
+    }
+    if (o->ngiven == (int)(sizeof o->given / sizeof o->given[0])) {
+        fprintf(stderr, "rtlab: %s: too many settings\n", key);
+        return 0;
+    }
+    o->given[o->ngiven][0] = key, o->given[o->ngiven++][1] = value;
+    return 1;
+}
+
+/* --dask: the run handed to the Python harness, `python3 -m
+ * rtlab.distributed` (python/rtlab/distributed.py), with the settings
+ * given and the scenes; returns only when that cannot start. The harness
+ * is looked for in this checkout first, and loads this program's library. */
+static int hand_to_dask(const options *o)
+{
+    static const char *const not_with[] = {"--video", "--heatmap", "--exr", "--camera"};
+    const int used[] = {!!o->video, !!o->heatmap, o->exr, !!o->camera};
+    for (size_t i = 0; i < sizeof used / sizeof used[0]; i++)
+        if (used[i]) {
+            fprintf(stderr, "rtlab: --dask: not with %s\n", not_with[i]);
+            return 1;
+        }
+    char **args = calloc((size_t)(8 + 2 * o->ngiven + o->nscenes), sizeof *args);
+    char (*pairs)[512] = calloc((size_t)o->ngiven + 1, sizeof *pairs);
+    if (!args || !pairs) {
+        fprintf(stderr, "rtlab: out of memory\n");
         return 1;
-    fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
-    return 0;
+    }
+    int n = 0;
+    args[n++] = RTLAB_PYTHON, args[n++] = "-m", args[n++] = "rtlab.distributed";
+    args[n++] = "--dask", args[n++] = (char *)o->dask, args[n++] = "-o", args[n++] = (char *)o->output_dir;
+    for (int i = 0; i < o->ngiven; i++) {
+        snprintf(pairs[i], sizeof pairs[i], "%s=%s", o->given[i][0], o->given[i][1]);
+        args[n++] = "--setting", args[n++] = pairs[i];
+    }
+    for (int i = 0; i < o->nscenes; i++)
+        args[n++] = o->scenes[i];
+    char exe[4096], lib[4200], path[8192];
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len > 0) {
+        exe[len] = '\0';
+        char *slash = strrchr(exe, '/');
+        if (slash)
+            *slash = '\0';
+        snprintf(lib, sizeof lib, "%s/librtlab.so", exe);
+        if (access(lib, R_OK) == 0 && !getenv("RTLAB_LIBRARY"))
+            setenv("RTLAB_LIBRARY", lib, 1);
+    }
+    const char *pp = getenv("PYTHONPATH");
+    snprintf(path, sizeof path, "%s%s%s", RTLAB_PYTHON_DIR, pp && *pp ? ":" : "", pp ? pp : "");
+    setenv("PYTHONPATH", path, 1);
+    fflush(stdout);
+    execv(RTLAB_PYTHON, args);
+    fprintf(stderr, "rtlab: --dask: cannot run %s: %s\n", RTLAB_PYTHON, strerror(errno));
+    return 1;
 }
 
 int main(int argc, char **argv)
@@ -526,7 +587,7 @@ int main(int argc, char **argv)
     enum {
         OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP,
         OPT_SETTING, OPT_STATS, OPT_SECONDS, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS,
-        OPT_ALLOW_UNSUPPORTED, OPT_VIDEO, OPT_FPS, OPT_LIST_SAMPLERS
+        OPT_ALLOW_UNSUPPORTED, OPT_VIDEO, OPT_FPS, OPT_LIST_SAMPLERS, OPT_DASK
     };
     /* An OPT_SETTING flag sets the setting of its own name (settings.c
      * validates it). */
@@ -557,6 +618,7 @@ int main(int argc, char **argv)
         {"adaptive-window", required_argument, NULL, OPT_SETTING},
         {"light-samples", required_argument, NULL, OPT_SETTING},
         {"packet", required_argument, NULL, OPT_SETTING}, {"render", required_argument, NULL, OPT_SETTING},
+        {"dask", required_argument, NULL, OPT_DASK},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0, .fps = 30};
@@ -572,12 +634,12 @@ int main(int argc, char **argv)
     int c, ok = 1, at = 0;
     while (ok && (c = getopt_long(argc, argv, "t:o:h", longopts, &at)) != -1) {
         switch (c) {
-        case OPT_SETTING: ok = set(st, longopts[at].name, optarg); break;
+        case OPT_SETTING: ok = set(&o, st, longopts[at].name, optarg); break;
         case OPT_ACCEL:
             if (is_bench && !strcmp(optarg, "all"))
                 o.bench_all = 1;
             else
-                ok = set(st, "accel", optarg);
+                ok = set(&o, st, "accel", optarg);
             break;
         case OPT_HEATMAP:
             o.heatmap = optarg;
@@ -598,8 +660,8 @@ int main(int argc, char **argv)
             list(rtl_sampler_count, rtl_sampler_name, rtl_sampler_description);
             rtl_settings_release(st);
             return 0;
-        case OPT_ALLOW_UNSUPPORTED: ok = set(st, "allow-unsupported", "on"); break;
-        case OPT_STATS: ok = set(st, "stats", "on"); o.stats = 1; break;
+        case OPT_ALLOW_UNSUPPORTED: ok = set(&o, st, "allow-unsupported", "on"); break;
+        case OPT_STATS: ok = set(&o, st, "stats", "on"); o.stats = 1; break;
         case OPT_SECONDS:
             o.bench_seconds = atof(optarg);
             if (!(o.bench_seconds >= 0 && o.bench_seconds < 1e6)) {
@@ -607,10 +669,11 @@ int main(int argc, char **argv)
                 ok = 0;
             }
             break;
-        case 't': ok = set(st, "threads", optarg); break;
+        case 't': ok = set(&o, st, "threads", optarg); break;
         case 'o': o.output_dir = optarg; break;
         case OPT_CAMERA: o.camera = optarg; break;
         case OPT_VIDEO: o.video = optarg; break;
+        case OPT_DASK: o.dask = optarg; break;
         case OPT_FPS:
             o.fps = atof(optarg);
             if (!(o.fps > 0 && o.fps <= 1000)) {
@@ -651,13 +714,17 @@ int main(int argc, char **argv)
         char frames[16];
         snprintf(frames, sizeof frames, "%d", o.nscenes);
         if (ok && !is_bench && o.nscenes > 1)
-            ok = set(st, "frames", frames);
+            ok = set(&o, st, "frames", frames);
         struct sigaction sa;
         memset(&sa, 0, sizeof sa);
         sa.sa_handler = on_signal;
         sigaction(SIGINT, &sa, NULL);
         sigaction(SIGTERM, &sa, NULL);
-        if (ok)
+        if (ok && o.dask && is_bench)
+            fprintf(stderr, "rtlab: --dask: not with bench\n");
+        else if (ok && o.dask)
+            status = hand_to_dask(&o);
+        else if (ok)
             status = is_bench ? bench(&o, st) : run(&o, st);
         scene_args_free(scenes);
     }

@@ -4,6 +4,7 @@ a local run writes, also when a worker dies mid-run."""
 import hashlib
 import os
 import signal
+import subprocess
 import time
 
 import pytest
@@ -107,3 +108,31 @@ def test_one_sampled_frame_in_bands_on_two_workers_is_the_local_image(cluster):
         want = rtlab.compare.to_bytes(s.render(spp=4))
     got = rd.render_tiles(SAMPLED, cluster, bands=5, spp=4)
     assert got.shape == want.shape and (got == want).all()
+
+
+def png_pixels(path):
+    import OpenImageIO as oiio
+    return oiio.ImageInput.open(str(path)).read_image("uint8")
+
+
+def test_the_cli_hands_a_sequence_and_a_single_frame_to_the_cluster(frames, cluster, tmp_path):
+    rtlab_exe = os.path.join(os.environ.get("RTLAB_BUILD_DIR", str(ROOT / "build")), "rtlab")
+    address = cluster.scheduler.address
+    run = lambda *args: subprocess.run([rtlab_exe, *args], capture_output=True, text=True, check=True)
+    run("--quiet", "--accel", "bvh-sah", "--spp", "2", "-o", str(tmp_path / "local"), *map(str, frames[:3]))
+    out = run("--dask", address, "--accel", "bvh-sah", "--spp", "2", "-o", str(tmp_path / "remote"),
+              *map(str, frames[:3])).stdout
+    assert out.count("sha256=") == 3
+    for f in (tmp_path / "local").iterdir():
+        assert f.read_bytes() == (tmp_path / "remote" / f.name).read_bytes()
+    run("--quiet", "--spp", "2", "-o", str(tmp_path / "one-local"), str(SAMPLED))
+    run("--dask", address, "--spp", "2", "-o", str(tmp_path / "one-remote"), str(SAMPLED))
+    name = "demo_sampled.png"
+    assert (png_pixels(tmp_path / "one-local" / name) == png_pixels(tmp_path / "one-remote" / name)).all()
+
+
+def test_the_cli_refuses_dask_with_what_it_cannot_pass_on(frames):
+    rtlab_exe = os.path.join(os.environ.get("RTLAB_BUILD_DIR", str(ROOT / "build")), "rtlab")
+    r = subprocess.run([rtlab_exe, "--dask", "tcp://127.0.0.1:1", "--video", "v.mp4", str(frames[0])],
+                       capture_output=True, text=True)
+    assert r.returncode == 1 and "--dask: not with --video" in r.stderr
