@@ -105,7 +105,7 @@ typedef struct rtl_build_options {
     rtl_real sbvh_budget;         /* bvh-sbvh: extra references per primitive at most; 0: RTL_SBVH_BUDGET */
     rtl_real kd_traverse, kd_isect; /* kdtree: the SAH's step and test costs; 0: RTL_KD_* */
     rtl_motion_mode motion;       /* the binary BVHs' top level */
-    int packets;                  /* auto: renders trace camera and shadow rays in packets (render packets) */
+    int packets;                  /* auto: renders trace their rays in packets (render wavefront) */
 } rtl_build_options;
 
 /* The defaults of those settings (docs/accelerators.md says why). */

@@ -14,7 +14,7 @@
 
 #include "accel/registry.h"
 
-/* Under render packets a tree's packets pay from 3 primitives on: bvh-wide
+/* Under render wavefront a tree's packets pay from 3 primitives on: bvh-wide
  * rendered hw1 spheres 1.45x, hw2 spheres 1.18x and simple_transform 1.15x
  * faster than naive, hw1 two_spheres (2 primitives) 0.85x
  * (docs/accelerators.md#auto). */
