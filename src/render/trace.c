@@ -233,14 +233,20 @@ rtl_vec3 rtl_bounce(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind,
  * ceiling plane, and its reference shows no light from it). */
 #define SEGMENT_END rtl_next_up(RTL_R(1.0))
 
+/* Whether the segment r->o to r->o + r->d is blocked, counted and logged. */
+static int segment_blocked(const rtl_tracer *tr, const rtl_ray *r, rtl_ray_kind kind)
+{
+    rtl_query q = query_for(tr, r, kind, SEGMENT_END);
+    int blocked = rtl_accel_any(tr->accel, r, &q);
+    if (tr->log)
+        log_ray(tr->log, r, kind, blocked, NULL);
+    return blocked;
+}
+
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to, rtl_real time, rtl_ray_kind kind)
 {
     rtl_ray r = {from, v3_sub(to, from), time};
-    rtl_query q = query_for(tr, &r, kind, SEGMENT_END);
-    int blocked = rtl_accel_any(tr->accel, &r, &q);
-    if (tr->log)
-        log_ray(tr->log, &r, kind, blocked, NULL);
-    return blocked;
+    return segment_blocked(tr, &r, kind);
 }
 
 static void log_rays(const rtl_tracer *tr, const rtl_ray *rays, unsigned active, rtl_ray_kind kind, unsigned found,
@@ -279,14 +285,8 @@ unsigned rtl_occluded_n(const rtl_tracer *tr, const rtl_ray *rays, unsigned acti
     if (!active)
         return 0;
     if (tr->tri_test == RTL_TRI_WATERTIGHT) {
-        for (unsigned m = active; m; m &= m - 1) {
-            const rtl_ray *r = &rays[__builtin_ctz(m)];
-            rtl_query q = query_for(tr, r, kind, SEGMENT_END);
-            int blocked = rtl_accel_any(tr->accel, r, &q);
-            if (tr->log)
-                log_ray(tr->log, r, kind, blocked, NULL);
-            hit |= (unsigned)blocked << __builtin_ctz(m);
-        }
+        for (unsigned m = active; m; m &= m - 1)
+            hit |= (unsigned)segment_blocked(tr, &rays[__builtin_ctz(m)], kind) << __builtin_ctz(m);
         return hit;
     }
     rtl_query q = query_for(tr, &rays[__builtin_ctz(active)], kind, SEGMENT_END);
