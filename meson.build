@@ -50,6 +50,7 @@ core_sources = files(
   'src/accel/mesh_aabb.c',
   'src/accel/morton.c',
   'src/accel/naive.c',
+  'src/accel/reuse.c',
   'src/accel/two_level.c',
   'src/api/rtlab.c',
   'src/api/settings.c',

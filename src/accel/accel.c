@@ -63,6 +63,13 @@ static void *build_levels(const rtl_accel_type *type, const rtl_geometry *g, con
     one.levels = RTL_LEVELS_1, two.levels = RTL_LEVELS_2;
     if (opt->levels != RTL_LEVELS_AUTO || !(type->uses & RTL_USES_LEVELS) || world_meshes(g) < 2)
         return type->build(g, opt->levels == RTL_LEVELS_2 ? &two : &one);
+    /* One tree over the world would be rebuilt whenever any mesh changed. */
+    if (opt->reuse && opt->reuse->sequence) {
+        size_t len = strlen(note);
+        snprintf(note + len, note_size - len, "%s%s levels auto: 2 (a sequence rebuilt per mesh)", len ? "; " : "",
+                 type->name);
+        return type->build(g, &two);
+    }
     void *a = type->build(g, &one), *b = a ? type->build(g, &two) : NULL;
     if (!b) {
         type->release(a);
@@ -91,6 +98,19 @@ rtl_accel *rtl_accel_build(const rtl_accel_type *type, const rtl_geometry *g, co
         type = type->choose(g, opt, a->note, sizeof a->note);
     a->type = type;
     a->geom = g;
+    if (opt->reuse) {
+        /* Trees are taken only from a structure of the same kind. */
+        if (opt->reuse->prev && opt->reuse->prev->type != type)
+            opt->reuse->prev = NULL;
+        opt->reuse->whole = !(type->uses & RTL_REUSES_TREES);
+        size_t len = strlen(a->note);
+        if (opt->reuse->whole)
+            snprintf(a->note + len, sizeof a->note - len, "%s%s keeps no mesh trees from frame to frame: built whole",
+                     len ? "; " : "", type->name);
+        else if (opt->reuse->policy == RTL_REBUILD_REFIT && type->no_refit)
+            snprintf(a->note + len, sizeof a->note - len, "%s%s cannot refit (%s): changed meshes rebuilt",
+                     len ? "; " : "", type->name, type->no_refit);
+    }
     if (!(a->impl = build_levels(type, g, opt, a->note, sizeof a->note))) {
         free(a);
         return NULL;

@@ -93,6 +93,29 @@ typedef enum rtl_levels { RTL_LEVELS_AUTO, RTL_LEVELS_1, RTL_LEVELS_2 } rtl_leve
  * time 0 and 1 and tests the box interpolated at the ray's time. */
 typedef enum rtl_motion_mode { RTL_MOTION_SWEPT, RTL_MOTION_LERP } rtl_motion_mode;
 
+/* The "rebuild" setting: what a sequence's next frame makes of the frame
+ * before's structure, as Embree's per-geometry commits and refit quality
+ * do. FULL builds everything again. CHANGED keeps the tree of each mesh
+ * whose stored triangles are the same (a mesh that only moved under its
+ * transform among them), builds the others' and the top level anew.
+ * REFIT does the same but, where a mesh's triangles moved and their count
+ * did not, keeps its tree's topology and recomputes its boxes, until its
+ * SAH cost grows past refit_limit times its cost when it was built. */
+typedef enum rtl_rebuild { RTL_REBUILD_FULL, RTL_REBUILD_CHANGED, RTL_REBUILD_REFIT } rtl_rebuild;
+
+/* A sequence's frame offered the structure of the frame before (prev:
+ * NULL on the first), and what the build made of its mesh trees. A build
+ * may take trees out of prev, which its release then leaves alone. */
+typedef struct rtl_reuse {
+    struct rtl_accel *prev;
+    rtl_rebuild policy; /* CHANGED or REFIT */
+    double refit_limit;
+    uint32_t kept, rebuilt, refitted; /* mesh trees (rebuilt: built, the first frame's too) */
+    double saved_ms; /* the kept trees' build times, and the refitted ones' less their refit */
+    int whole;       /* the structure has no mesh trees to keep: built whole */
+    int sequence;    /* a sequence of frames: levels auto is 2, so that every mesh has a tree to keep */
+} rtl_reuse;
+
 typedef struct rtl_build_options {
     rtl_split_axis split_axis; /* bvh-median */
     int sah_bins;              /* bvh-sah, bvh-wide */
@@ -106,6 +129,8 @@ typedef struct rtl_build_options {
     rtl_real kd_traverse, kd_isect; /* kdtree: the SAH's step and test costs; 0: RTL_KD_* */
     rtl_motion_mode motion;       /* the binary BVHs' top level */
     int packets;                  /* auto: renders trace their rays in packets (render wavefront) */
+    /* A frame of a sequence rebuilt per mesh (rebuild changed or refit), or NULL. */
+    rtl_reuse *reuse;
 } rtl_build_options;
 
 /* The defaults of those settings (docs/accelerators.md says why). */
@@ -114,7 +139,9 @@ typedef struct rtl_build_options {
 #define RTL_KD_TRAVERSE RTL_R(1.0)
 #define RTL_KD_ISECT RTL_R(80.0)
 
-enum { RTL_USES_LEVELS = 1, RTL_USES_SIMD = 2 };
+/* RTL_USES_*: build options a structure reads. RTL_REUSES_TREES: it can
+ * keep mesh trees of a sequence's previous frame (rtl_reuse). */
+enum { RTL_USES_LEVELS = 1, RTL_USES_SIMD = 2, RTL_REUSES_TREES = 4 };
 
 typedef int (*rtl_query_fn)(const void *impl, const rtl_geometry *g, const rtl_ray *ray, const rtl_query *q,
                             rtl_hit *hit);
@@ -164,6 +191,8 @@ typedef struct rtl_accel_type {
      * writing the reason into note. */
     const struct rtl_accel_type *(*choose)(const rtl_geometry *g, const rtl_build_options *opt, char *note,
                                            size_t note_size);
+    /* A structure that keeps mesh trees but cannot refit them: why. */
+    const char *no_refit;
 } rtl_accel_type;
 
 typedef struct rtl_accel {

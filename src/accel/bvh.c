@@ -542,6 +542,26 @@ int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh
     return ok;
 }
 
+static rtl_aabb refit_node(rtl_bvh *bvh, uint32_t i, const rtl_aabb *boxes)
+{
+    rtl_bvh_node *n = &bvh->nodes[i];
+    rtl_aabb b = rtl_aabb_empty();
+    if (n->count)
+        for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++)
+            b = rtl_aabb_union(b, boxes[bvh->items[k]]);
+    else
+        b = rtl_aabb_union(refit_node(bvh, n->left_or_first, boxes), refit_node(bvh, n->left_or_first + 1, boxes));
+    n->lo[0] = b.lo.x, n->lo[1] = b.lo.y, n->lo[2] = b.lo.z;
+    n->hi[0] = b.hi.x, n->hi[1] = b.hi.y, n->hi[2] = b.hi.z;
+    return b;
+}
+
+void rtl_bvh_refit(rtl_bvh *bvh, const rtl_aabb *boxes)
+{
+    if (bvh->nnodes)
+        refit_node(bvh, 0, boxes);
+}
+
 void rtl_bvh_free(rtl_bvh *bvh)
 {
     free(bvh->nodes);

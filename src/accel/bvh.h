@@ -73,6 +73,13 @@ int rtl_bvh_threads(const rtl_bvh_params *p, uint32_t n);
 int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh_params *p);
 void rtl_bvh_free(rtl_bvh *bvh);
 
+/* Every node's box recomputed from boxes (per item, as the build took
+ * them), the topology kept: the refit of a tree whose items moved. A
+ * node's box is the union of its items' or its children's, as the build
+ * makes it, so a tree refitted to the boxes it was built over is itself.
+ * Not for spatial splits, whose leaves hold clipped parts of items. */
+void rtl_bvh_refit(rtl_bvh *bvh, const rtl_aabb *boxes);
+
 /* The spatial-split build (bvh_spatial.c), which rtl_bvh_build calls for
  * RTL_SPLIT_SPATIAL. */
 int rtl_bvh_build_spatial(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh_params *p);

@@ -19,5 +19,5 @@ const rtl_accel_type rtl_accel_bvh_median = {
     .any = rtl_two_level_any,
     .stats = rtl_two_level_stats,
     .release = rtl_two_level_release,
-    .uses = RTL_USES_LEVELS,
+    .uses = RTL_USES_LEVELS | RTL_REUSES_TREES,
 };

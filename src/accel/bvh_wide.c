@@ -13,8 +13,10 @@
 #include "accel/bvh_wide.h"
 #include "accel/prim.h"
 #include "accel/registry.h"
+#include "accel/reuse.h"
 #include "util/alloc.h"
 #include "util/error.h"
+#include "util/timer.h"
 
 /* A tree's items before the build: a triangle (stored index, id,
  * instance), a sphere, or an instance whose mesh tree is tree. */
@@ -86,12 +88,17 @@ typedef struct collapser {
     rtl_wide_tree *t;
 } collapser;
 
-static void set_packet_lane(rtl_wide_packet *pk, uint32_t k, const rtl_tri_geom *tg, const item *it)
+static void set_lane_triangle(rtl_wide_packet *pk, uint32_t k, const rtl_tri_geom *tg)
 {
     const float v0[3] = {tg->v0.x, tg->v0.y, tg->v0.z}, e1[3] = {tg->e1.x, tg->e1.y, tg->e1.z},
                 e2[3] = {tg->e2.x, tg->e2.y, tg->e2.z};
     for (int a = 0; a < 3; a++)
         pk->v0[a][k] = v0[a], pk->e1[a][k] = e1[a], pk->e2[a][k] = e2[a];
+}
+
+static void set_packet_lane(rtl_wide_packet *pk, uint32_t k, const rtl_tri_geom *tg, const item *it)
+{
+    set_lane_triangle(pk, k, tg);
     pk->id[k] = it->id;
     pk->inst[k] = it->inst;
     pk->stored[k] = it->index;
@@ -334,20 +341,104 @@ void rtl_wide_accel_release(void *impl)
     free(a);
 }
 
+static double ref_cost(const wide_accel *a, const rtl_geometry *g, const rtl_wide_tree *t, uint32_t ref, double area,
+                       double scale);
+
+static double half_area(rtl_aabb b) { return b.hi.x >= b.lo.x ? rtl_aabb_half_area(b) : 0.0; }
+
+/* A mesh tree's SAH cost relative to its root. */
+static double tree_cost(const wide_accel *a, const rtl_geometry *g, const rtl_wide_tree *t)
+{
+    double root = half_area(t->box);
+    return root > 0 ? ref_cost(a, g, t, t->root, 1.0, 1.0 / root) : 0.0;
+}
+
+/* The subtree at ref of a mesh tree refitted to g: its lanes' triangles
+ * copied anew, each child's box the union of its triangles' (as the
+ * collapse of the binary tree made it); returns its box. */
+static rtl_aabb refit_ref(rtl_wide_tree *t, const rtl_geometry *g, uint32_t ref)
+{
+    rtl_aabb b = rtl_aabb_empty();
+    if (ref == RTL_WIDE_EMPTY)
+        return b;
+    if (ref & RTL_WIDE_LEAF) {
+        const rtl_wide_leaf *lf = &t->leaves[ref & ~RTL_WIDE_LEAF];
+        for (uint32_t p = lf->first_packet; p < lf->first_packet + lf->npackets; p++)
+            for (uint32_t k = 0; k < t->packets[p].count; k++) {
+                set_lane_triangle(&t->packets[p], k, &g->tris[t->packets[p].stored[k]]);
+                b = rtl_aabb_union(b, rtl_tri_box(g, t->packets[p].stored[k]));
+            }
+        return b;
+    }
+    for (int k = 0; k < RTL_WIDE; k++) {
+        rtl_aabb c = refit_ref(t, g, t->nodes[ref].child[k]);
+        set_child_box(&t->nodes[ref], k, c);
+        b = rtl_aabb_union(b, c);
+    }
+    return b;
+}
+
+/* Takes the previous frame's tree of mesh into t, its stored triangles
+ * now delta further on; with refit, its boxes and lanes made anew. */
+static void take_tree(const rtl_geometry *g, rtl_wide_tree *from, uint32_t delta, int refit, rtl_wide_tree *t)
+{
+    *t = *from;
+    memset(from, 0, sizeof *from);
+    from->root = RTL_WIDE_EMPTY;
+    for (uint32_t p = 0; p < t->npackets; p++)
+        for (uint32_t k = 0; k < t->packets[p].count; k++)
+            t->packets[p].id[k] += delta, t->packets[p].stored[k] += delta;
+    if (refit)
+        t->box = refit_ref(t, g, t->root);
+}
+
+/* The previous frame's tree of mesh kept or refitted into t where the
+ * policy allows (rtl_reuse); 0: build it. */
+static int reuse_tree(wide_accel *a, const rtl_geometry *g, uint32_t mesh, rtl_reuse *r, rtl_wide_tree *t)
+{
+    wide_accel *prev = rtl_reuse_prev(r);
+    rtl_wide_tree *from = prev && mesh < prev->w.nmeshes ? &prev->w.meshes[mesh] : NULL;
+    rtl_mesh_change change = rtl_reuse_compare(r, g, mesh, from && from->root != RTL_WIDE_EMPTY);
+    uint32_t delta = from ? g->meshes[mesh].first - r->prev->geom->meshes[mesh].first : 0;
+    if (change == RTL_MESH_SAME) {
+        r->kept++, r->saved_ms += from->built_ms;
+        take_tree(g, from, delta, 0, t);
+        return 1;
+    }
+    if (change != RTL_MESH_MOVED || r->policy != RTL_REBUILD_REFIT || a->flags & (RTL_WIDE_SPATIAL | RTL_WIDE_COMPRESSED))
+        return 0;
+    double t0 = rtl_now_ms();
+    take_tree(g, from, delta, 1, t);
+    if (rtl_reuse_refit_holds(r, tree_cost(a, g, t), t->fresh_cost)) {
+        r->refitted++, r->saved_ms += t->built_ms - (rtl_now_ms() - t0);
+        return 1;
+    }
+    free_tree(t); /* decayed */
+    t->root = RTL_WIDE_EMPTY;
+    return 0;
+}
+
 /* The mesh tree of a transformed (or, with levels 2, any) instance's mesh,
- * built the first time an instance needs it; *box its mesh-space bounds. */
-static int mesh_tree(wide_accel *a, const rtl_geometry *g, uint32_t mesh, const rtl_bvh_params *p, rtl_aabb *box)
+ * built the first time an instance needs it (or taken from the frame
+ * before, rtl_reuse); *box its mesh-space bounds. */
+static int mesh_tree(wide_accel *a, const rtl_geometry *g, uint32_t mesh, const rtl_bvh_params *p, rtl_reuse *r,
+                     rtl_aabb *box)
 {
     const rtl_mesh *m = &g->meshes[mesh];
     rtl_wide_tree *t = &a->w.meshes[mesh];
     *box = rtl_mesh_box(g, m);
-    if (t->root != RTL_WIDE_EMPTY)
-        return 1; /* another instance built it */
+    if (t->root != RTL_WIDE_EMPTY || reuse_tree(a, g, mesh, r, t))
+        return 1; /* another instance built it, or the frame before did */
+    if (r)
+        r->rebuilt++;
+    double t0 = rtl_now_ms();
     item_list l = {0};
     int ok = add_triangles(&l, g, m, m->first, RTL_NO_INST, p) &&
              build_tree(g, &l, p, a->flags & RTL_WIDE_COMPRESSED, t);
     free(l.items);
     free(l.boxes);
+    t->built_ms = rtl_now_ms() - t0;
+    t->fresh_cost = ok ? tree_cost(a, g, t) : 0.0;
     return ok;
 }
 
@@ -365,7 +456,7 @@ static int world_items(wide_accel *a, const rtl_geometry *g, const rtl_build_opt
             continue;
         }
         rtl_aabb box;
-        ok = mesh_tree(a, g, in->mesh, p, &box) &&
+        ok = mesh_tree(a, g, in->mesh, p, opt->reuse, &box) &&
              add_item(l, (item){ITEM_INSTANCE, i, 0, in->mesh}, rtl_instance_box(g, in, box));
     }
     for (uint32_t i = 0; ok && i < g->nspheres; i++)
@@ -436,8 +527,6 @@ void rtl_wide_accel_bind(const void *impl, rtl_queries *out)
  * one tree (docs/accelerators.md). */
 enum { INSTANCE_ENTRY = 2 };
 
-static double half_area(rtl_aabb b) { return b.hi.x >= b.lo.x ? rtl_aabb_half_area(b) : 0.0; }
-
 /* Child k of node i as the traversal sees it: exact, or decoded. */
 static rtl_aabb child_box(const rtl_wide_tree *t, uint32_t i, int k)
 {
@@ -451,9 +540,6 @@ static rtl_aabb child_box(const rtl_wide_tree *t, uint32_t i, int k)
         b[r] = decode(n->origin[r / 2], n->scale[r / 2], n->q[r][k]);
     return (rtl_aabb){v3(b[0], b[2], b[4]), v3(b[1], b[3], b[5])};
 }
-
-static double ref_cost(const wide_accel *a, const rtl_geometry *g, const rtl_wide_tree *t, uint32_t ref, double area,
-                       double scale);
 
 /* A leaf reached with probability area (relative to the world's root):
  * its packets and spheres, and each instance's tree, whose own areas are
@@ -545,5 +631,5 @@ const rtl_accel_type rtl_accel_bvh_wide = {
     .stats = rtl_wide_accel_stats,
     .release = rtl_wide_accel_release,
     .bind = rtl_wide_accel_bind,
-    .uses = RTL_USES_LEVELS | RTL_USES_SIMD,
+    .uses = RTL_USES_LEVELS | RTL_USES_SIMD | RTL_REUSES_TREES,
 };

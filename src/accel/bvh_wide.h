@@ -84,6 +84,7 @@ typedef struct rtl_wide_tree {
     uint32_t root; /* child reference of the root: node 0, a single leaf, or empty */
     rtl_aabb box;  /* of everything in it */
     uint32_t nitems, nrefs; /* items built over, and their references (more with spatial splits) */
+    double built_ms, fresh_cost; /* a mesh's tree: its build, and its SAH cost then (rtl_reuse) */
 } rtl_wide_tree;
 
 /* The whole structure: the world's tree, and one tree per mesh that a

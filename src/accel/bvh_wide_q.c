@@ -19,5 +19,6 @@ const rtl_accel_type rtl_accel_bvh_wide_q = {
     .stats = rtl_wide_accel_stats,
     .release = rtl_wide_accel_release,
     .bind = rtl_wide_accel_bind,
-    .uses = RTL_USES_LEVELS | RTL_USES_SIMD,
+    .uses = RTL_USES_LEVELS | RTL_USES_SIMD | RTL_REUSES_TREES,
+    .no_refit = "its boxes are quantised to their parents'",
 };

@@ -5,8 +5,10 @@
 
 #include "accel/bounds.h"
 #include "accel/prim.h"
+#include "accel/reuse.h"
 #include "util/alloc.h"
 #include "util/error.h"
+#include "util/timer.h"
 
 /* A mesh's BVH with its triangles copied in leaf order, so that a leaf's
  * triangles are adjacent in memory. Built once per mesh, however many
@@ -15,6 +17,9 @@ typedef struct mesh_bvh {
     rtl_bvh bvh;
     rtl_tri_geom *tris;
     uint32_t *prims; /* stored index of each copied triangle */
+    /* For a sequence (rtl_reuse): what building it took, and its SAH cost
+     * (relative to its root) then, which refits are held against. */
+    double built_ms, fresh_cost;
 } mesh_bvh;
 
 /* What one slot of the top tree's leaves holds, laid out in leaf order
@@ -65,15 +70,34 @@ typedef struct top_parts {
     const rtl_aabb *boxes;
 } top_parts;
 
+/* The boxes of mesh's triangles, which its tree is built (or refitted) over. */
+static rtl_aabb *mesh_item_boxes(const rtl_geometry *g, const rtl_mesh *mesh, const rtl_bvh_params *p)
+{
+    rtl_aabb *boxes = rtl_alloc_large((mesh->count ? mesh->count : 1) * sizeof *boxes);
+    if (!boxes)
+        return NULL;
+#pragma omp parallel for num_threads(rtl_bvh_threads(p, mesh->count)) schedule(static)
+    for (uint32_t k = 0; k < mesh->count; k++)
+        boxes[k] = rtl_tri_box(g, mesh->first + k);
+    return boxes;
+}
+
+static double mesh_cost(const mesh_bvh *m)
+{
+    rtl_accel_stats st = {0};
+    if (!m->bvh.nnodes)
+        return 0.0;
+    rtl_bvh_add_stats(&m->bvh, rtl_aabb_half_area(rtl_bvh_node_box(&m->bvh.nodes[0])), &st);
+    return st.sah_cost;
+}
+
 static int build_mesh(const rtl_geometry *g, const rtl_mesh *mesh, const rtl_bvh_params *p, mesh_bvh *m)
 {
-    rtl_aabb *boxes = rtl_alloc_large(mesh->count * sizeof *boxes);
+    double t0 = rtl_now_ms();
+    rtl_aabb *boxes = mesh_item_boxes(g, mesh, p);
     if (!boxes)
         return 0;
     int threads = rtl_bvh_threads(p, mesh->count);
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (uint32_t k = 0; k < mesh->count; k++)
-        boxes[k] = rtl_tri_box(g, mesh->first + k);
     const mesh_parts parts = {g, mesh->first};
     rtl_bvh_params mp = *p;
     mp.part = mesh_part, mp.part_ctx = &parts;
@@ -88,7 +112,65 @@ static int build_mesh(const rtl_geometry *g, const rtl_mesh *mesh, const rtl_bvh
         m->prims[k] = mesh->first + m->bvh.items[k];
         m->tris[k] = g->tris[m->prims[k]];
     }
+    m->built_ms = rtl_now_ms() - t0;
+    m->fresh_cost = mesh_cost(m);
     return 1;
+}
+
+static void free_mesh(mesh_bvh *m)
+{
+    rtl_bvh_free(&m->bvh);
+    free(m->tris);
+    free(m->prims);
+    memset(m, 0, sizeof *m);
+}
+
+/* Takes the previous frame's tree of mesh into m, its stored triangles
+ * now from first; with refit, its boxes and copies made anew from g. */
+static int take_mesh(const rtl_geometry *g, const rtl_mesh *mesh, const rtl_bvh_params *p, mesh_bvh *from,
+                     int refit, mesh_bvh *m)
+{
+    *m = *from;
+    memset(from, 0, sizeof *from);
+    rtl_aabb *boxes = refit ? mesh_item_boxes(g, mesh, p) : NULL;
+    if (refit && !boxes)
+        return 0;
+    if (refit)
+        rtl_bvh_refit(&m->bvh, boxes);
+    free(boxes);
+#pragma omp parallel for num_threads(rtl_bvh_threads(p, m->bvh.nitems)) schedule(static)
+    for (uint32_t k = 0; k < m->bvh.nitems; k++) {
+        m->prims[k] = mesh->first + m->bvh.items[k];
+        if (refit)
+            m->tris[k] = g->tris[m->prims[k]];
+    }
+    return 1;
+}
+
+/* Mesh k's tree: the previous frame's kept or refitted where the policy
+ * allows (rtl_reuse), else built; counted in r. */
+static int mesh_tree(two_level *tl, const rtl_geometry *g, uint32_t k, const rtl_bvh_params *p, rtl_reuse *r)
+{
+    two_level *prev = rtl_reuse_prev(r);
+    mesh_bvh *m = &tl->meshes[k], *from = prev && k < prev->nmeshes ? &prev->meshes[k] : NULL;
+    rtl_mesh_change change = rtl_reuse_compare(r, g, k, from && from->bvh.nnodes);
+    if (change == RTL_MESH_SAME) {
+        r->kept++, r->saved_ms += from->built_ms;
+        return take_mesh(g, &g->meshes[k], p, from, 0, m);
+    }
+    if (change == RTL_MESH_MOVED && r->policy == RTL_REBUILD_REFIT && !tl->spatial) {
+        double t0 = rtl_now_ms();
+        if (!take_mesh(g, &g->meshes[k], p, from, 1, m))
+            return 0;
+        if (rtl_reuse_refit_holds(r, mesh_cost(m), m->fresh_cost)) {
+            r->refitted++, r->saved_ms += m->built_ms - (rtl_now_ms() - t0);
+            return 1;
+        }
+        free_mesh(m); /* decayed: built anew below */
+    }
+    if (r)
+        r->rebuilt++;
+    return build_mesh(g, &g->meshes[k], p, m);
 }
 
 void rtl_two_level_release(void *impl)
@@ -96,11 +178,8 @@ void rtl_two_level_release(void *impl)
     two_level *tl = impl;
     if (!tl)
         return;
-    for (uint32_t i = 0; tl->meshes && i < tl->nmeshes; i++) {
-        rtl_bvh_free(&tl->meshes[i].bvh);
-        free(tl->meshes[i].tris);
-        free(tl->meshes[i].prims);
-    }
+    for (uint32_t i = 0; tl->meshes && i < tl->nmeshes; i++)
+        free_mesh(&tl->meshes[i]);
     rtl_bvh_free(&tl->top);
     free(tl->top_delta);
     free(tl->items);
@@ -129,9 +208,10 @@ static uint32_t count_items(const rtl_geometry *g, rtl_levels levels)
 
 /* The top items of instance i (its triangles, or the instance of its
  * mesh, whose tree is built when no instance has yet) from items[*n]. */
-static int add_instance(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, rtl_levels levels, uint32_t i,
-                        top_item *items, rtl_aabb *boxes, uint32_t *n)
+static int add_instance(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, const rtl_build_options *opt,
+                        uint32_t i, top_item *items, rtl_aabb *boxes, uint32_t *n)
 {
+    const rtl_levels levels = opt->levels;
     const rtl_instance *in = &g->instances[i];
     const rtl_mesh *mesh = &g->meshes[in->mesh];
     if (in_top(g, i, levels)) {
@@ -145,7 +225,7 @@ static int add_instance(two_level *tl, const rtl_geometry *g, const rtl_bvh_para
         return 1;
     }
     mesh_bvh *m = &tl->meshes[in->mesh];
-    if (!m->bvh.nnodes && !build_mesh(g, mesh, p, m))
+    if (!m->bvh.nnodes && !mesh_tree(tl, g, in->mesh, p, opt->reuse))
         return 0;
     items[*n] = (top_item){m, in->xform, i, in->first - mesh->first, 0};
     boxes[(*n)++] = rtl_instance_box(g, in, rtl_bvh_node_box(&m->bvh.nodes[0]));
@@ -250,7 +330,7 @@ void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p, const 
     if (tl)
         tl->nmeshes = g->nmeshes, tl->levels = levels, tl->spatial = p->method == RTL_SPLIT_SPATIAL;
     for (uint32_t i = 0; ok && i < g->ninstances; i++)
-        ok = add_instance(tl, g, p, levels, i, items, boxes, &added);
+        ok = add_instance(tl, g, p, opt, i, items, boxes, &added);
     for (uint32_t i = 0; ok && i < g->nspheres; i++, added++) {
         items[added] = (top_item){NULL, -1, RTL_NO_INST, i, 0};
         boxes[added] = rtl_sphere_box(g, i);

@@ -186,8 +186,13 @@ rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path)
         return NULL;
     }
 #endif
-    if (!prev || !prev->ctx->geom || !same_geometry(prev, s))
+    if (!prev)
         return s;
+    if (!prev->ctx->geom || !same_geometry(prev, s)) {
+        /* What the next build may take trees from (rebuild changed, refit). */
+        rtl_context_pass_on(prev->ctx, s->ctx);
+        return s;
+    }
     /* The contexts trade places: prev keeps a fresh, empty one. */
     rtl_context *fresh = s->ctx;
     s->ctx = prev->ctx, prev->ctx = fresh;
@@ -374,21 +379,29 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     rtl_context *ctx = s->ctx;
     /* frames and spp change only what a policy (auto) picks, not a structure. */
     char key[sizeof ctx->accel_key];
-    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s", st->accel->name, st->split_axis_str,
+    /* A sequence rebuilt per mesh keeps meshes apart (levels auto: 2). */
+    const int sequence = st->rebuild != RTL_REBUILD_FULL && st->frames > 1;
+    snprintf(key, sizeof key, "%s/%s/%d/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s/%s/%d/%s", st->accel->name, st->split_axis_str,
              st->sah_bins, st->tri_test_str, st->levels_str, st->simd_str, st->grid_lambda_str, st->sbvh_budget_str,
              st->kd_traverse_str, st->kd_isect_str, st->accel->choose ? st->frames_str : "",
-             st->accel->choose ? st->spp_str : "", st->accel->choose ? st->render_str : "", st->motion_str,
+             st->accel->choose ? st->spp_str : "", st->accel->choose ? st->render_str : "", st->motion_str, sequence,
              ctx->geom_key);
     if (ctx->accel && !strcmp(key, ctx->accel_key))
         return RTL_ERROR_NONE;
     rtl_context_drop(ctx, 0);
+    /* The frame before's trees, where it was built the same way. */
+    rtl_reuse reuse = {ctx->prev_accel && !strcmp(key, ctx->prev_key) ? ctx->prev_accel : NULL,
+                       (rtl_rebuild)st->rebuild, st->refit_limit, .sequence = sequence};
+    const int per_mesh = st->rebuild != RTL_REBUILD_FULL && (reuse.prev || sequence);
     const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT, st->levels,
                                    st->simd, st->threads, render_rays(s, st), st->grid_lambda, st->sbvh_budget,
                                    st->kd_traverse, st->kd_isect, (rtl_motion_mode)st->motion,
-                                   st->render == RTL_RENDER_WAVEFRONT};
+                                   st->render == RTL_RENDER_WAVEFRONT, per_mesh ? &reuse : NULL};
     double t0 = rtl_now_ms();
     ctx->accel = rtl_accel_build(st->accel, ctx->geom, &opt);
     ctx->build_ms = rtl_now_ms() - t0;
+    rtl_context_drop_prev(ctx);
+    ctx->reuse = reuse, ctx->have_reuse = per_mesh;
     rtl_stats_update(ctx);
     if (!ctx->accel)
         return rtl_get_error();

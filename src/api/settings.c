@@ -185,6 +185,7 @@ static const char *const precision_names[] = {"float", "double", NULL};
 static const char *const motion_names[] = {"swept", "lerp", NULL};
 static const char *const packet_names[] = {"1", "8", "16", NULL};
 static const char *const render_names[] = {"recursive", "wavefront", NULL};
+static const char *const rebuild_names[] = {"full", "changed", "refit", NULL};
 
 #define FIELD(name) offsetof(struct rtl_settings, name)
 #define CHOICE(key_, names, field, dflt_)                                                                    \
@@ -240,6 +241,8 @@ static const struct setting {
     CHOICE("offset", offset_names, offset, "fixed"),
     CHOICE("instances", instances_names, instances, "shared"),
     CHOICE("levels", levels_names, levels, "auto"),
+    CHOICE("rebuild", rebuild_names, rebuild, "changed"),
+    REAL("refit-limit", refit_limit, "1.3", "a factor of a fresh tree's SAH cost", 1, 100),
     CHOICE("simd", simd_names, simd, "auto"),
     CHOICE("allow-unsupported", off_on_names, allow_unsupported, "off"),
 };
@@ -271,6 +274,8 @@ CHOICE_STR_IS_16(adaptive_window_str);
 CHOICE_STR_IS_16(light_samples_str);
 CHOICE_STR_IS_16(packet_str);
 CHOICE_STR_IS_16(render_str);
+CHOICE_STR_IS_16(rebuild_str);
+CHOICE_STR_IS_16(refit_limit_str);
 
 enum { NKEYS = sizeof table / sizeof table[0] };
 

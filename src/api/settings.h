@@ -39,6 +39,8 @@ struct rtl_settings {
     int offset;     /* rtl_offset_mode */
     int instances;  /* 0 shared, 1 flatten */
     int levels;     /* rtl_levels */
+    int rebuild;    /* rtl_rebuild: a sequence's next frame */
+    float refit_limit; /* rebuild refit: a refitted tree's SAH cost at most this times its cost when built */
     int simd;       /* 0 auto, else 1 + rtl_isa */
     int allow_unsupported; /* 0 off, 1 on */
     /* String forms, returned by rtl_settings_get(). */
@@ -73,6 +75,8 @@ struct rtl_settings {
     char offset_str[16];
     char instances_str[16];
     char levels_str[16];
+    char rebuild_str[16];
+    char refit_limit_str[16];
     char simd_str[16];
     char allow_unsupported_str[16];
 };

@@ -37,6 +37,12 @@ void rtl_stats_update(rtl_context *s)
             add(s, "accel.refs_per_prim", a.refs_per_prim);
             add(s, "accel.empty_leaves", a.empty_leaves);
         }
+        if (s->have_reuse && !s->reuse.whole) {
+            add(s, "accel.trees_kept", s->reuse.kept);
+            add(s, "accel.trees_rebuilt", s->reuse.rebuilt);
+            add(s, "accel.trees_refitted", s->reuse.refitted);
+            add(s, "accel.trees_saved_ms", s->reuse.saved_ms);
+        }
     }
     if (s->geom) {
         const rtl_geometry *g = s->geom;

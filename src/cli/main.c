@@ -39,6 +39,7 @@ typedef struct options {
     const char *output_dir;
     const char *camera;
     int exr, quiet, stats;
+    char last_note[320]; /* the accelerator's note last printed */
     const char *heatmap; /* NULL, "nodes" or "tests" */
     double bench_seconds;
     int bench_all; /* bench --accel all */
@@ -105,6 +106,11 @@ static void usage(FILE *f)
                "  --levels N         hierarchies: auto (one tree over the world's triangles, or a tree\n"
                "                     per mesh where the SAH finds that cheaper; default), 1 (instances\n"
                "                     baked, one tree) or 2 (a tree per mesh under a tree of instances)\n"
+               "  --rebuild POLICY   a sequence's next frame: changed (keep each unchanged mesh's tree,\n"
+               "                     build the others' and the top level; default), refit (as changed,\n"
+               "                     but refit the tree of a mesh whose vertices alone moved) or full\n"
+               "  --refit-limit F    rebuild a refitted tree once its SAH cost passes F x its cost when\n"
+               "                     built (default 1.3)\n"
                "  --simd ISA         bvh-wide kernels: auto (the widest this CPU has; default), sse,\n"
                "                     avx2 or avx512\n"
                "  --allow-unsupported  render a scene that uses what rtlab does not implement, without\n"
@@ -297,6 +303,26 @@ static int add_frame(options *o, const char *path)
     return 1;
 }
 
+/* The value of the scene's statistic name, or -1 where it has none. */
+static double stat_of(const rtl_scene *scene, const char *name)
+{
+    for (int i = 0; i < rtl_scene_stat_count(scene); i++)
+        if (!strcmp(rtl_scene_stat_name(scene, i), name))
+            return rtl_scene_stat_value(scene, i);
+    return -1;
+}
+
+/* What the commit built: all of it, or (a sequence's frame) which mesh
+ * trees it kept from the frame before. */
+static void describe_build(const rtl_scene *scene, char *out, size_t n)
+{
+    int len = snprintf(out, n, "layout %.1f ms, build %.1f ms", rtl_scene_layout_ms(scene), rtl_scene_build_ms(scene));
+    if (stat_of(scene, "accel.trees_kept") >= 0 && len > 0 && (size_t)len < n)
+        snprintf(out + len, n - (size_t)len, " (mesh trees: %g kept, %g rebuilt, %g refitted)",
+                 stat_of(scene, "accel.trees_kept"), stat_of(scene, "accel.trees_rebuilt"),
+                 stat_of(scene, "accel.trees_refitted"));
+}
+
 static int render_camera(options *o, rtl_scene *scene, int cam, const rtl_settings *st)
 {
     if (o->heatmap)
@@ -320,10 +346,9 @@ static int render_camera(options *o, rtl_scene *scene, int cam, const rtl_settin
         fprintf(stderr, "rtlab: out of memory\n");
         err = RTL_ERROR_OUT_OF_MEMORY;
     }
-    char built[96] = "geometry and structure reused";
+    char built[160] = "geometry and structure reused";
     if (!rtl_scene_reused(scene))
-        snprintf(built, sizeof built, "layout %.1f ms, build %.1f ms", rtl_scene_layout_ms(scene),
-                 rtl_scene_build_ms(scene));
+        describe_build(scene, built, sizeof built);
     if (!err && !o->quiet)
         printf("%s: camera %s %dx%d, %lld primitives, parse %.1f ms, %s, render %.1f ms, write %.1f ms\n", path,
                rtl_scene_camera_id(scene, cam), rtl_image_width(img), rtl_image_height(img),
@@ -355,8 +380,12 @@ static int run_scene(options *o, rtl_scene *scene, const rtl_settings *st)
     int status = rtl_scene_commit(scene, st) ? 1 : 0;
     if (status)
         fprintf(stderr, "rtlab: %s\n", rtl_get_error_message());
-    else if (!o->quiet && !rtl_scene_reused(scene) && *rtl_scene_accel_note(scene))
+    else if (!o->quiet && !rtl_scene_reused(scene) && *rtl_scene_accel_note(scene) &&
+             strcmp(o->last_note, rtl_scene_accel_note(scene))) {
+        /* A sequence's frames mostly say the same: once is enough. */
         fprintf(stderr, "rtlab: %s\n", rtl_scene_accel_note(scene));
+        snprintf(o->last_note, sizeof o->last_note, "%s", rtl_scene_accel_note(scene));
+    }
     for (int c = first; c <= last && !status; c++)
         status = render_camera(o, scene, c, st);
     current_scene = NULL;
@@ -393,8 +422,9 @@ static int run(options *o, const rtl_settings *st)
         fprintf(stderr, "rtlab: %s: cannot create output folder: %s\n", o->output_dir, strerror(errno));
         return 1;
     }
-    double t0 = now_ms(), saved = 0, ply_saved = 0;
-    int status = 0, reused = 0, done = 0;
+    double t0 = now_ms(), saved = 0, ply_saved = 0, trees[3] = {0}, trees_saved = 0;
+    static const char *const tree_stats[3] = {"accel.trees_kept", "accel.trees_rebuilt", "accel.trees_refitted"};
+    int status = 0, reused = 0, done = 0, per_mesh = 0;
     rtl_scene *prev = NULL;
     for (int i = 0; i < o->nscenes && !status && !interrupted; i++) {
         o->scene = o->scenes[i];
@@ -412,6 +442,12 @@ static int run(options *o, const rtl_settings *st)
         sequence_progress(o, done, t0, 0);
         reused += rtl_scene_reused(scene);
         saved += rtl_scene_reused_ms(scene);
+        if (!rtl_scene_reused(scene) && stat_of(scene, "accel.trees_kept") >= 0) {
+            per_mesh = 1;
+            for (int k = 0; k < 3; k++)
+                trees[k] += stat_of(scene, tree_stats[k]);
+            trees_saved += stat_of(scene, "accel.trees_saved_ms");
+        }
         ply_saved += rtl_scene_ply_saved_ms(scene);
     }
     rtl_scene_release(prev);
@@ -436,8 +472,12 @@ static int run(options *o, const rtl_settings *st)
     if (o->nscenes > 1 && !o->quiet) {
         double s = (now_ms() - t0) / 1e3;
         printf("%d of %d scenes in %.2f s (%.1f per second); geometry and structure reused for %d, saving %.1f ms "
-               "of layout and build; PLY files not read again, saving %.1f ms of parsing\n",
+               "of layout and build; PLY files not read again, saving %.1f ms of parsing",
                done, o->nscenes, s, s > 0 ? done / s : 0.0, reused, saved, ply_saved);
+        if (per_mesh)
+            printf("; mesh trees kept %g, rebuilt %g, refitted %g, saving %.1f ms of build", trees[0], trees[1],
+                   trees[2], trees_saved);
+        putchar('\n');
     }
     return interrupted && !status ? 130 : status;
 }
@@ -447,13 +487,8 @@ static int run(options *o, const rtl_settings *st)
 /* The vector instructions the committed accelerator's kernels run on. */
 static const char *simd_used(const rtl_scene *scene)
 {
-    for (int i = 0; i < rtl_scene_stat_count(scene); i++) {
-        if (strcmp(rtl_scene_stat_name(scene, i), "accel.simd_bits"))
-            continue;
-        double bits = rtl_scene_stat_value(scene, i);
-        return bits == 512 ? "avx512" : bits == 256 ? "avx2" : bits == 128 ? "sse" : "none";
-    }
-    return "none";
+    double bits = stat_of(scene, "accel.simd_bits");
+    return bits == 512 ? "avx512" : bits == 256 ? "avx2" : bits == 128 ? "sse" : "none";
 }
 
 static int bench_one(const options *o, rtl_scene *scene, rtl_settings *st, const char *accel)
@@ -619,6 +654,7 @@ int main(int argc, char **argv)
         {"light-samples", required_argument, NULL, OPT_SETTING},
         {"packet", required_argument, NULL, OPT_SETTING}, {"render", required_argument, NULL, OPT_SETTING},
         {"dask", required_argument, NULL, OPT_DASK},
+        {"rebuild", required_argument, NULL, OPT_SETTING}, {"refit-limit", required_argument, NULL, OPT_SETTING},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0, .fps = 30};

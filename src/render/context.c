@@ -1,6 +1,7 @@
 #include "render/context.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 #include "util/error.h"
 
@@ -30,10 +31,34 @@ void rtl_context_drop(rtl_context *ctx, int layout)
     }
 }
 
+void rtl_context_drop_prev(rtl_context *ctx)
+{
+    rtl_accel_release(ctx->prev_accel);
+    rtl_geometry_free(ctx->prev_geom);
+    ctx->prev_accel = NULL, ctx->prev_geom = NULL;
+    ctx->prev_key[0] = '\0';
+}
+
+void rtl_context_pass_on(rtl_context *ctx, rtl_context *next)
+{
+    rtl_context_drop_prev(next);
+    if (ctx->accel) {
+        next->prev_accel = ctx->accel, next->prev_geom = ctx->geom;
+        memcpy(next->prev_key, ctx->accel_key, sizeof next->prev_key);
+        ctx->accel = NULL, ctx->geom = NULL;
+        rtl_context_drop(ctx, 1);
+    } else {
+        next->prev_accel = ctx->prev_accel, next->prev_geom = ctx->prev_geom;
+        memcpy(next->prev_key, ctx->prev_key, sizeof next->prev_key);
+        ctx->prev_accel = NULL, ctx->prev_geom = NULL;
+    }
+}
+
 void rtl_context_free(rtl_context *ctx)
 {
     if (!ctx)
         return;
     rtl_context_drop(ctx, 1);
+    rtl_context_drop_prev(ctx);
     free(ctx);
 }

@@ -28,6 +28,15 @@ typedef struct rtl_context {
     char accel_key[320];
     double layout_ms, build_ms; /* of the last real layout and build */
 
+    /* A sequence's frame before: its layout and structure, held until this
+     * frame's build has taken what it may of them (rtl_reuse), with the
+     * key they were built with; and what the last build took. */
+    rtl_geometry *prev_geom;
+    rtl_accel *prev_accel;
+    char prev_key[320];
+    rtl_reuse reuse;
+    int have_reuse; /* the last build was rebuilt per mesh */
+
     /* Statistics of the accelerator and of the last render with stats on. */
     rtl_counters render_counters;
     int have_render_counters;
@@ -47,6 +56,13 @@ rtl_context *rtl_context_new(void);
 /* Releases the accelerator (and, with layout, the layout under it) and
  * forgets the keys and counters that described them. */
 void rtl_context_drop(rtl_context *ctx, int layout);
+
+/* Hands ctx's structure and layout (or the frame before's it still
+ * holds) to next as its frame before; ctx keeps none. */
+void rtl_context_pass_on(rtl_context *ctx, rtl_context *next);
+
+/* Releases the frame before's structure and layout. */
+void rtl_context_drop_prev(rtl_context *ctx);
 
 void rtl_context_free(rtl_context *ctx);
 

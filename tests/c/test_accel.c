@@ -291,12 +291,9 @@ static void coherent_packet(const rtl_ray *r, rtl_ray *out)
 
 /* Checks one accelerator against naive on nrays rays; returns how many
  * rays hit anything. */
-static int gate_one(const rtl_geometry *g, const rtl_accel *naive, const gate_variant *v, const rtl_accel_type *t,
-                    int nrays, rtl_ray (*ray)(void), int cull)
+static int gate_built(const rtl_accel *naive, const rtl_accel *acc, const gate_variant *v, int nrays,
+                      rtl_ray (*ray)(void), int cull)
 {
-    rtl_accel *acc = rtl_accel_build(t, g, &v->opt);
-    if (!acc)
-        fail_msg("%s: %s", v->label, rtl_get_error_message());
     int hits = 0;
     rtl_ray packet[RTL_RAYS_MAX];
     for (int i = 0; i < nrays; i++) {
@@ -332,6 +329,16 @@ static int gate_one(const rtl_geometry *g, const rtl_accel *naive, const gate_va
             }
         }
     }
+    return hits;
+}
+
+static int gate_one(const rtl_geometry *g, const rtl_accel *naive, const gate_variant *v, const rtl_accel_type *t,
+                    int nrays, rtl_ray (*ray)(void), int cull)
+{
+    rtl_accel *acc = rtl_accel_build(t, g, &v->opt);
+    if (!acc)
+        fail_msg("%s: %s", v->label, rtl_get_error_message());
+    int hits = gate_built(naive, acc, v, nrays, ray, cull);
     rtl_accel_release(acc);
     return hits;
 }
@@ -553,6 +560,158 @@ static void every_accelerator_matches_naive_with_moving_objects_lerped(void **st
 
 /* A moving sphere stands at its place plus time x motion: a ray down the
  * z axis meets a sphere moved from x = -1 to x = 1 only mid-exposure. */
+/* ---- a sequence's next frame (rtl_reuse) ------------------------------- */
+
+/* Moves every corner of scene mesh m's triangles by up to d (the count kept). */
+static void jitter_mesh(struct rtl_scene *s, uint32_t m, float d)
+{
+    const rtl_mesh *sm = &s->meshes[m];
+    for (uint32_t t = sm->first; t < sm->first + sm->count; t++)
+        for (int k = 0; k < 3; k++) {
+            rtl_vec3 *v = &s->vertices[s->tri_info[t].vi[k]];
+            *v = v3_add(*v, v3(frand(-d, d), frand(-d, d), frand(-d, d)));
+        }
+}
+
+/* type over g as a sequence's frame after prev (NULL: the first). */
+static rtl_accel *next_frame(const rtl_accel_type *t, const rtl_geometry *g, rtl_accel *prev, rtl_rebuild policy,
+                             double limit, rtl_reuse *r)
+{
+    *r = (rtl_reuse){prev, policy, limit, .sequence = 1};
+    rtl_build_options opt = opt_longest;
+    opt.reuse = r;
+    rtl_accel *a = rtl_accel_build(t, g, &opt);
+    if (!a)
+        fail_msg("%s: %s", t->name, rtl_get_error_message());
+    return a;
+}
+
+static void refitted_trees_find_what_naive_finds(void **state)
+{
+    (void)state;
+    for (int i = 0; i < rtl_accel_type_count(); i++) {
+        const rtl_accel_type *t = rtl_accel_type_at(i);
+        if (!(t->uses & RTL_REUSES_TREES))
+            continue;
+        rng_state = 71;
+        struct rtl_scene *s = make_scene(600, 5, 40, 30, random_tri);
+        rtl_geometry *g1 = lay_out(s, 0);
+        rtl_reuse r1, r2;
+        rtl_accel *a1 = next_frame(t, g1, NULL, RTL_REBUILD_REFIT, 1e9, &r1);
+        assert_int_equal(r1.rebuilt, 5);
+        jitter_mesh(s, 1, 0.3f);
+        jitter_mesh(s, 3, 0.3f);
+        rtl_geometry *g2 = lay_out(s, 0);
+        rtl_accel *a2 = next_frame(t, g2, a1, RTL_REBUILD_REFIT, 1e9, &r2);
+        rtl_accel_release(a1);
+        rtl_geometry_free(g1);
+        assert_int_equal(r2.kept, 3);
+        assert_int_equal(r2.refitted, t->no_refit ? 0 : 2);
+        assert_int_equal(r2.rebuilt, t->no_refit ? 2 : 0);
+        gate_variant v = {opt_longest, ""};
+        snprintf(v.label, sizeof v.label, "%s refitted", t->name);
+        rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g2, &opt_longest);
+        assert_true(gate_built(naive, a2, &v, 3000, random_ray, 0) > 300);
+        rtl_accel_release(naive);
+        rtl_accel_release(a2);
+        rtl_geometry_free(g2);
+        rtl_scene_destroy(s);
+    }
+}
+
+static void a_kept_tree_is_the_tree_a_fresh_build_makes(void **state)
+{
+    (void)state;
+    rng_state = 72;
+    const rtl_accel_type *t = rtl_accel_find("bvh-sah");
+    struct rtl_scene *s = make_scene(600, 5, 40, 30, random_tri);
+    rtl_geometry *g1 = lay_out(s, 0);
+    rtl_reuse r1, r2, r3;
+    rtl_accel *a1 = next_frame(t, g1, NULL, RTL_REBUILD_CHANGED, 1e9, &r1);
+    jitter_mesh(s, 0, 0.3f);
+    rtl_geometry *g2 = lay_out(s, 0);
+    rtl_accel *kept = next_frame(t, g2, a1, RTL_REBUILD_CHANGED, 1e9, &r2);
+    rtl_accel *fresh = next_frame(t, g2, NULL, RTL_REBUILD_CHANGED, 1e9, &r3);
+    assert_int_equal(r2.kept, 4);
+    assert_int_equal(r2.rebuilt, 1);
+    assert_int_equal(r2.refitted, 0);
+    rtl_accel_stats a, b;
+    t->stats(kept->impl, g2, &a);
+    t->stats(fresh->impl, g2, &b);
+    assert_true(a.sah_cost == b.sah_cost && a.nodes == b.nodes && a.bytes == b.bytes);
+    rtl_accel_release(a1), rtl_accel_release(kept), rtl_accel_release(fresh);
+    rtl_geometry_free(g1), rtl_geometry_free(g2);
+    rtl_scene_destroy(s);
+}
+
+/* Scattered triangles make a refitted tree's boxes overlap: its cost
+ * grows far past the fresh one's. */
+static void a_refit_past_the_limit_is_rebuilt(void **state)
+{
+    (void)state;
+    const rtl_accel_type *t = rtl_accel_find("bvh-sah");
+    for (int loose = 0; loose < 2; loose++) {
+        rng_state = 73;
+        struct rtl_scene *s = make_scene(600, 5, 40, 30, random_tri);
+        rtl_geometry *g1 = lay_out(s, 0);
+        rtl_reuse r1, r2;
+        rtl_accel *a1 = next_frame(t, g1, NULL, RTL_REBUILD_REFIT, 1.5, &r1);
+        jitter_mesh(s, 2, loose ? 0.001f : 6.0f);
+        rtl_geometry *g2 = lay_out(s, 0);
+        rtl_accel *a2 = next_frame(t, g2, a1, RTL_REBUILD_REFIT, 1.5, &r2);
+        assert_int_equal(r2.refitted, loose ? 1 : 0);
+        assert_int_equal(r2.rebuilt, loose ? 0 : 1);
+        rtl_accel_release(a1), rtl_accel_release(a2);
+        rtl_geometry_free(g1), rtl_geometry_free(g2);
+        rtl_scene_destroy(s);
+    }
+}
+
+static void an_instance_that_only_moved_keeps_its_mesh_tree(void **state)
+{
+    (void)state;
+    rng_state = 74;
+    struct rtl_scene *s = make_instanced_scene(4, 60, 5);
+    rtl_geometry *g1 = lay_out(s, 0);
+    rtl_reuse r1, r2;
+    const rtl_accel_type *t = rtl_accel_find("bvh-sah");
+    rtl_accel *a1 = next_frame(t, g1, NULL, RTL_REBUILD_CHANGED, 1e9, &r1);
+    const rtl_object *inst = &s->objects[s->nobjects - 13]; /* an instance: 12 spheres follow */
+    assert_int_equal(inst->kind, RTL_OBJ_INSTANCE);
+    s->transforms[s->xf_list[inst->xf_first + inst->xf_count - 1]] = rtl_mat4_translate(0.5f, -1, 2);
+    rtl_geometry *g2 = lay_out(s, 0);
+    rtl_accel *a2 = next_frame(t, g2, a1, RTL_REBUILD_CHANGED, 1e9, &r2);
+    assert_true(r1.rebuilt >= 4);
+    assert_int_equal(r2.kept, r1.rebuilt);
+    assert_int_equal(r2.rebuilt, 0);
+    rtl_accel_release(a1);
+    rtl_geometry_free(g1);
+    gate_variant v = {opt_longest, "bvh-sah moved instance"};
+    rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g2, &opt_longest);
+    assert_true(gate_built(naive, a2, &v, 2000, random_ray, 0) > 200);
+    rtl_accel_release(naive), rtl_accel_release(a2);
+    rtl_geometry_free(g2);
+    rtl_scene_destroy(s);
+}
+
+static void a_structure_without_mesh_trees_is_built_whole(void **state)
+{
+    (void)state;
+    rng_state = 75;
+    struct rtl_scene *s = make_scene(300, 3, 0, 0, random_tri);
+    rtl_geometry *g = lay_out(s, 0);
+    rtl_reuse r;
+    rtl_accel *a = next_frame(rtl_accel_find("grid"), g, NULL, RTL_REBUILD_REFIT, 1.5, &r);
+    assert_true(r.whole);
+    assert_non_null(strstr(a->note, "built whole"));
+    rtl_accel *b = next_frame(rtl_accel_find("bvh-sbvh"), g, NULL, RTL_REBUILD_REFIT, 1.5, &r);
+    assert_false(r.whole);
+    assert_non_null(strstr(b->note, "cannot refit"));
+    rtl_accel_release(a), rtl_accel_release(b);
+    rtl_geometry_free(g);
+    rtl_scene_destroy(s);
+}
+
 static void a_moving_sphere_stands_where_its_time_puts_it(void **state)
 {
     (void)state;
@@ -998,6 +1157,11 @@ int main(void)
         cmocka_unit_test(slab_ray_on_a_face_gives_no_nan),
         cmocka_unit_test(slab_origin_inside_enters_at_tmin),
         cmocka_unit_test(slab_box_behind_the_ray_is_missed),
+        cmocka_unit_test(refitted_trees_find_what_naive_finds),
+        cmocka_unit_test(a_kept_tree_is_the_tree_a_fresh_build_makes),
+        cmocka_unit_test(a_refit_past_the_limit_is_rebuilt),
+        cmocka_unit_test(an_instance_that_only_moved_keeps_its_mesh_tree),
+        cmocka_unit_test(a_structure_without_mesh_trees_is_built_whole),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
