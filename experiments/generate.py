@@ -30,15 +30,24 @@ the scene's file name (orbit: the first frame's) and writes nothing. Standard li
 import argparse
 import json
 import math
+import random
 import struct
 import sys
 from array import array
 from pathlib import Path
 
 
-def bumpy_sphere(triangles, phase=0.0):
+def scatter_direction(cell):
+    # A fixed pseudo-random direction per patch of the sphere (a splash's drops).
+    rng = random.Random(hash(cell) & 0xffffffff)
+    return [rng.uniform(-1, 1) for _ in range(3)]
+
+
+def bumpy_sphere(triangles, phase=0.0, scatter=0.0):
     # A UV sphere of nu x nv quads whose radius ripples (the ripples moved
-    # along by phase); 2 nu (nv - 1) triangles.
+    # along by phase); 2 nu (nv - 1) triangles. scatter: each of 8 x 8
+    # patches moved that far along a direction of its own, the triangles
+    # between them stretched (a refitted tree's boxes then grow apart).
     nv = max(4, int(math.sqrt(triangles / 4)))
     nu = max(4, triangles // (2 * (nv - 1)))
     xyz = array("f")
@@ -48,7 +57,9 @@ def bumpy_sphere(triangles, phase=0.0):
             ph = 2 * math.pi * i / nu
             r = (1 + 0.05 * math.sin(9 * th + phase) * math.cos(11 * ph)
                  + 0.02 * math.sin(31 * ph + 17 * th + 2 * phase))
-            xyz.extend((r * math.sin(th) * math.cos(ph), r * math.cos(th), r * math.sin(th) * math.sin(ph)))
+            d = scatter_direction((8 * j // (nv + 1), 8 * i // nu)) if scatter else (0, 0, 0)
+            xyz.extend((r * math.sin(th) * math.cos(ph) + scatter * d[0], r * math.cos(th) + scatter * d[1],
+                        r * math.sin(th) * math.sin(ph) + scatter * d[2]))
     faces = array("i")
     for j in range(nv):
         for i in range(nu):
@@ -196,12 +207,14 @@ def deform(args):
     for k in range(1, len(ground), 3):
         ground[k] -= 1.4  # under the sphere
     sizes = [total // 3 * (4 + k % 3) // 4 if args.vary_count else total // 3 for k in range(args.frames)]
-    base = f"deform-{len(ground_faces) // 3}-{sizes[0]}" + ("-vary" if args.vary_count else "")
+    base = (f"deform-{len(ground_faces) // 3}-{sizes[0]}" + ("-vary" if args.vary_count else "") +
+            (f"-scatter{args.scatter:g}" if args.scatter else ""))
     frame = frames_named(args, base, ground, ground_faces)
     if frame is None:
         return
     for k in range(args.frames):
-        xyz, faces, _ = bumpy_sphere(sizes[k], phase=2 * math.pi * k / args.frames)
+        xyz, faces, _ = bumpy_sphere(sizes[k], phase=2 * math.pi * k / args.frames,
+                                     scatter=args.scatter * k / max(1, args.frames - 1))
         write_ply(args.output / (frame(k) + ".ply"), xyz, faces)
         scene = scene_json(frame(k), base + ".ply", {"Position": "0 1.2 4.2", "GazePoint": "0 -0.3 0"}, True)
         sc = scene["Scene"]
@@ -220,6 +233,8 @@ def main():
     ap.add_argument("kind", choices=["bumpy-sphere", "terrain", "instances", "stability", "orbit", "deform"])
     ap.add_argument("--frames", type=int, default=60, help="orbit, deform: frames (scene files)")
     ap.add_argument("--vary-count", action="store_true", help="deform: the moving mesh's triangle count changes")
+    ap.add_argument("--scatter", type=float, default=0.0,
+                    help="deform: patches of the moving mesh fly apart, this far by the last frame")
     ap.add_argument("--scene", help="stability: the scene's name (experiments/stability/generate.py)")
     ap.add_argument("--triangles", type=int, help="of the mesh (default 1000000; instances: 5000)")
     ap.add_argument("--copies", type=int, default=1000, help="instances: MeshInstances of the mesh")

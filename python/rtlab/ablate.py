@@ -78,15 +78,23 @@ def _frames_in_one_run(paths, settings):
     before, and what was reused; frames = the sequence's length unless the
     variant sets it, as `rtlab a.json b.json ...` does."""
     settings = {"frames": len(paths), **settings}
-    images, reused, saved, first_build = [], 0, 0.0, None
+    images, reused, saved, builds = [], 0, 0.0, []
+    trees = dict.fromkeys(TREE_STATS, 0)
     for scene in sequence(paths):
         scene.commit(**settings)
-        if first_build is None:
-            first_build = scene.layout_ms + scene.build_ms
+        builds.append(0.0 if scene.reused else scene.layout_ms + scene.build_ms)
+        if not scene.reused:
+            stats = scene.stats()
+            for k in trees:
+                trees[k] += int(stats.get(f"accel.trees_{k}", 0))
         images.append(compare.images(scene, settings))
         reused += scene.reused
         saved += scene.reused_ms
-    return images, reused, saved, first_build
+    return images, reused, saved, builds, trees
+
+
+# What a sequence's frames kept of the frame before's mesh trees (rebuild changed, refit).
+TREE_STATS = ("kept", "rebuilt", "refitted")
 
 
 def _frames_alone(paths, settings):
@@ -108,7 +116,7 @@ def run_frames_cell(paths, settings, repetitions):
     one_ms, alone_ms = [], []
     for _ in range(repetitions):
         t0 = time.perf_counter()
-        seq, reused, saved, first_build = _frames_in_one_run(paths, settings)
+        seq, reused, saved, builds, trees = _frames_in_one_run(paths, settings)
         t1 = time.perf_counter()
         alone = _frames_alone(paths, settings)
         t2 = time.perf_counter()
@@ -117,8 +125,10 @@ def run_frames_cell(paths, settings, repetitions):
     frames = [[compare.diff(a, b) for a, b in zip(x, y)] for x, y in zip(seq, alone)]
     diffs = [d for frame in frames for d in frame]
     identical = sum(all(d["identical"] for d in frame) for frame in frames)
+    later = builds[1:] or builds
     return {"frames": len(paths), "sequence_ms": one_ms, "alone_ms": alone_ms, "reused": reused, "saved_ms": saved,
-            "build_ms": first_build, "identical_frames": identical, "mae": max(d["mae"] for d in diffs),
+            "build_ms": builds[0], "later_build_ms": statistics.median(later),
+            **{f"trees_{k}": v for k, v in trees.items()}, "identical_frames": identical, "mae": max(d["mae"] for d in diffs),
             "pct_off": max(d["pct_off"] for d in diffs), "psnr": min(d["psnr"] for d in diffs)}
 
 
@@ -281,7 +291,8 @@ def write_results(out_dir, conf, rows, table):
     # Times as median, min and max of their list; the frames kind times
     # whole sequences both ways instead of renders.
     timed = ["sequence_ms", "alone_ms"] if conf.kind == "frames" else ["render_ms"]
-    counts = ["frames", "reused", "identical_frames", "saved_pct"] if conf.kind == "frames" else []
+    counts = (["frames", "reused", "later_build_ms", *(f"trees_{k}" for k in TREE_STATS), "identical_frames",
+               "saved_pct"] if conf.kind == "frames" else [])
     # The noise gate's numbers, where a sampled image was judged by it.
     noise = [k for k in ("noise", "bias", "blocks_pct") if any(k in r for r in rows)]
     fields = ["scene", "variant", "settings", "threads", "build_ms", *counts,

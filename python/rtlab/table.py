@@ -110,8 +110,9 @@ def frames_markdown(rows, variants, repetitions):
     in one run against its frames rendered alone, and whether every frame
     came out the same."""
     by = {(r["scene"], r["variant"]): r for r in rows}
-    lines = ["| sequence | variant | frames | one run ms | each alone ms | saved | reused | frames identical |",
-             "|---|---|---:|---:|---:|---:|---:|---:|"]
+    lines = ["| sequence | variant | frames | one run ms | each alone ms | saved | build ms, frame 1 | later frames | "
+             "reused | mesh trees kept / rebuilt / refitted | frames identical |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     flagged = []
     for s in dict.fromkeys(r["scene"] for r in rows):
         for v in variants:
@@ -119,13 +120,18 @@ def frames_markdown(rows, variants, repetitions):
             if r is None:
                 continue
             mark = _mark(r, f"{s} / {v}", flagged)
+            trees = "/".join(str(r.get(f"trees_{k}", 0)) for k in ("kept", "rebuilt", "refitted"))
             lines.append(f"| {s} | {v} | {r['frames']} | {_range(r['sequence_ms'])} | {_range(r['alone_ms'])} | "
-                         f"{r['saved_pct']:.0f} % | {r['reused']} | {r['identical_frames']}{mark} |")
+                         f"{r['saved_pct']:.0f} % | {r['build_ms']:.1f} | {r.get('later_build_ms', 0):.1f} | "
+                         f"{r['reused']} | {trees} | {r['identical_frames']}{mark} |")
     lines += ["", f"Wall ms of the whole sequence in one process (parse, layout, build, render; no image writes, no "
                   f"process starts), median (min–max) of {repetitions}. One run: each scene loaded as the next of "
                   f"the one before, which takes over its geometry and structure when they are the same (frames = "
                   f"the sequence's length, as the CLI sets it). Alone: each frame loaded, built and rendered on its "
-                  f"own. Reused: frames that took over the structure. Frames identical: byte for byte to alone."]
+                  f"own. Reused: frames that took over the structure. Build ms: layout and build of the first frame, and the "
+                  f"median of the later frames' (0 where reused). Mesh trees: over the run, those kept from the "
+                  f"frame before, built, and refitted (rebuild changed or refit; 0/0/0 where a structure keeps no "
+                  f"trees or every frame took over the whole). Frames identical: byte for byte to alone."]
     if flagged:
         lines.append("⚠ frames differ from their scene rendered alone: " + ", ".join(flagged) + ".")
     return "\n".join(lines) + "\n"

@@ -225,6 +225,46 @@ t_a_deforming_sequence_renders_each_frame_and_warns_of_a_repeated_image() {
     [ "$(ls "$WORK/o_deform" | wc -l)" -eq 3 ]
 }
 
+# The policies of --rebuild on a static mesh and a mesh whose vertices
+# move: changed rebuilds the moving one only, refit refits it where its
+# triangle count stays (and rebuilds it where it does not), full rebuilds
+# all; every frame is the image it is alone, byte for byte.
+policy_frames() { # folder of frames, policy, accel: the per-frame lines
+    "$RTLAB" --accel "$3" --rebuild "$2" -o "$WORK/o_$2_$3_$(basename "$1")" "$1"/*.json 2>&1
+}
+frames_as_alone() { # folder of frames, policy, accel
+    mkdir -p "$WORK/o_alone_$3_$(basename "$1")"
+    for f in "$1"/*.json; do "$RTLAB" --quiet --accel "$3" -o "$WORK/o_alone_$3_$(basename "$1")" "$f" || return 1; done
+    for p in "$WORK/o_alone_$3_$(basename "$1")"/*.png; do
+        cmp -s "$p" "$WORK/o_$2_$3_$(basename "$1")/$(basename "$p")" || { echo "$2 $3: $(basename "$p") differs"; return 1; }
+    done
+}
+t_rebuild_changed_builds_only_the_moving_mesh_and_refit_refits_it() {
+    /usr/bin/python3 "$SRC/experiments/generate.py" deform --frames 3 --triangles 900 -o "$WORK/moving" >/dev/null || return 1
+    for a in bvh-sah bvh-wide; do
+        out=$(policy_frames "$WORK/moving" changed $a) || { echo "$out"; return 1; }
+        [ "$(grep -c 'mesh trees: 1 kept, 1 rebuilt, 0 refitted' <<<"$out")" -eq 2 ] || { echo "$out"; return 1; }
+        grep -q "mesh trees kept 2, rebuilt 4, refitted 0, saving" <<<"$out" || { echo "$out"; return 1; }
+        out=$(policy_frames "$WORK/moving" refit $a) || { echo "$out"; return 1; }
+        [ "$(grep -c 'mesh trees: 1 kept, 0 rebuilt, 1 refitted' <<<"$out")" -eq 2 ] || { echo "$out"; return 1; }
+        out=$(policy_frames "$WORK/moving" full $a) || { echo "$out"; return 1; }
+        ! grep -q "mesh trees" <<<"$out" || { echo "$out"; return 1; }
+        for p in changed refit full; do frames_as_alone "$WORK/moving" $p $a || return 1; done
+    done
+}
+t_rebuild_refit_rebuilds_a_mesh_whose_triangle_count_changes() {
+    /usr/bin/python3 "$SRC/experiments/generate.py" deform --vary-count --frames 3 --triangles 900 -o "$WORK/varying" >/dev/null || return 1
+    out=$(policy_frames "$WORK/varying" refit bvh-sah) || { echo "$out"; return 1; }
+    [ "$(grep -c 'mesh trees: 1 kept, 1 rebuilt, 0 refitted' <<<"$out")" -eq 2 ] || { echo "$out"; return 1; }
+    frames_as_alone "$WORK/varying" refit bvh-sah
+}
+t_rebuild_of_a_structure_without_mesh_trees_says_it_builds_whole() {
+    [ -d "$WORK/moving" ] || /usr/bin/python3 "$SRC/experiments/generate.py" deform --frames 3 --triangles 900 -o "$WORK/moving" >/dev/null || return 1
+    out=$(policy_frames "$WORK/moving" refit grid) || { echo "$out"; return 1; }
+    [ "$(grep -c 'grid keeps no mesh trees from frame to frame: built whole' <<<"$out")" -eq 1 ] || { echo "$out"; return 1; }
+    frames_as_alone "$WORK/moving" refit grid
+}
+
 t_auto_in_a_sequence_weighs_every_frame_and_says_so_once() {
     [ -d "$WORK/orbit" ] || /usr/bin/python3 "$SRC/experiments/generate.py" orbit --frames 3 --triangles 500 -o "$WORK/orbit" >/dev/null || return 1
     out=$("$RTLAB" -o "$WORK/o_auto" "$WORK"/orbit/orbit-*-f000*.json 2>&1) || return 1

@@ -103,6 +103,39 @@ def test_a_frames_experiment_times_each_sequence_in_one_run_and_alone(tmp_path, 
     assert "| orbit --frames 3 --triangles 300 | bvh-sah | 3 |" in (out / "table.md").read_text()
 
 
+POLICIES = """
+name = "policies"
+kind = "frames"
+generated = ["deform --frames 3 --triangles 900"]
+repetitions = 1
+[[variant]]
+name = "full"
+accel = "bvh-sah"
+rebuild = "full"
+[[variant]]
+name = "changed"
+accel = "bvh-sah"
+rebuild = "changed"
+[[variant]]
+name = "refit"
+accel = "bvh-sah"
+rebuild = "refit"
+"""
+
+
+def test_a_frames_experiment_of_the_rebuild_policies_counts_the_trees_each_kept(tmp_path, monkeypatch):
+    monkeypatch.setattr(config, "GENERATED", tmp_path / "generated")
+    (tmp_path / "policies.toml").write_text(POLICIES)
+    out = tmp_path / "out"
+    assert ablate.main([str(tmp_path / "policies.toml"), "--out", str(out), "--quiet"]) == 0
+    rows = {r["variant"]: r for r in json.loads((out / "results.json").read_text())["rows"]}
+    trees = {v: (r["trees_kept"], r["trees_rebuilt"], r["trees_refitted"]) for v, r in rows.items()}
+    # Two meshes: the static one kept from frame 2 on, the moving one rebuilt or refitted.
+    assert trees == {"full": (0, 0, 0), "changed": (2, 4, 0), "refit": (2, 2, 2)}
+    assert all(r["identical_frames"] == 3 and r["gate_ok"] for r in rows.values())
+    assert "| 2/4/0 |" in (out / "table.md").read_text()
+
+
 def test_a_frame_that_differs_from_its_scene_alone_fails_the_frames_experiment(tmp_path, monkeypatch):
     # A sequence frame whose image is not its scene's alone must be caught:
     # here the sequence's renders are made to differ.
