@@ -112,6 +112,7 @@ typedef struct rtl_reuse {
     double refit_limit;
     uint32_t kept, rebuilt, refitted; /* mesh trees (rebuilt: built, the first frame's too) */
     double saved_ms; /* the kept trees' build times, and the refitted ones' less their refit */
+    double worst_refit; /* the largest SAH cost of a refitted tree over its cost when built (decayed ones too) */
     int whole;       /* the structure has no mesh trees to keep: built whole */
     int sequence;    /* a sequence of frames: levels auto is 2, so that every mesh has a tree to keep */
 } rtl_reuse;

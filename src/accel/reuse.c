@@ -21,7 +21,10 @@ rtl_mesh_change rtl_reuse_compare(const rtl_reuse *r, const rtl_geometry *g, uin
     return RTL_MESH_MOVED;
 }
 
-int rtl_reuse_refit_holds(const rtl_reuse *r, double cost, double fresh)
+int rtl_reuse_refit_holds(rtl_reuse *r, double cost, double fresh)
 {
-    return r->policy == RTL_REBUILD_REFIT && cost <= r->refit_limit * fresh;
+    double ratio = fresh > 0 ? cost / fresh : 1.0;
+    if (ratio > r->worst_refit)
+        r->worst_refit = ratio;
+    return r->policy == RTL_REBUILD_REFIT && ratio <= r->refit_limit;
 }

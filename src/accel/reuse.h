@@ -22,7 +22,7 @@ void *rtl_reuse_prev(const rtl_reuse *r);
 rtl_mesh_change rtl_reuse_compare(const rtl_reuse *r, const rtl_geometry *g, uint32_t k, int has_tree);
 
 /* Whether a refitted tree of SAH cost `cost` may stand for a fresh one,
- * its cost when built being `fresh`. */
-int rtl_reuse_refit_holds(const rtl_reuse *r, double cost, double fresh);
+ * its cost when built being `fresh` (the ratio noted in r). */
+int rtl_reuse_refit_holds(rtl_reuse *r, double cost, double fresh);
 
 #endif

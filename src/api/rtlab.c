@@ -198,8 +198,10 @@ rtl_scene *rtl_scene_load_next(rtl_scene *prev, const char *path)
     s->ctx = prev->ctx, prev->ctx = fresh;
     s->reused = 1;
     s->reused_ms = prev->reused ? prev->reused_ms : s->ctx->layout_ms + s->ctx->build_ms;
-    /* Counters of prev's last render are not the new scene's. */
+    /* Counters of prev's last render are not the new scene's, nor are
+     * the mesh trees its build kept: this scene built nothing. */
     s->ctx->have_render_counters = 0;
+    s->ctx->have_reuse = 0;
     rtl_stats_update(s->ctx);
     return s;
 }
@@ -393,6 +395,8 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     rtl_reuse reuse = {ctx->prev_accel && !strcmp(key, ctx->prev_key) ? ctx->prev_accel : NULL,
                        (rtl_rebuild)st->rebuild, st->refit_limit, .sequence = sequence};
     const int per_mesh = st->rebuild != RTL_REBUILD_FULL && (reuse.prev || sequence);
+    if (!per_mesh || !reuse.prev)
+        rtl_context_drop_prev(ctx); /* nothing to take: its memory is the new build's */
     const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT, st->levels,
                                    st->simd, st->threads, render_rays(s, st), st->grid_lambda, st->sbvh_budget,
                                    st->kd_traverse, st->kd_isect, (rtl_motion_mode)st->motion,

@@ -42,6 +42,8 @@ void rtl_stats_update(rtl_context *s)
             add(s, "accel.trees_rebuilt", s->reuse.rebuilt);
             add(s, "accel.trees_refitted", s->reuse.refitted);
             add(s, "accel.trees_saved_ms", s->reuse.saved_ms);
+            if (s->reuse.worst_refit > 0)
+                add(s, "accel.trees_refit_cost_ratio", s->reuse.worst_refit);
         }
     }
     if (s->geom) {
