@@ -6,16 +6,16 @@
 # grows with its frames (a leak, a cache that keeps every mesh) shows a
 # ratio well above 1; issue 23 asks for at most 1.10 at 30 and 300.
 #
-#   experiments/sequence_memory.sh [FEW] [MANY] [TRIANGLES] [ACCEL]   (30 300 6000 bvh-sah)
+#   experiments/sequence_memory.sh [FEW] [MANY] [TRIANGLES] [ACCEL] [REBUILD]   (30 300 6000 bvh-sah changed)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-FEW=${1:-30}; MANY=${2:-300}; TRIS=${3:-6000}; ACCEL=${4:-bvh-sah}
+FEW=${1:-30}; MANY=${2:-300}; TRIS=${3:-6000}; ACCEL=${4:-bvh-sah}; REBUILD=${5:-changed}
 RTLAB=${RTLAB:-build/rtlab}
 dir=build/generated/deform-memory-$MANY-$TRIS
 [ -d "$dir" ] || /usr/bin/python3 experiments/generate.py deform --frames "$MANY" --triangles "$TRIS" -o "$dir" >/dev/null
 mapfile -t frames < <(ls "$dir"/deform-*-f*.json)
 peak() { # frames...: the run's peak resident size in KiB
-    /usr/bin/time -f '%M' "$RTLAB" --quiet --accel "$ACCEL" -o "$(mktemp -d)" "$@" 2>&1 >/dev/null | tail -1
+    /usr/bin/time -f '%M' "$RTLAB" --quiet --accel "$ACCEL" --rebuild "$REBUILD" -o "$(mktemp -d)" "$@" 2>&1 >/dev/null | tail -1
 }
 few=$(peak "${frames[@]:0:$FEW}")
 many=$(peak "${frames[@]}")

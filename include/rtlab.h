@@ -191,7 +191,19 @@ RTL_API const char *rtl_sampler_description(int index);
  *               instances baked (as flatten), one tree
  *               | 2: a tree per mesh under a tree of
  *               instances (bvh-median, bvh-sah,
- *               bvh-wide)                           "auto"
+ *               bvh-wide); in a sequence (frames
+ *               above 1) rebuilt per mesh, auto is 2 "auto"
+ *   rebuild     a scene loaded by rtl_scene_load_next
+ *               whose geometry changed: changed (keep
+ *               the tree of each mesh whose triangles
+ *               are the same, build the rest) | refit
+ *               (as changed, and refit the tree of a
+ *               mesh whose vertices alone moved) |
+ *               full (build everything); the images
+ *               are the same under each             "changed"
+ *   refit-limit 1..100: rebuild a refitted tree once
+ *               its SAH cost passes this times its
+ *               cost when built                     "1.3"
  *   simd        auto (the widest the CPU has) | sse |
  *               avx2 | avx512: bvh-wide's kernels; one
  *               the CPU lacks fails the commit      "auto"

@@ -47,6 +47,9 @@ def render_run(paths, out_dir, settings):
     given, else (image name, uint8 array)."""
     import rtlab
     import rtlab.compare
+    # A run is a sequence, as the CLI's: each frame keeps what it can of
+    # the one before (rebuild changed), levels auto building a tree per mesh.
+    settings = {"frames": len(paths), **settings}
     done = []
     for scene in rtlab.sequence(paths):
         for cam in scene.cameras:
