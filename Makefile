@@ -13,7 +13,7 @@ RTLAB_COURSE_SCENES_HW2 ?= $(abspath ../shared/scenes/course/hw2)
 RTLAB_COURSE_SCENES_HW3 ?= $(abspath ../shared/scenes/course/hw3)
 export RTLAB_COURSE_SCENES RTLAB_COURSE_SCENES_HW2 RTLAB_COURSE_SCENES_HW3
 
-.PHONY: all deps build demo test test-unit test-python test-sanitize ablate notebooks figures milestones fuzz stability clean
+.PHONY: all deps build demo test test-unit test-python test-sanitize ablate smoke-results report notebooks figures milestones fuzz stability clean
 
 all: build
 
@@ -48,23 +48,26 @@ PYTEST = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHO
 
 # Every test: unit (CMocka), the command line, conformance against the
 # course's reference images (skipped with a message when they are absent),
-# the same suite under AddressSanitizer + UBSan, the notebooks, a bounded
-# fuzz run of both parsers, then the Python harness
+# the same suite under AddressSanitizer + UBSan, the notebooks, the report
+# (which the Python tests open in headless Chromium), a bounded fuzz run of
+# both parsers, then the Python harness
 # (pytest; its exit 5, no tests, fails too).
 test: build
 	meson test -C $(BUILD) --print-errorlogs; m=$$?; \
 	$(PYTHON) tests/summary.py $(BUILD)/meson-logs/testlog.json; s=$$?; \
 	$(MAKE) --no-print-directory test-sanitize; a=$$?; \
 	$(MAKE) --no-print-directory notebooks; n=$$?; \
+	$(MAKE) --no-print-directory report; r=$$?; \
 	$(MAKE) --no-print-directory fuzz; f=$$?; \
-	$(PYTEST) tests/python; p=$$?; \
-	[ $$m -eq 0 ] && [ $$s -eq 0 ] && [ $$a -eq 0 ] && [ $$n -eq 0 ] && [ $$f -eq 0 ] && [ $$p -eq 0 ]
+	RTLAB_REPORT=$(abspath $(BUILD))/report $(PYTEST) tests/python; p=$$?; \
+	[ $$m -eq 0 ] && [ $$s -eq 0 ] && [ $$a -eq 0 ] && [ $$n -eq 0 ] && [ $$r -eq 0 ] && [ $$f -eq 0 ] && [ $$p -eq 0 ]
 
 # The notebooks, executed on the smoke ablation (seconds), outputs and
 # figures under build/: so they cannot rot. For the docs' figures run the
 # real experiments first, then: make figures
 NBCONVERT = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) jupyter nbconvert --to notebook --execute
-notebooks: build
+# The smoke runs (seconds) the notebooks and the report are made from.
+smoke-results: build
 	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke.toml \
 	  --out $(BUILD)/notebook-inputs/smoke --quiet > /dev/null; test $$? -le 2
 	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-cheapest.toml \
@@ -73,6 +76,15 @@ notebooks: build
 	  --out $(BUILD)/notebook-inputs/smoke-cheapest-sampled --quiet > /dev/null; test $$? -le 2
 	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-convergence.toml \
 	  --out $(BUILD)/notebook-inputs/smoke-convergence --quiet > /dev/null
+
+# The HTML report (build/report/index.html) of the smoke runs; of real
+# runs: python3 -m rtlab.report build/ablations/NAME ... -o DIR
+REPORT_INPUTS ?= smoke smoke-cheapest smoke-convergence
+report: smoke-results
+	PYTHONPATH=$(CURDIR)/python $(PYTHON) -m rtlab.report $(addprefix $(BUILD)/notebook-inputs/,$(REPORT_INPUTS)) \
+	  -o $(BUILD)/report
+
+notebooks: smoke-results
 	cd notebooks && RTLAB_RESULTS=$(abspath $(BUILD))/notebook-inputs RTLAB_FIGURES=$(abspath $(BUILD))/notebook-figures \
 	  $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb structures.ipynb \
 	  convergence.ipynb

@@ -171,9 +171,10 @@ if py.found()
   py.install_sources(files(
     'python/rtlab/__init__.py', 'python/rtlab/_lib.py', 'python/rtlab/ablate.py', 'python/rtlab/cheapest.py',
     'python/rtlab/compare.py', 'python/rtlab/config.py', 'python/rtlab/converge.py', 'python/rtlab/distributed.py',
-    'python/rtlab/errors.py', 'python/rtlab/milestones.py', 'python/rtlab/results.py', 'python/rtlab/scene.py',
-    'python/rtlab/stability.py', 'python/rtlab/sweep.py', 'python/rtlab/table.py'),
+    'python/rtlab/errors.py', 'python/rtlab/milestones.py', 'python/rtlab/report.py', 'python/rtlab/results.py',
+    'python/rtlab/scene.py', 'python/rtlab/stability.py', 'python/rtlab/sweep.py', 'python/rtlab/table.py'),
     subdir : 'rtlab')
+  py.install_sources(files('python/rtlab/templates/report.html'), subdir : 'rtlab/templates')
   configure_file(input : 'python/rtlab/_installed.py.in', output : '_installed.py',
     configuration : {'LIBDIR' : get_option('prefix') / get_option('libdir')},
     install_dir : py.get_install_dir() / 'rtlab')

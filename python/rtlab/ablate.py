@@ -249,7 +249,8 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
                     d = Path(image_dir) / v.name
                     d.mkdir(parents=True, exist_ok=True)
                     compare.write_image(d / name, img)
-                rows.append({"scene": scene_label, "variant": v.name, "settings": v.settings,
+                rows.append({"scene": scene_label, "variant": v.name, "settings": v.settings, "image": name,
+                             "reference_image": str(ref_dir / name) if reference == "course" else None,
                              "build_ms": cell["build_ms"], "render_ms": cell["render_ms"],
                              "render_ms_median": statistics.median(cell["render_ms"]), "mae": m["mae"],
                              "pct_off": m["pct_off"], "psnr": m["psnr"], "identical_to_reference": m["identical"],
