@@ -51,6 +51,8 @@ def read_results(folder):
         raise ReportError(f"{folder}: not a results folder ({e})") from None
     if not table:
         raise ReportError(f"{folder}/results.csv: empty")
+    if isinstance(data, list):  # a stability run's: its rows alone
+        data = {"experiment": folder.name, "title": f"Stability: {folder.name}", "kind": "stability", "rows": data}
     return data, table[0], table[1:]
 
 

@@ -59,6 +59,15 @@ def test_a_folder_without_results_is_refused_by_name(tmp_path, capsys):
     assert f"{tmp_path}: not a results folder" in capsys.readouterr().err
 
 
+def test_a_stability_runs_rows_make_a_section_of_their_own(tmp_path):
+    # rtlab.stability writes its rows as a list, without the machine.
+    (tmp_path / "st").mkdir()
+    (tmp_path / "st" / "results.json").write_text(json.dumps([{"scene": "grazing", "accel": "bvh-sah"}]))
+    (tmp_path / "st" / "results.csv").write_text("scene,accel,wrong_pct\ngrazing,bvh-sah,0.25\n")
+    html = report.write([tmp_path / "st"], tmp_path / "out").read_text()
+    assert 'data-kind="stability"' in html and '<td class="num" data-value="0.25">0.25</td>' in html
+
+
 def test_the_report_fetches_nothing_from_the_network(made):
     html = (made[0] / "index.html").read_text()
     assert not re.search(r"""(src|href)=["']?(https?:)?//""", html)
