@@ -362,6 +362,12 @@ RTL_API float *rtl_image_data(rtl_image *image);
 /* Milliseconds of tracing and shading that produced the image. */
 RTL_API double rtl_image_render_ms(const rtl_image *image);
 
+/* Samples of the render whose radiance came out NaN or infinite (a
+ * degenerate triangle's normal, a division by zero). Each is counted and
+ * taken as black rather than left to turn its pixel black or white
+ * unseen; a correct render has none. */
+RTL_API long long rtl_image_nonfinite_samples(const rtl_image *image);
+
 /* A sampled render's per-pixel record (NULL for one sample a pixel, or a
  * heat map): samples, width*height counts (under the adaptive setting
  * they differ); variance, width*height*3, the variance of each channel's

@@ -76,6 +76,7 @@ _PROTOTYPES = {
     "rtl_image_height": (c_int, [c_void_p]),
     "rtl_image_data": (ctypes.POINTER(ctypes.c_float), [c_void_p]),
     "rtl_image_render_ms": (c_double, [c_void_p]),
+    "rtl_image_nonfinite_samples": (ctypes.c_longlong, [c_void_p]),
     "rtl_image_samples": (ctypes.POINTER(ctypes.c_float), [c_void_p]),
     "rtl_image_variance": (ctypes.POINTER(ctypes.c_float), [c_void_p]),
     "rtl_image_write": (c_int, [c_void_p, c_char_p]),

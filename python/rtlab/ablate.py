@@ -56,12 +56,13 @@ def run_cell(scene_path, settings, repetitions, noise=False):
             gated = noise and sampled(cam, settings)
             if not gated:
                 scene.render(cam.index, **settings)  # warm-up
-            times, img = [], None
+            times, img, nonfinite = [], None, 0
             for _ in range(repetitions):
-                img = compare.to_bytes(scene.render(cam.index, **settings))
+                raw = scene.render(cam.index, **settings)
+                img, nonfinite = compare.to_bytes(raw), max(nonfinite, raw.nonfinite)
                 times.append(scene.last_render_ms)
             cell = {"camera": cam.image_name, "build_ms": build_ms, "render_ms": times, "shape": list(img.shape),
-                    "pixels": img.tobytes()}
+                    "pixels": img.tobytes(), "nonfinite": nonfinite}
             if gated:
                 seed2 = str(int(settings.get("seed", 1)) + 1)
                 cell["pixels2"] = compare.to_bytes(scene.render(cam.index, **{**settings, "seed": seed2,
@@ -254,11 +255,15 @@ def run(conf, runner=local_runner, course_override=None, image_dir=None, log=pri
                              "build_ms": cell["build_ms"], "render_ms": cell["render_ms"],
                              "render_ms_median": statistics.median(cell["render_ms"]), "mae": m["mae"],
                              "pct_off": m["pct_off"], "psnr": m["psnr"], "identical_to_reference": m["identical"],
-                             "gate_ok": _gate(conf, v.name, m, reference), "stats": cell["stats"],
+                             "nonfinite": cell["nonfinite"],
+                             "gate_ok": _gate(conf, v.name, m, reference) and not cell["nonfinite"],
+                             "stats": cell["stats"],
                              **{k: m[k] for k in ("noise", "bias", "blocks_pct") if k in m}})
                 noise = f" (seeds apart {m['noise']:.3f}, bias {m['bias']:+.3f})" if "noise" in m else ""
+                nan_note = f"  {cell['nonfinite']} NaN/Inf SAMPLES" if cell["nonfinite"] else ""
                 log(f"  {scene_label:32s} {v.name:14s} build {cell['build_ms']:8.1f} ms  render "
                     f"{statistics.median(cell['render_ms']):8.1f} ms  MAE {m['mae']:.3f}{noise}"
+                    f"{nan_note}"
                     f"{'' if rows[-1]['gate_ok'] else '  DIFFERS FROM REFERENCE'}")
     return rows
 
@@ -296,6 +301,8 @@ def write_results(out_dir, conf, rows, table):
                "saved_pct"] if conf.kind == "frames" else [])
     # The noise gate's numbers, where a sampled image was judged by it.
     noise = [k for k in ("noise", "bias", "blocks_pct") if any(k in r for r in rows)]
+    # NaN or infinite samples, where the kind renders images.
+    noise += ["nonfinite"] if any("nonfinite" in r for r in rows) else []
     fields = ["scene", "variant", "settings", "threads", "build_ms", *counts,
               *(f"{t}_{s}" for t in timed for s in ("median", "min", "max")), "mae", "pct_off", "psnr", *noise,
               "gate_ok", "git_revision", "cpu", "build"]
@@ -308,7 +315,7 @@ def write_results(out_dir, conf, rows, table):
                    "mae": f"{r['mae']:.4f}", "pct_off": f"{r['pct_off']:.4f}", "psnr": f"{r['psnr']:.3f}",
                    "gate_ok": r["gate_ok"], "git_revision": meta["git_revision"], "cpu": meta["cpu"],
                    "build": meta["build"], **{c: round(r[c], 2) for c in counts},
-                   **{k: f"{r[k]:.4f}" for k in noise if k in r}}
+                   **{k: f"{r[k]:.4f}" if k != "nonfinite" else r[k] for k in noise if k in r}}
             for t in timed:
                 row.update({f"{t}_median": f"{statistics.median(r[t]):.3f}", f"{t}_min": f"{min(r[t]):.3f}",
                             f"{t}_max": f"{max(r[t]):.3f}"})

@@ -65,11 +65,14 @@ class Image(np.ndarray):
     """A render: an H x W x 3 float32 array of radiance (0..255 units), with
     what its pixels' samples were. samples: H x W counts, variance: H x W x 3
     variances of each channel's mean (sample variance / count), both None
-    for one sample a pixel; render_ms: the tracing time."""
+    for one sample a pixel; render_ms: the tracing time; nonfinite: samples
+    whose radiance came out NaN or infinite (taken as black; a correct
+    render has none)."""
 
     samples = None
     variance = None
     render_ms = 0.0
+    nonfinite = 0
 
 
 def _plane(img, ptr, n, owner, shape):
@@ -94,6 +97,7 @@ def _as_array(img, with_samples=False):
     out.samples = _plane(img, lib.rtl_image_samples(img), w * h, owner, (h, w))
     out.variance = _plane(img, lib.rtl_image_variance(img), w * h * 3, owner, (h, w, 3))
     out.render_ms = lib.rtl_image_render_ms(img)
+    out.nonfinite = lib.rtl_image_nonfinite_samples(img)
     return out
 
 

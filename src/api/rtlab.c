@@ -588,6 +588,7 @@ static rtl_image *render(rtl_scene *s, int camera, const rtl_settings *settings,
     img->render_ms = rtl_now_ms() - t0;
     if (st->stats) {
         s->ctx->render_counters = counters;
+        s->ctx->render_nonfinite = img->nonfinite;
         s->ctx->have_render_counters = 1;
         rtl_stats_update(s->ctx);
     }

@@ -75,6 +75,7 @@ void rtl_stats_update(rtl_context *s)
         add(s, "render.samples_per_pixel.mean", s->render_spp[0]);
         add(s, "render.samples_per_pixel.min", s->render_spp[1]);
         add(s, "render.samples_per_pixel.max", s->render_spp[2]);
+        add(s, "render.nonfinite_samples", (double)s->render_nonfinite);
     }
 }
 

@@ -337,6 +337,17 @@ static int render_camera(options *o, rtl_scene *scene, int cam, const rtl_settin
         fprintf(stderr, "rtlab: %s\n", interrupted ? "interrupted; no image written" : rtl_get_error_message());
         return interrupted ? 130 : 1;
     }
+    /* Not what the scene says: refused, unless asked for (then warned of,
+     * under --quiet too). */
+    long long bad = rtl_image_nonfinite_samples(img);
+    if (bad > 0 && strcmp(rtl_settings_get(st, "allow-unsupported"), "on")) {
+        fprintf(stderr, "rtlab: %s: %lld samples came out NaN or infinite; no image written (allow-unsupported "
+                        "writes it, with them taken as black)\n", path, bad);
+        rtl_image_release(img);
+        return 1;
+    }
+    if (bad > 0)
+        fprintf(stderr, "rtlab: warning: %s: %lld samples came out NaN or infinite (taken as black)\n", path, bad);
     double t0 = now_ms();
     rtl_error err = rtl_image_write(img, path);
     double write_ms = now_ms() - t0;

@@ -82,6 +82,7 @@ struct rtl_image *rtl_image_resized(const struct rtl_image *src, int width, int 
     if (!img)
         return NULL;
     resize_plane(src->data, src->width, src->height, 3, img->data, width, height);
+    img->nonfinite = src->nonfinite;
     if (src->samples) {
         if (!rtl_image_alloc_samples(img)) {
             rtl_image_release(img);
@@ -130,6 +131,8 @@ int rtl_image_width(const rtl_image *img) { return img ? img->width : 0; }
 int rtl_image_height(const rtl_image *img) { return img ? img->height : 0; }
 float *rtl_image_data(rtl_image *img) { return img ? img->data : NULL; }
 double rtl_image_render_ms(const rtl_image *img) { return img ? img->render_ms : 0.0; }
+
+long long rtl_image_nonfinite_samples(const rtl_image *img) { return img ? (long long)img->nonfinite : 0; }
 const float *rtl_image_samples(const rtl_image *img) { return img ? img->samples : NULL; }
 const float *rtl_image_variance(const rtl_image *img) { return img ? img->variance : NULL; }
 

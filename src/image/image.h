@@ -12,6 +12,9 @@ struct rtl_image {
      * count, 0..255 units squared). */
     float *samples, *variance;
     double render_ms;
+    /* Samples whose radiance came out NaN or infinite, each counted here
+     * and taken as black (rtl_pixel_add); added to by every render thread. */
+    unsigned long long nonfinite;
     int x0, y0; /* where its first pixel is in the camera's image (a region's; 0 0 otherwise) */
 };
 

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "math/real.h"
 #include "parse/unsupported.h"
 #include "util/error.h"
 
@@ -128,7 +129,9 @@ int rtl_json_next_number(const char **s, double *out)
     int ok = end != *s && (*end == '\0' || *end == ' ' || *end == '\t' || *end == '\n' || *end == '\r');
     while (**s && **s != ' ' && **s != '\t' && **s != '\n' && **s != '\r')
         (*s)++;
-    return ok && isfinite(*out) ? 1 : -1;
+    /* Beyond the largest real it would be stored as infinity, and every
+     * sample it lights as infinity too. */
+    return ok && isfinite(*out) && fabs(*out) <= RTL_REAL_MAX ? 1 : -1;
 }
 
 const char *rtl_json_scalar_text(const cJSON *item, char *buf, size_t cap)
@@ -160,8 +163,8 @@ int rtl_json_numbers(const rtl_json *p, const cJSON *item, const char *path, dou
     double d;
     while ((r = rtl_json_next_number(&s, &d)) != 0) {
         if (r < 0)
-            return rtl_json_fail(p, path, "non-numeric or non-finite value in \"%.40s\"",
-                                 item->valuestring ? item->valuestring : buf);
+            return rtl_json_fail(p, path, "non-numeric or non-finite value (a %s holds at most %g) in \"%.40s\"",
+                                 RTL_REAL_NAME, (double)RTL_REAL_MAX, item->valuestring ? item->valuestring : buf);
         if (got < n)
             out[got] = d;
         got++;

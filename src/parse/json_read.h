@@ -61,7 +61,8 @@ int rtl_json_check_keys(rtl_json *p, const cJSON *obj, const char *path, const c
 void rtl_json_finish_unsupported(rtl_json *p);
 
 /* Next whitespace-separated token of *s as a double: 1 parsed, 0 at the
- * end, -1 for a token that is not a finite number. */
+ * end, -1 for a token that is not a number a real (rtl_real) holds
+ * finite. */
 int rtl_json_next_number(const char **s, double *out);
 
 /* A string item, or a number item written into buf; NULL for anything else. */

@@ -1,5 +1,6 @@
 #include "parse/ply.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -358,7 +359,7 @@ static rtl_error read_vertices(ply_reader *r, const ply_element *e, rtl_ply_mesh
                     goto truncated;
             for (int a = 0; a < 3; a++)
                 if (i == ix[a]) {
-                    if (!isfinite(val))
+                    if (!(fabs(val) <= FLT_MAX)) /* stored as a float: beyond it, infinite */
                         return rtl_fail(RTL_ERROR_INVALID_SCENE, "%s: vertex[%llu]: coordinate %s is not finite",
                                         r->name, v, axes[a]);
                     m->xyz[v * 3 + a] = (float)val;

@@ -369,7 +369,8 @@ static int parse_vertices(rtl_json *p, const cJSON *sc)
     while ((r = rtl_json_next_number(&s, &d)) != 0) {
         if (r < 0) {
             free(xyz);
-            return rtl_json_fail(p, "Scene.VertexData._data", "value %zu is non-numeric or non-finite", n + 1);
+            return rtl_json_fail(p, "Scene.VertexData._data", "value %zu is non-numeric or non-finite (a %s holds at most %g)",
+                                 n + 1, RTL_REAL_NAME, (double)RTL_REAL_MAX);
         }
         if (n == cap) {
             cap = cap ? cap * 2 : 3 * 1024;

@@ -41,6 +41,7 @@ typedef struct rtl_context {
     rtl_counters render_counters;
     int have_render_counters;
     double render_spp[3]; /* the last such render's samples per pixel: mean, min, max */
+    unsigned long long render_nonfinite; /* and its NaN or infinite samples */
     rtl_stat stats[40];
     int nstats;
 

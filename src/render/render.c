@@ -1,5 +1,6 @@
 #include "render/render.h"
 
+#include <math.h>
 #include <omp.h>
 #include <stdlib.h>
 #include <string.h>
@@ -49,6 +50,10 @@ rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rt
 
 void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c)
 {
+    if (!(isfinite(c.x) && isfinite(c.y) && isfinite(c.z))) {
+        ps->nonfinite++;
+        c = v3(0, 0, 0);
+    }
     ps->sum = ps->n ? v3_add(ps->sum, c) : c;
     const rtl_real v[3] = {c.x, c.y, c.z};
     for (int k = 0; k < 3; k++) {
@@ -95,6 +100,8 @@ void rtl_pixel_store(struct rtl_image *img, int x, int y, const rtl_pixel_sums *
     px[0] = (float)c.x;
     px[1] = (float)c.y;
     px[2] = (float)c.z;
+    if (ps->nonfinite)
+        __atomic_fetch_add(&img->nonfinite, (unsigned long long)ps->nonfinite, __ATOMIC_RELAXED);
     if (img->samples) {
         img->samples[at] = (float)ps->n;
         for (int k = 0; k < 3; k++)

@@ -86,9 +86,12 @@ typedef struct rtl_pixel_sums {
     rtl_vec3 sum;
     double s1[3], s2[3], c1[3], c2[3];
     uint32_t n;
+    uint32_t nonfinite; /* samples that were NaN or infinite, taken as black */
 } rtl_pixel_sums;
 
-/* One more sample, of colour c, into ps. */
+/* One more sample, of colour c, into ps; a NaN or infinite one is counted
+ * and taken as black, as pbrt does, so that one bad sample neither turns
+ * the pixel's mean into NaN nor goes unseen. */
 void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c);
 
 /* Traces pixel (x, y)'s samples ps->n .. upto-1 into ps. */

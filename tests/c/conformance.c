@@ -7,7 +7,8 @@
  * MAE > 1.0 or more than 1 % of its pixels are off by more than 8.
  *
  * Then the accelerator gate on the same scenes: every other accelerator's
- * image must be byte-identical to the reference accelerator's, and on a
+ * image must be byte-identical to the reference accelerator's, with no
+ * NaN or infinite sample (nor has the reference's), and on a
  * sample of camera rays and their shadow rays every accelerator must return
  * naive's closest hit (same primitive, same t) and naive's any-hit answer.
  * A scene with transformed or shared instances is also rendered with
@@ -123,7 +124,9 @@ static size_t nonfinite_pixels(const rtl_image *img)
 static void compare_with_reference(const char *name, const char *method, const rtl_image *img,
                                    const unsigned char *ref, int gate_accuracy)
 {
-    size_t npixels = (size_t)img->width * img->height, off = 0, nan = nonfinite_pixels(img);
+    /* NaN or infinite samples (each taken as black), and pixels so. */
+    size_t npixels = (size_t)img->width * img->height, off = 0,
+           nan = nonfinite_pixels(img) + (size_t)rtl_image_nonfinite_samples(img);
     double sum = 0, sq = 0;
     for (size_t i = 0; i < npixels; i++) {
         int worst = 0;
@@ -185,14 +188,16 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
         size_t differ = img ? 0 : n;
         for (size_t i = 0; img && i < n; i++)
             differ += rtl_to_byte(img->data[i]) != rtl_to_byte(want->data[i]);
+        /* Every structure's render has no NaN or infinite sample either. */
+        size_t nan = img ? (size_t)rtl_image_nonfinite_samples(img) + nonfinite_pixels(img) : 0;
         /* Embree's own triangle and sphere tests may decide grazing rays
          * and shared edges the other way: it is held to 0.1 %, not to 0;
          * so is a flattened layout, whose baked triangles round apart. */
-        int exact = strcmp(other, "embree") != 0 && k != 1, ok = exact ? !differ : differ <= n / 1000;
+        int exact = strcmp(other, "embree") != 0 && k != 1, ok = (exact ? !differ : differ <= n / 1000) && !nan;
         char label[64];
         snprintf(label, sizeof label, "%s%s%s", other, k ? " " : "", k ? hw3_variants[k][1] : "");
-        printf("%s  %-36s %-16s %zu of %zu channel values differ from %s\n", !ok ? "FAIL" : differ ? "near" : "same",
-               name, label, differ, n, ref_accel);
+        printf("%s  %-36s %-16s %zu of %zu channel values differ from %s, NaN %zu\n",
+               !ok ? "FAIL" : differ ? "near" : "same", name, label, differ, n, ref_accel, nan);
         report(ok);
         rtl_image_release(img);
         rtl_settings_release(st);

@@ -8,6 +8,7 @@
 
 #include "fixtures.h"
 #include "image/image.h"
+#include "render/render.h"
 #include "rtlab.h"
 
 #define OBJECTS_ALL                                                                                      \
@@ -526,6 +527,25 @@ static void stats_show_what_sharing_a_mesh_saves(void **state)
     rtl_scene_release(s);
 }
 
+/* A NaN or infinite sample neither poisons its pixel's mean nor passes
+ * unseen: it is counted, in the pixel and then in the image, and taken
+ * as black. */
+static void a_nonfinite_sample_is_counted_and_taken_as_black(void **state)
+{
+    (void)state;
+    rtl_pixel_sums ps = {0};
+    rtl_pixel_add(&ps, v3(NAN, 1, 1));
+    rtl_pixel_add(&ps, v3(4, 2, INFINITY));
+    rtl_pixel_add(&ps, v3(3, 3, 3));
+    assert_int_equal(ps.nonfinite, 2);
+    assert_int_equal(ps.n, 3);
+    struct rtl_image *img = rtl_image_alloc(1, 1);
+    rtl_pixel_store(img, 0, 0, &ps);
+    assert_true(img->data[0] == 1.0f && img->data[1] == 1.0f && img->data[2] == 1.0f);
+    assert_int_equal(rtl_image_nonfinite_samples(img), 2);
+    rtl_image_release(img);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -555,6 +575,7 @@ int main(void)
         cmocka_unit_test(unsupported_element_stops_the_render_unless_allowed),
         cmocka_unit_test(shared_and_flattened_instances_render_the_same_image),
         cmocka_unit_test(stats_show_what_sharing_a_mesh_saves),
+        cmocka_unit_test(a_nonfinite_sample_is_counted_and_taken_as_black),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -292,6 +292,17 @@ t_a_sequence_that_writes_one_image_twice_says_so() {
     grep -q "warning: .*demo_small.png: .*demo_small.json writes this image again" <<<"$out"
 }
 
+# Two lights whose sum passes a float's range: their samples come out
+# infinite. No image unless asked for, and then a warning, even quiet.
+t_a_render_with_nan_or_infinite_samples_writes_no_image_unless_allowed() {
+    out=$("$RTLAB" --accel bvh-sah -o "$WORK/o_nan" "$SRC/experiments/scenes/overflow_lights.json" 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -q "overflow_lights.png: [0-9]* samples came out NaN or infinite; no image written" <<<"$out" &&
+        [ ! -e "$WORK/o_nan/overflow_lights.png" ] || { echo "$out"; return 1; }
+    out=$("$RTLAB" --quiet --allow-unsupported --accel bvh-sah -o "$WORK/o_nan" "$SRC/experiments/scenes/overflow_lights.json" 2>&1) || return 1
+    grep -q "warning: .*overflow_lights.png: [0-9]* samples came out NaN or infinite (taken as black)" <<<"$out" &&
+        [ -s "$WORK/o_nan/overflow_lights.png" ]
+}
+
 # The PNG's size sits in its IHDR chunk: bytes 16..23, width then height.
 t_a_preview_scale_writes_the_cameras_size() {
     "$RTLAB" --quiet --scale 0.5 --max-depth 1 --fast-math on -o "$WORK/o_preview" "$SRC/experiments/scenes/demo_small.json" || return 1
