@@ -13,7 +13,7 @@ RTLAB_COURSE_SCENES_HW2 ?= $(abspath ../shared/scenes/course/hw2)
 RTLAB_COURSE_SCENES_HW3 ?= $(abspath ../shared/scenes/course/hw3)
 export RTLAB_COURSE_SCENES RTLAB_COURSE_SCENES_HW2 RTLAB_COURSE_SCENES_HW3
 
-.PHONY: all deps build demo test test-unit test-python test-sanitize ablate smoke-results report notebooks figures milestones fuzz stability clean
+.PHONY: all deps build demo test test-unit test-python test-sanitize test-tsan ablate smoke-results report notebooks figures milestones fuzz stability clean
 
 all: build
 
@@ -48,7 +48,8 @@ PYTEST = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHO
 
 # Every test: unit (CMocka), the command line, conformance against the
 # course's reference images (skipped with a message when they are absent),
-# the same suite under AddressSanitizer + UBSan, the notebooks, the report
+# the same suite under AddressSanitizer + UBSan, concurrent renders under
+# ThreadSanitizer, the notebooks, the report
 # (which the Python tests open in headless Chromium), a bounded fuzz run of
 # both parsers, then the Python harness
 # (pytest; its exit 5, no tests, fails too).
@@ -56,11 +57,13 @@ test: build
 	meson test -C $(BUILD) --print-errorlogs; m=$$?; \
 	$(PYTHON) tests/summary.py $(BUILD)/meson-logs/testlog.json; s=$$?; \
 	$(MAKE) --no-print-directory test-sanitize; a=$$?; \
+	$(MAKE) --no-print-directory test-tsan; t=$$?; \
 	$(MAKE) --no-print-directory notebooks; n=$$?; \
 	$(MAKE) --no-print-directory report; r=$$?; \
 	$(MAKE) --no-print-directory fuzz; f=$$?; \
 	RTLAB_REPORT=$(abspath $(BUILD))/report $(PYTEST) tests/python; p=$$?; \
-	[ $$m -eq 0 ] && [ $$s -eq 0 ] && [ $$a -eq 0 ] && [ $$n -eq 0 ] && [ $$r -eq 0 ] && [ $$f -eq 0 ] && [ $$p -eq 0 ]
+	[ $$m -eq 0 ] && [ $$s -eq 0 ] && [ $$a -eq 0 ] && [ $$t -eq 0 ] && [ $$n -eq 0 ] && [ $$r -eq 0 ] && [ $$f -eq 0 ] && \
+	  [ $$p -eq 0 ]
 
 # The notebooks, executed on the smoke ablation (seconds), outputs and
 # figures under build/: so they cannot rot. For the docs' figures run the
@@ -132,6 +135,20 @@ test-unit: build
 # Sanitized code runs several times slower, so conformance renders naive
 # and mesh-aabb images only for the small scenes, samples fewer rays, and
 # renders HW3 at 4 samples a pixel (its structure gate at 1).
+# Several renders at once in one process (tests/c/test_concurrent.c) under
+# ThreadSanitizer: clang, LLVM's OpenMP runtime and its Archer tool, which
+# tells ThreadSanitizer of OpenMP's synchronisation (tests/tsan.supp says
+# what of the runtime itself is silenced, and why).
+TSAN_BUILD ?= build-tsan
+ARCHER ?= $(firstword $(wildcard /usr/lib/llvm-*/lib/libarcher.so))
+test-tsan: deps
+	@[ -n "$(ARCHER)" ] || { echo "test-tsan: no libarcher.so (Debian's libomp-14-dev has it)"; exit 1; }
+	[ -f $(TSAN_BUILD)/build.ninja ] || CC=clang meson setup $(TSAN_BUILD) -Dbuildtype=debugoptimized \
+	  -Db_sanitize=thread -Db_lundef=false -Dembree=disabled
+	ninja -C $(TSAN_BUILD) tests/test_concurrent
+	OMP_TOOL_LIBRARIES=$(ARCHER) TSAN_OPTIONS="halt_on_error=1 ignore_noninstrumented_modules=1 suppressions=$(CURDIR)/tests/tsan.supp" \
+	  $(TSAN_BUILD)/tests/test_concurrent
+
 test-sanitize: deps
 	[ -f $(ASAN_BUILD)/build.ninja ] || meson setup $(ASAN_BUILD) -Dbuildtype=debugoptimized -Db_sanitize=address,undefined -Db_lundef=false
 	ninja -C $(ASAN_BUILD)

@@ -16,6 +16,18 @@
  * rtl_get_error() and rtl_get_error_message() return. The record is kept
  * per thread and is overwritten by the next failure on that thread only.
  *
+ * Threads: handles are independent. Different scenes, settings and images
+ * may be used from different threads at once (each render then runs its
+ * own team of render threads; the images are those each gives alone: a
+ * test renders four scenes in four threads, under ThreadSanitizer too).
+ * One handle is used by one thread at a time: rtl_scene_commit,
+ * rtl_render and the other calls on a scene change it and must not overlap
+ * on it, except rtl_scene_progress and rtl_scene_cancel, which may be
+ * called from another thread while rtl_render runs; settings may be read
+ * by renders on several threads at once but not changed meanwhile. The
+ * rtl_accel_*, rtl_sampler_*, rtl_stage_*, rtl_bug_* and version and
+ * build-info functions may be called from any thread at any time.
+ *
  * The ABI is plain C: handles are opaque pointers, arguments are scalars,
  * strings and pointers, no struct is passed by value and nothing calls
  * back, so Python's ctypes can drive every function. */

@@ -1,8 +1,9 @@
 cmocka_dep = dependency('cmocka')
 
-unit_tests = ['geometry', 'camera', 'sample', 'materials', 'parse_scene', 'transforms', 'ply', 'render', 'sampled', 'accel', 'milestones', 'wavefront']
+unit_tests = ['geometry', 'camera', 'sample', 'materials', 'parse_scene', 'transforms', 'ply', 'render', 'sampled', 'accel', 'milestones', 'wavefront', 'concurrent']
+threads_dep = dependency('threads')
 foreach t : unit_tests
-  exe = executable('test_' + t, 'c/test_' + t + '.c', dependencies : [core_dep, cmocka_dep],
+  exe = executable('test_' + t, 'c/test_' + t + '.c', dependencies : [core_dep, cmocka_dep, threads_dep],
     c_args : ['-DRTLAB_SOURCE_ROOT="@0@"'.format(meson.project_source_root())])
   test(t, exe, suite : 'unit', timeout : 120)
 endforeach
