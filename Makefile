@@ -13,7 +13,7 @@ RTLAB_COURSE_SCENES_HW2 ?= $(abspath ../shared/scenes/course/hw2)
 RTLAB_COURSE_SCENES_HW3 ?= $(abspath ../shared/scenes/course/hw3)
 export RTLAB_COURSE_SCENES RTLAB_COURSE_SCENES_HW2 RTLAB_COURSE_SCENES_HW3
 
-.PHONY: all deps build demo test test-unit test-python test-sanitize test-tsan ablate smoke-results report notebooks figures milestones fuzz stability clean
+.PHONY: all deps build demo test test-unit test-python test-sanitize test-tsan ablate smoke-results report notebooks figures milestones fuzz fuzz-long stability clean
 
 all: build
 
@@ -110,6 +110,12 @@ fuzz: deps
 	  -Dfuzz_seconds=$(FUZZ_SECONDS) -Dcourse_scenes="$(RTLAB_COURSE_SCENES)" \
 	  -Dcourse_scenes_hw2="$(RTLAB_COURSE_SCENES_HW2)" -Dcourse_scenes_hw3="$(RTLAB_COURSE_SCENES_HW3)"
 	ninja -C $(FUZZ_BUILD) fuzz
+
+# The long run on record in docs/stability.md: each reader's fuzzer
+# FUZZ_LONG_SECONDS (10 minutes) on the corpus kept under $(FUZZ_BUILD)/corpus/.
+FUZZ_LONG_SECONDS ?= 600
+fuzz-long:
+	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=$(FUZZ_LONG_SECONDS)
 
 # The milestone contact sheet: make milestones (writes build/milestones/demo.png);
 # MILESTONES=experiments/milestones/hw3.toml for homework 3's

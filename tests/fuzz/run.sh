@@ -21,7 +21,12 @@ for t in scene ply; do
     "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=4096 -timeout=10 \
         -artifact_prefix="$build/crashes/$t-" -print_final_stats=1 "$build/corpus/$t" >"$build/fuzz-$t.log" 2>&1
     status=$?
-    echo "fuzz_$t: $(grep -E '^#[0-9]+.*DONE' "$build/fuzz-$t.log" | tail -1)"
+    # What the run reached: executions, coverage (edges, features), and
+    # the corpus it keeps under BUILD/corpus/ for the next run.
+    echo "fuzz_$t: $(grep -E '^#[0-9]+.*DONE' "$build/fuzz-$t.log" | tail -1);" \
+         "$(grep -E '^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)' "$build/fuzz-$t.log" | tr '\n' ' ')" \
+         "corpus files: $(ls "$build/corpus/$t" | wc -l); crashes: $(ls "$build/crashes" | grep -c "^$t-")" |
+        tee -a "$build/fuzz-summary.txt"
     if [ $status -ne 0 ]; then
         tail -30 "$build/fuzz-$t.log"
         exit 1
