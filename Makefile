@@ -80,10 +80,13 @@ smoke-results: build
 	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-convergence.toml \
 	  --out $(BUILD)/notebook-inputs/smoke-convergence --quiet > /dev/null
 
-# The HTML report (build/report/index.html) of the smoke runs; of real
-# runs: python3 -m rtlab.report build/ablations/NAME ... -o DIR
+# The HTML report (build/report/index.html) of the smoke runs (made first
+# where absent; make smoke-results makes them again); of real runs:
+# python3 -m rtlab.report build/ablations/NAME ... -o DIR
 REPORT_INPUTS ?= smoke smoke-cheapest smoke-convergence
-report: smoke-results
+report: build
+	@for r in $(REPORT_INPUTS); do [ -f $(BUILD)/notebook-inputs/$$r/results.json ] || exit 1; done || \
+	  $(MAKE) --no-print-directory smoke-results
 	PYTHONPATH=$(CURDIR)/python $(PYTHON) -m rtlab.report $(addprefix $(BUILD)/notebook-inputs/,$(REPORT_INPUTS)) \
 	  -o $(BUILD)/report
 
