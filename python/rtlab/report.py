@@ -252,7 +252,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         index = write(args.results, args.output)
-    except ReportError as e:
+    except (ReportError, OSError) as e:
         print(f"rtlab.report: {e}", file=sys.stderr)
         return 1
     print(index)
