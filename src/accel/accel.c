@@ -61,15 +61,17 @@ static void *build_levels(const rtl_accel_type *type, const rtl_geometry *g, con
 {
     rtl_build_options one = *opt, two = *opt;
     one.levels = RTL_LEVELS_1, two.levels = RTL_LEVELS_2;
-    if (opt->levels != RTL_LEVELS_AUTO || !(type->uses & RTL_USES_LEVELS) || world_meshes(g) < 2)
-        return type->build(g, opt->levels == RTL_LEVELS_2 ? &two : &one);
-    /* One tree over the world would be rebuilt whenever any mesh changed. */
-    if (opt->reuse && opt->reuse->sequence) {
+    /* One tree over the world would be rebuilt whenever any mesh changed,
+     * and a lone mesh's triangles would have no tree of their own to keep. */
+    if (opt->levels == RTL_LEVELS_AUTO && type->uses & RTL_USES_LEVELS && opt->reuse && opt->reuse->sequence &&
+        world_meshes(g) > 0) {
         size_t len = strlen(note);
         snprintf(note + len, note_size - len, "%s%s levels auto: 2 (a sequence rebuilt per mesh)", len ? "; " : "",
                  type->name);
         return type->build(g, &two);
     }
+    if (opt->levels != RTL_LEVELS_AUTO || !(type->uses & RTL_USES_LEVELS) || world_meshes(g) < 2)
+        return type->build(g, opt->levels == RTL_LEVELS_2 ? &two : &one);
     void *a = type->build(g, &one), *b = a ? type->build(g, &two) : NULL;
     if (!b) {
         type->release(a);

@@ -317,7 +317,9 @@ static double stat_of(const rtl_scene *scene, const char *name)
 static void describe_build(const rtl_scene *scene, char *out, size_t n)
 {
     int len = snprintf(out, n, "layout %.1f ms, build %.1f ms", rtl_scene_layout_ms(scene), rtl_scene_build_ms(scene));
-    if (stat_of(scene, "accel.trees_kept") >= 0 && len > 0 && (size_t)len < n)
+    double trees = stat_of(scene, "accel.trees_kept") + stat_of(scene, "accel.trees_rebuilt") +
+                   stat_of(scene, "accel.trees_refitted");
+    if (trees > 0 && len > 0 && (size_t)len < n)
         snprintf(out + len, n - (size_t)len, " (mesh trees: %g kept, %g rebuilt, %g refitted)",
                  stat_of(scene, "accel.trees_kept"), stat_of(scene, "accel.trees_rebuilt"),
                  stat_of(scene, "accel.trees_refitted"));
@@ -485,7 +487,7 @@ static int run(options *o, const rtl_settings *st)
         printf("%d of %d scenes in %.2f s (%.1f per second); geometry and structure reused for %d, saving %.1f ms "
                "of layout and build; PLY files not read again, saving %.1f ms of parsing",
                done, o->nscenes, s, s > 0 ? done / s : 0.0, reused, saved, ply_saved);
-        if (per_mesh)
+        if (per_mesh && trees[0] + trees[1] + trees[2] > 0)
             printf("; mesh trees kept %g, rebuilt %g, refitted %g, saving %.1f ms of build", trees[0], trees[1],
                    trees[2], trees_saved);
         putchar('\n');

@@ -258,6 +258,21 @@ t_rebuild_refit_rebuilds_a_mesh_whose_triangle_count_changes() {
     [ "$(grep -c 'mesh trees: 1 kept, 1 rebuilt, 0 refitted' <<<"$out")" -eq 2 ] || { echo "$out"; return 1; }
     frames_as_alone "$WORK/varying" refit bvh-sah
 }
+# One deforming mesh alone: in a sequence it still gets a tree of its own
+# (two levels), so that refit has a tree to keep.
+t_rebuild_refit_refits_a_lone_deforming_mesh() {
+    /usr/bin/python3 "$SRC/experiments/generate.py" deform --frames 3 --triangles 900 -o "$WORK/lone" >/dev/null || return 1
+    /usr/bin/python3 - "$WORK"/lone/*.json <<'PY' || return 1
+import json, sys
+for p in sys.argv[1:]:
+    s = json.load(open(p))
+    s["Scene"]["Objects"]["Mesh"] = s["Scene"]["Objects"]["Mesh"][1:]  # the moving mesh alone
+    json.dump(s, open(p, "w"))
+PY
+    out=$(policy_frames "$WORK/lone" refit bvh-sah) || { echo "$out"; return 1; }
+    [ "$(grep -c 'mesh trees: 0 kept, 0 rebuilt, 1 refitted' <<<"$out")" -eq 2 ] || { echo "$out"; return 1; }
+    frames_as_alone "$WORK/lone" refit bvh-sah
+}
 t_rebuild_of_a_structure_without_mesh_trees_says_it_builds_whole() {
     [ -d "$WORK/moving" ] || /usr/bin/python3 "$SRC/experiments/generate.py" deform --frames 3 --triangles 900 -o "$WORK/moving" >/dev/null || return 1
     out=$(policy_frames "$WORK/moving" refit grid) || { echo "$out"; return 1; }
