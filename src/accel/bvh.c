@@ -551,8 +551,7 @@ static rtl_aabb refit_node(rtl_bvh *bvh, uint32_t i, const rtl_aabb *boxes)
             b = rtl_aabb_union(b, boxes[bvh->items[k]]);
     else
         b = rtl_aabb_union(refit_node(bvh, n->left_or_first, boxes), refit_node(bvh, n->left_or_first + 1, boxes));
-    n->lo[0] = b.lo.x, n->lo[1] = b.lo.y, n->lo[2] = b.lo.z;
-    n->hi[0] = b.hi.x, n->hi[1] = b.hi.y, n->hi[2] = b.hi.z;
+    rtl_bvh_node_set_box(n, b);
     return b;
 }
 

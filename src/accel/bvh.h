@@ -94,4 +94,10 @@ static inline rtl_aabb rtl_bvh_node_box(const rtl_bvh_node *n)
     return (rtl_aabb){v3(n->lo[0], n->lo[1], n->lo[2]), v3(n->hi[0], n->hi[1], n->hi[2])};
 }
 
+static inline void rtl_bvh_node_set_box(rtl_bvh_node *n, rtl_aabb b)
+{
+    n->lo[0] = b.lo.x, n->lo[1] = b.lo.y, n->lo[2] = b.lo.z;
+    n->hi[0] = b.hi.x, n->hi[1] = b.hi.y, n->hi[2] = b.hi.z;
+}
+
 #endif

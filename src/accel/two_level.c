@@ -278,12 +278,6 @@ static void item_ends(const rtl_geometry *g, const two_level *tl, uint32_t k, rt
     }
 }
 
-static void set_node_box(rtl_bvh_node *n, rtl_aabb b)
-{
-    n->lo[0] = b.lo.x, n->lo[1] = b.lo.y, n->lo[2] = b.lo.z;
-    n->hi[0] = b.hi.x, n->hi[1] = b.hi.y, n->hi[2] = b.hi.z;
-}
-
 /* Refits node i of the top tree (built over swept boxes, which keep its
  * topology) to its items at time 0, its delta to them at time 1. */
 static void refit_ends(const rtl_geometry *g, two_level *tl, uint32_t i, rtl_aabb *b0, rtl_aabb *b1)
@@ -303,8 +297,8 @@ static void refit_ends(const rtl_geometry *g, two_level *tl, uint32_t i, rtl_aab
             *b0 = rtl_aabb_union(*b0, a0), *b1 = rtl_aabb_union(*b1, a1);
         }
     }
-    set_node_box(n, *b0);
-    set_node_box(&tl->top_delta[i], (rtl_aabb){v3_sub(b1->lo, b0->lo), v3_sub(b1->hi, b0->hi)});
+    rtl_bvh_node_set_box(n, *b0);
+    rtl_bvh_node_set_box(&tl->top_delta[i], (rtl_aabb){v3_sub(b1->lo, b0->lo), v3_sub(b1->hi, b0->hi)});
 }
 
 /* --motion lerp: the top level made time-aware, when anything moves. */
