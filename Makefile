@@ -69,29 +69,30 @@ test: build
 # figures under build/: so they cannot rot. For the docs' figures run the
 # real experiments first, then: make figures
 NBCONVERT = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) jupyter nbconvert --to notebook --execute
-# The smoke runs (seconds) the notebooks and the report are made from.
+# The smoke runs (seconds) the notebooks and the report are made from,
+# into SMOKE_RESULTS.
+SMOKE_RESULTS ?= $(BUILD)/notebook-inputs
+ABLATE = PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate
 smoke-results: build
-	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke.toml \
-	  --out $(BUILD)/notebook-inputs/smoke --quiet > /dev/null; test $$? -le 2
-	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-cheapest.toml \
-	  --out $(BUILD)/notebook-inputs/smoke-cheapest --quiet > /dev/null; test $$? -le 2
-	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-cheapest-sampled.toml \
-	  --out $(BUILD)/notebook-inputs/smoke-cheapest-sampled --quiet > /dev/null; test $$? -le 2
-	PYTHONPATH=$(CURDIR)/python RTLAB_BUILD_DIR=$(abspath $(BUILD)) $(PYTHON) -m rtlab.ablate experiments/smoke-convergence.toml \
-	  --out $(BUILD)/notebook-inputs/smoke-convergence --quiet > /dev/null
+	$(ABLATE) experiments/smoke.toml --out $(SMOKE_RESULTS)/smoke --quiet > /dev/null; test $$? -le 2
+	$(ABLATE) experiments/smoke-cheapest.toml --out $(SMOKE_RESULTS)/smoke-cheapest --quiet > /dev/null; test $$? -le 2
+	$(ABLATE) experiments/smoke-cheapest-sampled.toml --out $(SMOKE_RESULTS)/smoke-cheapest-sampled --quiet > /dev/null; \
+	  test $$? -le 2
+	$(ABLATE) experiments/smoke-convergence.toml --out $(SMOKE_RESULTS)/smoke-convergence --quiet > /dev/null
 
-# The HTML report (build/report/index.html) of the smoke runs (made first
-# where absent; make smoke-results makes them again); of real runs:
-# python3 -m rtlab.report build/ablations/NAME ... -o DIR
+# The HTML report (REPORT_OUT, build/report/index.html) of the smoke runs,
+# made first where any is absent (make smoke-results makes them again); of
+# real runs: python3 -m rtlab.report build/ablations/NAME ... -o DIR
 REPORT_INPUTS ?= smoke smoke-cheapest smoke-convergence
+REPORT_OUT ?= $(BUILD)/report
 report: build
-	@for r in $(REPORT_INPUTS); do [ -f $(BUILD)/notebook-inputs/$$r/results.json ] || exit 1; done || \
-	  $(MAKE) --no-print-directory smoke-results
-	PYTHONPATH=$(CURDIR)/python $(PYTHON) -m rtlab.report $(addprefix $(BUILD)/notebook-inputs/,$(REPORT_INPUTS)) \
-	  -o $(BUILD)/report
+	@missing=; for r in $(REPORT_INPUTS); do [ -f $(SMOKE_RESULTS)/$$r/results.json ] || missing="$$missing $$r"; done; \
+	if [ -n "$$missing" ]; then echo "report: making the smoke runs (absent:$$missing)"; \
+	  $(MAKE) --no-print-directory smoke-results || exit 1; fi
+	PYTHONPATH=$(CURDIR)/python $(PYTHON) -m rtlab.report $(addprefix $(SMOKE_RESULTS)/,$(REPORT_INPUTS)) -o $(REPORT_OUT)
 
 notebooks: smoke-results
-	cd notebooks && RTLAB_RESULTS=$(abspath $(BUILD))/notebook-inputs RTLAB_FIGURES=$(abspath $(BUILD))/notebook-figures \
+	cd notebooks && RTLAB_RESULTS=$(abspath $(SMOKE_RESULTS)) RTLAB_FIGURES=$(abspath $(BUILD))/notebook-figures \
 	  $(NBCONVERT) --output-dir $(abspath $(BUILD))/notebooks speed_vs_accuracy.ipynb ablation.ipynb structures.ipynb \
 	  convergence.ipynb
 

@@ -11,6 +11,7 @@ import json
 import os
 import re
 import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -57,6 +58,17 @@ def made(tmp_path_factory):
 def test_a_folder_without_results_is_refused_by_name(tmp_path, capsys):
     assert report.main([str(tmp_path), "-o", str(tmp_path / "out")]) == 1
     assert f"{tmp_path}: not a results folder" in capsys.readouterr().err
+
+
+def test_make_report_makes_the_smoke_runs_it_lacks(tmp_path):
+    # As on a fresh clone: no smoke run yet, so make report makes them first.
+    build = Path(os.environ.get("RTLAB_BUILD_DIR", ROOT / "build"))
+    done = subprocess.run(["make", "--no-print-directory", "-C", str(ROOT), "report", f"BUILD={build}",
+                           f"SMOKE_RESULTS={tmp_path / 'in'}", f"REPORT_OUT={tmp_path / 'out'}"],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "report: making the smoke runs (absent: smoke smoke-cheapest smoke-convergence)" in done.stdout
+    assert (tmp_path / "out" / "index.html").is_file()
 
 
 def test_a_stability_runs_rows_make_a_section_of_their_own(tmp_path):
