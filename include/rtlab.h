@@ -385,8 +385,15 @@ RTL_API long long rtl_image_nonfinite_samples(const rtl_image *image);
  * they differ); variance, width*height*3, the variance of each channel's
  * mean (sample variance / count, in 0..255 units squared; 0 where a pixel
  * took one sample). Owned by the image, like its data. */
-RTL_API const float *rtl_image_samples(const rtl_image *image);
-RTL_API const float *rtl_image_variance(const rtl_image *image);
+RTL_API float *rtl_image_samples(const rtl_image *image);
+RTL_API float *rtl_image_variance(const rtl_image *image);
+
+/* A black image of width x height (sampled: with zeroed samples and
+ * variance planes), to fill through rtl_image_data and the planes above
+ * and write with rtl_image_write: parts rendered apart (rtl_render_region)
+ * put together and written as one render's own file, the same bytes.
+ * NULL for a size outside 1..65535 or on no memory. */
+RTL_API rtl_image *rtl_image_new(int width, int height, int sampled);
 
 /* Writes the image to path: OpenEXR (linear 32-bit float RGB, value/255,
  * so 1.0 is PNG white; a sampled render adds the channels "samples" and

@@ -80,6 +80,7 @@ _PROTOTYPES = {
     "rtl_image_samples": (ctypes.POINTER(ctypes.c_float), [c_void_p]),
     "rtl_image_variance": (ctypes.POINTER(ctypes.c_float), [c_void_p]),
     "rtl_image_write": (c_int, [c_void_p, c_char_p]),
+    "rtl_image_new": (c_void_p, [c_int, c_int, c_int]),
     "rtl_image_release": (None, [c_void_p]),
     "rtl_render_heatmap": (c_void_p, [c_void_p, c_int, c_void_p, c_char_p, ctypes.POINTER(c_double)]),
     "rtl_bench": (c_int, [c_void_p, c_int, c_void_p, c_double, ctypes.POINTER(BenchResult)]),

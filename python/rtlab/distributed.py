@@ -78,19 +78,23 @@ def render_frames(paths, client, out_dir=None, parts=None, **settings):
 
 
 def render_band(path, camera, y0, y1, settings):
-    """On a worker: rows [y0, y1) of the camera's image, as uint8."""
+    """On a worker: rows [y0, y1) of the camera's image, as (radiance,
+    samples, variance) float32 arrays (the last two None for one sample a
+    pixel)."""
+    import numpy as np
     import rtlab
-    import rtlab.compare
     with rtlab.Scene.load(path) as scene:
         width = scene.cameras[scene._camera_index(camera)].width
-        return rtlab.compare.to_bytes(scene.render_region(0, y0, width, y1, camera, **settings))
+        img = scene.render_region(0, y0, width, y1, camera, **settings)
+        copy = lambda a: None if a is None else np.array(a)  # noqa: E731 (the library's buffer goes with img)
+        return np.array(img), copy(img.samples), copy(img.variance)
 
 
-def render_tiles(path, client, camera=0, bands=None, **settings):
+def render_bands(path, client, camera=0, bands=None, **settings):
     """One frame of the scene at `path` in `bands` bands of rows (default:
     four per worker thread, so that a slow worker holds up less), rendered
-    on the cluster and put together: the H x W x 3 uint8 image a local
-    render gives, byte for byte."""
+    on the cluster and put together: (radiance, samples, variance) as a
+    local render gives them, value for value."""
     import numpy as np
     import rtlab
     path = str(Path(path).resolve())
@@ -100,7 +104,16 @@ def render_tiles(path, client, camera=0, bands=None, **settings):
         bands = 4 * (sum(w.get("nthreads", 1) for w in client.scheduler_info()["workers"].values()) or 1)
     rows = runs_of(range(height), bands)
     futures = [client.submit(render_band, path, camera, r[0], r[-1] + 1, settings, pure=False) for r in rows]
-    return np.concatenate(client.gather(futures), axis=0)
+    parts = client.gather(futures)
+    joined = [None if parts[0][k] is None else np.concatenate([p[k] for p in parts], axis=0) for k in range(3)]
+    return tuple(joined)
+
+
+def render_tiles(path, client, camera=0, bands=None, **settings):
+    """render_bands' image as the H x W x 3 uint8 pixels of the PNG a local
+    render writes, byte for byte."""
+    import rtlab.compare
+    return rtlab.compare.to_bytes(render_bands(path, client, camera, bands, **settings)[0])
 
 
 def main(argv=None):
@@ -121,16 +134,15 @@ def main(argv=None):
         settings[name] = value
     with Client(args.dask) as client:
         if len(args.scenes) == 1:
-            # Each camera in bands; written by OpenImageIO: the pixels of
-            # rtlab's PNG, in OIIO's encoding of them.
+            # Each camera in bands, put together and written by the
+            # library's writer: the file a local run writes, byte for byte.
             import rtlab
-            import rtlab.compare
             with rtlab.Scene.load(args.scenes[0]) as scene:
                 cameras = scene.cameras
             Path(args.output).mkdir(parents=True, exist_ok=True)
             for cam in cameras:
                 target = Path(args.output) / cam.image_name
-                rtlab.compare.write_image(target, render_tiles(args.scenes[0], client, cam.index, **settings))
+                rtlab.write_image(target, *render_bands(args.scenes[0], client, cam.index, **settings))
                 print(target)
             return 0
         for path, digest in render_frames(args.scenes, client, out_dir=args.output, **settings):

@@ -101,6 +101,30 @@ def _as_array(img, with_samples=False):
     return out
 
 
+def write_image(path, pixels, samples=None, variance=None):
+    """Writes H x W x 3 radiance (0..255 units; with a sampled render's H x W
+    samples and H x W x 3 variance where given) to path with the library's
+    writer (rtl_image_write): the file a render of those values gives, PNG
+    or EXR by the name, byte for byte."""
+    pixels = np.ascontiguousarray(pixels, dtype=np.float32)
+    h, w = pixels.shape[:2]
+    sampled = samples is not None and variance is not None
+    img = lib.rtl_image_new(w, h, int(sampled))
+    if not img:
+        raise _error()
+    try:
+        planes = [(lib.rtl_image_data(img), pixels)]
+        if sampled:
+            planes += [(lib.rtl_image_samples(img), samples), (lib.rtl_image_variance(img), variance)]
+        for ptr, values in planes:
+            values = np.ascontiguousarray(values, dtype=np.float32)
+            ctypes.memmove(ptr, values.ctypes.data, values.nbytes)
+        if lib.rtl_image_write(img, str(path).encode()):
+            raise _error()
+    finally:
+        lib.rtl_image_release(img)
+
+
 def accelerators():
     """{name: description} of the structures this library was built with."""
     return {lib.rtl_accel_name(i).decode(): lib.rtl_accel_description(i).decode()

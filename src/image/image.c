@@ -133,8 +133,24 @@ float *rtl_image_data(rtl_image *img) { return img ? img->data : NULL; }
 double rtl_image_render_ms(const rtl_image *img) { return img ? img->render_ms : 0.0; }
 
 long long rtl_image_nonfinite_samples(const rtl_image *img) { return img ? (long long)img->nonfinite : 0; }
-const float *rtl_image_samples(const rtl_image *img) { return img ? img->samples : NULL; }
-const float *rtl_image_variance(const rtl_image *img) { return img ? img->variance : NULL; }
+float *rtl_image_samples(const rtl_image *img) { return img ? img->samples : NULL; }
+float *rtl_image_variance(const rtl_image *img) { return img ? img->variance : NULL; }
+
+rtl_image *rtl_image_new(int width, int height, int sampled)
+{
+    rtl_error_clear();
+    if (width < 1 || height < 1 || width > 65535 || height > 65535) {
+        rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_image_new: %dx%d is not a size from 1x1 to 65535x65535", width,
+                 height);
+        return NULL;
+    }
+    rtl_image *img = rtl_image_alloc(width, height);
+    if (img && sampled && !rtl_image_alloc_samples(img)) {
+        rtl_image_release(img);
+        return NULL;
+    }
+    return img;
+}
 
 void rtl_image_release(rtl_image *img)
 {

@@ -110,9 +110,11 @@ def test_one_sampled_frame_in_bands_on_two_workers_is_the_local_image(cluster):
     assert got.shape == want.shape and (got == want).all()
 
 
-def png_pixels(path):
-    import OpenImageIO as oiio
-    return oiio.ImageInput.open(str(path)).read_image("uint8")
+def test_bands_put_together_carry_the_local_samples_and_variance(cluster):
+    with rtlab.Scene.load(SAMPLED) as s:
+        want = s.render(spp=4)
+        rgb, samples, variance = rd.render_bands(SAMPLED, cluster, bands=3, spp=4)
+        assert (rgb == want).all() and (samples == want.samples).all() and (variance == want.variance).all()
 
 
 def test_the_cli_hands_a_sequence_and_a_single_frame_to_the_cluster(frames, cluster, tmp_path):
@@ -127,8 +129,8 @@ def test_the_cli_hands_a_sequence_and_a_single_frame_to_the_cluster(frames, clus
         assert f.read_bytes() == (tmp_path / "remote" / f.name).read_bytes()
     run("--quiet", "--spp", "2", "-o", str(tmp_path / "one-local"), str(SAMPLED))
     run("--dask", address, "--spp", "2", "-o", str(tmp_path / "one-remote"), str(SAMPLED))
-    name = "demo_sampled.png"
-    assert (png_pixels(tmp_path / "one-local" / name) == png_pixels(tmp_path / "one-remote" / name)).all()
+    name = "demo_sampled.png"  # one writer, one set of chunks: the same file
+    assert (tmp_path / "one-local" / name).read_bytes() == (tmp_path / "one-remote" / name).read_bytes()
 
 
 def test_the_cli_refuses_dask_with_what_it_cannot_pass_on(frames):
