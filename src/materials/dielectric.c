@@ -48,6 +48,6 @@ rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int de
     rtl_vec3 dir;
     if (fr >= RTL_R(1.0) || !rtl_refract(s->wo, s->n, eta_i / eta_t, &dir))
         return c;
-    rtl_ray refr = rtl_spawn_ray(tr, s, dir);
+    rtl_ray refr = rtl_refraction_ray(tr, s, dir);
     return v3_add(c, rtl_bounce(tr, &refr, RTL_RAY_REFRACTION, depth + 1, inside, white, RTL_R(1.0) - fr));
 }

@@ -17,8 +17,16 @@ rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int de
  * as the course defines it: normalize(r + roughness * ((xi1 - 1/2) u +
  * (xi2 - 1/2) v)), with u, v perpendicular to r and (xi1, xi2) this
  * sample's glossy point of the bounce; a perturbed one starts on the
- * front (rtl_spawn_ray_front). */
+ * front (rtl_spawn_ray_side). */
 rtl_ray rtl_reflection_ray(const rtl_tracer *tr, const rtl_surface *s);
+
+/* The refraction ray of a dielectric along its Snell direction t,
+ * perturbed by the material's Roughness as the reflection ray is (the
+ * same formula about t, the same sample point: one perturbation of the
+ * surface a sample, as a microfacet would give both lobes), starting
+ * inside (the course's references blur what is seen through rough glass:
+ * issue 31, a hidden HW3 scene of roughness-0.1 plates). */
+rtl_ray rtl_refraction_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 t);
 
 /* Dispatches on s->material->kind. */
 rtl_vec3 rtl_shade(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);

@@ -318,9 +318,9 @@ rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)
     return spawn_on(tr, s, dir, v3_dot(dir, s->ng) >= RTL_R(0.0) ? RTL_R(1.0) : -RTL_R(1.0));
 }
 
-rtl_ray rtl_spawn_ray_front(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)
+rtl_ray rtl_spawn_ray_side(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir, rtl_real side)
 {
-    return spawn_on(tr, s, dir, RTL_R(1.0));
+    return spawn_on(tr, s, dir, side);
 }
 
 void rtl_surface_sample(const rtl_tracer *tr, const rtl_surface *s, uint32_t slot, rtl_real *a, rtl_real *b)

@@ -146,11 +146,13 @@ void rtl_surface_sample_part(const rtl_tracer *tr, const rtl_surface *s, uint32_
  * side of the geometric normal that dir points to, as tr->offset says. */
 rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir);
 
-/* The same, its origin on the side the surface was met from whatever dir
- * is: a glossy reflection's, which the perturbation may tip below the
- * surface; the course's renders start it outside all the same, so that it
- * meets the surface again (measured on cornellbox_brushed_metal, whose
- * roughness-5 conductor is 1-2 levels too dark otherwise). */
-rtl_ray rtl_spawn_ray_front(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir);
+/* The same, its origin on the given side whatever dir is (+1: the side the
+ * surface was met from, -1: the other): a glossy ray's, which the
+ * perturbation may tip across the surface. The course's renders start a
+ * glossy reflection outside all the same, so that it meets the surface
+ * again (measured on cornellbox_brushed_metal, whose roughness-5
+ * conductor is 1-2 levels too dark otherwise), and a rough refraction
+ * inside. */
+rtl_ray rtl_spawn_ray_side(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir, rtl_real side);
 
 #endif
