@@ -20,6 +20,7 @@
 #define rtl_image_height rtld_image_height
 #define rtl_image_release rtld_image_release
 #define rtl_image_render_ms rtld_image_render_ms
+#define rtl_image_new rtld_image_new
 #define rtl_image_nonfinite_samples rtld_image_nonfinite_samples
 #define rtl_image_samples rtld_image_samples
 #define rtl_image_variance rtld_image_variance
