@@ -123,12 +123,12 @@ RTL_API const char *rtl_sampler_description(int index);
  *   render      wavefront: a pixel block's samples
  *               traced a bounce at a time, each
  *               kind of ray in packets | recursive:
- *               each path depth first, alone; the
- *               same rays, images within one level
+ *               a sample at a time, its rays one at
+ *               a time; both sum a sample's terms
+ *               in one order, so the same bytes
  *               (wavefront needs a structure with
- *               packet queries, and no adaptive
- *               sampling or time-per-ray bug; else
- *               recursive)                          "wavefront"
+ *               packet queries and no adaptive
+ *               sampling; else recursive)           "wavefront"
  *   fast-math   off | on: approximate pow (the Phong
  *               exponent) and normalisations on the
  *               shading path; hits are unchanged    "off"

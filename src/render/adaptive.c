@@ -19,12 +19,14 @@ static void round_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pi
                        int y1, void *arg)
 {
     const sample_round *r = arg;
+    rtl_wave *w = rtl_wave_new(tr->scene, 0);
     for (int y = y0; y < y1; y++)
         for (int x = x0; x < x1; x++) {
             size_t at = (size_t)y * r->width + x;
             if (r->active[at])
-                rtl_pixel_add_samples(tr, cam, pl, x, y, r->upto, &r->sums[at]);
+                rtl_pixel_add_samples(tr, w, cam, pl, x, y, r->upto, &r->sums[at]);
         }
+    rtl_wave_free(w);
 }
 
 /* active = some pixel within r of it (a (2r+1)^2 square) is above the

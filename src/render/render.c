@@ -64,15 +64,6 @@ void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c)
     ps->n++;
 }
 
-void rtl_pixel_add_samples(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x, int y,
-                           uint32_t upto, rtl_pixel_sums *ps)
-{
-    for (uint32_t i = ps->n; i < upto; i++) {
-        rtl_ray r = rtl_pixel_sample_ray(cam, pl, tr->sampler, x, y, i);
-        rtl_pixel_add(ps, rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0)));
-    }
-}
-
 /* The sample variance over n of sums s1, s2 of n values: the variance of
  * their mean. */
 static double mean_variance(double s1, double s2, uint32_t n)
@@ -109,16 +100,19 @@ void rtl_pixel_store(struct rtl_image *img, int x, int y, const rtl_pixel_sums *
     }
 }
 
-/* A tile of the uniform render: every pixel's every sample. */
+/* A tile of the uniform render: every pixel's every sample, a sample at
+ * a time. */
 static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0,
                          int x1, int y1, void *img)
 {
+    rtl_wave *w = rtl_wave_new(tr->scene, 0);
     for (int y = y0; y < y1; y++)
         for (int x = x0; x < x1; x++) {
             rtl_pixel_sums ps = {0};
-            rtl_pixel_add_samples(tr, cam, pl, x, y, pl->spp, &ps);
+            rtl_pixel_add_samples(tr, w, cam, pl, x, y, pl->spp, &ps);
             rtl_pixel_store(img, x, y, &ps);
         }
+    rtl_wave_free(w);
 }
 
 /* The tiles' rows and columns [c0, c1) x [r0, r1) that cover the image's
@@ -234,9 +228,7 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
          * packets: naive's one ray at a time measured 4 % slower (hw1
          * simple) with camera packets alone. */
         rtl_render_tiles(scene, ctx, p, cam, &plan, per_thread,
-                         p->render == RTL_RENDER_WAVEFRONT && ctx->accel->q.closest_n &&
-                                 !(p->bugs & RTL_BUG_TIME_PER_RAY)
-                             ? rtl_wavefront_tile
+                         p->render == RTL_RENDER_WAVEFRONT && ctx->accel->q.closest_n ? rtl_wavefront_tile
                              : uniform_tile,
                          img);
     if (per_thread)

@@ -6,8 +6,10 @@
 #include "render/context.h"
 #include "render/trace.h"
 
-/* The render setting: each path depth first, alone (trace.h), or a
- * pixel block's samples a bounce at a time (wavefront.c). */
+/* The render setting: a sample at a time, its rays traced one at a time,
+ * or a pixel block's samples together, their rays in packets; both a
+ * bounce at a time, so that a sample sums its terms in one order either
+ * way (wavefront.c). */
 typedef enum rtl_render_path { RTL_RENDER_RECURSIVE, RTL_RENDER_WAVEFRONT } rtl_render_path;
 
 typedef struct rtl_render_params {
@@ -94,9 +96,21 @@ typedef struct rtl_pixel_sums {
  * the pixel's mean into NaN nor goes unseen. */
 void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c);
 
-/* Traces pixel (x, y)'s samples ps->n .. upto-1 into ps. */
-void rtl_pixel_add_samples(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x, int y,
-                           uint32_t upto, rtl_pixel_sums *ps);
+/* Samples in flight, traced a bounce at a time (render/wavefront.c): a
+ * thread's, for a tile at a time. block: a 4x4 pixel block's samples, 8
+ * sample indices at a time, their rays in packets (the wavefront render);
+ * else one sample, its rays one at a time (the recursive render). NULL
+ * on no memory. */
+typedef struct rtl_wave rtl_wave;
+rtl_wave *rtl_wave_new(const struct rtl_scene *scene, int block);
+void rtl_wave_free(rtl_wave *w);
+
+/* Traces pixel (x, y)'s samples ps->n .. upto-1 into ps, a sample at a
+ * time through w (made with block 0), each sample's terms summed as the
+ * wavefront render sums them. w NULL (no memory for one): each path depth
+ * first, whose sums may round a level apart. */
+void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *cam, const rtl_pixel_plan *pl, int x,
+                           int y, uint32_t upto, rtl_pixel_sums *ps);
 
 /* Whether the standard error of the pixel's clamped mean is above target
  * (levels of 255) in some channel. */
@@ -114,9 +128,8 @@ typedef void (*rtl_tile_fn)(const rtl_tracer *tr, const rtl_camera *cam, const r
  * way (render/wavefront.c): a 4x4 pixel block's samples a batch at a
  * time, each bounce's rays of a kind traced in packets, then their
  * shadow segments grouped by light. The same rays as the recursive path,
- * with the same hits; each sample's colour sums the same terms in
- * another order. Not under the time-per-ray bug, whose times follow the
- * order rays are spawned in. */
+ * with the same hits, and each sample's colour the same sum of the same
+ * terms: the same bytes. */
 void rtl_wavefront_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0, int x1,
                         int y1, void *img);
 

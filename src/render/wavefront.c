@@ -1,36 +1,64 @@
-/* The wavefront render (render setting wavefront): a pixel block's
- * samples are traced a bounce at a time instead of a path at a time.
- * Every camera ray of the wave goes first, in packets; each hit is shaded
+/* The wave: a set of samples traced a bounce at a time instead of a path
+ * at a time. Every camera ray of the wave goes first; each hit is shaded
  * with the tracer's queues set (render/queue.h), so that the shading
  * queues its shadow segments and its reflected and refracted rays with
  * the weight they carry to the sample's colour; the shadow segments then
- * go in packets of one light each, and the next bounce's rays in packets
- * of one kind each, until no ray is left. The sampler is a function of
- * (pixel, sample, dimension) alone, so a ray drawn later is the ray the
- * recursive path draws. */
+ * go grouped by light, and the next bounce's rays a kind at a time, until
+ * no ray is left. The sampler is a function of (pixel, sample, dimension)
+ * alone, so a ray drawn later is the ray a path at a time draws.
+ *
+ * Both render paths are waves, so that a sample's terms are added in one
+ * order whichever path renders it: the wavefront render's waves are a 4x4
+ * block's samples, 8 at a time, traced in packets; the recursive render's
+ * (rtl_pixel_add_samples) are one sample, traced a ray at a time. A
+ * sample's colour is the sum of its terms in the order its own paths
+ * queued them (each bounce's reflected paths, its refracted ones, then its
+ * shadow segments by light), which the other samples of the wave do not
+ * change: the same bytes come out of either path and every structure. */
 #include <stdlib.h>
 
 #include "render/queue.h"
 #include "render/render.h"
 
-/* A wave: a 4x4 block's pixels times WAVE_SAMPLES sample indices, the
- * slot of pixel j's sample i0 + k being k * BLOCK + j, so that a camera
- * packet is one sample index of the whole block. */
+/* A block wave: a 4x4 block's pixels times WAVE_SAMPLES sample indices,
+ * the slot of pixel j's sample i0 + k being k * BLOCK + j, so that a
+ * camera packet is one sample index of the whole block. */
 enum { BW = 4, BLOCK = RTL_RAYS_MAX, BH = BLOCK / BW, WAVE_SAMPLES = 8, SLOTS = BLOCK * WAVE_SAMPLES };
 
-typedef struct wave {
-    rtl_pixel_sampler ps[SLOTS];
-    rtl_vec3 colour[SLOTS];
+struct rtl_wave {
+    uint32_t slots;          /* samples in flight at most */
+    int single;              /* rays one at a time, not in packets */
+    rtl_pixel_sampler *ps;   /* per slot */
+    rtl_vec3 *colour;        /* per slot */
     rtl_path_list now[2];    /* this bounce's rays, by kind (queues' next, swapped in) */
     rtl_shadow_list grouped; /* the queue's shadow segments, grouped by key */
     size_t *per_key;         /* nkeys + 1 counts */
+    uint32_t nkeys;
     rtl_queues q;
-} wave;
+};
 
-/* The hits of paths[0..n), found in packets of 16 (one kind), each then
- * shaded, what it sends back weighed into its sample. */
-static void trace_paths(rtl_tracer *tr, wave *w, const rtl_path *paths, size_t n)
+/* Shades path p, found hit or not, and adds what it sends back, weighed,
+ * into its sample. */
+static void shade_path(rtl_tracer *tr, rtl_wave *w, const rtl_path *p, const rtl_hit *hit)
 {
+    tr->sampler = &w->ps[p->slot];
+    w->q.weight = p->weight, w->q.slot = p->slot;
+    rtl_vec3 c = rtl_trace_hit(tr, &p->ray, hit, p->depth, p->absorption);
+    w->colour[p->slot] = v3_add(w->colour[p->slot], v3_mul(p->weight, c));
+}
+
+/* The hits of paths[0..n) (one kind), found alone or in packets of 16,
+ * each then shaded in order. */
+static void trace_paths(rtl_tracer *tr, rtl_wave *w, const rtl_path *paths, size_t n)
+{
+    if (w->single) {
+        for (size_t i = 0; i < n; i++) {
+            rtl_hit hit;
+            int found = rtl_closest_hit(tr, &paths[i].ray, paths[i].kind, &hit);
+            shade_path(tr, w, &paths[i], found ? &hit : NULL);
+        }
+        return;
+    }
     for (size_t b = 0; b < n; b += RTL_RAYS_MAX) {
         int k = n - b < RTL_RAYS_MAX ? (int)(n - b) : RTL_RAYS_MAX;
         rtl_ray rays[RTL_RAYS_MAX];
@@ -39,19 +67,14 @@ static void trace_paths(rtl_tracer *tr, wave *w, const rtl_path *paths, size_t n
             rays[j] = paths[b + j].ray;
         unsigned active = (1u << k) - 1; /* k <= RTL_RAYS_MAX = 16 */
         unsigned found = rtl_closest_hits(tr, rays, active, paths[b].kind, hits);
-        for (int j = 0; j < k; j++) {
-            const rtl_path *p = &paths[b + j];
-            tr->sampler = &w->ps[p->slot];
-            w->q.weight = p->weight, w->q.slot = p->slot;
-            rtl_vec3 c = rtl_trace_hit(tr, &p->ray, found >> j & 1 ? &hits[j] : NULL, p->depth, p->absorption);
-            w->colour[p->slot] = v3_add(w->colour[p->slot], v3_mul(p->weight, c));
-        }
+        for (int j = 0; j < k; j++)
+            shade_path(tr, w, &paths[b + j], found >> j & 1 ? &hits[j] : NULL);
     }
 }
 
 /* The queue's shadow segments grouped by light (a stable counting sort
  * by key), or, with no memory to sort them into, in their order. */
-static const rtl_shadow *grouped(wave *w, uint32_t nkeys)
+static const rtl_shadow *grouped(rtl_wave *w)
 {
     const rtl_shadow_list *in = &w->q.shadows;
     rtl_shadow_list *g = &w->grouped;
@@ -61,29 +84,30 @@ static const rtl_shadow *grouped(wave *w, uint32_t nkeys)
             return in->at; /* still right, in shorter packets */
         g->at = at, g->cap = in->cap;
     }
-    for (uint32_t k = 0; k <= nkeys; k++)
+    for (uint32_t k = 0; k <= w->nkeys; k++)
         w->per_key[k] = 0;
     for (size_t i = 0; i < in->n; i++)
         w->per_key[in->at[i].key + 1]++;
-    for (uint32_t k = 0; k < nkeys; k++)
+    for (uint32_t k = 0; k < w->nkeys; k++)
         w->per_key[k + 1] += w->per_key[k];
     for (size_t i = 0; i < in->n; i++)
         g->at[w->per_key[in->at[i].key]++] = in->at[i];
     return g->at;
 }
 
-/* The queue's shadow segments, traced in packets of one light each; an
- * unblocked one adds its light to its sample. */
-static void trace_shadows(const rtl_tracer *tr, wave *w, uint32_t nkeys)
+/* The queue's shadow segments by light, alone or in packets of one light
+ * each; an unblocked one adds its light to its sample. */
+static void trace_shadows(const rtl_tracer *tr, rtl_wave *w)
 {
     size_t n = w->q.shadows.n;
-    const rtl_shadow *at = n ? grouped(w, nkeys) : NULL;
+    const rtl_shadow *at = n ? grouped(w) : NULL;
     for (size_t b = 0; b < n;) {
         rtl_ray rays[RTL_RAYS_MAX];
-        int k = 0;
-        for (; k < RTL_RAYS_MAX && b + (size_t)k < n && at[b + k].key == at[b].key; k++)
+        int k = 0, most = w->single ? 1 : RTL_RAYS_MAX;
+        for (; k < most && b + (size_t)k < n && at[b + k].key == at[b].key; k++)
             rays[k] = at[b + k].seg;
-        unsigned blocked = rtl_occluded_n(tr, rays, (1u << k) - 1, at[b].kind);
+        unsigned blocked = w->single ? (unsigned)rtl_occluded_segment(tr, &rays[0], at[b].kind)
+                                     : rtl_occluded_n(tr, rays, (1u << k) - 1, at[b].kind);
         for (int j = 0; j < k; j++)
             if (!(blocked >> j & 1))
                 w->colour[at[b + j].slot] = v3_add(w->colour[at[b + j].slot], at[b + j].light);
@@ -92,27 +116,14 @@ static void trace_shadows(const rtl_tracer *tr, wave *w, uint32_t nkeys)
     w->q.shadows.n = 0;
 }
 
-/* Samples i0 .. i1-1 of the pixels of the block at (bx, by) in `pixels`,
- * a bounce at a time, added to their sums in sample order. */
-static void run_wave(rtl_tracer *tr, wave *w, const rtl_camera *cam, const rtl_pixel_plan *pl, int bx, int by,
-                     unsigned pixels, uint32_t i0, uint32_t i1, rtl_pixel_sums *sums)
+/* The wave's camera rays (w->now[0], their colours cleared) and every
+ * ray they lead to, a bounce at a time. */
+static void run_paths(rtl_tracer *tr, rtl_wave *w)
 {
-    const rtl_vec3 white = v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0)), clear = v3(0, 0, 0);
-    uint32_t nkeys = (uint32_t)(tr->scene->nlights + tr->scene->nareas);
-    rtl_path_list *first = &w->now[0];
-    first->n = 0, w->now[1].n = 0;
-    for (uint32_t i = i0; i < i1; i++)
-        for (unsigned m = pixels; m; m &= m - 1) {
-            int j = __builtin_ctz(m);
-            uint32_t slot = (i - i0) * BLOCK + (uint32_t)j;
-            rtl_ray r = rtl_pixel_sample_ray(cam, pl, &w->ps[slot], bx + j % BW, by + j / BW, i);
-            w->colour[slot] = clear;
-            first->at[first->n++] = (rtl_path){r, white, clear, slot, 0, RTL_RAY_PRIMARY};
-        }
     for (;;) {
         for (int k = 0; k < 2; k++)
             trace_paths(tr, w, w->now[k].at, w->now[k].n);
-        trace_shadows(tr, w, nkeys);
+        trace_shadows(tr, w);
         if (!w->q.next[0].n && !w->q.next[1].n)
             break;
         for (int k = 0; k < 2; k++) {
@@ -122,43 +133,93 @@ static void run_wave(rtl_tracer *tr, wave *w, const rtl_camera *cam, const rtl_p
             w->q.next[k].n = 0;
         }
     }
+}
+
+/* Starts slot's sample: pixel (x, y)'s sample i, its camera ray queued. */
+static void start_sample(rtl_wave *w, const rtl_camera *cam, const rtl_pixel_plan *pl, uint32_t slot, int x, int y,
+                         uint32_t i)
+{
+    const rtl_vec3 white = v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0)), clear = v3(0, 0, 0);
+    rtl_ray r = rtl_pixel_sample_ray(cam, pl, &w->ps[slot], x, y, i);
+    w->colour[slot] = clear;
+    w->now[0].at[w->now[0].n++] = (rtl_path){r, white, clear, slot, 0, RTL_RAY_PRIMARY};
+}
+
+/* Samples i0 .. i1-1 of the pixels of the block at (bx, by) in `pixels`,
+ * a bounce at a time, added to their sums in sample order. */
+static void run_block(rtl_tracer *tr, rtl_wave *w, const rtl_camera *cam, const rtl_pixel_plan *pl, int bx, int by,
+                      unsigned pixels, uint32_t i0, uint32_t i1, rtl_pixel_sums *sums)
+{
+    w->now[0].n = 0, w->now[1].n = 0;
+    for (uint32_t i = i0; i < i1; i++)
+        for (unsigned m = pixels; m; m &= m - 1) {
+            int j = __builtin_ctz(m);
+            start_sample(w, cam, pl, (i - i0) * BLOCK + (uint32_t)j, bx + j % BW, by + j / BW, i);
+        }
+    run_paths(tr, w);
     for (uint32_t i = i0; i < i1; i++)
         for (unsigned m = pixels; m; m &= m - 1)
             rtl_pixel_add(&sums[__builtin_ctz(m)], w->colour[(i - i0) * BLOCK + (uint32_t)__builtin_ctz(m)]);
 }
 
-static void wave_free(wave *w)
+void rtl_wave_free(rtl_wave *w)
 {
     if (!w)
         return;
+    free(w->ps), free(w->colour);
     free(w->now[0].at), free(w->now[1].at), free(w->grouped.at), free(w->per_key);
     rtl_queues_free(&w->q);
     free(w);
 }
 
-/* A wave with room for its camera rays in both lists (which swap with
- * the queue's), or NULL. */
-static wave *wave_new(const struct rtl_scene *sc)
+rtl_wave *rtl_wave_new(const struct rtl_scene *sc, int block)
 {
-    wave *w = calloc(1, sizeof *w);
+    rtl_wave *w = calloc(1, sizeof *w);
     if (!w)
         return NULL;
-    w->per_key = calloc((size_t)(sc->nlights + sc->nareas) + 1, sizeof *w->per_key);
+    w->slots = block ? SLOTS : 1;
+    w->single = !block;
+    w->nkeys = (uint32_t)(sc->nlights + sc->nareas);
+    w->ps = calloc(w->slots, sizeof *w->ps);
+    w->colour = calloc(w->slots, sizeof *w->colour);
+    w->per_key = calloc((size_t)w->nkeys + 1, sizeof *w->per_key);
+    /* Room for the camera rays in both lists, which swap with the queue's. */
     for (int k = 0; k < 2; k++) {
-        w->now[k] = (rtl_path_list){malloc(SLOTS * sizeof(rtl_path)), 0, SLOTS};
-        w->q.next[k] = (rtl_path_list){malloc(SLOTS * sizeof(rtl_path)), 0, SLOTS};
+        w->now[k] = (rtl_path_list){malloc(w->slots * sizeof(rtl_path)), 0, w->slots};
+        w->q.next[k] = (rtl_path_list){malloc(w->slots * sizeof(rtl_path)), 0, w->slots};
     }
-    if (!w->per_key || !w->now[0].at || !w->now[1].at || !w->q.next[0].at || !w->q.next[1].at) {
-        wave_free(w);
+    if (!w->ps || !w->colour || !w->per_key || !w->now[0].at || !w->now[1].at || !w->q.next[0].at ||
+        !w->q.next[1].at) {
+        rtl_wave_free(w);
         return NULL;
     }
     return w;
 }
 
+void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *cam, const rtl_pixel_plan *pl, int x,
+                           int y, uint32_t upto, rtl_pixel_sums *ps)
+{
+    if (!w) { /* no memory for a wave: depth first, whose sums may round apart */
+        for (uint32_t i = ps->n; i < upto; i++) {
+            rtl_ray r = rtl_pixel_sample_ray(cam, pl, tr->sampler, x, y, i);
+            rtl_pixel_add(ps, rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0)));
+        }
+        return;
+    }
+    rtl_tracer t = *tr;
+    t.defer = &w->q;
+    for (uint32_t i = ps->n; i < upto; i++) {
+        w->now[0].n = 0, w->now[1].n = 0;
+        start_sample(w, cam, pl, 0, x, y, i);
+        run_paths(&t, w);
+        rtl_pixel_add(ps, w->colour[0]);
+    }
+}
+
 void rtl_wavefront_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0, int x1,
                         int y1, void *img)
 {
-    wave *w = wave_new(tr->scene);
+    rtl_wave *w = rtl_wave_new(tr->scene, 1);
     rtl_tracer t = *tr;
     t.defer = w ? &w->q : NULL;
     for (int by = y0; by < y1; by += BH)
@@ -168,14 +229,14 @@ void rtl_wavefront_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_p
             for (int j = 0; j < BLOCK; j++)
                 pixels |= (unsigned)(bx + j % BW < x1 && by + j / BW < y1) << j;
             for (uint32_t i0 = 0; w && i0 < pl->spp; i0 += WAVE_SAMPLES)
-                run_wave(&t, w, cam, pl, bx, by, pixels, i0, pl->spp - i0 < WAVE_SAMPLES ? pl->spp : i0 + WAVE_SAMPLES,
-                         sums);
+                run_block(&t, w, cam, pl, bx, by, pixels, i0,
+                          pl->spp - i0 < WAVE_SAMPLES ? pl->spp : i0 + WAVE_SAMPLES, sums);
             for (unsigned m = pixels; m; m &= m - 1) {
                 int j = __builtin_ctz(m);
-                if (!w) /* no memory for a wave: the recursive way */
-                    rtl_pixel_add_samples(tr, cam, pl, bx + j % BW, by + j / BW, pl->spp, &sums[j]);
+                if (!w)
+                    rtl_pixel_add_samples(tr, NULL, cam, pl, bx + j % BW, by + j / BW, pl->spp, &sums[j]);
                 rtl_pixel_store(img, bx + j % BW, by + j / BW, &sums[j]);
             }
         }
-    wave_free(w);
+    rtl_wave_free(w);
 }

@@ -1,6 +1,7 @@
 /* The wavefront render traces the recursive path's rays: the same rays,
  * each with the same answer, counted as a multiset (the order differs),
- * and a picture within one level of it. Small scenes with every kind of
+ * and the same picture, float for float (each sample sums its terms in
+ * one order on both paths). Small scenes with every kind of
  * ray: glass with Beer's law, mirrors, conductors, rough conductors,
  * point and area lights with several light samples, the thin lens,
  * moving objects and instances under transforms. */
@@ -68,7 +69,7 @@ static rtl_image *render_logged(rtl_scene *s, rtl_render_path path, int w, int h
 }
 
 /* The two paths' logs hold the same records, and (kinds > 0) that many
- * kinds of ray are among them; the images are within one level. */
+ * kinds of ray are among them; the images are the same floats. */
 static void same_rays_and_picture(const char *path, int w, int h, int light_samples, int kinds)
 {
     rtl_scene *s = rtl_scene_load(path);
@@ -83,10 +84,7 @@ static void same_rays_and_picture(const char *path, int w, int h, int light_samp
         nkinds += !seen[rec.at[i].kind]++;
     if (kinds)
         assert_int_equal(nkinds, kinds);
-    for (size_t i = 0; i < (size_t)w * h * 3; i++) {
-        int d = rtl_to_byte(a->data[i]) - rtl_to_byte(b->data[i]);
-        assert_true(d >= -1 && d <= 1);
-    }
+    assert_memory_equal(a->data, b->data, (size_t)w * h * 3 * sizeof *a->data);
     free(rec.at), free(wave.at);
     rtl_image_release(a), rtl_image_release(b);
     rtl_scene_release(s);
