@@ -11,7 +11,7 @@ rtl_real rtl_fresnel_conductor(rtl_real cos_i, rtl_real n, rtl_real k)
     return RTL_R(0.5) * (rs + rp);
 }
 
-rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption)
+rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_medium medium)
 {
     const rtl_material *m = s->material;
     rtl_vec3 c = rtl_shade_blinn_phong(tr, s);
@@ -20,5 +20,5 @@ rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int dep
     rtl_real cos_i = rtl_maxf(RTL_R(0.0), v3_dot(s->n, s->wo));
     rtl_real fr = rtl_fresnel_conductor(cos_i, m->refraction_index, m->absorption_index);
     rtl_ray r = rtl_reflection_ray(tr, s);
-    return v3_add(c, rtl_bounce(tr, &r, RTL_RAY_REFLECTION, depth + 1, absorption, m->mirror, fr));
+    return v3_add(c, rtl_bounce(tr, &r, RTL_RAY_REFLECTION, depth + 1, medium, m->mirror, fr));
 }

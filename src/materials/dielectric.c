@@ -1,6 +1,6 @@
 /* Dielectric: Fresnel-weighted reflection and refraction, total internal
  * reflection, and Beer's law absorption along paths inside the object
- * (applied by rtl_trace_surface() to rays that carry the absorption). Local
+ * (applied by rtl_trace_surface() to rays whose medium absorbs). Local
  * (Blinn-Phong) light is added only where a ray enters the object: the
  * course's renders add none at hits met from inside, which shows on a
  * glass mesh with ambient or diffuse reflectance (tests/c/test_render.c). */
@@ -28,26 +28,30 @@ int rtl_refract(rtl_vec3 wo, rtl_vec3 n, rtl_real eta_ratio, rtl_vec3 *dir)
     return 1;
 }
 
-rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption)
+rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_medium medium)
 {
     const rtl_material *m = s->material;
     rtl_vec3 c = s->front ? rtl_shade_blinn_phong(tr, s) : v3(0, 0, 0);
     if (depth >= tr->max_depth)
         return c;
-    /* s->n faces the incoming ray, so a ray that met the back face is
-     * inside: the indices swap and the refracted ray leaves the medium. */
-    rtl_real eta_i = s->front ? RTL_R(1.0) : m->refraction_index;
-    rtl_real eta_t = s->front ? m->refraction_index : RTL_R(1.0);
-    rtl_vec3 inside = s->front ? m->absorption : v3(0, 0, 0);
+    /* The ray goes from its own medium into the one the face leads to:
+     * the material's inside when met from the side its normal points to,
+     * air when met from behind. On a clean solid its own medium is the
+     * other side's; a face wound the wrong way inside glass (the wine
+     * glass's bowl: docs/scene-format.md) leads from glass into glass, as
+     * in the course's references, not from air. The no-normal-flip bug,
+     * which takes every hit as met from outside, refracts from air. */
+    rtl_medium beyond = s->front ? (rtl_medium){m->absorption, m->refraction_index} : RTL_AIR;
+    rtl_real eta_i = tr->bugs & RTL_BUG_NO_NORMAL_FLIP ? RTL_R(1.0) : medium.ior, eta_t = beyond.ior;
     rtl_real cos_i = rtl_minf(RTL_R(1.0), rtl_maxf(RTL_R(0.0), v3_dot(s->n, s->wo)));
     rtl_real fr = rtl_fresnel_dielectric(cos_i, eta_i, eta_t);
 
     rtl_ray refl = rtl_reflection_ray(tr, s);
     const rtl_vec3 white = v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0));
-    c = v3_add(c, rtl_bounce(tr, &refl, RTL_RAY_REFLECTION, depth + 1, absorption, white, fr));
+    c = v3_add(c, rtl_bounce(tr, &refl, RTL_RAY_REFLECTION, depth + 1, medium, white, fr));
     rtl_vec3 dir;
     if (fr >= RTL_R(1.0) || !rtl_refract(s->wo, s->n, eta_i / eta_t, &dir))
         return c;
     rtl_ray refr = rtl_refraction_ray(tr, s, dir);
-    return v3_add(c, rtl_bounce(tr, &refr, RTL_RAY_REFRACTION, depth + 1, inside, white, RTL_R(1.0) - fr));
+    return v3_add(c, rtl_bounce(tr, &refr, RTL_RAY_REFRACTION, depth + 1, beyond, white, RTL_R(1.0) - fr));
 }

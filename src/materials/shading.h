@@ -8,9 +8,9 @@
  * and specular; what every kind adds its own term to. */
 rtl_vec3 rtl_shade_blinn_phong(const rtl_tracer *tr, const rtl_surface *s);
 
-rtl_vec3 rtl_shade_mirror(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
-rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
-rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
+rtl_vec3 rtl_shade_mirror(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_medium medium);
+rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_medium medium);
+rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_medium medium);
 
 /* The reflection ray of a reflecting material: the mirror direction of
  * wo about n, perturbed for a rough material (from the glossy stage on)
@@ -29,7 +29,7 @@ rtl_ray rtl_reflection_ray(const rtl_tracer *tr, const rtl_surface *s);
 rtl_ray rtl_refraction_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 t);
 
 /* Dispatches on s->material->kind. */
-rtl_vec3 rtl_shade(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_vec3 absorption);
+rtl_vec3 rtl_shade(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_medium medium);
 
 /* Fresnel reflectance for unpolarised light, cos_i > 0 the cosine of the
  * angle of incidence. Dielectric: eta_i to eta_t, 1 under total internal

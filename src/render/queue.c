@@ -15,12 +15,12 @@ static int room(void **at, size_t n, size_t *cap, size_t size)
     return 1;
 }
 
-int rtl_queue_path(rtl_queues *q, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption, rtl_vec3 tint)
+int rtl_queue_path(rtl_queues *q, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_medium medium, rtl_vec3 tint)
 {
     rtl_path_list *l = &q->next[kind == RTL_RAY_REFRACTION];
     if (!room((void **)&l->at, l->n, &l->cap, sizeof *l->at))
         return 0;
-    l->at[l->n++] = (rtl_path){*ray, v3_mul(q->weight, tint), absorption, q->slot, depth, kind};
+    l->at[l->n++] = (rtl_path){*ray, v3_mul(q->weight, tint), medium, q->slot, depth, kind};
     return 1;
 }
 

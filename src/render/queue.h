@@ -8,14 +8,14 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "accel/accel.h"
+#include "render/trace.h"
 
 /* A path's next ray: its radiance counts weight times into the colour of
  * the sample in `slot`. */
 typedef struct rtl_path {
     rtl_ray ray;
     rtl_vec3 weight;
-    rtl_vec3 absorption; /* Beer's law coefficient of the medium it crosses */
+    rtl_medium medium; /* the one it crosses */
     uint32_t slot;
     int depth;  /* bounces before its hit */
     rtl_ray_kind kind; /* reflection or refraction */
@@ -51,7 +51,7 @@ typedef struct rtl_queues {
 
 /* Queue a ray of the path being shaded, tinted by tint; 0 when out of
  * memory (the caller traces it at once instead). */
-int rtl_queue_path(rtl_queues *q, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption, rtl_vec3 tint);
+int rtl_queue_path(rtl_queues *q, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_medium medium, rtl_vec3 tint);
 
 /* Queue a shadow segment of the path being shaded, `light` its unblocked
  * light before the path's weight; 0 when out of memory. */

@@ -181,14 +181,14 @@ int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind,
     return found;
 }
 
-rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption)
+rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_medium medium)
 {
     rtl_hit h;
     int found = rtl_closest_hit(tr, ray, kind, &h);
-    return rtl_trace_hit(tr, ray, found ? &h : NULL, depth, absorption);
+    return rtl_trace_hit(tr, ray, found ? &h : NULL, depth, medium);
 }
 
-rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit, int depth, rtl_vec3 absorption)
+rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit, int depth, rtl_medium medium)
 {
     const struct rtl_scene *sc = tr->scene;
     if (!hit)
@@ -197,35 +197,36 @@ rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *
         return v3(RTL_R(255.0), RTL_R(255.0), RTL_R(255.0));
     rtl_surface s = rtl_surface_at(tr, ray, hit);
     s.depth = depth;
-    return rtl_trace_surface(tr, ray, hit, &s, absorption);
+    return rtl_trace_surface(tr, ray, hit, &s, medium);
 }
 
 rtl_vec3 rtl_trace_surface(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, const rtl_surface *s,
-                           rtl_vec3 absorption)
+                           rtl_medium medium)
 {
-    if (absorption.x == RTL_R(0.0) && absorption.y == RTL_R(0.0) && absorption.z == RTL_R(0.0))
-        return rtl_shade(tr, s, s->depth, absorption);
+    rtl_vec3 a = medium.absorption;
+    if (a.x == RTL_R(0.0) && a.y == RTL_R(0.0) && a.z == RTL_R(0.0))
+        return rtl_shade(tr, s, s->depth, medium);
     /* Beer's law over the distance travelled inside the medium: of all
      * the light the hit sends back, so also of what its queued rays bring. */
     rtl_real dist = h->t * v3_len(ray->d);
-    rtl_vec3 kept = v3(rtl_exp(-absorption.x * dist), rtl_exp(-absorption.y * dist), rtl_exp(-absorption.z * dist));
+    rtl_vec3 kept = v3(rtl_exp(-a.x * dist), rtl_exp(-a.y * dist), rtl_exp(-a.z * dist));
     if (tr->defer)
         tr->defer->weight = v3_mul(tr->defer->weight, kept);
-    return v3_mul(rtl_shade(tr, s, s->depth, absorption), kept);
+    return v3_mul(rtl_shade(tr, s, s->depth, medium), kept);
 }
 
-rtl_vec3 rtl_bounce(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption,
+rtl_vec3 rtl_bounce(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_medium medium,
                     rtl_vec3 tint, rtl_real share)
 {
     if (tr->defer) {
-        if (rtl_queue_path(tr->defer, ray, kind, depth, absorption, v3_scale(tint, share)))
+        if (rtl_queue_path(tr->defer, ray, kind, depth, medium, v3_scale(tint, share)))
             return v3(0, 0, 0);
         /* No room: the whole subtree now, its own rays not queued. */
         rtl_tracer now = *tr;
         now.defer = NULL;
-        return v3_scale(v3_mul(tint, rtl_trace(&now, ray, kind, depth, absorption)), share);
+        return v3_scale(v3_mul(tint, rtl_trace(&now, ray, kind, depth, medium)), share);
     }
-    return v3_scale(v3_mul(tint, rtl_trace(tr, ray, kind, depth, absorption)), share);
+    return v3_scale(v3_mul(tint, rtl_trace(tr, ray, kind, depth, medium)), share);
 }
 
 /* The segment is closed at the light: a surface through the light blocks

@@ -77,6 +77,19 @@ static inline rtl_vec3 rtl_shading_normalize(const rtl_tracer *tr, rtl_vec3 v)
     return tr->fast ? v3_normalize_fast(v) : v3_normalize(v);
 }
 
+/* The medium a ray travels through: air (RTL_AIR) or a dielectric's
+ * inside, the one it last refracted into. A dielectric's hit refracts
+ * from the ray's medium into the one the face leads to (its material's
+ * when met from the side its normal points to, air when met from
+ * behind), so that a mesh with a face wound the wrong way inside glass
+ * (the wine glass's bowl) bends a ray from glass into glass, not from air;
+ * and Beer's law takes the medium's coefficient over the distance. */
+typedef struct rtl_medium {
+    rtl_vec3 absorption; /* Beer's law coefficient per unit length */
+    rtl_real ior;        /* refraction index */
+} rtl_medium;
+#define RTL_AIR ((rtl_medium){{RTL_R(0.0), RTL_R(0.0), RTL_R(0.0)}, RTL_R(1.0)})
+
 /* A hit, prepared for shading. */
 typedef struct rtl_surface {
     rtl_vec3 p;     /* the hit point */
@@ -91,22 +104,21 @@ typedef struct rtl_surface {
 } rtl_surface;
 
 /* Radiance arriving along ray. depth counts the bounces so far (0 for
- * camera rays). absorption is the Beer's law coefficient of the medium
- * the ray travels through (zero outside dielectrics). */
-rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption);
+ * camera rays); medium is the one the ray travels through. */
+rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_medium medium);
 
 /* The same for a ray whose closest hit is already found (NULL: none), as
  * a packet finds its rays' (render setting wavefront). */
-rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit, int depth, rtl_vec3 absorption);
+rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit, int depth, rtl_medium medium);
 
 /* The same from the hit's surface (rtl_surface_at, its depth set). */
 rtl_vec3 rtl_trace_surface(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, const rtl_surface *s,
-                           rtl_vec3 absorption);
+                           rtl_medium medium);
 
 /* A ray the shading at depth - 1 spawns, whose radiance it adds
  * scaled by tint and by share: traced now (tint x radiance x share), or
  * queued for the wavefront with that weight (tr->defer; then 0). */
-rtl_vec3 rtl_bounce(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_vec3 absorption,
+rtl_vec3 rtl_bounce(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_medium medium,
                     rtl_vec3 tint, rtl_real share);
 
 /* The closest hit along ray, with the culling and counting its kind gets. */

@@ -43,7 +43,7 @@ static void shade_path(rtl_tracer *tr, rtl_wave *w, const rtl_path *p, const rtl
 {
     tr->sampler = &w->ps[p->slot];
     w->q.weight = p->weight, w->q.slot = p->slot;
-    rtl_vec3 c = rtl_trace_hit(tr, &p->ray, hit, p->depth, p->absorption);
+    rtl_vec3 c = rtl_trace_hit(tr, &p->ray, hit, p->depth, p->medium);
     w->colour[p->slot] = v3_add(w->colour[p->slot], v3_mul(p->weight, c));
 }
 
@@ -142,7 +142,7 @@ static void start_sample(rtl_wave *w, const rtl_camera *cam, const rtl_pixel_pla
     const rtl_vec3 white = v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0)), clear = v3(0, 0, 0);
     rtl_ray r = rtl_pixel_sample_ray(cam, pl, &w->ps[slot], x, y, i);
     w->colour[slot] = clear;
-    w->now[0].at[w->now[0].n++] = (rtl_path){r, white, clear, slot, 0, RTL_RAY_PRIMARY};
+    w->now[0].at[w->now[0].n++] = (rtl_path){r, white, RTL_AIR, slot, 0, RTL_RAY_PRIMARY};
 }
 
 /* Samples i0 .. i1-1 of the pixels of the block at (bx, by) in `pixels`,
@@ -202,7 +202,7 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *
     if (!w) { /* no memory for a wave: depth first, whose sums may round apart */
         for (uint32_t i = ps->n; i < upto; i++) {
             rtl_ray r = rtl_pixel_sample_ray(cam, pl, tr->sampler, x, y, i);
-            rtl_pixel_add(ps, rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, v3(0, 0, 0)));
+            rtl_pixel_add(ps, rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, RTL_AIR));
         }
         return;
     }

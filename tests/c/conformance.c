@@ -22,7 +22,8 @@
  *
  * HW3 images are averages of random samples, so they are judged by the
  * noise gate (docs/scene-format.md, "Judging sampled images"): each camera
- * is rendered with seeds 1 and 2 at its own NumSamples, and passes when
+ * is rendered with seeds 1 and 2 at its own NumSamples (fewer for the
+ * images in fewer_samples, whose full count is too slow), and passes when
  * MAE(seed 1, reference) <= 1.25 MAE(seed 1, seed 2) + 0.25, the mean
  * signed difference from the reference is within +-0.3, and at most 0.5 %
  * of 4 x 4 pixel blocks, averaged, are off by more than 8. Their structure
@@ -71,7 +72,7 @@
 static const char *root, *ref_accel, *out_dir;
 static double max_cost;
 static long ray_sample = 20000;
-static int gate, failures, passes, pending, known_count;
+static int gate, failures, passes, pending;
 /* How many hw2 images each transformation bug changed, and hw3 images
  * each sampling bug (at the gate's samples). */
 static const char *const hw_bugs[2][3] = {{"normals-by-m", "reversed-transforms", "ignore-reset"},
@@ -435,22 +436,22 @@ static void check_render_paths(rtl_scene *s, int cam)
     rtl_image_release(img[1]);
 }
 
-/* HW3 images known to fail the noise gate, with the issue that tracks
- * them: rendered at KNOWN_SPP samples (their full count would cost
- * minutes for a verdict known in advance), their numbers printed as
- * "known", neither passed nor failed. docs/scene-format.md says what was
- * measured. */
-enum { KNOWN_SPP = 16 };
-static const char *const known_defects[][2] = {
-    {"wine_glass.png", "issue 31 item 2: the bowl's base 3 levels dark, cause not found"},
-};
+/* HW3 images gated at fewer samples than their own, to keep the suite's
+ * time: the wine glass's 900 take 2 x 4 minutes, and at 100 the gate
+ * still tells its base rendered right (0.36 % of blocks off, passed) from
+ * the dark base that refracting from air at wrongly wound faces gave
+ * (0.51 %, failed); at 900 it passes too (docs/scene-format.md). */
+static const struct {
+    const char *image;
+    int spp;
+} fewer_samples[] = {{"wine_glass.png", 100}};
 
-static const char *known_defect(const char *name)
+static int gated_spp(const char *name)
 {
-    for (size_t i = 0; i < sizeof known_defects / sizeof known_defects[0]; i++)
-        if (!strcmp(name, known_defects[i][0]))
-            return known_defects[i][1];
-    return NULL;
+    for (size_t i = 0; i < sizeof fewer_samples / sizeof fewer_samples[0]; i++)
+        if (!strcmp(name, fewer_samples[i].image))
+            return fewer_samples[i].spp;
+    return 0;
 }
 
 /* The noise gate's three numbers and its verdict, of 8-bit renders with
@@ -481,14 +482,10 @@ static void noise_gate(const char *name, const rtl_image *a, const rtl_image *b,
         }
     double blocks = bw && bh ? 100.0 * off / ((double)bw * bh) : 0;
     int ok = mae <= 1.25 * noise + 0.25 && fabs(bias) <= 0.3 && blocks <= 0.5;
-    const char *known = known_defect(name);
-    printf("%s  %-36s MAE %6.3f  seeds apart %6.3f  bias %+6.3f  blocks>8 %5.2f%%  render %8.1f ms%s%s\n",
-           known ? "know" : hw3_spp ? "info" : ok ? "ok  " : "FAIL", name, mae, noise, bias, blocks, a->render_ms,
-           hw3_spp || known ? " (fewer samples than the reference's: not gated)" : "", known ? known : "");
-    if (known)
-        known_count++;
-    else
-        report(ok || hw3_spp);
+    printf("%s  %-36s MAE %6.3f  seeds apart %6.3f  bias %+6.3f  blocks>8 %5.2f%%  render %8.1f ms%s\n",
+           hw3_spp ? "info" : ok ? "ok  " : "FAIL", name, mae, noise, bias, blocks, a->render_ms,
+           hw3_spp ? " (fewer samples than the reference's: not gated)" : "");
+    report(ok || hw3_spp);
 }
 
 /* A HW3 camera: the noise gate at the camera's samples (or RTLAB_HW3_SPP),
@@ -497,7 +494,7 @@ static void check_sampled_camera(rtl_scene *s, int cam, const unsigned char *wan
 {
     const char *name = rtl_scene_camera_image_name(s, cam);
     char spp[16];
-    int few_spp = known_defect(name) && (!hw3_spp || hw3_spp > KNOWN_SPP) ? KNOWN_SPP : hw3_spp;
+    int few_spp = hw3_spp ? hw3_spp : gated_spp(name);
     snprintf(spp, sizeof spp, "%d", few_spp);
     rtl_image *img[2] = {NULL, NULL};
     for (int k = 0; k < 2; k++) {
@@ -661,6 +658,6 @@ int main(void)
                    hw_bugs[hw][b], bug_changed[hw][b], hw_images[hw], hw + 2);
             report(bug_changed[hw][b] > 0);
         }
-    printf("conformance: %d passed, %d failed, %d pending, %d known defects\n", passes, failures, pending, known_count);
+    printf("conformance: %d passed, %d failed, %d pending\n", passes, failures, pending);
     return failures ? 1 : 0;
 }

@@ -454,6 +454,42 @@ static void glass_mesh_adds_no_local_light_at_hits_met_from_inside(void **state)
     rtl_scene_release(s);
 }
 
+/* A glass slab seen face on whose far face is wound the wrong way (its
+ * normal points into the slab), before a white backdrop lit by ambient
+ * light: the ray refracts from its own medium into the face's, so at the
+ * far face it goes from glass into glass, with no reflection, and the
+ * pixel is the backdrop's 200 times the near face's transmittance, 1 -
+ * ((1.5 - 1) / (1.5 + 1))^2 = 0.96, exactly; taking the far face as met
+ * from air would reflect 4 % there too (184.3 and some). */
+static void a_face_wound_the_wrong_way_inside_glass_leads_from_glass_into_glass(void **state)
+{
+    (void)state;
+    const char *mats = "\"Material\": [{\"_id\": \"1\", \"_type\": \"dielectric\", \"AmbientReflectance\": \"0 0 0\","
+                       " \"DiffuseReflectance\": \"0 0 0\", \"SpecularReflectance\": \"0 0 0\", \"RefractionIndex\": \"1.5\"},"
+                       " {\"_id\": \"2\", \"AmbientReflectance\": \"1 1 1\", \"DiffuseReflectance\": \"0 0 0\","
+                       " \"SpecularReflectance\": \"0 0 0\"}]";
+    const char *verts = "\"_data\": \"-1 -1 -2  1 -1 -2  1 1 -2  -1 1 -2  -1 -1 -3  1 -1 -3  1 1 -3  -1 1 -3"
+                        "  -2 -2 -5  2 -2 -5  2 2 -5  -2 2 -5\"";
+    const char *objs = "\"Mesh\": [{\"Material\": \"1\", \"Faces\": {\"_data\": \"1 2 3 1 3 4  5 6 7 5 7 8\"}},"
+                       " {\"Material\": \"2\", \"Faces\": {\"_data\": \"9 10 11 9 11 12\"}}]";
+    char text[4096];
+    snprintf(text, sizeof text,
+             "{\"Scene\": {\"BackgroundColor\": \"0 0 0\", \"MaxRecursionDepth\": \"5\", \"Cameras\": {\"Camera\":"
+             " {\"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\", \"Up\": \"0 1 0\", \"NearPlane\": \"-0.01 0.01 -0.01 0.01\","
+             " \"NearDistance\": \"1\", \"ImageResolution\": \"8 8\", \"ImageName\": \"t.png\"}},"
+             " \"Lights\": {\"AmbientLight\": \"200 200 200\"}, \"Materials\": {%s}, \"VertexData\": {%s},"
+             " \"Objects\": {%s}}}",
+             mats, verts, objs);
+    rtl_scene *s = rtl_scene_load(fixture_write(fixture_dir(), "slab.json", text, strlen(text)));
+    assert_non_null(s);
+    rtl_image *img = rtl_render(s, 0, NULL);
+    assert_non_null(img);
+    const float *px = rtl_image_data(img) + (4 * 8 + 4) * 3;
+    assert_float_equal(px[0], 200.0f * 0.96f, 1e-3f);
+    rtl_image_release(img);
+    rtl_scene_release(s);
+}
+
 static void unsupported_element_stops_the_render_unless_allowed(void **state)
 {
     (void)state;
@@ -572,6 +608,7 @@ int main(void)
         cmocka_unit_test(watertight_renders_what_moller_trumbore_renders_away_from_edges),
         cmocka_unit_test(scaled_offset_keeps_a_far_floor_free_of_shadow_acne),
         cmocka_unit_test(glass_mesh_adds_no_local_light_at_hits_met_from_inside),
+        cmocka_unit_test(a_face_wound_the_wrong_way_inside_glass_leads_from_glass_into_glass),
         cmocka_unit_test(unsupported_element_stops_the_render_unless_allowed),
         cmocka_unit_test(shared_and_flattened_instances_render_the_same_image),
         cmocka_unit_test(stats_show_what_sharing_a_mesh_saves),
