@@ -44,10 +44,11 @@ static rtl_vec3 light_from(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 
     if (!light_way_of(tr, s, at, &w))
         return v3(0, 0, 0);
     int shadows = tr->stage >= RTL_STAGE_SHADOWS;
+    int now = !tr->defer || tr->defer->shadows_tested; /* the segment tested here, not later */
     rtl_ray seg = {0};
     if (shadows) {
         seg = shadow_segment(tr, s, at, &w);
-        if (!tr->defer && rtl_occluded(tr, seg.o, at, seg.time, kind))
+        if (now && rtl_occluded(tr, seg.o, at, seg.time, kind))
             return v3(0, 0, 0);
     }
     rtl_vec3 e = v3_scale(intensity, RTL_R(1.0) / w.d2);
@@ -64,7 +65,7 @@ static rtl_vec3 light_from(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 
     if (shadows && tr->defer) {
         if (rtl_queue_shadow(tr->defer, &seg, kind, key, v3_scale(light, share)))
             return v3(0, 0, 0);
-        if (rtl_occluded(tr, seg.o, at, seg.time, kind)) /* no room in the queue: now */
+        if (!now && rtl_occluded(tr, seg.o, at, seg.time, kind)) /* no room in the queue: now */
             return v3(0, 0, 0);
     }
     return light;

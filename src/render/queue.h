@@ -47,6 +47,11 @@ typedef struct rtl_queues {
     /* The path being shaded: what its spawned rays and lights inherit. */
     rtl_vec3 weight;
     uint32_t slot;
+    /* The shading tests each shadow segment as it makes it and queues
+     * only the unblocked ones, already tested (a wave of one sample, its
+     * rays one at a time): a blocked light is then not shaded, as it is
+     * not depth first, and the rest still add in the wave's order. */
+    int shadows_tested;
 } rtl_queues;
 
 /* Queue a ray of the path being shaded, tinted by tint; 0 when out of

@@ -250,11 +250,6 @@ int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to, rtl_real time
     return segment_blocked(tr, &r, kind);
 }
 
-int rtl_occluded_segment(const rtl_tracer *tr, const rtl_ray *seg, rtl_ray_kind kind)
-{
-    return segment_blocked(tr, seg, kind);
-}
-
 static void log_rays(const rtl_tracer *tr, const rtl_ray *rays, unsigned active, rtl_ray_kind kind, unsigned found,
                      const rtl_hit *hits)
 {

@@ -133,9 +133,6 @@ rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_h
  * light) or RTL_RAY_AREA_SHADOW, for the statistics. */
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to, rtl_real time, rtl_ray_kind kind);
 
-/* The same for the segment seg->o to seg->o + seg->d, as it was queued. */
-int rtl_occluded_segment(const rtl_tracer *tr, const rtl_ray *seg, rtl_ray_kind kind);
-
 /* The same for a packet (accel/accel.h): rays[i] for each bit i of active,
  * at most RTL_RAYS_MAX; a bit of the result for each ray that hit. A
  * shadow ray of the packet is the segment o to o + d, as rtl_occluded

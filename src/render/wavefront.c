@@ -19,6 +19,7 @@
 
 #include "render/queue.h"
 #include "render/render.h"
+#include "util/alloc.h"
 
 /* A block wave: a 4x4 block's pixels times WAVE_SAMPLES sample indices,
  * the slot of pixel j's sample i0 + k being k * BLOCK + j, so that a
@@ -95,19 +96,19 @@ static const rtl_shadow *grouped(rtl_wave *w)
     return g->at;
 }
 
-/* The queue's shadow segments by light, alone or in packets of one light
- * each; an unblocked one adds its light to its sample. */
+/* The queue's shadow segments by light, in packets of one light each
+ * (or, tested already by the shading, unblocked); an unblocked one adds
+ * its light to its sample. */
 static void trace_shadows(const rtl_tracer *tr, rtl_wave *w)
 {
     size_t n = w->q.shadows.n;
     const rtl_shadow *at = n ? grouped(w) : NULL;
     for (size_t b = 0; b < n;) {
         rtl_ray rays[RTL_RAYS_MAX];
-        int k = 0, most = w->single ? 1 : RTL_RAYS_MAX;
-        for (; k < most && b + (size_t)k < n && at[b + k].key == at[b].key; k++)
+        int k = 0;
+        for (; k < RTL_RAYS_MAX && b + (size_t)k < n && at[b + k].key == at[b].key; k++)
             rays[k] = at[b + k].seg;
-        unsigned blocked = w->single ? (unsigned)rtl_occluded_segment(tr, &rays[0], at[b].kind)
-                                     : rtl_occluded_n(tr, rays, (1u << k) - 1, at[b].kind);
+        unsigned blocked = w->q.shadows_tested ? 0 : rtl_occluded_n(tr, rays, (1u << k) - 1, at[b].kind);
         for (int j = 0; j < k; j++)
             if (!(blocked >> j & 1))
                 w->colour[at[b + j].slot] = v3_add(w->colour[at[b + j].slot], at[b + j].light);
@@ -172,21 +173,29 @@ void rtl_wave_free(rtl_wave *w)
     free(w);
 }
 
+/* n zeroed items in cache lines of their own: each thread writes its
+ * wave's for every ray, and a line shared with another thread's small
+ * block made a wave of one 1.5x slower on two threads. */
+static void *own_lines(size_t n, size_t size) { return rtl_calloc_large(1, (n * size + 63) & ~(size_t)63); }
+
 rtl_wave *rtl_wave_new(const struct rtl_scene *sc, int block)
 {
-    rtl_wave *w = calloc(1, sizeof *w);
+    rtl_wave *w = own_lines(1, sizeof *w);
     if (!w)
         return NULL;
     w->slots = block ? SLOTS : 1;
     w->single = !block;
+    w->q.shadows_tested = !block;
     w->nkeys = (uint32_t)(sc->nlights + sc->nareas);
-    w->ps = calloc(w->slots, sizeof *w->ps);
-    w->colour = calloc(w->slots, sizeof *w->colour);
-    w->per_key = calloc((size_t)w->nkeys + 1, sizeof *w->per_key);
-    /* Room for the camera rays in both lists, which swap with the queue's. */
+    w->ps = own_lines(w->slots, sizeof *w->ps);
+    w->colour = own_lines(w->slots, sizeof *w->colour);
+    w->per_key = own_lines((size_t)w->nkeys + 1, sizeof *w->per_key);
+    /* Room for the camera rays in both lists, which swap with the queue's
+     * (and for a few bounces' rays of a wave of one). */
+    size_t cap = w->slots < 64 ? 64 : w->slots;
     for (int k = 0; k < 2; k++) {
-        w->now[k] = (rtl_path_list){malloc(w->slots * sizeof(rtl_path)), 0, w->slots};
-        w->q.next[k] = (rtl_path_list){malloc(w->slots * sizeof(rtl_path)), 0, w->slots};
+        w->now[k] = (rtl_path_list){own_lines(cap, sizeof(rtl_path)), 0, cap};
+        w->q.next[k] = (rtl_path_list){own_lines(cap, sizeof(rtl_path)), 0, cap};
     }
     if (!w->ps || !w->colour || !w->per_key || !w->now[0].at || !w->now[1].at || !w->q.next[0].at ||
         !w->q.next[1].at) {
