@@ -425,6 +425,20 @@ static void scaled_offset_keeps_a_far_floor_free_of_shadow_acne(void **state)
     rtl_scene_release(s);
 }
 
+/* The red of pixel (4, 4) of the 8 x 8 scene `text`, rendered with the
+ * default settings. */
+static float centre_red(const char *text)
+{
+    rtl_scene *s = rtl_scene_load(fixture_write(fixture_dir(), "scene.json", text, strlen(text)));
+    assert_non_null(s);
+    rtl_image *img = rtl_render(s, 0, NULL);
+    assert_non_null(img);
+    float red = rtl_image_data(img)[(4 * 8 + 4) * 3];
+    rtl_image_release(img);
+    rtl_scene_release(s);
+    return red;
+}
+
 /* A glass box seen face on, lit by ambient light alone over a black
  * background: every path through it ends in the background or at a hit
  * from inside, so the pixel is the front face's ambient term exactly,
@@ -444,14 +458,7 @@ static void glass_mesh_adds_no_local_light_at_hits_met_from_inside(void **state)
              " \"Lights\": {\"AmbientLight\": \"10 10 10\"}, \"Materials\": {%s}, \"VertexData\": {%s},"
              " \"Objects\": {%s}}}",
              mat, verts, box);
-    rtl_scene *s = rtl_scene_load(fixture_write(fixture_dir(), "glass.json", text, strlen(text)));
-    assert_non_null(s);
-    rtl_image *img = rtl_render(s, 0, NULL);
-    assert_non_null(img);
-    const float *px = rtl_image_data(img) + (4 * 8 + 4) * 3;
-    assert_float_equal(px[0], 10.0f, 1e-4f);
-    rtl_image_release(img);
-    rtl_scene_release(s);
+    assert_float_equal(centre_red(text), 10.0f, 1e-4f);
 }
 
 /* A glass slab seen face on whose far face is wound the wrong way (its
@@ -480,14 +487,7 @@ static void a_face_wound_the_wrong_way_inside_glass_leads_from_glass_into_glass(
              " \"Lights\": {\"AmbientLight\": \"200 200 200\"}, \"Materials\": {%s}, \"VertexData\": {%s},"
              " \"Objects\": {%s}}}",
              mats, verts, objs);
-    rtl_scene *s = rtl_scene_load(fixture_write(fixture_dir(), "slab.json", text, strlen(text)));
-    assert_non_null(s);
-    rtl_image *img = rtl_render(s, 0, NULL);
-    assert_non_null(img);
-    const float *px = rtl_image_data(img) + (4 * 8 + 4) * 3;
-    assert_float_equal(px[0], 200.0f * 0.96f, 1e-3f);
-    rtl_image_release(img);
-    rtl_scene_release(s);
+    assert_float_equal(centre_red(text), 200.0f * 0.96f, 1e-3f);
 }
 
 static void unsupported_element_stops_the_render_unless_allowed(void **state)
