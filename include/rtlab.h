@@ -97,6 +97,11 @@ RTL_API int rtl_sampler_count(void);
 RTL_API const char *rtl_sampler_name(int index);
 RTL_API const char *rtl_sampler_description(int index);
 
+/* The integrators the "integrator" setting names, for --list-integrators. */
+RTL_API int rtl_integrator_count(void);
+RTL_API const char *rtl_integrator_name(int index);
+RTL_API const char *rtl_integrator_description(int index);
+
 /* ---- settings --------------------------------------------------------- */
 
 /* A set of named render settings; a fresh one holds the defaults:
@@ -148,6 +153,10 @@ RTL_API const char *rtl_sampler_description(int index);
  *               each dimension's values are placed
  *               (stratified, independent, halton,
  *               sobol)                              "stratified"
+ *   integrator  a name from rtl_integrator_name():
+ *               what computes the light along a
+ *               ray (whitted, the course's; normals,
+ *               the shading normal as colour)       "whitted"
  *   adaptive    0..255: 0, or the target of adaptive
  *               sampling: a pixel stops once the
  *               standard error of its mean (each

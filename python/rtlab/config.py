@@ -33,7 +33,7 @@ course's milestones; docs/ablations.md describes the keys.
     accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, grid_lambda,
                                        # sbvh_budget, kd_traverse_cost, kd_isect_cost, frames, max_depth, fast_math,
                                        # scale, precision, stage, bug, tri_test, offset, instances, levels, simd,
-                                       # spp, seed, motion, sampler, adaptive, adaptive_min, adaptive_window,
+                                       # spp, seed, motion, sampler, integrator, adaptive, adaptive_min, adaptive_window,
                                        # light_samples, render (wavefront or recursive), packet (bench),
                                        # rebuild and refit_limit (a frames experiment's sequences)
 """
@@ -48,8 +48,8 @@ from pathlib import Path
 
 SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost",
             "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "precision", "stage", "bug", "tri_test", "offset",
-            "instances", "levels", "simd", "spp", "seed", "motion", "sampler", "adaptive", "adaptive_min",
-            "adaptive_window", "light_samples", "render", "packet", "rebuild", "refit_limit"}
+            "instances", "levels", "simd", "spp", "seed", "motion", "sampler", "integrator", "adaptive",
+            "adaptive_min", "adaptive_window", "light_samples", "render", "packet", "rebuild", "refit_limit"}
 KINDS = ("images", "frames", "cheapest", "convergence")
 # The settings rtlab.cheapest searches: those that change the image for speed.
 KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision", "spp", "sampler", "adaptive",

@@ -61,6 +61,9 @@
 #define rtl_settings_new rtld_settings_new
 #define rtl_settings_release rtld_settings_release
 #define rtl_settings_set rtld_settings_set
+#define rtl_integrator_count rtld_integrator_count
+#define rtl_integrator_description rtld_integrator_description
+#define rtl_integrator_name rtld_integrator_name
 #define rtl_sampler_count rtld_sampler_count
 #define rtl_sampler_description rtld_sampler_description
 #define rtl_sampler_name rtld_sampler_name

@@ -10,6 +10,7 @@
 #include "api/settings.h"
 #include "api/stats.h"
 #include "image/image.h"
+#include "integrators/integrator.h"
 #include "parse/ply.h"
 #include "parse/scene_json.h"
 #include "render/bench.h"
@@ -90,6 +91,13 @@ const char *rtl_sampler_name(int i) { return rtl_sampler_type_at(i) ? rtl_sample
 const char *rtl_sampler_description(int i)
 {
     return rtl_sampler_type_at(i) ? rtl_sampler_type_at(i)->description : NULL;
+}
+
+int rtl_integrator_count(void) { return rtl_integrator_type_count(); }
+const char *rtl_integrator_name(int i) { return rtl_integrator_at(i) ? rtl_integrator_at(i)->name : NULL; }
+const char *rtl_integrator_description(int i)
+{
+    return rtl_integrator_at(i) ? rtl_integrator_at(i)->description : NULL;
 }
 
 int rtl_stage_count(void) { return RTL_STAGE_COUNT; }
@@ -245,7 +253,13 @@ double rtl_scene_parse_ms(const rtl_scene *s) { return s ? s->parse_ms : 0.0; }
 
 int rtl_scene_max_recursion_depth(const rtl_scene *s) { return s ? s->max_depth : 0; }
 
-int rtl_scene_area_light_count(const rtl_scene *s) { return s ? s->nareas : 0; }
+int rtl_scene_area_light_count(const rtl_scene *s)
+{
+    int n = 0;
+    for (int i = 0; s && i < s->nlights; i++)
+        n += !(s->lights[i].type->flags & RTL_LIGHT_DELTA); /* what light-samples multiplies */
+    return n;
+}
 
 double rtl_scene_build_ms(const rtl_scene *s)
 {
@@ -368,7 +382,7 @@ static double render_rays(const rtl_scene *s, const struct rtl_settings *st)
     for (int c = 0; c < s->ncameras; c++)
         samples += (double)s->cameras[c].width * s->cameras[c].height *
                    (st->spp > 0 ? st->spp : s->cameras[c].num_samples);
-    return samples * (1 + s->nlights + s->nareas) * st->frames;
+    return samples * (1 + s->nlights) * st->frames;
 }
 
 /* The settings that decide what the accelerator looks like; a commit with
@@ -440,6 +454,7 @@ static rtl_render_params render_params(const struct rtl_settings *st)
                                .fast = st->fast_math,
                                .spp = st->spp,
                                .sampler = st->sampler,
+                               .integrator = st->integrator,
                                .seed = st->seed,
                                .adaptive = st->adaptive,
                                .adaptive_min = st->adaptive_min,

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "integrators/integrator.h"
 #include "util/error.h"
 
 static rtl_error set_accel(struct rtl_settings *s, const char *v)
@@ -140,6 +141,19 @@ static rtl_error set_sampler(struct rtl_settings *s, const char *v)
     return err;
 }
 
+static rtl_error set_integrator(struct rtl_settings *s, const char *v)
+{
+    const char *names[16];
+    int n = rtl_integrator_type_count() < 15 ? rtl_integrator_type_count() : 15, i;
+    for (i = 0; i < n; i++)
+        names[i] = rtl_integrator_at(i)->name;
+    names[n] = NULL;
+    rtl_error err = set_choice("integrator", names, v, &i, s->integrator_str, sizeof s->integrator_str);
+    if (!err)
+        s->integrator = rtl_integrator_at(i);
+    return err;
+}
+
 static rtl_error set_seed(struct rtl_settings *s, const char *v)
 {
     long long n = 0;
@@ -224,6 +238,7 @@ static const struct setting {
     PARSED("spp", set_spp, spp_str, "scene"),
     PARSED("seed", set_seed, seed_str, "1"),
     PARSED("sampler", set_sampler, sampler_str, "stratified"),
+    PARSED("integrator", set_integrator, integrator_str, "whitted"),
     REAL("adaptive", adaptive, "0", "a standard-error target in levels of 255 (0: off)", 0, 255),
     COUNT("adaptive-min", adaptive_min, "16", 1, 1048576),
     COUNT("adaptive-window", adaptive_window, "1", 0, 8),
@@ -268,6 +283,7 @@ CHOICE_STR_IS_16(motion_str);
 CHOICE_STR_IS_16(spp_str);
 CHOICE_STR_IS_16(seed_str);
 CHOICE_STR_IS_16(sampler_str);
+CHOICE_STR_IS_16(integrator_str);
 CHOICE_STR_IS_16(adaptive_str);
 CHOICE_STR_IS_16(adaptive_min_str);
 CHOICE_STR_IS_16(adaptive_window_str);

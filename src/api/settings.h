@@ -21,6 +21,7 @@ struct rtl_settings {
     int max_depth;  /* recursion cap; -1: the scene's MaxRecursionDepth */
     int spp;        /* samples per pixel; -1: each camera's NumSamples */
     const rtl_sampler_type *sampler;
+    const struct rtl_integrator *integrator;
     uint32_t seed;  /* of every random number a render draws */
     float adaptive; /* the standard-error target; 0: uniform sampling */
     int adaptive_min; /* samples before the first test */
@@ -57,6 +58,7 @@ struct rtl_settings {
     char max_depth_str[16];
     char spp_str[16];
     char sampler_str[16];
+    char integrator_str[16];
     char seed_str[16];
     char adaptive_str[16];
     char adaptive_min_str[16];

@@ -82,7 +82,8 @@ static void usage(FILE *f)
                "                     scene: each camera's NumSamples)\n"
                "  --sampler NAME     how each sampled dimension's values are placed (see --list-samplers;\n"
                "                     default stratified)\n"
-               "  --adaptive T       adaptive sampling: a pixel stops once the standard error of its mean\n"
+               "  --integrator NAME  what computes the light along each ray (see --list-integrators;\n"
+               "                     default whitted)\n"               "  --adaptive T       adaptive sampling: a pixel stops once the standard error of its mean\n"
                "                     is at most T levels of 255 (0, the default: off); the sample count\n"
                "                     is the cap\n"
                "  --adaptive-min N   samples every pixel takes before its first test (default 16)\n"
@@ -136,6 +137,7 @@ static void usage(FILE *f)
                "  --list-stages      list the milestones --stage takes\n"
                "  --list-bugs        list the mistakes --bug reproduces\n"
                "  --list-samplers    list the samplers --sampler chooses from\n"
+               "  --list-integrators list the integrators --integrator chooses from\n"
                "  --seconds S        bench: time at least S seconds per accelerator (default 1)\n"
                "  --packet W         bench: trace in packets of W rays, 1 (single rays, default), 8 or 16\n"
                "                     (camera rays over 4x2 or 4x4 pixel blocks, shadow rays W hits at a time)\n"
@@ -635,7 +637,7 @@ int main(int argc, char **argv)
     enum {
         OPT_ACCEL = 256, OPT_CAMERA, OPT_EXR, OPT_QUIET, OPT_LIST_ACCELS, OPT_VERSION, OPT_HELP,
         OPT_SETTING, OPT_STATS, OPT_SECONDS, OPT_HEATMAP, OPT_LIST_STAGES, OPT_LIST_BUGS,
-        OPT_ALLOW_UNSUPPORTED, OPT_VIDEO, OPT_FPS, OPT_LIST_SAMPLERS, OPT_DASK
+        OPT_ALLOW_UNSUPPORTED, OPT_VIDEO, OPT_FPS, OPT_LIST_SAMPLERS, OPT_LIST_INTEGRATORS, OPT_DASK
     };
     /* An OPT_SETTING flag sets the setting of its own name (settings.c
      * validates it). */
@@ -662,6 +664,8 @@ int main(int argc, char **argv)
         {"spp", required_argument, NULL, OPT_SETTING},   {"seed", required_argument, NULL, OPT_SETTING},
         {"motion", required_argument, NULL, OPT_SETTING}, {"sampler", required_argument, NULL, OPT_SETTING},
         {"list-samplers", no_argument, NULL, OPT_LIST_SAMPLERS},
+        {"integrator", required_argument, NULL, OPT_SETTING},
+        {"list-integrators", no_argument, NULL, OPT_LIST_INTEGRATORS},
         {"adaptive", required_argument, NULL, OPT_SETTING}, {"adaptive-min", required_argument, NULL, OPT_SETTING},
         {"adaptive-window", required_argument, NULL, OPT_SETTING},
         {"light-samples", required_argument, NULL, OPT_SETTING},
@@ -707,6 +711,10 @@ int main(int argc, char **argv)
             return 0;
         case OPT_LIST_SAMPLERS:
             list(rtl_sampler_count, rtl_sampler_name, rtl_sampler_description);
+            rtl_settings_release(st);
+            return 0;
+        case OPT_LIST_INTEGRATORS:
+            list(rtl_integrator_count, rtl_integrator_name, rtl_integrator_description);
             rtl_settings_release(st);
             return 0;
         case OPT_ALLOW_UNSUPPORTED: ok = set(&o, st, "allow-unsupported", "on"); break;

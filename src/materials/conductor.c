@@ -1,7 +1,7 @@
 /* Conductor: a mirror whose reflectance follows the Fresnel equations for
  * a complex index of refraction (RefractionIndex n, AbsorptionIndex k),
  * tinted by MirrorReflectance. */
-#include "materials/shading.h"
+#include "materials/bsdf.h"
 
 rtl_real rtl_fresnel_conductor(rtl_real cos_i, rtl_real n, rtl_real k)
 {
@@ -11,14 +11,23 @@ rtl_real rtl_fresnel_conductor(rtl_real cos_i, rtl_real n, rtl_real k)
     return RTL_R(0.5) * (rs + rp);
 }
 
-rtl_vec3 rtl_shade_conductor(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_medium medium)
+static int sample(const rtl_bsdf *b, const rtl_surface *s, rtl_medium medium, rtl_real u1, rtl_real u2,
+                  rtl_bsdf_sample *out)
 {
-    const rtl_material *m = s->material;
-    rtl_vec3 c = rtl_shade_blinn_phong(tr, s);
-    if (depth >= tr->max_depth)
-        return c;
     rtl_real cos_i = rtl_maxf(RTL_R(0.0), v3_dot(s->n, s->wo));
-    rtl_real fr = rtl_fresnel_conductor(cos_i, m->refraction_index, m->absorption_index);
-    rtl_ray r = rtl_reflection_ray(tr, s);
-    return v3_add(c, rtl_bounce(tr, &r, RTL_RAY_REFLECTION, depth + 1, medium, m->mirror, fr));
+    rtl_real fr = rtl_fresnel_conductor(cos_i, b->eta, b->k);
+    rtl_vec3 r = rtl_glossy_dir(b, v3_reflect(v3_neg(s->wo), s->n), u1, u2);
+    *out = (rtl_bsdf_sample){r, b->mirror, fr, RTL_R(0.0), b->glossy ? RTL_R(1.0) : RTL_R(0.0),
+                             RTL_RAY_REFLECTION, medium};
+    return 1;
 }
+
+const rtl_bsdf_type rtl_bsdf_conductor = {
+    .name = "conductor",
+    .description = "reflection weighted by the conductor Fresnel term of n + ik, tinted by MirrorReflectance",
+    .flags = RTL_BSDF_SPECULAR,
+    .stage = RTL_STAGE_CONDUCTOR,
+    .eval = rtl_bsdf_no_eval,
+    .sample = sample,
+    .pdf = rtl_bsdf_no_pdf,
+};

@@ -1,10 +1,10 @@
-/* Dielectric: Fresnel-weighted reflection and refraction, total internal
- * reflection, and Beer's law absorption along paths inside the object
- * (applied by rtl_trace_surface() to rays whose medium absorbs). Local
- * (Blinn-Phong) light is added only where a ray enters the object: the
- * course's renders add none at hits met from inside, which shows on a
- * glass mesh with ambient or diffuse reflectance (tests/c/test_render.c). */
-#include "materials/shading.h"
+/* Dielectric: Fresnel-weighted reflection and refraction, and total
+ * internal reflection; the integrator applies Beer's law to rays inside
+ * (their medium's absorption). Local (Blinn-Phong) light is added only
+ * where a ray enters the object (RTL_BSDF_TRANSMITS): the course's
+ * renders add none at hits met from inside, which shows on a glass mesh
+ * with ambient or diffuse reflectance (tests/c/test_render.c). */
+#include "materials/bsdf.h"
 
 rtl_real rtl_fresnel_dielectric(rtl_real cos_i, rtl_real eta_i, rtl_real eta_t)
 {
@@ -28,12 +28,14 @@ int rtl_refract(rtl_vec3 wo, rtl_vec3 n, rtl_real eta_ratio, rtl_vec3 *dir)
     return 1;
 }
 
-rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_medium medium)
+/* The reflection, then (unless totally reflected) the refraction, both
+ * perturbed by one point (u1, u2): one perturbation of the surface a
+ * sample, as a microfacet would give both lobes. A glossy reflection
+ * starts outside and a glossy refraction inside, as in the course's
+ * renders (issue 31's roughness-0.1 plates). */
+static int sample(const rtl_bsdf *b, const rtl_surface *s, rtl_medium medium, rtl_real u1, rtl_real u2,
+                  rtl_bsdf_sample *out)
 {
-    const rtl_material *m = s->material;
-    rtl_vec3 c = s->front ? rtl_shade_blinn_phong(tr, s) : v3(0, 0, 0);
-    if (depth >= tr->max_depth)
-        return c;
     /* The ray goes from its own medium into the one the face leads to:
      * the material's inside when met from the side its normal points to,
      * air when met from behind. On a clean solid its own medium is the
@@ -41,17 +43,28 @@ rtl_vec3 rtl_shade_dielectric(const rtl_tracer *tr, const rtl_surface *s, int de
      * glass's bowl: docs/scene-format.md) leads from glass into glass, as
      * in the course's references, not from air. The no-normal-flip bug,
      * which takes every hit as met from outside, refracts from air. */
-    rtl_medium beyond = s->front ? (rtl_medium){m->absorption, m->refraction_index} : RTL_AIR;
-    rtl_real eta_i = tr->bugs & RTL_BUG_NO_NORMAL_FLIP ? RTL_R(1.0) : medium.ior, eta_t = beyond.ior;
+    rtl_medium beyond = s->front ? (rtl_medium){b->absorption, b->eta} : RTL_AIR;
+    rtl_real eta_i = b->bugs & RTL_BUG_NO_NORMAL_FLIP ? RTL_R(1.0) : medium.ior, eta_t = beyond.ior;
     rtl_real cos_i = rtl_minf(RTL_R(1.0), rtl_maxf(RTL_R(0.0), v3_dot(s->n, s->wo)));
     rtl_real fr = rtl_fresnel_dielectric(cos_i, eta_i, eta_t);
-
-    rtl_ray refl = rtl_reflection_ray(tr, s);
     const rtl_vec3 white = v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0));
-    c = v3_add(c, rtl_bounce(tr, &refl, RTL_RAY_REFLECTION, depth + 1, medium, white, fr));
+    rtl_real glossy = b->glossy ? RTL_R(1.0) : RTL_R(0.0);
+    out[0] = (rtl_bsdf_sample){rtl_glossy_dir(b, v3_reflect(v3_neg(s->wo), s->n), u1, u2), white, fr, RTL_R(0.0),
+                               glossy, RTL_RAY_REFLECTION, medium};
     rtl_vec3 dir;
     if (fr >= RTL_R(1.0) || !rtl_refract(s->wo, s->n, eta_i / eta_t, &dir))
-        return c;
-    rtl_ray refr = rtl_refraction_ray(tr, s, dir);
-    return v3_add(c, rtl_bounce(tr, &refr, RTL_RAY_REFRACTION, depth + 1, beyond, white, RTL_R(1.0) - fr));
+        return 1;
+    out[1] = (rtl_bsdf_sample){rtl_glossy_dir(b, dir, u1, u2), white, RTL_R(1.0) - fr, RTL_R(0.0), -glossy,
+                               RTL_RAY_REFRACTION, beyond};
+    return 2;
 }
+
+const rtl_bsdf_type rtl_bsdf_dielectric = {
+    .name = "dielectric",
+    .description = "Fresnel-weighted reflection and refraction, Beer's law inside (AbsorptionCoefficient)",
+    .flags = RTL_BSDF_SPECULAR | RTL_BSDF_TRANSMITS,
+    .stage = RTL_STAGE_DIELECTRIC,
+    .eval = rtl_bsdf_no_eval,
+    .sample = sample,
+    .pdf = rtl_bsdf_no_pdf,
+};

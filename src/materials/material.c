@@ -1,48 +1,64 @@
-#include "materials/shading.h"
+/* The BSDF kinds' tables, and a material resolved at a hit. */
+#include <string.h>
 
-/* The ray along unit direction r leaving on `side` (rtl_spawn_ray_side),
- * perturbed as the course's Roughness says; unperturbed (and on the side
- * r points to) for a smooth material or before the glossy stage. */
-static rtl_ray glossy_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 r, rtl_real side)
+#include "materials/bsdf.h"
+
+/* The BRDFs (_BRDF), the default first; the specular kinds (_type). */
+static const rtl_bsdf_type *const brdfs[] = {&rtl_bsdf_blinn_phong};
+static const rtl_bsdf_type *const speculars[] = {&rtl_bsdf_mirror, &rtl_bsdf_conductor, &rtl_bsdf_dielectric};
+
+int rtl_brdf_count(void) { return (int)(sizeof brdfs / sizeof brdfs[0]); }
+const rtl_bsdf_type *rtl_brdf_at(int i) { return i >= 0 && i < rtl_brdf_count() ? brdfs[i] : NULL; }
+int rtl_specular_count(void) { return (int)(sizeof speculars / sizeof speculars[0]); }
+const rtl_bsdf_type *rtl_specular_at(int i) { return i >= 0 && i < rtl_specular_count() ? speculars[i] : NULL; }
+
+const rtl_bsdf_type *rtl_specular_find(const char *name)
 {
-    rtl_real rough = s->material->roughness;
-    if (!(rough > RTL_R(0.0)) || tr->stage < RTL_STAGE_GLOSSY)
-        return rtl_spawn_ray(tr, s, r);
+    for (int i = 0; i < rtl_specular_count(); i++)
+        if (!strcmp(speculars[i]->name, name))
+            return speculars[i];
+    return NULL;
+}
+
+void rtl_bsdf_at(const rtl_surface *s, const rtl_bsdf_options *o, rtl_bsdf *b)
+{
+    const rtl_material *m = s->material;
+    /* Below its milestone a specular kind is not there: the material is
+     * its BRDF alone. */
+    const rtl_bsdf_type *spec = m->specular && o->stage >= m->specular->stage ? m->specular : NULL;
+    b->brdf = m->brdf;
+    b->specular = spec;
+    b->ka = m->ambient, b->kd = m->diffuse, b->ks = m->specular_reflectance, b->mirror = m->mirror;
+    b->absorption = m->absorption;
+    b->exponent = m->phong_exponent, b->eta = m->refraction_index, b->k = m->absorption_index;
+    b->roughness = m->roughness;
+    b->local = !(spec && (spec->flags & RTL_BSDF_TRANSMITS) && !s->front);
+    b->lobe_ks = o->stage >= RTL_STAGE_SPECULAR &&
+                 (b->ks.x != RTL_R(0.0) || b->ks.y != RTL_R(0.0) || b->ks.z != RTL_R(0.0));
+    b->glossy = b->roughness > RTL_R(0.0) && o->stage >= RTL_STAGE_GLOSSY;
+    b->fast = o->fast;
+    b->bugs = o->bugs;
+    /* Textures will resolve kd, ks and the normal here (homework 4). */
+}
+
+rtl_vec3 rtl_glossy_dir(const rtl_bsdf *b, rtl_vec3 r, rtl_real u1, rtl_real u2)
+{
+    if (!b->glossy)
+        return r;
     rtl_vec3 u, v;
-    rtl_real xi1, xi2;
     v3_basis(v3_normalize(r), &u, &v);
-    rtl_surface_sample(tr, s, RTL_DIM_GLOSSY, &xi1, &xi2);
-    rtl_vec3 d = v3_madd(v3_madd(r, u, rough * (xi1 - RTL_R(0.5))), v, rough * (xi2 - RTL_R(0.5)));
-    return rtl_spawn_ray_side(tr, s, v3_normalize(d), side);
+    rtl_real rough = b->roughness;
+    return v3_normalize(v3_madd(v3_madd(r, u, rough * (u1 - RTL_R(0.5))), v, rough * (u2 - RTL_R(0.5))));
 }
 
-rtl_ray rtl_reflection_ray(const rtl_tracer *tr, const rtl_surface *s)
+rtl_vec3 rtl_bsdf_no_eval(const rtl_bsdf *b, const rtl_surface *s, rtl_vec3 wi, rtl_real cos_i)
 {
-    return glossy_ray(tr, s, v3_reflect(v3_neg(s->wo), s->n), RTL_R(1.0));
+    (void)b, (void)s, (void)wi, (void)cos_i;
+    return v3(0, 0, 0);
 }
 
-rtl_ray rtl_refraction_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 t)
+rtl_real rtl_bsdf_no_pdf(const rtl_bsdf *b, const rtl_surface *s, rtl_vec3 wi)
 {
-    return glossy_ray(tr, s, t, -RTL_R(1.0));
-}
-
-rtl_vec3 rtl_shade(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_medium medium)
-{
-    /* Below its milestone a material is plain Blinn-Phong. */
-    switch (s->material->kind) {
-    case RTL_MAT_MIRROR:
-        if (tr->stage >= RTL_STAGE_MIRROR)
-            return rtl_shade_mirror(tr, s, depth, medium);
-        break;
-    case RTL_MAT_CONDUCTOR:
-        if (tr->stage >= RTL_STAGE_CONDUCTOR)
-            return rtl_shade_conductor(tr, s, depth, medium);
-        break;
-    case RTL_MAT_DIELECTRIC:
-        if (tr->stage >= RTL_STAGE_DIELECTRIC)
-            return rtl_shade_dielectric(tr, s, depth, medium);
-        break;
-    case RTL_MAT_BLINN_PHONG: break;
-    }
-    return rtl_shade_blinn_phong(tr, s);
+    (void)b, (void)s, (void)wi;
+    return RTL_R(0.0);
 }

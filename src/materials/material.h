@@ -1,20 +1,16 @@
-/* Materials: the parameters every kind shares, and the one entry point the
- * integrator calls. Each kind's shading lives in its own file here. */
+/* Materials: a scene's, as the file gives them. Each names its BSDF kinds
+ * (materials/bsdf.h), which read these parameters through rtl_bsdf_at. */
 #ifndef RTL_MATERIAL_H
 #define RTL_MATERIAL_H
 
 #include "math/vec3.h"
 
-typedef enum rtl_material_kind {
-    RTL_MAT_BLINN_PHONG, /* no _type */
-    RTL_MAT_MIRROR,
-    RTL_MAT_CONDUCTOR,
-    RTL_MAT_DIELECTRIC
-} rtl_material_kind;
+struct rtl_bsdf_type;
 
 typedef struct rtl_material {
-    rtl_material_kind kind;
-    rtl_vec3 ambient, diffuse, specular, mirror;
+    const struct rtl_bsdf_type *brdf;     /* Blinn-Phong unless named (_BRDF) */
+    const struct rtl_bsdf_type *specular; /* the _type (mirror, conductor, dielectric); NULL: none */
+    rtl_vec3 ambient, diffuse, specular_reflectance, mirror;
     rtl_real phong_exponent;
     rtl_real refraction_index; /* eta; conductors: the real part n */
     rtl_real absorption_index; /* conductors: the imaginary part k */

@@ -1,11 +1,22 @@
-/* Perfect mirror: Blinn-Phong plus MirrorReflectance times the reflection. */
-#include "materials/shading.h"
+/* Perfect mirror: MirrorReflectance times the reflection (perturbed by
+ * Roughness), beside the material's BRDF. */
+#include "materials/bsdf.h"
 
-rtl_vec3 rtl_shade_mirror(const rtl_tracer *tr, const rtl_surface *s, int depth, rtl_medium medium)
+static int sample(const rtl_bsdf *b, const rtl_surface *s, rtl_medium medium, rtl_real u1, rtl_real u2,
+                  rtl_bsdf_sample *out)
 {
-    rtl_vec3 c = rtl_shade_blinn_phong(tr, s);
-    if (depth >= tr->max_depth)
-        return c;
-    rtl_ray r = rtl_reflection_ray(tr, s);
-    return v3_add(c, rtl_bounce(tr, &r, RTL_RAY_REFLECTION, depth + 1, medium, s->material->mirror, RTL_R(1.0)));
+    rtl_vec3 r = rtl_glossy_dir(b, v3_reflect(v3_neg(s->wo), s->n), u1, u2);
+    *out = (rtl_bsdf_sample){r, b->mirror, RTL_R(1.0), RTL_R(0.0), b->glossy ? RTL_R(1.0) : RTL_R(0.0),
+                             RTL_RAY_REFLECTION, medium};
+    return 1;
 }
+
+const rtl_bsdf_type rtl_bsdf_mirror = {
+    .name = "mirror",
+    .description = "perfect (or Roughness-perturbed) reflection tinted by MirrorReflectance",
+    .flags = RTL_BSDF_SPECULAR,
+    .stage = RTL_STAGE_MIRROR,
+    .eval = rtl_bsdf_no_eval,
+    .sample = sample,
+    .pdf = rtl_bsdf_no_pdf,
+};

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "materials/bsdf.h"
 #include "parse/json_read.h"
 #include "parse/objects.h"
 #include "parse/ply.h"
@@ -178,70 +179,45 @@ static int parse_cameras(rtl_json *p, const cJSON *sc)
     return 1;
 }
 
-static int parse_point_light(rtl_json *p, const cJSON *l, const char *path, rtl_point_light *light)
+/* Every light under Scene.Lights into one table, kind by kind in the
+ * light registry's order (lights/light.h), each kind's elements in the
+ * file's order, each read by its kind. */
+static int parse_light_table(rtl_json *p, const cJSON *lights)
 {
-    static const char *const known[] = {"_id", "Position", "Intensity", "Transformations", NULL};
-    rtl_mat4 m;
-    if (!rtl_json_expect_object(p, l, path) || !rtl_json_check_keys(p, l, path, "PointLight", known) ||
-        !rtl_json_get_vec3(p, l, path, "Position", &light->position, NULL) ||
-        !rtl_json_get_vec3(p, l, path, "Intensity", &light->intensity, NULL) ||
-        !rtl_parse_transform_matrix(p, l, path, &m))
-        return 0;
-    light->position = rtl_mat4_point(&m, light->position);
-    return 1;
-}
-
-static int parse_area_light(rtl_json *p, const cJSON *l, const char *path, rtl_area_light *a)
-{
-    static const char *const known[] = {"_id", "Position", "Normal", "Size", "Radiance", NULL};
-    if (!rtl_json_expect_object(p, l, path) || !rtl_json_check_keys(p, l, path, "AreaLight", known) ||
-        !rtl_json_get_vec3(p, l, path, "Position", &a->position, NULL) ||
-        !rtl_json_get_vec3(p, l, path, "Normal", &a->normal, NULL) ||
-        !rtl_json_get_float(p, l, path, "Size", &a->size, NULL) ||
-        !rtl_json_get_vec3(p, l, path, "Radiance", &a->radiance, NULL))
-        return 0;
-    rtl_json_path sub;
-    if (!(a->size > 0))
-        return rtl_json_join(sub, path, "Size"), rtl_json_fail(p, sub, "must be positive");
-    if (!(v3_len(a->normal) > 0))
-        return rtl_json_join(sub, path, "Normal"), rtl_json_fail(p, sub, "must not be zero");
-    a->normal = v3_normalize(a->normal);
-    v3_basis(a->normal, &a->u, &a->v);
-    return 1;
-}
-
-/* Every element of key under Lights, read by one parser into an array. */
-static int parse_light_list(rtl_json *p, const cJSON *lights, const char *key, size_t size, void **out, int *count,
-                            int (*parse)(rtl_json *, const cJSON *, const char *, void *))
-{
-    const cJSON *list = rtl_json_key(lights, key);
-    int n = rtl_json_count(list);
-    if (n && !(*out = calloc((size_t)n, size)))
+    struct rtl_scene *s = p->s;
+    int n = 0;
+    for (int t = 0; t < rtl_light_type_count(); t++)
+        n += rtl_json_count(rtl_json_key(lights, rtl_light_type_at(t)->key));
+    if (n && !(s->lights = calloc((size_t)n, sizeof *s->lights)))
         return rtl_json_oom(p, "Scene.Lights");
-    int i = 0;
-    RTL_JSON_EACH(list, l)
-    {
-        rtl_json_path path;
-        rtl_json_item_path(path, "Scene.Lights", key, list, i);
-        if (!parse(p, l, path, (char *)*out + (size_t)i * size))
-            return 0;
-        *count = ++i;
+    for (int t = 0; t < rtl_light_type_count(); t++) {
+        const rtl_light_type *type = rtl_light_type_at(t);
+        const cJSON *list = rtl_json_key(lights, type->key);
+        int i = 0;
+        RTL_JSON_EACH(list, l)
+        {
+            rtl_json_path path;
+            rtl_json_item_path(path, "Scene.Lights", type->key, list, i++);
+            rtl_light *light = &s->lights[s->nlights];
+            light->type = type;
+            if (!type->parse(p, l, path, light))
+                return 0;
+            s->nlights++;
+            s->ninfinite += !!(type->flags & RTL_LIGHT_INFINITE);
+        }
     }
+    s->light_dims = rtl_lights_index(s->lights, s->nlights);
     return 1;
-}
-
-static int point_light_item(rtl_json *p, const cJSON *l, const char *path, void *out)
-{
-    return parse_point_light(p, l, path, out);
-}
-static int area_light_item(rtl_json *p, const cJSON *l, const char *path, void *out)
-{
-    return parse_area_light(p, l, path, out);
 }
 
 static int parse_lights(rtl_json *p, const cJSON *sc)
 {
-    static const char *const known[] = {"AmbientLight", "PointLight", "AreaLight", NULL};
+    enum { MAX_KEYS = 16 };
+    const char *known[MAX_KEYS + 2] = {"AmbientLight"};
+    int nk = 1;
+    for (int t = 0; t < rtl_light_type_count() && nk < MAX_KEYS; t++)
+        known[nk++] = rtl_light_type_at(t)->key;
+    known[nk] = NULL;
     struct rtl_scene *s = p->s;
     const rtl_vec3 black = v3(0, 0, 0);
     const cJSON *lights = rtl_json_key(sc, "Lights");
@@ -253,10 +229,7 @@ static int parse_lights(rtl_json *p, const cJSON *sc)
         !rtl_json_check_keys(p, lights, "Scene.Lights", "Lights", known) ||
         !rtl_json_get_vec3(p, lights, "Scene.Lights", "AmbientLight", &s->ambient_light, &black))
         return 0;
-    return parse_light_list(p, lights, "PointLight", sizeof *s->lights, (void **)&s->lights, &s->nlights,
-                            point_light_item) &&
-           parse_light_list(p, lights, "AreaLight", sizeof *s->area_lights, (void **)&s->area_lights, &s->nareas,
-                            area_light_item);
+    return parse_light_table(p, lights);
 }
 
 /* ---- materials -------------------------------------------------------- */
@@ -291,24 +264,20 @@ static int parse_material(rtl_json *p, const cJSON *m, const char *path, rtl_mat
     const char *type = rtl_json_string(p, m, path, "_type", 0);
     if (!type && rtl_json_key(m, "_type"))
         return 0;
-    if (!type)
-        mat->kind = RTL_MAT_BLINN_PHONG;
-    else if (!strcmp(type, "mirror"))
-        mat->kind = RTL_MAT_MIRROR;
-    else if (!strcmp(type, "conductor"))
-        mat->kind = RTL_MAT_CONDUCTOR;
-    else if (!strcmp(type, "dielectric"))
-        mat->kind = RTL_MAT_DIELECTRIC;
-    else {
+    mat->brdf = rtl_brdf_at(0);
+    mat->specular = type ? rtl_specular_find(type) : NULL;
+    if (type && !mat->specular) {
+        char valid[128] = "";
+        for (int i = 0; i < rtl_specular_count(); i++)
+            snprintf(valid + strlen(valid), sizeof valid - strlen(valid), "%s%s", i ? ", " : "",
+                     rtl_specular_at(i)->name);
         rtl_json_path sub;
         rtl_json_join(sub, path, "_type");
-        return rtl_json_fail(p, sub,
-                             "unknown material type '%s' (valid: mirror, conductor, dielectric; none for Blinn-Phong)",
-                             type);
+        return rtl_json_fail(p, sub, "unknown material type '%s' (valid: %s; none for Blinn-Phong)", type, valid);
     }
     return rtl_json_get_vec3(p, m, path, "AmbientReflectance", &mat->ambient, &black) &&
            rtl_json_get_vec3(p, m, path, "DiffuseReflectance", &mat->diffuse, &black) &&
-           rtl_json_get_vec3(p, m, path, "SpecularReflectance", &mat->specular, &black) &&
+           rtl_json_get_vec3(p, m, path, "SpecularReflectance", &mat->specular_reflectance, &black) &&
            rtl_json_get_vec3(p, m, path, "MirrorReflectance", &mat->mirror, &black) &&
            rtl_json_get_float(p, m, path, "PhongExponent", &mat->phong_exponent, &phong) &&
            rtl_json_get_float(p, m, path, "RefractionIndex", &mat->refraction_index, &one) &&

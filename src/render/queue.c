@@ -15,28 +15,28 @@ static int room(void **at, size_t n, size_t *cap, size_t size)
     return 1;
 }
 
-int rtl_queue_path(rtl_queues *q, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_medium medium, rtl_vec3 tint)
+int rtl_queue_path(rtl_queues *q, int queue, const rtl_path *p)
 {
-    rtl_path_list *l = &q->next[kind == RTL_RAY_REFRACTION];
+    rtl_path_list *l = &q->next[queue];
     if (!room((void **)&l->at, l->n, &l->cap, sizeof *l->at))
         return 0;
-    l->at[l->n++] = (rtl_path){*ray, v3_mul(q->weight, tint), medium, q->slot, depth, kind};
+    l->at[l->n++] = *p;
     return 1;
 }
 
-int rtl_queue_shadow(rtl_queues *q, const rtl_ray *seg, rtl_ray_kind kind, uint32_t key, rtl_vec3 light)
+int rtl_queue_shadow(rtl_queues *q, const rtl_shadow *s)
 {
     rtl_shadow_list *l = &q->shadows;
     if (!room((void **)&l->at, l->n, &l->cap, sizeof *l->at))
         return 0;
-    l->at[l->n++] = (rtl_shadow){*seg, v3_mul(q->weight, light), q->slot, key, kind};
+    l->at[l->n++] = *s;
     return 1;
 }
 
 void rtl_queues_free(rtl_queues *q)
 {
-    free(q->next[0].at);
-    free(q->next[1].at);
+    for (int k = 0; k < RTL_QUEUES_MAX; k++)
+        free(q->next[k].at);
     free(q->shadows.at);
     *q = (rtl_queues){0};
 }

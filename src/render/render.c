@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "integrators/integrator.h"
 #include "render/adaptive.h"
 #include "util/error.h"
 
@@ -105,7 +106,7 @@ void rtl_pixel_store(struct rtl_image *img, int x, int y, const rtl_pixel_sums *
 static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0,
                          int x1, int y1, void *img)
 {
-    rtl_wave *w = rtl_wave_new(tr->scene, 0);
+    rtl_wave *w = rtl_wave_new(tr, 0);
     for (int y = y0; y < y1; y++)
         for (int x = x0; x < x1; x++) {
             rtl_pixel_sums ps = {0};
@@ -167,7 +168,10 @@ int rtl_thread_count(int threads) { return threads > 0 ? threads : omp_get_num_p
 rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_context *ctx, const rtl_render_params *p,
                            rtl_counters *counters)
 {
+    const rtl_integrator *in = p->integrator ? p->integrator : rtl_integrator_default();
     return (rtl_tracer){.scene = scene,
+                        .integrator = in,
+                        .bounce_dims = in->bounce_dims + scene->light_dims,
                         .geom = ctx->geom,
                         .accel = ctx->accel,
                         .cull = p->cull,
@@ -228,7 +232,9 @@ rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int
          * packets: naive's one ray at a time measured 4 % slower (hw1
          * simple) with camera packets alone. */
         rtl_render_tiles(scene, ctx, p, cam, &plan, per_thread,
-                         p->render == RTL_RENDER_WAVEFRONT && ctx->accel->q.closest_n ? rtl_wavefront_tile
+                         p->render == RTL_RENDER_WAVEFRONT && ctx->accel->q.closest_n &&
+                                 (!p->integrator || p->integrator->wavefront)
+                             ? rtl_wavefront_tile
                              : uniform_tile,
                          img);
     if (per_thread)

@@ -31,6 +31,7 @@ typedef struct rtl_render_params {
     int light_samples; /* shadow rays per area light per hit; <= 1: one */
     int packet;        /* rays a packet query takes (1, 8 or 16): the benchmark's */
     int render;        /* rtl_render_path */
+    const struct rtl_integrator *integrator; /* NULL: the default (whitted) */
     rtl_ray_log *log;  /* NULL, or every ray the render traces (tests; on one thread) */
     /* x0, y0, x1, y1: only the camera's pixels [x0, x1) x [y0, y1), into
      * an image of that size (rtl_render_region); all zero: every pixel. */
@@ -99,10 +100,10 @@ void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c);
 /* Samples in flight, traced a bounce at a time (render/wavefront.c): a
  * thread's, for a tile at a time. block: a 4x4 pixel block's samples, 8
  * sample indices at a time, their rays in packets (the wavefront render);
- * else one sample, its rays one at a time (the recursive render). NULL
- * on no memory. */
+ * else one sample, its rays one at a time (the recursive render); with
+ * the queues tr's integrator uses. NULL on no memory. */
 typedef struct rtl_wave rtl_wave;
-rtl_wave *rtl_wave_new(const struct rtl_scene *scene, int block);
+rtl_wave *rtl_wave_new(const rtl_tracer *tr, int block);
 void rtl_wave_free(rtl_wave *w);
 
 /* Traces pixel (x, y)'s samples ps->n .. upto-1 into ps, a sample at a

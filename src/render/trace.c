@@ -3,8 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "materials/shading.h"
-#include "render/queue.h"
+#include "materials/bsdf.h"
 
 /* What a hit is on: for a triangle, its instance and stored triangle. */
 typedef struct hit_on {
@@ -133,9 +132,15 @@ rtl_surface rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_h
     rtl_vec3 ng, ns;
     hit_normals(tr, h, &on, s.p, &ng, &ns);
     s.material = hit_material(tr, &on, h->prim);
+    s.u = s.v = RTL_R(0.0); /* no primitive has texture coordinates yet */
+    s.dpdu = s.dpdv = v3(0, 0, 0);
+    s.prim = h->prim;
+    s.instance = on.inst ? (int32_t)(on.inst - tr->geom->instances) : -1;
+    s.mesh = on.inst ? (int32_t)on.inst->mesh : -1;
     /* Shade the side the ray came from: both normals turn towards it. */
     s.front = v3_dot(ng, s.wo) >= RTL_R(0.0);
-    if (!s.front && (tr->bugs & RTL_BUG_NO_NORMAL_FLIP) && s.material->kind == RTL_MAT_DIELECTRIC)
+    if (!s.front && (tr->bugs & RTL_BUG_NO_NORMAL_FLIP) && s.material->specular &&
+        (s.material->specular->flags & RTL_BSDF_TRANSMITS))
         s.front = 1; /* the bug: a ray inside glass is treated as entering it */
     s.ng = s.front ? ng : v3_neg(ng);
     s.n = s.front ? ns : v3_neg(ns);
@@ -179,54 +184,6 @@ int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind,
     if (tr->log)
         log_ray(tr->log, ray, kind, found, hit);
     return found;
-}
-
-rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_medium medium)
-{
-    rtl_hit h;
-    int found = rtl_closest_hit(tr, ray, kind, &h);
-    return rtl_trace_hit(tr, ray, found ? &h : NULL, depth, medium);
-}
-
-rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit, int depth, rtl_medium medium)
-{
-    const struct rtl_scene *sc = tr->scene;
-    if (!hit)
-        return sc->background;
-    if (tr->stage == RTL_STAGE_HIT)
-        return v3(RTL_R(255.0), RTL_R(255.0), RTL_R(255.0));
-    rtl_surface s = rtl_surface_at(tr, ray, hit);
-    s.depth = depth;
-    return rtl_trace_surface(tr, ray, hit, &s, medium);
-}
-
-rtl_vec3 rtl_trace_surface(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, const rtl_surface *s,
-                           rtl_medium medium)
-{
-    rtl_vec3 a = medium.absorption;
-    if (a.x == RTL_R(0.0) && a.y == RTL_R(0.0) && a.z == RTL_R(0.0))
-        return rtl_shade(tr, s, s->depth, medium);
-    /* Beer's law over the distance travelled inside the medium: of all
-     * the light the hit sends back, so also of what its queued rays bring. */
-    rtl_real dist = h->t * v3_len(ray->d);
-    rtl_vec3 kept = v3(rtl_exp(-a.x * dist), rtl_exp(-a.y * dist), rtl_exp(-a.z * dist));
-    if (tr->defer)
-        tr->defer->weight = v3_mul(tr->defer->weight, kept);
-    return v3_mul(rtl_shade(tr, s, s->depth, medium), kept);
-}
-
-rtl_vec3 rtl_bounce(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_medium medium,
-                    rtl_vec3 tint, rtl_real share)
-{
-    if (tr->defer) {
-        if (rtl_queue_path(tr->defer, ray, kind, depth, medium, v3_scale(tint, share)))
-            return v3(0, 0, 0);
-        /* No room: the whole subtree now, its own rays not queued. */
-        rtl_tracer now = *tr;
-        now.defer = NULL;
-        return v3_scale(v3_mul(tint, rtl_trace(&now, ray, kind, depth, medium)), share);
-    }
-    return v3_scale(v3_mul(tint, rtl_trace(tr, ray, kind, depth, medium)), share);
 }
 
 /* The segment is closed at the light: a surface through the light blocks
@@ -336,7 +293,7 @@ void rtl_surface_sample_part(const rtl_tracer *tr, const rtl_surface *s, uint32_
         *a = *b = RTL_R(0.5);
         return;
     }
-    uint32_t dim = rtl_dim_bounce(s->depth, slot, tr->scene->nareas);
+    uint32_t dim = rtl_dim_bounce(s->depth, slot, tr->bounce_dims);
     if (parts <= 1) {
         rtl_sample_2d(tr->sampler, dim, a, b);
         return;

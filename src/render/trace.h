@@ -1,5 +1,7 @@
-/* The Whitted integrator: find the closest hit, hand it to its material,
- * which may call back for shadow, reflection and refraction rays. */
+/* Scene queries for the integrators (integrators/integrator.h): the
+ * closest hit (planes included) and occlusion, one ray or a packet; the
+ * shading point of a hit; the rays a hit spawns and the sample values it
+ * draws. What a render's rays share is the tracer. */
 #ifndef RTL_TRACE_H
 #define RTL_TRACE_H
 
@@ -8,6 +10,7 @@
 #include "render/milestones.h"
 #include "sample/sampler.h"
 #include "scene/scene.h"
+#include "scene/surface.h"
 
 typedef enum rtl_cull_mode { RTL_CULL_NONE, RTL_CULL_PRIMARY, RTL_CULL_ALL } rtl_cull_mode;
 
@@ -40,10 +43,8 @@ typedef struct rtl_tracer {
      * lights and glossy bounces. NULL: none (ray queries without a
      * picture), and those take the centre of their domain. */
     rtl_pixel_sampler *sampler;
-    /* The wavefront render's queues (render/queue.h): while set, the
-     * shading queues the rays it spawns (rtl_bounce, and Blinn-Phong's
-     * shadow segments) instead of tracing them. NULL: traced at once. */
-    struct rtl_queues *defer;
+    const struct rtl_integrator *integrator; /* what shades the hits (integrators/integrator.h) */
+    int bounce_dims; /* sampler dimensions of a bounce: the integrator's, then the lights' */
     struct rtl_ray_log *log; /* NULL, or every ray traced, with its answer */
 } rtl_tracer;
 
@@ -77,50 +78,6 @@ static inline rtl_vec3 rtl_shading_normalize(const rtl_tracer *tr, rtl_vec3 v)
     return tr->fast ? v3_normalize_fast(v) : v3_normalize(v);
 }
 
-/* The medium a ray travels through: air (RTL_AIR) or a dielectric's
- * inside, the one it last refracted into. A dielectric's hit refracts
- * from the ray's medium into the one the face leads to (its material's
- * when met from the side its normal points to, air when met from
- * behind), so that a mesh with a face wound the wrong way inside glass
- * (the wine glass's bowl) bends a ray from glass into glass, not from air;
- * and Beer's law takes the medium's coefficient over the distance. */
-typedef struct rtl_medium {
-    rtl_vec3 absorption; /* Beer's law coefficient per unit length */
-    rtl_real ior;        /* refraction index */
-} rtl_medium;
-#define RTL_AIR ((rtl_medium){{RTL_R(0.0), RTL_R(0.0), RTL_R(0.0)}, RTL_R(1.0)})
-
-/* A hit, prepared for shading. */
-typedef struct rtl_surface {
-    rtl_vec3 p;     /* the hit point */
-    rtl_vec3 n;     /* unit shading normal, on the side the ray came from */
-    rtl_vec3 ng;    /* unit geometric normal, on the side the ray came from */
-    int front;      /* the ray met the side the geometry's normal points to */
-    rtl_vec3 wo;    /* unit direction back towards the ray's origin */
-    const rtl_material *material;
-    rtl_real size;     /* the primitive's largest coordinate magnitude (scaled offsets only) */
-    rtl_real time;     /* the ray's, which the rays it spawns keep */
-    int depth;         /* bounces before this hit (0: a camera ray's) */
-} rtl_surface;
-
-/* Radiance arriving along ray. depth counts the bounces so far (0 for
- * camera rays); medium is the one the ray travels through. */
-rtl_vec3 rtl_trace(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_medium medium);
-
-/* The same for a ray whose closest hit is already found (NULL: none), as
- * a packet finds its rays' (render setting wavefront). */
-rtl_vec3 rtl_trace_hit(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *hit, int depth, rtl_medium medium);
-
-/* The same from the hit's surface (rtl_surface_at, its depth set). */
-rtl_vec3 rtl_trace_surface(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, const rtl_surface *s,
-                           rtl_medium medium);
-
-/* A ray the shading at depth - 1 spawns, whose radiance it adds
- * scaled by tint and by share: traced now (tint x radiance x share), or
- * queued for the wavefront with that weight (tr->defer; then 0). */
-rtl_vec3 rtl_bounce(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, int depth, rtl_medium medium,
-                    rtl_vec3 tint, rtl_real share);
-
 /* The closest hit along ray, with the culling and counting its kind gets. */
 int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_hit *hit);
 
@@ -146,7 +103,9 @@ unsigned rtl_occluded_n(const rtl_tracer *tr, const rtl_ray *rays, unsigned acti
 rtl_real rtl_spawn_time(const rtl_tracer *tr, const rtl_surface *s);
 
 /* This sample's point of bounce dimension slot (sample/sampler.h) at the
- * surface's depth, or the centre (0.5, 0.5) without a sampler. */
+ * surface's depth, or the centre (0.5, 0.5) without a sampler: the
+ * integrator's slots first, then each light's at bounce_dims of the
+ * integrator + its dim. */
 void rtl_surface_sample(const rtl_tracer *tr, const rtl_surface *s, uint32_t slot, rtl_real *a, rtl_real *b);
 
 /* The same for part k of `parts` of the sample (rtl_sampler_split): a

@@ -7,17 +7,21 @@
  * no ray is left. The sampler is a function of (pixel, sample, dimension)
  * alone, so a ray drawn later is the ray a path at a time draws.
  *
+ * The integrator (integrators/integrator.h) shades each hit and fills the
+ * queues; the wave traces them, its queues one after another, then the
+ * shadow segments by light.
+ *
  * Both render paths are waves, so that a sample's terms are added in one
  * order whichever path renders it: the wavefront render's waves are a 4x4
  * block's samples, 8 at a time, traced in packets; the recursive render's
  * (rtl_pixel_add_samples) are one sample, traced a ray at a time. A
  * sample's colour is the sum of its terms in the order its own paths
- * queued them (each bounce's reflected paths, its refracted ones, then its
- * shadow segments by light), which the other samples of the wave do not
+ * queued them (each bounce's paths queue by queue, then its shadow
+ * segments by light), which the other samples of the wave do not
  * change: the same bytes come out of either path and every structure. */
 #include <stdlib.h>
 
-#include "render/queue.h"
+#include "integrators/integrator.h"
 #include "render/render.h"
 #include "util/alloc.h"
 
@@ -31,10 +35,11 @@ struct rtl_wave {
     int single;              /* rays one at a time, not in packets */
     rtl_pixel_sampler *ps;   /* per slot */
     rtl_vec3 *colour;        /* per slot */
-    rtl_path_list now[2];    /* this bounce's rays, by kind (queues' next, swapped in) */
+    rtl_path_list now[RTL_QUEUES_MAX]; /* this bounce's rays, by queue (the queues' next, swapped in) */
     rtl_shadow_list grouped; /* the queue's shadow segments, grouped by key */
     size_t *per_key;         /* nkeys + 1 counts */
     uint32_t nkeys;
+    int nq; /* the integrator's queues (the camera rays' at least) */
     rtl_queues q;
 };
 
@@ -43,12 +48,11 @@ struct rtl_wave {
 static void shade_path(rtl_tracer *tr, rtl_wave *w, const rtl_path *p, const rtl_hit *hit)
 {
     tr->sampler = &w->ps[p->slot];
-    w->q.weight = p->weight, w->q.slot = p->slot;
-    rtl_vec3 c = rtl_trace_hit(tr, &p->ray, hit, p->depth, p->medium);
+    rtl_vec3 c = tr->integrator->shade(tr, &w->q, p, hit);
     w->colour[p->slot] = v3_add(w->colour[p->slot], v3_mul(p->weight, c));
 }
 
-/* The hits of paths[0..n) (one kind), found alone or in packets of 16,
+/* The hits of paths[0..n) (one queue), found alone or in packets of 16,
  * each then shaded in order. */
 static void trace_paths(rtl_tracer *tr, rtl_wave *w, const rtl_path *paths, size_t n)
 {
@@ -121,13 +125,17 @@ static void trace_shadows(const rtl_tracer *tr, rtl_wave *w)
  * ray they lead to, a bounce at a time. */
 static void run_paths(rtl_tracer *tr, rtl_wave *w)
 {
+    int nq = w->nq;
     for (;;) {
-        for (int k = 0; k < 2; k++)
+        for (int k = 0; k < nq; k++)
             trace_paths(tr, w, w->now[k].at, w->now[k].n);
         trace_shadows(tr, w);
-        if (!w->q.next[0].n && !w->q.next[1].n)
+        int more = 0;
+        for (int k = 0; k < nq; k++)
+            more |= w->q.next[k].n > 0;
+        if (!more)
             break;
-        for (int k = 0; k < 2; k++) {
+        for (int k = 0; k < nq; k++) {
             rtl_path_list t = w->now[k];
             w->now[k] = w->q.next[k];
             w->q.next[k] = t;
@@ -151,7 +159,8 @@ static void start_sample(rtl_wave *w, const rtl_camera *cam, const rtl_pixel_pla
 static void run_block(rtl_tracer *tr, rtl_wave *w, const rtl_camera *cam, const rtl_pixel_plan *pl, int bx, int by,
                       unsigned pixels, uint32_t i0, uint32_t i1, rtl_pixel_sums *sums)
 {
-    w->now[0].n = 0, w->now[1].n = 0;
+    for (int k = 0; k < w->nq; k++)
+        w->now[k].n = 0;
     for (uint32_t i = i0; i < i1; i++)
         for (unsigned m = pixels; m; m &= m - 1) {
             int j = __builtin_ctz(m);
@@ -168,7 +177,9 @@ void rtl_wave_free(rtl_wave *w)
     if (!w)
         return;
     free(w->ps), free(w->colour);
-    free(w->now[0].at), free(w->now[1].at), free(w->grouped.at), free(w->per_key);
+    for (int k = 0; k < RTL_QUEUES_MAX; k++)
+        free(w->now[k].at);
+    free(w->grouped.at), free(w->per_key);
     rtl_queues_free(&w->q);
     free(w);
 }
@@ -178,27 +189,30 @@ void rtl_wave_free(rtl_wave *w)
  * block made a wave of one 1.5x slower on two threads. */
 static void *own_lines(size_t n, size_t size) { return rtl_calloc_large(1, (n * size + 63) & ~(size_t)63); }
 
-rtl_wave *rtl_wave_new(const struct rtl_scene *sc, int block)
+rtl_wave *rtl_wave_new(const rtl_tracer *tr, int block)
 {
+    const struct rtl_scene *sc = tr->scene;
     rtl_wave *w = own_lines(1, sizeof *w);
     if (!w)
         return NULL;
     w->slots = block ? SLOTS : 1;
     w->single = !block;
     w->q.shadows_tested = !block;
-    w->nkeys = (uint32_t)(sc->nlights + sc->nareas);
+    w->nkeys = (uint32_t)sc->nlights;
     w->ps = own_lines(w->slots, sizeof *w->ps);
     w->colour = own_lines(w->slots, sizeof *w->colour);
     w->per_key = own_lines((size_t)w->nkeys + 1, sizeof *w->per_key);
     /* Room for the camera rays in both lists, which swap with the queue's
      * (and for a few bounces' rays of a wave of one). */
     size_t cap = w->slots < 64 ? 64 : w->slots;
-    for (int k = 0; k < 2; k++) {
+    int ok = w->ps && w->colour && w->per_key;
+    w->nq = tr->integrator->queues > 1 ? tr->integrator->queues : 1;
+    for (int k = 0; k < w->nq; k++) {
         w->now[k] = (rtl_path_list){own_lines(cap, sizeof(rtl_path)), 0, cap};
         w->q.next[k] = (rtl_path_list){own_lines(cap, sizeof(rtl_path)), 0, cap};
+        ok = ok && w->now[k].at && w->q.next[k].at;
     }
-    if (!w->ps || !w->colour || !w->per_key || !w->now[0].at || !w->now[1].at || !w->q.next[0].at ||
-        !w->q.next[1].at) {
+    if (!ok) {
         rtl_wave_free(w);
         return NULL;
     }
@@ -210,15 +224,16 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *
 {
     if (!w) { /* no memory for a wave: depth first, whose sums may round apart */
         for (uint32_t i = ps->n; i < upto; i++) {
-            rtl_ray r = rtl_pixel_sample_ray(cam, pl, tr->sampler, x, y, i);
-            rtl_pixel_add(ps, rtl_trace(tr, &r, RTL_RAY_PRIMARY, 0, RTL_AIR));
+            rtl_path p = {rtl_pixel_sample_ray(cam, pl, tr->sampler, x, y, i), v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0)),
+                          RTL_AIR, 0, 0, RTL_RAY_PRIMARY};
+            rtl_pixel_add(ps, rtl_integrator_radiance(tr, &p));
         }
         return;
     }
     rtl_tracer t = *tr;
-    t.defer = &w->q;
     for (uint32_t i = ps->n; i < upto; i++) {
-        w->now[0].n = 0, w->now[1].n = 0;
+        for (int k = 0; k < w->nq; k++)
+            w->now[k].n = 0;
         start_sample(w, cam, pl, 0, x, y, i);
         run_paths(&t, w);
         rtl_pixel_add(ps, w->colour[0]);
@@ -228,9 +243,8 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *
 void rtl_wavefront_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0, int x1,
                         int y1, void *img)
 {
-    rtl_wave *w = rtl_wave_new(tr->scene, 1);
+    rtl_wave *w = rtl_wave_new(tr, 1);
     rtl_tracer t = *tr;
-    t.defer = w ? &w->q : NULL;
     for (int by = y0; by < y1; by += BH)
         for (int bx = x0; bx < x1; bx += BW) {
             rtl_pixel_sums sums[BLOCK] = {0};

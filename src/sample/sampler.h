@@ -14,15 +14,13 @@
 #include "math/real.h"
 
 /* The dimensions a sample asks for, by what they place. A bounce's
- * dimensions follow the fixed ones, RTL_DIM_PER_BOUNCE of them a bounce:
- * its glossy direction, then one per area light (rtl_dim_light). */
+ * dimensions follow the fixed ones (rtl_dim_bounce). */
 enum {
     RTL_DIM_PIXEL,  /* 2D: where in the pixel */
     RTL_DIM_LENS,   /* 2D: where on the aperture */
     RTL_DIM_TIME,   /* 1D: when in the exposure */
     RTL_DIM_BOUNCE, /* first bounce dimension */
 };
-enum { RTL_DIM_GLOSSY = 0, RTL_DIM_AREA = 1 };
 
 struct rtl_pixel_sampler;
 
@@ -68,11 +66,11 @@ void rtl_sampler_start(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint
  * as one set, not K sets of N). s->spp * parts must stay at most 2^21. */
 void rtl_sampler_split(const rtl_pixel_sampler *s, uint32_t parts, uint32_t k, rtl_pixel_sampler *out);
 
-/* The dimension of bounce `depth`'s slot (RTL_DIM_GLOSSY, or RTL_DIM_AREA
- * + the area light's index) in a scene of `nareas` area lights. */
-static inline uint32_t rtl_dim_bounce(int depth, uint32_t slot, int nareas)
+/* The dimension of bounce `depth`'s slot when a bounce draws `per_bounce`
+ * of them (the integrator's, then its lights': render/trace.h). */
+static inline uint32_t rtl_dim_bounce(int depth, uint32_t slot, int per_bounce)
 {
-    return RTL_DIM_BOUNCE + (uint32_t)depth * (uint32_t)(RTL_DIM_AREA + nareas) + slot;
+    return RTL_DIM_BOUNCE + (uint32_t)depth * (uint32_t)per_bounce + slot;
 }
 
 /* This sample's value of 1D dimension dim, in [0, 1). */

@@ -138,7 +138,6 @@ void rtl_scene_destroy(struct rtl_scene *s)
     free(s->unsupported);
     free(s->cameras);
     free(s->lights);
-    free(s->area_lights);
     free(s->materials);
     free(s->vertices);
     free(s->tri_info);

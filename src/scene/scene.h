@@ -11,6 +11,7 @@
 #include <stdint.h>
 
 #include "camera/camera.h"
+#include "lights/light.h"
 #include "materials/material.h"
 #include "math/mat4.h"
 #include "scene/geometry.h"
@@ -41,17 +42,6 @@ typedef struct rtl_object {
 
 static inline int rtl_object_moves(const rtl_object *o) { return o->motion.x != 0 || o->motion.y != 0 || o->motion.z != 0; }
 
-typedef struct rtl_point_light {
-    rtl_vec3 position, intensity;
-} rtl_point_light;
-
-/* A square emitter of edge size centred at position, facing normal, with
- * u and v the square's edges' directions (rtl_v3_basis of the normal). */
-typedef struct rtl_area_light {
-    rtl_vec3 position, normal, u, v, radiance;
-    rtl_real size;
-} rtl_area_light;
-
 struct rtl_scene {
     char path[4096];
 
@@ -63,10 +53,10 @@ struct rtl_scene {
 
     rtl_camera *cameras; /* in world space: their transformations applied */
     int ncameras;
-    rtl_point_light *lights; /* likewise */
+    rtl_light *lights; /* likewise; every kind in one table (lights/light.h) */
     int nlights;
-    rtl_area_light *area_lights;
-    int nareas;
+    int light_dims; /* the sampler dimensions a bounce's lights draw (rtl_lights_index) */
+    int ninfinite;  /* lights an escaped ray sees */
     rtl_material *materials;
     int nmaterials;
 
@@ -119,14 +109,6 @@ struct rtl_scene {
 };
 
 static inline uint32_t rtl_scene_nprims(const struct rtl_scene *s) { return s->ntris + s->nspheres + s->nplanes; }
-
-/* Light l's position for a shadow ray that stands for it: point light l,
- * or for l >= nlights area light l - nlights's centre (what benchmarks
- * and the conformance gate aim at; renders sample the square). */
-static inline rtl_vec3 rtl_scene_light_centre(const struct rtl_scene *s, int l)
-{
-    return l < s->nlights ? s->lights[l].position : s->area_lights[l - s->nlights].position;
-}
 
 /* The matrix that takes object o (a mesh, triangle, instance, sphere or
  * plane) from its own space to the world: its Transformations composed,

@@ -219,7 +219,7 @@ typedef struct sampled {
 } sampled;
 
 /* The shadow rays' targets: each point light, and each area light's centre. */
-static int light_count(const rtl_scene *s) { return s->nlights + s->nareas; }
+static int light_count(const rtl_scene *s) { return s->nlights; }
 
 static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *sm)
 {
@@ -242,7 +242,7 @@ static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *
         rtl_surface sf = rtl_surface_at(&tr, &sm->rays[i], &sm->hits[i]);
         rtl_vec3 o = sm->origins[i] = rtl_spawn_ray(&tr, &sf, sf.ng).o;
         for (int l = 0; l < light_count(s); l++) {
-            rtl_ray sr = {o, v3_sub(rtl_scene_light_centre(s, l), o), sm->rays[i].time};
+            rtl_ray sr = {o, v3_sub(rtl_light_centre(&s->lights[l]), o), sm->rays[i].time};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
             sm->blocked[i * nl + l] = (unsigned char)rtl_accel_any(naive, &sr, &sq);
         }
@@ -274,7 +274,7 @@ static long gate_variant_rays(const rtl_scene *s, const sampled *sm, const rtl_a
             continue;
         }
         for (int l = 0; hit && l < light_count(s); l++) {
-            rtl_ray sr = {sm->origins[i], v3_sub(rtl_scene_light_centre(s, l), sm->origins[i]), sm->rays[i].time};
+            rtl_ray sr = {sm->origins[i], v3_sub(rtl_light_centre(&s->lights[l]), sm->origins[i]), sm->rays[i].time};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
             bad += rtl_accel_any(acc, &sr, &sq) != sm->blocked[i * nl + l];
             ++*rays;

@@ -6,7 +6,8 @@
 
 #include <math.h>
 
-#include "materials/shading.h"
+#include "materials/bsdf.h"
+#include "math/fast.h"
 
 static void dielectric_fresnel_at_normal_incidence(void **state)
 {

@@ -100,7 +100,7 @@ static void correlated_samples_bug_gives_every_dimension_the_same_point(void **s
     s.correlated = 1;
     float a, b, c, d;
     rtl_sample_2d(&s, RTL_DIM_PIXEL, &a, &b);
-    rtl_sample_2d(&s, rtl_dim_bounce(2, RTL_DIM_AREA, 1), &c, &d);
+    rtl_sample_2d(&s, rtl_dim_bounce(2, 1, 2), &c, &d);
     assert_float_equal(a, c, 0);
     assert_float_equal(b, d, 0);
 }

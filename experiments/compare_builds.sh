@@ -1,0 +1,25 @@
+#!/bin/bash
+# Two builds' render phase side by side: OLD and NEW are two rtlab
+# programs (a worktree of the revision before a change, built, and this
+# one); each row the median of ROUNDS alternated runs on 2 threads of the
+# HW3 course scenes at 16 samples (a sixth to a sixtieth of their own) and the five seed scenes, on
+# both render paths, and NEW / OLD. docs/performance.md keeps the tables.
+#   experiments/compare_builds.sh /work/base/build/rtlab build/rtlab [ROUNDS]
+OLD=$1 NEW=$2 ROUNDS=${3:-5}
+S=${RTLAB_COURSE:-$(dirname "$0")/../../shared/scenes/course}
+out=$(mktemp -d)
+run() { "$1" --threads 2 -o "$out" "${@:2}" 2>&1 | grep -o "render [0-9.]* ms" | head -1 | awk '{print $2}'; }
+med() { printf '%s\n' "$@" | sort -n | sed -n "$(( ($# + 1) / 2 ))p"; }
+echo "| scene, settings | old ms | new ms | new / old |"
+echo "|---|---|---|---|"
+for path in wavefront recursive; do
+  for sc in hw3/cornellbox_area hw3/spheres_dof hw3/cornellbox_brushed_metal hw3/cornellbox_boxes_dynamic \
+            hw1/bunny hw1/akif_uslu/low_poly_smooth hw1/bunny_with_plane hw1/cornellbox_recursive hw1/simple; do
+    spp=(); [[ $sc == hw3/* ]] && spp=(--spp 16)
+    o=(); n=()
+    for _ in $(seq "$ROUNDS"); do o+=($(run "$OLD" --render $path "${spp[@]}" "$S/$sc.json")); n+=($(run "$NEW" --render $path "${spp[@]}" "$S/$sc.json")); done
+    mo=$(med "${o[@]}") mn=$(med "${n[@]}")
+    echo "| $sc, $path | $mo | $mn | $(awk -v a="$mo" -v b="$mn" 'BEGIN { printf "%.3f", b / a }') |"
+  done
+done
+rm -rf "$out"

@@ -1,0 +1,48 @@
+/* Integrators: how the light arriving along a camera ray is computed, one
+ * file per integrator in this folder, registered by name in
+ * integrator.c and chosen by the "integrator" setting (pbrt-v4's
+ * Integrator). An integrator owns the recursion: at each hit it asks the
+ * BSDF (materials/bsdf.h) and the lights (lights/light.h) what they do,
+ * and puts the rays that follow, with the weight each carries, on the
+ * wave's queues (render/queue.h), or traces them at once where there are
+ * no queues. Adding one is one file here and one line of the table in
+ * integrator.c. */
+#ifndef RTL_INTEGRATOR_H
+#define RTL_INTEGRATOR_H
+
+#include "render/queue.h"
+
+typedef struct rtl_integrator {
+    const char *name;
+    const char *description; /* one line, for --list-integrators */
+    /* The queues its paths go to (at most RTL_QUEUES_MAX), traced one
+     * after the other in each bounce of a wave; 0: it spawns none. */
+    int queues;
+    /* Sampler dimensions a bounce draws before its lights' (the
+     * bounce's layout: these, then each light's, sample/sampler.h). */
+    int bounce_dims;
+    /* Whether it runs on the wavefront render (a block's paths in
+     * packets); otherwise that render falls back to the recursive one. */
+    int wavefront;
+    /* The radiance path p's ray brings back from its closest hit (NULL:
+     * none), as it stands now: the rays it leads to are queued on q, each
+     * weighed by what p->weight and this hit give it, and their light is
+     * added to the sample's colour later; with q NULL (or no room) they
+     * are traced at once and their light is in what is returned. */
+    rtl_vec3 (*shade)(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, const rtl_hit *hit);
+} rtl_integrator;
+
+int rtl_integrator_type_count(void);
+const rtl_integrator *rtl_integrator_at(int index);
+/* NULL for an unknown name. */
+const rtl_integrator *rtl_integrator_find(const char *name);
+/* The default (whitted). */
+const rtl_integrator *rtl_integrator_default(void);
+
+/* The radiance along p's ray, depth first: its closest hit, then
+ * tr->integrator's shade with no queues. */
+rtl_vec3 rtl_integrator_radiance(const rtl_tracer *tr, const rtl_path *p);
+
+extern const rtl_integrator rtl_integrator_whitted, rtl_integrator_normals;
+
+#endif

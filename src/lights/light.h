@@ -1,0 +1,111 @@
+/* Lights: one interface, one file per kind in this folder, registered by
+ * name in light.c (pbrt-v4's Light). A scene's lights are one table
+ * (rtl_scene.lights), in the registry's order of kinds and each kind in
+ * the file's order; nothing outside this folder knows a light's kind. A
+ * shading point asks a light for a point (or direction) to light it from
+ * and what arrives from there; an escaped ray asks the lights what it
+ * sees (rtl_lights_escaped). Adding a kind is one file here and one line
+ * of the table in light.c. */
+#ifndef RTL_LIGHT_H
+#define RTL_LIGHT_H
+
+#include <stdint.h>
+
+#include "geometry/ray.h"
+#include "math/vec3.h"
+
+/* Four lanes in one register: a light sample crosses the call in these, as
+ * whole registers, because three separately stored floats read back two
+ * at a time (as the compiler reads a vec3) stall store forwarding, which
+ * cost the HW3 scenes 5-8 % of their render time. */
+#ifndef RTL_DOUBLE
+typedef float rtl_lanes4 __attribute__((vector_size(16)));
+static inline rtl_lanes4 rtl_lanes4_of(rtl_vec3 v) { return (rtl_lanes4){v.x, v.y, v.z, 0.0f}; }
+static inline rtl_vec3 rtl_vec3_of(rtl_lanes4 l) { return v3(l[0], l[1], l[2]); }
+#else /* doubles: four would not fit an SSE register, and this is not the fast path */
+typedef struct rtl_lanes4 {
+    rtl_vec3 v;
+} rtl_lanes4;
+static inline rtl_lanes4 rtl_lanes4_of(rtl_vec3 v) { return (rtl_lanes4){v}; }
+static inline rtl_vec3 rtl_vec3_of(rtl_lanes4 l) { return l.v; }
+#endif
+
+struct rtl_scene;
+struct rtl_json;
+struct cJSON;
+
+/* The kind is a single point (or direction): no area to sample, one
+ * shadow ray says all. */
+#define RTL_LIGHT_DELTA 1u
+/* At no finite distance (a direction, an environment): its shadow rays
+ * go to infinity and escaped rays see it. */
+#define RTL_LIGHT_INFINITE 2u
+
+typedef struct rtl_light rtl_light;
+
+/* A point a light chose to light a shading point from, and the light it
+ * sends there as the intensity (W/sr) of a point light standing at it,
+ * already divided by the pdf: the irradiance it gives is intensity x cos
+ * / d^2 whatever the kind. */
+typedef struct rtl_light_sample {
+    rtl_lanes4 at, intensity; /* x, y, z, unused (rtl_lanes4_of) */
+} rtl_light_sample;
+
+typedef struct rtl_light_type {
+    const char *key;         /* its element under Scene.Lights */
+    const char *description; /* one line, for the documentation */
+    unsigned flags;          /* RTL_LIGHT_DELTA, RTL_LIGHT_INFINITE */
+    /* 2D sampler dimensions a shading point draws for it (0: none); the
+     * point (u1, u2) it takes is the centre (1/2, 1/2) until the
+     * area-light stage. */
+    int dims;
+    /* Reads one element at path into *out (its type set); 0 with the
+     * error given through p. */
+    int (*parse)(struct rtl_json *p, const struct cJSON *item, const char *path, rtl_light *out);
+    /* A point to light p from, for (u1, u2) in [0, 1)^2, and in
+     * *intensity the light it sends to p as the intensity (W/sr) of a
+     * point light standing there, already divided by the pdf, so that the
+     * irradiance it gives is intensity x cos / d^2 whatever the kind;
+     * `bugs` (rtl_bug bits) may get it wrong as a student would. (The
+     * point comes back in registers: a struct written here and read
+     * there cost spheres_dof 3 % in store-forwarding stalls.) */
+    rtl_light_sample (*sample)(const rtl_light *l, rtl_vec3 p, rtl_real u1, rtl_real u2, unsigned bugs);
+    /* The pdf by area on the light of sample's point `at` (1 for a delta
+     * light): what an estimator that weighs light samples against others
+     * (multiple importance sampling) needs. */
+    rtl_real (*pdf)(const rtl_light *l, rtl_vec3 p, rtl_vec3 at);
+    /* The radiance an escaped ray along r sees of an infinite light;
+     * NULL for finite ones. */
+    rtl_vec3 (*escaped)(const rtl_light *l, const rtl_ray *r);
+} rtl_light_type;
+
+/* A light of any kind: each kind reads the fields it needs. */
+struct rtl_light {
+    const rtl_light_type *type;
+    rtl_vec3 position;  /* point: where it stands; area: the square's centre */
+    rtl_vec3 intensity; /* point: W/sr */
+    rtl_vec3 radiance;  /* area: of each side */
+    rtl_vec3 normal, u, v; /* area: facing, and the edges' directions (v3_basis of the normal) */
+    rtl_real size;      /* area: the edge */
+    uint32_t dim;       /* its first sampler dimension among a bounce's lights (rtl_lights_index) */
+};
+
+int rtl_light_type_count(void);
+const rtl_light_type *rtl_light_type_at(int index);
+
+/* After the table is read: each light's dim, and the dimensions a
+ * bounce's lights take in all (sample/sampler.h's rtl_dim_bounce). */
+int rtl_lights_index(rtl_light *lights, int n);
+
+/* The point a shadow ray that stands for light l aims at (benchmarks and
+ * conformance: a point light's position, an area light's centre). */
+static inline rtl_vec3 rtl_light_centre(const rtl_light *l) { return l->position; }
+
+/* What an escaped ray sees: the infinite lights' radiance along it, or
+ * without any, the scene's background colour. */
+rtl_vec3 rtl_lights_escaped(const struct rtl_scene *s, const rtl_ray *r);
+
+/* The kinds, for the table in light.c. */
+extern const rtl_light_type rtl_light_point, rtl_light_area;
+
+#endif
