@@ -65,6 +65,9 @@ static inline rtl_real rtl_bvh_items_cost(const rtl_bvh_params *p, uint32_t n)
     return p->block > 1 ? (rtl_real)((n + (uint32_t)p->block - 1) / (uint32_t)p->block) * p->block_cost : (rtl_real)n;
 }
 
+/* A subtree of this many items or more is built as a task of its own. */
+enum { RTL_BVH_TASK_ITEMS = 8192 };
+
 /* The threads a build's loop over n items runs on: one for few items,
  * where starting threads costs more than it saves. */
 int rtl_bvh_threads(const rtl_bvh_params *p, uint32_t n);

@@ -4,7 +4,7 @@
 #ifndef RTL_PRIM_H
 #define RTL_PRIM_H
 
-#include "accel/accel.h"
+#include "accel/query.h"
 #include "scene/geometry.h"
 
 /* Whether a hit at t on prim should replace best (found or not): closer,

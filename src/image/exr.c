@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image/image.h"
+#include "image/formats.h"
 #include "util/alloc.h"
 #include "util/error.h"
 

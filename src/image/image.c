@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "image/formats.h"
 #include "util/alloc.h"
 #include "util/error.h"
 

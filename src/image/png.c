@@ -5,7 +5,7 @@
 #include <string.h>
 #include <errno.h>
 
-#include "image/image.h"
+#include "image/formats.h"
 #include "util/error.h"
 
 rtl_error rtl_png_write(const struct rtl_image *img, const char *path)

@@ -18,10 +18,3 @@ const rtl_integrator *rtl_integrator_find(const char *name)
 }
 
 const rtl_integrator *rtl_integrator_default(void) { return integrators[0]; }
-
-rtl_vec3 rtl_integrator_radiance(const rtl_tracer *tr, const rtl_path *p)
-{
-    rtl_hit h;
-    int found = rtl_closest_hit(tr, &p->ray, p->kind, &h);
-    return tr->integrator->shade(tr, NULL, p, found ? &h : NULL);
-}

@@ -40,8 +40,14 @@ const rtl_integrator *rtl_integrator_find(const char *name);
 const rtl_integrator *rtl_integrator_default(void);
 
 /* The radiance along p's ray, depth first: its closest hit, then
- * tr->integrator's shade with no queues. */
-rtl_vec3 rtl_integrator_radiance(const rtl_tracer *tr, const rtl_path *p);
+ * tr->integrator's shade with no queues. (Here, not in integrator.c, so
+ * that an integrator calling it does not call back into its table.) */
+static inline rtl_vec3 rtl_integrator_radiance(const rtl_tracer *tr, const rtl_path *p)
+{
+    rtl_hit h;
+    int found = rtl_closest_hit(tr, &p->ray, p->kind, &h);
+    return tr->integrator->shade(tr, NULL, p, found ? &h : NULL);
+}
 
 extern const rtl_integrator rtl_integrator_whitted, rtl_integrator_normals;
 

@@ -1,4 +1,5 @@
 #include "render/adaptive.h"
+#include "render/wavefront.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -3,7 +3,7 @@
 #ifndef RTL_ADAPTIVE_H
 #define RTL_ADAPTIVE_H
 
-#include "render/render.h"
+#include "render/tiles.h"
 
 /* Renders the camera into img (its samples and variance planes given)
  * under plan's target: every pixel takes plan->min_spp samples; then,

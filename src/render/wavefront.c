@@ -22,7 +22,7 @@
 #include <stdlib.h>
 
 #include "integrators/integrator.h"
-#include "render/render.h"
+#include "render/wavefront.h"
 #include "util/alloc.h"
 
 /* A block wave: a 4x4 block's pixels times WAVE_SAMPLES sample indices,

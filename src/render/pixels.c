@@ -1,0 +1,91 @@
+#include "render/pixels.h"
+
+#include <math.h>
+
+int rtl_render_spp(const rtl_camera *cam, const rtl_render_params *p)
+{
+    return p->spp > 0 ? p->spp : cam->num_samples;
+}
+
+rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_params *p, int moving)
+{
+    rtl_pixel_plan pl = {.sampler = p->sampler,
+                         .spp = (uint32_t)rtl_render_spp(cam, p),
+                         .seed = p->seed,
+                         .correlated = !!(p->bugs & RTL_BUG_CORRELATED_SAMPLES)};
+    pl.jitter = pl.spp > 1 && p->stage >= RTL_STAGE_JITTERED;
+    pl.lens = cam->aperture > RTL_R(0.0) && p->stage >= RTL_STAGE_DOF;
+    pl.time = moving && p->stage >= RTL_STAGE_MOTION;
+    pl.adaptive = pl.spp > 1 ? p->adaptive : 0.0f;
+    pl.min_spp = p->adaptive_min > 0 ? (uint32_t)p->adaptive_min : 1;
+    pl.window = p->adaptive_window > 0 ? p->adaptive_window : 0;
+    return pl;
+}
+
+rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, int x, int y,
+                             uint32_t i)
+{
+    rtl_sampler_start(ps, pl->seed, (uint64_t)y * (uint64_t)cam->width + (uint64_t)x, pl->spp, i);
+    ps->type = pl->sampler;
+    ps->correlated = pl->correlated;
+    rtl_real px = RTL_R(0.5), py = RTL_R(0.5), lu = RTL_R(0.5), lv = RTL_R(0.5), t = RTL_R(0.0);
+    if (pl->jitter)
+        rtl_sample_2d(ps, RTL_DIM_PIXEL, &px, &py);
+    if (pl->lens)
+        rtl_sample_2d(ps, RTL_DIM_LENS, &lu, &lv);
+    if (pl->time)
+        t = rtl_sample_1d(ps, RTL_DIM_TIME);
+    return rtl_camera_ray_at(cam, (rtl_real)x + px, (rtl_real)y + py, lu, lv, t);
+}
+
+void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c)
+{
+    if (!(isfinite(c.x) && isfinite(c.y) && isfinite(c.z))) {
+        ps->nonfinite++;
+        c = v3(0, 0, 0);
+    }
+    ps->sum = ps->n ? v3_add(ps->sum, c) : c;
+    const rtl_real v[3] = {c.x, c.y, c.z};
+    for (int k = 0; k < 3; k++) {
+        double x = (double)v[k], cl = x < 0.0 ? 0.0 : x > 255.0 ? 255.0 : x;
+        ps->s1[k] += x, ps->s2[k] += x * x;
+        ps->c1[k] += cl, ps->c2[k] += cl * cl;
+    }
+    ps->n++;
+}
+
+/* The sample variance over n of sums s1, s2 of n values: the variance of
+ * their mean. */
+static double mean_variance(double s1, double s2, uint32_t n)
+{
+    if (n < 2)
+        return 0.0;
+    double v = (s2 - s1 * s1 / n) / (n - 1);
+    return v > 0.0 ? v / n : 0.0;
+}
+
+int rtl_pixel_above(const rtl_pixel_sums *ps, float target)
+{
+    double t2 = (double)target * (double)target;
+    for (int k = 0; k < 3; k++)
+        if (mean_variance(ps->c1[k], ps->c2[k], ps->n) > t2)
+            return 1;
+    return 0;
+}
+
+void rtl_pixel_store(struct rtl_image *img, int x, int y, const rtl_pixel_sums *ps)
+{
+    rtl_vec3 c = ps->n == 1 ? ps->sum : v3_scale(ps->sum, RTL_R(1.0) / (rtl_real)ps->n);
+    size_t at = (size_t)(y - img->y0) * img->width + (x - img->x0);
+    float *px = img->data + at * 3;
+    px[0] = (float)c.x;
+    px[1] = (float)c.y;
+    px[2] = (float)c.z;
+    if (ps->nonfinite)
+        __atomic_fetch_add(&img->nonfinite, (unsigned long long)ps->nonfinite, __ATOMIC_RELAXED);
+    if (img->samples) {
+        img->samples[at] = (float)ps->n;
+        for (int k = 0; k < 3; k++)
+            img->variance[at * 3 + k] = (float)mean_variance(ps->s1[k], ps->s2[k], ps->n);
+    }
+}

@@ -1,0 +1,54 @@
+/* A pixel's samples: what they draw (the plan), the camera ray of each,
+ * and their sums, mean and variance into the image. */
+#ifndef RTL_PIXELS_RENDER_H
+#define RTL_PIXELS_RENDER_H
+
+#include "image/image.h"
+#include "render/params.h"
+
+/* The samples a pixel of camera cam takes under p. */
+int rtl_render_spp(const rtl_camera *cam, const rtl_render_params *p);
+
+/* What a camera's pixel samples draw: the stages before a dimension's
+ * leave it at its domain's centre (time 0). moving: the geometry moves. */
+typedef struct rtl_pixel_plan {
+    const rtl_sampler_type *sampler;
+    uint32_t spp; /* the cap, under adaptive sampling */
+    uint32_t seed;
+    int jitter, lens, time, correlated;
+    float adaptive;    /* the target; 0: every pixel takes spp */
+    uint32_t min_spp;  /* adaptive: the first round's */
+    int window;        /* adaptive: the neighbourhood's radius (0: the pixel alone) */
+} rtl_pixel_plan;
+
+rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_params *p, int moving);
+
+/* The camera ray of pixel (x, y)'s sample i, with ps started on it (the
+ * sample's later dimensions are drawn from ps). */
+rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, int x, int y,
+                             uint32_t i);
+
+/* What a pixel's samples sum to: the colour (in rtl_real, the mean's own
+ * arithmetic), and in double the sums and squares of the colour and of
+ * its value clamped to 0..255, for the variance and the adaptive test. */
+typedef struct rtl_pixel_sums {
+    rtl_vec3 sum;
+    double s1[3], s2[3], c1[3], c2[3];
+    uint32_t n;
+    uint32_t nonfinite; /* samples that were NaN or infinite, taken as black */
+} rtl_pixel_sums;
+
+/* One more sample, of colour c, into ps; a NaN or infinite one is counted
+ * and taken as black, as pbrt does, so that one bad sample neither turns
+ * the pixel's mean into NaN nor goes unseen. */
+void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c);
+
+/* Whether the standard error of the pixel's clamped mean is above target
+ * (levels of 255) in some channel. */
+int rtl_pixel_above(const rtl_pixel_sums *ps, float target);
+
+/* The pixel's mean into img, with its count and variance where img keeps
+ * them. */
+void rtl_pixel_store(struct rtl_image *img, int x, int y, const rtl_pixel_sums *ps);
+
+#endif

@@ -1,0 +1,33 @@
+/* Waves: samples traced a bounce at a time (wavefront.c), the way both
+ * render paths trace them. */
+#ifndef RTL_WAVEFRONT_H
+#define RTL_WAVEFRONT_H
+
+#include "render/tiles.h"
+
+/* Samples in flight, traced a bounce at a time (render/wavefront.c): a
+ * thread's, for a tile at a time. block: a 4x4 pixel block's samples, 8
+ * sample indices at a time, their rays in packets (the wavefront render);
+ * else one sample, its rays one at a time (the recursive render); with
+ * the queues tr's integrator uses. NULL on no memory. */
+typedef struct rtl_wave rtl_wave;
+rtl_wave *rtl_wave_new(const rtl_tracer *tr, int block);
+void rtl_wave_free(rtl_wave *w);
+
+/* Traces pixel (x, y)'s samples ps->n .. upto-1 into ps, a sample at a
+ * time through w (made with block 0), each sample's terms summed as the
+ * wavefront render sums them. w NULL (no memory for one): each path depth
+ * first, whose sums may round a level apart. */
+void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *cam, const rtl_pixel_plan *pl, int x,
+                           int y, uint32_t upto, rtl_pixel_sums *ps);
+
+/* The uniform render's tile (every pixel's every sample) the wavefront
+ * way (render/wavefront.c): a 4x4 pixel block's samples a batch at a
+ * time, each bounce's rays of a kind traced in packets, then their
+ * shadow segments grouped by light. The same rays as the recursive path,
+ * with the same hits, and each sample's colour the same sum of the same
+ * terms: the same bytes. */
+void rtl_wavefront_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0, int x1,
+                        int y1, void *img);
+
+#endif
