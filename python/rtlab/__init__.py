@@ -5,7 +5,8 @@
         img = scene.render(accel="bvh-sah", threads=2)
 """
 from .errors import RtlabError
-from .scene import Camera, Image, Scene, accelerators, build_info, sequence, version, write_image
+from .scene import Camera, Image, Scene, accelerators, build_info, sequence, settings, version, write_image
 from .sweep import sweep
 
-__all__ = ["Camera", "Image", "RtlabError", "Scene", "accelerators", "build_info", "sequence", "sweep", "version", "write_image"]
+__all__ = ["Camera", "Image", "RtlabError", "Scene", "accelerators", "build_info", "sequence", "settings", "sweep", "version",
+           "write_image"]

@@ -30,12 +30,10 @@ course's milestones; docs/ablations.md describes the keys.
     baseline = "mesh-aabb"             # speed-ups are against this variant
     [[variant]]
     name = "mesh-aabb"
-    accel = "mesh-aabb"                # any render setting: accel, cull, threads, split_axis, sah_bins, grid_lambda,
-                                       # sbvh_budget, kd_traverse_cost, kd_isect_cost, frames, max_depth, fast_math,
-                                       # scale, precision, stage, bug, tri_test, offset, instances, levels, simd,
-                                       # spp, seed, motion, sampler, integrator, adaptive, adaptive_min, adaptive_window,
-                                       # light_samples, render (wavefront or recursive), packet (bench),
-                                       # rebuild and refit_limit (a frames experiment's sequences)
+    accel = "mesh-aabb"                # any render setting but stats and allow_unsupported (the
+                                       # harness's): `python3 -m rtlab.settings_doc` lists them, keys
+                                       # with _ for - (render: wavefront or recursive; packet: bench;
+                                       # rebuild, refit_limit: a frames experiment's sequences)
 """
 import os
 import re
@@ -46,10 +44,14 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-SETTINGS = {"accel", "cull", "threads", "split_axis", "sah_bins", "grid_lambda", "sbvh_budget", "kd_traverse_cost",
-            "kd_isect_cost", "frames", "max_depth", "fast_math", "scale", "precision", "stage", "bug", "tri_test", "offset",
-            "instances", "levels", "simd", "spp", "seed", "motion", "sampler", "integrator", "adaptive",
-            "adaptive_min", "adaptive_window", "light_samples", "render", "packet", "rebuild", "refit_limit"}
+from .scene import settings
+
+# The render settings a variant may set: the library's table (rtlab.h,
+# src/api/settings.c), keys with _ for -, but those the harness sets itself
+# (statistics on for the columns that need them; unsupported scenes are
+# refused, never rendered, in an experiment).
+HARNESS_OWNS = {"stats", "allow_unsupported"}
+SETTINGS = {key.replace("-", "_") for key, _, _ in settings()} - HARNESS_OWNS
 KINDS = ("images", "frames", "cheapest", "convergence")
 # The settings rtlab.cheapest searches: those that change the image for speed.
 KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision", "spp", "sampler", "adaptive",

@@ -131,6 +131,12 @@ def accelerators():
             for i in range(lib.rtl_accel_count())}
 
 
+def settings():
+    """[(key, default, description)] of the library's settings table, in its order."""
+    return [(lib.rtl_setting_name(i).decode(), lib.rtl_setting_default(i).decode(),
+             lib.rtl_setting_description(i).decode()) for i in range(lib.rtl_setting_count())]
+
+
 class Scene:
     """A loaded scene. Use as a context manager, or call close(): the C side
     is freed then, not whenever the garbage collector runs.

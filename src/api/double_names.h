@@ -65,6 +65,10 @@
 #define rtl_integrator_description rtld_integrator_description
 #define rtl_integrator_name rtld_integrator_name
 #define rtl_sampler_count rtld_sampler_count
+#define rtl_setting_count rtld_setting_count
+#define rtl_setting_default rtld_setting_default
+#define rtl_setting_description rtld_setting_description
+#define rtl_setting_name rtld_setting_name
 #define rtl_sampler_description rtld_sampler_description
 #define rtl_sampler_name rtld_sampler_name
 #define rtl_stage_count rtld_stage_count

@@ -202,15 +202,17 @@ static const char *const render_names[] = {"recursive", "wavefront", NULL};
 static const char *const rebuild_names[] = {"full", "changed", "refit", NULL};
 
 #define FIELD(name) offsetof(struct rtl_settings, name)
-#define CHOICE(key_, names, field, dflt_)                                                                    \
-    {.key = key_, .choices = names, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_}
-#define PARSED(key_, fn, field, dflt_) {.key = key_, .set = fn, .str_offset = FIELD(field), .dflt = dflt_}
-#define COUNT(key_, field, dflt_, lo_, hi_)                                                                   \
+#define CHOICE(key_, names, field, dflt_, doc_)                                                               \
+    {.key = key_, .choices = names, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_, \
+     .doc = doc_}
+#define PARSED(key_, fn, field, dflt_, doc_)                                                                 \
+    {.key = key_, .set = fn, .str_offset = FIELD(field), .dflt = dflt_, .doc = doc_}
+#define COUNT(key_, field, dflt_, lo_, hi_, doc_)                                                              \
     {.key = key_, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_, .whole = 1,     \
-     .lo = lo_, .hi = hi_}
-#define REAL(key_, field, dflt_, what_, lo_, hi_)                                                              \
+     .lo = lo_, .hi = hi_, .doc = doc_}
+#define REAL(key_, field, dflt_, what_, lo_, hi_, doc_)                                                         \
     {.key = key_, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_, .what = what_,    \
-     .lo = lo_, .hi = hi_}
+     .lo = lo_, .hi = hi_, .doc = doc_}
 
 static const struct setting {
     const char *key;
@@ -223,43 +225,106 @@ static const struct setting {
     int whole;
     const char *what;
     double lo, hi;
+    /* Its values and what it does: the documentation of rtlab.h, --help
+     * and the harness come from (or are checked against) this. */
+    const char *doc;
 } table[] = {
-    PARSED("accel", set_accel, accel_str, "auto"),
-    PARSED("threads", set_threads, threads_str, "0"),
-    CHOICE("cull", cull_names, cull, "primary"),
-    CHOICE("split-axis", split_axis_names, split_axis, "longest"),
-    PARSED("sah-bins", set_sah_bins, sah_bins_str, "16"),
-    REAL("grid-lambda", grid_lambda, "4", "a cell density", 0.01, 1000),
-    REAL("sbvh-budget", sbvh_budget, "1", "a share of extra references", 0.01, 4),
-    REAL("kd-traverse-cost", kd_traverse, "1", "a cost", 1e-3, 1e4),
-    REAL("kd-isect-cost", kd_isect, "80", "a cost", 1e-3, 1e4),
-    REAL("frames", frames, "1", "a frame count", 1, 1e6),
-    PARSED("max-depth", set_max_depth, max_depth_str, "scene"),
-    PARSED("spp", set_spp, spp_str, "scene"),
-    PARSED("seed", set_seed, seed_str, "1"),
-    PARSED("sampler", set_sampler, sampler_str, "stratified"),
-    PARSED("integrator", set_integrator, integrator_str, "whitted"),
-    REAL("adaptive", adaptive, "0", "a standard-error target in levels of 255 (0: off)", 0, 255),
-    COUNT("adaptive-min", adaptive_min, "16", 1, 1048576),
-    COUNT("adaptive-window", adaptive_window, "1", 0, 8),
-    COUNT("light-samples", light_samples, "1", 1, 1024),
-    CHOICE("packet", packet_names, packet, "1"),
-    CHOICE("render", render_names, render, "wavefront"),
-    CHOICE("motion", motion_names, motion, "swept"),
-    CHOICE("fast-math", off_on_names, fast_math, "off"),
-    REAL("scale", scale, "1", "a resolution scale", 0.01, 1),
-    CHOICE("precision", precision_names, precision, "float"),
-    CHOICE("stats", off_on_names, stats, "off"),
-    PARSED("stage", set_stage, stage_str, "glossy"),
-    PARSED("bug", set_bugs, bugs_str, "none"),
-    CHOICE("tri-test", tri_test_names, tri_test, "mt"),
-    CHOICE("offset", offset_names, offset, "fixed"),
-    CHOICE("instances", instances_names, instances, "shared"),
-    CHOICE("levels", levels_names, levels, "auto"),
-    CHOICE("rebuild", rebuild_names, rebuild, "changed"),
-    REAL("refit-limit", refit_limit, "1.3", "a factor of a fresh tree's SAH cost", 1, 100),
-    CHOICE("simd", simd_names, simd, "auto"),
-    CHOICE("allow-unsupported", off_on_names, allow_unsupported, "off"),
+    PARSED("accel", set_accel, accel_str, "auto",
+        "a name from rtl_accel_name()"),
+    PARSED("threads", set_threads, threads_str, "0",
+        "0 (all cores) or a count"),
+    CHOICE("cull", cull_names, cull, "primary",
+        "none | primary | all: skip triangles facing away from camera rays only, or from every ray; the "
+        "course's references cull camera rays"),
+    CHOICE("split-axis", split_axis_names, split_axis, "longest",
+        "longest | random (bvh-median)"),
+    PARSED("sah-bins", set_sah_bins, sah_bins_str, "16",
+        "2..64 (bvh-sah, bvh-wide)"),
+    REAL("grid-lambda", grid_lambda, "4", "a cell density", 0.01, 1000,
+        "0.01..1000: the grid's cells per primitive, about"),
+    REAL("sbvh-budget", sbvh_budget, "1", "a share of extra references", 0.01, 4,
+        "0.01..4: bvh-sbvh's extra references (pieces of cut triangles), at most, per primitive"),
+    REAL("kd-traverse-cost", kd_traverse, "1", "a cost", 1e-3, 1e4,
+        "0.001..10000: the kd-tree's SAH cost of a traversal step"),
+    REAL("kd-isect-cost", kd_isect, "80", "a cost", 1e-3, 1e4,
+        "0.001..10000: the kd-tree's SAH cost of a primitive test"),
+    REAL("frames", frames, "1", "a frame count", 1, 1e6,
+        "1..1000000: renders the committed structure will serve (a sequence's length); auto weighs its build "
+        "against all their rays"),
+    PARSED("max-depth", set_max_depth, max_depth_str, "scene",
+        "scene | 0..1000: recursion cap below the scene's MaxRecursionDepth"),
+    PARSED("spp", set_spp, spp_str, "scene",
+        "scene | 1..1048576: samples per pixel for every camera, in place of each camera's NumSamples"),
+    PARSED("seed", set_seed, seed_str, "1",
+        "0..4294967295: of every random number a render draws; an image depends on it alone (not on threads "
+        "or order)"),
+    PARSED("sampler", set_sampler, sampler_str, "stratified",
+        "a name from rtl_sampler_name(): how each dimension's values are placed (stratified, independent, "
+        "halton, sobol)"),
+    PARSED("integrator", set_integrator, integrator_str, "whitted",
+        "a name from rtl_integrator_name(): what computes the light along a ray (whitted, the course's; "
+        "normals, the shading normal as colour)"),
+    REAL("adaptive", adaptive, "0", "a standard-error target in levels of 255 (0: off)", 0, 255,
+        "0..255: 0, or the target of adaptive sampling: a pixel stops once the standard error of its mean "
+        "(each channel's, clamped samples, 0..255 units) is at most this; the sample count is the cap (0: "
+        "off)"),
+    COUNT("adaptive-min", adaptive_min, "16", 1, 1048576,
+        "1..1048576: samples every pixel takes before the first test (then rounds that double the count)"),
+    COUNT("adaptive-window", adaptive_window, "1", 0, 8,
+        "0..8: a pixel samples on while one within this many pixels is above the target (0: its own test alone)"),
+    COUNT("light-samples", light_samples, "1", 1, 1024,
+        "1..1024: shadow rays to each area light per hit, averaged"),
+    CHOICE("packet", packet_names, packet, "1",
+        "1 | 8 | 16: rays a benchmark query takes at a time (rtlab bench): single rays, or packets over 4x2 "
+        "or 4x4 pixel blocks and as many shadow rays"),
+    CHOICE("render", render_names, render, "wavefront",
+        "wavefront: a pixel block's samples traced a bounce at a time, each kind of ray in packets | "
+        "recursive: a sample at a time, its rays one at a time; both sum a sample's terms in one order, so "
+        "the same bytes (wavefront needs a structure with packet queries and no adaptive sampling; else "
+        "recursive)"),
+    CHOICE("motion", motion_names, motion, "swept",
+        "swept | lerp: how the binary BVHs' top level bounds moving objects: a box over the whole exposure, "
+        "or boxes at time 0 and 1 interpolated at the ray's time (the other structures always sweep)"),
+    CHOICE("fast-math", off_on_names, fast_math, "off",
+        "off | on: approximate pow (the Phong exponent) and normalisations on the shading path; hits are unchanged"),
+    REAL("scale", scale, "1", "a resolution scale", 0.01, 1,
+        "0.01..1: trace scale x the camera's resolution, resampled (bilinear) to its size: a preview; "
+        "rtl_render only"),
+    CHOICE("precision", precision_names, precision, "float",
+        "float | double: the whole path (rays, intersections, structures, shading) in double, by "
+        "librtlab_double, the core compiled with rtl_real = double; it has every structure but bvh-wide's and"
+        " embree (float kernels)"),
+    CHOICE("stats", off_on_names, stats, "off",
+        "off | on: count rays and tests"),
+    PARSED("stage", set_stage, stage_str, "glossy",
+        "a name from rtl_stage_name(): stop shading at that course milestone (glossy: all of them)"),
+    PARSED("bug", set_bugs, bugs_str, "none",
+        "none, or names from rtl_bug_name() joined by commas: classic mistakes"),
+    CHOICE("tri-test", tri_test_names, tri_test, "mt",
+        "mt (Moller-Trumbore, edges widened by IntersectionTestEpsilon) | watertight (Woop, Benthin and Wald "
+        "2013: no ray slips between triangles sharing an edge, no epsilon)"),
+    CHOICE("offset", offset_names, offset, "fixed",
+        "fixed: secondary rays start ShadowRayEpsilon off the surface | scaled: the hit point rebuilt on the "
+        "surface, moved by ulps of its size"),
+    CHOICE("instances", instances_names, instances, "shared",
+        "shared: a mesh that MeshInstances draw is stored once, and rays enter each instance's space | "
+        "flatten: every instance baked into world-space triangles"),
+    CHOICE("levels", levels_names, levels, "auto",
+        "auto: one tree over the world's triangles, or a tree per mesh where its SAH cost is lower (an "
+        "instance under a transform keeps its mesh's tree either way) | 1: the instances baked (as flatten), "
+        "one tree | 2: a tree per mesh under a tree of instances (bvh-median, bvh-sah, bvh-wide); in a "
+        "sequence (frames above 1) rebuilt per mesh, auto is 2"),
+    CHOICE("rebuild", rebuild_names, rebuild, "changed",
+        "a scene loaded by rtl_scene_load_next whose geometry changed: changed (keep the tree of each mesh "
+        "whose triangles are the same, build the rest) | refit (as changed, and refit the tree of a mesh "
+        "whose vertices alone moved) | full (build everything); the images are the same under each"),
+    REAL("refit-limit", refit_limit, "1.3", "a factor of a fresh tree's SAH cost", 1, 100,
+        "1..100: rebuild a refitted tree once its SAH cost passes this times its cost when built"),
+    CHOICE("simd", simd_names, simd, "auto",
+        "auto (the widest the CPU has) | sse | avx2 | avx512: bvh-wide's kernels; one the CPU lacks fails the"
+        " commit"),
+    CHOICE("allow-unsupported", off_on_names, allow_unsupported, "off",
+        "off | on: render a scene that uses elements rtlab does not implement, without them"),
 };
 #define CHOICE_STR_IS_16(field) _Static_assert(sizeof(((struct rtl_settings *)0)->field) == 16, #field " size")
 CHOICE_STR_IS_16(cull_str);
@@ -314,6 +379,11 @@ static rtl_error set_one(struct rtl_settings *s, const struct setting *t, const 
 }
 
 const char *rtl_settings_key(int i) { return i >= 0 && i < NKEYS ? table[i].key : NULL; }
+
+int rtl_setting_count(void) { return NKEYS; }
+const char *rtl_setting_name(int i) { return i >= 0 && i < NKEYS ? table[i].key : NULL; }
+const char *rtl_setting_default(int i) { return i >= 0 && i < NKEYS ? table[i].dflt : NULL; }
+const char *rtl_setting_description(int i) { return i >= 0 && i < NKEYS ? table[i].doc : NULL; }
 
 void rtl_settings_init_defaults(struct rtl_settings *s)
 {

@@ -1,16 +1,24 @@
 #include "api/stats.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "api/precision.h"
 #include "scene/scene.h"
 
+/* One more statistic; the list grows as the statistics name more (only
+ * out of memory drops one). */
 static void add(rtl_context *s, const char *name, double value)
 {
-    if (s->nstats < (int)(sizeof s->stats / sizeof s->stats[0])) {
-        snprintf(s->stats[s->nstats].name, sizeof s->stats[0].name, "%s", name);
-        s->stats[s->nstats++].value = value;
+    if (s->nstats == s->stats_cap) {
+        int cap = s->stats_cap ? 2 * s->stats_cap : 64;
+        rtl_stat *at = realloc(s->stats, (size_t)cap * sizeof *at);
+        if (!at)
+            return;
+        s->stats = at, s->stats_cap = cap;
     }
+    snprintf(s->stats[s->nstats].name, sizeof s->stats[0].name, "%s", name);
+    s->stats[s->nstats++].value = value;
 }
 
 void rtl_stats_update(rtl_context *s)

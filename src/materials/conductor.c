@@ -16,9 +16,7 @@ static int sample(const rtl_bsdf *b, const rtl_surface *s, rtl_medium medium, rt
 {
     rtl_real cos_i = rtl_maxf(RTL_R(0.0), v3_dot(s->n, s->wo));
     rtl_real fr = rtl_fresnel_conductor(cos_i, b->eta, b->k);
-    rtl_vec3 r = rtl_glossy_dir(b, v3_reflect(v3_neg(s->wo), s->n), u1, u2);
-    *out = (rtl_bsdf_sample){r, b->mirror, fr, RTL_R(0.0), b->glossy ? RTL_R(1.0) : RTL_R(0.0),
-                             RTL_RAY_REFLECTION, medium};
+    *out = rtl_reflection_lobe(b, s, medium, b->mirror, fr, u1, u2);
     return 1;
 }
 

@@ -5,9 +5,7 @@
 static int sample(const rtl_bsdf *b, const rtl_surface *s, rtl_medium medium, rtl_real u1, rtl_real u2,
                   rtl_bsdf_sample *out)
 {
-    rtl_vec3 r = rtl_glossy_dir(b, v3_reflect(v3_neg(s->wo), s->n), u1, u2);
-    *out = (rtl_bsdf_sample){r, b->mirror, RTL_R(1.0), RTL_R(0.0), b->glossy ? RTL_R(1.0) : RTL_R(0.0),
-                             RTL_RAY_REFLECTION, medium};
+    *out = rtl_reflection_lobe(b, s, medium, b->mirror, RTL_R(1.0), u1, u2);
     return 1;
 }
 

@@ -60,5 +60,6 @@ void rtl_context_free(rtl_context *ctx)
         return;
     rtl_context_drop(ctx, 1);
     rtl_context_drop_prev(ctx);
+    free(ctx->stats);
     free(ctx);
 }

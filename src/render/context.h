@@ -42,8 +42,8 @@ typedef struct rtl_context {
     int have_render_counters;
     double render_spp[3]; /* the last such render's samples per pixel: mean, min, max */
     unsigned long long render_nonfinite; /* and its NaN or infinite samples */
-    rtl_stat stats[40];
-    int nstats;
+    rtl_stat *stats; /* as many as the statistics name (rtl_stats_update) */
+    int nstats, stats_cap;
 
     /* Lines of their own: every tile reads cancel and writes progress, and
      * a line the other core wrote costs ~250 ns to read on this VM. */

@@ -117,8 +117,7 @@ def test_bands_put_together_carry_the_local_samples_and_variance(cluster):
         assert (rgb == want).all() and (samples == want.samples).all() and (variance == want.variance).all()
 
 
-def test_the_cli_hands_a_sequence_and_a_single_frame_to_the_cluster(frames, cluster, tmp_path):
-    rtlab_exe = os.path.join(os.environ.get("RTLAB_BUILD_DIR", str(ROOT / "build")), "rtlab")
+def test_the_cli_hands_a_sequence_and_a_single_frame_to_the_cluster(frames, cluster, tmp_path, rtlab_exe):
     address = cluster.scheduler.address
     run = lambda *args: subprocess.run([rtlab_exe, *args], capture_output=True, text=True, check=True)
     run("--quiet", "--accel", "bvh-sah", "--spp", "2", "-o", str(tmp_path / "local"), *map(str, frames[:3]))
@@ -133,8 +132,7 @@ def test_the_cli_hands_a_sequence_and_a_single_frame_to_the_cluster(frames, clus
     assert (tmp_path / "one-local" / name).read_bytes() == (tmp_path / "one-remote" / name).read_bytes()
 
 
-def test_the_cli_refuses_dask_with_what_it_cannot_pass_on(frames):
-    rtlab_exe = os.path.join(os.environ.get("RTLAB_BUILD_DIR", str(ROOT / "build")), "rtlab")
+def test_the_cli_refuses_dask_with_what_it_cannot_pass_on(frames, rtlab_exe):
     r = subprocess.run([rtlab_exe, "--dask", "tcp://127.0.0.1:1", "--video", "v.mp4", str(frames[0])],
                        capture_output=True, text=True)
     assert r.returncode == 1 and "--dask: not with --video" in r.stderr
