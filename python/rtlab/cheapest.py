@@ -34,10 +34,11 @@ import sys
 from pathlib import Path
 
 from . import compare
-from .config import KNOBS, parse_tolerance
+from .config import KNOBS, parse_tolerance, scene_list
 from .errors import RtlabError
 from .results import machine
 from .scene import Scene
+from .table import cheapest_markdown
 
 DEFAULTS = {"scale": "1", "max_depth": "scene", "cull": "none", "fast_math": "off", "tri_test": "mt",
             "offset": "fixed", "precision": "float", "spp": "scene", "sampler": "stratified", "adaptive": "0",
@@ -283,6 +284,55 @@ def csv_rows(scene, rows, chosen, meta):
              "psnr": f"{r['psnr']:.3f}", "gate_ok": r["within"],
              "chosen": chosen is not None and r["label"] == chosen["label"], "git_revision": meta["git_revision"],
              "cpu": meta["cpu"], "build": meta["build"]} for r in rows]
+
+
+def run_cell(scene_path, base, repetitions, tolerance, ref_dir, mode="auto", knobs=None):
+    """One scene's cheapest search (plain values in and out, for Dask)."""
+    chosen, default, rows, reference = search(scene_path, base, parse_tolerance(tolerance), repetitions,
+                                                       mode, ref_dir=ref_dir, knobs=knobs or None,
+                                                       log=lambda *a: None)
+    return {"chosen": chosen, "default": default, "rows": rows, "reference": reference}
+
+
+class Cheapest:
+    """kind = "cheapest": per scene, the fastest setting of the knobs whose
+    image stays within the config's tolerance of the reference."""
+    name = "cheapest"
+
+    def run(self, conf, runner, course_override, image_dir, log):
+        """The rows: a scene each, its cheapest setting within tolerance,
+        with every setting tried under "tried"."""
+        scenes = scene_list(conf, course_override, log)
+        base = conf.variants[0].settings
+        jobs = [(run_cell, str(path), base, conf.repetitions, conf.tolerance,
+                 str(ref) if ref is not None else None, conf.search, conf.knobs) for _, path, ref in scenes]
+        log(f"{conf.name}: the cheapest setting of {len(scenes)} scene(s) within {conf.tolerance}")
+        rows = []
+        for (label, _, _), c in zip(scenes, runner(jobs)):
+            best, d = c["chosen"], c["default"]
+            r = best or d
+            ms, dms = timed_ms(r), timed_ms(d)
+            rows.append({"scene": label, "variant": best["label"] if best else "none within tolerance",
+                         "settings": r["settings"], "build_ms": r["build_ms"], "render_ms": r["render_ms"],
+                         "render_ms_median": ms, "default_ms": dms, "mae": r["mae"], "pct_off": r["px8"],
+                         "psnr": r["psnr"], "gate_ok": best is not None, "reference": c["reference"],
+                         "tried": c["rows"], "stats": {}})
+            log(f"  {label:32s} {rows[-1]['variant']:40s} {ms:8.1f} ms (defaults {dms:.1f})  "
+                f"MAE {r['mae']:.3f}  px8 {r['px8']:.3f} %")
+        return rows
+
+    def markdown(self, conf, rows):
+        return cheapest_markdown(rows, conf.tolerance, conf.variants[0].settings)
+
+    def csv_fields(self, conf, rows):
+        return CSV_FIELDS
+
+    def csv_rows(self, conf, rows, meta):
+        return [row for r in rows
+                for row in csv_rows(r["scene"], r["tried"], {"label": r["variant"]} if r["gate_ok"] else None, meta)]
+
+
+KIND = Cheapest()
 
 
 def write_results(out_dir, scene_path, rows, chosen, table, tolerance, reference):

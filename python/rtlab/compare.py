@@ -47,25 +47,29 @@ def write_image(path, pixels):
         raise OSError(f"{path}: {buf.geterror()}")
 
 
-def _buf(pixels):
-    buf = oiio.ImageBuf(oiio.ImageSpec(pixels.shape[1], pixels.shape[0], 3, oiio.UINT8))
-    buf.set_pixels(oiio.ROI(), np.ascontiguousarray(pixels))
-    return buf
+def errors(a, b, peak=255.0):
+    """The harness's one image metric: two H x W x 3 images (uint8, or
+    radiance, each clamped to 0..peak first) compared channel by channel:
+    {"mae": mean absolute error over all channels, "rmse": root mean
+    square error, both in the images' units; "pct_off": % of pixels with a
+    channel off by more than OFF_BY levels of 255 (a NaN is off), "psnr":
+    dB against peak (inf when identical), "identical": bool}. The
+    ablations (diff), convergence and stability all measure with it."""
+    if a.shape != b.shape:
+        raise ValueError(f"image sizes differ: {a.shape[1]}x{a.shape[0]} and {b.shape[1]}x{b.shape[0]}")
+    d = np.clip(np.asarray(a, dtype=np.float64), 0.0, peak) - np.clip(np.asarray(b, dtype=np.float64), 0.0, peak)
+    with np.errstate(invalid="ignore"):
+        off = ~(np.abs(d) <= OFF_BY * peak / 255.0)
+    mae, rmse = float(np.abs(d).mean()), float(np.sqrt((d * d).mean()))
+    identical = not off.any() and rmse == 0.0
+    return {"mae": mae, "rmse": rmse, "pct_off": 100.0 * float(off.any(axis=2).mean()),
+            "psnr": float("inf") if identical else 20.0 * float(np.log10(peak / rmse)), "identical": identical}
 
 
 def diff(a, b):
-    """Compares two H x W x 3 uint8 images with ImageBufAlgo.compare:
-    {"mae": mean absolute error in 0..255 units over all channels,
-     "pct_off": % of pixels with a channel off by more than OFF_BY,
-     "psnr": dB (inf when identical), "identical": bool}."""
-    if a.shape != b.shape:
-        raise ValueError(f"image sizes differ: {a.shape[1]}x{a.shape[0]} and {b.shape[1]}x{b.shape[0]}")
-    thresh = (OFF_BY + 0.5) / 255.0
-    r = oiio.ImageBufAlgo.compare(_buf(a), _buf(b), thresh, thresh)
-    npixels = a.shape[0] * a.shape[1]
-    identical = r.maxerror == 0
-    return {"mae": r.meanerror * 255.0, "pct_off": 100.0 * r.nfail / npixels,
-            "psnr": float("inf") if identical else r.PSNR, "identical": bool(identical)}
+    """errors() of two H x W x 3 uint8 images, as the ablation tables
+    report them."""
+    return errors(a, b)
 
 
 # The noise gate of sampled images (HW3): two correct renders with other

@@ -48,16 +48,12 @@ def sample_counts(own, most):
     return sorted(set(counts + [min(own, most), most]))
 
 
-def _clamped(img):
-    return np.clip(np.asarray(img, dtype=np.float64), 0.0, 255.0)
-
-
 def rmse(a, b):
-    return float(np.sqrt(np.mean((_clamped(a) - _clamped(b)) ** 2)))
+    return compare.errors(a, b)["rmse"]
 
 
 def mae(a, b):
-    return float(np.mean(np.abs(_clamped(a) - _clamped(b))))
+    return compare.errors(a, b)["mae"]
 
 
 def slope(counts, errors):
@@ -109,7 +105,7 @@ def run_scene(path, variants, max_spp=None, factor=16, camera=0, base=None, cach
                     img = scene.render(camera, **{**base, **settings}, spp=str(n))
                     times.append(img.render_ms)
                 e = rmse(img, truth)
-                mae = float(np.abs(compare.to_bytes(img).astype(float) - ref).mean()) if ref is not None else None
+                mae = compare.errors(compare.to_bytes(img), ref)["mae"] if ref is not None else None
                 mean_spp = float(img.samples.mean()) if img.samples is not None else 1.0
                 rows.append({"variant": name, "spp": n, "render_ms": float(np.median(times)), "rmse": e,
                              "mae_ref": mae, "mean_spp": mean_spp})
@@ -193,6 +189,28 @@ def experiment_markdown(rows):
               "whose own RMSE is estimated as the stratified render's at NumSamples over sqrt(factor); the "
               "reference's RMSE is the course image's (8-bit + 0.5) from it; slope: log RMSE against log samples."]
     return "\n".join(lines) + "\n"
+
+
+class Convergence:
+    """kind = "convergence": each variant (a sampler, an adaptive target)
+    at 1, 4, 16, ... samples against a converged image of rtlab's own."""
+    name = "convergence"
+
+    def run(self, conf, runner, course_override, image_dir, log):
+        return run_experiment(conf, runner, course_override, log)
+
+    def markdown(self, conf, rows):
+        return experiment_markdown(rows)
+
+    def csv_fields(self, conf, rows):
+        return CSV_FIELDS + ["git_revision", "cpu", "build"]
+
+    def csv_rows(self, conf, rows, meta):
+        return [{**{k: r.get(k) for k in CSV_FIELDS}, "git_revision": meta["git_revision"], "cpu": meta["cpu"],
+                 "build": meta["build"]} for r in rows]
+
+
+KIND = Convergence()
 
 
 def adaptive_at_equal_error(path, sampler="sobol", cap=4, adaptive_min=16, factor=16, camera=0, settings=None,

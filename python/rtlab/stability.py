@@ -49,7 +49,6 @@ AXES = ("accel", "cull", "tri_test", "offset", "precision")
 # Structures whose kernels are float only: the double core (precision
 # double, include/rtlab.h) has every other one.
 FLOAT_ONLY = {"bvh-wide", "bvh-wide-sbvh", "bvh-wide-q", "embree"}
-OFF_BY = 8 / 255.0
 
 
 def methods(accels, culls, tri_tests, offsets, precisions=("float",)):
@@ -172,9 +171,8 @@ def lighting(image, ref):
 
 
 def off_pct(image, ref):
-    with np.errstate(invalid="ignore"):
-        off = ~(np.abs(np.clip(image, 0, 1) - np.clip(ref, 0, 1)) <= OFF_BY)
-    return 100.0 * np.count_nonzero(off.any(axis=2)) / (image.shape[0] * image.shape[1])
+    from . import compare
+    return compare.errors(image, ref, peak=1.0)["pct_off"]
 
 
 def nonfinite(image):

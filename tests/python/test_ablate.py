@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from rtlab import ablate, config
+from rtlab import ablate, config, frames
 
 from conftest import ROOT
 
@@ -140,7 +140,7 @@ def test_a_frame_that_differs_from_its_scene_alone_fails_the_frames_experiment(t
     # A sequence frame whose image is not its scene's alone must be caught:
     # here the sequence's renders are made to differ.
     monkeypatch.setattr(config, "GENERATED", tmp_path / "generated")
-    real = ablate._frames_in_one_run
+    real = frames._frames_in_one_run
 
     def spoiled(paths, settings):
         images, *rest = real(paths, settings)
@@ -148,7 +148,7 @@ def test_a_frame_that_differs_from_its_scene_alone_fails_the_frames_experiment(t
         images[1][0][0, 0] ^= 255
         return (images, *rest)
 
-    monkeypatch.setattr(ablate, "_frames_in_one_run", spoiled)
+    monkeypatch.setattr(frames, "_frames_in_one_run", spoiled)
     (tmp_path / "anim.toml").write_text(FRAMES)
     out = tmp_path / "out"
     assert ablate.main([str(tmp_path / "anim.toml"), "--out", str(out), "--quiet"]) == 2

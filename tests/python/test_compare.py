@@ -78,3 +78,19 @@ def test_a_course_reference_is_found_beside_the_scene_or_beside_its_folder(tmp_p
     compare.write_image(tmp_path / "ref" / "sub" / "a.png", np.full((2, 2, 3), 7, np.uint8))
     assert compare.course_reference(tmp_path / "sub" / "a.json", "a.png") == tmp_path / "ref" / "sub" / "a.png"
     assert compare.course_reference(tmp_path / "sub" / "a.json", "b.png") is None
+
+
+def test_errors_clamp_radiance_and_count_a_nan_as_off():
+    a = np.full((2, 2, 3), 300.0)
+    b = np.full((2, 2, 3), 255.0)
+    assert compare.errors(a, b)["identical"]  # both clamp to 255
+    a[0, 0, 1] = np.nan
+    e = compare.errors(a, b)
+    assert e["pct_off"] == 25.0 and not e["identical"]
+
+
+def test_errors_in_units_of_one():
+    a, b = np.zeros((1, 2, 3)), np.zeros((1, 2, 3))
+    b[0, 0, 0] = 9 / 255  # off by more than 8 levels of 255
+    b[0, 1, 0] = 8 / 255  # not off
+    assert compare.errors(a, b, peak=1.0)["pct_off"] == 50.0
