@@ -53,6 +53,7 @@ core_sources = files(
   'src/accel/naive.c',
   'src/accel/prim.c',
   'src/accel/reuse.c',
+  'src/accel/top.c',
   'src/accel/two_level.c',
   'src/api/rtlab.c',
   'src/api/settings.c',

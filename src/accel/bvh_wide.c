@@ -14,6 +14,7 @@
 #include "accel/prim.h"
 #include "accel/registry.h"
 #include "accel/reuse.h"
+#include "accel/top.h"
 #include "util/alloc.h"
 #include "util/error.h"
 #include "util/timer.h"
@@ -394,28 +395,43 @@ static void take_tree(const rtl_geometry *g, rtl_wide_tree *from, uint32_t delta
 
 /* The previous frame's tree of mesh kept or refitted into t where the
  * policy allows (rtl_reuse); 0: build it. */
+/* reuse_tree's tree of one mesh, for the reuse policy. */
+typedef struct tree_reuse {
+    wide_accel *a;
+    const rtl_geometry *g;
+    rtl_wide_tree *from, *t;
+    uint32_t delta; /* the mesh's first stored triangle, this frame's less the frame before's */
+} tree_reuse;
+
+static int reuse_take(void *ctx, int refit)
+{
+    tree_reuse *u = ctx;
+    take_tree(u->g, u->from, u->delta, refit, u->t);
+    return 1;
+}
+static double reuse_cost(void *ctx)
+{
+    const tree_reuse *u = ctx;
+    return tree_cost(u->a, u->g, u->t);
+}
+static void reuse_drop(void *ctx)
+{
+    rtl_wide_tree *t = ((tree_reuse *)ctx)->t;
+    free_tree(t);
+    t->root = RTL_WIDE_EMPTY;
+}
+
+/* The frame before's tree of mesh, kept or refitted into t
+ * (rtl_reuse_mesh); 0: t is to be built. */
 static int reuse_tree(wide_accel *a, const rtl_geometry *g, uint32_t mesh, rtl_reuse *r, rtl_wide_tree *t)
 {
     wide_accel *prev = rtl_reuse_prev(r);
     rtl_wide_tree *from = prev && mesh < prev->w.nmeshes ? &prev->w.meshes[mesh] : NULL;
-    rtl_mesh_change change = rtl_reuse_compare(r, g, mesh, from && from->root != RTL_WIDE_EMPTY);
-    uint32_t delta = from ? g->meshes[mesh].first - r->prev->geom->meshes[mesh].first : 0;
-    if (change == RTL_MESH_SAME) {
-        r->kept++, r->saved_ms += from->built_ms;
-        take_tree(g, from, delta, 0, t);
-        return 1;
-    }
-    if (change != RTL_MESH_MOVED || r->policy != RTL_REBUILD_REFIT || a->flags & (RTL_WIDE_SPATIAL | RTL_WIDE_COMPRESSED))
-        return 0;
-    double t0 = rtl_now_ms();
-    take_tree(g, from, delta, 1, t);
-    if (rtl_reuse_refit_holds(r, tree_cost(a, g, t), t->fresh_cost)) {
-        r->refitted++, r->saved_ms += t->built_ms - (rtl_now_ms() - t0);
-        return 1;
-    }
-    free_tree(t); /* decayed */
-    t->root = RTL_WIDE_EMPTY;
-    return 0;
+    tree_reuse u = {a, g, from, t, from ? g->meshes[mesh].first - r->prev->geom->meshes[mesh].first : 0};
+    const rtl_tree_reuse tr = {from && from->root != RTL_WIDE_EMPTY, from ? from->built_ms : 0.0,
+                               from ? from->fresh_cost : 0.0, !(a->flags & (RTL_WIDE_SPATIAL | RTL_WIDE_COMPRESSED)),
+                               reuse_take, reuse_cost, reuse_drop};
+    return rtl_reuse_mesh(r, g, mesh, &tr, &u) == RTL_REUSE_TAKEN;
 }
 
 /* The mesh tree of a transformed (or, with levels 2, any) instance's mesh,
@@ -429,8 +445,6 @@ static int mesh_tree(wide_accel *a, const rtl_geometry *g, uint32_t mesh, const 
     *box = rtl_mesh_box(g, m);
     if (t->root != RTL_WIDE_EMPTY || reuse_tree(a, g, mesh, r, t))
         return 1; /* another instance built it, or the frame before did */
-    if (r)
-        r->rebuilt++;
     double t0 = rtl_now_ms();
     item_list l = {0};
     int ok = add_triangles(&l, g, m, m->first, RTL_NO_INST, p) &&
@@ -442,26 +456,38 @@ static int mesh_tree(wide_accel *a, const rtl_geometry *g, uint32_t mesh, const 
     return ok;
 }
 
-/* The world tree's items: triangles drawn without a transform (levels
- * auto), instances under one, spheres. */
+/* What the world tree's items are gathered into, entry by entry of the
+ * top level (accel/top.h). */
+typedef struct world_fill {
+    wide_accel *a;
+    const rtl_geometry *g;
+    const rtl_build_options *opt;
+    const rtl_bvh_params *p;
+    item_list *l;
+} world_fill;
+
+/* An entry's items: instance i's triangles, or the instance (its mesh's
+ * tree built when no instance has yet), or sphere i. */
+static int add_world(void *ctx, rtl_top_kind kind, uint32_t i)
+{
+    const world_fill *f = ctx;
+    const rtl_geometry *g = f->g;
+    if (kind == RTL_TOP_SPHERE)
+        return add_item(f->l, (item){ITEM_SPHERE, i, 0, 0}, rtl_sphere_box(g, i));
+    const rtl_instance *in = &g->instances[i];
+    if (kind == RTL_TOP_TRIANGLES)
+        return add_triangles(f->l, g, &g->meshes[in->mesh], in->first, i, f->p);
+    rtl_aabb box;
+    return mesh_tree(f->a, g, in->mesh, f->p, f->opt->reuse, &box) &&
+           add_item(f->l, (item){ITEM_INSTANCE, i, 0, in->mesh}, rtl_instance_box(g, in, box));
+}
+
+/* The world tree's items. */
 static int world_items(wide_accel *a, const rtl_geometry *g, const rtl_build_options *opt, const rtl_bvh_params *p,
                        item_list *l)
 {
-    int ok = 1;
-    for (uint32_t i = 0; ok && i < g->ninstances; i++) {
-        const rtl_instance *in = &g->instances[i];
-        const rtl_mesh *m = &g->meshes[in->mesh];
-        if (in->xform < 0 && (opt->levels != RTL_LEVELS_2 || m->loose)) {
-            ok = add_triangles(l, g, m, in->first, i, p);
-            continue;
-        }
-        rtl_aabb box;
-        ok = mesh_tree(a, g, in->mesh, p, opt->reuse, &box) &&
-             add_item(l, (item){ITEM_INSTANCE, i, 0, in->mesh}, rtl_instance_box(g, in, box));
-    }
-    for (uint32_t i = 0; ok && i < g->nspheres; i++)
-        ok = add_item(l, (item){ITEM_SPHERE, i, 0, 0}, rtl_sphere_box(g, i));
-    return ok;
+    const world_fill f = {a, g, opt, p, l};
+    return rtl_top_each(g, opt->levels, add_world, (void *)&f);
 }
 
 /* Leaves of up to 8 triangles, priced as packets of 4, each at the cost of

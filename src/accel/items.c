@@ -3,6 +3,7 @@
 #include <stdlib.h>
 
 #include "accel/bounds.h"
+#include "accel/top.h"
 #include "util/alloc.h"
 #include "util/error.h"
 
@@ -13,35 +14,50 @@ static int alloc_items(uint64_t n, rtl_item **items, rtl_aabb **boxes)
     return *items && *boxes;
 }
 
+/* What world_items fills, entry by entry of the top level (accel/top.h). */
+typedef struct world_fill {
+    const rtl_geometry *g;
+    uint8_t *needs_mesh;
+    rtl_item *items;
+    rtl_aabb *boxes;
+    uint32_t k;
+} world_fill;
+
+static int fill_world(void *ctx, rtl_top_kind kind, uint32_t i)
+{
+    world_fill *f = ctx;
+    const rtl_geometry *g = f->g;
+    if (kind == RTL_TOP_SPHERE) {
+        f->boxes[f->k] = rtl_sphere_box(g, i);
+        f->items[f->k++] = (rtl_item){RTL_ITEM_SPHERE, i, 0, 0};
+        return 1;
+    }
+    const rtl_instance *in = &g->instances[i];
+    const rtl_mesh *m = &g->meshes[in->mesh];
+    if (kind == RTL_TOP_INSTANCE) {
+        f->needs_mesh[in->mesh] = 1;
+        f->boxes[f->k] = rtl_instance_box(g, in, rtl_mesh_box(g, m));
+        f->items[f->k++] = (rtl_item){RTL_ITEM_INSTANCE, i, 0, 0};
+        return 1;
+    }
+    for (uint32_t t = 0; t < m->count; t++) {
+        f->boxes[f->k] = rtl_tri_box(g, m->first + t);
+        f->items[f->k++] = (rtl_item){RTL_ITEM_TRI, m->first + t, in->first + t, i};
+    }
+    return 1;
+}
+
 /* The world's items and boxes, and needs_mesh[m] set for each mesh that an
- * instance under a transform draws. */
+ * instance under a transform draws: every untransformed instance's
+ * triangles are the world's own (levels 1: these structures have no tree
+ * per mesh to put them in). */
 static int world_items(const rtl_geometry *g, uint8_t *needs_mesh, rtl_item **items, rtl_aabb **boxes, uint32_t *n)
 {
-    uint64_t count = g->nspheres;
-    for (uint32_t i = 0; i < g->ninstances; i++)
-        count += g->instances[i].xform < 0 ? g->meshes[g->instances[i].mesh].count : 1;
-    if (!alloc_items(count, items, boxes))
+    if (!alloc_items(rtl_top_count(g, RTL_LEVELS_1), items, boxes))
         return 0;
-    uint32_t k = 0;
-    for (uint32_t i = 0; i < g->ninstances; i++) {
-        const rtl_instance *in = &g->instances[i];
-        const rtl_mesh *m = &g->meshes[in->mesh];
-        if (in->xform >= 0) {
-            needs_mesh[in->mesh] = 1;
-            (*boxes)[k] = rtl_instance_box(g, in, rtl_mesh_box(g, m));
-            (*items)[k++] = (rtl_item){RTL_ITEM_INSTANCE, i, 0, 0};
-            continue;
-        }
-        for (uint32_t t = 0; t < m->count; t++) {
-            (*boxes)[k] = rtl_tri_box(g, m->first + t);
-            (*items)[k++] = (rtl_item){RTL_ITEM_TRI, m->first + t, in->first + t, i};
-        }
-    }
-    for (uint32_t s = 0; s < g->nspheres; s++) {
-        (*boxes)[k] = rtl_sphere_box(g, s);
-        (*items)[k++] = (rtl_item){RTL_ITEM_SPHERE, s, 0, 0};
-    }
-    *n = k;
+    world_fill f = {g, needs_mesh, *items, *boxes, 0};
+    rtl_top_each(g, RTL_LEVELS_1, fill_world, &f);
+    *n = f.k;
     return 1;
 }
 

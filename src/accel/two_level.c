@@ -6,6 +6,7 @@
 #include "accel/bounds.h"
 #include "accel/prim.h"
 #include "accel/reuse.h"
+#include "accel/top.h"
 #include "util/alloc.h"
 #include "util/error.h"
 #include "util/timer.h"
@@ -149,28 +150,33 @@ static int take_mesh(const rtl_geometry *g, const rtl_mesh *mesh, const rtl_bvh_
 
 /* Mesh k's tree: the previous frame's kept or refitted where the policy
  * allows (rtl_reuse), else built; counted in r. */
+/* mesh_tree's tree of mesh k, for the reuse policy. */
+typedef struct mesh_reuse {
+    const rtl_geometry *g;
+    const rtl_bvh_params *p;
+    uint32_t k;
+    mesh_bvh *from, *m;
+} mesh_reuse;
+
+static int reuse_take(void *ctx, int refit)
+{
+    mesh_reuse *u = ctx;
+    return take_mesh(u->g, &u->g->meshes[u->k], u->p, u->from, refit, u->m);
+}
+static double reuse_cost(void *ctx) { return mesh_cost(((mesh_reuse *)ctx)->m); }
+static void reuse_drop(void *ctx) { free_mesh(((mesh_reuse *)ctx)->m); }
+
+/* Mesh k's tree: the frame before's kept or refitted (rtl_reuse_mesh),
+ * or built. */
 static int mesh_tree(two_level *tl, const rtl_geometry *g, uint32_t k, const rtl_bvh_params *p, rtl_reuse *r)
 {
     two_level *prev = rtl_reuse_prev(r);
     mesh_bvh *m = &tl->meshes[k], *from = prev && k < prev->nmeshes ? &prev->meshes[k] : NULL;
-    rtl_mesh_change change = rtl_reuse_compare(r, g, k, from && from->bvh.nnodes);
-    if (change == RTL_MESH_SAME) {
-        r->kept++, r->saved_ms += from->built_ms;
-        return take_mesh(g, &g->meshes[k], p, from, 0, m);
-    }
-    if (change == RTL_MESH_MOVED && r->policy == RTL_REBUILD_REFIT && !tl->spatial) {
-        double t0 = rtl_now_ms();
-        if (!take_mesh(g, &g->meshes[k], p, from, 1, m))
-            return 0;
-        if (rtl_reuse_refit_holds(r, mesh_cost(m), m->fresh_cost)) {
-            r->refitted++, r->saved_ms += m->built_ms - (rtl_now_ms() - t0);
-            return 1;
-        }
-        free_mesh(m); /* decayed: built anew below */
-    }
-    if (r)
-        r->rebuilt++;
-    return build_mesh(g, &g->meshes[k], p, m);
+    mesh_reuse u = {g, p, k, from, m};
+    const rtl_tree_reuse t = {from && from->bvh.nnodes, from ? from->built_ms : 0.0, from ? from->fresh_cost : 0.0,
+                              !tl->spatial, reuse_take, reuse_cost, reuse_drop};
+    rtl_reuse_result got = rtl_reuse_mesh(r, g, k, &t, &u);
+    return got == RTL_REUSE_TAKEN || (got == RTL_REUSE_BUILD && build_mesh(g, &g->meshes[k], p, m));
 }
 
 void rtl_two_level_release(void *impl)
@@ -188,47 +194,47 @@ void rtl_two_level_release(void *impl)
     free(tl);
 }
 
-/* Whether instance i's triangles are items of the top tree themselves: a
- * file's loose Triangle always; any instance without a transform unless
- * the levels are 2 (one tree over the world's triangles, which the SAH
- * may still split by mesh where that is cheaper). */
-static int in_top(const rtl_geometry *g, uint32_t i, rtl_levels levels)
-{
-    const rtl_instance *in = &g->instances[i];
-    return in->xform < 0 && (levels != RTL_LEVELS_2 || g->meshes[in->mesh].loose);
-}
+/* What the top tree's items are gathered into, entry by entry of the top
+ * level (accel/top.h). */
+typedef struct top_fill {
+    two_level *tl;
+    const rtl_geometry *g;
+    const rtl_bvh_params *p;
+    const rtl_build_options *opt;
+    top_item *items;
+    rtl_aabb *boxes;
+    uint32_t n;
+} top_fill;
 
-static uint32_t count_items(const rtl_geometry *g, rtl_levels levels)
+/* An entry's top items: instance i's triangles, or the instance of its
+ * mesh (whose tree is built when no instance has yet), or sphere i. */
+static int add_top(void *ctx, rtl_top_kind kind, uint32_t i)
 {
-    uint32_t n = g->nspheres;
-    for (uint32_t i = 0; i < g->ninstances; i++)
-        n += in_top(g, i, levels) ? g->meshes[g->instances[i].mesh].count : 1;
-    return n;
-}
-
-/* The top items of instance i (its triangles, or the instance of its
- * mesh, whose tree is built when no instance has yet) from items[*n]. */
-static int add_instance(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, const rtl_build_options *opt,
-                        uint32_t i, top_item *items, rtl_aabb *boxes, uint32_t *n)
-{
-    const rtl_levels levels = opt->levels;
-    const rtl_instance *in = &g->instances[i];
-    const rtl_mesh *mesh = &g->meshes[in->mesh];
-    if (in_top(g, i, levels)) {
-        uint32_t at = *n;
-#pragma omp parallel for num_threads(rtl_bvh_threads(p, mesh->count)) schedule(static)
-        for (uint32_t k = 0; k < mesh->count; k++) {
-            items[at + k] = (top_item){NULL, -1, i, mesh->first + k, in->first + k};
-            boxes[at + k] = rtl_tri_box(g, mesh->first + k);
-        }
-        *n += mesh->count;
+    top_fill *f = ctx;
+    const rtl_geometry *g = f->g;
+    if (kind == RTL_TOP_SPHERE) {
+        f->items[f->n] = (top_item){NULL, -1, RTL_NO_INST, i, 0};
+        f->boxes[f->n++] = rtl_sphere_box(g, i);
         return 1;
     }
-    mesh_bvh *m = &tl->meshes[in->mesh];
-    if (!m->bvh.nnodes && !mesh_tree(tl, g, in->mesh, p, opt->reuse))
+    const rtl_instance *in = &g->instances[i];
+    const rtl_mesh *mesh = &g->meshes[in->mesh];
+    if (kind == RTL_TOP_TRIANGLES) {
+        top_item *items = f->items + f->n;
+        rtl_aabb *boxes = f->boxes + f->n;
+#pragma omp parallel for num_threads(rtl_bvh_threads(f->p, mesh->count)) schedule(static)
+        for (uint32_t k = 0; k < mesh->count; k++) {
+            items[k] = (top_item){NULL, -1, i, mesh->first + k, in->first + k};
+            boxes[k] = rtl_tri_box(g, mesh->first + k);
+        }
+        f->n += mesh->count;
+        return 1;
+    }
+    mesh_bvh *m = &f->tl->meshes[in->mesh];
+    if (!m->bvh.nnodes && !mesh_tree(f->tl, g, in->mesh, f->p, f->opt->reuse))
         return 0;
-    items[*n] = (top_item){m, in->xform, i, in->first - mesh->first, 0};
-    boxes[(*n)++] = rtl_instance_box(g, in, rtl_bvh_node_box(&m->bvh.nodes[0]));
+    f->items[f->n] = (top_item){m, in->xform, i, in->first - mesh->first, 0};
+    f->boxes[f->n++] = rtl_instance_box(g, in, rtl_bvh_node_box(&m->bvh.nodes[0]));
     return 1;
 }
 
@@ -317,18 +323,14 @@ void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p, const 
 {
     rtl_levels levels = opt->levels;
     two_level *tl = calloc(1, sizeof *tl);
-    uint32_t n = count_items(g, levels), added = 0;
+    uint32_t n = (uint32_t)rtl_top_count(g, levels);
     rtl_aabb *boxes = rtl_alloc_large((n ? n : 1) * sizeof *boxes);
     top_item *items = rtl_alloc_large((n ? n : 1) * sizeof *items);
     int ok = tl && boxes && items && (tl->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *tl->meshes));
     if (tl)
         tl->nmeshes = g->nmeshes, tl->levels = levels, tl->spatial = p->method == RTL_SPLIT_SPATIAL;
-    for (uint32_t i = 0; ok && i < g->ninstances; i++)
-        ok = add_instance(tl, g, p, opt, i, items, boxes, &added);
-    for (uint32_t i = 0; ok && i < g->nspheres; i++, added++) {
-        items[added] = (top_item){NULL, -1, RTL_NO_INST, i, 0};
-        boxes[added] = rtl_sphere_box(g, i);
-    }
+    top_fill fill = {tl, g, p, opt, items, boxes, 0};
+    ok = ok && rtl_top_each(g, levels, add_top, &fill);
     const top_parts parts = {g, items, boxes};
     rtl_bvh_params tp = *p;
     tp.part = top_part, tp.part_ctx = &parts;
@@ -653,11 +655,11 @@ void rtl_two_level_stats(const void *impl, const rtl_geometry *g, rtl_accel_stat
     rtl_bvh_add_stats(&tl->top, root, out);
     out->bytes += tl->top.nitems * (double)(sizeof *tl->items + sizeof *tl->tris);
     uint32_t deepest = 0;
-    double refs = tl->top.nitems, items = count_items(g, tl->levels);
+    double refs = tl->top.nitems, items = (double)rtl_top_count(g, tl->levels);
     for (uint32_t i = 0; i < g->ninstances; i++) {
         const rtl_instance *in = &g->instances[i];
         const mesh_bvh *m = &tl->meshes[in->mesh];
-        if (in_top(g, i, tl->levels) || !m->bvh.nnodes)
+        if (rtl_top_holds_triangles(g, i, tl->levels) || !m->bvh.nnodes)
             continue;
         rtl_accel_stats sub = {0};
         double own = rtl_aabb_half_area(rtl_bvh_node_box(&m->bvh.nodes[0]));
