@@ -381,7 +381,7 @@ static double render_rays(const rtl_scene *s, const struct rtl_settings *st)
     double samples = 0;
     for (int c = 0; c < s->ncameras; c++)
         samples += (double)s->cameras[c].width * s->cameras[c].height *
-                   (st->spp > 0 ? st->spp : s->cameras[c].num_samples);
+                   (st->render.spp > 0 ? st->render.spp : s->cameras[c].num_samples);
     return samples * (1 + s->nlights) * st->frames;
 }
 
@@ -411,10 +411,10 @@ static rtl_error commit(rtl_scene *s, const struct rtl_settings *st, unsigned bu
     const int per_mesh = st->rebuild != RTL_REBUILD_FULL && (reuse.prev || sequence);
     if (!per_mesh || !reuse.prev)
         rtl_context_drop_prev(ctx); /* nothing to take: its memory is the new build's */
-    const rtl_build_options opt = {st->split_axis, st->sah_bins, st->tri_test == RTL_TRI_WATERTIGHT, st->levels,
-                                   st->simd, st->threads, render_rays(s, st), st->grid_lambda, st->sbvh_budget,
+    const rtl_build_options opt = {st->split_axis, st->sah_bins, st->render.tri_test == RTL_TRI_WATERTIGHT, st->levels,
+                                   st->simd, st->render.threads, render_rays(s, st), st->grid_lambda, st->sbvh_budget,
                                    st->kd_traverse, st->kd_isect, (rtl_motion_mode)st->motion,
-                                   st->render == RTL_RENDER_WAVEFRONT, per_mesh ? &reuse : NULL};
+                                   st->render.render == RTL_RENDER_WAVEFRONT, per_mesh ? &reuse : NULL};
     double t0 = rtl_now_ms();
     ctx->accel = rtl_accel_build(st->accel, ctx->geom, &opt);
     ctx->build_ms = rtl_now_ms() - t0;
@@ -441,27 +441,13 @@ static const struct rtl_settings *settings_or_defaults(const rtl_settings *st, s
     return local;
 }
 
+/* What a render reads: the settings' own (filled in place by the table),
+ * with the benchmark's packet width. */
 static rtl_render_params render_params(const struct rtl_settings *st)
 {
-    return (rtl_render_params){.threads = st->threads,
-                               .cull = st->cull,
-                               .stats = st->stats,
-                               .stage = st->stage,
-                               .bugs = st->bugs,
-                               .tri_test = st->tri_test,
-                               .offset = st->offset,
-                               .max_depth = st->max_depth,
-                               .fast = st->fast_math,
-                               .spp = st->spp,
-                               .sampler = st->sampler,
-                               .integrator = st->integrator,
-                               .seed = st->seed,
-                               .adaptive = st->adaptive,
-                               .adaptive_min = st->adaptive_min,
-                               .adaptive_window = st->adaptive_window,
-                               .light_samples = st->light_samples,
-                               .packet = st->packet == 2 ? 16 : st->packet == 1 ? 8 : 1,
-                               .render = st->render};
+    rtl_render_params p = st->render;
+    p.packet = st->packet == 2 ? 16 : st->packet == 1 ? 8 : 1;
+    return p;
 }
 
 /* Ray queries without a picture (heatmap, bench) follow the full
@@ -517,7 +503,7 @@ rtl_error rtl_scene_commit(rtl_scene *s, const rtl_settings *settings)
         rtl_error e = rtl_double.scene_commit(twin, d);
         return twin_end(d, e != RTL_ERROR_NONE);
     });
-    return commit(s, st, st->bugs);
+    return commit(s, st, st->render.bugs);
 }
 
 /* Mean, min and max of the samples img's pixels took (1 without a record). */
@@ -544,7 +530,7 @@ static const char *region_refused(const rtl_camera *cam, const struct rtl_settin
         return "the region is empty or outside the camera's image";
     if (st->scale < RTL_R(1.0))
         return "not with scale below 1 (a pixel resampled from its neighbours)";
-    if (st->adaptive > 0.0f)
+    if (st->render.adaptive > 0.0f)
         return "not with adaptive sampling (a pixel samples while its neighbours are uncertain)";
     return NULL;
 }
@@ -572,7 +558,7 @@ static rtl_image *render(rtl_scene *s, int camera, const rtl_settings *settings,
         twin_end(d, !img);
         return img;
     });
-    if (commit(s, st, st->bugs))
+    if (commit(s, st, st->render.bugs))
         return NULL;
     /* scale < 1: fewer pixels traced, then resampled to the camera's. */
     int w = win ? win[2] - win[0] : cam->width, h = win ? win[3] - win[1] : cam->height;
@@ -592,7 +578,7 @@ static rtl_image *render(rtl_scene *s, int camera, const rtl_settings *settings,
         rtl_image_release(img);
         return NULL;
     }
-    if (st->stats)
+    if (st->render.stats)
         samples_per_pixel(img, s->ctx->render_spp);
     if (!win && (w != cam->width || h != cam->height)) {
         struct rtl_image *full = rtl_image_resized(img, cam->width, cam->height);
@@ -601,7 +587,7 @@ static rtl_image *render(rtl_scene *s, int camera, const rtl_settings *settings,
             return NULL;
     }
     img->render_ms = rtl_now_ms() - t0;
-    if (st->stats) {
+    if (st->render.stats) {
         s->ctx->render_counters = counters;
         s->ctx->render_nonfinite = img->nonfinite;
         s->ctx->have_render_counters = 1;
@@ -669,6 +655,6 @@ rtl_error rtl_bench(rtl_scene *s, int camera, const rtl_settings *settings, doub
     const rtl_render_params p = query_params(st, 0);
     *result = (rtl_bench_result){0};
     result->build_ms = s->ctx->build_ms;
-    result->threads = rtl_thread_count(st->threads);
+    result->threads = rtl_thread_count(st->render.threads);
     return rtl_bench_run(s, s->ctx, camera, &p, min_seconds, result);
 }

@@ -27,7 +27,7 @@ static rtl_error set_threads(struct rtl_settings *s, const char *v)
     if (end == v || *end || n < 0 || n > 1024)
         return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "threads: '%s' is not a thread count (0 = all cores, or 1..1024)",
                         v);
-    s->threads = (int)n;
+    s->render.threads = (int)n;
     snprintf(s->threads_str, sizeof s->threads_str, "%ld", n);
     return RTL_ERROR_NONE;
 }
@@ -57,7 +57,7 @@ static rtl_error set_stage(struct rtl_settings *s, const char *v)
     int i;
     rtl_error err = set_choice("stage", names, v, &i, s->stage_str, sizeof s->stage_str);
     if (!err)
-        s->stage = (rtl_stage)i;
+        s->render.stage = (rtl_stage)i;
     return err;
 }
 
@@ -83,7 +83,7 @@ static rtl_error set_bugs(struct rtl_settings *s, const char *v)
         if (found >= 0)
             bugs |= 1u << found;
     }
-    s->bugs = bugs;
+    s->render.bugs = bugs;
     snprintf(s->bugs_str, sizeof s->bugs_str, "%s", bugs ? v : "none");
     return RTL_ERROR_NONE;
 }
@@ -97,7 +97,7 @@ static rtl_error set_max_depth(struct rtl_settings *s, const char *v)
         n = -1;
     else if (end == v || *end || n < 0 || n > 1000)
         return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "max-depth: '%s' is not 'scene' or a depth (0..1000)", v);
-    s->max_depth = (int)n;
+    s->render.max_depth = (int)n;
     snprintf(s->max_depth_str, sizeof s->max_depth_str, "%s", n < 0 ? "scene" : v);
     return RTL_ERROR_NONE;
 }
@@ -124,7 +124,7 @@ static rtl_error set_spp(struct rtl_settings *s, const char *v)
     long long n = 0;
     rtl_error err = set_count("spp", "scene", 1, 1048576, v, &n, s->spp_str);
     if (!err)
-        s->spp = (int)n;
+        s->render.spp = (int)n;
     return err;
 }
 
@@ -137,7 +137,7 @@ static rtl_error set_sampler(struct rtl_settings *s, const char *v)
     names[n] = NULL;
     rtl_error err = set_choice("sampler", names, v, &i, s->sampler_str, sizeof s->sampler_str);
     if (!err)
-        s->sampler = rtl_sampler_type_at(i);
+        s->render.sampler = rtl_sampler_type_at(i);
     return err;
 }
 
@@ -150,7 +150,7 @@ static rtl_error set_integrator(struct rtl_settings *s, const char *v)
     names[n] = NULL;
     rtl_error err = set_choice("integrator", names, v, &i, s->integrator_str, sizeof s->integrator_str);
     if (!err)
-        s->integrator = rtl_integrator_at(i);
+        s->render.integrator = rtl_integrator_at(i);
     return err;
 }
 
@@ -159,7 +159,7 @@ static rtl_error set_seed(struct rtl_settings *s, const char *v)
     long long n = 0;
     rtl_error err = set_count("seed", NULL, 0, 4294967295ll, v, &n, s->seed_str);
     if (!err)
-        s->seed = (uint32_t)n;
+        s->render.seed = (uint32_t)n;
     return err;
 }
 
@@ -202,17 +202,24 @@ static const char *const render_names[] = {"recursive", "wavefront", NULL};
 static const char *const rebuild_names[] = {"full", "changed", "refit", NULL};
 
 #define FIELD(name) offsetof(struct rtl_settings, name)
-#define CHOICE(key_, names, field, dflt_, doc_)                                                               \
-    {.key = key_, .choices = names, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_, \
+/* A setting the render path reads: its value in rtl_settings.render. */
+#define RENDER(name) offsetof(struct rtl_settings, render.name)
+/* at_: where the value goes (FIELD or RENDER); field: its name, whose
+ * string form is field_str. */
+#define CHOICE_AT(key_, names, at_, field, dflt_, doc_)                                                          \
+    {.key = key_, .choices = names, .value_offset = at_, .str_offset = FIELD(field##_str), .dflt = dflt_,          \
      .doc = doc_}
+#define CHOICE(key_, names, field, dflt_, doc_) CHOICE_AT(key_, names, FIELD(field), field, dflt_, doc_)
 #define PARSED(key_, fn, field, dflt_, doc_)                                                                 \
     {.key = key_, .set = fn, .str_offset = FIELD(field), .dflt = dflt_, .doc = doc_}
-#define COUNT(key_, field, dflt_, lo_, hi_, doc_)                                                              \
-    {.key = key_, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_, .whole = 1,     \
-     .lo = lo_, .hi = hi_, .doc = doc_}
-#define REAL(key_, field, dflt_, what_, lo_, hi_, doc_)                                                         \
-    {.key = key_, .value_offset = FIELD(field), .str_offset = FIELD(field##_str), .dflt = dflt_, .what = what_,    \
-     .lo = lo_, .hi = hi_, .doc = doc_}
+#define COUNT_AT(key_, at_, field, dflt_, lo_, hi_, doc_)                                                     \
+    {.key = key_, .value_offset = at_, .str_offset = FIELD(field##_str), .dflt = dflt_, .whole = 1, .lo = lo_,     \
+     .hi = hi_, .doc = doc_}
+#define COUNT(key_, field, dflt_, lo_, hi_, doc_) COUNT_AT(key_, FIELD(field), field, dflt_, lo_, hi_, doc_)
+#define REAL_AT(key_, at_, field, dflt_, what_, lo_, hi_, doc_)                                                 \
+    {.key = key_, .value_offset = at_, .str_offset = FIELD(field##_str), .dflt = dflt_, .what = what_, .lo = lo_,  \
+     .hi = hi_, .doc = doc_}
+#define REAL(key_, field, dflt_, what_, lo_, hi_, doc_) REAL_AT(key_, FIELD(field), field, dflt_, what_, lo_, hi_, doc_)
 
 static const struct setting {
     const char *key;
@@ -233,7 +240,7 @@ static const struct setting {
         "a name from rtl_accel_name()"),
     PARSED("threads", set_threads, threads_str, "0",
         "0 (all cores) or a count"),
-    CHOICE("cull", cull_names, cull, "primary",
+    CHOICE_AT("cull", cull_names, RENDER(cull), cull, "primary",
         "none | primary | all: skip triangles facing away from camera rays only, or from every ray; the "
         "course's references cull camera rays"),
     CHOICE("split-axis", split_axis_names, split_axis, "longest",
@@ -264,20 +271,20 @@ static const struct setting {
     PARSED("integrator", set_integrator, integrator_str, "whitted",
         "a name from rtl_integrator_name(): what computes the light along a ray (whitted, the course's; "
         "normals, the shading normal as colour)"),
-    REAL("adaptive", adaptive, "0", "a standard-error target in levels of 255 (0: off)", 0, 255,
+    REAL_AT("adaptive", RENDER(adaptive), adaptive, "0", "a standard-error target in levels of 255 (0: off)", 0, 255,
         "0..255: 0, or the target of adaptive sampling: a pixel stops once the standard error of its mean "
         "(each channel's, clamped samples, 0..255 units) is at most this; the sample count is the cap (0: "
         "off)"),
-    COUNT("adaptive-min", adaptive_min, "16", 1, 1048576,
+    COUNT_AT("adaptive-min", RENDER(adaptive_min), adaptive_min, "16", 1, 1048576,
         "1..1048576: samples every pixel takes before the first test (then rounds that double the count)"),
-    COUNT("adaptive-window", adaptive_window, "1", 0, 8,
+    COUNT_AT("adaptive-window", RENDER(adaptive_window), adaptive_window, "1", 0, 8,
         "0..8: a pixel samples on while one within this many pixels is above the target (0: its own test alone)"),
-    COUNT("light-samples", light_samples, "1", 1, 1024,
+    COUNT_AT("light-samples", RENDER(light_samples), light_samples, "1", 1, 1024,
         "1..1024: shadow rays to each area light per hit, averaged"),
     CHOICE("packet", packet_names, packet, "1",
         "1 | 8 | 16: rays a benchmark query takes at a time (rtlab bench): single rays, or packets over 4x2 "
         "or 4x4 pixel blocks and as many shadow rays"),
-    CHOICE("render", render_names, render, "wavefront",
+    CHOICE_AT("render", render_names, RENDER(render), render, "wavefront",
         "wavefront: a pixel block's samples traced a bounce at a time, each kind of ray in packets | "
         "recursive: a sample at a time, its rays one at a time; both sum a sample's terms in one order, so "
         "the same bytes (wavefront needs a structure with packet queries and no adaptive sampling; else "
@@ -285,7 +292,7 @@ static const struct setting {
     CHOICE("motion", motion_names, motion, "swept",
         "swept | lerp: how the binary BVHs' top level bounds moving objects: a box over the whole exposure, "
         "or boxes at time 0 and 1 interpolated at the ray's time (the other structures always sweep)"),
-    CHOICE("fast-math", off_on_names, fast_math, "off",
+    CHOICE_AT("fast-math", off_on_names, RENDER(fast), fast_math, "off",
         "off | on: approximate pow (the Phong exponent) and normalisations on the shading path; hits are unchanged"),
     REAL("scale", scale, "1", "a resolution scale", 0.01, 1,
         "0.01..1: trace scale x the camera's resolution, resampled (bilinear) to its size: a preview; "
@@ -294,16 +301,16 @@ static const struct setting {
         "float | double: the whole path (rays, intersections, structures, shading) in double, by "
         "librtlab_double, the core compiled with rtl_real = double; it has every structure but bvh-wide's and"
         " embree (float kernels)"),
-    CHOICE("stats", off_on_names, stats, "off",
+    CHOICE_AT("stats", off_on_names, RENDER(stats), stats, "off",
         "off | on: count rays and tests"),
     PARSED("stage", set_stage, stage_str, "glossy",
         "a name from rtl_stage_name(): stop shading at that course milestone (glossy: all of them)"),
     PARSED("bug", set_bugs, bugs_str, "none",
         "none, or names from rtl_bug_name() joined by commas: classic mistakes"),
-    CHOICE("tri-test", tri_test_names, tri_test, "mt",
+    CHOICE_AT("tri-test", tri_test_names, RENDER(tri_test), tri_test, "mt",
         "mt (Moller-Trumbore, edges widened by IntersectionTestEpsilon) | watertight (Woop, Benthin and Wald "
         "2013: no ray slips between triangles sharing an edge, no epsilon)"),
-    CHOICE("offset", offset_names, offset, "fixed",
+    CHOICE_AT("offset", offset_names, RENDER(offset), offset, "fixed",
         "fixed: secondary rays start ShadowRayEpsilon off the surface | scaled: the hit point rebuilt on the "
         "surface, moved by ulps of its size"),
     CHOICE("instances", instances_names, instances, "shared",

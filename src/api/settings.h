@@ -3,41 +3,26 @@
 #define RTL_SETTINGS_H
 
 #include "accel/accel.h"
-#include "render/trace.h"
+#include "render/params.h"
 #include "rtlab.h"
 
 struct rtl_settings {
+    /* What a render reads of the settings, filled in place by the table
+     * (settings.c): the render path takes these as they are. */
+    rtl_render_params render;
     const rtl_accel_type *accel;
-    int threads; /* 0: all cores */
     /* Settings chosen from a list hold the index of their value, which is
      * the enum named in the comment. */
-    int cull;       /* rtl_cull_mode */
     int split_axis; /* rtl_split_axis */
     int sah_bins;
     float grid_lambda;
     float sbvh_budget;
     float kd_traverse, kd_isect;
     float frames; /* renders the structure is to serve (auto weighs its build by them) */
-    int max_depth;  /* recursion cap; -1: the scene's MaxRecursionDepth */
-    int spp;        /* samples per pixel; -1: each camera's NumSamples */
-    const rtl_sampler_type *sampler;
-    const struct rtl_integrator *integrator;
-    uint32_t seed;  /* of every random number a render draws */
-    float adaptive; /* the standard-error target; 0: uniform sampling */
-    int adaptive_min; /* samples before the first test */
-    int adaptive_window; /* a pixel samples on while any within this many pixels is uncertain */
-    int light_samples; /* shadow rays per area light per hit */
     int packet;     /* 0: single rays, 1: packets of 8, 2: of 16 (bench) */
-    int render;     /* rtl_render_path */
     int motion;     /* rtl_motion_mode */
-    int fast_math;  /* 0 off, 1 on */
     float scale;    /* of the resolution rendered, resampled to the camera's */
     int precision;  /* 0 float, 1 double (librtlab_double) */
-    int stats;      /* 0 off, 1 on */
-    rtl_stage stage;
-    unsigned bugs;
-    int tri_test;   /* rtl_tri_test */
-    int offset;     /* rtl_offset_mode */
     int instances;  /* 0 shared, 1 flatten */
     int levels;     /* rtl_levels */
     int rebuild;    /* rtl_rebuild: a sequence's next frame */
