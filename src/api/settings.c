@@ -128,14 +128,25 @@ static rtl_error set_spp(struct rtl_settings *s, const char *v)
     return err;
 }
 
-static rtl_error set_sampler(struct rtl_settings *s, const char *v)
+/* One name of a registry of n (at most 15) whose i-th is name_of(i): its
+ * index into *index. */
+static rtl_error set_named(const char *key, int n, const char *(*name_of)(int), const char *v, int *index, char *str)
 {
     const char *names[16];
-    int n = rtl_sampler_type_count() < 15 ? rtl_sampler_type_count() : 15, i;
-    for (i = 0; i < n; i++)
-        names[i] = rtl_sampler_type_at(i)->name;
+    n = n < 15 ? n : 15;
+    for (int i = 0; i < n; i++)
+        names[i] = name_of(i);
     names[n] = NULL;
-    rtl_error err = set_choice("sampler", names, v, &i, s->sampler_str, sizeof s->sampler_str);
+    return set_choice(key, names, v, index, str, 16);
+}
+
+static const char *sampler_name(int i) { return rtl_sampler_type_at(i)->name; }
+static const char *integrator_name(int i) { return rtl_integrator_at(i)->name; }
+
+static rtl_error set_sampler(struct rtl_settings *s, const char *v)
+{
+    int i;
+    rtl_error err = set_named("sampler", rtl_sampler_type_count(), sampler_name, v, &i, s->sampler_str);
     if (!err)
         s->render.sampler = rtl_sampler_type_at(i);
     return err;
@@ -143,12 +154,8 @@ static rtl_error set_sampler(struct rtl_settings *s, const char *v)
 
 static rtl_error set_integrator(struct rtl_settings *s, const char *v)
 {
-    const char *names[16];
-    int n = rtl_integrator_type_count() < 15 ? rtl_integrator_type_count() : 15, i;
-    for (i = 0; i < n; i++)
-        names[i] = rtl_integrator_at(i)->name;
-    names[n] = NULL;
-    rtl_error err = set_choice("integrator", names, v, &i, s->integrator_str, sizeof s->integrator_str);
+    int i;
+    rtl_error err = set_named("integrator", rtl_integrator_type_count(), integrator_name, v, &i, s->integrator_str);
     if (!err)
         s->render.integrator = rtl_integrator_at(i);
     return err;
