@@ -21,8 +21,11 @@ frames): each sequence x variant is rendered in one run, each scene loaded
 as the next of the one before, and frame by frame alone, both timed whole;
 every frame must be byte-identical to its scene rendered alone.
 
+A config with kind = "stability" renders the adversarial scenes of
+experiments/stability with each variant's method (python/rtlab/stability.py).
+
 Each kind is a module of its own (images.py, frames.py, cheapest.py,
-converge.py) with a KIND of one protocol (kind.py: run, markdown, CSV
+converge.py, stability.py) with a KIND of one protocol (kind.py: run, markdown, CSV
 fields and rows); this file reads the config, dispatches and writes.
 """
 import argparse
@@ -31,12 +34,12 @@ import json
 import sys
 from pathlib import Path
 
-from . import cheapest, config as cfg, converge, frames, images
+from . import cheapest, config as cfg, converge, frames, images, stability
 from .errors import RtlabError
 from .results import machine
 from .scene import accelerators
 
-KINDS = {k.name: k for k in (images.KIND, frames.KIND, cheapest.KIND, converge.KIND)}
+KINDS = {k.name: k for k in (images.KIND, frames.KIND, cheapest.KIND, converge.KIND, stability.KIND)}
 
 
 def local_runner(jobs):

@@ -52,7 +52,7 @@ from .scene import settings
 # refused, never rendered, in an experiment).
 HARNESS_OWNS = {"stats", "allow_unsupported"}
 SETTINGS = {key.replace("-", "_") for key, _, _ in settings()} - HARNESS_OWNS
-KINDS = ("images", "frames", "cheapest", "convergence")
+KINDS = ("images", "frames", "cheapest", "convergence", "stability")
 # The settings rtlab.cheapest searches: those that change the image for speed.
 KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision", "spp", "sampler", "adaptive",
          "light_samples")
@@ -186,7 +186,11 @@ def load(path):
         for i, s in enumerate(lst):
             if not isinstance(s, str):
                 raise ConfigError(f"{path}: {key}[{i}]: expected a string, got {s!r}")
-    if not course and not own and not generated:
+    kind = _get(data, "kind", str, "", path, default="images")
+    if kind == "stability" and (course or own or generated):
+        raise ConfigError(f"{path}: scenes: a stability experiment renders the adversarial scenes of "
+                          f"experiments/stability, which it generates; it takes no scene lists")
+    if not course and not own and not generated and kind != "stability":
         raise ConfigError(f"{path}: scenes: needs course_scenes, scenes or generated")
     columns = _get(data, "columns", list, "", path, default=[])
     for i, c in enumerate(columns):
@@ -195,7 +199,6 @@ def load(path):
     layout = _get(data, "layout", str, "", path, default="wide")
     if layout not in ("wide", "long"):
         raise ConfigError(f"{path}: layout: expected \"wide\" or \"long\", got {layout!r}")
-    kind = _get(data, "kind", str, "", path, default="images")
     if kind not in KINDS:
         raise ConfigError(f"{path}: kind: expected one of {', '.join(KINDS)}, got {kind!r}")
     if kind == "frames" and course:
@@ -228,7 +231,8 @@ def load(path):
     # image (or, for other scenes, the render at the defaults).
     frames = kind == "frames"
     reference = _get(data, "reference", str, "", path,
-                     default={"frames": "alone", "cheapest": "course", "convergence": "converged"}.get(kind),
+                     default={"frames": "alone", "cheapest": "course", "convergence": "converged",
+                              "stability": "robust"}.get(kind),
                      required=kind == "images")
     max_spp = _get(data, "max_spp", int, "", path, default=0)
     factor = _get(data, "factor", int, "", path, default=16)
@@ -242,6 +246,9 @@ def load(path):
                 raise ConfigError(f"{path}: {key}: must be at least {least}, got {value}")
     elif reference == "converged":
         raise ConfigError(f"{path}: reference: \"converged\" is a convergence experiment's (kind = \"convergence\")")
+    if (kind == "stability") != (reference == "robust"):
+        raise ConfigError(f"{path}: reference: a stability experiment holds each method to the robust one "
+                          f"(naive / watertight / scaled) and only it: \"robust\", got {reference!r}")
     if kind == "cheapest" and reference != "course":
         raise ConfigError(f"{path}: reference: a cheapest experiment compares with the course's image (other "
                           f"scenes: the render at the defaults): expected \"course\", got {reference!r}")

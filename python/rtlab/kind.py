@@ -1,5 +1,5 @@
 """The experiment kinds of rtlab-ablate: one module each (images.py,
-frames.py, cheapest.py, converge.py), each with a KIND object of this
+frames.py, cheapest.py, converge.py, stability.py), each with a KIND of this
 protocol, which ablate.py dispatches on by the config's `kind`."""
 import json
 import statistics

@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import RtlabError
-from .scene import Scene, accelerators
+from .scene import Scene, accelerators, settings
 
 ROOT = Path(__file__).resolve().parent.parent.parent
 GENERATOR = ROOT / "experiments" / "stability" / "generate.py"
@@ -398,19 +398,55 @@ def markdown(rows):
     return "\n".join(lines) + "\n" + ("\n" + structures if structures else "")
 
 
+CSV_FIELDS = ["scene", "kind", *AXES, "cracks", "acne_pct", "leaks_pct", "flicker_pct", "off_pct", "nan", "crashed",
+              "error", "ms", "structures", "build_ms", "bytes", "tests_per_ray", "refs_per_prim", "naive_px"]
+
+
 def write(out_dir, rows):
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    fields = ["scene", "kind", *AXES, "cracks", "acne_pct", "leaks_pct", "flicker_pct", "off_pct", "nan", "crashed",
-              "error", "ms", "structures", "build_ms", "bytes", "tests_per_ray", "refs_per_prim", "naive_px"]
     with open(out_dir / "results.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields)
+        w = csv.DictWriter(f, fieldnames=CSV_FIELDS, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
     (out_dir / "results.json").write_text(json.dumps(rows, indent=1) + "\n")
     table = markdown(rows)
     (out_dir / "table.md").write_text(table)
     return table
+
+
+class Stability:
+    """kind = "stability": each [[variant]] a method (accel, cull, tri_test,
+    offset, precision; the library's defaults where it names none), over
+    every adversarial scene of experiments/stability, generated into the
+    results folder. Renders run here, each scene in a child process (a
+    crash costs one render), not through the runner."""
+    name = "stability"
+
+    def run(self, conf, runner, course_override, image_dir, log):
+        out = Path(image_dir).parent if image_dir else Path("build") / "stability" / conf.name
+        generate(out / "scenes")
+        defaults = {k.replace("-", "_"): d for k, d, _ in settings()}
+        method_list = [{a: str(v.settings.get(a, defaults[a])) for a in AXES} for v in conf.variants]
+        threads = int(conf.variants[0].settings.get("threads", 0))
+        rows = run(out / "scenes", method_list, threads, log=log)
+        names = {method_name(m): v.name for m, v in zip(method_list, conf.variants)}
+        for r in rows:
+            r.update(variant=names[method_name(r)], settings={a: r[a] for a in AXES},
+                     gate_ok=not (r["crashed"] or r["error"]))
+        return rows
+
+    def markdown(self, conf, rows):
+        return markdown(rows)
+
+    def csv_fields(self, conf, rows):
+        return ["variant", *CSV_FIELDS, "gate_ok"]
+
+    def csv_rows(self, conf, rows, meta):
+        return [{k: r.get(k) for k in self.csv_fields(conf, rows)} for r in rows]
+
+
+KIND = Stability()
 
 
 def main(argv=None):

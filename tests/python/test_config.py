@@ -193,3 +193,26 @@ def test_a_convergence_experiment_measures_against_its_converged_image(tmp_path)
 def test_a_convergence_key_out_of_place_is_refused_by_name(tmp_path, edit, message):
     with pytest.raises(config.ConfigError, match=message):
         config.load(write(tmp_path, CONV.replace('kind = "convergence"', edit)))
+
+
+STABILITY = """
+name = "s"
+kind = "stability"
+[[variant]]
+name = "robust"
+accel = "naive"
+tri_test = "watertight"
+offset = "scaled"
+"""
+
+
+def test_a_stability_experiment_holds_its_methods_to_the_robust_one(tmp_path):
+    c = config.load(write(tmp_path, STABILITY))
+    assert c.kind == "stability" and c.reference == "robust"
+    with pytest.raises(config.ConfigError, match="robust"):
+        config.load(write(tmp_path, STABILITY.replace('kind = "stability"', 'kind = "stability"\nreference = "course"')))
+
+
+def test_a_stability_experiment_takes_no_scene_lists(tmp_path):
+    with pytest.raises(config.ConfigError, match="generates"):
+        config.load(write(tmp_path, 'scenes = ["demo_small.json"]\n' + STABILITY))
