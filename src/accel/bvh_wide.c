@@ -19,16 +19,11 @@
 #include "util/error.h"
 #include "util/timer.h"
 
-/* A tree's items before the build: a triangle (stored index, id,
- * instance), a sphere, or an instance whose mesh tree is tree. */
-typedef enum item_kind { ITEM_TRI, ITEM_SPHERE, ITEM_INSTANCE } item_kind;
-
-typedef struct item {
-    item_kind kind;
-    uint32_t index; /* TRI: stored triangle; SPHERE: sphere; INSTANCE: instance */
-    uint32_t id;    /* TRI: primitive id (a mesh tree: the stored index) */
-    uint32_t inst;  /* TRI: its instance (RTL_NO_INST in a mesh tree); INSTANCE: its mesh tree */
-} item;
+/* A tree's items before the build (accel/items.h): a triangle (stored
+ * index, primitive id (a mesh tree: the stored index), instance
+ * (RTL_NO_INST in a mesh tree)), a sphere, or an instance (its mesh, whose
+ * tree it enters, in inst). */
+typedef rtl_item item;
 
 typedef struct item_list {
     item *items;
@@ -54,15 +49,6 @@ static int reserve(item_list *l, uint32_t extra)
     return 1;
 }
 
-static int add_item(item_list *l, item it, rtl_aabb box)
-{
-    if (!reserve(l, 1))
-        return 0;
-    l->items[l->n] = it;
-    l->boxes[l->n++] = box;
-    return 1;
-}
-
 /* Mesh m's triangles as items whose ids start at id and belong to inst. */
 static int add_triangles(item_list *l, const rtl_geometry *g, const rtl_mesh *m, uint32_t id, uint32_t inst,
                          const rtl_bvh_params *p)
@@ -73,7 +59,7 @@ static int add_triangles(item_list *l, const rtl_geometry *g, const rtl_mesh *m,
     rtl_aabb *boxes = l->boxes + l->n;
 #pragma omp parallel for num_threads(rtl_bvh_threads(p, m->count)) schedule(static)
     for (uint32_t k = 0; k < m->count; k++) {
-        items[k] = (item){ITEM_TRI, m->first + k, id + k, inst};
+        items[k] = (item){RTL_ITEM_TRI, m->first + k, id + k, inst};
         boxes[k] = rtl_tri_box(g, m->first + k);
     }
     l->n += m->count;
@@ -114,8 +100,8 @@ static uint32_t make_leaf(collapser *c, const rtl_bvh_node *n)
     rtl_wide_packet *pk = NULL;
     for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++) {
         const item *it = &c->items[c->bin->items[k]];
-        if (it->kind != ITEM_TRI) {
-            t->objects[t->nobjects++] = (rtl_wide_object){it->index, it->kind == ITEM_INSTANCE ? (int32_t)it->inst : -1};
+        if (it->kind != RTL_ITEM_TRI) {
+            t->objects[t->nobjects++] = (rtl_wide_object){it->index, it->kind == RTL_ITEM_INSTANCE ? (int32_t)it->inst : -1};
             continue;
         }
         if (!pk || pk->count == RTL_PACKET) {
@@ -182,7 +168,7 @@ static void count_leaves(const rtl_bvh *bin, const item *items, uint32_t *leaves
             continue;
         uint32_t tris = 0;
         for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++)
-            tris += items[bin->items[k]].kind == ITEM_TRI;
+            tris += items[bin->items[k]].kind == RTL_ITEM_TRI;
         (*leaves)++;
         *packets += (tris + RTL_PACKET - 1) / RTL_PACKET;
         *objects += n->count - tris;
@@ -273,7 +259,7 @@ typedef struct item_parts {
 static void item_part(const void *ctx, uint32_t k, rtl_aabb box, int axis, const float *planes, int n, rtl_aabb *out)
 {
     const item_parts *ip = ctx;
-    if (ip->items[k].kind == ITEM_TRI)
+    if (ip->items[k].kind == RTL_ITEM_TRI)
         rtl_tri_chop_boxes(ip->g, ip->items[k].index, box, axis, planes, n, out);
     else
         rtl_box_chop_boxes(box, axis, planes, n, out);
@@ -456,38 +442,33 @@ static int mesh_tree(wide_accel *a, const rtl_geometry *g, uint32_t mesh, const 
     return ok;
 }
 
-/* What the world tree's items are gathered into, entry by entry of the
- * top level (accel/top.h). */
-typedef struct world_fill {
+/* The world tree's instances enter their mesh's tree, built here when no
+ * instance has yet (or kept from the frame before). */
+typedef struct world_meshes {
     wide_accel *a;
     const rtl_geometry *g;
     const rtl_build_options *opt;
     const rtl_bvh_params *p;
-    item_list *l;
-} world_fill;
+} world_meshes;
 
-/* An entry's items: instance i's triangles, or the instance (its mesh's
- * tree built when no instance has yet), or sphere i. */
-static int add_world(void *ctx, rtl_top_kind kind, uint32_t i)
+static int world_mesh_box(void *ctx, uint32_t mesh, rtl_aabb *box)
 {
-    const world_fill *f = ctx;
-    const rtl_geometry *g = f->g;
-    if (kind == RTL_TOP_SPHERE)
-        return add_item(f->l, (item){ITEM_SPHERE, i, 0, 0}, rtl_sphere_box(g, i));
-    const rtl_instance *in = &g->instances[i];
-    if (kind == RTL_TOP_TRIANGLES)
-        return add_triangles(f->l, g, &g->meshes[in->mesh], in->first, i, f->p);
-    rtl_aabb box;
-    return mesh_tree(f->a, g, in->mesh, f->p, f->opt->reuse, &box) &&
-           add_item(f->l, (item){ITEM_INSTANCE, i, 0, in->mesh}, rtl_instance_box(g, in, box));
+    const world_meshes *w = ctx;
+    return mesh_tree(w->a, w->g, mesh, w->p, w->opt->reuse, box);
 }
 
-/* The world tree's items. */
+/* The world tree's items (accel/top.h). */
 static int world_items(wide_accel *a, const rtl_geometry *g, const rtl_build_options *opt, const rtl_bvh_params *p,
                        item_list *l)
 {
-    const world_fill f = {a, g, opt, p, l};
-    return rtl_top_each(g, opt->levels, add_world, (void *)&f);
+    uint64_t n = rtl_top_count(g, opt->levels);
+    if (n > UINT32_MAX - l->n || !reserve(l, (uint32_t)n))
+        return 0;
+    world_meshes w = {a, g, opt, p};
+    if (!rtl_top_items(g, opt->levels, p, world_mesh_box, &w, l->items + l->n, l->boxes + l->n))
+        return 0;
+    l->n += (uint32_t)n;
+    return 1;
 }
 
 /* Leaves of up to 8 triangles, priced as packets of 4, each at the cost of

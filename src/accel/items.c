@@ -14,36 +14,18 @@ static int alloc_items(uint64_t n, rtl_item **items, rtl_aabb **boxes)
     return *items && *boxes;
 }
 
-/* What world_items fills, entry by entry of the top level (accel/top.h). */
-typedef struct world_fill {
+/* An instance's mesh gets a structure of its own (noted in needs_mesh),
+ * and its box for now is its triangles'. */
+typedef struct mesh_need {
     const rtl_geometry *g;
     uint8_t *needs_mesh;
-    rtl_item *items;
-    rtl_aabb *boxes;
-    uint32_t k;
-} world_fill;
+} mesh_need;
 
-static int fill_world(void *ctx, rtl_top_kind kind, uint32_t i)
+static int need_mesh(void *ctx, uint32_t mesh, rtl_aabb *box)
 {
-    world_fill *f = ctx;
-    const rtl_geometry *g = f->g;
-    if (kind == RTL_TOP_SPHERE) {
-        f->boxes[f->k] = rtl_sphere_box(g, i);
-        f->items[f->k++] = (rtl_item){RTL_ITEM_SPHERE, i, 0, 0};
-        return 1;
-    }
-    const rtl_instance *in = &g->instances[i];
-    const rtl_mesh *m = &g->meshes[in->mesh];
-    if (kind == RTL_TOP_INSTANCE) {
-        f->needs_mesh[in->mesh] = 1;
-        f->boxes[f->k] = rtl_instance_box(g, in, rtl_mesh_box(g, m));
-        f->items[f->k++] = (rtl_item){RTL_ITEM_INSTANCE, i, 0, 0};
-        return 1;
-    }
-    for (uint32_t t = 0; t < m->count; t++) {
-        f->boxes[f->k] = rtl_tri_box(g, m->first + t);
-        f->items[f->k++] = (rtl_item){RTL_ITEM_TRI, m->first + t, in->first + t, i};
-    }
+    const mesh_need *n = ctx;
+    n->needs_mesh[mesh] = 1;
+    *box = rtl_mesh_box(n->g, &n->g->meshes[mesh]);
     return 1;
 }
 
@@ -53,11 +35,12 @@ static int fill_world(void *ctx, rtl_top_kind kind, uint32_t i)
  * per mesh to put them in). */
 static int world_items(const rtl_geometry *g, uint8_t *needs_mesh, rtl_item **items, rtl_aabb **boxes, uint32_t *n)
 {
-    if (!alloc_items(rtl_top_count(g, RTL_LEVELS_1), items, boxes))
+    uint64_t count = rtl_top_count(g, RTL_LEVELS_1);
+    if (!alloc_items(count, items, boxes))
         return 0;
-    world_fill f = {g, needs_mesh, *items, *boxes, 0};
-    rtl_top_each(g, RTL_LEVELS_1, fill_world, &f);
-    *n = f.k;
+    mesh_need need = {g, needs_mesh};
+    rtl_top_items(g, RTL_LEVELS_1, NULL, need_mesh, &need, *items, *boxes);
+    *n = (uint32_t)count;
     return 1;
 }
 

@@ -16,7 +16,8 @@
 typedef enum rtl_item_kind { RTL_ITEM_TRI, RTL_ITEM_SPHERE, RTL_ITEM_INSTANCE } rtl_item_kind;
 
 /* TRI: stored triangle index, id (in a mesh's items: the triangle's place
- * in its mesh), instance; SPHERE: sphere index; INSTANCE: instance index. */
+ * in its mesh), instance; SPHERE: sphere index; INSTANCE: instance index,
+ * and its mesh in inst. */
 typedef struct rtl_item {
     uint32_t kind, index, id, inst;
 } rtl_item;

@@ -12,7 +12,8 @@
 
 #include <stdint.h>
 
-#include "accel/accel.h"
+#include "accel/bvh.h"
+#include "accel/items.h"
 
 typedef enum rtl_top_kind {
     RTL_TOP_TRIANGLES, /* instance i's triangles, each an item of the world */
@@ -30,5 +31,17 @@ uint64_t rtl_top_count(const rtl_geometry *g, rtl_levels levels);
  * sphere), until it returns 0; returns 0 then, else 1. */
 typedef int (*rtl_top_fn)(void *ctx, rtl_top_kind kind, uint32_t i);
 int rtl_top_each(const rtl_geometry *g, rtl_levels levels, rtl_top_fn fn, void *ctx);
+
+/* The box of mesh's structure in its own space (the structure built
+ * first if it is not yet); 0 when it cannot be. */
+typedef int (*rtl_top_mesh_box_fn)(void *ctx, uint32_t mesh, rtl_aabb *box);
+
+/* The world's rtl_top_count items and their boxes, in rtl_top_each's
+ * order, into items and boxes: {RTL_ITEM_TRI, stored, id, instance},
+ * {RTL_ITEM_INSTANCE, instance, 0, mesh} boxed by mesh_box carried to the
+ * world, {RTL_ITEM_SPHERE, sphere}. A mesh's triangles are boxed on the
+ * threads p gives a loop over them (p NULL: one). 0 when mesh_box fails. */
+int rtl_top_items(const rtl_geometry *g, rtl_levels levels, const rtl_bvh_params *p, rtl_top_mesh_box_fn mesh_box,
+                  void *ctx, rtl_item *items, rtl_aabb *boxes);
 
 #endif

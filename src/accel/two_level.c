@@ -67,7 +67,7 @@ static void mesh_part(const void *ctx, uint32_t item, rtl_aabb box, int axis, co
 
 typedef struct top_parts {
     const rtl_geometry *g;
-    const top_item *items;
+    const rtl_item *items;
     const rtl_aabb *boxes;
 } top_parts;
 
@@ -194,63 +194,51 @@ void rtl_two_level_release(void *impl)
     free(tl);
 }
 
-/* What the top tree's items are gathered into, entry by entry of the top
- * level (accel/top.h). */
-typedef struct top_fill {
+/* The top tree's instances enter their mesh's tree, built here when no
+ * instance has yet (or kept from the frame before); its root box is the
+ * instance's. */
+typedef struct top_meshes {
     two_level *tl;
     const rtl_geometry *g;
     const rtl_bvh_params *p;
     const rtl_build_options *opt;
-    top_item *items;
-    rtl_aabb *boxes;
-    uint32_t n;
-} top_fill;
+} top_meshes;
 
-/* An entry's top items: instance i's triangles, or the instance of its
- * mesh (whose tree is built when no instance has yet), or sphere i. */
-static int add_top(void *ctx, rtl_top_kind kind, uint32_t i)
+static int top_mesh_box(void *ctx, uint32_t mesh, rtl_aabb *box)
 {
-    top_fill *f = ctx;
-    const rtl_geometry *g = f->g;
-    if (kind == RTL_TOP_SPHERE) {
-        f->items[f->n] = (top_item){NULL, -1, RTL_NO_INST, i, 0};
-        f->boxes[f->n++] = rtl_sphere_box(g, i);
-        return 1;
-    }
-    const rtl_instance *in = &g->instances[i];
-    const rtl_mesh *mesh = &g->meshes[in->mesh];
-    if (kind == RTL_TOP_TRIANGLES) {
-        top_item *items = f->items + f->n;
-        rtl_aabb *boxes = f->boxes + f->n;
-#pragma omp parallel for num_threads(rtl_bvh_threads(f->p, mesh->count)) schedule(static)
-        for (uint32_t k = 0; k < mesh->count; k++) {
-            items[k] = (top_item){NULL, -1, i, mesh->first + k, in->first + k};
-            boxes[k] = rtl_tri_box(g, mesh->first + k);
-        }
-        f->n += mesh->count;
-        return 1;
-    }
-    mesh_bvh *m = &f->tl->meshes[in->mesh];
-    if (!m->bvh.nnodes && !mesh_tree(f->tl, g, in->mesh, f->p, f->opt->reuse))
+    const top_meshes *t = ctx;
+    mesh_bvh *m = &t->tl->meshes[mesh];
+    if (!m->bvh.nnodes && !mesh_tree(t->tl, t->g, mesh, t->p, t->opt->reuse))
         return 0;
-    f->items[f->n] = (top_item){m, in->xform, i, in->first - mesh->first, 0};
-    f->boxes[f->n++] = rtl_instance_box(g, in, rtl_bvh_node_box(&m->bvh.nodes[0]));
+    *box = rtl_bvh_node_box(&m->bvh.nodes[0]);
     return 1;
+}
+
+/* A top item (accel/top.h) as a leaf slot holds it: an instance with its
+ * mesh's tree and transform at hand. */
+static top_item top_item_of(const two_level *tl, const rtl_geometry *g, const rtl_item *it)
+{
+    if (it->kind == RTL_ITEM_TRI)
+        return (top_item){NULL, -1, it->inst, it->index, it->id};
+    if (it->kind == RTL_ITEM_SPHERE)
+        return (top_item){NULL, -1, RTL_NO_INST, it->index, 0};
+    const rtl_instance *in = &g->instances[it->index];
+    return (top_item){&tl->meshes[in->mesh], in->xform, it->index, in->first - g->meshes[in->mesh].first, 0};
 }
 
 static void top_part(const void *ctx, uint32_t item, rtl_aabb box, int axis, const rtl_real *planes, int n,
                      rtl_aabb *out)
 {
     const top_parts *tp = ctx;
-    const top_item *it = &tp->items[item];
-    if (!it->m && it->inst != RTL_NO_INST)
+    const rtl_item *it = &tp->items[item];
+    if (it->kind == RTL_ITEM_TRI)
         rtl_tri_chop_boxes(tp->g, it->index, box, axis, planes, n, out);
     else
         rtl_box_chop_boxes(box, axis, planes, n, out);
 }
 
 /* The top tree's leaf slots in leaf order, with their triangles' copies. */
-static int lay_out_top(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, const top_item *items)
+static int lay_out_top(two_level *tl, const rtl_geometry *g, const rtl_bvh_params *p, const rtl_item *items)
 {
     const uint32_t n = tl->top.nitems;
     if (!(tl->items = rtl_alloc_large((n ? n : 1) * sizeof *tl->items)) ||
@@ -258,7 +246,7 @@ static int lay_out_top(two_level *tl, const rtl_geometry *g, const rtl_bvh_param
         return 0;
 #pragma omp parallel for num_threads(rtl_bvh_threads(p, n)) schedule(static)
     for (uint32_t k = 0; k < n; k++) {
-        tl->items[k] = items[tl->top.items[k]];
+        tl->items[k] = top_item_of(tl, g, &items[tl->top.items[k]]);
         if (!tl->items[k].m && tl->items[k].inst != RTL_NO_INST)
             tl->tris[k] = g->tris[tl->items[k].index];
     }
@@ -325,12 +313,12 @@ void *rtl_two_level_build(const rtl_geometry *g, const rtl_bvh_params *p, const 
     two_level *tl = calloc(1, sizeof *tl);
     uint32_t n = (uint32_t)rtl_top_count(g, levels);
     rtl_aabb *boxes = rtl_alloc_large((n ? n : 1) * sizeof *boxes);
-    top_item *items = rtl_alloc_large((n ? n : 1) * sizeof *items);
+    rtl_item *items = rtl_alloc_large((n ? n : 1) * sizeof *items);
     int ok = tl && boxes && items && (tl->meshes = calloc(g->nmeshes ? g->nmeshes : 1, sizeof *tl->meshes));
     if (tl)
         tl->nmeshes = g->nmeshes, tl->levels = levels, tl->spatial = p->method == RTL_SPLIT_SPATIAL;
-    top_fill fill = {tl, g, p, opt, items, boxes, 0};
-    ok = ok && rtl_top_each(g, levels, add_top, &fill);
+    top_meshes meshes = {tl, g, p, opt};
+    ok = ok && rtl_top_items(g, levels, p, top_mesh_box, &meshes, items, boxes);
     const top_parts parts = {g, items, boxes};
     rtl_bvh_params tp = *p;
     tp.part = top_part, tp.part_ctx = &parts;
