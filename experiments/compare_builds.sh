@@ -1,14 +1,16 @@
 #!/bin/bash
 # Two builds' render phase side by side: OLD and NEW are two rtlab
 # programs (a worktree of the revision before a change, built, and this
-# one); each row the median of ROUNDS alternated runs on 2 threads of the
+# one); each row the median of ROUNDS alternated runs on THREADS threads
+# (default 2; 1 is steadier on a shared VM, where two threads' times are
+# bimodal) of the
 # HW3 course scenes at 16 samples (a sixth to a sixtieth of their own) and the five seed scenes, on
 # both render paths, and NEW / OLD. docs/performance.md keeps the tables.
-#   experiments/compare_builds.sh /work/base/build/rtlab build/rtlab [ROUNDS]
-OLD=$1 NEW=$2 ROUNDS=${3:-5}
+#   [THREADS=1] experiments/compare_builds.sh /work/base/build/rtlab build/rtlab [ROUNDS]
+OLD=$1 NEW=$2 ROUNDS=${3:-5} THREADS=${THREADS:-2}
 S=${RTLAB_COURSE:-$(dirname "$0")/../../shared/scenes/course}
 out=$(mktemp -d)
-run() { "$1" --threads 2 -o "$out" "${@:2}" 2>&1 | grep -o "render [0-9.]* ms" | head -1 | awk '{print $2}'; }
+run() { "$1" --threads "$THREADS" -o "$out" "${@:2}" 2>&1 | grep -o "render [0-9.]* ms" | head -1 | awk '{print $2}'; }
 med() { printf '%s\n' "$@" | sort -n | sed -n "$(( ($# + 1) / 2 ))p"; }
 echo "| scene, settings | old ms | new ms | new / old |"
 echo "|---|---|---|---|"

@@ -97,11 +97,18 @@ const rtl_bsdf_type *rtl_specular_find(const char *name);
  * r itself unless b->glossy. */
 rtl_vec3 rtl_glossy_dir(const rtl_bsdf *b, rtl_vec3 r, rtl_real u1, rtl_real u2);
 
-/* The mirror reflection of s->wo about s->n (perturbed when b->glossy,
- * then starting on the front), weighed by tint x share: the reflection
- * lobe of every specular kind. */
-rtl_bsdf_sample rtl_reflection_lobe(const rtl_bsdf *b, const rtl_surface *s, rtl_medium medium, rtl_vec3 tint,
-                                    rtl_real share, rtl_real u1, rtl_real u2);
+/* Into *out, the mirror reflection of s->wo about s->n (perturbed when
+ * b->glossy, then starting on the front), weighed by tint x share: the
+ * reflection lobe of every specular kind. (Inline, filling *out in place:
+ * a struct returned and copied cost cornellbox_recursive 2 %.) */
+static inline void rtl_reflection_lobe(const rtl_bsdf *b, const rtl_surface *s, rtl_medium medium, rtl_vec3 tint,
+                                       rtl_real share, rtl_real u1, rtl_real u2, rtl_bsdf_sample *out)
+{
+    out->wi = rtl_glossy_dir(b, v3_reflect(v3_neg(s->wo), s->n), u1, u2);
+    out->weight = tint, out->share = share, out->pdf = RTL_R(0.0);
+    out->side = b->glossy ? RTL_R(1.0) : RTL_R(0.0);
+    out->kind = RTL_RAY_REFLECTION, out->medium = medium;
+}
 
 /* eval and pdf of a kind whose lobes are all delta: zero. */
 rtl_vec3 rtl_bsdf_no_eval(const rtl_bsdf *b, const rtl_surface *s, rtl_vec3 wi, rtl_real cos_i);

@@ -16,7 +16,7 @@ static int sample(const rtl_bsdf *b, const rtl_surface *s, rtl_medium medium, rt
 {
     rtl_real cos_i = rtl_maxf(RTL_R(0.0), v3_dot(s->n, s->wo));
     rtl_real fr = rtl_fresnel_conductor(cos_i, b->eta, b->k);
-    *out = rtl_reflection_lobe(b, s, medium, b->mirror, fr, u1, u2);
+    rtl_reflection_lobe(b, s, medium, b->mirror, fr, u1, u2, out);
     return 1;
 }
 

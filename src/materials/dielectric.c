@@ -49,7 +49,7 @@ static int sample(const rtl_bsdf *b, const rtl_surface *s, rtl_medium medium, rt
     rtl_real fr = rtl_fresnel_dielectric(cos_i, eta_i, eta_t);
     const rtl_vec3 white = v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0));
     rtl_real glossy = b->glossy ? RTL_R(1.0) : RTL_R(0.0);
-    out[0] = rtl_reflection_lobe(b, s, medium, white, fr, u1, u2);
+    rtl_reflection_lobe(b, s, medium, white, fr, u1, u2, &out[0]);
     rtl_vec3 dir;
     if (fr >= RTL_R(1.0) || !rtl_refract(s->wo, s->n, eta_i / eta_t, &dir))
         return 1;

@@ -13,14 +13,6 @@ rtl_vec3 rtl_glossy_dir(const rtl_bsdf *b, rtl_vec3 r, rtl_real u1, rtl_real u2)
     return v3_normalize(v3_madd(v3_madd(r, u, rough * (u1 - RTL_R(0.5))), v, rough * (u2 - RTL_R(0.5))));
 }
 
-rtl_bsdf_sample rtl_reflection_lobe(const rtl_bsdf *b, const rtl_surface *s, rtl_medium medium, rtl_vec3 tint,
-                                    rtl_real share, rtl_real u1, rtl_real u2)
-{
-    rtl_vec3 r = rtl_glossy_dir(b, v3_reflect(v3_neg(s->wo), s->n), u1, u2);
-    return (rtl_bsdf_sample){r, tint, share, RTL_R(0.0), b->glossy ? RTL_R(1.0) : RTL_R(0.0), RTL_RAY_REFLECTION,
-                             medium};
-}
-
 rtl_vec3 rtl_bsdf_no_eval(const rtl_bsdf *b, const rtl_surface *s, rtl_vec3 wi, rtl_real cos_i)
 {
     (void)b, (void)s, (void)wi, (void)cos_i;

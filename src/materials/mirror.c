@@ -5,7 +5,7 @@
 static int sample(const rtl_bsdf *b, const rtl_surface *s, rtl_medium medium, rtl_real u1, rtl_real u2,
                   rtl_bsdf_sample *out)
 {
-    *out = rtl_reflection_lobe(b, s, medium, b->mirror, RTL_R(1.0), u1, u2);
+    rtl_reflection_lobe(b, s, medium, b->mirror, RTL_R(1.0), u1, u2, out);
     return 1;
 }
 

@@ -254,32 +254,12 @@ unsigned rtl_occluded_n(const rtl_tracer *tr, const rtl_ray *rays, unsigned acti
     return hit;
 }
 
-rtl_real rtl_spawn_time(const rtl_tracer *tr, const rtl_surface *s)
+rtl_real rtl_spawn_time_drawn(const rtl_tracer *tr)
 {
-    if (!(tr->bugs & RTL_BUG_TIME_PER_RAY) || !tr->sampler)
-        return s->time;
     rtl_pixel_sampler *ps = tr->sampler;
     return rtl_sample_hash(ps->key, (uint64_t)ps->index << 20 | ps->spawned++, RTL_DIM_TIME);
 }
 
-/* The ray leaving on side (+1: the side of s->ng, -1: the other). */
-static rtl_ray spawn_on(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir, rtl_real side)
-{
-    rtl_real time = rtl_spawn_time(tr, s);
-    if (tr->offset == RTL_OFFSET_SCALED)
-        return (rtl_ray){rtl_offset_scaled(s->p, v3_scale(s->ng, side), s->size), dir, time};
-    return (rtl_ray){v3_madd(s->p, s->ng, side * tr->scene->shadow_eps), dir, time};
-}
-
-rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)
-{
-    return spawn_on(tr, s, dir, v3_dot(dir, s->ng) >= RTL_R(0.0) ? RTL_R(1.0) : -RTL_R(1.0));
-}
-
-rtl_ray rtl_spawn_ray_side(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir, rtl_real side)
-{
-    return spawn_on(tr, s, dir, side);
-}
 
 void rtl_surface_sample(const rtl_tracer *tr, const rtl_surface *s, uint32_t slot, rtl_real *a, rtl_real *b)
 {

@@ -99,8 +99,14 @@ unsigned rtl_closest_hits(const rtl_tracer *tr, const rtl_ray *rays, unsigned ac
 unsigned rtl_occluded_n(const rtl_tracer *tr, const rtl_ray *rays, unsigned active, rtl_ray_kind kind);
 
 /* The time of a ray the surface spawns: the surface's (its ray's), or,
- * under the time-per-ray bug, a new one. */
-rtl_real rtl_spawn_time(const rtl_tracer *tr, const rtl_surface *s);
+ * under the time-per-ray bug, a new one (rtl_spawn_time_drawn). */
+rtl_real rtl_spawn_time_drawn(const rtl_tracer *tr);
+static inline rtl_real rtl_spawn_time(const rtl_tracer *tr, const rtl_surface *s)
+{
+    if (!(tr->bugs & RTL_BUG_TIME_PER_RAY) || !tr->sampler)
+        return s->time;
+    return rtl_spawn_time_drawn(tr);
+}
 
 /* This sample's point of bounce dimension slot (sample/sampler.h) at the
  * surface's depth, or the centre (0.5, 0.5) without a sampler: the
@@ -113,9 +119,25 @@ void rtl_surface_sample(const rtl_tracer *tr, const rtl_surface *s, uint32_t slo
 void rtl_surface_sample_part(const rtl_tracer *tr, const rtl_surface *s, uint32_t slot, uint32_t parts, uint32_t k,
                              rtl_real *a, rtl_real *b);
 
+/* The ray along dir leaving on side (+1: the side of s->ng, -1: the
+ * other), its origin moved off the surface as tr->offset says. Inline:
+ * called, the direction went through the stack and back two floats at a
+ * time, a store-forwarding stall on every spawned ray (4-7 % of a
+ * mirrored Cornell box's time). */
+static inline rtl_ray rtl_spawn_on(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir, rtl_real side)
+{
+    rtl_real time = rtl_spawn_time(tr, s);
+    if (tr->offset == RTL_OFFSET_SCALED)
+        return (rtl_ray){rtl_offset_scaled(s->p, v3_scale(s->ng, side), s->size), dir, time};
+    return (rtl_ray){v3_madd(s->p, s->ng, side * tr->scene->shadow_eps), dir, time};
+}
+
 /* A secondary ray leaving the surface along dir, its origin moved to the
  * side of the geometric normal that dir points to, as tr->offset says. */
-rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir);
+static inline rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir)
+{
+    return rtl_spawn_on(tr, s, dir, v3_dot(dir, s->ng) >= RTL_R(0.0) ? RTL_R(1.0) : -RTL_R(1.0));
+}
 
 /* The same, its origin on the given side whatever dir is (+1: the side the
  * surface was met from, -1: the other): a glossy ray's, which the
@@ -124,6 +146,9 @@ rtl_ray rtl_spawn_ray(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir);
  * again (measured on cornellbox_brushed_metal, whose roughness-5
  * conductor is 1-2 levels too dark otherwise), and a rough refraction
  * inside. */
-rtl_ray rtl_spawn_ray_side(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir, rtl_real side);
+static inline rtl_ray rtl_spawn_ray_side(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 dir, rtl_real side)
+{
+    return rtl_spawn_on(tr, s, dir, side);
+}
 
 #endif
