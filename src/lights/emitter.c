@@ -87,6 +87,15 @@ static rtl_real cos_towards(rtl_vec3 n, rtl_vec3 at, rtl_vec3 p)
     return d > RTL_R(0.0) ? rtl_fabs(v3_dot(n, to_p)) / d : RTL_R(0.0);
 }
 
+/* A pdf by area at `at` (normal n) as one by solid angle seen from p:
+ * times d^2 / |cos|; 0 where the light is seen edge on. */
+static rtl_real area_to_solid_angle(rtl_real pdf_area, rtl_vec3 n, rtl_vec3 at, rtl_vec3 p)
+{
+    rtl_vec3 to_p = v3_sub(p, at);
+    rtl_real d2 = v3_dot(to_p, to_p), c = rtl_fabs(v3_dot(n, to_p));
+    return c > RTL_R(0.0) ? pdf_area * d2 * rtl_sqrt(d2) / c : RTL_R(0.0);
+}
+
 /* ---- a mesh --------------------------------------------------------------- */
 
 static rtl_light_sample mesh_sample(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_real u1, rtl_real u2,
@@ -104,14 +113,15 @@ static rtl_light_sample mesh_sample(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, 
     rtl_vec3 at = v3_add(v3_add(v3_scale(a, RTL_R(1.0) - r), v3_scale(b, v * r)), v3_scale(d, r - v * r));
     rtl_vec3 nt = v3_normalize(v3_cross(v3_sub(b, a), v3_sub(d, a)));
     rtl_real side = v3_dot(nt, v3_sub(p, at)), cos_l = cos_towards(nt, at, p);
+    rtl_real pdf = area_to_solid_angle(RTL_R(1.0) / l->area, nt, at, p);
     at = v3_madd(at, nt, side >= RTL_R(0.0) ? l->eps : -l->eps);
-    return (rtl_light_sample){rtl_lanes4_of(at), rtl_lanes4_of(v3_scale(l->radiance, l->area * cos_l))};
+    return (rtl_light_sample){rtl_lanes4_with(at, pdf), rtl_lanes4_of(v3_scale(l->radiance, l->area * cos_l))};
 }
 
-static rtl_real mesh_pdf(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at, const rtl_light_options *o)
+static rtl_real mesh_pdf(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at, rtl_vec3 nl, const rtl_light_options *o)
 {
-    (void)p, (void)n, (void)at, (void)o;
-    return RTL_R(1.0) / l->area;
+    (void)n, (void)o;
+    return area_to_solid_angle(RTL_R(1.0) / l->area, nl, at, p);
 }
 
 static void mesh_release(rtl_light *l)
@@ -134,19 +144,28 @@ const rtl_light_type rtl_light_mesh = {
 
 /* ---- a sphere ------------------------------------------------------------- */
 
+/* Whether p gets points uniform on the whole sphere rather than in the
+ * cone it subtends: inside it, and on it (a shading point of the sphere
+ * itself, which rounding puts either side: the cone from just outside is
+ * the tangent hemisphere, and its first hits a sliver about p). Sampling
+ * by area is right from anywhere; the cone is the better choice only
+ * from well outside. */
+static int sphere_by_area(rtl_real d2, rtl_real r2) { return d2 <= r2 * RTL_R(1.001); }
+
 static rtl_light_sample sphere_sample(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_real u1, rtl_real u2,
                                       const rtl_light_options *o)
 {
     (void)n, (void)o;
     rtl_vec3 w = v3_sub(l->position, p);
     rtl_real d2 = v3_dot(w, w), r2 = l->size * l->size;
-    if (d2 <= r2) { /* inside it: a point uniform on its whole area */
+    if (sphere_by_area(d2, r2)) { /* a point uniform on its whole area */
         rtl_real z = RTL_R(1.0) - RTL_R(2.0) * u1, s = rtl_sqrt(rtl_fmax(RTL_R(0.0), RTL_R(1.0) - z * z));
         rtl_real phi = RTL_R(6.283185307179586) * u2;
         rtl_vec3 nrm = v3(s * rtl_cos(phi), s * rtl_sin(phi), z), at = v3_madd(l->position, nrm, l->size);
-        rtl_real cos_l = cos_towards(nrm, at, p);
-        at = v3_madd(at, nrm, -l->eps);
-        return (rtl_light_sample){rtl_lanes4_of(at), rtl_lanes4_of(v3_scale(l->radiance, FOUR_PI * r2 * cos_l))};
+        rtl_real cos_l = cos_towards(nrm, at, p), pdf = area_to_solid_angle(RTL_R(1.0) / (FOUR_PI * r2), nrm, at, p);
+        at = v3_madd(at, nrm, v3_dot(nrm, v3_sub(p, at)) >= RTL_R(0.0) ? l->eps : -l->eps); /* towards p */
+        return (rtl_light_sample){rtl_lanes4_with(at, pdf),
+                                  rtl_lanes4_of(v3_scale(l->radiance, FOUR_PI * r2 * cos_l))};
     }
     /* The cone it subtends: cos theta uniform in [cos theta_max, 1]. */
     rtl_real d = rtl_sqrt(d2), cos_max = rtl_sqrt(rtl_fmax(RTL_R(0.0), RTL_R(1.0) - r2 / d2));
@@ -159,18 +178,18 @@ static rtl_light_sample sphere_sample(const rtl_light *l, rtl_vec3 p, rtl_vec3 n
     at = v3_madd(at, v3_normalize(v3_sub(at, l->position)), l->eps);
     rtl_real t2 = v3_dot(v3_sub(at, p), v3_sub(at, p));
     /* L / pdf as the irradiance of a point light at `at`: L t^2 / pdf. */
-    return (rtl_light_sample){rtl_lanes4_of(at), rtl_lanes4_of(v3_scale(l->radiance, t2 / pdf))};
+    return (rtl_light_sample){rtl_lanes4_with(at, pdf), rtl_lanes4_of(v3_scale(l->radiance, t2 / pdf))};
 }
 
-static rtl_real sphere_pdf(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at, const rtl_light_options *o)
+static rtl_real sphere_pdf(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at, rtl_vec3 nl, const rtl_light_options *o)
 {
-    (void)n, (void)at, (void)o;
+    (void)n, (void)nl, (void)o;
     rtl_vec3 w = v3_sub(l->position, p);
     rtl_real d2 = v3_dot(w, w), r2 = l->size * l->size;
-    if (d2 <= r2)
-        return RTL_R(1.0) / (FOUR_PI * r2); /* by area */
+    if (sphere_by_area(d2, r2)) /* uniform by area, its normal the way from the centre */
+        return area_to_solid_angle(RTL_R(1.0) / (FOUR_PI * r2), v3_normalize(v3_sub(at, l->position)), at, p);
     rtl_real cos_max = rtl_sqrt(rtl_fmax(RTL_R(0.0), RTL_R(1.0) - r2 / d2));
-    return RTL_R(1.0) / (RTL_R(6.283185307179586) * (RTL_R(1.0) - cos_max)); /* by solid angle */
+    return RTL_R(1.0) / (RTL_R(6.283185307179586) * (RTL_R(1.0) - cos_max)); /* the cone's */
 }
 
 const rtl_light_type rtl_light_sphere = {

@@ -20,15 +20,20 @@
  * cost the HW3 scenes 5-8 % of their render time. */
 #ifndef RTL_DOUBLE
 typedef float rtl_lanes4 __attribute__((vector_size(16)));
-static inline rtl_lanes4 rtl_lanes4_of(rtl_vec3 v) { return (rtl_lanes4){v.x, v.y, v.z, 0.0f}; }
+static inline rtl_lanes4 rtl_lanes4_with(rtl_vec3 v, rtl_real w) { return (rtl_lanes4){v.x, v.y, v.z, w}; }
 static inline rtl_vec3 rtl_vec3_of(rtl_lanes4 l) { return v3(l[0], l[1], l[2]); }
+static inline rtl_real rtl_lanes4_w(rtl_lanes4 l) { return l[3]; }
 #else /* doubles: four would not fit an SSE register, and this is not the fast path */
 typedef struct rtl_lanes4 {
     rtl_vec3 v;
+    rtl_real w;
 } rtl_lanes4;
-static inline rtl_lanes4 rtl_lanes4_of(rtl_vec3 v) { return (rtl_lanes4){v}; }
+static inline rtl_lanes4 rtl_lanes4_with(rtl_vec3 v, rtl_real w) { return (rtl_lanes4){v, w}; }
 static inline rtl_vec3 rtl_vec3_of(rtl_lanes4 l) { return l.v; }
+static inline rtl_real rtl_lanes4_w(rtl_lanes4 l) { return l.w; }
 #endif
+/* x, y, z and a fourth lane of 0. */
+static inline rtl_lanes4 rtl_lanes4_of(rtl_vec3 v) { return rtl_lanes4_with(v, RTL_R(0.0)); }
 
 struct rtl_scene;
 struct rtl_geometry;
@@ -69,9 +74,12 @@ typedef enum rtl_env_sampler { RTL_ENV_COSINE, RTL_ENV_UNIFORM, RTL_ENV_IMPORTAN
 /* A point a light chose to light a shading point from, and the light it
  * sends there as the intensity (W/sr) of a point light standing at it,
  * already divided by the pdf: the irradiance it gives is intensity x cos
- * / d^2 whatever the kind. */
+ * / d^2 whatever the kind. The fourth lane of `at` (rtl_lanes4_w) is the
+ * pdf by solid angle at the shading point of the direction drawn, which
+ * multiple importance sampling weighs against the BSDF's; 0 for a delta
+ * light, whose one point no other strategy finds. */
 typedef struct rtl_light_sample {
-    rtl_lanes4 at, intensity; /* x, y, z, unused (rtl_lanes4_of) */
+    rtl_lanes4 at, intensity; /* x, y, z; at's fourth lane the pdf, intensity's unused */
 } rtl_light_sample;
 
 typedef struct rtl_light_type {
@@ -97,11 +105,13 @@ typedef struct rtl_light_type {
      * there cost spheres_dof 3 % in store-forwarding stalls.) */
     rtl_light_sample (*sample)(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_real u1, rtl_real u2,
                                const rtl_light_options *o);
-    /* The pdf of sample's point `at` seen from p (1 for a delta light; by
-     * area on the light for an area light, by solid angle for an
-     * environment): what an estimator that weighs light samples against
-     * others (multiple importance sampling) needs. */
-    rtl_real (*pdf)(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at, const rtl_light_options *o);
+    /* The pdf by solid angle with which sample, asked at p (of shading
+     * normal n), draws the direction towards `at`, a point of the light
+     * whose unit normal there is nl (a ray from p met it there, or sample
+     * chose it; kinds that know their normal, or have none, ignore nl); 1
+     * for a delta light. What multiple importance sampling weighs a
+     * BSDF-sampled ray that meets the light by (integrators/path.c). */
+    rtl_real (*pdf)(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at, rtl_vec3 nl, const rtl_light_options *o);
     /* The radiance an escaped ray along r sees of it; NULL for the kinds
      * no ray sees. */
     rtl_vec3 (*escaped)(const rtl_light *l, const rtl_ray *r, const rtl_light_options *o);
@@ -145,10 +155,10 @@ struct rtl_light {
 
 /* The pdf of a delta light (point, spot, directional): 1, its one point
  * taken with certainty. */
-static inline rtl_real rtl_light_delta_pdf(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at,
+static inline rtl_real rtl_light_delta_pdf(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at, rtl_vec3 nl,
                                            const rtl_light_options *o)
 {
-    (void)l, (void)p, (void)n, (void)at, (void)o;
+    (void)l, (void)p, (void)n, (void)at, (void)nl, (void)o;
     return RTL_R(1.0);
 }
 

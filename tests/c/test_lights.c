@@ -2,8 +2,9 @@
  * environment's two mappings both ways, the solid angle they cover, the
  * piecewise-constant distribution and every environment sampler by a
  * chi-square test of its directions against its own pdf (Mitsuba 3's
- * chi2 tests), the spot light's cone, and the tone-mapping curves
- * against their published forms. What they give on rendered images is
+ * chi2 tests), the area lights' and emitters' samples likewise (by area,
+ * by the solid angle a sphere subtends), the spot light's cone, and the
+ * tone-mapping curves against their published forms. What they give on rendered images is
  * in tests/python/test_hdr.py. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -193,7 +194,7 @@ static int env_draw(const void *ctx, double u1, double u2, rtl_vec3 *d)
 static double env_pdf(const void *ctx, rtl_vec3 d)
 {
     const env_ctx *c = ctx;
-    return c->l->type->pdf(c->l, v3(0, 0, 0), c->n, d, c->o);
+    return c->l->type->pdf(c->l, v3(0, 0, 0), c->n, d, v3(0, 0, 0), c->o);
 }
 
 /* Importance sampling: directions binned by image cell (12 x 6, two
@@ -220,7 +221,7 @@ static void assert_image_samples_follow_pdf(const rtl_light *l, rtl_vec3 n, cons
             rtl_real u = ((b % BU) + (a % SUB + 0.5f) / SUB) / BU, v = ((b / BU) + (a / SUB + 0.5f) / SUB) / BV;
             rtl_vec3 d;
             if (rtl_env_dir(m, u, v, &d))
-                expected[b] += DRAWS * l->type->pdf(l, v3(0, 0, 0), n, d, o) * rtl_env_jacobian(m, u, v) /
+                expected[b] += DRAWS * l->type->pdf(l, v3(0, 0, 0), n, d, v3(0, 0, 0), o) * rtl_env_jacobian(m, u, v) /
                                (SUB * SUB * BU * BV);
         }
     assert_chi2_fits(count, expected, BU * BV);
@@ -265,7 +266,7 @@ static void an_environment_sample_sends_radiance_over_its_pdf(void **state)
         rtl_light_sample s = l.type->sample(&l, p, n, (rtl_real)chi2_uniform(&x), (rtl_real)chi2_uniform(&x), &o);
         rtl_vec3 at = rtl_vec3_of(s.at), wi = v3_scale(v3_sub(at, p), 1.0f / 3);
         assert_float_equal(v3_len(wi), 1.0, 1e-5);
-        rtl_real u, v, pdf = l.type->pdf(&l, p, n, at, &o);
+        rtl_real u, v, pdf = l.type->pdf(&l, p, n, at, v3(0, 0, 0), &o);
         rtl_env_uv(RTL_ENV_LATLONG, wi, &u, &v);
         rtl_vec3 texel = rtl_mipmap_nearest(l.image, 0, u, v);
         assert_float_equal(rtl_vec3_of(s.intensity).x, texel.x * 9 / pdf, 2e-3 * texel.x * 9 / pdf + 1e-3);
@@ -277,6 +278,90 @@ static void an_environment_sample_sends_radiance_over_its_pdf(void **state)
 
 /* Coverage 60, falloff 40 (full angles): full to 20 degrees off the axis,
  * nothing past 30, the course's step between; the bug doubles both. */
+/* ---- area lights and emitters: their samples against their pdfs ------- */
+
+/* A light sampled from the origin (normal +z), as chi2.h draws it. */
+typedef struct area_ctx {
+    const rtl_light *l;
+    const rtl_light_options *o;
+} area_ctx;
+
+static const rtl_vec3 UP = {0, 0, 1};
+
+/* Where the ray from the origin along d meets the light (its point and
+ * normal there); 0 where it misses. A quad light lies in z = l->position.z. */
+static int meets_light(const rtl_light *l, rtl_vec3 d, rtl_vec3 *at, rtl_vec3 *nl)
+{
+    if (l->type == &rtl_light_sphere) {
+        rtl_vec3 c = l->position;
+        double b = v3_dot(d, c), disc = b * b - (v3_dot(c, c) - l->size * l->size);
+        if (disc < 0)
+            return 0;
+        double t = v3_dot(c, c) > l->size * l->size ? b - sqrt(disc) : b + sqrt(disc);
+        if (t <= 0)
+            return 0;
+        *at = v3_scale(d, (rtl_real)t), *nl = v3_normalize(v3_sub(*at, c));
+        return 1;
+    }
+    if (d.z <= 0)
+        return 0;
+    *at = v3_scale(d, l->position.z / d.z), *nl = v3(0, 0, -1);
+    return fabs(at->x - l->position.x) <= 1 && fabs(at->y - l->position.y) <= 1;
+}
+
+static int area_draw(const void *ctx, double u1, double u2, rtl_vec3 *d)
+{
+    const area_ctx *c = ctx;
+    rtl_light_sample s = c->l->type->sample(c->l, v3(0, 0, 0), UP, (rtl_real)u1, (rtl_real)u2, c->o);
+    *d = v3_normalize(rtl_vec3_of(s.at));
+    rtl_vec3 at, nl;
+    if (v3_dot(*d, UP) < 0) /* behind the surface: no light there */
+        return 0;
+    /* The pdf the sample carries is the one pdf() gives for its point. */
+    assert_true(meets_light(c->l, *d, &at, &nl));
+    double p = c->l->type->pdf(c->l, v3(0, 0, 0), UP, at, nl, c->o);
+    assert_float_equal(rtl_lanes4_w(s.at), p, 2e-3 * p);
+    return 1;
+}
+
+static double area_pdf(const void *ctx, rtl_vec3 d)
+{
+    const area_ctx *c = ctx;
+    rtl_vec3 at, nl;
+    return meets_light(c->l, d, &at, &nl) ? c->l->type->pdf(c->l, v3(0, 0, 0), UP, at, nl, c->o) : 0;
+}
+
+static void assert_light_follows_its_pdf(const rtl_light *l, const char *what)
+{
+    const rtl_light_options o = {RTL_STAGE_FULL, 0, 0};
+    area_ctx c = {l, &o};
+    const chi2_sampler s = {area_draw, area_pdf, &c};
+    snprintf(chi2_case, sizeof chi2_case, "%s", what);
+    assert_hemisphere_follows_pdf(&s, UP, DRAWS, 0x9E3779B97F4A7C15ull);
+}
+
+static void every_area_light_and_emitter_draws_directions_by_its_pdf(void **state)
+{
+    (void)state;
+    const rtl_vec3 one = {1, 1, 1};
+    rtl_light area = {.type = &rtl_light_area, .position = v3(0.3f, 0, 0.6f), .normal = v3(0, 0, -1), .size = 2,
+                      .radiance = one};
+    v3_basis(area.normal, &area.u, &area.v);
+    assert_light_follows_its_pdf(&area, "AreaLight, 2 x 2 at 0.6");
+    rtl_light outside = {.type = &rtl_light_sphere, .position = v3(0.4f, 0, 1.5f), .size = 1, .radiance = one};
+    assert_light_follows_its_pdf(&outside, "LightSphere seen from outside (its cone)");
+    rtl_light inside = {.type = &rtl_light_sphere, .position = v3(0, 0.2f, 0.3f), .size = 1, .radiance = one};
+    assert_light_follows_its_pdf(&inside, "LightSphere seen from inside (by area)");
+    /* A 2 x 2 quad at 0.6 of two triangles of unequal area: by area. */
+    rtl_real tris[18] = {-0.7f, -1, 0.6f, 1.3f, -1, 0.6f, 1.3f, 1, 0.6f, -0.7f, -1, 0.6f, 1.3f, 1, 0.6f, -0.7f, 1, 0.6f};
+    float areas[2] = {2, 2};
+    rtl_light mesh = {.type = &rtl_light_mesh, .position = v3(0.3f, 0, 0.6f), .tris = tris, .ntris = 2, .area = 4,
+                      .radiance = one};
+    mesh.dist = rtl_distribution2d_make(areas, 2, 1);
+    assert_light_follows_its_pdf(&mesh, "LightMesh, a quad of two triangles");
+    rtl_distribution2d_free(mesh.dist);
+}
+
 static void a_spot_shines_full_to_half_its_falloff_and_none_past_half_its_coverage(void **state)
 {
     (void)state;
@@ -397,6 +482,7 @@ int main(void)
         cmocka_unit_test(a_black_image_has_no_distribution),
         cmocka_unit_test(every_environment_sampler_draws_directions_by_its_pdf),
         cmocka_unit_test(an_environment_sample_sends_radiance_over_its_pdf),
+        cmocka_unit_test(every_area_light_and_emitter_draws_directions_by_its_pdf),
         cmocka_unit_test(a_spot_shines_full_to_half_its_falloff_and_none_past_half_its_coverage),
         cmocka_unit_test(each_tone_curve_is_its_published_form),
         cmocka_unit_test(a_uniform_image_is_its_own_white_at_burn_zero),
