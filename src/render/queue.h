@@ -21,6 +21,12 @@ typedef struct rtl_path {
     uint32_t slot;
     int depth;  /* bounces before its hit */
     rtl_ray_kind kind; /* for the statistics and culling */
+    /* The path tracer's: the pdf (solid angle) with which the bounce that
+     * spawned it drew its direction, 0 for a camera ray or a delta lobe,
+     * and the shading point and normal there: what the light it meets
+     * weighs its emission by (multiple importance sampling). */
+    rtl_real pdf;
+    rtl_vec3 from_p, from_n;
 } rtl_path;
 
 /* A shadow segment seg.o to seg.o + seg.d: `light` goes to the sample in

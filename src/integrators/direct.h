@@ -1,0 +1,150 @@
+/* Direct light at a hit, as the integrators in this folder share it: a
+ * point each light gives for this sample, the BRDF's light from it, and
+ * the shadow segment that tests it, queued on the wave's queues or
+ * tested at once. Inline, so that each integrator's constant arguments
+ * (its dimensions, no weighing) fold away: the ray tracer's shading runs
+ * as it did before the path tracer shared it. */
+#ifndef RTL_DIRECT_H
+#define RTL_DIRECT_H
+
+#include "integrators/integrator.h"
+#include "materials/bsdf.h"
+
+/* The way from the surface to a light point at `at`: its unit direction,
+ * squared distance and cosine; 0 when the light is behind the surface,
+ * where it lights neither term. */
+typedef struct rtl_light_way {
+    rtl_vec3 wi;
+    rtl_real d2, cos_theta;
+} rtl_light_way;
+
+static inline int rtl_light_way_of(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at, rtl_light_way *w)
+{
+    rtl_vec3 to_light = v3_sub(at, s->p);
+    w->d2 = v3_dot(to_light, to_light);
+    w->wi = v3_scale(to_light, rtl_shading_rsqrt(tr, w->d2));
+    w->cos_theta = v3_dot(s->n, w->wi);
+    return w->cos_theta > RTL_R(0.0);
+}
+
+/* The shadow segment to it, as rtl_occluded traces it: one spawned ray
+ * gives its origin and its time (the time-per-ray bug draws one time a
+ * spawned ray, not two). */
+static inline rtl_ray rtl_shadow_segment(const rtl_tracer *tr, const rtl_surface *s, rtl_vec3 at,
+                                         const rtl_light_way *w)
+{
+    rtl_ray shadow = rtl_spawn_ray(tr, s, w->wi);
+    rtl_vec3 from = tr->bugs & RTL_BUG_NO_SHADOW_EPSILON ? s->p : shadow.o;
+    return (rtl_ray){from, v3_sub(at, from), shadow.time};
+}
+
+/* What a hit shades into: its BSDF, the path's sample and the weight its
+ * queued light carries; for the path tracer, what weighs a light sample
+ * against its bounce rays (NULL: nothing does). */
+typedef struct rtl_shading rtl_shading;
+/* The factor light sample wi of light l, drawn with solid-angle pdf
+ * pdf_light (parts of them a hit: rtl_light_of), is weighed by. */
+typedef rtl_real (*rtl_light_weigh)(const rtl_shading *h, const rtl_light *l, rtl_vec3 wi, rtl_real pdf_light);
+struct rtl_shading {
+    const rtl_tracer *tr;
+    rtl_queues *q;
+    const rtl_surface *s;
+    const rtl_bsdf *b;
+    uint32_t slot;
+    rtl_vec3 weight;
+    rtl_light_weigh weigh;
+    rtl_real bounce_pdf_scale; /* the path tracer's: see path.c */
+};
+
+/* The BRDF's light from a point at `at` sending `intensity` (W/sr: falls
+ * off as 1/d^2), drawn with solid-angle pdf pdf_light (what a weigh
+ * reads), unless the segment to it is blocked. With queues the
+ * segment is queued with its light times share (the part of the returned
+ * light the caller keeps), keyed by the light, and nothing is returned
+ * now. */
+static inline rtl_vec3 rtl_light_from(const rtl_shading *h, rtl_vec3 at, rtl_vec3 intensity, rtl_ray_kind kind,
+                                      uint32_t key, rtl_real share, rtl_real pdf_light)
+{
+    const rtl_tracer *tr = h->tr;
+    rtl_light_way w;
+    if (!rtl_light_way_of(tr, h->s, at, &w))
+        return v3(0, 0, 0);
+    rtl_real factor = RTL_R(1.0);
+    if (h->weigh) {
+        factor = h->weigh(h, &tr->scene->lights[key], w.wi, pdf_light);
+        if (!(factor > RTL_R(0.0)))
+            return v3(0, 0, 0);
+    }
+    int shadows = tr->stage >= RTL_STAGE_SHADOWS;
+    int now = !h->q || h->q->shadows_tested; /* the segment tested here, not later */
+    rtl_ray seg = {0};
+    if (shadows) {
+        seg = rtl_shadow_segment(tr, h->s, at, &w);
+        if (now && rtl_occluded(tr, seg.o, at, seg.time, kind))
+            return v3(0, 0, 0);
+    }
+    rtl_vec3 e = v3_scale(intensity, RTL_R(1.0) / w.d2);
+    rtl_vec3 light = v3_mul(h->b->brdf->eval(h->b, h->s, w.wi, w.cos_theta), e);
+    if (h->weigh)
+        light = v3_scale(light, factor);
+    if (shadows && h->q) {
+        rtl_shadow sh = {seg, v3_mul(h->weight, v3_scale(light, share)), h->slot, key, kind};
+        if (rtl_queue_shadow(h->q, &sh))
+            return v3(0, 0, 0);
+        if (!now && rtl_occluded(tr, seg.o, at, seg.time, kind)) /* no room in the queue: now */
+            return v3(0, 0, 0);
+    }
+    return light;
+}
+
+/* Part k of `parts` of light i's light: the point it gives for this
+ * sample's point of its dimension (the integrator's `dims` first; the
+ * centre before the area-light stage). With a weigh, the light sample's
+ * pdf goes to it. */
+static inline rtl_vec3 rtl_light_part(const rtl_shading *h, const rtl_light *l, int i, uint32_t parts, uint32_t k,
+                                      uint32_t dims)
+{
+    const rtl_tracer *tr = h->tr;
+    rtl_real u1 = RTL_R(0.5), u2 = RTL_R(0.5);
+    if (l->type->dims && tr->stage >= RTL_STAGE_AREA)
+        rtl_surface_sample_part(tr, h->s, dims + l->dim, parts, k, &u1, &u2);
+    rtl_light_sample ls = l->type->sample(l, h->s->p, h->s->n, u1, u2, &tr->light_opt);
+    rtl_ray_kind kind = l->type->flags & RTL_LIGHT_DELTA ? RTL_RAY_SHADOW : RTL_RAY_AREA_SHADOW;
+    return rtl_light_from(h, rtl_vec3_of(ls.at), rtl_vec3_of(ls.intensity), kind, (uint32_t)i,
+                          RTL_R(1.0) / (rtl_real)parts, rtl_lanes4_w(ls.at));
+}
+
+/* The light samples a hit takes of light l: light_samples for a sampled
+ * one from the area-light stage on, else one. */
+static inline uint32_t rtl_light_parts(const rtl_tracer *tr, const rtl_light *l)
+{
+    return l->type->dims && tr->stage >= RTL_STAGE_AREA && tr->light_samples > 1 ? (uint32_t)tr->light_samples : 1;
+}
+
+/* Light i's light: a delta light's one point, or the mean of its parts,
+ * the parts of one sample (the pixel's samples' parts stratified
+ * together). */
+static inline rtl_vec3 rtl_light_of(const rtl_shading *h, const rtl_light *l, int i, uint32_t dims)
+{
+    uint32_t parts = rtl_light_parts(h->tr, l);
+    if (parts == 1)
+        return rtl_light_part(h, l, i, 1, 0, dims);
+    rtl_vec3 sum = v3(0, 0, 0);
+    for (uint32_t k = 0; k < parts; k++)
+        sum = v3_add(sum, rtl_light_part(h, l, i, parts, k, dims));
+    return v3_scale(sum, RTL_R(1.0) / (rtl_real)parts);
+}
+
+/* Beer's law over the distance p's ray travelled inside its medium to
+ * the hit: the share of the light that comes through (all of it in air). */
+static inline int rtl_beer(const rtl_path *p, const rtl_hit *hit, rtl_vec3 *kept)
+{
+    rtl_vec3 a = p->medium.absorption;
+    if (a.x == RTL_R(0.0) && a.y == RTL_R(0.0) && a.z == RTL_R(0.0))
+        return 0;
+    rtl_real dist = hit->t * v3_len(p->ray.d);
+    *kept = v3(rtl_exp(-a.x * dist), rtl_exp(-a.y * dist), rtl_exp(-a.z * dist));
+    return 1;
+}
+
+#endif
