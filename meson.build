@@ -70,6 +70,7 @@ core_sources = files(
   'src/image/tonemap.c',
   'src/integrators/integrator.c',
   'src/integrators/normals.c',
+  'src/integrators/path.c',
   'src/integrators/whitted.c',
   'src/lights/area.c',
   'src/lights/directional.c',

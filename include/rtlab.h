@@ -145,9 +145,36 @@ RTL_API const char *rtl_integrator_description(int index);
  *   sampler = "stratified"
  *       a name from rtl_sampler_name(): how each dimension's values are
  *       placed (stratified, independent, halton, sobol)
- *   integrator = "whitted"
- *       a name from rtl_integrator_name(): what computes the light along a
- *       ray (whitted, the course's; normals, the shading normal as colour)
+ *   integrator = "scene"
+ *       scene (each camera's Renderer: RayTracing is whitted, PathTracing
+ *       path) | a name from rtl_integrator_name(): what computes the light
+ *       along a ray (whitted, the course's ray tracer; path, its path
+ *       tracer; normals, the shading normal as colour)
+ *   bsdf-sampling = "scene"
+ *       scene (each camera's RendererParams: ImportanceSampling or not) |
+ *       uniform (over the hemisphere) | importance (each BRDF's own): how
+ *       the path tracer draws its bounces
+ *   nee = "scene"
+ *       scene (RendererParams: NextEventEstimation) | off | on: the path
+ *       tracer samples emitters and environments at each hit (lights no
+ *       ray can meet it always samples)
+ *   mis = "scene"
+ *       scene (RendererParams: MIS_BALANCE, MIS_POWER) | off | balance |
+ *       power: with nee, light found both ways weighed by this heuristic
+ *       (off: a bounce ray that meets a sampled light adds nothing)
+ *   roulette = "scene"
+ *       scene (RendererParams: RussianRoulette) | off | on: past min-depth
+ *       a path ends with the chance its throughput gives, its survivors
+ *       reweighed
+ *   min-depth = "scene"
+ *       scene (each camera's MinRecursionDepth) | 0..1000: bounces the
+ *       path tracer's roulette leaves alone
+ *   splitting = "scene"
+ *       scene (each camera's SplittingFactor) | 1..1024: rays the path
+ *       tracer sends on from the first hit
+ *   sample-max = "scene"
+ *       scene (each camera's SampleMaxVal) | 0 (none) | a bound: each
+ *       path-traced sample's channels clamped to it (biased, less noise)
  *   adaptive = "0"
  *       0..255: 0, or the target of adaptive sampling: a pixel stops once
  *       the standard error of its mean (each channel's, clamped samples,
@@ -200,9 +227,9 @@ RTL_API const char *rtl_integrator_description(int index);
  *       embree (float kernels)
  *   stats = "off"
  *       off | on: count rays and tests
- *   stage = "tonemap"
+ *   stage = "mis"
  *       a name from rtl_stage_name(): stop shading at that course
- *       milestone (tonemap, the last: all of them)
+ *       milestone (mis, the last: all of them)
  *   bug = "none"
  *       none, or names from rtl_bug_name() joined by commas: classic
  *       mistakes
@@ -340,6 +367,9 @@ RTL_API int rtl_scene_camera_width(const rtl_scene *scene, int camera);
 RTL_API int rtl_scene_camera_height(const rtl_scene *scene, int camera);
 /* NumSamples: the samples per pixel the camera asks for (1 when absent). */
 RTL_API int rtl_scene_camera_samples(const rtl_scene *scene, int camera);
+/* Renderer: 1 for a PathTracing camera (rendered by the path integrator
+ * unless the integrator setting names another), 0 for RayTracing. */
+RTL_API int rtl_scene_camera_path_tracing(const rtl_scene *scene, int camera);
 
 /* Lays out the geometry (instances shared or flattened, transformation
  * bugs) and builds the accelerator the settings name over it (a no-op when

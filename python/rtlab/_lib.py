@@ -70,6 +70,7 @@ _PROTOTYPES = {
     "rtl_scene_camera_width": (c_int, [c_void_p, c_int]),
     "rtl_scene_camera_height": (c_int, [c_void_p, c_int]),
     "rtl_scene_camera_samples": (c_int, [c_void_p, c_int]),
+    "rtl_scene_camera_path_tracing": (c_int, [c_void_p, c_int]),
     "rtl_scene_commit": (c_int, [c_void_p, c_void_p]),
     "rtl_scene_build_ms": (c_double, [c_void_p]),
     "rtl_scene_layout_ms": (c_double, [c_void_p]),

@@ -7,7 +7,7 @@ import numpy as np
 from ._lib import BenchResult, lib
 from .errors import RtlabError
 
-Camera = namedtuple("Camera", "index id image_name width height samples")
+Camera = namedtuple("Camera", "index id image_name width height samples path_tracing")
 
 
 def _error():
@@ -213,7 +213,7 @@ class Scene:
         h = self._h()
         return [Camera(i, _text(lib.rtl_scene_camera_id(h, i)), _text(lib.rtl_scene_camera_image_name(h, i)),
                        lib.rtl_scene_camera_width(h, i), lib.rtl_scene_camera_height(h, i),
-                       lib.rtl_scene_camera_samples(h, i))
+                       lib.rtl_scene_camera_samples(h, i), bool(lib.rtl_scene_camera_path_tracing(h, i)))
                 for i in range(lib.rtl_scene_camera_count(h))]
 
     @property

@@ -337,6 +337,12 @@ int rtl_scene_camera_samples(const rtl_scene *s, int i)
     return c ? c->num_samples : 0;
 }
 
+int rtl_scene_camera_path_tracing(const rtl_scene *s, int i)
+{
+    const rtl_camera *c = camera_at(s, i);
+    return c ? c->path_tracing : 0;
+}
+
 double rtl_scene_progress(const rtl_scene *s)
 {
     if (!s)

@@ -194,11 +194,50 @@ static rtl_error set_sampler(struct rtl_settings *s, const char *v)
 
 static rtl_error set_integrator(struct rtl_settings *s, const char *v)
 {
+    if (!strcmp(v, "scene")) { /* each camera's Renderer */
+        s->render.integrator = NULL;
+        snprintf(s->integrator_str, sizeof s->integrator_str, "scene");
+        return RTL_ERROR_NONE;
+    }
     int i;
     rtl_error err = set_named("integrator", rtl_integrator_type_count(), integrator_name, v, &i, s->integrator_str);
     if (!err)
         s->render.integrator = rtl_integrator_at(i);
     return err;
+}
+
+/* "scene" (every camera's MinRecursionDepth, SplittingFactor), or one
+ * for all. */
+static rtl_error set_min_depth(struct rtl_settings *s, const char *v)
+{
+    long long n = 0;
+    rtl_error err = set_count("min-depth", "scene", 0, 1000, v, &n, s->min_depth_str);
+    if (!err)
+        s->render.min_depth = (int)n;
+    return err;
+}
+
+static rtl_error set_splitting(struct rtl_settings *s, const char *v)
+{
+    long long n = 0;
+    rtl_error err = set_count("splitting", "scene", 1, 1024, v, &n, s->splitting_str);
+    if (!err)
+        s->render.splitting = (int)n;
+    return err;
+}
+
+/* "scene" (every camera's SampleMaxVal), 0 (no clamp) or a positive bound. */
+static rtl_error set_sample_max(struct rtl_settings *s, const char *v)
+{
+    char *end;
+    double x = strtod(v, &end);
+    if (!strcmp(v, "scene"))
+        x = -1;
+    else if (end == v || *end || !(x >= 0 && x <= 1e30))
+        return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "sample-max: '%s' is not 'scene' or a bound (0: none)", v);
+    s->render.sample_max = (float)x;
+    snprintf(s->sample_max_str, sizeof s->sample_max_str, "%s", x < 0 ? "scene" : v);
+    return RTL_ERROR_NONE;
 }
 
 static rtl_error set_seed(struct rtl_settings *s, const char *v)
@@ -249,6 +288,9 @@ static const char *const render_names[] = {"recursive", "wavefront", NULL};
 static const char *const rebuild_names[] = {"full", "changed", "refit", NULL};
 static const char *const texture_filter_names[] = {"scene", "nearest", "bilinear", "trilinear", NULL};
 static const char *const env_sampler_names[] = {"scene", "cosine", "uniform", "importance", NULL};
+static const char *const scene_off_on_names[] = {"scene", "off", "on", NULL};
+static const char *const bsdf_sampling_names[] = {"scene", "uniform", "importance", NULL};
+static const char *const mis_names[] = {"scene", "off", "balance", "power", NULL};
 
 #define FIELD(name) offsetof(struct rtl_settings, name)
 /* A setting the render path reads: its value in rtl_settings.render. */
@@ -317,9 +359,29 @@ static const struct setting {
     PARSED("sampler", set_sampler, sampler_str, "stratified",
         "a name from rtl_sampler_name(): how each dimension's values are placed (stratified, independent, "
         "halton, sobol)"),
-    PARSED("integrator", set_integrator, integrator_str, "whitted",
-        "a name from rtl_integrator_name(): what computes the light along a ray (whitted, the course's; "
-        "normals, the shading normal as colour)"),
+    PARSED("integrator", set_integrator, integrator_str, "scene",
+        "scene (each camera's Renderer: RayTracing is whitted, PathTracing path) | a name from "
+        "rtl_integrator_name(): what computes the light along a ray (whitted, the course's ray tracer; path, "
+        "its path tracer; normals, the shading normal as colour)"),
+    CHOICE_AT("bsdf-sampling", bsdf_sampling_names, RENDER(bsdf_sampling), bsdf_sampling, "scene",
+        "scene (each camera's RendererParams: ImportanceSampling or not) | uniform (over the hemisphere) | "
+        "importance (each BRDF's own): how the path tracer draws its bounces"),
+    CHOICE_AT("nee", scene_off_on_names, RENDER(nee), nee, "scene",
+        "scene (RendererParams: NextEventEstimation) | off | on: the path tracer samples emitters and "
+        "environments at each hit (lights no ray can meet it always samples)"),
+    CHOICE_AT("mis", mis_names, RENDER(mis), mis, "scene",
+        "scene (RendererParams: MIS_BALANCE, MIS_POWER) | off | balance | power: with nee, light found both "
+        "ways weighed by this heuristic (off: a bounce ray that meets a sampled light adds nothing)"),
+    CHOICE_AT("roulette", scene_off_on_names, RENDER(roulette), roulette, "scene",
+        "scene (RendererParams: RussianRoulette) | off | on: past min-depth a path ends with the chance its "
+        "throughput gives, its survivors reweighed"),
+    PARSED("min-depth", set_min_depth, min_depth_str, "scene",
+        "scene (each camera's MinRecursionDepth) | 0..1000: bounces the path tracer's roulette leaves alone"),
+    PARSED("splitting", set_splitting, splitting_str, "scene",
+        "scene (each camera's SplittingFactor) | 1..1024: rays the path tracer sends on from the first hit"),
+    PARSED("sample-max", set_sample_max, sample_max_str, "scene",
+        "scene (each camera's SampleMaxVal) | 0 (none) | a bound: each path-traced sample's channels clamped to "
+        "it (biased, less noise)"),
     REAL_AT("adaptive", RENDER(adaptive), adaptive, "0", "a standard-error target in levels of 255 (0: off)", 0, 255,
         "0..255: 0, or the target of adaptive sampling: a pixel stops once the standard error of its mean "
         "(each channel's, clamped samples, 0..255 units) is at most this; the sample count is the cap (0: "
@@ -362,8 +424,8 @@ static const struct setting {
         " embree (float kernels)"),
     CHOICE_AT("stats", off_on_names, RENDER(stats), stats, "off",
         "off | on: count rays and tests"),
-    PARSED("stage", set_stage, stage_str, "tonemap",
-        "a name from rtl_stage_name(): stop shading at that course milestone (tonemap, the last: all of them)"),
+    PARSED("stage", set_stage, stage_str, "mis",
+        "a name from rtl_stage_name(): stop shading at that course milestone (mis, the last: all of them)"),
     PARSED("bug", set_bugs, bugs_str, "none",
         "none, or names from rtl_bug_name() joined by commas: classic mistakes"),
     CHOICE_AT("tri-test", tri_test_names, RENDER(tri_test), tri_test, "mt",
@@ -396,6 +458,10 @@ static const struct setting {
 CHOICE_STR_IS_16(cull_str);
 CHOICE_STR_IS_16(texture_filter_str);
 CHOICE_STR_IS_16(env_sampler_str);
+CHOICE_STR_IS_16(bsdf_sampling_str);
+CHOICE_STR_IS_16(nee_str);
+CHOICE_STR_IS_16(mis_str);
+CHOICE_STR_IS_16(roulette_str);
 CHOICE_STR_IS_16(split_axis_str);
 CHOICE_STR_IS_16(stats_str);
 CHOICE_STR_IS_16(tri_test_str);
@@ -477,7 +543,7 @@ rtl_error rtl_settings_set(rtl_settings *s, const char *key, const char *value)
     rtl_error_clear();
     if (!s || !key || !value)
         return rtl_fail(RTL_ERROR_INVALID_ARGUMENT, "rtl_settings_set: NULL argument");
-    char valid[512] = "";
+    char valid[1024] = "";
     for (int i = 0; i < NKEYS; i++) {
         if (!strcmp(key, table[i].key)) {
             struct rtl_settings copy = *s;

@@ -60,6 +60,13 @@ struct rtl_settings {
     char fast_math_str[16];
     char texture_filter_str[16];
     char env_sampler_str[16];
+    char bsdf_sampling_str[16];
+    char nee_str[16];
+    char mis_str[16];
+    char roulette_str[16];
+    char min_depth_str[16];
+    char splitting_str[16];
+    char sample_max_str[16];
     char tonemap_str[64];
     char scale_str[16];
     char precision_str[16];

@@ -10,6 +10,20 @@
 
 enum { RTL_CAMERA_TONEMAPS = 8 };
 
+/* Homework 6's path tracer as a camera asks for it (RendererParams,
+ * MinRecursionDepth, SplittingFactor, SampleMaxVal), or as the settings
+ * of the same names put in its place (integrators/path.c). */
+typedef enum rtl_mis { RTL_MIS_NONE, RTL_MIS_BALANCE, RTL_MIS_POWER, RTL_MIS_KINDS } rtl_mis;
+typedef struct rtl_path_options {
+    int importance; /* ImportanceSampling: each BSDF's own sampling (else uniform over the hemisphere) */
+    int nee;        /* NextEventEstimation: emitters and environments sampled at each hit */
+    rtl_mis mis;    /* MIS_BALANCE (MIS_POWER): both strategies, weighed */
+    int roulette;   /* RussianRoulette: past min_depth a path ends by chance, its survivors reweighed */
+    int min_depth;  /* MinRecursionDepth: bounces that roulette leaves alone */
+    int splitting;  /* SplittingFactor: rays the first hit sends on (>= 1) */
+    rtl_real max_val; /* SampleMaxVal: each sample's channels clamped to it (0: not clamped) */
+} rtl_path_options;
+
 typedef struct rtl_camera {
     char id[64];
     char image_name[256]; /* base name only; see rtl_camera_set_image_name */
@@ -22,6 +36,8 @@ typedef struct rtl_camera {
     rtl_real aperture, focus; /* ApertureSize (0: a pinhole) and FocusDistance */
     rtl_tonemap tonemaps[RTL_CAMERA_TONEMAPS]; /* Tonemap, in the file's order */
     int ntonemaps;
+    int path_tracing; /* Renderer: 0 RayTracing (whitted), 1 PathTracing (path) */
+    rtl_path_options path;
 } rtl_camera;
 
 /* The Gaze + Up + NearPlane form. Fails (returns 0) when gaze or up is zero

@@ -85,7 +85,7 @@ static void usage(FILE *f)
                "  --sampler NAME     how each sampled dimension's values are placed (see --list-samplers;\n"
                "                     default stratified)\n"
                "  --integrator NAME  what computes the light along each ray (see --list-integrators;\n"
-               "                     default whitted)\n"               "  --adaptive T       adaptive sampling: a pixel stops once the standard error of its mean\n"
+               "                     default scene: each camera's Renderer, whitted or path)\n"               "  --adaptive T       adaptive sampling: a pixel stops once the standard error of its mean\n"
                "                     is at most T levels of 255 (0, the default: off); the sample count\n"
                "                     is the cap\n"
                "  --adaptive-min N   samples every pixel takes before its first test (default 16)\n"
@@ -104,6 +104,14 @@ static void usage(FILE *f)
                "                     (default scene: each texture's Interpolation)\n"
                "  --env-sampler S    every environment light's directions drawn cosine, uniform or\n"
                "                     importance (by the image's luminance; default scene: its Sampler)\n"
+               "  path tracing (a PathTracing camera, or --integrator path), each in place of the\n"
+               "  camera's RendererParams, MinRecursionDepth, SplittingFactor, SampleMaxVal:\n"
+               "  --bsdf-sampling S  uniform (over the hemisphere) or importance (each BRDF's own)\n"
+               "  --nee on|off       next-event estimation: emitters and environments sampled at each hit\n"
+               "  --mis M            off, balance or power: light found both ways, weighed\n"
+               "  --roulette on|off  Russian roulette past --min-depth N bounces\n"
+               "  --splitting N      rays the first hit sends on (1..1024)\n"
+               "  --sample-max V     each sample's channels clamped to V (0: none)\n"
                "  --tonemap T        photographic, filmic or aces[:key[:burn[:saturation[:gamma]]]] in\n"
                "                     place of every camera's Tonemap, or none (default scene)\n"
                "  --scale S          trace S x the resolution (0 < S <= 1), resampled bilinearly to the\n"
@@ -722,6 +730,10 @@ int main(int argc, char **argv)
         {"rebuild", required_argument, NULL, OPT_SETTING}, {"refit-limit", required_argument, NULL, OPT_SETTING},
         {"texture-filter", required_argument, NULL, OPT_SETTING},
         {"env-sampler", required_argument, NULL, OPT_SETTING}, {"tonemap", required_argument, NULL, OPT_SETTING},
+        {"bsdf-sampling", required_argument, NULL, OPT_SETTING}, {"nee", required_argument, NULL, OPT_SETTING},
+        {"mis", required_argument, NULL, OPT_SETTING}, {"roulette", required_argument, NULL, OPT_SETTING},
+        {"min-depth", required_argument, NULL, OPT_SETTING}, {"splitting", required_argument, NULL, OPT_SETTING},
+        {"sample-max", required_argument, NULL, OPT_SETTING},
         {NULL, 0, NULL, 0},
     };
     options o = {.output_dir = ".", .bench_seconds = 1.0, .fps = 30};

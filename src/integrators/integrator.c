@@ -3,7 +3,7 @@
 #include <string.h>
 
 /* Every integrator; the first is the default. */
-static const rtl_integrator *const integrators[] = {&rtl_integrator_whitted, &rtl_integrator_normals};
+static const rtl_integrator *const integrators[] = {&rtl_integrator_whitted, &rtl_integrator_path, &rtl_integrator_normals};
 
 int rtl_integrator_type_count(void) { return (int)(sizeof integrators / sizeof integrators[0]); }
 

@@ -49,6 +49,6 @@ static inline rtl_vec3 rtl_integrator_radiance(const rtl_tracer *tr, const rtl_p
     return tr->integrator->shade(tr, NULL, p, found ? &h : NULL);
 }
 
-extern const rtl_integrator rtl_integrator_whitted, rtl_integrator_normals;
+extern const rtl_integrator rtl_integrator_whitted, rtl_integrator_path, rtl_integrator_normals;
 
 #endif

@@ -588,6 +588,13 @@ static int add_emitters(rtl_json *p)
         if (!grown)
             return rtl_json_oom(p, "Scene.Objects");
         s->lights = grown;
+        if (!s->object_light) {
+            if (!(s->object_light = malloc((size_t)s->nobjects * sizeof *s->object_light)))
+                return rtl_json_oom(p, "Scene.Objects");
+            for (uint32_t k = 0; k < s->nobjects; k++)
+                s->object_light[k] = -1;
+        }
+        s->object_light[o] = s->nlights;
         rtl_light *l = &s->lights[s->nlights];
         memset(l, 0, sizeof *l);
         rtl_mat4 m = rtl_scene_object_matrix(s, o, 0);

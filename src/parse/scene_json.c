@@ -180,11 +180,98 @@ static int parse_tonemaps(rtl_json *p, const cJSON *c, const char *path, rtl_cam
     return 1;
 }
 
+/* RendererParams: words joined by spaces (or a list of them), each
+ * switching one estimator on. */
+static int parse_renderer_params(rtl_json *p, const cJSON *v, const char *path, rtl_path_options *o)
+{
+    static const char *const words[] = {"ImportanceSampling", "NextEventEstimation", "MIS_BALANCE", "MIS_POWER",
+                                        "RussianRoulette", NULL};
+    char text[256] = "";
+    if (cJSON_IsString(v))
+        snprintf(text, sizeof text, "%s", v->valuestring);
+    else if (cJSON_IsArray(v)) {
+        RTL_JSON_EACH(v, w)
+        {
+            if (!cJSON_IsString(w))
+                return rtl_json_fail(p, path, "expected words (\"NextEventEstimation ImportanceSampling\")");
+            snprintf(text + strlen(text), sizeof text - strlen(text), "%s ", w->valuestring);
+        }
+    } else if (!cJSON_IsNull(v))
+        return rtl_json_fail(p, path, "expected words (\"NextEventEstimation ImportanceSampling\")");
+    for (char *w = text, *end; *w; w = end) {
+        w += strspn(w, " \t\n,");
+        if (!*w)
+            break;
+        end = w + strcspn(w, " \t\n,");
+        if (*end)
+            *end++ = '\0';
+        int k = 0;
+        while (words[k] && strcmp(words[k], w))
+            k++;
+        switch (k) {
+        case 0: o->importance = 1; break;
+        case 1: o->nee = 1; break;
+        case 2: o->mis = RTL_MIS_BALANCE; break;
+        case 3: o->mis = RTL_MIS_POWER; break;
+        case 4: o->roulette = 1; break;
+        default:
+            return rtl_json_fail(p, path,
+                                 "unknown '%s' (valid: ImportanceSampling, NextEventEstimation, MIS_BALANCE, "
+                                 "MIS_POWER, RussianRoulette)", w);
+        }
+    }
+    return 1;
+}
+
+/* Renderer (RayTracing, the default, or PathTracing) and the path
+ * tracer's keys, which only a path-tracing camera may have. */
+static int parse_renderer(rtl_json *p, const cJSON *c, const char *path, rtl_camera *cam)
+{
+    rtl_json_path sub;
+    const char *r = rtl_json_string(p, c, path, "Renderer", 0);
+    if (!r && rtl_json_key(c, "Renderer"))
+        return 0;
+    rtl_json_join(sub, path, "Renderer");
+    if (r && strcmp(r, "RayTracing") && strcmp(r, "PathTracing"))
+        return rtl_json_fail(p, sub, "unknown renderer '%s' (valid: RayTracing, PathTracing)", r);
+    cam->path_tracing = r && !strcmp(r, "PathTracing");
+    static const char *const keys[] = {"RendererParams", "MinRecursionDepth", "SplittingFactor", "SampleMaxVal", NULL};
+    for (const char *const *k = keys; !cam->path_tracing && *k; k++)
+        if (rtl_json_key(c, *k))
+            return rtl_json_join(sub, path, *k), rtl_json_fail(p, sub, "only a PathTracing camera's (Renderer)");
+    rtl_path_options *o = &cam->path;
+    *o = (rtl_path_options){.splitting = 1};
+    const cJSON *params = rtl_json_key(c, "RendererParams");
+    rtl_json_join(sub, path, "RendererParams");
+    if (params && !parse_renderer_params(p, params, sub, o))
+        return 0;
+    long long n = 0;
+    const cJSON *v = rtl_json_key(c, "MinRecursionDepth");
+    rtl_json_join(sub, path, "MinRecursionDepth");
+    if (v && !rtl_json_get_ints(p, v, sub, &n, 1, 0, 1000))
+        return 0;
+    o->min_depth = (int)n;
+    n = 1;
+    v = rtl_json_key(c, "SplittingFactor");
+    rtl_json_join(sub, path, "SplittingFactor");
+    if (v && !rtl_json_get_ints(p, v, sub, &n, 1, 1, 1024))
+        return 0;
+    o->splitting = (int)n;
+    const rtl_real none = RTL_R(0.0);
+    if (!rtl_json_get_float(p, c, path, "SampleMaxVal", &o->max_val, &none))
+        return 0;
+    if (!(o->max_val >= 0))
+        return rtl_json_join(sub, path, "SampleMaxVal"), rtl_json_fail(p, sub, "must not be negative");
+    return 1;
+}
+
 static int parse_camera(rtl_json *p, const cJSON *c, const char *path, rtl_camera *cam)
 {
     static const char *const known[] = {"_id",       "_type",           "Position",  "Gaze", "Up",   "NearPlane",
                                         "NearDistance", "ImageResolution", "ImageName", "GazePoint", "FovY",
-                                        "Transformations", "NumSamples", "ApertureSize", "FocusDistance", "Tonemap", NULL};
+                                        "Transformations", "NumSamples", "ApertureSize", "FocusDistance", "Tonemap",
+                                        "Renderer", "RendererParams", "MinRecursionDepth", "SplittingFactor",
+                                        "SampleMaxVal", NULL};
     long long res[2] = {0, 0};
     if (!rtl_json_expect_object(p, c, path) || !rtl_json_check_keys(p, c, path, "Camera", known) ||
         !parse_camera_image(p, c, path, cam, res))
@@ -220,7 +307,7 @@ static int parse_camera(rtl_json *p, const cJSON *c, const char *path, rtl_camer
     }
     if (!ok)
         return rtl_json_fail(p, path, "gaze and up must be non-zero and not parallel");
-    return parse_lens(p, c, path, cam) && parse_tonemaps(p, c, path, cam);
+    return parse_lens(p, c, path, cam) && parse_tonemaps(p, c, path, cam) && parse_renderer(p, c, path, cam);
 }
 
 static int parse_cameras(rtl_json *p, const cJSON *sc)

@@ -31,7 +31,6 @@ static int is_text(const cJSON *v, const char *text) { return cJSON_IsString(v) 
 static int harmless_zero(const cJSON *v, const cJSON *parent) { return (void)parent, all_zero(v); }
 static int harmless_right(const cJSON *v, const cJSON *parent) { return (void)parent, is_text(v, "right"); }
 static int harmless_false(const cJSON *v, const cJSON *parent) { return (void)parent, is_text(v, "false"); }
-static int harmless_ray_tracing(const cJSON *v, const cJSON *parent) { return (void)parent, is_text(v, "RayTracing"); }
 
 typedef struct rule {
     const char *element, *key; /* element "*": any object kind */
@@ -43,11 +42,6 @@ typedef struct rule {
  * read by scene_json.c and transforms.c. */
 static const rule rules[] = {
     {"Camera", "Handedness", "a left-handed camera", harmless_right},
-    {"Camera", "Renderer", "path tracing (homework 6's integrator)", harmless_ray_tracing},
-    {"Camera", "RendererParams", "path tracing's estimators", NULL},
-    {"Camera", "MinRecursionDepth", "path tracing's Russian roulette", NULL},
-    {"Camera", "SplittingFactor", "path tracing's splitting", NULL},
-    {"Camera", "SampleMaxVal", "path tracing's sample clamping", NULL},
     {"Material", "_degamma", "degamma of colours", harmless_false},
     {"Plane", "MotionBlur", "motion blur of a plane", harmless_zero},
 };

@@ -25,7 +25,12 @@ const rtl_switch_info rtl_stages[RTL_STAGE_COUNT] = {
     {"directional", "HW5: + directional lights (the sun: no falloff, shadow rays to infinity)"},
     {"spot", "+ spot lights (full within the falloff angle, none past the coverage angle)"},
     {"environment", "+ environment lights: what escaped rays see, and a sampled direction per sample"},
-    {"tonemap", "+ the cameras' tone maps (Photographic, Filmic, ACES) on their LDR images: the full renderer"},
+    {"tonemap", "+ the cameras' tone maps (Photographic, Filmic, ACES) on their LDR images: the ray tracer's full renderer"},
+    {"direct", "HW6 (the path tracer): light after one interaction: what the first hit emits, and its direct light"},
+    {"one-bounce", "+ one bounce: a direction drawn from each BSDF, and the light where it lands"},
+    {"paths", "+ full paths to MaxRecursionDepth, Russian roulette past MinRecursionDepth (emitters and the sky found by bounce rays alone)"},
+    {"nee", "+ next-event estimation: emitters and environments sampled at each hit, where RendererParams asks"},
+    {"mis", "+ multiple importance sampling of bounce rays and light samples, where it asks: the full renderer"},
 };
 
 const rtl_switch_info rtl_bugs[RTL_BUG_KINDS] = {
@@ -45,4 +50,7 @@ const rtl_switch_info rtl_bugs[RTL_BUG_KINDS] = {
     {"spot-full-angle", "a spot light's coverage and falloff angles taken as half-angles: its cone twice as wide"},
     {"no-tonemap-gamma", "the tone map's Gamma left out: the LDR image linear, too dark and too contrasty"},
     {"env-flip-u", "an environment's u taken the wrong way round: the world mirrored left to right"},
+    {"pdf-missing-cos", "the cosine left out of an importance-sampled bounce's pdf: each bounce weighed by an extra cos, indirect light too dark"},
+    {"mis-double-count", "light found both by light samples and by bounce rays added twice, unweighed: emitters and the sky light too much"},
+    {"rr-no-reweight", "Russian roulette's survivors not divided by their chance: indirect light fades with every bounce past MinRecursionDepth"},
 };

@@ -13,7 +13,9 @@
  * them) until its stage; then homework 4's textures, which every stage
  * before UV leaves out; then homework 5's lights, each kind dark before
  * its stage, and tone mapping (image/tonemap.h), which the stages before
- * TONEMAP leave out (the LDR image is clamped as without Tonemap). */
+ * TONEMAP leave out (the LDR image is clamped as without Tonemap); then
+ * homework 6's path tracer (integrators/path.c), whose stages the ray
+ * tracer does not know. */
 typedef enum rtl_stage {
     RTL_STAGE_HIT,
     RTL_STAGE_AMBIENT,
@@ -39,7 +41,12 @@ typedef enum rtl_stage {
     RTL_STAGE_DIRECTIONAL, /* HW5: + directional lights (each light kind lights nothing before its stage) */
     RTL_STAGE_SPOT,     /* + spot lights */
     RTL_STAGE_ENVIRONMENT, /* + environment lights (escaped rays see BackgroundColor before) */
-    RTL_STAGE_TONEMAP,  /* + the cameras' tone maps: the full renderer */
+    RTL_STAGE_TONEMAP,  /* + the cameras' tone maps: the ray tracer's full renderer */
+    RTL_STAGE_PT_DIRECT, /* HW6, the path tracer (the ray tracer has it all by now): light of one interaction */
+    RTL_STAGE_PT_BOUNCE, /* + one bounce */
+    RTL_STAGE_PT_PATHS, /* + full paths, Russian roulette */
+    RTL_STAGE_PT_NEE,   /* + next-event estimation to emitters and environments, where the camera asks */
+    RTL_STAGE_PT_MIS,   /* + multiple importance sampling, where it asks: the full renderer */
     RTL_STAGE_COUNT,
     RTL_STAGE_FULL = RTL_STAGE_COUNT - 1
 } rtl_stage;
@@ -62,9 +69,12 @@ typedef enum rtl_bug {
     RTL_BUG_SPOT_FULL_ANGLE = 1 << 13,
     RTL_BUG_NO_TONEMAP_GAMMA = 1 << 14,
     RTL_BUG_ENV_FLIP_U = 1 << 15,
+    RTL_BUG_PDF_MISSING_COS = 1 << 16,
+    RTL_BUG_MIS_DOUBLE_COUNT = 1 << 17,
+    RTL_BUG_RR_NO_REWEIGHT = 1 << 18,
 } rtl_bug;
 
-enum { RTL_BUG_KINDS = 16 };
+enum { RTL_BUG_KINDS = 19 };
 
 /* The bugs that live in the geometry's layout (scene/geometry.h) rather
  * than in shading: changing them rebuilds the geometry at commit. */

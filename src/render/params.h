@@ -23,6 +23,14 @@ typedef struct rtl_render_params {
     int fast;      /* fast-math: approximate pow and normalisation in shading */
     int texture_filter; /* 0: each image texture's own; 1 + rtl_filter: that one for all */
     int env_sampler;    /* 0: each environment's Sampler; 1 + rtl_env_sampler: that one for all */
+    /* The path tracer's settings in place of every camera's (0: the
+     * camera's; else 1 + the choice: uniform / importance, off / on, off /
+     * balance / power), and its numbers (-1: the camera's). */
+    int bsdf_sampling, nee, mis, roulette;
+    int min_depth, splitting;
+    float sample_max;
+    /* What the camera being rendered gets of them (render.c resolves). */
+    rtl_path_options path;
     int spp;       /* samples per pixel for every camera; <= 0: each camera's NumSamples */
     const rtl_sampler_type *sampler; /* NULL: stratified */
     uint32_t seed; /* of every random number (sample/sampler.h) */

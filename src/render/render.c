@@ -25,9 +25,41 @@ static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_
     rtl_wave_free(w);
 }
 
-rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int camera, const rtl_render_params *p,
+/* The camera's path tracer, each setting that is not "scene" in place of
+ * its key (render/params.h). */
+static rtl_path_options path_options(const rtl_camera *cam, const rtl_render_params *p)
+{
+    rtl_path_options o = cam->path;
+    if (p->bsdf_sampling)
+        o.importance = p->bsdf_sampling == 2;
+    if (p->nee)
+        o.nee = p->nee == 2;
+    if (p->mis)
+        o.mis = (rtl_mis)(p->mis - 1);
+    if (p->roulette)
+        o.roulette = p->roulette == 2;
+    if (p->min_depth >= 0)
+        o.min_depth = p->min_depth;
+    if (p->splitting > 0)
+        o.splitting = p->splitting;
+    if (p->sample_max >= 0)
+        o.max_val = (rtl_real)p->sample_max;
+    if (o.splitting < 1)
+        o.splitting = 1;
+    return o;
+}
+
+rtl_error rtl_render_camera(const struct rtl_scene *scene, rtl_context *ctx, int camera, const rtl_render_params *given,
                             struct rtl_image *img, rtl_counters *counters)
 {
+    /* The integrator the camera's Renderer names, unless the setting names
+     * one; the stages before homework 6's render a path-tracing camera as
+     * the ray tracer would (its contact sheet starts from that image). */
+    rtl_render_params resolved = *given;
+    const rtl_render_params *p = &resolved;
+    if (!resolved.integrator && scene->cameras[camera].path_tracing && given->stage >= RTL_STAGE_PT_DIRECT)
+        resolved.integrator = &rtl_integrator_path;
+    resolved.path = path_options(&scene->cameras[camera], given);
     rtl_camera bugged = scene->cameras[camera];
     if (p->bugs & RTL_BUG_UNNORMALIZED_U)
         bugged.u = bugged.u_raw;

@@ -81,6 +81,7 @@ rtl_tracer rtl_tracer_make(const struct rtl_scene *scene, const rtl_context *ctx
                         .texture_filter = p->texture_filter,
                         .light_samples = p->light_samples > 1 ? p->light_samples : 1,
                         .light_opt = {p->stage, p->bugs, p->env_sampler},
+                        .path = p->path,
                         .log = p->log};
 }
 

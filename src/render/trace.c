@@ -219,7 +219,6 @@ static void footprint(const rtl_camera *cam, rtl_real scale, rtl_surface *s)
 static __attribute__((noinline)) void texture_point(const rtl_tracer *tr, const rtl_hit *h, const hit_on *on, rtl_surface *s)
 {
     const rtl_geometry *g = tr->geom;
-    s->object = hit_object(g, on, h->prim);
     const rtl_object *o = &tr->scene->objects[s->object];
     if (!o->ntextures)
         return;
@@ -262,6 +261,8 @@ void rtl_surface_at(const rtl_tracer *tr, const rtl_ray *ray, const rtl_hit *h, 
     s->front = front;
     s->ng = front ? ng : v3_neg(ng);
     s->n = front ? ns : v3_neg(ns);
+    if (tr->geom->instance_object)
+        s->object = hit_object(tr->geom, &on, h->prim);
     if (tr->geom->frames)
         texture_point(tr, h, &on, s);
 }

@@ -54,6 +54,7 @@ typedef struct rtl_tracer {
     const rtl_camera *camera;
     rtl_real footprint_scale;
     rtl_light_options light_opt; /* what every light is asked with: stage, bugs, env-sampler */
+    rtl_path_options path; /* the path tracer's estimators (integrators/path.c), the camera's */
 } rtl_tracer;
 
 /* A ray traced and what it found: the closest hit (found 1, hit set) or

@@ -43,6 +43,16 @@ struct rtl_wave {
     rtl_queues q;
 };
 
+/* A sample's colour as it is added: each channel clamped to the path
+ * tracer's SampleMaxVal, where it has one (fireflies traded for bias). */
+static rtl_vec3 clamped(const rtl_tracer *tr, rtl_vec3 c)
+{
+    rtl_real m = tr->path.max_val;
+    if (!(m > RTL_R(0.0)))
+        return c;
+    return v3(rtl_minf(c.x, m), rtl_minf(c.y, m), rtl_minf(c.z, m));
+}
+
 /* Shades path p, found hit or not, and adds what it sends back, weighed,
  * into its sample. */
 static void shade_path(rtl_tracer *tr, rtl_wave *w, const rtl_path *p, const rtl_hit *hit)
@@ -151,7 +161,7 @@ static void start_sample(rtl_wave *w, const rtl_camera *cam, const rtl_pixel_pla
     const rtl_vec3 white = v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0)), clear = v3(0, 0, 0);
     rtl_ray r = rtl_pixel_sample_ray(cam, pl, &w->ps[slot], x, y, i);
     w->colour[slot] = clear;
-    w->now[0].at[w->now[0].n++] = (rtl_path){r, white, RTL_AIR, slot, 0, RTL_RAY_PRIMARY};
+    w->now[0].at[w->now[0].n++] = (rtl_path){r, white, RTL_AIR, slot, 0, RTL_RAY_PRIMARY, RTL_R(0.0), clear, clear};
 }
 
 /* Samples i0 .. i1-1 of the pixels of the block at (bx, by) in `pixels`,
@@ -169,7 +179,7 @@ static void run_block(rtl_tracer *tr, rtl_wave *w, const rtl_camera *cam, const 
     run_paths(tr, w);
     for (uint32_t i = i0; i < i1; i++)
         for (unsigned m = pixels; m; m &= m - 1)
-            rtl_pixel_add(&sums[__builtin_ctz(m)], w->colour[(i - i0) * BLOCK + (uint32_t)__builtin_ctz(m)]);
+            rtl_pixel_add(&sums[__builtin_ctz(m)], clamped(tr, w->colour[(i - i0) * BLOCK + (uint32_t)__builtin_ctz(m)]));
 }
 
 void rtl_wave_free(rtl_wave *w)
@@ -225,8 +235,8 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *
     if (!w) { /* no memory for a wave: depth first, whose sums may round apart */
         for (uint32_t i = ps->n; i < upto; i++) {
             rtl_path p = {rtl_pixel_sample_ray(cam, pl, tr->sampler, x, y, i), v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0)),
-                          RTL_AIR, 0, 0, RTL_RAY_PRIMARY};
-            rtl_pixel_add(ps, rtl_integrator_radiance(tr, &p));
+                          RTL_AIR, 0, 0, RTL_RAY_PRIMARY, RTL_R(0.0), v3(0, 0, 0), v3(0, 0, 0)};
+            rtl_pixel_add(ps, clamped(tr, rtl_integrator_radiance(tr, &p)));
         }
         return;
     }
@@ -236,7 +246,7 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *
             w->now[k].n = 0;
         start_sample(w, cam, pl, 0, x, y, i);
         run_paths(&t, w);
-        rtl_pixel_add(ps, w->colour[0]);
+        rtl_pixel_add(ps, clamped(tr, w->colour[0]));
     }
 }
 

@@ -177,11 +177,14 @@ static int alloc_arrays(rtl_geometry *g, const struct rtl_scene *s, uint32_t nst
              g->sphere_material && g->planes && g->plane_material;
     if (s->tri_uv)
         ok = ok && (g->tri_uv = rtl_alloc_large((size_t)(nstored ? nstored : 1) * sizeof *g->tri_uv));
-    if (rtl_scene_textured(s))
+    /* Which object a hit is on: what textures and emitters' lights look up. */
+    int textured = rtl_scene_textured(s);
+    if (textured || s->object_light)
         ok = ok && (g->instance_object = malloc(nobj * sizeof *g->instance_object)) &&
              (g->sphere_object = malloc(nobj * sizeof *g->sphere_object)) &&
-             (g->plane_object = malloc(nobj * sizeof *g->plane_object)) &&
-             (g->frames = malloc(nobj * sizeof *g->frames));
+             (g->plane_object = malloc(nobj * sizeof *g->plane_object));
+    if (textured)
+        ok = ok && (g->frames = malloc(nobj * sizeof *g->frames));
     return ok;
 }
 

@@ -144,6 +144,7 @@ void rtl_scene_destroy(struct rtl_scene *s)
         if (s->lights[i].type && s->lights[i].type->release)
             s->lights[i].type->release(&s->lights[i]);
     free(s->lights);
+    free(s->object_light);
     free(s->materials);
     free(s->vertices);
     free(s->tri_info);

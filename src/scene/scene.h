@@ -65,6 +65,10 @@ struct rtl_scene {
     int nlights;
     int light_dims; /* the sampler dimensions a bounce's lights draw (rtl_lights_index) */
     int ninfinite;  /* lights an escaped ray sees */
+    /* Per object, the index of the light it is (an emitter's), else -1;
+     * NULL in a scene without emitters. What a ray that meets an emitter
+     * asks for its light's pdf (multiple importance sampling). */
+    int32_t *object_light;
     rtl_material *materials;
     int nmaterials;
 

@@ -28,8 +28,9 @@ typedef struct rtl_surface {
     rtl_vec3 ng;    /* unit geometric normal, on the side the ray came from */
     int front;      /* the ray met the side the geometry's normal points to */
     rtl_vec3 wo;    /* unit direction back towards the ray's origin */
-    /* Textured objects only (frame NULL otherwise, the rest unset): the
-     * object (its index in the scene), its own frame (where
+    /* The object (its index in the scene), in scenes with textures or
+     * emitters (unset in others). Then textured objects only (frame NULL
+     * otherwise, the rest unset): its own frame (where
      * procedural textures are looked up), the texture coordinates, the
      * point's world derivatives along them (the tangent frame of normal
      * and bump maps), and along the image's x and y: how far the point

@@ -45,12 +45,13 @@ static void pixel(rtl_scene *s, const char *key, const char *value, int x, int y
 static void the_integrators_are_listed_with_whitted_the_default_first(void **state)
 {
     (void)state;
-    assert_true(rtl_integrator_count() >= 2);
+    assert_true(rtl_integrator_count() >= 3);
     assert_string_equal(rtl_integrator_name(0), "whitted");
-    assert_string_equal(rtl_integrator_name(1), "normals");
+    assert_string_equal(rtl_integrator_name(1), "path");
+    assert_string_equal(rtl_integrator_name(2), "normals");
     assert_null(rtl_integrator_name(rtl_integrator_count()));
     rtl_settings *st = rtl_settings_new();
-    assert_string_equal(rtl_settings_get(st, "integrator"), "whitted");
+    assert_string_equal(rtl_settings_get(st, "integrator"), "scene"); /* each camera's Renderer */
     assert_int_equal(rtl_settings_set(st, "integrator", "bidirectional"), RTL_ERROR_INVALID_ARGUMENT);
     rtl_settings_release(st);
 }

@@ -57,7 +57,7 @@ static void every_stage_and_bug_renders(void **state)
 {
     (void)state;
     rtl_scene *s = demo();
-    assert_int_equal(rtl_stage_count(), 25);
+    assert_int_equal(rtl_stage_count(), 30);
     for (int i = 0; i < rtl_stage_count(); i++)
         rtl_image_release(render(s, rtl_stage_name(i), "none"));
     for (int i = 0; i < rtl_bug_count(); i++)
@@ -271,7 +271,7 @@ static void ignore_reset_moves_an_instance_that_resets(void **state)
 static void every_bug_can_be_on_at_once(void **state)
 {
     (void)state;
-    char all[256] = "";
+    char all[400] = "";
     for (int i = 0; i < rtl_bug_count(); i++)
         snprintf(all + strlen(all), sizeof all - strlen(all), "%s%s", i ? "," : "", rtl_bug_name(i));
     rtl_settings *st = rtl_settings_new();

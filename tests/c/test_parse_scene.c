@@ -7,6 +7,7 @@
 
 #include "fixtures.h"
 #include "rtlab.h"
+#include "scene/scene.h"
 
 /* Loads a scene that must fail with code; checks the message is one line
  * that names the file and contains `where` and `what`. */
@@ -110,17 +111,39 @@ static void misspelt_key_is_unsupported_by_name(void **state)
     rtl_scene_release(s);
 }
 
-static void later_homework_renderer_is_unsupported_by_name(void **state)
+static const char PT_CAMERA[] = "\"Camera\": {\"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\", \"Up\": \"0 1 0\","
+                                " \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\", \"ImageResolution\": \"4 4\","
+                                " \"ImageName\": \"a.png\", \"Renderer\": \"PathTracing\"%s}";
+
+static rtl_scene *path_traced(const char *keys)
+{
+    char camera[1024];
+    snprintf(camera, sizeof camera, PT_CAMERA, keys);
+    return rtl_scene_load(fixture_scene(camera, MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
+}
+
+static void renderer_params_switch_on_the_estimators_they_name(void **state)
 {
     (void)state;
-    const char *camera = "\"Camera\": {\"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\", \"Up\": \"0 1 0\","
-                         " \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\", \"ImageResolution\": \"4 4\","
-                         " \"ImageName\": \"a.png\", \"Renderer\": \"PathTracing\"}";
-    rtl_scene *s = rtl_scene_load(fixture_scene(camera, MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
+    rtl_scene *s = path_traced(", \"RendererParams\": \"NextEventEstimation MIS_BALANCE RussianRoulette\","
+                               " \"MinRecursionDepth\": \"3\", \"SplittingFactor\": \"4\", \"SampleMaxVal\": \"90\"");
     assert_non_null(s);
-    assert_int_equal(rtl_scene_unsupported_count(s), 1);
-    assert_non_null(strstr(rtl_scene_unsupported(s, 0), "Scene.Cameras.Camera.Renderer: not supported: path tracing"));
+    assert_int_equal(rtl_scene_unsupported_count(s), 0);
+    const rtl_camera *c = &s->cameras[0];
+    assert_true(c->path_tracing);
+    assert_true(c->path.nee && c->path.roulette && !c->path.importance);
+    assert_int_equal(c->path.mis, RTL_MIS_BALANCE);
+    assert_int_equal(c->path.min_depth, 3);
+    assert_int_equal(c->path.splitting, 4);
+    assert_float_equal(c->path.max_val, 90, 0);
     rtl_scene_release(s);
+}
+
+static void an_unknown_renderer_param_is_refused_by_name(void **state)
+{
+    (void)state;
+    assert_null(path_traced(", \"RendererParams\": \"NextEventEstimation Photons\""));
+    assert_non_null(strstr(rtl_get_error_message(), "Scene.Cameras.Camera.RendererParams: unknown 'Photons'"));
 }
 
 static void null_key_counts_as_absent(void **state)
@@ -301,7 +324,8 @@ int main(void)
         cmocka_unit_test(unsupported_key_is_listed_once_per_key_not_a_load_error),
         cmocka_unit_test(key_whose_value_cannot_change_the_image_is_accepted),
         cmocka_unit_test(misspelt_key_is_unsupported_by_name),
-        cmocka_unit_test(later_homework_renderer_is_unsupported_by_name),
+        cmocka_unit_test(renderer_params_switch_on_the_estimators_they_name),
+        cmocka_unit_test(an_unknown_renderer_param_is_refused_by_name),
         cmocka_unit_test(null_key_counts_as_absent),
         cmocka_unit_test(invalid_json_names_line_and_column),
         cmocka_unit_test(missing_required_key_is_named_by_its_path),

@@ -495,12 +495,12 @@ static void unsupported_element_stops_the_render_unless_allowed(void **state)
     (void)state;
     const char *camera = "\"Camera\": {\"Position\": \"0 0 0\", \"Gaze\": \"0 0 -1\", \"Up\": \"0 1 0\","
                          " \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1\", \"ImageResolution\": \"4 4\","
-                         " \"ImageName\": \"a.png\", \"Renderer\": \"PathTracing\"}";
+                         " \"ImageName\": \"a.png\", \"Handedness\": \"left\"}";
     rtl_scene *s = rtl_scene_load(fixture_scene_lit(camera, LIGHTS_OK, MATERIALS_OK, VERTICES_OK, OBJECTS_OK));
     assert_non_null(s);
     assert_null(rtl_render(s, 0, NULL));
     assert_int_equal(rtl_get_error(), RTL_ERROR_UNSUPPORTED);
-    assert_non_null(strstr(rtl_get_error_message(), "Scene.Cameras.Camera.Renderer: not supported: path tracing"));
+    assert_non_null(strstr(rtl_get_error_message(), "Scene.Cameras.Camera.Handedness: not supported: a left-handed"));
     assert_int_equal(rtl_scene_commit(s, NULL), RTL_ERROR_UNSUPPORTED);
     rtl_settings *st = rtl_settings_new();
     assert_int_equal(rtl_settings_set(st, "allow-unsupported", "on"), RTL_ERROR_NONE);

@@ -184,9 +184,9 @@ t_watertight_scaled_render_writes_the_image() {
     [ -s "$WORK/o6/demo_small.png" ]
 }
 t_allow_unsupported_renders_with_a_warning_even_when_quiet() {
-    "$RTLAB" --quiet --allow-unsupported -o "$WORK/o10" "$SRC/tests/bad/unsupported_path_tracing.json" 2>"$WORK/au.err" &&
+    "$RTLAB" --quiet --allow-unsupported -o "$WORK/o10" "$SRC/tests/bad/unsupported_left_handed.json" 2>"$WORK/au.err" &&
     [ -s "$WORK/o10/bad.png" ] && [ "$(wc -l <"$WORK/au.err")" -eq 1 ] &&
-    grep -q "warning: .*Scene.Cameras.Camera.Renderer: not supported: path tracing.*; rendered without it" "$WORK/au.err"
+    grep -q "warning: .*Scene.Cameras.Camera.Handedness: not supported: a left-handed camera.*; rendered without it" "$WORK/au.err"
 }
 t_instances_flatten_renders_and_a_bad_mode_is_one_line() {
     "$RTLAB" --quiet --instances flatten -o "$WORK/o11" "$SRC/experiments/scenes/demo_small.json" &&

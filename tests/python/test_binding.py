@@ -58,9 +58,9 @@ def test_malformed_scene_raises_naming_the_place(tmp_path):
 
 
 def test_unsupported_element_is_listed_and_refused_unless_allowed():
-    with rtlab.Scene.load(ROOT / "tests" / "bad" / "unsupported_path_tracing.json") as scene:
-        assert len(scene.unsupported) == 1 and "Scene.Cameras.Camera.Renderer" in scene.unsupported[0]
-        with pytest.raises(rtlab.RtlabError, match="Renderer: not supported") as e:
+    with rtlab.Scene.load(ROOT / "tests" / "bad" / "unsupported_left_handed.json") as scene:
+        assert len(scene.unsupported) == 1 and "Scene.Cameras.Camera.Handedness" in scene.unsupported[0]
+        with pytest.raises(rtlab.RtlabError, match="Handedness: not supported") as e:
             scene.render()
         assert e.value.kind == "unsupported"
         assert scene.render(allow_unsupported=True).shape == (16, 16, 3)
