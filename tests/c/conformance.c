@@ -39,8 +39,10 @@
  * paths the same bytes, the same rays and answers), at the gate's samples.
  * No HW5 scene renders from what is here, so our own HDR scenes
  * (experiments/scenes/hdr: directional, spot and environment lights, tone
- * maps) take the same gate, and so does our scene of homework 6's BRDFs
- * (experiments/scenes/brdfs).
+ * maps) take the same gate, and so do our scenes of homework 6's BRDFs
+ * (experiments/scenes/brdfs) and its path tracer
+ * (experiments/scenes/pathtraced: incoherent bounce rays, light samples,
+ * MIS, roulette; every structure the same bytes).
  *
  * Environment:
  *   RTLAB_COURSE_SCENES  the hw1 folder; else RTLAB_COURSE_SCENES_DEFAULT,
@@ -676,6 +678,7 @@ int main(void)
     const char *hw5 = course_folder("RTLAB_COURSE_SCENES_HW5", "RTLAB_COURSE_SCENES_HW5_DEFAULT");
     const char *own_hdr = RTLAB_SOURCE_ROOT "/experiments/scenes/hdr";
     const char *own_brdfs = RTLAB_SOURCE_ROOT "/experiments/scenes/brdfs";
+    const char *own_pathtraced = RTLAB_SOURCE_ROOT "/experiments/scenes/pathtraced";
     if (getenv("RTLAB_HW3_SPP"))
         hw3_spp = atoi(getenv("RTLAB_HW3_SPP")) > 0 ? atoi(getenv("RTLAB_HW3_SPP")) : 0;
     if (getenv("RTLAB_GATE_SPP") && atoi(getenv("RTLAB_GATE_SPP")) > 0)
@@ -686,8 +689,8 @@ int main(void)
     max_cost = getenv("RTLAB_MAX_COST") ? atof(getenv("RTLAB_MAX_COST")) : 2e10;
     if (getenv("RTLAB_RAY_SAMPLE") && atol(getenv("RTLAB_RAY_SAMPLE")) > 0)
         ray_sample = atol(getenv("RTLAB_RAY_SAMPLE"));
-    const char *roots[7] = {hw1, hw2, hw3, hw4, hw5, own_hdr, own_brdfs};
-    for (int r = 0; r < 7; r++) {
+    const char *roots[8] = {hw1, hw2, hw3, hw4, hw5, own_hdr, own_brdfs, own_pathtraced};
+    for (int r = 0; r < 8; r++) {
         if (!(root = roots[r]))
             continue;
         /* HW4's and HW5's scenes are gated as HW3's are: at the gate's samples. */
