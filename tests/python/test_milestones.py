@@ -44,8 +44,14 @@ def test_hw4_sheet_shows_every_hw4_stage_and_bug_on_our_textured_scene():
 
 def test_hw5_sheet_shows_every_hw5_stage_and_bug_on_our_hdr_scene():
     c = milestones.load(ROOT / "experiments" / "milestones" / "hw5.toml")
-    assert c["stages"] == milestones.stages()[milestones.stages().index("bump"):]
+    assert c["stages"] == milestones.stages()[milestones.stages().index("bump"):milestones.stages().index("tonemap") + 1]
     assert c["bugs"] == ["spot-full-angle", "no-tonemap-gamma", "env-flip-u"] and c["scene"].exists()
+
+
+def test_hw6_sheet_shows_every_hw6_stage_and_bug_on_our_path_traced_scene():
+    c = milestones.load(ROOT / "experiments" / "milestones" / "hw6.toml")
+    assert c["stages"] == milestones.stages()[milestones.stages().index("tonemap"):]
+    assert c["bugs"] == ["pdf-missing-cos", "mis-double-count", "rr-no-reweight"] and c["scene"].exists()
 
 
 def test_a_tile_of_an_unknown_stage_is_refused_by_name(tmp_path):
