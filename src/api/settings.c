@@ -158,16 +158,6 @@ static rtl_error set_count(const char *key, const char *word, long long lo, long
     return RTL_ERROR_NONE;
 }
 
-/* "scene" (every camera's NumSamples), or samples per pixel for all. */
-static rtl_error set_spp(struct rtl_settings *s, const char *v)
-{
-    long long n = 0;
-    rtl_error err = set_count("spp", "scene", 1, 1048576, v, &n, s->spp_str);
-    if (!err)
-        s->render.spp = (int)n;
-    return err;
-}
-
 /* One name of a registry of n (at most 15) whose i-th is name_of(i): its
  * index into *index. */
 static rtl_error set_named(const char *key, int n, const char *(*name_of)(int), const char *v, int *index, char *str)
@@ -203,26 +193,6 @@ static rtl_error set_integrator(struct rtl_settings *s, const char *v)
     rtl_error err = set_named("integrator", rtl_integrator_type_count(), integrator_name, v, &i, s->integrator_str);
     if (!err)
         s->render.integrator = rtl_integrator_at(i);
-    return err;
-}
-
-/* "scene" (every camera's MinRecursionDepth, SplittingFactor), or one
- * for all. */
-static rtl_error set_min_depth(struct rtl_settings *s, const char *v)
-{
-    long long n = 0;
-    rtl_error err = set_count("min-depth", "scene", 0, 1000, v, &n, s->min_depth_str);
-    if (!err)
-        s->render.min_depth = (int)n;
-    return err;
-}
-
-static rtl_error set_splitting(struct rtl_settings *s, const char *v)
-{
-    long long n = 0;
-    rtl_error err = set_count("splitting", "scene", 1, 1024, v, &n, s->splitting_str);
-    if (!err)
-        s->render.splitting = (int)n;
     return err;
 }
 
@@ -307,6 +277,10 @@ static const char *const mis_names[] = {"scene", "off", "balance", "power", NULL
     {.key = key_, .value_offset = at_, .str_offset = FIELD(field##_str), .dflt = dflt_, .whole = 1, .lo = lo_,     \
      .hi = hi_, .doc = doc_}
 #define COUNT(key_, field, dflt_, lo_, hi_, doc_) COUNT_AT(key_, FIELD(field), field, dflt_, lo_, hi_, doc_)
+/* The same, or "scene" for -1: the camera's (or scene's) own value. */
+#define COUNT_OR_SCENE(key_, at_, field, lo_, hi_, doc_)                                                          \
+    {.key = key_, .value_offset = at_, .str_offset = FIELD(field##_str), .dflt = "scene", .whole = 1,              \
+     .word = "scene", .lo = lo_, .hi = hi_, .doc = doc_}
 #define REAL_AT(key_, at_, field, dflt_, what_, lo_, hi_, doc_)                                                 \
     {.key = key_, .value_offset = at_, .str_offset = FIELD(field##_str), .dflt = dflt_, .what = what_, .lo = lo_,  \
      .hi = hi_, .doc = doc_}
@@ -321,6 +295,7 @@ static const struct setting {
     /* A number (set and choices NULL): what it is, and its range; whole:
      * an int in [lo, hi] (what unused). */
     int whole;
+    const char *word; /* a whole number's other value, for -1 (NULL: none) */
     const char *what;
     double lo, hi;
     /* Its values and what it does: the documentation of rtlab.h, --help
@@ -351,7 +326,7 @@ static const struct setting {
         "against all their rays"),
     PARSED("max-depth", set_max_depth, max_depth_str, "scene",
         "scene | 0..1000: recursion cap below the scene's MaxRecursionDepth"),
-    PARSED("spp", set_spp, spp_str, "scene",
+    COUNT_OR_SCENE("spp", RENDER(spp), spp, 1, 1048576,
         "scene | 1..1048576: samples per pixel for every camera, in place of each camera's NumSamples"),
     PARSED("seed", set_seed, seed_str, "1",
         "0..4294967295: of every random number a render draws; an image depends on it alone (not on threads "
@@ -375,9 +350,9 @@ static const struct setting {
     CHOICE_AT("roulette", scene_off_on_names, RENDER(roulette), roulette, "scene",
         "scene (RendererParams: RussianRoulette) | off | on: past min-depth a path ends with the chance its "
         "throughput gives, its survivors reweighed"),
-    PARSED("min-depth", set_min_depth, min_depth_str, "scene",
+    COUNT_OR_SCENE("min-depth", RENDER(min_depth), min_depth, 0, 1000,
         "scene (each camera's MinRecursionDepth) | 0..1000: bounces the path tracer's roulette leaves alone"),
-    PARSED("splitting", set_splitting, splitting_str, "scene",
+    COUNT_OR_SCENE("splitting", RENDER(splitting), splitting, 1, 1024,
         "scene (each camera's SplittingFactor) | 1..1024: rays the path tracer sends on from the first hit"),
     PARSED("sample-max", set_sample_max, sample_max_str, "scene",
         "scene (each camera's SampleMaxVal) | 0 (none) | a bound: each path-traced sample's channels clamped to "
@@ -480,6 +455,8 @@ CHOICE_STR_IS_16(scale_str);
 CHOICE_STR_IS_16(precision_str);
 CHOICE_STR_IS_16(motion_str);
 CHOICE_STR_IS_16(spp_str);
+CHOICE_STR_IS_16(min_depth_str);
+CHOICE_STR_IS_16(splitting_str);
 CHOICE_STR_IS_16(seed_str);
 CHOICE_STR_IS_16(sampler_str);
 CHOICE_STR_IS_16(integrator_str);
@@ -500,7 +477,7 @@ static rtl_error set_one(struct rtl_settings *s, const struct setting *t, const 
         return t->set(s, v);
     if (t->whole) {
         long long n = 0;
-        rtl_error err = set_count(t->key, NULL, (long long)t->lo, (long long)t->hi, v, &n, (char *)s + t->str_offset);
+        rtl_error err = set_count(t->key, t->word, (long long)t->lo, (long long)t->hi, v, &n, (char *)s + t->str_offset);
         if (!err)
             *(int *)((char *)s + t->value_offset) = (int)n;
         return err;

@@ -135,16 +135,29 @@ static inline rtl_vec3 rtl_light_of(const rtl_shading *h, const rtl_light *l, in
     return v3_scale(sum, RTL_R(1.0) / (rtl_real)parts);
 }
 
-/* Beer's law over the distance p's ray travelled inside its medium to
- * the hit: the share of the light that comes through (all of it in air). */
-static inline int rtl_beer(const rtl_path *p, const rtl_hit *hit, rtl_vec3 *kept)
+/* What an integrator does with a hit's shading point: the light it
+ * sends back along p's ray, its queued rays weighed by `weight`. */
+typedef rtl_vec3 (*rtl_surface_shader)(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, rtl_surface *s,
+                                       rtl_vec3 weight);
+
+/* A hit shaded by `shade`: white at the hit stage, else its shading point
+ * at the path's depth, under Beer's law over the distance p's ray
+ * travelled inside its medium (of all the light the hit sends back, so
+ * also of what its queued rays bring). */
+static inline rtl_vec3 rtl_shade_hit(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, const rtl_hit *hit,
+                                     rtl_surface_shader shade)
 {
+    if (tr->stage == RTL_STAGE_HIT)
+        return v3(RTL_R(255.0), RTL_R(255.0), RTL_R(255.0));
+    rtl_surface s;
+    rtl_surface_at(tr, &p->ray, hit, &s);
+    s.depth = p->depth;
     rtl_vec3 a = p->medium.absorption;
     if (a.x == RTL_R(0.0) && a.y == RTL_R(0.0) && a.z == RTL_R(0.0))
-        return 0;
+        return shade(tr, q, p, &s, p->weight);
     rtl_real dist = hit->t * v3_len(p->ray.d);
-    *kept = v3(rtl_exp(-a.x * dist), rtl_exp(-a.y * dist), rtl_exp(-a.z * dist));
-    return 1;
+    rtl_vec3 kept = v3(rtl_exp(-a.x * dist), rtl_exp(-a.y * dist), rtl_exp(-a.z * dist));
+    return v3_mul(shade(tr, q, p, &s, v3_mul(p->weight, kept)), kept);
 }
 
 #endif

@@ -294,15 +294,7 @@ static rtl_vec3 shade(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, co
 {
     if (!hit)
         return escaped(tr, p);
-    if (tr->stage == RTL_STAGE_HIT)
-        return v3(RTL_R(255.0), RTL_R(255.0), RTL_R(255.0));
-    rtl_surface s;
-    rtl_surface_at(tr, &p->ray, hit, &s);
-    s.depth = p->depth;
-    rtl_vec3 kept;
-    if (!rtl_beer(p, hit, &kept))
-        return shade_surface(tr, q, p, &s, p->weight);
-    return v3_mul(shade_surface(tr, q, p, &s, v3_mul(p->weight, kept)), kept);
+    return rtl_shade_hit(tr, q, p, hit, shade_surface);
 }
 
 const rtl_integrator rtl_integrator_path = {

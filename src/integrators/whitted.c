@@ -76,17 +76,7 @@ static rtl_vec3 shade(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, co
         return p->depth == 0 && rtl_texture_background(tr->scene, tr->camera, &p->ray, &behind)
                    ? behind
                    : rtl_lights_escaped(tr->scene, &p->ray, &tr->light_opt);
-    if (tr->stage == RTL_STAGE_HIT)
-        return v3(RTL_R(255.0), RTL_R(255.0), RTL_R(255.0));
-    rtl_surface s;
-    rtl_surface_at(tr, &p->ray, hit, &s);
-    s.depth = p->depth;
-    rtl_vec3 kept;
-    if (!rtl_beer(p, hit, &kept))
-        return shade_surface(tr, q, p, &s, p->weight);
-    /* Beer's law: of all the light the hit sends back, so also of what
-     * its queued rays bring. */
-    return v3_mul(shade_surface(tr, q, p, &s, v3_mul(p->weight, kept)), kept);
+    return rtl_shade_hit(tr, q, p, hit, shade_surface);
 }
 
 const rtl_integrator rtl_integrator_whitted = {
