@@ -32,17 +32,12 @@ sys.path.insert(0, str(ROOT / "python"))
 sys.path.insert(0, str(ROOT / "experiments"))
 import hdr  # noqa: E402
 import rtlab  # noqa: E402
-from tradeoff import chart, timed, write_csv  # noqa: E402
+from tradeoff import chart, rel_mse, timed, write_csv  # noqa: E402
 
 SAMPLERS = ("cosine", "uniform", "importance")
 SPP = (1, 2, 4, 8, 16, 32, 64)
 REFERENCE_SPP = 2048
 RES = (160, 100)
-
-
-def rel_mse(img, ref):
-    x, r = np.asarray(img, np.float64) / 255, np.asarray(ref, np.float64) / 255
-    return float(np.mean((x - r) ** 2 / (r * r + 0.01)))
 
 
 def measure(repetitions, reference_spp=REFERENCE_SPP):

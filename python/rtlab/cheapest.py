@@ -11,8 +11,10 @@ scene samples (NumSamples above 1) spp (the powers of two below its own
 count, down to a sixteenth of it), sampler, adaptive (a target; the count stays the cap),
 with area lights, light_samples, with image textures texture_filter
 (every image nearest, bilinear or trilinear instead of as the scene says),
-and with environment lights env_sampler (cosine, uniform or importance
-instead of each one's Sampler). Each evaluation renders every
+with environment lights env_sampler (cosine, uniform or importance
+instead of each one's Sampler), and where a camera path-traces the path
+tracer's nee, mis, roulette, min_depth and splitting (each camera's
+RendererParams, MinRecursionDepth and SplittingFactor otherwise). Each evaluation renders every
 camera `repetitions` times (after a warm-up) and compares it with the
 reference: the course's image (ref/ beside the scene, or --reference DIR),
 else the scene rendered at the defaults. A setting is within tolerance
@@ -46,7 +48,8 @@ from .table import cheapest_markdown
 
 DEFAULTS = {"scale": "1", "max_depth": "scene", "cull": "none", "fast_math": "off", "tri_test": "mt",
             "offset": "fixed", "precision": "float", "spp": "scene", "sampler": "stratified", "adaptive": "0",
-            "light_samples": "1", "texture_filter": "scene", "env_sampler": "scene"}
+            "light_samples": "1", "texture_filter": "scene", "env_sampler": "scene", "nee": "scene", "mis": "scene",
+            "roulette": "scene", "min_depth": "scene", "splitting": "scene"}
 assert tuple(DEFAULTS) == KNOBS
 
 
@@ -66,6 +69,7 @@ def knob_values(scene):
             fewer.insert(0, str(n))
         n *= 2
     sampled = own > 1
+    traced = any(c.path_tracing for c in scene.cameras)
     return {"scale": ["1", "0.75", "0.5", "0.25"],
             "max_depth": ["scene"] + [str(d) for d in range(depth - 1, -1, -1)],
             "cull": ["none", "primary", "all"],
@@ -79,7 +83,13 @@ def knob_values(scene):
             "light_samples": ["1"] + (["2", "4"] if sampled and scene.area_light_count else []),
             "texture_filter": ["scene"] + (["nearest", "bilinear", "trilinear"] if scene.image_texture_count else []),
             "env_sampler": ["scene"] + (["cosine", "uniform", "importance"]
-                                        if scene.light_count("SphericalDirectionalLight") else [])}
+                                        if scene.light_count("SphericalDirectionalLight") else []),
+            # The path tracer's estimators, where a camera path-traces.
+            "nee": ["scene"] + (["on", "off"] if traced else []),
+            "mis": ["scene"] + (["balance", "power", "off"] if traced else []),
+            "roulette": ["scene"] + (["on", "off"] if traced else []),
+            "min_depth": ["scene"] + ([str(d) for d in range(0, min(depth, 4))] if traced else []),
+            "splitting": ["scene"] + (["2", "4"] if traced else [])}
 
 
 def timed_ms(row):

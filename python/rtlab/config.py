@@ -55,7 +55,7 @@ SETTINGS = {key.replace("-", "_") for key, _, _ in settings()} - HARNESS_OWNS
 KINDS = ("images", "frames", "cheapest", "convergence", "stability")
 # The settings rtlab.cheapest searches: those that change the image for speed.
 KNOBS = ("scale", "max_depth", "cull", "fast_math", "tri_test", "offset", "precision", "spp", "sampler", "adaptive",
-         "light_samples", "texture_filter", "env_sampler")
+         "light_samples", "texture_filter", "env_sampler", "nee", "mis", "roulette", "min_depth", "splitting")
 ROOT = Path(__file__).resolve().parent.parent.parent
 OWN_SCENES = ROOT / "experiments" / "scenes"
 GENERATED = ROOT / "build" / "generated"
