@@ -39,22 +39,24 @@ static inline rtl_ray rtl_shadow_segment(const rtl_tracer *tr, const rtl_surface
 }
 
 /* What a hit shades into: its BSDF, the path's sample and the weight its
- * queued light carries; for the path tracer, what weighs a light sample
- * against its bounce rays (NULL: nothing does). */
-typedef struct rtl_shading rtl_shading;
-/* The factor light sample wi of light l, drawn with solid-angle pdf
- * pdf_light (parts of them a hit: rtl_light_of), is weighed by. */
-typedef rtl_real (*rtl_light_weigh)(const rtl_shading *h, const rtl_light *l, rtl_vec3 wi, rtl_real pdf_light);
-struct rtl_shading {
+ * queued light carries. */
+typedef struct rtl_shading {
     const rtl_tracer *tr;
     rtl_queues *q;
     const rtl_surface *s;
     const rtl_bsdf *b;
     uint32_t slot;
     rtl_vec3 weight;
-    rtl_light_weigh weigh;
     rtl_real bounce_pdf_scale; /* the path tracer's: see path.c */
-};
+} rtl_shading;
+
+/* The factor light sample wi of light l, drawn with solid-angle pdf
+ * pdf_light (parts of them a hit: rtl_light_of), is weighed by: the path
+ * tracer's against its bounce rays; NULL, none. An argument, not a field
+ * of the shading, so that the ray tracer's NULL is a constant the
+ * compiler folds away (as a field it was a load and a branch per light
+ * sample, and cornellbox_area 7 % slower). */
+typedef rtl_real (*rtl_light_weigh)(const rtl_shading *h, const rtl_light *l, rtl_vec3 wi, rtl_real pdf_light);
 
 /* The BRDF's light from a point at `at` sending `intensity` (W/sr: falls
  * off as 1/d^2), drawn with solid-angle pdf pdf_light (what a weigh
@@ -63,15 +65,15 @@ struct rtl_shading {
  * light the caller keeps), keyed by the light, and nothing is returned
  * now. */
 static inline rtl_vec3 rtl_light_from(const rtl_shading *h, rtl_vec3 at, rtl_vec3 intensity, rtl_ray_kind kind,
-                                      uint32_t key, rtl_real share, rtl_real pdf_light)
+                                      uint32_t key, rtl_real share, rtl_real pdf_light, rtl_light_weigh weigh)
 {
     const rtl_tracer *tr = h->tr;
     rtl_light_way w;
     if (!rtl_light_way_of(tr, h->s, at, &w))
         return v3(0, 0, 0);
     rtl_real factor = RTL_R(1.0);
-    if (h->weigh) {
-        factor = h->weigh(h, &tr->scene->lights[key], w.wi, pdf_light);
+    if (weigh) {
+        factor = weigh(h, &tr->scene->lights[key], w.wi, pdf_light);
         if (!(factor > RTL_R(0.0)))
             return v3(0, 0, 0);
     }
@@ -83,10 +85,12 @@ static inline rtl_vec3 rtl_light_from(const rtl_shading *h, rtl_vec3 at, rtl_vec
         if (now && rtl_occluded(tr, seg.o, at, seg.time, kind))
             return v3(0, 0, 0);
     }
-    rtl_vec3 e = v3_scale(intensity, RTL_R(1.0) / w.d2);
+    /* The weight folds into the falloff (factor / d^2 is 1 / d^2 exactly
+     * for the ray tracer's 1): scaling the light after the BRDF's product
+     * made the compiler store it and read it back across two stores, a
+     * store-forwarding stall that cost cornellbox_area 7 %. */
+    rtl_vec3 e = v3_scale(intensity, factor / w.d2);
     rtl_vec3 light = v3_mul(h->b->brdf->eval(h->b, h->s, w.wi, w.cos_theta), e);
-    if (h->weigh)
-        light = v3_scale(light, factor);
     if (shadows && h->q) {
         rtl_shadow sh = {seg, v3_mul(h->weight, v3_scale(light, share)), h->slot, key, kind};
         if (rtl_queue_shadow(h->q, &sh))
@@ -99,10 +103,9 @@ static inline rtl_vec3 rtl_light_from(const rtl_shading *h, rtl_vec3 at, rtl_vec
 
 /* Part k of `parts` of light i's light: the point it gives for this
  * sample's point of its dimension (the integrator's `dims` first; the
- * centre before the area-light stage). With a weigh, the light sample's
- * pdf goes to it. */
+ * centre before the area-light stage), weighed as weigh says. */
 static inline rtl_vec3 rtl_light_part(const rtl_shading *h, const rtl_light *l, int i, uint32_t parts, uint32_t k,
-                                      uint32_t dims)
+                                      uint32_t dims, rtl_light_weigh weigh)
 {
     const rtl_tracer *tr = h->tr;
     rtl_real u1 = RTL_R(0.5), u2 = RTL_R(0.5);
@@ -111,7 +114,7 @@ static inline rtl_vec3 rtl_light_part(const rtl_shading *h, const rtl_light *l, 
     rtl_light_sample ls = l->type->sample(l, h->s->p, h->s->n, u1, u2, &tr->light_opt);
     rtl_ray_kind kind = l->type->flags & RTL_LIGHT_DELTA ? RTL_RAY_SHADOW : RTL_RAY_AREA_SHADOW;
     return rtl_light_from(h, rtl_vec3_of(ls.at), rtl_vec3_of(ls.intensity), kind, (uint32_t)i,
-                          RTL_R(1.0) / (rtl_real)parts, rtl_lanes4_w(ls.at));
+                          RTL_R(1.0) / (rtl_real)parts, rtl_lanes4_w(ls.intensity), weigh);
 }
 
 /* The light samples a hit takes of light l: light_samples for a sampled
@@ -124,14 +127,15 @@ static inline uint32_t rtl_light_parts(const rtl_tracer *tr, const rtl_light *l)
 /* Light i's light: a delta light's one point, or the mean of its parts,
  * the parts of one sample (the pixel's samples' parts stratified
  * together). */
-static inline rtl_vec3 rtl_light_of(const rtl_shading *h, const rtl_light *l, int i, uint32_t dims)
+static inline rtl_vec3 rtl_light_of(const rtl_shading *h, const rtl_light *l, int i, uint32_t dims,
+                                    rtl_light_weigh weigh)
 {
     uint32_t parts = rtl_light_parts(h->tr, l);
     if (parts == 1)
-        return rtl_light_part(h, l, i, 1, 0, dims);
+        return rtl_light_part(h, l, i, 1, 0, dims, weigh);
     rtl_vec3 sum = v3(0, 0, 0);
     for (uint32_t k = 0; k < parts; k++)
-        sum = v3_add(sum, rtl_light_part(h, l, i, parts, k, dims));
+        sum = v3_add(sum, rtl_light_part(h, l, i, parts, k, dims, weigh));
     return v3_scale(sum, RTL_R(1.0) / (rtl_real)parts);
 }
 

@@ -146,7 +146,7 @@ static rtl_vec3 direct_light(const rtl_shading *h)
     rtl_vec3 c = v3_mul(h->b->ka, sc->ambient_light);
     for (int i = 0; i < sc->nlights; i++)
         if ((int)h->tr->stage >= sc->lights[i].type->stage)
-            c = v3_add(c, rtl_light_of(h, &sc->lights[i], i, DIMS));
+            c = v3_add(c, rtl_light_of(h, &sc->lights[i], i, DIMS, weigh));
     return c;
 }
 
@@ -272,7 +272,7 @@ static rtl_vec3 shade_surface(const rtl_tracer *tr, rtl_queues *q, const rtl_pat
     rtl_vec3 c = emitted(tr, p, s);
     if (s->depth >= interactions(tr))
         return c;
-    rtl_shading h = {tr, q, s, &b, p->slot, weight, weigh, RTL_R(0.0)};
+    rtl_shading h = {tr, q, s, &b, p->slot, weight, RTL_R(0.0)};
     rtl_real u1 = RTL_R(0.5), u2 = RTL_R(0.5);
     rtl_surface_sample(tr, s, DIM_DIRECTION, &u1, &u2);
     bounce_choice ch;

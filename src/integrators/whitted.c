@@ -21,7 +21,7 @@ static rtl_vec3 local_light(const rtl_shading *h)
         return c;
     for (int i = 0; i < sc->nlights; i++)
         if ((int)h->tr->stage >= sc->lights[i].type->stage)
-            c = v3_add(c, rtl_light_of(h, &sc->lights[i], i, DIMS));
+            c = v3_add(c, rtl_light_of(h, &sc->lights[i], i, DIMS, NULL));
     return c;
 }
 
@@ -51,7 +51,7 @@ static rtl_vec3 shade_surface(const rtl_tracer *tr, rtl_queues *q, const rtl_pat
     rtl_bsdf_at(s, &o, &b);
     if (b.replaced)
         return b.replacement;
-    const rtl_shading h = {tr, q, s, &b, p->slot, weight, NULL, RTL_R(1.0)};
+    const rtl_shading h = {tr, q, s, &b, p->slot, weight, RTL_R(1.0)};
     rtl_vec3 c = b.local ? local_light(&h) : v3(0, 0, 0);
     /* An emitter's own light (homework 6), from either side. */
     const rtl_vec3 e = s->material->emission;

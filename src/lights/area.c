@@ -34,13 +34,14 @@ static rtl_light_sample sample(const rtl_light *a, rtl_vec3 p, rtl_vec3 n, rtl_r
     (void)n;
     rtl_vec3 at = v3_madd(v3_madd(a->position, a->u, (u1 - RTL_R(0.5)) * a->size), a->v, (u2 - RTL_R(0.5)) * a->size);
     rtl_vec3 to_surface = v3_sub(p, at);
-    rtl_real d = v3_len(to_surface);
-    rtl_real cos_true = d > RTL_R(0.0) ? rtl_fabs(v3_dot(a->normal, to_surface)) / d : RTL_R(0.0);
-    rtl_real cos_l = o->bugs & RTL_BUG_AREA_LIGHT_NO_COSINE ? RTL_R(1.0) : cos_true;
-    /* By area 1 / Size^2, by solid angle d^2 / (Size^2 cos). */
-    rtl_real pdf = cos_true > RTL_R(0.0) ? d * d / (a->size * a->size * cos_true) : RTL_R(0.0);
-    return (rtl_light_sample){rtl_lanes4_with(at, pdf),
-                              rtl_lanes4_of(v3_scale(a->radiance, a->size * a->size * cos_l))};
+    rtl_real d = v3_len(to_surface), along = rtl_fabs(v3_dot(a->normal, to_surface));
+    rtl_real cos_l = o->bugs & RTL_BUG_AREA_LIGHT_NO_COSINE ? RTL_R(1.0)
+                     : d > RTL_R(0.0)                    ? along / d
+                                                         : RTL_R(0.0);
+    /* By area 1 / Size^2, by solid angle d^2 / (Size^2 cos) = d^3 / (Size^2
+     * |n . (p - at)|): a division beside cos_l's, not after it. */
+    rtl_real pdf = along > RTL_R(0.0) ? d * d * d / (a->size * a->size * along) : RTL_R(0.0);
+    return (rtl_light_sample){rtl_lanes4_of(at), rtl_lanes4_with(v3_scale(a->radiance, a->size * a->size * cos_l), pdf)};
 }
 
 static rtl_real pdf(const rtl_light *a, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at, rtl_vec3 nl, const rtl_light_options *o)

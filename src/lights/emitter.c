@@ -115,7 +115,7 @@ static rtl_light_sample mesh_sample(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, 
     rtl_real side = v3_dot(nt, v3_sub(p, at)), cos_l = cos_towards(nt, at, p);
     rtl_real pdf = area_to_solid_angle(RTL_R(1.0) / l->area, nt, at, p);
     at = v3_madd(at, nt, side >= RTL_R(0.0) ? l->eps : -l->eps);
-    return (rtl_light_sample){rtl_lanes4_with(at, pdf), rtl_lanes4_of(v3_scale(l->radiance, l->area * cos_l))};
+    return (rtl_light_sample){rtl_lanes4_of(at), rtl_lanes4_with(v3_scale(l->radiance, l->area * cos_l), pdf)};
 }
 
 static rtl_real mesh_pdf(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at, rtl_vec3 nl, const rtl_light_options *o)
@@ -164,8 +164,7 @@ static rtl_light_sample sphere_sample(const rtl_light *l, rtl_vec3 p, rtl_vec3 n
         rtl_vec3 nrm = v3(s * rtl_cos(phi), s * rtl_sin(phi), z), at = v3_madd(l->position, nrm, l->size);
         rtl_real cos_l = cos_towards(nrm, at, p), pdf = area_to_solid_angle(RTL_R(1.0) / (FOUR_PI * r2), nrm, at, p);
         at = v3_madd(at, nrm, v3_dot(nrm, v3_sub(p, at)) >= RTL_R(0.0) ? l->eps : -l->eps); /* towards p */
-        return (rtl_light_sample){rtl_lanes4_with(at, pdf),
-                                  rtl_lanes4_of(v3_scale(l->radiance, FOUR_PI * r2 * cos_l))};
+        return (rtl_light_sample){rtl_lanes4_of(at), rtl_lanes4_with(v3_scale(l->radiance, FOUR_PI * r2 * cos_l), pdf)};
     }
     /* The cone it subtends: cos theta uniform in [cos theta_max, 1]. */
     rtl_real d = rtl_sqrt(d2), cos_max = rtl_sqrt(rtl_fmax(RTL_R(0.0), RTL_R(1.0) - r2 / d2));
@@ -178,7 +177,7 @@ static rtl_light_sample sphere_sample(const rtl_light *l, rtl_vec3 p, rtl_vec3 n
     at = v3_madd(at, v3_normalize(v3_sub(at, l->position)), l->eps);
     rtl_real t2 = v3_dot(v3_sub(at, p), v3_sub(at, p));
     /* L / pdf as the irradiance of a point light at `at`: L t^2 / pdf. */
-    return (rtl_light_sample){rtl_lanes4_with(at, pdf), rtl_lanes4_of(v3_scale(l->radiance, t2 / pdf))};
+    return (rtl_light_sample){rtl_lanes4_of(at), rtl_lanes4_with(v3_scale(l->radiance, t2 / pdf), pdf)};
 }
 
 static rtl_real sphere_pdf(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at, rtl_vec3 nl, const rtl_light_options *o)

@@ -181,7 +181,7 @@ static rtl_light_sample sample(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_r
         return (rtl_light_sample){rtl_lanes4_of(v3_madd(p, n, -l->far)), rtl_lanes4_of(v3(0, 0, 0))};
     rtl_vec3 at = v3_madd(p, wi, l->far);
     rtl_vec3 sent = v3_scale(radiance(l, wi, o), l->far * l->far / pdf);
-    return (rtl_light_sample){rtl_lanes4_with(at, pdf), rtl_lanes4_of(sent)};
+    return (rtl_light_sample){rtl_lanes4_of(at), rtl_lanes4_with(sent, pdf)};
 }
 
 static rtl_real pdf(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, rtl_vec3 at, rtl_vec3 nl, const rtl_light_options *o)

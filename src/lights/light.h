@@ -74,12 +74,14 @@ typedef enum rtl_env_sampler { RTL_ENV_COSINE, RTL_ENV_UNIFORM, RTL_ENV_IMPORTAN
 /* A point a light chose to light a shading point from, and the light it
  * sends there as the intensity (W/sr) of a point light standing at it,
  * already divided by the pdf: the irradiance it gives is intensity x cos
- * / d^2 whatever the kind. The fourth lane of `at` (rtl_lanes4_w) is the
- * pdf by solid angle at the shading point of the direction drawn, which
- * multiple importance sampling weighs against the BSDF's; 0 for a delta
- * light, whose one point no other strategy finds. */
+ * / d^2 whatever the kind. The fourth lane of `intensity` (rtl_lanes4_w)
+ * is the pdf by solid angle at the shading point of the direction drawn,
+ * which multiple importance sampling weighs against the BSDF's; 0 for a
+ * delta light, whose one point no other strategy finds. (In intensity's
+ * lane, not at's: the pdf is a division, and in at's lane it held back
+ * the shadow ray, which needs at first: cornellbox_area 7 % slower.) */
 typedef struct rtl_light_sample {
-    rtl_lanes4 at, intensity; /* x, y, z; at's fourth lane the pdf, intensity's unused */
+    rtl_lanes4 at, intensity; /* x, y, z; intensity's fourth lane the pdf, at's unused */
 } rtl_light_sample;
 
 typedef struct rtl_light_type {

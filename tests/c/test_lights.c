@@ -320,7 +320,7 @@ static int area_draw(const void *ctx, double u1, double u2, rtl_vec3 *d)
     /* The pdf the sample carries is the one pdf() gives for its point. */
     assert_true(meets_light(c->l, *d, &at, &nl));
     double p = c->l->type->pdf(c->l, v3(0, 0, 0), UP, at, nl, c->o);
-    assert_float_equal(rtl_lanes4_w(s.at), p, 2e-3 * p);
+    assert_float_equal(rtl_lanes4_w(s.intensity), p, 2e-3 * p);
     return 1;
 }
 
