@@ -43,6 +43,7 @@
 #define rtl_scene_camera_count rtld_scene_camera_count
 #define rtl_scene_camera_find rtld_scene_camera_find
 #define rtl_scene_camera_height rtld_scene_camera_height
+#define rtl_scene_camera_path_tracing rtld_scene_camera_path_tracing
 #define rtl_scene_camera_samples rtld_scene_camera_samples
 #define rtl_scene_camera_id rtld_scene_camera_id
 #define rtl_scene_camera_image_name rtld_scene_camera_image_name
