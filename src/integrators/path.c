@@ -156,12 +156,14 @@ typedef struct bounce_choice {
     rtl_bsdf_sample lobes[RTL_BSDF_SAMPLES];
     int nlobes;
     rtl_real lobe_lum[RTL_BSDF_SAMPLES], specular; /* the chance of the lobes' side */
+    rtl_real u1, u2; /* the sample's direction point, which the BRDF's side draws from too */
 } bounce_choice;
 
 static void choose(const rtl_shading *h, rtl_medium medium, rtl_real u1, rtl_real u2, bounce_choice *c)
 {
     const rtl_bsdf *b = h->b;
     rtl_real ws = RTL_R(0.0), wb = RTL_R(0.0);
+    c->u1 = u1, c->u2 = u2;
     c->nlobes = b->specular ? b->specular->sample(b, h->s, medium, u1, u2, c->lobes) : 0;
     for (int i = 0; i < c->nlobes; i++)
         ws += c->lobe_lum[i] = rtl_maxf(RTL_R(0.0), luminance(c->lobes[i].weight) * c->lobes[i].share);
@@ -201,8 +203,7 @@ static int bounce(const rtl_shading *h, const bounce_choice *ch, rtl_medium medi
 {
     const rtl_tracer *tr = h->tr;
     const rtl_surface *s = h->s;
-    rtl_real u1 = RTL_R(0.5), u2 = RTL_R(0.5), pick = RTL_R(0.5), rr = RTL_R(0.5);
-    rtl_surface_sample_part(tr, s, DIM_DIRECTION, n, k, &u1, &u2);
+    rtl_real pick = RTL_R(0.5), rr = RTL_R(0.5);
     rtl_surface_sample_part(tr, s, DIM_CHOICE, n, k, &pick, &rr);
     rtl_bsdf_sample lobe;
     rtl_real pdf;
@@ -216,7 +217,7 @@ static int bounce(const rtl_shading *h, const bounce_choice *ch, rtl_medium medi
         lobe.weight = v3_scale(lobe.weight, lobe.share / chance);
         pdf = RTL_R(0.0);
     } else {
-        if (!brdf_bounce(h, medium, u1, u2, &lobe))
+        if (!brdf_bounce(h, medium, ch->u1, ch->u2, &lobe))
             return 0;
         rtl_real chance = RTL_R(1.0) - ch->specular;
         lobe.weight = v3_scale(lobe.weight, RTL_R(1.0) / chance);
