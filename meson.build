@@ -115,6 +115,7 @@ core_sources = files(
   'src/sample/permute.c',
   'src/sample/sampler.c',
   'src/sample/sobol.c',
+  'src/sample/strata.c',
   'src/sample/stratified.c',
   'src/scene/geometry.c',
   'src/scene/scene.c',

@@ -23,6 +23,7 @@
 
 #include "integrators/integrator.h"
 #include "render/wavefront.h"
+#include "sample/strata.h"
 #include "util/alloc.h"
 
 /* A block wave: a 4x4 block's pixels times WAVE_SAMPLES sample indices,
@@ -34,6 +35,7 @@ struct rtl_wave {
     uint32_t slots;          /* samples in flight at most */
     int single;              /* rays one at a time, not in packets */
     rtl_pixel_sampler *ps;   /* per slot */
+    rtl_strata *strata;      /* the slots' permutation tables, or NULL */
     rtl_vec3 *colour;        /* per slot */
     rtl_path_list now[RTL_QUEUES_MAX]; /* this bounce's rays, by queue (the queues' next, swapped in) */
     rtl_shadow_list grouped; /* the queue's shadow segments, grouped by key */
@@ -190,6 +192,7 @@ void rtl_wave_free(rtl_wave *w)
     for (int k = 0; k < RTL_QUEUES_MAX; k++)
         free(w->now[k].at);
     free(w->grouped.at), free(w->per_key);
+    rtl_strata_free(w->strata);
     rtl_queues_free(&w->q);
     free(w);
 }
@@ -199,8 +202,9 @@ void rtl_wave_free(rtl_wave *w)
  * block made a wave of one 1.5x slower on two threads. */
 static void *own_lines(size_t n, size_t size) { return rtl_calloc_large(1, (n * size + 63) & ~(size_t)63); }
 
-rtl_wave *rtl_wave_new(const rtl_tracer *tr, int block)
+rtl_wave *rtl_wave_new(const rtl_tracer *tr, int flags)
 {
+    int block = flags & RTL_WAVE_BLOCK;
     const struct rtl_scene *sc = tr->scene;
     rtl_wave *w = own_lines(1, sizeof *w);
     if (!w)
@@ -226,6 +230,10 @@ rtl_wave *rtl_wave_new(const rtl_tracer *tr, int block)
         rtl_wave_free(w);
         return NULL;
     }
+    /* Without memory for tables the samplers walk their permutations. */
+    w->strata = flags & RTL_WAVE_STRATA ? rtl_strata_new() : NULL;
+    for (uint32_t k = 0; k < w->slots; k++)
+        w->ps[k].strata = w->strata;
     return w;
 }
 
@@ -253,7 +261,7 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *
 void rtl_wavefront_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0, int x1,
                         int y1, void *img)
 {
-    rtl_wave *w = rtl_wave_new(tr, 1);
+    rtl_wave *w = rtl_wave_new(tr, RTL_WAVE_BLOCK | RTL_WAVE_STRATA);
     rtl_tracer t = *tr;
     for (int by = y0; by < y1; by += BH)
         for (int bx = x0; bx < x1; bx += BW) {

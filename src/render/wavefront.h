@@ -6,16 +6,19 @@
 #include "render/tiles.h"
 
 /* Samples in flight, traced a bounce at a time (render/wavefront.c): a
- * thread's, for a tile at a time. block: a 4x4 pixel block's samples, 8
- * sample indices at a time, their rays in packets (the wavefront render);
- * else one sample, its rays one at a time (the recursive render); with
- * the queues tr's integrator uses. NULL on no memory. */
+ * thread's, for a tile at a time, with the queues tr's integrator uses.
+ * RTL_WAVE_BLOCK: a 4x4 pixel block's samples, 8 sample indices at a
+ * time, their rays in packets (the wavefront render); else one sample,
+ * its rays one at a time (the recursive render). RTL_WAVE_STRATA: its
+ * samplers keep permutation tables (sample/strata.h), for a caller that
+ * draws each pixel's samples together. NULL on no memory. */
 typedef struct rtl_wave rtl_wave;
-rtl_wave *rtl_wave_new(const rtl_tracer *tr, int block);
+enum { RTL_WAVE_BLOCK = 1, RTL_WAVE_STRATA = 2 };
+rtl_wave *rtl_wave_new(const rtl_tracer *tr, int flags);
 void rtl_wave_free(rtl_wave *w);
 
 /* Traces pixel (x, y)'s samples ps->n .. upto-1 into ps, a sample at a
- * time through w (made with block 0), each sample's terms summed as the
+ * time through w (made without RTL_WAVE_BLOCK), each sample's terms summed as the
  * wavefront render sums them. w NULL (no memory for one): each path depth
  * first, whose sums may round a level apart. */
 void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *cam, const rtl_pixel_plan *pl, int x,

@@ -53,6 +53,7 @@ typedef struct rtl_pixel_sampler {
     rtl_real inv_spp, inv_root;
     int correlated; /* the correlated-samples bug: every dimension asks dimension 0 */
     uint32_t spawned; /* rays the time-per-ray bug has drawn a time for in this sample */
+    struct rtl_strata *strata; /* the thread's permutation tables (sample/strata.h); NULL: walked each time */
 } rtl_pixel_sampler;
 
 /* Starts pixel `pixel`'s sample `index` of `spp`. s is zeroed (and its
@@ -90,5 +91,11 @@ rtl_real rtl_sample_hash(uint64_t key, uint64_t index, uint32_t dim);
  * "Correlated Multi-Jittered Sampling", 2013): a bijection of the
  * smallest power of two above n, walked until it lands below n. */
 uint32_t rtl_permute(uint32_t i, uint32_t n, uint32_t key);
+
+/* out[i] = rtl_permute(i, n, key) for every i < n, in SIMD lanes where
+ * the CPU has isa (RTL_ISA_*: AVX-512 16 at a time, AVX2 8; SSE, or a
+ * CPU without the set asked for, one at a time). out holds n rounded up
+ * to 16: the lanes past n are written too. Returns the set it used. */
+int rtl_permute_fill(int isa, uint32_t n, uint32_t key, uint32_t *out);
 
 #endif

@@ -7,6 +7,8 @@
 #include <string.h>
 
 #include "sample/sampler.h"
+#include "sample/strata.h"
+#include "util/cpu.h"
 
 static void permutation_is_a_bijection_of_every_size(void **state)
 {
@@ -20,6 +22,43 @@ static void permutation_is_a_bijection_of_every_size(void **state)
             seen[p] = 1;
         }
     }
+}
+
+/* Every SIMD set the CPU has fills the table rtl_permute walks, at sizes
+ * below, at and past a vector's 16 lanes and a power of two. */
+static void a_filled_table_is_the_walked_permutation(void **state)
+{
+    (void)state;
+    static const uint32_t sizes[] = {1, 2, 7, 8, 16, 17, 100, 129, 400, 900, 1000};
+    uint32_t out[1008];
+    for (int isa = 0; isa < RTL_ISA_COUNT; isa++) {
+        if (!rtl_cpu_has((rtl_isa)isa))
+            continue;
+        for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++)
+            for (uint32_t j = 0, key = 1; j < 20; j++, key = key * 2654435761u + 12345u) {
+                uint32_t n = sizes[k];
+                rtl_permute_fill(isa, n, key, out);
+                for (uint32_t i = 0; i < n; i++)
+                    if (out[i] != rtl_permute(i, n, key))
+                        fail_msg("%s: n %u key %08x: out[%u] = %u, walked %u", rtl_isa_name((rtl_isa)isa), n, key, i,
+                                 out[i], rtl_permute(i, n, key));
+            }
+    }
+}
+
+/* The tables answer as the walk does while more (key, n) are asked for
+ * than a set holds, so that tables are evicted and filled again. */
+static void strata_answer_as_the_walk_does_when_evicted(void **state)
+{
+    (void)state;
+    rtl_strata *st = rtl_strata_new();
+    assert_non_null(st);
+    for (int round = 0; round < 3; round++)
+        for (uint32_t key = 0; key < 1000; key++) {
+            uint32_t n = 8 + key % 300, i = (key * 7 + (uint32_t)round) % n, k = key * 0x9e3779b9u;
+            assert_int_equal(rtl_strata_permute(st, i, n, k), rtl_permute(i, n, k));
+        }
+    rtl_strata_free(st);
 }
 
 static void every_1d_stratum_gets_one_sample(void **state)
@@ -174,6 +213,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(permutation_is_a_bijection_of_every_size),
+        cmocka_unit_test(a_filled_table_is_the_walked_permutation),
+        cmocka_unit_test(strata_answer_as_the_walk_does_when_evicted),
         cmocka_unit_test(every_1d_stratum_gets_one_sample),
         cmocka_unit_test(every_cell_of_a_square_count_gets_one_sample),
         cmocka_unit_test(a_non_square_count_is_stratified_along_each_axis),
