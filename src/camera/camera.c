@@ -53,6 +53,43 @@ rtl_ray rtl_camera_ray_at(const rtl_camera *cam, rtl_real x, rtl_real y, rtl_rea
     return (rtl_ray){o, v3_sub(focus, o), time};
 }
 
+/* The lanes' directions and origins, then the rays packed: rtl_camera_ray_at
+ * written out per coordinate, which the vectoriser runs in lanes
+ * (interleaved rtl_ray stores in the same loop kept it scalar). */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__SANITIZE_THREAD__)
+__attribute__((target_clones("default", "avx2", "avx512f")))
+#endif
+void rtl_camera_rays_at(const rtl_camera *cam, int n, const rtl_real *x, const rtl_real *y, const rtl_real *lu,
+                        const rtl_real *lv, const rtl_real *time, rtl_ray *out)
+{
+    rtl_real dx[RTL_CAMERA_LANES], dy[RTL_CAMERA_LANES], dz[RTL_CAMERA_LANES];
+    rtl_real ox[RTL_CAMERA_LANES], oy[RTL_CAMERA_LANES], oz[RTL_CAMERA_LANES];
+    const rtl_real w = (rtl_real)cam->width, h = (rtl_real)cam->height, rl = cam->r - cam->l, tb = cam->t - cam->b;
+    const rtl_vec3 d0 = v3_scale(cam->w, -cam->dist), e = cam->e, u = cam->u, v = cam->v;
+    for (int k = 0; k < RTL_CAMERA_LANES; k++) {
+        rtl_real su = cam->l + rl * x[k] / w, sv = cam->t - tb * y[k] / h;
+        dx[k] = d0.x + u.x * su + v.x * sv;
+        dy[k] = d0.y + u.y * su + v.y * sv;
+        dz[k] = d0.z + u.z * su + v.z * sv;
+    }
+    int lens = cam->aperture > RTL_R(0.0);
+    if (lens) {
+        const rtl_real s = cam->focus / cam->dist, a = cam->aperture;
+        for (int k = 0; k < RTL_CAMERA_LANES; k++) {
+            rtl_real pu = (lu[k] - RTL_R(0.5)) * a, pv = (lv[k] - RTL_R(0.5)) * a;
+            ox[k] = e.x + u.x * pu + v.x * pv;
+            oy[k] = e.y + u.y * pu + v.y * pv;
+            oz[k] = e.z + u.z * pu + v.z * pv;
+            dx[k] = e.x + dx[k] * s - ox[k];
+            dy[k] = e.y + dy[k] * s - oy[k];
+            dz[k] = e.z + dz[k] * s - oz[k];
+        }
+    }
+    for (int k = 0; k < n; k++)
+        out[k] = (rtl_ray){lens ? v3(ox[k], oy[k], oz[k]) : e, v3(dx[k], dy[k], dz[k]), time[k]};
+}
+
 rtl_ray rtl_camera_ray(const rtl_camera *cam, int i, int j)
 {
     return rtl_camera_ray_at(cam, (rtl_real)i + RTL_R(0.5), (rtl_real)j + RTL_R(0.5), RTL_R(0.5), RTL_R(0.5),

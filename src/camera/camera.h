@@ -61,6 +61,14 @@ rtl_ray rtl_camera_ray(const rtl_camera *cam, int i, int j);
  * pinhole's, and the lens point is not used. */
 rtl_ray rtl_camera_ray_at(const rtl_camera *cam, rtl_real x, rtl_real y, rtl_real lu, rtl_real lv, rtl_real time);
 
+/* out[k] = rtl_camera_ray_at(cam, x[k], y[k], lu[k], lv[k], time[k]) for k
+ * < n <= RTL_CAMERA_LANES: the same operations in the same order, so the
+ * same rays, worked out in SIMD lanes (structure of arrays; one clone
+ * of the function per instruction set, the CPU's chosen at load time). */
+enum { RTL_CAMERA_LANES = 16 };
+void rtl_camera_rays_at(const rtl_camera *cam, int n, const rtl_real *x, const rtl_real *y, const rtl_real *lu,
+                        const rtl_real *lv, const rtl_real *time, rtl_ray *out);
+
 /* Stores the base name of name (what follows the last '/' or '\\');
  * returns 0 when nothing usable is left ("", ".", ".."). */
 int rtl_camera_set_image_name(rtl_camera *cam, const char *name);

@@ -22,20 +22,47 @@ rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_param
     return pl;
 }
 
-rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, int x, int y,
-                             uint32_t i)
+/* Pixel (x, y)'s sample i started in ps, and the film and lens points
+ * and time it draws. */
+static void draw_camera_sample(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, int x, int y,
+                               uint32_t i, rtl_real *fx, rtl_real *fy, rtl_real *lu, rtl_real *lv, rtl_real *t)
 {
     rtl_sampler_start(ps, pl->seed, (uint64_t)y * (uint64_t)cam->width + (uint64_t)x, pl->spp, i);
     ps->type = pl->sampler;
     ps->correlated = pl->correlated;
-    rtl_real px = RTL_R(0.5), py = RTL_R(0.5), lu = RTL_R(0.5), lv = RTL_R(0.5), t = RTL_R(0.0);
+    rtl_real px = RTL_R(0.5), py = RTL_R(0.5);
+    *lu = *lv = RTL_R(0.5), *t = RTL_R(0.0);
     if (pl->jitter)
         rtl_sample_2d(ps, RTL_DIM_PIXEL, &px, &py);
     if (pl->lens)
-        rtl_sample_2d(ps, RTL_DIM_LENS, &lu, &lv);
+        rtl_sample_2d(ps, RTL_DIM_LENS, lu, lv);
     if (pl->time)
-        t = rtl_sample_1d(ps, RTL_DIM_TIME);
-    return rtl_camera_ray_at(cam, (rtl_real)x + px, (rtl_real)y + py, lu, lv, t);
+        *t = rtl_sample_1d(ps, RTL_DIM_TIME);
+    *fx = (rtl_real)x + px, *fy = (rtl_real)y + py;
+}
+
+rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, int x, int y,
+                             uint32_t i)
+{
+    rtl_real fx, fy, lu, lv, t;
+    draw_camera_sample(cam, pl, ps, x, y, i, &fx, &fy, &lu, &lv, &t);
+    return rtl_camera_ray_at(cam, fx, fy, lu, lv, t);
+}
+
+void rtl_pixel_sample_rays(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, unsigned lanes,
+                           const int *x, const int *y, uint32_t i, rtl_ray *out)
+{
+    enum { L = RTL_CAMERA_LANES };
+    rtl_real fx[L], fy[L], lu[L], lv[L], t[L];
+    for (int k = 0; k < L; k++) /* the lanes not asked for: any value the camera takes */
+        fx[k] = fy[k] = lu[k] = lv[k] = t[k] = RTL_R(0.5);
+    int n = 0;
+    for (unsigned m = lanes; m; m &= m - 1) {
+        int k = __builtin_ctz(m);
+        draw_camera_sample(cam, pl, &ps[k], x[k], y[k], i, &fx[k], &fy[k], &lu[k], &lv[k], &t[k]);
+        n = k + 1;
+    }
+    rtl_camera_rays_at(cam, n, fx, fy, lu, lv, t, out);
 }
 
 void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c)

@@ -28,6 +28,13 @@ rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_param
 rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, int x, int y,
                              uint32_t i);
 
+/* The camera rays of sample i of the pixels of `lanes` (bit k: pixel
+ * (x[k], y[k]), ps[k] started on it), each the ray rtl_pixel_sample_ray
+ * gives it: the samplers a lane at a time, the camera in SIMD lanes.
+ * k < RTL_CAMERA_LANES. */
+void rtl_pixel_sample_rays(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, unsigned lanes,
+                           const int *x, const int *y, uint32_t i, rtl_ray *out);
+
 /* What a pixel's samples sum to: the colour (in rtl_real, the mean's own
  * arithmetic), and in double the sums and squares of the colour and of
  * its value clamped to 0..255, for the variance and the adaptive test. */

@@ -156,12 +156,10 @@ static void run_paths(rtl_tracer *tr, rtl_wave *w)
     }
 }
 
-/* Starts slot's sample: pixel (x, y)'s sample i, its camera ray queued. */
-static void start_sample(rtl_wave *w, const rtl_camera *cam, const rtl_pixel_plan *pl, uint32_t slot, int x, int y,
-                         uint32_t i)
+/* Starts slot's sample with camera ray r, queued. */
+static void start_sample(rtl_wave *w, uint32_t slot, rtl_ray r)
 {
     const rtl_vec3 white = v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0)), clear = v3(0, 0, 0);
-    rtl_ray r = rtl_pixel_sample_ray(cam, pl, &w->ps[slot], x, y, i);
     w->colour[slot] = clear;
     w->now[0].at[w->now[0].n++] = (rtl_path){r, white, RTL_AIR, slot, 0, RTL_RAY_PRIMARY, RTL_R(0.0), clear, clear};
 }
@@ -171,13 +169,20 @@ static void start_sample(rtl_wave *w, const rtl_camera *cam, const rtl_pixel_pla
 static void run_block(rtl_tracer *tr, rtl_wave *w, const rtl_camera *cam, const rtl_pixel_plan *pl, int bx, int by,
                       unsigned pixels, uint32_t i0, uint32_t i1, rtl_pixel_sums *sums)
 {
+    _Static_assert((int)BLOCK <= (int)RTL_CAMERA_LANES, "a block's camera rays are one batch");
+    int xs[BLOCK], ys[BLOCK];
+    for (int j = 0; j < BLOCK; j++)
+        xs[j] = bx + j % BW, ys[j] = by + j / BW;
     for (int k = 0; k < w->nq; k++)
         w->now[k].n = 0;
-    for (uint32_t i = i0; i < i1; i++)
+    for (uint32_t i = i0; i < i1; i++) {
+        rtl_ray rays[BLOCK];
+        rtl_pixel_sample_rays(cam, pl, &w->ps[(i - i0) * BLOCK], pixels, xs, ys, i, rays);
         for (unsigned m = pixels; m; m &= m - 1) {
             int j = __builtin_ctz(m);
-            start_sample(w, cam, pl, (i - i0) * BLOCK + (uint32_t)j, bx + j % BW, by + j / BW, i);
+            start_sample(w, (i - i0) * BLOCK + (uint32_t)j, rays[j]);
         }
+    }
     run_paths(tr, w);
     for (uint32_t i = i0; i < i1; i++)
         for (unsigned m = pixels; m; m &= m - 1)
@@ -252,7 +257,7 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *
     for (uint32_t i = ps->n; i < upto; i++) {
         for (int k = 0; k < w->nq; k++)
             w->now[k].n = 0;
-        start_sample(w, cam, pl, 0, x, y, i);
+        start_sample(w, 0, rtl_pixel_sample_ray(cam, pl, &w->ps[0], x, y, i));
         run_paths(&t, w);
         rtl_pixel_add(ps, clamped(tr, w->colour[0]));
     }

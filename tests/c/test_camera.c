@@ -110,6 +110,36 @@ static void look_at_camera_centre_ray_hits_the_gaze_point(void **state)
     assert_dir(rtl_camera_ray(&c, 1, 1).d, v3(-1, 0, 0));
 }
 
+/* The batch gives each lane the ray rtl_camera_ray_at gives it, bit for
+ * bit, with a lens and without, at points of a tilted, off-centre frame. */
+static void batched_rays_are_the_single_rays_bit_for_bit(void **state)
+{
+    (void)state;
+    rtl_camera c;
+    const float lrbt[4] = {-1.3f, 0.7f, -0.45f, 0.9f};
+    assert_true(rtl_camera_init_gaze(&c, v3(0.3f, -2, 5), v3(0.2f, -0.1f, -1), v3(0.1f, 1, 0.2f), lrbt, 1.7f, 640, 480));
+    enum { N = RTL_CAMERA_LANES };
+    float x[N], y[N], lu[N], lv[N], t[N];
+    for (int k = 0; k < N; k++)
+        x[k] = 37.1f * (float)k + 0.3f, y[k] = 479.9f - 29.3f * (float)k, lu[k] = 0.061f * (float)k,
+        lv[k] = 0.97f - 0.059f * (float)k, t[k] = 0.01f * (float)k;
+    for (int lens = 0; lens < 2; lens++) {
+        c.aperture = lens ? 0.37f : 0.0f, c.focus = lens ? 6.1f : 0.0f;
+        for (int n = 1; n <= N; n += N - 1) {
+            rtl_ray out[N];
+            rtl_camera_rays_at(&c, n, x, y, lu, lv, t, out);
+            for (int k = 0; k < n; k++) {
+                rtl_ray r = rtl_camera_ray_at(&c, x[k], y[k], lu[k], lv[k], t[k]);
+                const float a[7] = {out[k].o.x, out[k].o.y, out[k].o.z, out[k].d.x, out[k].d.y, out[k].d.z, out[k].time};
+                const float b[7] = {r.o.x, r.o.y, r.o.z, r.d.x, r.d.y, r.d.z, r.time};
+                for (int j = 0; j < 7; j++)
+                    if (a[j] != b[j])
+                        fail_msg("lens %d lane %d of %d: component %d is %.9g, alone %.9g", lens, k, n, j, a[j], b[j]);
+            }
+        }
+    }
+}
+
 static void image_name_is_reduced_to_its_base_name(void **state)
 {
     (void)state;
@@ -126,6 +156,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(gaze_camera_rays_pass_through_pixel_centres),
+        cmocka_unit_test(batched_rays_are_the_single_rays_bit_for_bit),
         cmocka_unit_test(gaze_camera_rays_start_at_the_eye),
         cmocka_unit_test(gaze_camera_orthogonalises_a_tilted_up),
         cmocka_unit_test(gaze_parallel_to_up_is_rejected),
