@@ -3,6 +3,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "util/cpu.h"
+
 int rtl_camera_init_gaze(rtl_camera *cam, rtl_vec3 pos, rtl_vec3 gaze, rtl_vec3 up, const rtl_real near_lrbt[4],
                          rtl_real near_dist, int width, int height)
 {
@@ -56,12 +58,9 @@ rtl_ray rtl_camera_ray_at(const rtl_camera *cam, rtl_real x, rtl_real y, rtl_rea
 /* The lanes' directions and origins, then the rays packed: rtl_camera_ray_at
  * written out per coordinate, which the vectoriser runs in lanes
  * (interleaved rtl_ray stores in the same loop kept it scalar). */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
-    !defined(__SANITIZE_THREAD__)
-__attribute__((target_clones("default", "avx2", "avx512f")))
-#endif
-void rtl_camera_rays_at(const rtl_camera *cam, int n, const rtl_real *x, const rtl_real *y, const rtl_real *lu,
-                        const rtl_real *lv, const rtl_real *time, rtl_ray *out)
+static inline __attribute__((always_inline)) void rays_lanes(const rtl_camera *cam, int n, const rtl_real *x,
+                                                             const rtl_real *y, const rtl_real *lu,
+                                                             const rtl_real *lv, const rtl_real *time, rtl_ray *out)
 {
     rtl_real dx[RTL_CAMERA_LANES], dy[RTL_CAMERA_LANES], dz[RTL_CAMERA_LANES];
     rtl_real ox[RTL_CAMERA_LANES], oy[RTL_CAMERA_LANES], oz[RTL_CAMERA_LANES];
@@ -88,6 +87,33 @@ void rtl_camera_rays_at(const rtl_camera *cam, int n, const rtl_real *x, const r
     }
     for (int k = 0; k < n; k++)
         out[k] = (rtl_ray){lens ? v3(ox[k], oy[k], oz[k]) : e, v3(dx[k], dy[k], dz[k]), time[k]};
+}
+
+/* One wrapper per instruction set (the vectoriser's lanes), chosen at run
+ * time as bvh-wide's kernels are. */
+#define RAYS_ARGS                                                                                                      \
+    const rtl_camera *cam, int n, const rtl_real *x, const rtl_real *y, const rtl_real *lu, const rtl_real *lv,        \
+        const rtl_real *time, rtl_ray *out
+static void rays_sse(RAYS_ARGS) { rays_lanes(cam, n, x, y, lu, lv, time, out); }
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) static void rays_avx2(RAYS_ARGS) { rays_lanes(cam, n, x, y, lu, lv, time, out); }
+__attribute__((target("avx2,avx512f,avx512vl"))) static void rays_avx512(RAYS_ARGS)
+{
+    rays_lanes(cam, n, x, y, lu, lv, time, out);
+}
+#endif
+
+void rtl_camera_rays_at(RAYS_ARGS)
+{
+#if defined(__x86_64__)
+    int isa = rtl_cpu_best();
+    if (isa == RTL_ISA_AVX512)
+        rays_avx512(cam, n, x, y, lu, lv, time, out);
+    else if (isa == RTL_ISA_AVX2)
+        rays_avx2(cam, n, x, y, lu, lv, time, out);
+    else
+#endif
+        rays_sse(cam, n, x, y, lu, lv, time, out);
 }
 
 rtl_ray rtl_camera_ray(const rtl_camera *cam, int i, int j)

@@ -22,14 +22,21 @@ rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_param
     return pl;
 }
 
+/* Pixel (x, y)'s sample i started in ps. */
+static void start_pixel_sample(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, int x, int y,
+                               uint32_t i)
+{
+    rtl_sampler_start(ps, pl->seed, (uint64_t)y * (uint64_t)cam->width + (uint64_t)x, pl->spp, i);
+    ps->type = pl->sampler;
+    ps->correlated = pl->correlated;
+}
+
 /* Pixel (x, y)'s sample i started in ps, and the film and lens points
  * and time it draws. */
 static void draw_camera_sample(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, int x, int y,
                                uint32_t i, rtl_real *fx, rtl_real *fy, rtl_real *lu, rtl_real *lv, rtl_real *t)
 {
-    rtl_sampler_start(ps, pl->seed, (uint64_t)y * (uint64_t)cam->width + (uint64_t)x, pl->spp, i);
-    ps->type = pl->sampler;
-    ps->correlated = pl->correlated;
+    start_pixel_sample(cam, pl, ps, x, y, i);
     rtl_real px = RTL_R(0.5), py = RTL_R(0.5);
     *lu = *lv = RTL_R(0.5), *t = RTL_R(0.0);
     if (pl->jitter)
@@ -53,15 +60,24 @@ void rtl_pixel_sample_rays(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_
                            const int *x, const int *y, uint32_t i, rtl_ray *out)
 {
     enum { L = RTL_CAMERA_LANES };
-    rtl_real fx[L], fy[L], lu[L], lv[L], t[L];
-    for (int k = 0; k < L; k++) /* the lanes not asked for: any value the camera takes */
-        fx[k] = fy[k] = lu[k] = lv[k] = t[k] = RTL_R(0.5);
+    _Static_assert(L == 16, "rtl_sample_2d_n's lanes");
+    rtl_real fx[L], fy[L], px[L], py[L], lu[L], lv[L], t[L];
+    for (int k = 0; k < L; k++) /* the lanes not asked for: any value the camera takes; the others' defaults */
+        px[k] = py[k] = lu[k] = lv[k] = RTL_R(0.5), t[k] = RTL_R(0.0);
     int n = 0;
     for (unsigned m = lanes; m; m &= m - 1) {
         int k = __builtin_ctz(m);
-        draw_camera_sample(cam, pl, &ps[k], x[k], y[k], i, &fx[k], &fy[k], &lu[k], &lv[k], &t[k]);
+        start_pixel_sample(cam, pl, &ps[k], x[k], y[k], i);
         n = k + 1;
     }
+    if (pl->jitter)
+        rtl_sample_2d_n(ps, lanes, RTL_DIM_PIXEL, px, py);
+    if (pl->lens)
+        rtl_sample_2d_n(ps, lanes, RTL_DIM_LENS, lu, lv);
+    if (pl->time)
+        rtl_sample_1d_n(ps, lanes, RTL_DIM_TIME, t);
+    for (int k = 0; k < L; k++)
+        fx[k] = (rtl_real)x[k] + px[k], fy[k] = (rtl_real)y[k] + py[k];
     rtl_camera_rays_at(cam, n, fx, fy, lu, lv, t, out);
 }
 

@@ -71,6 +71,38 @@ void rtl_sample_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a, rtl_re
     (s->type ? s->type : &rtl_sampler_stratified)->get2d(s, dim, a, b);
 }
 
+static const rtl_sampler_type *type_of(const rtl_pixel_sampler *s, unsigned lanes)
+{
+    const rtl_sampler_type *t = lanes ? s[__builtin_ctz(lanes)].type : NULL;
+    return t ? t : &rtl_sampler_stratified;
+}
+
+void rtl_sample_1d_n(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *v)
+{
+    const rtl_sampler_type *t = type_of(s, lanes);
+    if (t->get1d_n)
+        {
+            t->get1d_n(s, lanes, dim, v);
+            return;
+        }
+    for (unsigned m = lanes; m; m &= m - 1)
+        v[__builtin_ctz(m)] = t->get1d(&s[__builtin_ctz(m)], dim);
+}
+
+void rtl_sample_2d_n(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *a, rtl_real *b)
+{
+    const rtl_sampler_type *t = type_of(s, lanes);
+    if (t->get2d_n)
+        {
+            t->get2d_n(s, lanes, dim, a, b);
+            return;
+        }
+    for (unsigned m = lanes; m; m &= m - 1) {
+        int k = __builtin_ctz(m);
+        t->get2d(&s[k], dim, &a[k], &b[k]);
+    }
+}
+
 rtl_real rtl_sample_hash(uint64_t key, uint64_t index, uint32_t dim)
 {
     return rtl_unit24(rtl_mix64(rtl_mix64(key ^ index) + dim));

@@ -33,6 +33,10 @@ typedef struct rtl_sampler_type {
     const char *description; /* one line, for --list-samplers */
     rtl_real (*get1d)(const struct rtl_pixel_sampler *s, uint32_t dim);
     void (*get2d)(const struct rtl_pixel_sampler *s, uint32_t dim, rtl_real *a, rtl_real *b);
+    /* Optional: the same for the samplers s[k] of the bits k of lanes at
+     * once (rtl_sample_1d_n), each value the one get1d / get2d gives. */
+    void (*get1d_n)(const struct rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *v);
+    void (*get2d_n)(const struct rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *a, rtl_real *b);
 } rtl_sampler_type;
 
 int rtl_sampler_type_count(void);
@@ -79,6 +83,14 @@ rtl_real rtl_sample_1d(const rtl_pixel_sampler *s, uint32_t dim);
 
 /* This sample's point of 2D dimension dim, in [0, 1)^2. */
 void rtl_sample_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a, rtl_real *b);
+
+/* v[k] = rtl_sample_1d(&s[k], dim) for the bits k of lanes, and a[k], b[k]
+ * as rtl_sample_2d, k < 16; all of s[0..15] readable, one sampler type.
+ * Where the lanes draw one sample index of one count, as a wave's camera
+ * rays do, the stratified sampler draws them in SIMD lanes (AVX-512,
+ * AVX2, SSE, as the CPU has: sample/lanes.h); else one at a time. */
+void rtl_sample_1d_n(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *v);
+void rtl_sample_2d_n(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *a, rtl_real *b);
 
 extern const rtl_sampler_type rtl_sampler_stratified, rtl_sampler_independent, rtl_sampler_halton,
     rtl_sampler_sobol;

@@ -5,7 +5,9 @@
  * sqrt(N) grid in 2D, any other N strata along each axis (a Latin
  * hypercube). */
 #include "sample/hash.h"
+#include "sample/lanes.h"
 #include "sample/strata.h"
+#include "util/cpu.h"
 
 /* x / d for x < 2^21 and d <= 2^21, with magic = floor(2^42 / d) + 1
  * (rtl_pixel_sampler.root_magic): the error x (magic - 2^42 / d) / 2^42
@@ -35,9 +37,184 @@ static void stratified_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a,
     *b = ((rtl_real)rtl_strata_permute(s->strata, s->index, s->spp, (uint32_t)(k >> 32)) + jb) * s->inv_spp;
 }
 
+/* ---- 16 pixels' samples at once ---------------------------------------- */
+
+/* The lanes' keys of dimension dim (rtl_dim_key), 8 to a half. */
+static inline __attribute__((always_inline)) void dim_keys(const rtl_pixel_sampler *s, uint32_t dim, rtl_u64v *lo,
+                                                           rtl_u64v *hi)
+{
+    for (int k = 0; k < RTL_LANES / 2; k++) {
+        const rtl_pixel_sampler *a = &s[k], *b = &s[k + RTL_LANES / 2];
+        (*lo)[k] = a->key ^ (((uint64_t)(a->correlated ? 0 : dim) + 1) * 0x9e3779b97f4a7c15ull);
+        (*hi)[k] = b->key ^ (((uint64_t)(b->correlated ? 0 : dim) + 1) * 0x9e3779b97f4a7c15ull);
+    }
+    *lo = rtl_mix64_lanes(*lo), *hi = rtl_mix64_lanes(*hi);
+}
+
+/* rtl_permute(index, n, key) in the lanes of todo (0 where n <= 1). */
+static inline __attribute__((always_inline)) rtl_u32v permute_index(uint32_t index, uint32_t n, rtl_u32v key,
+                                                                    rtl_i32v todo)
+{
+    rtl_u32v i = {0};
+    return n > 1 ? rtl_permute_lanes(i + index, key, n, todo) : i;
+}
+
+static inline __attribute__((always_inline)) rtl_i32v lanes_of(unsigned lanes)
+{
+    rtl_i32v m;
+    for (int k = 0; k < RTL_LANES; k++)
+        m[k] = -(int32_t)(lanes >> k & 1);
+    return m;
+}
+
+/* stratified_2d of each lane, as its scalar code does it. */
+static inline __attribute__((always_inline)) void lanes_2d(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim,
+                                                           rtl_real *a, rtl_real *b)
+{
+    const rtl_pixel_sampler *s0 = &s[__builtin_ctz(lanes)];
+    rtl_u64v klo, khi;
+    dim_keys(s, dim, &klo, &khi);
+    rtl_u64v hlo = rtl_mix64_lanes(klo + s0->index), hhi = rtl_mix64_lanes(khi + s0->index);
+    rtl_realv ja = rtl_unit24_lanes(hlo, hhi), jb = rtl_unit24_lanes(hlo << 24, hhi << 24), va, vb;
+    rtl_i32v todo = lanes_of(lanes);
+    rtl_u32v cell = permute_index(s0->index, s0->spp, rtl_lanes_low32(klo, khi), todo);
+    if (s0->root) {
+        rtl_u64v clo, chi;
+        for (int k = 0; k < RTL_LANES / 2; k++)
+            clo[k] = cell[k], chi[k] = cell[k + RTL_LANES / 2];
+        rtl_u32v row = rtl_lanes_low32((clo * s0->root_magic) >> 42, (chi * s0->root_magic) >> 42); /* div_by */
+        va = (__builtin_convertvector((rtl_i32v)(cell - row * s0->root), rtl_realv) + ja) * s0->inv_root;
+        vb = (__builtin_convertvector((rtl_i32v)row, rtl_realv) + jb) * s0->inv_root;
+    } else {
+        rtl_u32v other = permute_index(s0->index, s0->spp, rtl_lanes_low32(klo >> 32, khi >> 32), todo);
+        va = (__builtin_convertvector((rtl_i32v)cell, rtl_realv) + ja) * s0->inv_spp;
+        vb = (__builtin_convertvector((rtl_i32v)other, rtl_realv) + jb) * s0->inv_spp;
+    }
+    for (unsigned m = lanes; m; m &= m - 1) {
+        int k = __builtin_ctz(m);
+        a[k] = va[k], b[k] = vb[k];
+    }
+}
+
+/* stratified_1d of each lane. */
+static inline __attribute__((always_inline)) void lanes_1d(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim,
+                                                           rtl_real *v)
+{
+    const rtl_pixel_sampler *s0 = &s[__builtin_ctz(lanes)];
+    rtl_u64v klo, khi;
+    dim_keys(s, dim, &klo, &khi);
+    rtl_u32v stratum = permute_index(s0->index, s0->spp, rtl_lanes_low32(klo, khi), lanes_of(lanes));
+    rtl_realv j = rtl_unit24_lanes(rtl_mix64_lanes(klo + s0->index), rtl_mix64_lanes(khi + s0->index));
+    rtl_realv vv = (__builtin_convertvector((rtl_i32v)stratum, rtl_realv) + j) * s0->inv_spp;
+    for (unsigned m = lanes; m; m &= m - 1) {
+        int k = __builtin_ctz(m);
+        v[k] = vv[k];
+    }
+}
+
+/* One wrapper per instruction set, the same source in each. */
+static void lanes_2d_sse(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *a, rtl_real *b)
+{
+    lanes_2d(s, lanes, dim, a, b);
+}
+static void lanes_1d_sse(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *v)
+{
+    lanes_1d(s, lanes, dim, v);
+}
+#if defined(__x86_64__)
+#define AVX2 __attribute__((target("avx2")))
+#define AVX512 __attribute__((target("avx2,avx512f,avx512vl")))
+AVX2 static void lanes_2d_avx2(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *a, rtl_real *b)
+{
+    lanes_2d(s, lanes, dim, a, b);
+}
+AVX2 static void lanes_1d_avx2(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *v)
+{
+    lanes_1d(s, lanes, dim, v);
+}
+AVX512 static void lanes_2d_avx512(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *a, rtl_real *b)
+{
+    lanes_2d(s, lanes, dim, a, b);
+}
+AVX512 static void lanes_1d_avx512(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *v)
+{
+    lanes_1d(s, lanes, dim, v);
+}
+#endif
+
+/* The lanes can go together when they draw one sample index of one count
+ * (a wave's camera rays do); the set is the strata's choice, else the
+ * CPU's best. -1: one lane at a time. */
+static int lanes_isa(const rtl_pixel_sampler *s, unsigned lanes)
+{
+    const rtl_pixel_sampler *s0 = &s[__builtin_ctz(lanes)];
+    if (s0->index >= s0->spp)
+        return -1;
+    for (unsigned m = lanes; m; m &= m - 1) {
+        const rtl_pixel_sampler *t = &s[__builtin_ctz(m)];
+        if (t->index != s0->index || t->spp != s0->spp)
+            return -1;
+    }
+    return s0->strata ? s0->strata->isa : rtl_cpu_best();
+}
+
+static void stratified_2d_n(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *a, rtl_real *b)
+{
+    int isa = lanes ? lanes_isa(s, lanes) : -1;
+#if defined(__x86_64__)
+    if (isa == RTL_ISA_AVX512)
+        {
+            lanes_2d_avx512(s, lanes, dim, a, b);
+            return;
+        }
+    if (isa == RTL_ISA_AVX2)
+        {
+            lanes_2d_avx2(s, lanes, dim, a, b);
+            return;
+        }
+#endif
+    if (isa >= 0)
+        {
+            lanes_2d_sse(s, lanes, dim, a, b);
+            return;
+        }
+    for (unsigned m = lanes; m; m &= m - 1) {
+        int k = __builtin_ctz(m);
+        stratified_2d(&s[k], dim, &a[k], &b[k]);
+    }
+}
+
+static void stratified_1d_n(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *v)
+{
+    int isa = lanes ? lanes_isa(s, lanes) : -1;
+#if defined(__x86_64__)
+    if (isa == RTL_ISA_AVX512)
+        {
+            lanes_1d_avx512(s, lanes, dim, v);
+            return;
+        }
+    if (isa == RTL_ISA_AVX2)
+        {
+            lanes_1d_avx2(s, lanes, dim, v);
+            return;
+        }
+#endif
+    if (isa >= 0)
+        {
+            lanes_1d_sse(s, lanes, dim, v);
+            return;
+        }
+    for (unsigned m = lanes; m; m &= m - 1) {
+        int k = __builtin_ctz(m);
+        v[k] = stratified_1d(&s[k], dim);
+    }
+}
+
 const rtl_sampler_type rtl_sampler_stratified = {
     .name = "stratified",
     .description = "jittered strata, shuffled per dimension (sqrt(N) x sqrt(N) in 2D; the course's; default)",
     .get1d = stratified_1d,
     .get2d = stratified_2d,
+    .get1d_n = stratified_1d_n,
+    .get2d_n = stratified_2d_n,
 };
