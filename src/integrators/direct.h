@@ -90,7 +90,15 @@ static inline rtl_vec3 rtl_light_from(const rtl_shading *h, rtl_vec3 at, rtl_vec
      * made the compiler store it and read it back across two stores, a
      * store-forwarding stall that cost cornellbox_area 7 %. */
     rtl_vec3 e = v3_scale(intensity, factor / w.d2);
-    rtl_vec3 light = v3_mul(h->b->brdf->eval(h->b, h->s, w.wi, w.cos_theta), e);
+    rtl_vec3 f = h->b->brdf->eval(h->b, h->s, w.wi, w.cos_theta);
+#if defined(__x86_64__) && defined(__GNUC__)
+    /* The BRDF's three channels in registers of their own: left to itself
+     * the compiler stored the returned pair (x, y) and z apart and read
+     * (y, z) back as one, a store-forwarding stall on every light sample
+     * (15 % of this function's time on cornellbox_brushed_metal). */
+    __asm__("" : "+x"(f.x), "+x"(f.y), "+x"(f.z));
+#endif
+    rtl_vec3 light = v3_mul(f, e);
     if (shadows && h->q) {
         rtl_shadow sh = {seg, v3_mul(h->weight, v3_scale(light, share)), h->slot, key, kind};
         if (rtl_queue_shadow(h->q, &sh))
