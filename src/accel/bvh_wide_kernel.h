@@ -180,6 +180,56 @@ static inline unsigned KERNEL(packet_mt)(const rtl_wide_packet *pk, const rtl_ra
     return (unsigned)_mm_movemask_ps(ok);
 }
 
+#if WIDE_AVX
+/* packet_mt on two packets at once, a's lanes then b's in one 256-bit
+ * pass (8 triangles a test, without changing the leaves' layout): the
+ * same operations lane for lane, so the same hits. Bit k of the result
+ * is a's lane k, bit 4 + k b's. */
+static inline unsigned KERNEL(packet2_mt)(const rtl_wide_packet *a, const rtl_wide_packet *b, const rtl_ray *r,
+                                          float tmin, float tmax, float eps, int cull, float *t_out, float *u_out,
+                                          float *v_out)
+{
+#define PAIR(field) _mm256_set_m128(_mm_load_ps(b->field), _mm_load_ps(a->field))
+    __m256 dx = _mm256_set1_ps(r->d.x), dy = _mm256_set1_ps(r->d.y), dz = _mm256_set1_ps(r->d.z);
+    __m256 e1x = PAIR(e1[0]), e1y = PAIR(e1[1]), e1z = PAIR(e1[2]);
+    __m256 e2x = PAIR(e2[0]), e2y = PAIR(e2[1]), e2z = PAIR(e2[2]);
+    __m256 px = _mm256_sub_ps(_mm256_mul_ps(dy, e2z), _mm256_mul_ps(dz, e2y));
+    __m256 py = _mm256_sub_ps(_mm256_mul_ps(dz, e2x), _mm256_mul_ps(dx, e2z));
+    __m256 pz = _mm256_sub_ps(_mm256_mul_ps(dx, e2y), _mm256_mul_ps(dy, e2x));
+    __m256 det = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(e1x, px), _mm256_mul_ps(e1y, py)), _mm256_mul_ps(e1z, pz));
+    __m256 zero = _mm256_setzero_ps();
+    __m256 ok = _mm256_cmp_ps(det, zero, _CMP_NEQ_UQ);
+    if (cull)
+        ok = _mm256_andnot_ps(_mm256_cmp_ps(det, zero, _CMP_LT_OS), ok);
+    if (!_mm256_movemask_ps(ok))
+        return 0;
+    __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), det);
+    __m256 sx = _mm256_sub_ps(_mm256_set1_ps(r->o.x), PAIR(v0[0]));
+    __m256 sy = _mm256_sub_ps(_mm256_set1_ps(r->o.y), PAIR(v0[1]));
+    __m256 sz = _mm256_sub_ps(_mm256_set1_ps(r->o.z), PAIR(v0[2]));
+    __m256 u = _mm256_mul_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(sx, px), _mm256_mul_ps(sy, py)), _mm256_mul_ps(sz, pz)), inv);
+    __m256 lo = _mm256_set1_ps(-eps), hi = _mm256_set1_ps(1.0f + eps);
+    ok = _mm256_andnot_ps(_mm256_or_ps(_mm256_cmp_ps(u, lo, _CMP_LT_OS), _mm256_cmp_ps(u, hi, _CMP_GT_OS)), ok);
+    __m256 qx = _mm256_sub_ps(_mm256_mul_ps(sy, e1z), _mm256_mul_ps(sz, e1y));
+    __m256 qy = _mm256_sub_ps(_mm256_mul_ps(sz, e1x), _mm256_mul_ps(sx, e1z));
+    __m256 qz = _mm256_sub_ps(_mm256_mul_ps(sx, e1y), _mm256_mul_ps(sy, e1x));
+    __m256 v = _mm256_mul_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, qx), _mm256_mul_ps(dy, qy)), _mm256_mul_ps(dz, qz)), inv);
+    ok = _mm256_andnot_ps(
+        _mm256_or_ps(_mm256_cmp_ps(v, lo, _CMP_LT_OS), _mm256_cmp_ps(_mm256_add_ps(u, v), hi, _CMP_GT_OS)), ok);
+    __m256 t = _mm256_mul_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(e2x, qx), _mm256_mul_ps(e2y, qy)), _mm256_mul_ps(e2z, qz)), inv);
+    ok = _mm256_and_ps(ok, _mm256_and_ps(_mm256_cmp_ps(t, _mm256_set1_ps(tmin), _CMP_GT_OS),
+                                         _mm256_cmp_ps(t, _mm256_set1_ps(tmax), _CMP_LT_OS)));
+#undef PAIR
+    _mm256_storeu_ps(t_out, t);
+    _mm256_storeu_ps(u_out, u);
+    _mm256_storeu_ps(v_out, v);
+    return (unsigned)_mm256_movemask_ps(ok);
+}
+#endif
+
 /* ---- closest hit ------------------------------------------------------ */
 
 static void KERNEL(mesh_closest)(const rtl_wide *wd, const rtl_geometry *g, const rtl_wide_object *ob,
@@ -215,11 +265,47 @@ static inline void KERNEL(packet_closest)(const rtl_wide_packet *pk, const rtl_g
     }
 }
 
+#if WIDE_AVX
+/* Two packets' hits in one test. Both are tested against the closest hit
+ * before either (the first's hits do not narrow the second's test, as
+ * one after the other they would), and every hit is offered to keep in
+ * lane order: keep's order on (t, id) makes the closest the same. */
+static inline void KERNEL(packet2_closest)(const rtl_wide_packet *a, const rtl_wide_packet *b, const rtl_wide_ray *w,
+                                           float eps, rtl_wide_closest *c)
+{
+    float tmax = c->found ? rtl_next_up(c->tmax) : c->tmax;
+    c->prims += a->count + b->count;
+    float th[2 * RTL_PACKET], u[2 * RTL_PACKET], v[2 * RTL_PACKET];
+    unsigned hits = KERNEL(packet2_mt)(a, b, w->r, w->q->tmin, tmax, eps, w->q->cull, th, u, v);
+    for (; hits; hits &= hits - 1) {
+        int k = __builtin_ctz(hits);
+        const rtl_wide_packet *pk = k < RTL_PACKET ? a : b;
+        int l = k & (RTL_PACKET - 1);
+        KERNEL(keep)(c, th[k], u[k], v[k], pk->id[l] + w->id_delta, w->inst != RTL_NO_INST ? w->inst : pk->inst[l]);
+    }
+}
+#endif
+
+/* A leaf's triangles against one ray: its packets two at a time where the
+ * set has 256-bit lanes, one at a time else (and for the watertight test,
+ * which is scalar). */
+static inline void KERNEL(packets_closest)(const rtl_wide_tree *t, const rtl_geometry *g, const rtl_wide_leaf *lf,
+                                           const rtl_wide_ray *w, rtl_wide_closest *c)
+{
+    uint32_t p = lf->first_packet, end = lf->first_packet + lf->npackets;
+#if WIDE_AVX
+    if (!w->q->watertight)
+        for (; p + 1 < end; p += 2)
+            KERNEL(packet2_closest)(&t->packets[p], &t->packets[p + 1], w, g->isect_eps, c);
+#endif
+    for (; p < end; p++)
+        KERNEL(packet_closest)(&t->packets[p], g, w, c);
+}
+
 static inline void KERNEL(leaf_closest)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
                                         const rtl_wide_ray *w, const rtl_wide_leaf *lf, rtl_wide_closest *c)
 {
-    for (uint32_t p = lf->first_packet; p < lf->first_packet + lf->npackets; p++)
-        KERNEL(packet_closest)(&t->packets[p], g, w, c);
+    KERNEL(packets_closest)(t, g, lf, w, c);
     for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects; o++) {
         const rtl_wide_object *ob = &t->objects[o];
         if (ob->tree >= 0) {
@@ -345,14 +431,35 @@ static inline int KERNEL(packet_any)(const rtl_wide_packet *pk, const rtl_geomet
     return KERNEL(packet_mt)(pk, w->r, w->q->tmin, w->q->tmax, g->isect_eps, w->q->cull, th, u, v) != 0;
 }
 
-static inline int KERNEL(leaf_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
-                                   const rtl_wide_ray *w, const rtl_wide_leaf *lf, uint64_t *boxes, uint64_t *prims)
+/* Whether a triangle of the leaf occludes w, its packets as
+ * packets_closest takes them; the lanes tested counted into prims. */
+static inline int KERNEL(packets_any)(const rtl_wide_tree *t, const rtl_geometry *g, const rtl_wide_leaf *lf,
+                                      const rtl_wide_ray *w, uint64_t *prims)
 {
-    for (uint32_t p = lf->first_packet; p < lf->first_packet + lf->npackets; p++) {
+    uint32_t p = lf->first_packet, end = lf->first_packet + lf->npackets;
+#if WIDE_AVX
+    if (!w->q->watertight)
+        for (; p + 1 < end; p += 2) {
+            *prims += t->packets[p].count + t->packets[p + 1].count;
+            float th[2 * RTL_PACKET], u[2 * RTL_PACKET], v[2 * RTL_PACKET];
+            if (KERNEL(packet2_mt)(&t->packets[p], &t->packets[p + 1], w->r, w->q->tmin, w->q->tmax, g->isect_eps,
+                                   w->q->cull, th, u, v))
+                return 1;
+        }
+#endif
+    for (; p < end; p++) {
         *prims += t->packets[p].count;
         if (KERNEL(packet_any)(&t->packets[p], g, w))
             return 1;
     }
+    return 0;
+}
+
+static inline int KERNEL(leaf_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                   const rtl_wide_ray *w, const rtl_wide_leaf *lf, uint64_t *boxes, uint64_t *prims)
+{
+    if (KERNEL(packets_any)(t, g, lf, w, prims))
+        return 1;
     for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects; o++) {
         const rtl_wide_object *ob = &t->objects[o];
         if (ob->tree >= 0) {

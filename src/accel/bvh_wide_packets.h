@@ -246,8 +246,7 @@ static void KERNEL(leaf_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
     for (unsigned m = rays; m; m &= m - 1) {
         int i = __builtin_ctz(m);
         const rtl_wide_ray w = {p->r[i], p->q, id_delta, inst};
-        for (uint32_t k = lf->first_packet; k < lf->first_packet + lf->npackets; k++)
-            KERNEL(packet_closest)(&t->packets[k], g, &w, p->c[i]);
+        KERNEL(packets_closest)(t, g, lf, &w, p->c[i]);
     }
     for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects; o++) {
         const rtl_wide_object *ob = &t->objects[o];
@@ -359,13 +358,7 @@ static unsigned KERNEL(leaf_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
     for (unsigned m = rays; m; m &= m - 1) {
         int i = __builtin_ctz(m);
         const rtl_wide_ray w = {p->r[i], p->q, 0, RTL_NO_INST};
-        for (uint32_t k = lf->first_packet; k < lf->first_packet + lf->npackets; k++) {
-            p->prims += t->packets[k].count;
-            if (KERNEL(packet_any)(&t->packets[k], g, &w)) {
-                hit |= 1u << i;
-                break;
-            }
-        }
+        hit |= (unsigned)KERNEL(packets_any)(t, g, lf, &w, &p->prims) << i;
     }
     for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects && (rays & ~hit); o++) {
         const rtl_wide_object *ob = &t->objects[o];
