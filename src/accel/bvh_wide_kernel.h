@@ -289,12 +289,12 @@ static inline void KERNEL(packet2_closest)(const rtl_wide_packet *a, const rtl_w
 /* A leaf's triangles against one ray: its packets two at a time where the
  * set has 256-bit lanes, one at a time else (and for the watertight test,
  * which is scalar). */
-static inline void KERNEL(packets_closest)(const rtl_wide_tree *t, const rtl_geometry *g, const rtl_wide_leaf *lf,
+static inline __attribute__((always_inline)) void KERNEL(packets_closest)(const rtl_wide_tree *t, const rtl_geometry *g, const rtl_wide_leaf *lf,
                                            const rtl_wide_ray *w, rtl_wide_closest *c)
 {
     uint32_t p = lf->first_packet, end = lf->first_packet + lf->npackets;
 #if WIDE_AVX
-    if (!w->q->watertight)
+    if (lf->npackets > 1 && !w->q->watertight)
         for (; p + 1 < end; p += 2)
             KERNEL(packet2_closest)(&t->packets[p], &t->packets[p + 1], w, g->isect_eps, c);
 #endif
@@ -433,12 +433,12 @@ static inline int KERNEL(packet_any)(const rtl_wide_packet *pk, const rtl_geomet
 
 /* Whether a triangle of the leaf occludes w, its packets as
  * packets_closest takes them; the lanes tested counted into prims. */
-static inline int KERNEL(packets_any)(const rtl_wide_tree *t, const rtl_geometry *g, const rtl_wide_leaf *lf,
+static inline __attribute__((always_inline)) int KERNEL(packets_any)(const rtl_wide_tree *t, const rtl_geometry *g, const rtl_wide_leaf *lf,
                                       const rtl_wide_ray *w, uint64_t *prims)
 {
     uint32_t p = lf->first_packet, end = lf->first_packet + lf->npackets;
 #if WIDE_AVX
-    if (!w->q->watertight)
+    if (lf->npackets > 1 && !w->q->watertight)
         for (; p + 1 < end; p += 2) {
             *prims += t->packets[p].count + t->packets[p + 1].count;
             float th[2 * RTL_PACKET], u[2 * RTL_PACKET], v[2 * RTL_PACKET];
