@@ -4,9 +4,11 @@
 # one); each row the median of ROUNDS alternated runs on THREADS threads
 # (default 2; 1 is steadier on a shared VM, where two threads' times are
 # bimodal) of the
-# HW3 course scenes at 16 samples (a sixth to a sixtieth of their own) and the five seed scenes, on
-# both render paths, and NEW / OLD. docs/performance.md keeps the tables.
+# HW3 course scenes at 16 samples (a sixth to a sixtieth of their own; SPP=own: their own, the
+# issue-20 and issue-36 targets' count) and the five seed scenes, on both render paths (PATHS to
+# choose), and NEW / OLD. docs/performance.md keeps the tables.
 #   [THREADS=1] experiments/compare_builds.sh /work/base/build/rtlab build/rtlab [ROUNDS]
+#   SPP=own PATHS=wavefront experiments/compare_builds.sh OLD NEW 2
 OLD=$1 NEW=$2 ROUNDS=${3:-5} THREADS=${THREADS:-2}
 S=${RTLAB_COURSE:-$(dirname "$0")/../../shared/scenes/course}
 out=$(mktemp -d)
@@ -14,10 +16,11 @@ run() { "$1" --threads "$THREADS" -o "$out" "${@:2}" 2>&1 | grep -o "render [0-9
 med() { printf '%s\n' "$@" | sort -n | sed -n "$(( ($# + 1) / 2 ))p"; }
 echo "| scene, settings | old ms | new ms | new / old |"
 echo "|---|---|---|---|"
-for path in wavefront recursive; do
+SPP=${SPP:-16}
+for path in ${PATHS:-wavefront recursive}; do
   for sc in hw3/cornellbox_area hw3/spheres_dof hw3/cornellbox_brushed_metal hw3/cornellbox_boxes_dynamic \
-            hw1/bunny hw1/akif_uslu/low_poly_smooth hw1/bunny_with_plane hw1/cornellbox_recursive hw1/simple; do
-    spp=(); [[ $sc == hw3/* ]] && spp=(--spp 16)
+            hw3/ramazan_tokay/chessboard_arealight_dof hw1/bunny hw1/akif_uslu/low_poly_smooth hw1/bunny_with_plane hw1/cornellbox_recursive hw1/simple; do
+    spp=(); [[ $sc == hw3/* && $SPP != own ]] && spp=(--spp "$SPP")
     o=(); n=()
     for _ in $(seq "$ROUNDS"); do o+=($(run "$OLD" --render $path "${spp[@]}" "$S/$sc.json")); n+=($(run "$NEW" --render $path "${spp[@]}" "$S/$sc.json")); done
     mo=$(med "${o[@]}") mn=$(med "${n[@]}")

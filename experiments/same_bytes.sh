@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The images a refactoring must leave byte for byte as they were: every
-# hw1, hw2 and hw3 course image (hw3 at 4 samples), on both render paths
+# hw1, hw2 and hw3 course image (hw3 at 4 samples, and at 9 and 10), on both render paths
 # and both precisions; the hw4 course scenes that render and our textured
 # showcase; every stage, every bug and every sampler on the
 # scenes that show them; every structure on a transformed and a sampled
@@ -33,6 +33,15 @@ for path in wavefront recursive; do
         for sc in "${course[@]}"; do render "course-$path-$prec-$(basename "$sc" .json)" --render $path --precision $prec "$sc"; done
         for sc in "${sampled[@]}"; do render "hw3-$path-$prec-$(basename "$sc" .json)" --render $path --precision $prec --spp 4 "$sc"; done
     done
+done
+
+# Counts past the samplers' table threshold (8) and lanes, square and not,
+# and our path-traced scenes.
+for path in wavefront recursive; do
+    for spp in 9 10; do
+        for sc in "${sampled[@]}"; do render "hw3-$path-spp$spp-$(basename "$sc" .json)" --render $path --spp $spp "$sc"; done
+    done
+    for sc in experiments/scenes/pathtraced/*.json; do render "pt-$path-$(basename "$sc" .json)" --render $path --spp 16 "$sc"; done
 done
 
 textured=("$SH"/hw4/sphere_perlin*.json "$SH"/hw4/cube_perlin_bump.json "$SH"/hw4/tunnel_of_doom/tunnel_of_doom_000.json

@@ -8,22 +8,26 @@
 
 /* SplitMix64's finaliser (Steele, Lea and Flood): every input bit moves
  * every output bit, and it is a bijection, so distinct inputs never
- * collide before they are mixed into one another. */
+ * collide before they are mixed into one another. Its steps on a
+ * uint64_t or on lanes (sample/lanes.h). */
+#define RTL_MIX64_STEPS(x)                                                                                            \
+    ((x) ^= (x) >> 30, (x) *= 0xbf58476d1ce4e5b9ull, (x) ^= (x) >> 27, (x) *= 0x94d049bb133111ebull, (x) ^= (x) >> 31)
+
 static inline uint64_t rtl_mix64(uint64_t x)
 {
-    x ^= x >> 30;
-    x *= 0xbf58476d1ce4e5b9ull;
-    x ^= x >> 27;
-    x *= 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
+    RTL_MIX64_STEPS(x);
+    return x;
 }
 
-/* The key of a dimension of a pixel's samples; under the
+/* What the key of a dimension of a pixel's samples hashes; under the
  * correlated-samples bug every dimension has dimension 0's. */
-static inline uint64_t rtl_dim_key(const rtl_pixel_sampler *s, uint32_t dim)
+static inline uint64_t rtl_dim_seed(const rtl_pixel_sampler *s, uint32_t dim)
 {
-    return rtl_mix64(s->key ^ (((uint64_t)(s->correlated ? 0 : dim) + 1) * 0x9e3779b97f4a7c15ull));
+    return s->key ^ (((uint64_t)(s->correlated ? 0 : dim) + 1) * 0x9e3779b97f4a7c15ull);
 }
+
+/* The key of a dimension of a pixel's samples. */
+static inline uint64_t rtl_dim_key(const rtl_pixel_sampler *s, uint32_t dim) { return rtl_mix64(rtl_dim_seed(s, dim)); }
 
 /* x's bits in reverse order: a base-2 radical inverse as a fraction's bits. */
 static inline uint32_t rtl_reverse_bits(uint32_t x)

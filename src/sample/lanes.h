@@ -11,6 +11,7 @@
 #include <stdint.h>
 
 #include "math/real.h"
+#include "sample/hash.h"
 
 /* The lanes are passed between inline functions only, never across a
  * call, so the ABI GCC warns of (a 64-byte vector without AVX-512) is
@@ -77,11 +78,8 @@ static inline rtl_u32v rtl_permute_lanes(rtl_u32v i, rtl_u32v key, uint32_t n, r
 /* SplitMix64's finaliser (hash.h's rtl_mix64) on 8 lanes. */
 static inline rtl_u64v rtl_mix64_lanes(rtl_u64v x)
 {
-    x ^= x >> 30;
-    x *= 0xbf58476d1ce4e5b9ull;
-    x ^= x >> 27;
-    x *= 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
+    RTL_MIX64_STEPS(x);
+    return x;
 }
 
 /* The low 32 bits of 16 64-bit lanes, lanes 0-7 from lo, 8-15 from hi. */

@@ -43,11 +43,8 @@ static void stratified_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a,
 static inline __attribute__((always_inline)) void dim_keys(const rtl_pixel_sampler *s, uint32_t dim, rtl_u64v *lo,
                                                            rtl_u64v *hi)
 {
-    for (int k = 0; k < RTL_LANES / 2; k++) {
-        const rtl_pixel_sampler *a = &s[k], *b = &s[k + RTL_LANES / 2];
-        (*lo)[k] = a->key ^ (((uint64_t)(a->correlated ? 0 : dim) + 1) * 0x9e3779b97f4a7c15ull);
-        (*hi)[k] = b->key ^ (((uint64_t)(b->correlated ? 0 : dim) + 1) * 0x9e3779b97f4a7c15ull);
-    }
+    for (int k = 0; k < RTL_LANES / 2; k++)
+        (*lo)[k] = rtl_dim_seed(&s[k], dim), (*hi)[k] = rtl_dim_seed(&s[k + RTL_LANES / 2], dim);
     *lo = rtl_mix64_lanes(*lo), *hi = rtl_mix64_lanes(*hi);
 }
 
