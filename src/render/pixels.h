@@ -30,8 +30,9 @@ rtl_ray rtl_pixel_sample_ray(const rtl_camera *cam, const rtl_pixel_plan *pl, rt
 
 /* The camera rays of sample i of the pixels of `lanes` (bit k: pixel
  * (x[k], y[k]), ps[k] started on it), each the ray rtl_pixel_sample_ray
- * gives it: the samplers a lane at a time, the camera in SIMD lanes.
- * k < RTL_CAMERA_LANES. */
+ * gives it, the samplers' values (rtl_sample_2d_n) and the camera's
+ * arithmetic in SIMD lanes. All RTL_CAMERA_LANES of x, y and ps are read,
+ * those outside `lanes` not used. */
 void rtl_pixel_sample_rays(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_pixel_sampler *ps, unsigned lanes,
                            const int *x, const int *y, uint32_t i, rtl_ray *out);
 
