@@ -13,9 +13,13 @@
 #include "math/real.h"
 #include "sample/hash.h"
 
-/* The lanes are passed between inline functions only, never across a
- * call, so the ABI GCC warns of (a 64-byte vector without AVX-512) is
- * never used. */
+/* Every function here taking or returning lanes is always inlined: a
+ * 64-byte vector is passed in a zmm register by a function compiled for
+ * AVX-512 and in memory by one compiled without, so an out-of-line copy
+ * called from another set's wrapper reads garbage (the sanitizer build,
+ * which inlines less, crashed so). Never passed across a call, the ABI
+ * GCC warns of is never used. */
+#define RTL_LANES_INLINE __attribute__((always_inline))
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 enum { RTL_LANES = 16 };
@@ -46,7 +50,7 @@ static inline uint32_t rtl_permute_mask(uint32_t n)
     return w;
 }
 
-static inline int rtl_lanes_any(rtl_i32v m)
+static inline RTL_LANES_INLINE int rtl_lanes_any(rtl_i32v m)
 {
     rtl_u64v q = (rtl_u64v)m;
     uint64_t r = 0;
@@ -59,7 +63,7 @@ static inline int rtl_lanes_any(rtl_i32v m)
  * there); the others' values are left unspecified. A lane's walk goes on
  * until it lands below n; only the lanes asked for are walked, since the
  * walk from beyond n may never land. */
-static inline rtl_u32v rtl_permute_lanes(rtl_u32v i, rtl_u32v key, uint32_t n, rtl_i32v todo)
+static inline RTL_LANES_INLINE rtl_u32v rtl_permute_lanes(rtl_u32v i, rtl_u32v key, uint32_t n, rtl_i32v todo)
 {
     const uint32_t w = rtl_permute_mask(n);
     rtl_u32v got = i;
@@ -76,21 +80,21 @@ static inline rtl_u32v rtl_permute_lanes(rtl_u32v i, rtl_u32v key, uint32_t n, r
 }
 
 /* SplitMix64's finaliser (hash.h's rtl_mix64) on 8 lanes. */
-static inline rtl_u64v rtl_mix64_lanes(rtl_u64v x)
+static inline RTL_LANES_INLINE rtl_u64v rtl_mix64_lanes(rtl_u64v x)
 {
     RTL_MIX64_STEPS(x);
     return x;
 }
 
 /* The low 32 bits of 16 64-bit lanes, lanes 0-7 from lo, 8-15 from hi. */
-static inline rtl_u32v rtl_lanes_low32(rtl_u64v lo, rtl_u64v hi)
+static inline RTL_LANES_INLINE rtl_u32v rtl_lanes_low32(rtl_u64v lo, rtl_u64v hi)
 {
     return __builtin_shufflevector((rtl_u32v)lo, (rtl_u32v)hi, 0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28,
                                    30);
 }
 
 /* hash.h's rtl_unit24 of 16 hashes: their top 24 bits as a fraction. */
-static inline rtl_realv rtl_unit24_lanes(rtl_u64v lo, rtl_u64v hi)
+static inline RTL_LANES_INLINE rtl_realv rtl_unit24_lanes(rtl_u64v lo, rtl_u64v hi)
 {
     rtl_i32v top = (rtl_i32v)rtl_lanes_low32(lo >> 40, hi >> 40);
     return __builtin_convertvector(top, rtl_realv) * (RTL_R(1.0) / RTL_R(16777216.0));

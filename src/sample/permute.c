@@ -22,7 +22,7 @@ uint32_t rtl_permute(uint32_t i, uint32_t n, uint32_t key)
 
 /* ---- every index at once ------------------------------------------------ */
 
-static inline __attribute__((always_inline)) void fill_lanes(uint32_t n, uint32_t key, uint32_t *out)
+static inline RTL_LANES_INLINE void fill_lanes(uint32_t n, uint32_t key, uint32_t *out)
 {
     rtl_u32v lane, keys;
     for (int k = 0; k < RTL_LANES; k++)

@@ -40,7 +40,7 @@ static void stratified_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a,
 /* ---- 16 pixels' samples at once ---------------------------------------- */
 
 /* The lanes' keys of dimension dim (rtl_dim_key), 8 to a half. */
-static inline __attribute__((always_inline)) void dim_keys(const rtl_pixel_sampler *s, uint32_t dim, rtl_u64v *lo,
+static inline RTL_LANES_INLINE void dim_keys(const rtl_pixel_sampler *s, uint32_t dim, rtl_u64v *lo,
                                                            rtl_u64v *hi)
 {
     for (int k = 0; k < RTL_LANES / 2; k++)
@@ -49,14 +49,14 @@ static inline __attribute__((always_inline)) void dim_keys(const rtl_pixel_sampl
 }
 
 /* rtl_permute(index, n, key) in the lanes of todo (0 where n <= 1). */
-static inline __attribute__((always_inline)) rtl_u32v permute_index(uint32_t index, uint32_t n, rtl_u32v key,
+static inline RTL_LANES_INLINE rtl_u32v permute_index(uint32_t index, uint32_t n, rtl_u32v key,
                                                                     rtl_i32v todo)
 {
     rtl_u32v i = {0};
     return n > 1 ? rtl_permute_lanes(i + index, key, n, todo) : i;
 }
 
-static inline __attribute__((always_inline)) rtl_i32v lanes_of(unsigned lanes)
+static inline RTL_LANES_INLINE rtl_i32v lanes_of(unsigned lanes)
 {
     rtl_i32v m;
     for (int k = 0; k < RTL_LANES; k++)
@@ -65,7 +65,7 @@ static inline __attribute__((always_inline)) rtl_i32v lanes_of(unsigned lanes)
 }
 
 /* stratified_2d of each lane, as its scalar code does it. */
-static inline __attribute__((always_inline)) void lanes_2d(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim,
+static inline RTL_LANES_INLINE void lanes_2d(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim,
                                                            rtl_real *a, rtl_real *b)
 {
     const rtl_pixel_sampler *s0 = &s[__builtin_ctz(lanes)];
@@ -94,7 +94,7 @@ static inline __attribute__((always_inline)) void lanes_2d(const rtl_pixel_sampl
 }
 
 /* stratified_1d of each lane. */
-static inline __attribute__((always_inline)) void lanes_1d(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim,
+static inline RTL_LANES_INLINE void lanes_1d(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim,
                                                            rtl_real *v)
 {
     const rtl_pixel_sampler *s0 = &s[__builtin_ctz(lanes)];
