@@ -29,7 +29,8 @@ typedef struct ref {
 
 /* A box as four-rtl_real lanes (x, y, z, ignored). */
 typedef struct box4 {
-    rtl_real lo[4], hi[4];
+    _Alignas(16) rtl_real lo[4];
+    rtl_real hi[4];
 } box4;
 
 static inline box4 box4_empty(void)
@@ -41,6 +42,14 @@ static inline void box4_grow(box4 *b, rtl_f4 lo, rtl_f4 hi)
 {
     f4_store(b->lo, f4_min(f4_load(b->lo), lo));
     f4_store(b->hi, f4_max(f4_load(b->hi), hi));
+}
+
+/* box4_half_area of a box in two registers. */
+static inline rtl_real f4_half_area(rtl_f4 lo, rtl_f4 hi)
+{
+    rtl_real d[4];
+    f4_store(d, f4_sub(hi, lo));
+    return d[0] >= 0 ? d[0] * d[1] + d[1] * d[2] + d[2] * d[0] : RTL_R(0.0);
 }
 
 static inline rtl_real box4_half_area(const box4 *b)
@@ -176,36 +185,69 @@ typedef struct bins {
     uint32_t count[3][MAX_BINS];
 } bins;
 
-/* Every ref of r into the bins of axes [a0, a1): the same arithmetic as
- * bin_on, four lanes at once. (Two sets of bins for alternate refs, to
- * break the chain of updates to one bin, measured slower.) */
-static void fill_bins(const builder *b, const range *r, const binning *bn, int a0, int a1, bins *out)
+static inline void bin_ref(bins *out, int a0, int na, rtl_f4 lo, rtl_f4 scale, int32_t last, const ref *rf)
+{
+    rtl_f4 rlo = f4_load(rf->lo), rhi = f4_load(rf->hi);
+    int32_t k[4];
+    f4_bins(f4_mul(f4_sub(f4_add(rlo, rhi), lo), scale), last, k);
+    for (int a = a0; a < a0 + na; a++) {
+        box4_grow(&out->box[a][k[a]], rlo, rhi);
+        out->count[a][k[a]]++;
+    }
+}
+
+/* The refs [rf, end) into nsets sets of bins in turn, then the sets summed
+ * into the first; inlined so that nsets and na are constants. */
+static inline __attribute__((always_inline)) void bin_refs(bins *sets, int nsets, int a0, int na, rtl_f4 lo,
+                                                           rtl_f4 scale, int32_t last, const ref *rf,
+                                                           const ref *end)
+{
+    for (int s = 0; s < nsets; s++)
+        for (int a = a0; a < a0 + na; a++)
+            for (int i = 0; i <= last; i++)
+                sets[s].box[a][i] = box4_empty(), sets[s].count[a][i] = 0;
+    for (; rf + nsets <= end; rf += nsets)
+        for (int s = 0; s < nsets; s++)
+            bin_ref(&sets[s], a0, na, lo, scale, last, rf + s);
+    for (int s = 0; rf < end; rf++, s++)
+        bin_ref(&sets[s], a0, na, lo, scale, last, rf);
+    for (int s = 1; s < nsets; s++)
+        for (int a = a0; a < a0 + na; a++)
+            for (int i = 0; i <= last; i++) {
+                box4_grow(&sets[0].box[a][i], f4_load(sets[s].box[a][i].lo), f4_load(sets[s].box[a][i].hi));
+                sets[0].count[a][i] += sets[s].count[a][i];
+            }
+}
+
+/* Nodes of more refs than these bin them into two or four sets of bins. */
+enum { TWO_SETS_FROM = 64, FOUR_SETS_FROM = 1024 };
+
+/* Every ref of r into the bins of axes [a0, a1) (one axis or all three):
+ * the same arithmetic as bin_on, four lanes at once. Neighbouring refs are
+ * neighbours in space and mostly fall in one bin, where each update would
+ * wait on the store of the one before: in bigger nodes consecutive refs go
+ * to different sets of bins, summed at the end (min, max and counts, so
+ * the same bins). */
+static void fill_bins(const builder *b, const range *r, const binning *bn, int a0, int a1, bins out[4])
 {
     const rtl_f4 lo = f4_load(bn->lo), scale = f4_load(bn->scale);
     const int32_t last = bn->nbins - 1;
     const ref *rf = b->refs + r->first, *end = rf + r->count;
-    for (int a = a0; a < a1; a++)
-        for (int i = 0; i <= last; i++)
-            out->box[a][i] = box4_empty(), out->count[a][i] = 0;
+    int sets = r->count > FOUR_SETS_FROM ? 4 : r->count > TWO_SETS_FROM ? 2 : 1;
     if (a1 - a0 == 3) {
-        /* Unrolled: the common case of the many small nodes. */
-        for (; rf < end; rf++) {
-            rtl_f4 rlo = f4_load(rf->lo), rhi = f4_load(rf->hi);
-            int32_t k[4];
-            f4_bins(f4_mul(f4_sub(f4_add(rlo, rhi), lo), scale), last, k);
-            box4_grow(&out->box[0][k[0]], rlo, rhi);
-            box4_grow(&out->box[1][k[1]], rlo, rhi);
-            box4_grow(&out->box[2][k[2]], rlo, rhi);
-            out->count[0][k[0]]++, out->count[1][k[1]]++, out->count[2][k[2]]++;
-        }
-        return;
-    }
-    for (; rf < end; rf++) {
-        rtl_f4 rlo = f4_load(rf->lo), rhi = f4_load(rf->hi);
-        int32_t k[4];
-        f4_bins(f4_mul(f4_sub(f4_add(rlo, rhi), lo), scale), last, k);
-        box4_grow(&out->box[a0][k[a0]], rlo, rhi);
-        out->count[a0][k[a0]]++;
+        if (sets == 4)
+            bin_refs(out, 4, 0, 3, lo, scale, last, rf, end);
+        else if (sets == 2)
+            bin_refs(out, 2, 0, 3, lo, scale, last, rf, end);
+        else
+            bin_refs(out, 1, 0, 3, lo, scale, last, rf, end);
+    } else {
+        if (sets == 4)
+            bin_refs(out, 4, a0, 1, lo, scale, last, rf, end);
+        else if (sets == 2)
+            bin_refs(out, 2, a0, 1, lo, scale, last, rf, end);
+        else
+            bin_refs(out, 1, a0, 1, lo, scale, last, rf, end);
     }
 }
 
@@ -221,25 +263,28 @@ static void best_plane(const builder *b, const bins *bs, int a, int nbins, rtl_r
     rtl_real right_area[MAX_BINS];
     uint32_t right_cnt[MAX_BINS];
     box4 acc = box4_empty();
+    rtl_f4 lo = f4_load(acc.lo), hi = f4_load(acc.hi);
     uint32_t n = 0;
     for (int i = nbins - 1; i > 0; i--) {
-        box4_grow(&acc, f4_load(bs->box[a][i].lo), f4_load(bs->box[a][i].hi));
+        lo = f4_min(lo, f4_load(bs->box[a][i].lo)), hi = f4_max(hi, f4_load(bs->box[a][i].hi));
         n += bs->count[a][i];
-        right_area[i] = box4_half_area(&acc);
+        right_area[i] = f4_half_area(lo, hi);
         right_cnt[i] = n;
     }
-    acc = box4_empty();
+    lo = f4_load(acc.lo), hi = f4_load(acc.hi);
     n = 0;
+    split mine = *best;
     for (int i = 0; i < nbins - 1; i++) {
-        box4_grow(&acc, f4_load(bs->box[a][i].lo), f4_load(bs->box[a][i].hi));
+        lo = f4_min(lo, f4_load(bs->box[a][i].lo)), hi = f4_max(hi, f4_load(bs->box[a][i].hi));
         n += bs->count[a][i];
         if (!n || !right_cnt[i + 1])
             continue;
-        rtl_real cost = RTL_R(1.0) + (box4_half_area(&acc) * rtl_bvh_items_cost(b->p, n) +
+        rtl_real cost = RTL_R(1.0) + (f4_half_area(lo, hi) * rtl_bvh_items_cost(b->p, n) +
                              right_area[i + 1] * rtl_bvh_items_cost(b->p, right_cnt[i + 1])) / parent;
-        if (cost < best->cost)
-            *best = (split){cost, a, i + 1};
+        if (cost < mine.cost)
+            mine = (split){cost, a, i + 1};
     }
+    *best = mine;
 }
 
 /* Partitions r by the split, measuring both sides as it goes. (A Lomuto
@@ -265,6 +310,83 @@ static uint32_t partition(builder *b, const range *r, const binning *bn, const s
     return i - r->first;
 }
 
+/* A node of this many refs or fewer is partitioned without branches. */
+enum { SMALL_NODE = 32 };
+
+/* partition for a small node, whose refs, unlike a big node's runs, go
+ * either way at random, so that a branch on each mispredicts: each ref is
+ * written to the end of both sides' lists, and the side it goes to keeps
+ * it. The left refs come first, each side in its old order (not
+ * partition's order: a leaf's items in another order, the same tree). */
+static uint32_t partition_small(builder *b, const range *r, const binning *bn, const split *sp, range *left,
+                                range *right)
+{
+    ref sides[2][SMALL_NODE];
+    ref *rf = b->refs + r->first;
+    uint32_t n[2] = {0, 0};
+    box4 box[2] = {box4_empty(), box4_empty()}, cbox[2] = {box4_empty(), box4_empty()};
+    for (uint32_t i = 0; i < r->count; i++) {
+        uint32_t k = bin_on(bn, &rf[i], sp->axis) >= sp->plane;
+        rtl_f4 lo = f4_load(rf[i].lo), hi = f4_load(rf[i].hi), c = f4_add(lo, hi);
+        box4_grow(&box[k], lo, hi), box4_grow(&cbox[k], c, c);
+        sides[0][n[0]] = rf[i];
+        sides[1][n[1]] = rf[i];
+        n[0] += k ^ 1u, n[1] += k;
+    }
+    for (uint32_t i = 0; i < n[0]; i++)
+        rf[i] = sides[0][i];
+    for (uint32_t i = 0; i < n[1]; i++)
+        rf[n[0] + i] = sides[1][i];
+    *left = (range){r->first, n[0], box[0], cbox[0]};
+    *right = (range){r->first + n[0], n[1], box[1], cbox[1]};
+    return n[0];
+}
+
+/* A box with no NaN, its lo not above its hi, and a finite centroid. */
+static int ref_ordinary(const ref *rf)
+{
+    int ok = 1;
+    for (int a = 0; a < 3; a++) {
+        rtl_real c = rf->lo[a] + rf->hi[a];
+        ok &= rf->lo[a] <= rf->hi[a] && c - c == RTL_R(0.0);
+    }
+    return ok;
+}
+
+/* Two refs: the node nearly half of all splits are tried on (the 1M
+ * sphere's), most of them to become leaves. split_sah bins them in two bins,
+ * one ref a bin on every axis it bins, at one cost on each (the sum's two
+ * terms commute), so the first such axis wins, the lower centroid left:
+ * this is its answer without the bins, the same tree. -1: ask split_sah
+ * (a box it would treat otherwise). */
+static int split_pair(builder *b, const range *r, range *left, range *right)
+{
+    ref *rf = b->refs + r->first;
+    if (b->p->max_leaf < 2 || !ref_ordinary(&rf[0]) || !ref_ordinary(&rf[1]))
+        return -1;
+    int axis = 0;
+    for (rtl_real ext; axis < 3; axis++) /* split_sah's test of a binned axis */
+        if ((ext = r->cbox.hi[axis] - r->cbox.lo[axis]) > 0 && RTL_R(2.0) / ext != RTL_R(0.0))
+            break;
+    if (axis == 3)
+        return 0;
+    if (rf[1].lo[axis] + rf[1].hi[axis] < rf[0].lo[axis] + rf[0].hi[axis])
+        swap_refs(&rf[0], &rf[1]);
+    range sides[2];
+    for (int k = 0; k < 2; k++) {
+        rtl_f4 lo = f4_load(rf[k].lo), hi = f4_load(rf[k].hi), c = f4_add(lo, hi);
+        sides[k] = (range){.first = r->first + (uint32_t)k, .count = 1, .box = box4_empty(), .cbox = box4_empty()};
+        box4_grow(&sides[k].box, lo, hi), box4_grow(&sides[k].cbox, c, c);
+    }
+    rtl_real one = rtl_bvh_items_cost(b->p, 1);
+    rtl_real cost = RTL_R(1.0) + (box4_half_area(&sides[0].box) * one + box4_half_area(&sides[1].box) * one) /
+                                     box4_half_area(&r->box);
+    if (!(cost < INFINITY) || cost >= rtl_bvh_items_cost(b->p, 2))
+        return 0;
+    *left = sides[0], *right = sides[1];
+    return 1;
+}
+
 /* Binned SAH on all three axes, but for nodes above WIDE_NODE items only
  * on the longest centroid axis, which is nearly always where the best
  * split of a big node lies and costs a third of the time (the top levels
@@ -273,6 +395,11 @@ static uint32_t partition(builder *b, const range *r, const binning *bn, const s
  * Costs: traversal 1, intersection 1 per item (or per block). */
 static uint32_t split_sah(builder *b, const range *r, range *left, range *right)
 {
+    if (r->count == 2) {
+        int k = split_pair(b, r, left, right);
+        if (k >= 0)
+            return (uint32_t)k;
+    }
     binning bn = {.nbins = b->p->bins < 2 ? 2 : b->p->bins > MAX_BINS ? MAX_BINS : b->p->bins};
     /* A node of n items has at most n - 1 distinct splits: more bins than
      * items only lengthen the sweep, which dominates the many small nodes.
@@ -286,14 +413,14 @@ static uint32_t split_sah(builder *b, const range *r, range *left, range *right)
         if (a == 3)
             bn.lo[a] = RTL_R(0.0);
     }
-    bins bs;
+    bins bs[4];
     int a0 = only < 0 ? 0 : only, a1 = only < 0 ? 3 : only + 1;
-    fill_bins(b, r, &bn, a0, a1, &bs);
+    fill_bins(b, r, &bn, a0, a1, bs);
     split best = {INFINITY, -1, 0};
     rtl_real parent = box4_half_area(&r->box);
     for (int a = a0; a < a1; a++)
         if (bn.scale[a] != RTL_R(0.0))
-            best_plane(b, &bs, a, bn.nbins, parent, &best);
+            best_plane(b, bs, a, bn.nbins, parent, &best);
     if (best.axis < 0 || (best.cost >= rtl_bvh_items_cost(b->p, r->count) && r->count <= (uint32_t)b->p->max_leaf)) {
         if (best.axis >= 0 || r->count <= (uint32_t)b->p->max_leaf)
             return 0;
@@ -304,6 +431,8 @@ static uint32_t split_sah(builder *b, const range *r, range *left, range *right)
         measure(b, right);
         return left->count;
     }
+    if (r->count <= SMALL_NODE)
+        return partition_small(b, r, &bn, &best, left, right);
     uint32_t nleft = partition(b, r, &bn, &best, left, right);
     left->first = r->first, left->count = nleft;
     right->first = r->first + nleft, right->count = r->count - nleft;

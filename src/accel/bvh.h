@@ -34,8 +34,8 @@ typedef struct rtl_bvh_params {
     int bins;            /* SAH: bins per axis */
     int max_leaf;        /* median: leaf size; SAH: largest leaf it may keep */
     uint64_t seed;       /* RTL_AXIS_RANDOM; fixed so that builds repeat */
-    /* SAH: items are intersected in blocks of `block` at `block_cost` a
-     * block (bvh-wide's packets); 0: one at a time at cost 1. */
+    /* SAH: items are intersected in blocks of `block` (a power of two) at
+     * `block_cost` a block (bvh-wide's packets); 0: one at a time at cost 1. */
     int block;
     rtl_real block_cost;
     int threads; /* building threads; 0: all cores */
@@ -62,7 +62,9 @@ enum { RTL_BVH_MAX_DEPTH = 64 };
 /* The SAH cost of intersecting n items: n, or by blocks. */
 static inline rtl_real rtl_bvh_items_cost(const rtl_bvh_params *p, uint32_t n)
 {
-    return p->block > 1 ? (rtl_real)((n + (uint32_t)p->block - 1) / (uint32_t)p->block) * p->block_cost : (rtl_real)n;
+    /* A shift, not a division: the SAH sweep prices every plane twice. */
+    return p->block > 1 ? (rtl_real)((n + (uint32_t)p->block - 1) >> __builtin_ctz((unsigned)p->block)) * p->block_cost
+                        : (rtl_real)n;
 }
 
 /* A subtree of this many items or more is built as a task of its own. */

@@ -31,7 +31,8 @@ typedef struct item_list {
     uint32_t n, cap;
 } item_list;
 
-/* Room for extra more items. */
+/* Room for extra more items, in huge pages as the build's other arrays (a
+ * million items in 4 KiB pages took 55 ms to fault in). */
 static int reserve(item_list *l, uint32_t extra)
 {
     if (l->n + extra <= l->cap)
@@ -39,8 +40,8 @@ static int reserve(item_list *l, uint32_t extra)
     uint32_t cap = l->cap ? l->cap : 1024;
     while (cap < l->n + extra)
         cap *= 2;
-    item *items = realloc(l->items, cap * sizeof *items);
-    rtl_aabb *boxes = items ? realloc(l->boxes, cap * sizeof *boxes) : NULL;
+    item *items = rtl_grow_large(l->items, l->n * sizeof *items, cap * sizeof *items);
+    rtl_aabb *boxes = items ? rtl_grow_large(l->boxes, l->n * sizeof *boxes, cap * sizeof *boxes) : NULL;
     if (items)
         l->items = items;
     if (!boxes)
