@@ -74,6 +74,7 @@ typedef struct collapser {
     const rtl_bvh *bin;
     const item *items;
     rtl_wide_tree *t;
+    uint32_t *leaf_node; /* each wide leaf's binary leaf */
 } collapser;
 
 static void set_lane_triangle(rtl_wide_packet *pk, uint32_t k, const rtl_tri_geom *tg)
@@ -92,28 +93,12 @@ static void set_packet_lane(rtl_wide_packet *pk, uint32_t k, const rtl_tri_geom 
     pk->stored[k] = it->index;
 }
 
-/* A binary leaf becomes a leaf of packets and objects. */
-static uint32_t make_leaf(collapser *c, const rtl_bvh_node *n)
+/* A binary leaf becomes the next wide leaf; its packets and objects are
+ * laid out once the walk is done (lay_out_leaves). */
+static uint32_t add_leaf(collapser *c, uint32_t bn)
 {
-    rtl_wide_tree *t = c->t;
-    rtl_wide_leaf *lf = &t->leaves[t->nleaves];
-    *lf = (rtl_wide_leaf){t->npackets, 0, t->nobjects, 0};
-    rtl_wide_packet *pk = NULL;
-    for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++) {
-        const item *it = &c->items[c->bin->items[k]];
-        if (it->kind != RTL_ITEM_TRI) {
-            t->objects[t->nobjects++] = (rtl_wide_object){it->index, it->kind == RTL_ITEM_INSTANCE ? (int32_t)it->inst : -1};
-            continue;
-        }
-        if (!pk || pk->count == RTL_PACKET) {
-            pk = &t->packets[t->npackets++];
-            memset(pk, 0, sizeof *pk);
-        }
-        set_packet_lane(pk, pk->count++, &c->g->tris[it->index], it);
-    }
-    lf->npackets = t->npackets - lf->first_packet;
-    lf->nobjects = t->nobjects - lf->first_object;
-    return RTL_WIDE_LEAF | t->nleaves++;
+    c->leaf_node[c->t->nleaves] = bn;
+    return RTL_WIDE_LEAF | c->t->nleaves++;
 }
 
 static void set_child_box(rtl_wide_node *w, int k, rtl_aabb b)
@@ -130,7 +115,7 @@ static uint32_t collapse(collapser *c, uint32_t bn, uint32_t depth)
     if (depth + 1 > c->t->depth)
         c->t->depth = depth + 1;
     if (n->count)
-        return make_leaf(c, n);
+        return add_leaf(c, bn);
     uint32_t kids[RTL_WIDE] = {n->left_or_first, n->left_or_first + 1}, nk = 2;
     while (nk < RTL_WIDE) {
         int best = -1;
@@ -159,21 +144,59 @@ static uint32_t collapse(collapser *c, uint32_t bn, uint32_t depth)
     return index;
 }
 
-/* How many leaves, packets and objects the collapse will make. */
-static void count_leaves(const rtl_bvh *bin, const item *items, uint32_t *leaves, uint32_t *packets, uint32_t *objects)
+/* Wide leaf i's packets (its triangles four at a time, in the binary
+ * leaf's order) and objects, where lay_out_leaves placed them. */
+static void fill_leaf(const collapser *c, uint32_t i)
 {
-    *leaves = *packets = *objects = 0;
-    for (uint32_t i = 0; i < bin->nnodes; i++) {
-        const rtl_bvh_node *n = &bin->nodes[i];
-        if (!n->count)
+    rtl_wide_tree *t = c->t;
+    const rtl_wide_leaf *lf = &t->leaves[i];
+    const rtl_bvh_node *n = &c->bin->nodes[c->leaf_node[i]];
+    rtl_wide_packet *pk = t->packets + lf->first_packet - 1;
+    rtl_wide_object *ob = t->objects + lf->first_object;
+    uint32_t lane = RTL_PACKET;
+    for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++) {
+        const item *it = &c->items[c->bin->items[k]];
+        if (it->kind != RTL_ITEM_TRI) {
+            *ob++ = (rtl_wide_object){it->index, it->kind == RTL_ITEM_INSTANCE ? (int32_t)it->inst : -1};
             continue;
+        }
+        if (lane == RTL_PACKET) {
+            memset(++pk, 0, sizeof *pk);
+            lane = 0;
+        }
+        set_packet_lane(pk, lane++, &c->g->tris[it->index], it);
+        pk->count = lane;
+    }
+}
+
+/* The walk's leaves, on every thread: each leaf's packets and objects
+ * counted, placed in leaf order, then filled (and their pages first
+ * touched, which on this VM is much of the work). 0 on no memory. */
+static int lay_out_leaves(collapser *c, int threads)
+{
+    rtl_wide_tree *t = c->t;
+    const rtl_bvh *bin = c->bin;
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (uint32_t i = 0; i < t->nleaves; i++) {
+        const rtl_bvh_node *n = &bin->nodes[c->leaf_node[i]];
         uint32_t tris = 0;
         for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++)
-            tris += items[bin->items[k]].kind == RTL_ITEM_TRI;
-        (*leaves)++;
-        *packets += (tris + RTL_PACKET - 1) / RTL_PACKET;
-        *objects += n->count - tris;
+            tris += c->items[bin->items[k]].kind == RTL_ITEM_TRI;
+        t->leaves[i] = (rtl_wide_leaf){0, (tris + RTL_PACKET - 1) / RTL_PACKET, 0, n->count - tris};
     }
+    for (uint32_t i = 0; i < t->nleaves; i++) {
+        rtl_wide_leaf *lf = &t->leaves[i];
+        lf->first_packet = t->npackets, lf->first_object = t->nobjects;
+        t->npackets += lf->npackets, t->nobjects += lf->nobjects;
+    }
+    t->packets = rtl_alloc_large((size_t)(t->npackets ? t->npackets : 1) * sizeof *t->packets);
+    t->objects = malloc((size_t)(t->nobjects ? t->nobjects : 1) * sizeof *t->objects);
+    if (!t->packets || !t->objects)
+        return 0;
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (uint32_t i = 0; i < t->nleaves; i++)
+        fill_leaf(c, i);
+    return 1;
 }
 
 /* ---- compressed nodes (bvh-wide-q) ------------------------------------- */
@@ -280,18 +303,17 @@ static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_p
     if (!rtl_bvh_build(&bin, l->boxes, l->n, &q))
         return 0;
     t->nitems = l->n, t->nrefs = bin.nitems;
-    uint32_t nleaves, npackets, nobjects;
-    count_leaves(&bin, l->items, &nleaves, &npackets, &nobjects);
+    const uint32_t nleaves = (bin.nnodes + 1) / 2; /* a binary tree's */
     t->nodes = rtl_alloc_large((size_t)(bin.nnodes / 2 + 1) * sizeof *t->nodes);
     t->leaves = rtl_alloc_large((size_t)nleaves * sizeof *t->leaves);
-    t->packets = rtl_alloc_large((size_t)(npackets ? npackets : 1) * sizeof *t->packets);
-    t->objects = malloc((size_t)(nobjects ? nobjects : 1) * sizeof *t->objects);
-    int ok = t->nodes && t->leaves && t->packets && t->objects;
+    collapser c = {g, &bin, l->items, t, rtl_alloc_large((size_t)nleaves * sizeof *c.leaf_node)};
+    int ok = t->nodes && t->leaves && c.leaf_node;
     if (ok) {
-        collapser c = {g, &bin, l->items, t};
         t->root = collapse(&c, 0, 0);
         t->box = rtl_bvh_node_box(&bin.nodes[0]);
+        ok = lay_out_leaves(&c, rtl_bvh_threads(p, l->n));
     }
+    free(c.leaf_node);
     rtl_bvh_free(&bin);
     ok = ok && (!compressed || compress_tree(t));
     if (!ok)
