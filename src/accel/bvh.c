@@ -572,25 +572,50 @@ static int start_morton(builder *b, const rtl_aabb *boxes, uint32_t n, int threa
     return ok;
 }
 
-static uint32_t count_nodes(const rtl_bvh_node *n, uint32_t i)
-{
-    return n[i].count ? 1 : 1 + count_nodes(n, n[i].left_or_first) + count_nodes(n, n[i].left_or_first + 1);
-}
+/* Where node s of the build goes in the order a sequential build gives
+ * (a node's pair, then its left subtree's, then its right's), node d of
+ * it: order[d] is {s, d's left child} (the pair keeps together). *next is
+ * the next free index; returns the subtree's depth. */
+_Static_assert(sizeof(struct ref) >= 2 * 2 * sizeof(uint32_t), "the walk's order fits where the refs were");
+typedef struct placed {
+    uint32_t from, left;
+} placed;
 
-/* Copies node s of src to d of dst, giving children the indices a
- * sequential build would (a node's pair, then its left subtree's, then
- * its right's); returns the subtree's depth. */
-static uint32_t renumber(const rtl_bvh_node *src, rtl_bvh_node *dst, uint32_t s, uint32_t d, uint32_t *next)
+static uint32_t place(const rtl_bvh_node *src, placed *order, uint32_t s, uint32_t d, uint32_t *next)
 {
-    dst[d] = src[s];
+    order[d].from = s;
     if (src[s].count)
         return 1;
     uint32_t l = *next;
     *next += 2;
-    dst[d].left_or_first = l;
-    uint32_t dl = renumber(src, dst, src[s].left_or_first, l, next);
-    uint32_t dr = renumber(src, dst, src[s].left_or_first + 1, l + 1, next);
+    order[d].left = l;
+    uint32_t dl = place(src, order, src[s].left_or_first, l, next);
+    uint32_t dr = place(src, order, src[s].left_or_first + 1, l + 1, next);
     return 1 + (dl > dr ? dl : dr);
+}
+
+/* The finished tree: its items, then its nodes in place's order, copied
+ * on every thread (the copy is the first touch of the tree's pages). The
+ * walk's order goes where the refs were: 8 bytes a node, at most 2n - 1
+ * nodes, in 32 n bytes. */
+static int finish(builder *b, rtl_bvh *bvh, uint32_t n, int threads)
+{
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (uint32_t i = 0; i < n; i++)
+        bvh->items[i] = b->refs[i].item;
+    placed *order = (placed *)b->refs;
+    uint32_t next = 1;
+    bvh->depth = place(b->nodes, order, 0, 0, &next);
+    bvh->nitems = n, bvh->nnodes = next;
+    if (!(bvh->nodes = rtl_alloc_large((size_t)next * sizeof *bvh->nodes)))
+        return 0;
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (uint32_t d = 0; d < next; d++) {
+        bvh->nodes[d] = b->nodes[order[d].from];
+        if (!bvh->nodes[d].count)
+            bvh->nodes[d].left_or_first = order[d].left;
+    }
+    return 1;
 }
 
 /* The refs and the root's range, on every thread. */
@@ -646,18 +671,7 @@ int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh
 #pragma omp single
         build_node(&b, 0, root, 0);
     }
-    if (ok) {
-        bvh->nitems = n;
-        bvh->nnodes = count_nodes(b.nodes, 0);
-        ok = (bvh->nodes = rtl_alloc_large((size_t)bvh->nnodes * sizeof *bvh->nodes)) != NULL;
-    }
-    if (ok) {
-        uint32_t next = 1;
-        bvh->depth = renumber(b.nodes, bvh->nodes, 0, 0, &next);
-#pragma omp parallel for num_threads(threads) schedule(static)
-        for (uint32_t i = 0; i < n; i++)
-            bvh->items[i] = b.refs[i].item;
-    }
+    ok = ok && finish(&b, bvh, n, threads);
     free(b.refs);
     free(b.nodes);
     free(b.cursors);
