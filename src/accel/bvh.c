@@ -220,7 +220,7 @@ static inline __attribute__((always_inline)) void bin_refs(bins *sets, int nsets
 }
 
 /* Nodes of more refs than these bin them into two or four sets of bins. */
-enum { TWO_SETS_FROM = 64, FOUR_SETS_FROM = 1024 };
+enum { TWO_SETS_FROM = 64, FOUR_SETS_FROM = 128 };
 
 /* Every ref of r into the bins of axes [a0, a1) (one axis or all three):
  * the same arithmetic as bin_on, four lanes at once. Neighbouring refs are

@@ -819,6 +819,137 @@ static void bvh_leaves_cover_every_item_once(void **state)
     free(boxes);
 }
 
+static rtl_aabb random_box(float size)
+{
+    rtl_vec3 c = v3(frand(-10, 10), frand(-10, 10), frand(-10, 10));
+    rtl_vec3 h = v3(frand(0.01f, size), frand(0.01f, size), frand(0.01f, size));
+    return (rtl_aabb){v3_sub(c, h), v3_add(c, h)};
+}
+
+static uint32_t subtree_items(const rtl_bvh *bvh, uint32_t i)
+{
+    const rtl_bvh_node *n = &bvh->nodes[i];
+    return n->count ? n->count : subtree_items(bvh, n->left_or_first) + subtree_items(bvh, n->left_or_first + 1);
+}
+
+/* Two items, with the leaf cost of a block of 4 at 2 (bvh-wide's) or one
+ * at 1 a piece (bvh-sah's): split when 1 + (A0 c1 + A1 c1) / A is below
+ * the cost c2 of both in one leaf, the lower centroid on the first axis
+ * where they differ going left. */
+static void sah_splits_a_pair_when_its_cost_says_so(void **state)
+{
+    (void)state;
+    rng_state = 41;
+    int splits = 0, leaves = 0;
+    for (int trial = 0; trial < 2000; trial++) {
+        int blocks = trial % 2;
+        rtl_aabb boxes[2] = {random_box(trial % 3 ? 2.0f : 12.0f), random_box(2.0f)};
+        if (trial % 7 == 0) /* centroids equal on x: y decides */
+            boxes[1].lo.x = boxes[0].lo.x, boxes[1].hi.x = boxes[0].hi.x;
+        rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .bins = 16, .max_leaf = 8, .block = blocks ? 4 : 0,
+                            .block_cost = 2.0f, .threads = 1};
+        double c1 = blocks ? 2.0 : 1.0, c2 = 2.0; /* both in one block, or two at 1 */
+        double a = rtl_aabb_half_area(rtl_aabb_union(boxes[0], boxes[1]));
+        double cost = 1.0 + (rtl_aabb_half_area(boxes[0]) * c1 + rtl_aabb_half_area(boxes[1]) * c1) / a;
+        if (fabs(cost - c2) < 1e-4)
+            continue; /* too near to call in doubles */
+        rtl_bvh bvh;
+        assert_true(rtl_bvh_build(&bvh, boxes, 2, &p));
+        if (cost >= c2) {
+            assert_int_equal(bvh.nnodes, 1);
+            leaves++;
+        } else {
+            assert_int_equal(bvh.nnodes, 3);
+            int axis = boxes[0].lo.x + boxes[0].hi.x != boxes[1].lo.x + boxes[1].hi.x ? 0 : 1;
+            float c0 = axis ? boxes[0].lo.y + boxes[0].hi.y : boxes[0].lo.x + boxes[0].hi.x;
+            float c1v = axis ? boxes[1].lo.y + boxes[1].hi.y : boxes[1].lo.x + boxes[1].hi.x;
+            uint32_t lower = c1v < c0;
+            assert_int_equal(bvh.items[bvh.nodes[1].left_or_first], lower);
+            assert_true(bvh.nodes[1].lo[0] == boxes[lower].lo.x && bvh.nodes[1].hi[2] == boxes[lower].hi.z);
+            splits++;
+        }
+        rtl_bvh_free(&bvh);
+    }
+    assert_true(splits > 300 && leaves > 300);
+}
+
+/* The root's split as binned SAH defines it, worked out plainly: 16 bins
+ * (fewer for fewer items) over the doubled centroids' box on each axis (on
+ * the longest alone above 4096 items), every plane priced 1 + (AL nL + AR
+ * nR) / A, the first cheapest taken. The builder bins big nodes into
+ * several sets of bins at once: it must find the same plane. */
+static void sah_root_split_is_the_plain_binned_one(void **state)
+{
+    (void)state;
+    rng_state = 43;
+    const uint32_t sizes[] = {48, 100, 300, 2000, 6000};
+    for (int t = 0; t < 5; t++) {
+        uint32_t n = sizes[t];
+        rtl_aabb *boxes = malloc(n * sizeof *boxes);
+        float clo[3] = {INFINITY, INFINITY, INFINITY}, chi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        for (uint32_t i = 0; i < n; i++) {
+            /* clustered along x, as a mesh's neighbours are, every fourth
+             * large (binned in a set of its own, where there are sets) */
+            boxes[i] = random_box(i % 4 == 3 ? 4.0f : 0.3f);
+            boxes[i].lo.x = boxes[i].lo.x * 0.1f + (float)(i % 97) * 0.2f;
+            boxes[i].hi.x = boxes[i].lo.x + (i % 4 == 3 ? 3.0f : 0.25f);
+            const float c[3] = {boxes[i].lo.x + boxes[i].hi.x, boxes[i].lo.y + boxes[i].hi.y,
+                                boxes[i].lo.z + boxes[i].hi.z};
+            for (int a = 0; a < 3; a++)
+                clo[a] = fminf(clo[a], c[a]), chi[a] = fmaxf(chi[a], c[a]);
+        }
+        int nb = n < 16 ? (int)n : 16, longest = 0;
+        for (int a = 1; a < 3; a++)
+            longest = chi[a] - clo[a] > chi[longest] - clo[longest] ? a : longest;
+        rtl_aabb all = rtl_aabb_empty();
+        for (uint32_t i = 0; i < n; i++)
+            all = rtl_aabb_union(all, boxes[i]);
+        float parent = rtl_aabb_half_area(all), best = INFINITY;
+        uint32_t best_left = 0;
+        rtl_aabb best_box = rtl_aabb_empty();
+        for (int a = 0; a < 3; a++) {
+            if (n > 4096 && a != longest)
+                continue;
+            float scale = (float)nb / (chi[a] - clo[a]);
+            rtl_aabb bin[16];
+            uint32_t cnt[16] = {0};
+            for (int k = 0; k < nb; k++)
+                bin[k] = rtl_aabb_empty();
+            for (uint32_t i = 0; i < n; i++) {
+                const float c = a == 0 ? boxes[i].lo.x + boxes[i].hi.x
+                                : a == 1 ? boxes[i].lo.y + boxes[i].hi.y : boxes[i].lo.z + boxes[i].hi.z;
+                float x = fminf(fmaxf((c - clo[a]) * scale, 0.0f), (float)(nb - 1));
+                int k = (int)x;
+                bin[k] = rtl_aabb_union(bin[k], boxes[i]), cnt[k]++;
+            }
+            for (int plane = 1; plane < nb; plane++) {
+                rtl_aabb l = rtl_aabb_empty(), r = rtl_aabb_empty();
+                uint32_t nl = 0, nr = 0;
+                for (int k = 0; k < nb; k++) {
+                    if (k < plane)
+                        l = rtl_aabb_union(l, bin[k]), nl += cnt[k];
+                    else
+                        r = rtl_aabb_union(r, bin[k]), nr += cnt[k];
+                }
+                if (!nl || !nr)
+                    continue;
+                float cost = 1.0f + (rtl_aabb_half_area(l) * (float)nl + rtl_aabb_half_area(r) * (float)nr) / parent;
+                if (cost < best)
+                    best = cost, best_left = nl, best_box = l;
+            }
+        }
+        rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .bins = 16, .max_leaf = 16, .threads = 1};
+        rtl_bvh bvh;
+        assert_true(rtl_bvh_build(&bvh, boxes, n, &p));
+        assert_true(bvh.nnodes > 1);
+        assert_int_equal(subtree_items(&bvh, 1), best_left);
+        assert_true(bvh.nodes[1].lo[0] == best_box.lo.x && bvh.nodes[1].hi[0] == best_box.hi.x &&
+                    bvh.nodes[1].lo[1] == best_box.lo.y && bvh.nodes[1].hi[2] == best_box.hi.z);
+        rtl_bvh_free(&bvh);
+        free(boxes);
+    }
+}
+
 /* Spatial splits of items known by their boxes (ctx: the boxes). */
 static void box_part(const void *ctx, uint32_t item, rtl_aabb box, int axis, const float *planes, int n, rtl_aabb *out)
 {
@@ -1139,6 +1270,8 @@ int main(void)
         cmocka_unit_test(a_moving_sphere_stands_where_its_time_puts_it),
         cmocka_unit_test(embree_agrees_with_naive),
         cmocka_unit_test(bvh_leaves_cover_every_item_once),
+        cmocka_unit_test(sah_splits_a_pair_when_its_cost_says_so),
+        cmocka_unit_test(sah_root_split_is_the_plain_binned_one),
         cmocka_unit_test(bvh_is_the_same_on_any_thread_count),
         cmocka_unit_test(auto_weighs_the_build_against_the_rays),
         cmocka_unit_test(morton_code_interleaves_x_y_z_from_the_top),
