@@ -137,6 +137,11 @@ AVX512 static void lanes_1d_avx512(const rtl_pixel_sampler *s, unsigned lanes, u
 {
     lanes_1d(s, lanes, dim, v);
 }
+#else /* no sets but the generic vectors' */
+#define lanes_2d_avx2 lanes_2d_sse
+#define lanes_1d_avx2 lanes_1d_sse
+#define lanes_2d_avx512 lanes_2d_sse
+#define lanes_1d_avx512 lanes_1d_sse
 #endif
 
 /* The lanes can go together when they draw one sample index of one count
@@ -155,26 +160,19 @@ static int lanes_isa(const rtl_pixel_sampler *s, unsigned lanes)
     return s0->strata ? s0->strata->isa : rtl_cpu_best();
 }
 
+/* The wrappers by instruction set (rtl_isa's order). */
+static void (*const lanes_2d_of[RTL_ISA_COUNT])(const rtl_pixel_sampler *, unsigned, uint32_t, rtl_real *,
+                                                 rtl_real *) = {lanes_2d_sse, lanes_2d_avx2, lanes_2d_avx512};
+static void (*const lanes_1d_of[RTL_ISA_COUNT])(const rtl_pixel_sampler *, unsigned, uint32_t,
+                                                 rtl_real *) = {lanes_1d_sse, lanes_1d_avx2, lanes_1d_avx512};
+
 static void stratified_2d_n(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *a, rtl_real *b)
 {
     int isa = lanes ? lanes_isa(s, lanes) : -1;
-#if defined(__x86_64__)
-    if (isa == RTL_ISA_AVX512)
-        {
-            lanes_2d_avx512(s, lanes, dim, a, b);
-            return;
-        }
-    if (isa == RTL_ISA_AVX2)
-        {
-            lanes_2d_avx2(s, lanes, dim, a, b);
-            return;
-        }
-#endif
-    if (isa >= 0)
-        {
-            lanes_2d_sse(s, lanes, dim, a, b);
-            return;
-        }
+    if (isa >= 0) {
+        lanes_2d_of[isa](s, lanes, dim, a, b);
+        return;
+    }
     for (unsigned m = lanes; m; m &= m - 1) {
         int k = __builtin_ctz(m);
         stratified_2d(&s[k], dim, &a[k], &b[k]);
@@ -184,23 +182,10 @@ static void stratified_2d_n(const rtl_pixel_sampler *s, unsigned lanes, uint32_t
 static void stratified_1d_n(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *v)
 {
     int isa = lanes ? lanes_isa(s, lanes) : -1;
-#if defined(__x86_64__)
-    if (isa == RTL_ISA_AVX512)
-        {
-            lanes_1d_avx512(s, lanes, dim, v);
-            return;
-        }
-    if (isa == RTL_ISA_AVX2)
-        {
-            lanes_1d_avx2(s, lanes, dim, v);
-            return;
-        }
-#endif
-    if (isa >= 0)
-        {
-            lanes_1d_sse(s, lanes, dim, v);
-            return;
-        }
+    if (isa >= 0) {
+        lanes_1d_of[isa](s, lanes, dim, v);
+        return;
+    }
     for (unsigned m = lanes; m; m &= m - 1) {
         int k = __builtin_ctz(m);
         v[k] = stratified_1d(&s[k], dim);
