@@ -59,9 +59,11 @@
  *   RTLAB_ACCEL          accelerator whose renders are compared with the
  *                        references (default bvh-sah)
  *   RTLAB_GATE           1 (default) or 0: run the accelerator gate
- *   RTLAB_MAX_COST       pixels x primitives above which naive and mesh-aabb,
- *                        which test every triangle, render no full image of a
- *                        scene (default 2e10); the ray sample still covers them
+ *   RTLAB_MAX_COST       rays x primitives above which naive and mesh-aabb,
+ *                        which test every primitive, render no full image of a
+ *                        scene (default 1e10; the rays are those of the
+ *                        reference structure's render at the gate's settings);
+ *                        the ray sample still covers them
  *   RTLAB_RAY_SAMPLE     camera rays per image in the ray sample (default 20000)
  *   RTLAB_CONFORMANCE_OUT  folder to write the renders to (optional)
  */
@@ -175,6 +177,22 @@ static rtl_settings *gate_settings(const char *accel, const char *key, const cha
     return st;
 }
 
+/* The rays a render at the gate's settings traces, each of which naive
+ * and mesh-aabb test against every primitive: what their full image costs
+ * (a glass or a mirror makes it several times the pixels). */
+static double gate_ray_count(rtl_scene *s, int cam)
+{
+    rtl_settings *st = gate_settings(ref_accel, "stats", "on");
+    rtl_image *img = rtl_render(s, cam, st);
+    double rays = 0;
+    for (int i = 0; img && i < rtl_scene_stat_count(s); i++)
+        if (!strncmp(rtl_scene_stat_name(s, i), "render.rays.", 12))
+            rays += rtl_scene_stat_value(s, i);
+    rtl_image_release(img);
+    rtl_settings_release(st);
+    return rays;
+}
+
 /* Every other accelerator must produce the same bytes; the brute-force
  * ones only where the scene is small enough to render that way. For HW3,
  * want is the reference structure's render at the gate's samples, and the
@@ -182,7 +200,7 @@ static rtl_settings *gate_settings(const char *accel, const char *key, const cha
 static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
 {
     const char *name = rtl_scene_camera_image_name(s, cam);
-    double cost = (double)want->width * want->height * (double)rtl_scene_primitive_count(s);
+    double cost = gate_ray_count(s, cam) * (double)rtl_scene_primitive_count(s);
     size_t n = (size_t)want->width * want->height * 3;
     static const char *const hw3_variants[][2] = {{NULL, NULL}, {"instances", "flatten"}, {"motion", "lerp"}};
     for (int a = 0, k = 0; a < rtl_accel_count(); k = in_hw3 && k + 1 < 3 ? k + 1 : (a++, 0)) {
@@ -190,7 +208,7 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
         if ((!strcmp(other, ref_accel) && !k) || !strcmp(other, "auto"))
             continue;
         if ((!strcmp(other, "naive") || !strcmp(other, "mesh-aabb")) && cost > max_cost) {
-            printf("pend  %-36s %-10s %.1e pixel-primitives is over RTLAB_MAX_COST (rays sampled below)\n", name,
+            printf("pend  %-36s %-10s %.1e ray-primitives is over RTLAB_MAX_COST (rays sampled below)\n", name,
                    other, cost);
             pending++;
             continue;
@@ -706,7 +724,7 @@ int main(void)
     ref_accel = getenv("RTLAB_ACCEL") ? getenv("RTLAB_ACCEL") : "bvh-sah";
     out_dir = getenv("RTLAB_CONFORMANCE_OUT");
     gate = !getenv("RTLAB_GATE") || strcmp(getenv("RTLAB_GATE"), "0");
-    max_cost = getenv("RTLAB_MAX_COST") ? atof(getenv("RTLAB_MAX_COST")) : 2e10;
+    max_cost = getenv("RTLAB_MAX_COST") ? atof(getenv("RTLAB_MAX_COST")) : 1e10;
     if (getenv("RTLAB_RAY_SAMPLE") && atol(getenv("RTLAB_RAY_SAMPLE")) > 0)
         ray_sample = atol(getenv("RTLAB_RAY_SAMPLE"));
     const char *roots[8] = {hw1, hw2, hw3, hw4, hw5, own_hdr, own_brdfs, own_pathtraced};
