@@ -185,6 +185,7 @@ typedef struct bins {
     uint32_t count[3][MAX_BINS];
 } bins;
 
+/* One ref into the bins of axes [a0, a0 + na). */
 static inline void bin_ref(bins *out, int a0, int na, rtl_f4 lo, rtl_f4 scale, int32_t last, const ref *rf)
 {
     rtl_f4 rlo = f4_load(rf->lo), rhi = f4_load(rf->hi);
