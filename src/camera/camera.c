@@ -101,19 +101,18 @@ __attribute__((target("avx2,avx512f,avx512vl"))) static void rays_avx512(RAYS_AR
 {
     rays_lanes(cam, n, x, y, lu, lv, time, out);
 }
+#else /* no sets but the generic vectors' */
+#define rays_avx2 rays_sse
+#define rays_avx512 rays_sse
 #endif
 
-void rtl_camera_rays_at(RAYS_ARGS)
+/* The wrappers by instruction set (rtl_isa's order). */
+static void (*const rays_of[RTL_ISA_COUNT])(RAYS_ARGS) = {rays_sse, rays_avx2, rays_avx512};
+
+void rtl_camera_rays_at(const rtl_camera *cam, int isa, int n, const rtl_real *x, const rtl_real *y,
+                        const rtl_real *lu, const rtl_real *lv, const rtl_real *time, rtl_ray *out)
 {
-#if defined(__x86_64__)
-    int isa = rtl_cpu_best();
-    if (isa == RTL_ISA_AVX512)
-        rays_avx512(cam, n, x, y, lu, lv, time, out);
-    else if (isa == RTL_ISA_AVX2)
-        rays_avx2(cam, n, x, y, lu, lv, time, out);
-    else
-#endif
-        rays_sse(cam, n, x, y, lu, lv, time, out);
+    rays_of[isa >= 0 && isa < RTL_ISA_COUNT ? isa : RTL_ISA_SSE](cam, n, x, y, lu, lv, time, out);
 }
 
 rtl_ray rtl_camera_ray(const rtl_camera *cam, int i, int j)

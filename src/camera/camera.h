@@ -64,10 +64,11 @@ rtl_ray rtl_camera_ray_at(const rtl_camera *cam, rtl_real x, rtl_real y, rtl_rea
 /* out[k] = rtl_camera_ray_at(cam, x[k], y[k], lu[k], lv[k], time[k]) for k
  * < n <= RTL_CAMERA_LANES: the same operations in the same order, so the
  * same rays, worked out in SIMD lanes (structure of arrays; compiled for
- * SSE2, AVX2 and AVX-512, the CPU's best chosen at run time). */
+ * SSE2, AVX2 and AVX-512). isa: an rtl_isa the CPU has (the caller's
+ * choice, made once: rtl_cpu_best()); any other value, the SSE2 lanes. */
 enum { RTL_CAMERA_LANES = 16 };
-void rtl_camera_rays_at(const rtl_camera *cam, int n, const rtl_real *x, const rtl_real *y, const rtl_real *lu,
-                        const rtl_real *lv, const rtl_real *time, rtl_ray *out);
+void rtl_camera_rays_at(const rtl_camera *cam, int isa, int n, const rtl_real *x, const rtl_real *y,
+                        const rtl_real *lu, const rtl_real *lv, const rtl_real *time, rtl_ray *out);
 
 /* Stores the base name of name (what follows the last '/' or '\\');
  * returns 0 when nothing usable is left ("", ".", ".."). */

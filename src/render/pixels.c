@@ -2,6 +2,8 @@
 
 #include <math.h>
 
+#include "util/cpu.h"
+
 int rtl_render_spp(const rtl_camera *cam, const rtl_render_params *p)
 {
     return p->spp > 0 ? p->spp : cam->num_samples;
@@ -19,6 +21,7 @@ rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_param
     pl.adaptive = pl.spp > 1 ? p->adaptive : 0.0f;
     pl.min_spp = p->adaptive_min > 0 ? (uint32_t)p->adaptive_min : 1;
     pl.window = p->adaptive_window > 0 ? p->adaptive_window : 0;
+    pl.isa = rtl_cpu_best();
     return pl;
 }
 
@@ -78,7 +81,7 @@ void rtl_pixel_sample_rays(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_
         rtl_sample_1d_n(ps, lanes, RTL_DIM_TIME, t);
     for (int k = 0; k < L; k++)
         fx[k] = (rtl_real)x[k] + px[k], fy[k] = (rtl_real)y[k] + py[k];
-    rtl_camera_rays_at(cam, n, fx, fy, lu, lv, t, out);
+    rtl_camera_rays_at(cam, pl->isa, n, fx, fy, lu, lv, t, out);
 }
 
 void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c)

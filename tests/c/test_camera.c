@@ -5,6 +5,7 @@
 #include <cmocka.h>
 
 #include "camera/camera.h"
+#include "util/cpu.h"
 
 static void assert_dir(rtl_vec3 d, rtl_vec3 want)
 {
@@ -111,7 +112,8 @@ static void look_at_camera_centre_ray_hits_the_gaze_point(void **state)
 }
 
 /* The batch gives each lane the ray rtl_camera_ray_at gives it, bit for
- * bit, with a lens and without, at points of a tilted, off-centre frame. */
+ * bit, with a lens and without, at points of a tilted, off-centre frame,
+ * on every instruction set the CPU has. */
 static void batched_rays_are_the_single_rays_bit_for_bit(void **state)
 {
     (void)state;
@@ -123,18 +125,24 @@ static void batched_rays_are_the_single_rays_bit_for_bit(void **state)
     for (int k = 0; k < N; k++)
         x[k] = 37.1f * (float)k + 0.3f, y[k] = 479.9f - 29.3f * (float)k, lu[k] = 0.061f * (float)k,
         lv[k] = 0.97f - 0.059f * (float)k, t[k] = 0.01f * (float)k;
-    for (int lens = 0; lens < 2; lens++) {
-        c.aperture = lens ? 0.37f : 0.0f, c.focus = lens ? 6.1f : 0.0f;
-        for (int n = 1; n <= N; n += N - 1) {
-            rtl_ray out[N];
-            rtl_camera_rays_at(&c, n, x, y, lu, lv, t, out);
-            for (int k = 0; k < n; k++) {
-                rtl_ray r = rtl_camera_ray_at(&c, x[k], y[k], lu[k], lv[k], t[k]);
-                const float a[7] = {out[k].o.x, out[k].o.y, out[k].o.z, out[k].d.x, out[k].d.y, out[k].d.z, out[k].time};
-                const float b[7] = {r.o.x, r.o.y, r.o.z, r.d.x, r.d.y, r.d.z, r.time};
-                for (int j = 0; j < 7; j++)
-                    if (a[j] != b[j])
-                        fail_msg("lens %d lane %d of %d: component %d is %.9g, alone %.9g", lens, k, n, j, a[j], b[j]);
+    for (int isa = 0; isa < RTL_ISA_COUNT; isa++) {
+        if (!rtl_cpu_has((rtl_isa)isa))
+            continue;
+        for (int lens = 0; lens < 2; lens++) {
+            c.aperture = lens ? 0.37f : 0.0f, c.focus = lens ? 6.1f : 0.0f;
+            for (int n = 1; n <= N; n += N - 1) {
+                rtl_ray out[N];
+                rtl_camera_rays_at(&c, isa, n, x, y, lu, lv, t, out);
+                for (int k = 0; k < n; k++) {
+                    rtl_ray r = rtl_camera_ray_at(&c, x[k], y[k], lu[k], lv[k], t[k]);
+                    const float a[7] = {out[k].o.x, out[k].o.y, out[k].o.z, out[k].d.x,
+                                        out[k].d.y, out[k].d.z, out[k].time};
+                    const float b[7] = {r.o.x, r.o.y, r.o.z, r.d.x, r.d.y, r.d.z, r.time};
+                    for (int j = 0; j < 7; j++)
+                        if (a[j] != b[j])
+                            fail_msg("%s lens %d lane %d of %d: component %d is %.9g, alone %.9g",
+                                     rtl_isa_name((rtl_isa)isa), lens, k, n, j, a[j], b[j]);
+                }
             }
         }
     }
