@@ -44,7 +44,7 @@ static inline void box4_grow(box4 *b, rtl_f4 lo, rtl_f4 hi)
     f4_store(b->hi, f4_max(f4_load(b->hi), hi));
 }
 
-/* box4_half_area of a box in two registers. */
+/* Half the surface area of a box in two registers. */
 static inline rtl_real f4_half_area(rtl_f4 lo, rtl_f4 hi)
 {
     rtl_real d[4];
@@ -52,11 +52,7 @@ static inline rtl_real f4_half_area(rtl_f4 lo, rtl_f4 hi)
     return d[0] >= 0 ? d[0] * d[1] + d[1] * d[2] + d[2] * d[0] : RTL_R(0.0);
 }
 
-static inline rtl_real box4_half_area(const box4 *b)
-{
-    rtl_real dx = b->hi[0] - b->lo[0], dy = b->hi[1] - b->lo[1], dz = b->hi[2] - b->lo[2];
-    return dx >= 0 ? dx * dy + dy * dz + dz * dx : RTL_R(0.0);
-}
+static inline rtl_real box4_half_area(const box4 *b) { return f4_half_area(f4_load(b->lo), f4_load(b->hi)); }
 
 /* A run of refs, with the bounds of their boxes and of their centroids;
  * centroids are doubled (lo + hi), which bins as well and saves a multiply. */
@@ -373,12 +369,9 @@ static int split_pair(builder *b, const range *r, range *left, range *right)
         return 0;
     if (rf[1].lo[axis] + rf[1].hi[axis] < rf[0].lo[axis] + rf[0].hi[axis])
         swap_refs(&rf[0], &rf[1]);
-    range sides[2];
-    for (int k = 0; k < 2; k++) {
-        rtl_f4 lo = f4_load(rf[k].lo), hi = f4_load(rf[k].hi), c = f4_add(lo, hi);
-        sides[k] = (range){.first = r->first + (uint32_t)k, .count = 1, .box = box4_empty(), .cbox = box4_empty()};
-        box4_grow(&sides[k].box, lo, hi), box4_grow(&sides[k].cbox, c, c);
-    }
+    range sides[2] = {{.first = r->first, .count = 1}, {.first = r->first + 1, .count = 1}};
+    measure(b, &sides[0]);
+    measure(b, &sides[1]);
     rtl_real one = rtl_bvh_items_cost(b->p, 1);
     rtl_real cost = RTL_R(1.0) + (box4_half_area(&sides[0].box) * one + box4_half_area(&sides[1].box) * one) /
                                      box4_half_area(&r->box);
