@@ -61,10 +61,12 @@ typedef struct range {
     box4 box, cbox;
 } range;
 
-/* A thread's run of free nodes, on a cache line of its own. */
+/* A thread's run of free nodes, on a cache line of its own, and the
+ * pairs it took and the deepest of them (the tree's size and depth when
+ * the nodes keep the threads' order). */
 typedef struct cursor {
-    uint32_t next, end;
-    char pad[56];
+    uint32_t next, end, pairs, depth;
+    char pad[48];
 } cursor;
 
 typedef struct builder {
@@ -79,9 +81,12 @@ typedef struct builder {
  * per node, which two threads splitting small nodes would fight over. */
 enum { RUN_PAIRS = 512 };
 
-static uint32_t take_pair(builder *b)
+/* A pair of nodes at depth + 1. */
+static uint32_t take_pair(builder *b, uint32_t depth)
 {
     cursor *c = &b->cursors[omp_get_thread_num()];
+    c->pairs++;
+    c->depth = depth + 2 > c->depth ? depth + 2 : c->depth;
     if (c->next == c->end) {
         c->next = __atomic_fetch_add(&b->taken, 2 * RUN_PAIRS, __ATOMIC_RELAXED);
         c->end = c->next + 2 * RUN_PAIRS;
@@ -381,6 +386,30 @@ static int split_pair(builder *b, const range *r, range *left, range *right)
     return 1;
 }
 
+/* Whether no split of a small node can cost less than its leaf, proved
+ * without the bins (Embree makes leaves of its block size unbinned; this
+ * keeps the tree the same): the children's boxes hold the largest ref's
+ * box and at least the smallest's, and each child costs at least one
+ * item, so 1 + (A_max + A_min) c1 / A bounds every plane's cost from
+ * below, in the sweep's own float operations, each monotone for boxes
+ * with lo <= hi. Tried only where it can hold (c_n - 1 <= c1: bvh-wide's
+ * nodes up to a packet, 53 % of its small nodes on the 1M sphere). */
+static int leaf_by_bound(const builder *b, const range *r)
+{
+    const rtl_real c1 = rtl_bvh_items_cost(b->p, 1), cn = rtl_bvh_items_cost(b->p, r->count);
+    if (r->count > (uint32_t)b->p->max_leaf || cn - RTL_R(1.0) > c1)
+        return 0;
+    const ref *rf = b->refs + r->first;
+    rtl_real amax = RTL_R(0.0), amin = INFINITY;
+    int ok = 1;
+    for (uint32_t i = 0; i < r->count; i++) {
+        rtl_real a = f4_half_area(f4_load(rf[i].lo), f4_load(rf[i].hi));
+        amax = a > amax ? a : amax, amin = a < amin ? a : amin;
+        ok &= ref_ordinary(&rf[i]);
+    }
+    return ok && RTL_R(1.0) + (amax * c1 + amin * c1) / box4_half_area(&r->box) >= cn;
+}
+
 /* Binned SAH on all three axes, but for nodes above WIDE_NODE items only
  * on the longest centroid axis, which is nearly always where the best
  * split of a big node lies and costs a third of the time (the top levels
@@ -394,6 +423,8 @@ static uint32_t split_sah(builder *b, const range *r, range *left, range *right)
         if (k >= 0)
             return (uint32_t)k;
     }
+    if (r->count <= SMALL_NODE && leaf_by_bound(b, r))
+        return 0;
     binning bn = {.nbins = b->p->bins < 2 ? 2 : b->p->bins > MAX_BINS ? MAX_BINS : b->p->bins};
     /* A node of n items has at most n - 1 distinct splits: more bins than
      * items only lengthen the sweep, which dominates the many small nodes.
@@ -473,7 +504,7 @@ static void build_node(builder *b, uint32_t index, range r, uint32_t depth)
         node->count = r.count;
         return;
     }
-    uint32_t pair = take_pair(b);
+    uint32_t pair = take_pair(b, depth);
     node->left_or_first = pair;
     node->count = 0;
     if (r.count >= TASK_ITEMS) {
@@ -505,7 +536,7 @@ static box4 build_morton(builder *b, const uint32_t *codes, uint32_t index, uint
     /* 30 bits of code, then halving equal codes, stay far above the
      * depth limit short of 2^32 items; the limit is kept all the same. */
     uint32_t nleft = depth + 1 >= RTL_BVH_MAX_DEPTH - 1 ? count / 2 : rtl_morton_split(codes, first, count);
-    uint32_t pair = take_pair(b);
+    uint32_t pair = take_pair(b, depth);
     node->left_or_first = pair;
     node->count = 0;
     box4 lb, rb;
@@ -597,6 +628,15 @@ static int finish(builder *b, rtl_bvh *bvh, uint32_t n, int threads)
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (uint32_t i = 0; i < n; i++)
         bvh->items[i] = b->refs[i].item;
+    if (b->p->thread_order) {
+        bvh->nitems = n, bvh->nnodes = 1, bvh->depth = 1;
+        for (int t = 0; t < threads; t++) {
+            bvh->nnodes += 2 * b->cursors[t].pairs;
+            bvh->depth = b->cursors[t].depth > bvh->depth ? b->cursors[t].depth : bvh->depth;
+        }
+        bvh->nodes = b->nodes, b->nodes = NULL;
+        return 1;
+    }
     placed *order = (placed *)b->refs;
     uint32_t next = 1;
     bvh->depth = place(b->nodes, order, 0, 0, &next);

@@ -44,6 +44,11 @@ typedef struct rtl_bvh_params {
     rtl_bvh_part_fn part;
     const void *part_ctx;
     rtl_real budget;
+    /* Not spatial: 1 keeps the nodes in the order the threads took them,
+     * with unused slots among them, for a tree that is only walked from
+     * its root (bvh-wide collapses it): no renumbering pass and no second
+     * copy of the nodes. nnodes still counts the tree's nodes. */
+    int thread_order;
 } rtl_bvh_params;
 
 typedef struct rtl_bvh {

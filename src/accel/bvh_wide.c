@@ -508,7 +508,7 @@ void *rtl_wide_accel_build(const rtl_geometry *g, const rtl_build_options *opt, 
     }
     const rtl_bvh_params p = {.method = spatial ? RTL_SPLIT_SPATIAL : RTL_SPLIT_SAH, .axis = RTL_AXIS_LONGEST,
                               .bins = opt->sah_bins, .max_leaf = 8, .block = RTL_PACKET, .block_cost = 2.0f,
-                              .threads = opt->threads,
+                              .threads = opt->threads, .thread_order = 1,
                               .budget = opt->sbvh_budget > 0 ? opt->sbvh_budget : RTL_SBVH_BUDGET};
     wide_accel *a = calloc(1, sizeof *a);
     item_list l = {0};

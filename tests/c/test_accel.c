@@ -873,11 +873,77 @@ static void sah_splits_a_pair_when_its_cost_says_so(void **state)
     assert_true(splits > 300 && leaves > 300);
 }
 
+/* The SAH cost of a leaf of n items: n at 1, or blocks of `block` at
+ * block_cost (bvh-wide's packets). */
+static float leaf_cost(uint32_t n, int block, float block_cost)
+{
+    return block ? (float)((n + (uint32_t)block - 1) / (uint32_t)block) * block_cost : (float)n;
+}
+
 /* The root's split as binned SAH defines it, worked out plainly: 16 bins
  * (fewer for fewer items) over the doubled centroids' box on each axis (on
- * the longest alone above 4096 items), every plane priced 1 + (AL nL + AR
- * nR) / A, the first cheapest taken. The builder bins big nodes into
- * several sets of bins at once: it must find the same plane. */
+ * the longest alone above 4096 items), every plane priced 1 + (AL cL + AR
+ * cR) / A, the first cheapest taken. cost INFINITY: no plane. */
+typedef struct plain_split {
+    float cost;
+    uint32_t left;
+    rtl_aabb box;
+} plain_split;
+
+static plain_split plain_binned_split(const rtl_aabb *boxes, uint32_t n, int block, float block_cost)
+{
+    float clo[3] = {INFINITY, INFINITY, INFINITY}, chi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    rtl_aabb all = rtl_aabb_empty();
+    for (uint32_t i = 0; i < n; i++) {
+        const float c[3] = {boxes[i].lo.x + boxes[i].hi.x, boxes[i].lo.y + boxes[i].hi.y,
+                            boxes[i].lo.z + boxes[i].hi.z};
+        for (int a = 0; a < 3; a++)
+            clo[a] = fminf(clo[a], c[a]), chi[a] = fmaxf(chi[a], c[a]);
+        all = rtl_aabb_union(all, boxes[i]);
+    }
+    int nb = n < 16 ? (int)n : 16, longest = 0;
+    for (int a = 1; a < 3; a++)
+        longest = chi[a] - clo[a] > chi[longest] - clo[longest] ? a : longest;
+    float parent = rtl_aabb_half_area(all);
+    plain_split best = {INFINITY, 0, rtl_aabb_empty()};
+    for (int a = 0; a < 3; a++) {
+        if ((n > 4096 && a != longest) || !(chi[a] > clo[a]))
+            continue;
+        float scale = (float)nb / (chi[a] - clo[a]);
+        rtl_aabb bin[16];
+        uint32_t cnt[16] = {0};
+        for (int k = 0; k < nb; k++)
+            bin[k] = rtl_aabb_empty();
+        for (uint32_t i = 0; i < n; i++) {
+            const float c = a == 0 ? boxes[i].lo.x + boxes[i].hi.x
+                            : a == 1 ? boxes[i].lo.y + boxes[i].hi.y : boxes[i].lo.z + boxes[i].hi.z;
+            float x = fminf(fmaxf((c - clo[a]) * scale, 0.0f), (float)(nb - 1));
+            int k = (int)x;
+            bin[k] = rtl_aabb_union(bin[k], boxes[i]), cnt[k]++;
+        }
+        for (int plane = 1; plane < nb; plane++) {
+            rtl_aabb l = rtl_aabb_empty(), r = rtl_aabb_empty();
+            uint32_t nl = 0, nr = 0;
+            for (int k = 0; k < nb; k++) {
+                if (k < plane)
+                    l = rtl_aabb_union(l, bin[k]), nl += cnt[k];
+                else
+                    r = rtl_aabb_union(r, bin[k]), nr += cnt[k];
+            }
+            if (!nl || !nr)
+                continue;
+            float cost = 1.0f + (rtl_aabb_half_area(l) * leaf_cost(nl, block, block_cost) +
+                                 rtl_aabb_half_area(r) * leaf_cost(nr, block, block_cost)) /
+                                    parent;
+            if (cost < best.cost)
+                best = (plain_split){cost, nl, l};
+        }
+    }
+    return best;
+}
+
+/* The builder bins big nodes into several sets of bins at once: it must
+ * find the plain binned split's plane. */
 static void sah_root_split_is_the_plain_binned_one(void **state)
 {
     (void)state;
@@ -886,68 +952,66 @@ static void sah_root_split_is_the_plain_binned_one(void **state)
     for (int t = 0; t < 5; t++) {
         uint32_t n = sizes[t];
         rtl_aabb *boxes = malloc(n * sizeof *boxes);
-        float clo[3] = {INFINITY, INFINITY, INFINITY}, chi[3] = {-INFINITY, -INFINITY, -INFINITY};
         for (uint32_t i = 0; i < n; i++) {
             /* clustered along x, as a mesh's neighbours are, every fourth
              * large (binned in a set of its own, where there are sets) */
             boxes[i] = random_box(i % 4 == 3 ? 4.0f : 0.3f);
             boxes[i].lo.x = boxes[i].lo.x * 0.1f + (float)(i % 97) * 0.2f;
             boxes[i].hi.x = boxes[i].lo.x + (i % 4 == 3 ? 3.0f : 0.25f);
-            const float c[3] = {boxes[i].lo.x + boxes[i].hi.x, boxes[i].lo.y + boxes[i].hi.y,
-                                boxes[i].lo.z + boxes[i].hi.z};
-            for (int a = 0; a < 3; a++)
-                clo[a] = fminf(clo[a], c[a]), chi[a] = fmaxf(chi[a], c[a]);
         }
-        int nb = n < 16 ? (int)n : 16, longest = 0;
-        for (int a = 1; a < 3; a++)
-            longest = chi[a] - clo[a] > chi[longest] - clo[longest] ? a : longest;
-        rtl_aabb all = rtl_aabb_empty();
-        for (uint32_t i = 0; i < n; i++)
-            all = rtl_aabb_union(all, boxes[i]);
-        float parent = rtl_aabb_half_area(all), best = INFINITY;
-        uint32_t best_left = 0;
-        rtl_aabb best_box = rtl_aabb_empty();
-        for (int a = 0; a < 3; a++) {
-            if (n > 4096 && a != longest)
-                continue;
-            float scale = (float)nb / (chi[a] - clo[a]);
-            rtl_aabb bin[16];
-            uint32_t cnt[16] = {0};
-            for (int k = 0; k < nb; k++)
-                bin[k] = rtl_aabb_empty();
-            for (uint32_t i = 0; i < n; i++) {
-                const float c = a == 0 ? boxes[i].lo.x + boxes[i].hi.x
-                                : a == 1 ? boxes[i].lo.y + boxes[i].hi.y : boxes[i].lo.z + boxes[i].hi.z;
-                float x = fminf(fmaxf((c - clo[a]) * scale, 0.0f), (float)(nb - 1));
-                int k = (int)x;
-                bin[k] = rtl_aabb_union(bin[k], boxes[i]), cnt[k]++;
-            }
-            for (int plane = 1; plane < nb; plane++) {
-                rtl_aabb l = rtl_aabb_empty(), r = rtl_aabb_empty();
-                uint32_t nl = 0, nr = 0;
-                for (int k = 0; k < nb; k++) {
-                    if (k < plane)
-                        l = rtl_aabb_union(l, bin[k]), nl += cnt[k];
-                    else
-                        r = rtl_aabb_union(r, bin[k]), nr += cnt[k];
-                }
-                if (!nl || !nr)
-                    continue;
-                float cost = 1.0f + (rtl_aabb_half_area(l) * (float)nl + rtl_aabb_half_area(r) * (float)nr) / parent;
-                if (cost < best)
-                    best = cost, best_left = nl, best_box = l;
-            }
-        }
+        plain_split best = plain_binned_split(boxes, n, 0, 1.0f);
         rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .bins = 16, .max_leaf = 16, .threads = 1};
         rtl_bvh bvh;
         assert_true(rtl_bvh_build(&bvh, boxes, n, &p));
         assert_true(bvh.nnodes > 1);
-        assert_int_equal(subtree_items(&bvh, 1), best_left);
-        assert_true(bvh.nodes[1].lo[0] == best_box.lo.x && bvh.nodes[1].hi[0] == best_box.hi.x &&
-                    bvh.nodes[1].lo[1] == best_box.lo.y && bvh.nodes[1].hi[2] == best_box.hi.z);
+        assert_int_equal(subtree_items(&bvh, 1), best.left);
+        assert_true(bvh.nodes[1].lo[0] == best.box.lo.x && bvh.nodes[1].hi[0] == best.box.hi.x &&
+                    bvh.nodes[1].lo[1] == best.box.lo.y && bvh.nodes[1].hi[2] == best.box.hi.z);
         rtl_bvh_free(&bvh);
         free(boxes);
     }
+}
+
+/* A node small enough to be a leaf is one exactly when no binned plane
+ * costs less than its leaf, whether the builder bins it or proves it
+ * without bins (nodes up to a packet, with bvh-wide's costs): boxes near
+ * each other, where no split pays, and in two clusters apart, where one
+ * does. */
+static void a_small_node_is_a_leaf_exactly_when_binned_sah_says_so(void **state)
+{
+    (void)state;
+    rng_state = 47;
+    int splits = 0, leaves = 0;
+    for (int trial = 0; trial < 3000; trial++) {
+        int blocks = trial % 4 != 0;
+        uint32_t n = 3 + (uint32_t)trial % (blocks ? 6 : 2);
+        float apart = (float)(trial % 5) * 1.2f, spread = trial % 3 ? 0.2f : 1.0f;
+        rtl_aabb boxes[8];
+        for (uint32_t i = 0; i < n; i++) {
+            rtl_vec3 c = v3(frand(-spread, spread) + (i % 2 ? apart : 0.0f), frand(-spread, spread),
+                            frand(-spread, spread));
+            rtl_vec3 h = v3(frand(0.1f, 0.6f), frand(0.1f, 0.6f), frand(0.1f, 0.6f));
+            boxes[i] = (rtl_aabb){v3_sub(c, h), v3_add(c, h)};
+        }
+        plain_split best = plain_binned_split(boxes, n, blocks ? 4 : 0, 2.0f);
+        float leaf = leaf_cost(n, blocks ? 4 : 0, 2.0f);
+        if (fabsf(best.cost - leaf) < 1e-4f)
+            continue; /* too near to call */
+        rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .bins = 16, .max_leaf = 8, .block = blocks ? 4 : 0,
+                            .block_cost = 2.0f, .threads = 1};
+        rtl_bvh bvh;
+        assert_true(rtl_bvh_build(&bvh, boxes, n, &p));
+        if (best.cost >= leaf) {
+            assert_int_equal(bvh.nnodes, 1);
+            leaves += n <= 4 && blocks;
+        } else {
+            assert_true(bvh.nnodes > 1);
+            assert_int_equal(subtree_items(&bvh, 1), best.left);
+            splits += n <= 4 && blocks;
+        }
+        rtl_bvh_free(&bvh);
+    }
+    assert_true(splits > 100 && leaves > 100);
 }
 
 /* Spatial splits of items known by their boxes (ctx: the boxes). */
@@ -989,6 +1053,54 @@ static void bvh_is_the_same_on_any_thread_count(void **state)
         }
         for (int t = 0; t < 3; t++)
             rtl_bvh_free(&bvh[t]);
+    }
+    free(boxes);
+}
+
+/* Node a of tree x and node b of tree y hold the same subtree: the same
+ * boxes, the same splits, the same items in each leaf. */
+static void assert_same_subtree(const rtl_bvh *x, uint32_t a, const rtl_bvh *y, uint32_t b)
+{
+    const rtl_bvh_node *na = &x->nodes[a], *nb = &y->nodes[b];
+    assert_memory_equal(na->lo, nb->lo, sizeof na->lo);
+    assert_memory_equal(na->hi, nb->hi, sizeof na->hi);
+    assert_int_equal(na->count, nb->count);
+    if (na->count) {
+        assert_memory_equal(&x->items[na->left_or_first], &y->items[nb->left_or_first], na->count * sizeof *x->items);
+        return;
+    }
+    assert_same_subtree(x, na->left_or_first, y, nb->left_or_first);
+    assert_same_subtree(x, na->left_or_first + 1, y, nb->left_or_first + 1);
+}
+
+/* A tree left in the order the threads took its nodes (bvh-wide's, which
+ * only walks it) is the sequential build's tree, walked from the root, of
+ * the same size and depth. */
+static void a_tree_in_the_threads_order_is_the_sequential_tree(void **state)
+{
+    (void)state;
+    rng_state = 29;
+    enum { N = 60000 };
+    rtl_aabb *boxes = malloc(N * sizeof *boxes);
+    for (int i = 0; i < N; i++)
+        boxes[i] = random_box(0.05f);
+    const rtl_split_method methods[] = {RTL_SPLIT_MEDIAN, RTL_SPLIT_SAH, RTL_SPLIT_MORTON};
+    for (int m = 0; m < 3; m++) {
+        rtl_bvh_params p = {.method = methods[m], .axis = RTL_AXIS_LONGEST, .bins = 16, .max_leaf = 8,
+                            .block = 4, .block_cost = 2.0f, .threads = 1};
+        rtl_bvh seq;
+        assert_true(rtl_bvh_build(&seq, boxes, N, &p));
+        for (int t = 1; t <= 3; t++) {
+            rtl_bvh_params q = p;
+            q.threads = t, q.thread_order = 1;
+            rtl_bvh bvh;
+            assert_true(rtl_bvh_build(&bvh, boxes, N, &q));
+            assert_int_equal(bvh.nnodes, seq.nnodes);
+            assert_int_equal(bvh.depth, seq.depth);
+            assert_same_subtree(&bvh, 0, &seq, 0);
+            rtl_bvh_free(&bvh);
+        }
+        rtl_bvh_free(&seq);
     }
     free(boxes);
 }
@@ -1272,7 +1384,9 @@ int main(void)
         cmocka_unit_test(bvh_leaves_cover_every_item_once),
         cmocka_unit_test(sah_splits_a_pair_when_its_cost_says_so),
         cmocka_unit_test(sah_root_split_is_the_plain_binned_one),
+        cmocka_unit_test(a_small_node_is_a_leaf_exactly_when_binned_sah_says_so),
         cmocka_unit_test(bvh_is_the_same_on_any_thread_count),
+        cmocka_unit_test(a_tree_in_the_threads_order_is_the_sequential_tree),
         cmocka_unit_test(auto_weighs_the_build_against_the_rays),
         cmocka_unit_test(morton_code_interleaves_x_y_z_from_the_top),
         cmocka_unit_test(radix_sort_orders_by_key_and_keeps_ties_in_order),
