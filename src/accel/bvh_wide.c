@@ -29,6 +29,7 @@ typedef struct item_list {
     item *items;
     rtl_aabb *boxes;
     uint32_t n, cap;
+    uint32_t nobjects; /* the items that are not triangles */
 } item_list;
 
 /* Room for extra more items, in huge pages as the build's other arrays (a
@@ -72,7 +73,7 @@ static int add_triangles(item_list *l, const rtl_geometry *g, const rtl_mesh *m,
 typedef struct collapser {
     const rtl_geometry *g;
     const rtl_bvh *bin;
-    const item *items;
+    const item_list *l;
     rtl_wide_tree *t;
     uint32_t *leaf_node; /* each wide leaf's binary leaf */
 } collapser;
@@ -155,7 +156,7 @@ static void fill_leaf(const collapser *c, uint32_t i)
     rtl_wide_object *ob = t->objects + lf->first_object;
     uint32_t lane = RTL_PACKET;
     for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++) {
-        const item *it = &c->items[c->bin->items[k]];
+        const item *it = &c->l->items[c->bin->items[k]];
         if (it->kind != RTL_ITEM_TRI) {
             *ob++ = (rtl_wide_object){it->index, it->kind == RTL_ITEM_INSTANCE ? (int32_t)it->inst : -1};
             continue;
@@ -170,8 +171,10 @@ static void fill_leaf(const collapser *c, uint32_t i)
 }
 
 /* The walk's leaves, on every thread: each leaf's packets and objects
- * counted, placed in leaf order, then filled (and their pages first
- * touched, which on this VM is much of the work). 0 on no memory. */
+ * counted (from the leaf's size alone where every item is a triangle:
+ * looking the items up is a pass of cache misses), placed in leaf order,
+ * then filled (and their pages first touched, which on this VM is much of
+ * the work). 0 on no memory. */
 static int lay_out_leaves(collapser *c, int threads)
 {
     rtl_wide_tree *t = c->t;
@@ -179,9 +182,9 @@ static int lay_out_leaves(collapser *c, int threads)
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (uint32_t i = 0; i < t->nleaves; i++) {
         const rtl_bvh_node *n = &bin->nodes[c->leaf_node[i]];
-        uint32_t tris = 0;
-        for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++)
-            tris += c->items[bin->items[k]].kind == RTL_ITEM_TRI;
+        uint32_t tris = c->l->nobjects ? 0 : n->count;
+        for (uint32_t k = n->left_or_first; c->l->nobjects && k < n->left_or_first + n->count; k++)
+            tris += c->l->items[bin->items[k]].kind == RTL_ITEM_TRI;
         t->leaves[i] = (rtl_wide_leaf){0, (tris + RTL_PACKET - 1) / RTL_PACKET, 0, n->count - tris};
     }
     for (uint32_t i = 0; i < t->nleaves; i++) {
@@ -306,7 +309,7 @@ static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_p
     const uint32_t nleaves = (bin.nnodes + 1) / 2; /* a binary tree's */
     t->nodes = rtl_alloc_large((size_t)(bin.nnodes / 2 + 1) * sizeof *t->nodes);
     t->leaves = rtl_alloc_large((size_t)nleaves * sizeof *t->leaves);
-    collapser c = {g, &bin, l->items, t, rtl_alloc_large((size_t)nleaves * sizeof *c.leaf_node)};
+    collapser c = {g, &bin, l, t, rtl_alloc_large((size_t)nleaves * sizeof *c.leaf_node)};
     int ok = t->nodes && t->leaves && c.leaf_node;
     if (ok) {
         t->root = collapse(&c, 0, 0);
@@ -490,6 +493,9 @@ static int world_items(wide_accel *a, const rtl_geometry *g, const rtl_build_opt
     world_meshes w = {a, g, opt, p};
     if (!rtl_top_items(g, opt->levels, p, world_mesh_box, &w, l->items + l->n, l->boxes + l->n))
         return 0;
+    l->nobjects += g->nspheres;
+    for (uint32_t i = 0; i < g->ninstances; i++)
+        l->nobjects += !rtl_top_holds_triangles(g, i, opt->levels);
     l->n += (uint32_t)n;
     return 1;
 }
