@@ -170,6 +170,28 @@ static void fill_leaf(const collapser *c, uint32_t i)
     }
 }
 
+/* fill_leaf's loads miss the cache at random (a leaf's items, then their
+ * triangles): the fill prefetches the items of the leaf AHEAD on, and the
+ * triangles of the one AHEAD / 2 on, whose items are then in the cache. */
+enum { AHEAD = 16 };
+
+static void prefetch_leaf(const collapser *c, uint32_t i, int triangles)
+{
+    if (i >= c->t->nleaves)
+        return;
+    const rtl_bvh_node *n = &c->bin->nodes[c->leaf_node[i]];
+    for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++) {
+        const item *it = &c->l->items[c->bin->items[k]];
+        if (!triangles) {
+            __builtin_prefetch(it);
+        } else if (it->kind == RTL_ITEM_TRI) {
+            const rtl_tri_geom *tg = &c->g->tris[it->index];
+            __builtin_prefetch(tg);
+            __builtin_prefetch((const char *)(tg + 1) - 1);
+        }
+    }
+}
+
 /* The walk's leaves, on every thread: each leaf's packets and objects
  * counted (from the leaf's size alone where every item is a triangle:
  * looking the items up is a pass of cache misses), placed in leaf order,
@@ -197,8 +219,11 @@ static int lay_out_leaves(collapser *c, int threads)
     if (!t->packets || !t->objects)
         return 0;
 #pragma omp parallel for num_threads(threads) schedule(static)
-    for (uint32_t i = 0; i < t->nleaves; i++)
+    for (uint32_t i = 0; i < t->nleaves; i++) {
+        prefetch_leaf(c, i + AHEAD, 0);
+        prefetch_leaf(c, i + AHEAD / 2, 1);
         fill_leaf(c, i);
+    }
     return 1;
 }
 
