@@ -78,8 +78,10 @@ typedef struct builder {
 } builder;
 
 /* Node pairs a thread takes at once: one atomic add per run rather than
- * per node, which two threads splitting small nodes would fight over. */
-enum { RUN_PAIRS = 512 };
+ * per node, which two threads splitting small nodes would fight over.
+ * Pairs start at even indices, each on one cache line of the nodes (the
+ * root at 0, 1 unused): a node's children are read together. */
+enum { RUN_PAIRS = 512, FIRST_PAIR = 2 };
 
 /* A pair of nodes at depth + 1. */
 static uint32_t take_pair(builder *b, uint32_t depth)
@@ -686,7 +688,7 @@ int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh
     int threads = rtl_bvh_threads(p, n);
     size_t capacity = 2 * (size_t)n + (size_t)threads * 2 * RUN_PAIRS;
     builder b = {rtl_alloc_large(n * sizeof(ref)), rtl_alloc_large(capacity * sizeof(rtl_bvh_node)),
-                 calloc((size_t)threads, sizeof(cursor)), 1, p};
+                 calloc((size_t)threads, sizeof(cursor)), FIRST_PAIR, p};
     bvh->items = rtl_alloc_large(n * sizeof *bvh->items);
     int ok = b.refs && b.nodes && b.cursors && bvh->items;
     if (ok && p->method == RTL_SPLIT_MORTON) {
