@@ -25,6 +25,10 @@ tri_dir=${TRI_DIR:-${TMPDIR:-/tmp}/embree-bench}
 TRI_DIR=$tri_dir "$BENCH" "$src" >/dev/null
 tri=$tri_dir/$(basename "${src%.json}").tri
 for r in $(seq "$ROUNDS"); do
+    # The first process after Embree's pays for the memory Embree gave back
+    # (this VM returns freed pages to its host, and faults them in again):
+    # a build that is not counted takes that.
+    "$1" bench --accel bvh-sah -t "$THREADS" --seconds 0 "$src" >/dev/null
     line="round $r"
     for a in $ACCELS; do
         for bin in "$@"; do
