@@ -234,6 +234,28 @@ static int lay_out_leaves(collapser *c, int threads)
     return 1;
 }
 
+/* A leaf reference made direct where the leaf is one or two packets and
+ * no objects (rtl_wide_leaf_of reads it back); ref otherwise. */
+static uint32_t direct_ref(const rtl_wide_tree *t, uint32_t ref)
+{
+    if (ref == RTL_WIDE_EMPTY || !(ref & RTL_WIDE_LEAF))
+        return ref;
+    const rtl_wide_leaf *lf = &t->leaves[ref & ~RTL_WIDE_LEAF];
+    if (lf->nobjects || lf->npackets < 1 || lf->npackets > 2 || lf->first_packet >= RTL_WIDE_DIRECT_MASK)
+        return ref;
+    return RTL_WIDE_LEAF | RTL_WIDE_DIRECT | (lf->npackets == 2 ? RTL_WIDE_TWO : 0u) | lf->first_packet;
+}
+
+/* Every leaf reference that can be made direct, on every thread. */
+static void direct_leaves(rtl_wide_tree *t, int threads)
+{
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (uint32_t i = 0; i < t->nnodes; i++)
+        for (int k = 0; k < RTL_WIDE; k++)
+            t->nodes[i].child[k] = direct_ref(t, t->nodes[i].child[k]);
+    t->root = direct_ref(t, t->root);
+}
+
 /* ---- compressed nodes (bvh-wide-q) ------------------------------------- */
 
 /* A quantised plane as every kernel decodes it: a multiply, then an add
@@ -347,6 +369,8 @@ static int build_tree(const rtl_geometry *g, const item_list *l, const rtl_bvh_p
         t->root = collapse(&c, 0, 0);
         t->box = rtl_bvh_node_box(&bin.nodes[0]);
         ok = lay_out_leaves(&c, rtl_bvh_threads(p, l->n));
+        if (ok)
+            direct_leaves(t, rtl_bvh_threads(p, l->n));
     }
     free(c.leaf_node);
     rtl_bvh_free(&bin);
@@ -407,7 +431,7 @@ static rtl_aabb refit_ref(rtl_wide_tree *t, const rtl_geometry *g, uint32_t ref)
     if (ref == RTL_WIDE_EMPTY)
         return b;
     if (ref & RTL_WIDE_LEAF) {
-        const rtl_wide_leaf *lf = &t->leaves[ref & ~RTL_WIDE_LEAF];
+        const rtl_wide_leaf leaf = rtl_wide_leaf_of(t, ref), *lf = &leaf;
         for (uint32_t p = lf->first_packet; p < lf->first_packet + lf->npackets; p++)
             for (uint32_t k = 0; k < t->packets[p].count; k++) {
                 set_lane_triangle(&t->packets[p], k, &g->tris[t->packets[p].stored[k]]);
@@ -637,8 +661,10 @@ static double ref_cost(const wide_accel *a, const rtl_geometry *g, const rtl_wid
 {
     if (ref == RTL_WIDE_EMPTY)
         return 0;
-    if (ref & RTL_WIDE_LEAF)
-        return leaf_cost(a, g, t, &t->leaves[ref & ~RTL_WIDE_LEAF], area, scale);
+    if (ref & RTL_WIDE_LEAF) {
+        const rtl_wide_leaf lf = rtl_wide_leaf_of(t, ref);
+        return leaf_cost(a, g, t, &lf, area, scale);
+    }
     const uint32_t *child = t->nodes ? t->nodes[ref].child : t->qnodes[ref].child;
     double c = area;
     for (int k = 0; k < RTL_WIDE; k++)

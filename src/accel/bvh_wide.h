@@ -23,8 +23,15 @@
 enum { RTL_WIDE = 8, RTL_PACKET = 4 };
 
 /* child[i]: an inner node's index; or RTL_WIDE_LEAF | index into leaves;
- * or RTL_WIDE_EMPTY (its box is empty: lo +inf, hi -inf, never hit). */
+ * or, for a leaf of one or two packets and no objects, RTL_WIDE_LEAF |
+ * RTL_WIDE_DIRECT | (RTL_WIDE_TWO if two) | its first packet, so that a
+ * walk reaches the triangles without loading the leaf first (on the 1M
+ * sphere a cache miss of its own); or RTL_WIDE_EMPTY (its box is empty:
+ * lo +inf, hi -inf, never hit). rtl_wide_leaf_of reads either leaf. */
 #define RTL_WIDE_LEAF 0x80000000u
+#define RTL_WIDE_DIRECT 0x40000000u
+#define RTL_WIDE_TWO 0x20000000u
+#define RTL_WIDE_DIRECT_MASK 0x1fffffffu /* the first packet; all ones is not one (empty) */
 #define RTL_WIDE_EMPTY 0xffffffffu
 
 typedef struct rtl_wide_node {
@@ -70,7 +77,10 @@ typedef struct rtl_wide_leaf {
     uint32_t first_object, nobjects;
 } rtl_wide_leaf;
 
-typedef struct rtl_wide_tree {
+typedef struct rtl_wide_tree rtl_wide_tree;
+static inline rtl_wide_leaf rtl_wide_leaf_of(const rtl_wide_tree *t, uint32_t ref);
+
+struct rtl_wide_tree {
     rtl_wide_node *nodes; /* root at 0; NULL in a compressed tree */
     rtl_wide_qnode *qnodes; /* the compressed tree's (bvh-wide-q); else NULL */
     uint32_t nnodes;
@@ -85,7 +95,15 @@ typedef struct rtl_wide_tree {
     rtl_aabb box;  /* of everything in it */
     uint32_t nitems, nrefs; /* items built over, and their references (more with spatial splits) */
     double built_ms, fresh_cost; /* a mesh's tree: its build, and its SAH cost then (rtl_reuse) */
-} rtl_wide_tree;
+};
+
+/* The leaf a child reference (RTL_WIDE_LEAF, not empty) names. */
+static inline rtl_wide_leaf rtl_wide_leaf_of(const rtl_wide_tree *t, uint32_t ref)
+{
+    if (ref & RTL_WIDE_DIRECT)
+        return (rtl_wide_leaf){ref & RTL_WIDE_DIRECT_MASK, ref & RTL_WIDE_TWO ? 2u : 1u, 0, 0};
+    return t->leaves[ref & ~RTL_WIDE_LEAF];
+}
 
 /* The whole structure: the world's tree, and one tree per mesh that a
  * transformed instance draws. */

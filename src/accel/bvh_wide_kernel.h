@@ -375,7 +375,8 @@ static inline void KERNEL(walk_closest)(const rtl_wide *wd, const rtl_wide_tree 
                 continue;
             }
         } else if (ref != RTL_WIDE_EMPTY) {
-            KERNEL(leaf_closest)(wd, t, g, w, &t->leaves[ref & ~RTL_WIDE_LEAF], c);
+            const rtl_wide_leaf lf = rtl_wide_leaf_of(t, ref);
+            KERNEL(leaf_closest)(wd, t, g, w, &lf, c);
         }
         do {
             if (sp == 0)
@@ -495,7 +496,8 @@ static inline int KERNEL(walk_any)(const rtl_wide *wd, const rtl_wide_tree *t, c
                 continue;
             }
         } else if (ref != RTL_WIDE_EMPTY) {
-            if (KERNEL(leaf_any)(wd, t, g, w, &t->leaves[ref & ~RTL_WIDE_LEAF], boxes, prims))
+            const rtl_wide_leaf lf = rtl_wide_leaf_of(t, ref);
+            if (KERNEL(leaf_any)(wd, t, g, w, &lf, boxes, prims))
                 return 1;
         }
         if (sp == 0)

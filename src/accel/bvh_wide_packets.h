@@ -296,7 +296,8 @@ static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
             if (KERNEL(descend)(&NODES(t)[cur.ref], p, tmin, tfar, 1, stack, &sp, &cur))
                 continue;
         } else if (cur.ref != RTL_WIDE_EMPTY) {
-            KERNEL(leaf_closest_n)(wd, t, g, p, &t->leaves[cur.ref & ~RTL_WIDE_LEAF], cur.rays, id_delta, inst);
+            const rtl_wide_leaf lf = rtl_wide_leaf_of(t, cur.ref);
+            KERNEL(leaf_closest_n)(wd, t, g, p, &lf, cur.rays, id_delta, inst);
             tfar = KERNEL(farthest)(p, active);
         }
         do {
@@ -397,7 +398,8 @@ static unsigned KERNEL(walk_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
             if (KERNEL(descend)(&NODES(t)[cur.ref], p, tmin, tfar, 0, stack, &sp, &cur))
                 continue;
         } else if (cur.ref != RTL_WIDE_EMPTY) {
-            unsigned hit = KERNEL(leaf_any_n)(wd, t, g, p, &t->leaves[cur.ref & ~RTL_WIDE_LEAF], cur.rays);
+            const rtl_wide_leaf lf = rtl_wide_leaf_of(t, cur.ref);
+            unsigned hit = KERNEL(leaf_any_n)(wd, t, g, p, &lf, cur.rays);
             for (unsigned m = hit; m; m &= m - 1)
                 p->tmax[__builtin_ctz(m)] = -INFINITY;
             if (!(live &= ~hit))
