@@ -318,6 +318,24 @@ static inline void KERNEL(leaf_closest)(const rtl_wide *wd, const rtl_wide_tree 
     }
 }
 
+/* The hit children's memory asked for before the walk needs it: an inner
+ * node's lines, or a direct leaf's triangles. Incoherent rays over a big
+ * mesh find most of them outside the cache, and the walk otherwise asks
+ * only when it gets there. */
+static inline void KERNEL(prefetch_children)(const rtl_wide_tree *t, const NODE_T *n, unsigned hits)
+{
+    for (; hits; hits &= hits - 1) {
+        uint32_t ref = n->child[__builtin_ctz(hits)];
+        const char *p = !(ref & RTL_WIDE_LEAF) ? (const char *)&NODES(t)[ref]
+                        : ref & RTL_WIDE_DIRECT ? (const char *)&t->packets[ref & RTL_WIDE_DIRECT_MASK]
+                                                : NULL;
+        if (p) {
+            __builtin_prefetch(p);
+            __builtin_prefetch(p + 128);
+        }
+    }
+}
+
 typedef struct KERNEL(entry) {
     uint32_t ref;
     float t;
@@ -371,6 +389,7 @@ static inline void KERNEL(walk_closest)(const rtl_wide *wd, const rtl_wide_tree 
             unsigned hits = KERNEL(node_hits)(n, &br, tmin, VSET1(c->tmax), tn);
             c->boxes += RTL_WIDE;
             if (hits) {
+                KERNEL(prefetch_children)(t, n, hits);
                 ref = KERNEL(order)(n, hits, tn, stack, &sp);
                 continue;
             }
@@ -490,6 +509,7 @@ static inline int KERNEL(walk_any)(const rtl_wide *wd, const rtl_wide_tree *t, c
             unsigned hits = KERNEL(node_hits)(n, &br, tmin, tmax, tn);
             *boxes += RTL_WIDE;
             if (hits) {
+                KERNEL(prefetch_children)(t, n, hits);
                 ref = n->child[__builtin_ctz(hits)];
                 for (hits &= hits - 1; hits; hits &= hits - 1)
                     stack[sp++] = n->child[__builtin_ctz(hits)];
