@@ -77,10 +77,7 @@ typedef struct rtl_wide_leaf {
     uint32_t first_object, nobjects;
 } rtl_wide_leaf;
 
-typedef struct rtl_wide_tree rtl_wide_tree;
-static inline rtl_wide_leaf rtl_wide_leaf_of(const rtl_wide_tree *t, uint32_t ref);
-
-struct rtl_wide_tree {
+typedef struct rtl_wide_tree {
     rtl_wide_node *nodes; /* root at 0; NULL in a compressed tree */
     rtl_wide_qnode *qnodes; /* the compressed tree's (bvh-wide-q); else NULL */
     uint32_t nnodes;
@@ -95,7 +92,7 @@ struct rtl_wide_tree {
     rtl_aabb box;  /* of everything in it */
     uint32_t nitems, nrefs; /* items built over, and their references (more with spatial splits) */
     double built_ms, fresh_cost; /* a mesh's tree: its build, and its SAH cost then (rtl_reuse) */
-};
+} rtl_wide_tree;
 
 /* The leaf a child reference (RTL_WIDE_LEAF, not empty) names. */
 static inline rtl_wide_leaf rtl_wide_leaf_of(const rtl_wide_tree *t, uint32_t ref)
