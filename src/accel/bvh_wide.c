@@ -211,9 +211,12 @@ static int lay_out_leaves(collapser *c, int threads)
 #pragma omp parallel for num_threads(threads) schedule(static)
     for (uint32_t i = 0; i < t->nleaves; i++) {
         const rtl_bvh_node *n = &bin->nodes[c->leaf_node[i]];
-        uint32_t tris = c->l->nobjects ? 0 : n->count;
-        for (uint32_t k = n->left_or_first; c->l->nobjects && k < n->left_or_first + n->count; k++)
-            tris += c->l->items[bin->items[k]].kind == RTL_ITEM_TRI;
+        uint32_t tris = n->count;
+        if (c->l->nobjects) {
+            tris = 0;
+            for (uint32_t k = n->left_or_first; k < n->left_or_first + n->count; k++)
+                tris += c->l->items[bin->items[k]].kind == RTL_ITEM_TRI;
+        }
         t->leaves[i] = (rtl_wide_leaf){0, (tris + RTL_PACKET - 1) / RTL_PACKET, 0, n->count - tris};
     }
     for (uint32_t i = 0; i < t->nleaves; i++) {
