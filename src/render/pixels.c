@@ -32,6 +32,7 @@ static void start_pixel_sample(const rtl_camera *cam, const rtl_pixel_plan *pl, 
     rtl_sampler_start(ps, pl->seed, (uint64_t)y * (uint64_t)cam->width + (uint64_t)x, pl->spp, i);
     ps->type = pl->sampler;
     ps->correlated = pl->correlated;
+    ps->isa = pl->isa;
 }
 
 /* Pixel (x, y)'s sample i started in ps, and the film and lens points

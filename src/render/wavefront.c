@@ -25,6 +25,7 @@
 #include "render/wavefront.h"
 #include "sample/strata.h"
 #include "util/alloc.h"
+#include "util/cpu.h"
 
 /* A block wave: a 4x4 block's pixels times WAVE_SAMPLES sample indices,
  * the slot of pixel j's sample i0 + k being k * BLOCK + j, so that a
@@ -236,7 +237,7 @@ rtl_wave *rtl_wave_new(const rtl_tracer *tr, int flags)
         return NULL;
     }
     /* Without memory for tables the samplers walk their permutations. */
-    w->strata = flags & RTL_WAVE_STRATA ? rtl_strata_new() : NULL;
+    w->strata = flags & RTL_WAVE_STRATA ? rtl_strata_new(rtl_cpu_best()) : NULL;
     for (uint32_t k = 0; k < w->slots; k++)
         w->ps[k].strata = w->strata;
     return w;

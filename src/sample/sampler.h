@@ -58,6 +58,7 @@ typedef struct rtl_pixel_sampler {
     int correlated; /* the correlated-samples bug: every dimension asks dimension 0 */
     uint32_t spawned; /* rays the time-per-ray bug has drawn a time for in this sample */
     struct rtl_strata *strata; /* the thread's permutation tables (sample/strata.h); NULL: walked each time */
+    int isa; /* the SIMD set (rtl_isa) of the *_n draws' lanes: the pixel plan's; 0 (SSE) runs anywhere */
 } rtl_pixel_sampler;
 
 /* Starts pixel `pixel`'s sample `index` of `spp`. s is zeroed (and its

@@ -2,15 +2,14 @@
 
 #include <stdlib.h>
 
-#include "util/cpu.h"
 
 _Static_assert(RTL_STRATA_SETS == 64, "rtl_strata_permute's hash keeps the top 6 bits");
 
-rtl_strata *rtl_strata_new(void)
+rtl_strata *rtl_strata_new(int isa)
 {
     rtl_strata *st = calloc(1, sizeof *st);
     if (st)
-        st->isa = rtl_cpu_best();
+        st->isa = isa;
     return st;
 }
 

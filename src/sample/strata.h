@@ -24,13 +24,14 @@ typedef struct rtl_strata_entry {
 } rtl_strata_entry;
 
 typedef struct rtl_strata {
-    int isa; /* the SIMD set rtl_permute_fill uses: the CPU's best */
+    int isa; /* the SIMD set rtl_permute_fill uses (rtl_isa) */
     rtl_strata_entry e[RTL_STRATA_SETS][RTL_STRATA_WAYS];
     uint8_t victim[RTL_STRATA_SETS]; /* the way a set's next fill takes (round robin) */
 } rtl_strata;
 
-/* NULL without memory (the samplers then walk each permutation). */
-rtl_strata *rtl_strata_new(void);
+/* Tables filled in SIMD set isa (rtl_isa); NULL without memory (the
+ * samplers then walk each permutation). */
+rtl_strata *rtl_strata_new(int isa);
 void rtl_strata_free(rtl_strata *st);
 
 /* A table of set `set` filled for (key, n); NULL without memory for it. */

@@ -145,8 +145,8 @@ AVX512 static void lanes_1d_avx512(const rtl_pixel_sampler *s, unsigned lanes, u
 #endif
 
 /* The lanes can go together when they draw one sample index of one count
- * (a wave's camera rays do); the set is the strata's choice, else the
- * CPU's best. -1: one lane at a time. */
+ * (a wave's camera rays do), in the set their sampler was given. -1: one
+ * lane at a time. */
 static int lanes_isa(const rtl_pixel_sampler *s, unsigned lanes)
 {
     const rtl_pixel_sampler *s0 = &s[__builtin_ctz(lanes)];
@@ -157,7 +157,7 @@ static int lanes_isa(const rtl_pixel_sampler *s, unsigned lanes)
         if (t->index != s0->index || t->spp != s0->spp)
             return -1;
     }
-    return s0->strata ? s0->strata->isa : rtl_cpu_best();
+    return s0->isa;
 }
 
 /* The wrappers by instruction set (rtl_isa's order). */

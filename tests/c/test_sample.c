@@ -51,7 +51,7 @@ static void a_filled_table_is_the_walked_permutation(void **state)
 static void strata_answer_as_the_walk_does_when_evicted(void **state)
 {
     (void)state;
-    rtl_strata *st = rtl_strata_new();
+    rtl_strata *st = rtl_strata_new(rtl_cpu_best());
     assert_non_null(st);
     for (int round = 0; round < 3; round++)
         for (uint32_t key = 0; key < 1000; key++) {
@@ -61,7 +61,33 @@ static void strata_answer_as_the_walk_does_when_evicted(void **state)
     rtl_strata_free(st);
 }
 
-/* Drawn 16 pixels at a time, in the lanes of every SIMD set the CPU has,
+/* Each lane's values drawn 16 pixels at a time in SIMD set isa, tables
+ * st (or none), against the ones its sampler draws alone. */
+static void assert_lanes_draw_alone(int isa, rtl_strata *st, uint32_t count, unsigned mask, uint32_t index)
+{
+    rtl_pixel_sampler s[16] = {{0}};
+    for (int k = 0; k < 16; k++) {
+        rtl_sampler_start(&s[k], 3, 1000u + 17u * (uint32_t)k, count, index);
+        s[k].strata = st, s[k].isa = isa, s[k].correlated = k == 5 || k == 12;
+    }
+    float a[16], b[16], v[16];
+    for (uint32_t dim = 0; dim < 4; dim++) {
+        rtl_sample_2d_n(s, mask, dim, a, b);
+        rtl_sample_1d_n(s, mask, dim, v);
+        for (int k = 0; k < 16; k++) {
+            if (!(mask >> k & 1))
+                continue;
+            float wa, wb, wv = rtl_sample_1d(&s[k], dim);
+            rtl_sample_2d(&s[k], dim, &wa, &wb);
+            if (a[k] != wa || b[k] != wb || v[k] != wv)
+                fail_msg("%s, tables %d: n %u dim %u lane %d: (%.9g %.9g) %.9g, alone (%.9g %.9g) %.9g",
+                         rtl_isa_name((rtl_isa)isa), st != NULL, count, dim, k, a[k], b[k], v[k], wa, wb, wv);
+        }
+    }
+}
+
+/* Drawn 16 pixels at a time, in the lanes of every SIMD set the CPU has
+ * (the set their samplers carry), with permutation tables and without,
  * each lane's values are the ones its sampler draws alone: square and
  * other counts, every lane or some, a lane under the correlated bug. */
 static void lanes_draw_what_each_sampler_draws_alone(void **state)
@@ -69,37 +95,19 @@ static void lanes_draw_what_each_sampler_draws_alone(void **state)
     (void)state;
     static const uint32_t counts[] = {1, 7, 16, 100, 1000};
     static const unsigned masks[] = {0xffff, 0x8421, 0x0001, 0x7ffe};
-    rtl_strata *st = rtl_strata_new();
-    assert_non_null(st);
     for (int isa = 0; isa < RTL_ISA_COUNT; isa++) {
         if (!rtl_cpu_has((rtl_isa)isa))
             continue;
-        st->isa = isa;
+        rtl_strata *st = rtl_strata_new(isa);
+        assert_non_null(st);
         for (size_t c = 0; c < sizeof counts / sizeof counts[0]; c++)
             for (size_t m = 0; m < sizeof masks / sizeof masks[0]; m++) {
-                rtl_pixel_sampler s[16] = {{0}};
                 uint32_t index = (uint32_t)(c * 7 + m) % counts[c];
-                for (int k = 0; k < 16; k++) {
-                    rtl_sampler_start(&s[k], 3, 1000u + 17u * (uint32_t)k, counts[c], index);
-                    s[k].strata = st, s[k].correlated = k == 5 || k == 12;
-                }
-                float a[16], b[16], v[16];
-                for (uint32_t dim = 0; dim < 4; dim++) {
-                    rtl_sample_2d_n(s, masks[m], dim, a, b);
-                    rtl_sample_1d_n(s, masks[m], dim, v);
-                    for (int k = 0; k < 16; k++) {
-                        if (!(masks[m] >> k & 1))
-                            continue;
-                        float wa, wb, wv = rtl_sample_1d(&s[k], dim);
-                        rtl_sample_2d(&s[k], dim, &wa, &wb);
-                        if (a[k] != wa || b[k] != wb || v[k] != wv)
-                            fail_msg("%s: n %u dim %u lane %d: (%.9g %.9g) %.9g, alone (%.9g %.9g) %.9g",
-                                     rtl_isa_name((rtl_isa)isa), counts[c], dim, k, a[k], b[k], v[k], wa, wb, wv);
-                    }
-                }
+                assert_lanes_draw_alone(isa, st, counts[c], masks[m], index);
+                assert_lanes_draw_alone(isa, NULL, counts[c], masks[m], index);
             }
+        rtl_strata_free(st);
     }
-    rtl_strata_free(st);
 }
 
 static void every_1d_stratum_gets_one_sample(void **state)
