@@ -139,95 +139,42 @@ static inline unsigned KERNEL(node_hits)(const NODE_T *n, const KERNEL(box_ray) 
 
 /* ---- one packet: Moller-Trumbore on 4 triangles ----------------------- */
 
-/* The lanes of pk that rtl_tri_intersect() would accept with tmax, and
- * their t, u, v: the scalar test's operations in the scalar test's order
- * (a dot product is (x + y) + z), so each lane rounds as the scalar test
- * does, and its comparisons as written there (a NaN u or v passes them,
- * a NaN t fails). */
-static inline unsigned KERNEL(packet_mt)(const rtl_wide_packet *pk, const rtl_ray *r, float tmin, float tmax, float eps,
-                                         int cull, float *t_out, float *u_out, float *v_out)
-{
-    __m128 dx = _mm_set1_ps(r->d.x), dy = _mm_set1_ps(r->d.y), dz = _mm_set1_ps(r->d.z);
-    __m128 e1x = _mm_load_ps(pk->e1[0]), e1y = _mm_load_ps(pk->e1[1]), e1z = _mm_load_ps(pk->e1[2]);
-    __m128 e2x = _mm_load_ps(pk->e2[0]), e2y = _mm_load_ps(pk->e2[1]), e2z = _mm_load_ps(pk->e2[2]);
-    __m128 px = _mm_sub_ps(_mm_mul_ps(dy, e2z), _mm_mul_ps(dz, e2y));
-    __m128 py = _mm_sub_ps(_mm_mul_ps(dz, e2x), _mm_mul_ps(dx, e2z));
-    __m128 pz = _mm_sub_ps(_mm_mul_ps(dx, e2y), _mm_mul_ps(dy, e2x));
-    __m128 det = _mm_add_ps(_mm_add_ps(_mm_mul_ps(e1x, px), _mm_mul_ps(e1y, py)), _mm_mul_ps(e1z, pz));
-    __m128 zero = _mm_setzero_ps();
-    __m128 ok = _mm_cmpneq_ps(det, zero);
-    if (cull)
-        ok = _mm_andnot_ps(_mm_cmplt_ps(det, zero), ok);
-    if (!_mm_movemask_ps(ok))
-        return 0;
-    __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), det);
-    __m128 sx = _mm_sub_ps(_mm_set1_ps(r->o.x), _mm_load_ps(pk->v0[0]));
-    __m128 sy = _mm_sub_ps(_mm_set1_ps(r->o.y), _mm_load_ps(pk->v0[1]));
-    __m128 sz = _mm_sub_ps(_mm_set1_ps(r->o.z), _mm_load_ps(pk->v0[2]));
-    __m128 u = _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(sx, px), _mm_mul_ps(sy, py)), _mm_mul_ps(sz, pz)), inv);
-    __m128 lo = _mm_set1_ps(-eps), hi = _mm_set1_ps(1.0f + eps);
-    ok = _mm_andnot_ps(_mm_or_ps(_mm_cmplt_ps(u, lo), _mm_cmpgt_ps(u, hi)), ok);
-    __m128 qx = _mm_sub_ps(_mm_mul_ps(sy, e1z), _mm_mul_ps(sz, e1y));
-    __m128 qy = _mm_sub_ps(_mm_mul_ps(sz, e1x), _mm_mul_ps(sx, e1z));
-    __m128 qz = _mm_sub_ps(_mm_mul_ps(sx, e1y), _mm_mul_ps(sy, e1x));
-    __m128 v = _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, qx), _mm_mul_ps(dy, qy)), _mm_mul_ps(dz, qz)), inv);
-    ok = _mm_andnot_ps(_mm_or_ps(_mm_cmplt_ps(v, lo), _mm_cmpgt_ps(_mm_add_ps(u, v), hi)), ok);
-    __m128 t = _mm_mul_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(e2x, qx), _mm_mul_ps(e2y, qy)), _mm_mul_ps(e2z, qz)), inv);
-    ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpgt_ps(t, _mm_set1_ps(tmin)), _mm_cmplt_ps(t, _mm_set1_ps(tmax))));
-    _mm_storeu_ps(t_out, t);
-    _mm_storeu_ps(u_out, u);
-    _mm_storeu_ps(v_out, v);
-    return (unsigned)_mm_movemask_ps(ok);
-}
+/* packet_mt(pk, r, tmin, tmax, eps, cull, t, u, v): the lanes of pk that
+ * rtl_tri_intersect() would accept (accel/bvh_wide_mt.h). */
+#define MT_NAME KERNEL(packet_mt)
+#define MT_VEC __m128
+#define MT_PACKETS const rtl_wide_packet *pk
+#define MT_LOAD(f) _mm_load_ps(pk->f)
+#define MT_SPLAT _mm_set1_ps
+#define MT_LT _mm_cmplt_ps
+#define MT_GT _mm_cmpgt_ps
+#define MT_NE _mm_cmpneq_ps
+#define MT_AND _mm_and_ps
+#define MT_OR _mm_or_ps
+#define MT_ANDNOT _mm_andnot_ps
+#define MT_SIGNS _mm_movemask_ps
+#define MT_STORE _mm_storeu_ps
+#include "accel/bvh_wide_mt.h"
 
 #if WIDE_AVX
-/* packet_mt on two packets at once, a's lanes then b's in one 256-bit
- * pass (8 triangles a test, without changing the leaves' layout): the
- * same operations lane for lane, so the same hits. Bit k of the result
- * is a's lane k, bit 4 + k b's. */
-static inline unsigned KERNEL(packet2_mt)(const rtl_wide_packet *a, const rtl_wide_packet *b, const rtl_ray *r,
-                                          float tmin, float tmax, float eps, int cull, float *t_out, float *u_out,
-                                          float *v_out)
-{
-#define PAIR(field) _mm256_set_m128(_mm_load_ps(b->field), _mm_load_ps(a->field))
-    __m256 dx = _mm256_set1_ps(r->d.x), dy = _mm256_set1_ps(r->d.y), dz = _mm256_set1_ps(r->d.z);
-    __m256 e1x = PAIR(e1[0]), e1y = PAIR(e1[1]), e1z = PAIR(e1[2]);
-    __m256 e2x = PAIR(e2[0]), e2y = PAIR(e2[1]), e2z = PAIR(e2[2]);
-    __m256 px = _mm256_sub_ps(_mm256_mul_ps(dy, e2z), _mm256_mul_ps(dz, e2y));
-    __m256 py = _mm256_sub_ps(_mm256_mul_ps(dz, e2x), _mm256_mul_ps(dx, e2z));
-    __m256 pz = _mm256_sub_ps(_mm256_mul_ps(dx, e2y), _mm256_mul_ps(dy, e2x));
-    __m256 det = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(e1x, px), _mm256_mul_ps(e1y, py)), _mm256_mul_ps(e1z, pz));
-    __m256 zero = _mm256_setzero_ps();
-    __m256 ok = _mm256_cmp_ps(det, zero, _CMP_NEQ_UQ);
-    if (cull)
-        ok = _mm256_andnot_ps(_mm256_cmp_ps(det, zero, _CMP_LT_OS), ok);
-    if (!_mm256_movemask_ps(ok))
-        return 0;
-    __m256 inv = _mm256_div_ps(_mm256_set1_ps(1.0f), det);
-    __m256 sx = _mm256_sub_ps(_mm256_set1_ps(r->o.x), PAIR(v0[0]));
-    __m256 sy = _mm256_sub_ps(_mm256_set1_ps(r->o.y), PAIR(v0[1]));
-    __m256 sz = _mm256_sub_ps(_mm256_set1_ps(r->o.z), PAIR(v0[2]));
-    __m256 u = _mm256_mul_ps(
-        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(sx, px), _mm256_mul_ps(sy, py)), _mm256_mul_ps(sz, pz)), inv);
-    __m256 lo = _mm256_set1_ps(-eps), hi = _mm256_set1_ps(1.0f + eps);
-    ok = _mm256_andnot_ps(_mm256_or_ps(_mm256_cmp_ps(u, lo, _CMP_LT_OS), _mm256_cmp_ps(u, hi, _CMP_GT_OS)), ok);
-    __m256 qx = _mm256_sub_ps(_mm256_mul_ps(sy, e1z), _mm256_mul_ps(sz, e1y));
-    __m256 qy = _mm256_sub_ps(_mm256_mul_ps(sz, e1x), _mm256_mul_ps(sx, e1z));
-    __m256 qz = _mm256_sub_ps(_mm256_mul_ps(sx, e1y), _mm256_mul_ps(sy, e1x));
-    __m256 v = _mm256_mul_ps(
-        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, qx), _mm256_mul_ps(dy, qy)), _mm256_mul_ps(dz, qz)), inv);
-    ok = _mm256_andnot_ps(
-        _mm256_or_ps(_mm256_cmp_ps(v, lo, _CMP_LT_OS), _mm256_cmp_ps(_mm256_add_ps(u, v), hi, _CMP_GT_OS)), ok);
-    __m256 t = _mm256_mul_ps(
-        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(e2x, qx), _mm256_mul_ps(e2y, qy)), _mm256_mul_ps(e2z, qz)), inv);
-    ok = _mm256_and_ps(ok, _mm256_and_ps(_mm256_cmp_ps(t, _mm256_set1_ps(tmin), _CMP_GT_OS),
-                                         _mm256_cmp_ps(t, _mm256_set1_ps(tmax), _CMP_LT_OS)));
-#undef PAIR
-    _mm256_storeu_ps(t_out, t);
-    _mm256_storeu_ps(u_out, u);
-    _mm256_storeu_ps(v_out, v);
-    return (unsigned)_mm256_movemask_ps(ok);
-}
+/* packet2_mt(a, b, ...): packet_mt on two packets at once, a's lanes then
+ * b's in one 256-bit pass (8 triangles a test, without changing the
+ * leaves' layout): the same operations lane for lane, so the same hits.
+ * Bit k of the result is a's lane k, bit 4 + k b's. */
+#define MT_NAME KERNEL(packet2_mt)
+#define MT_VEC __m256
+#define MT_PACKETS const rtl_wide_packet *a, const rtl_wide_packet *b
+#define MT_LOAD(f) _mm256_set_m128(_mm_load_ps(b->f), _mm_load_ps(a->f))
+#define MT_SPLAT _mm256_set1_ps
+#define MT_LT(a, b) _mm256_cmp_ps(a, b, _CMP_LT_OS)
+#define MT_GT(a, b) _mm256_cmp_ps(a, b, _CMP_GT_OS)
+#define MT_NE(a, b) _mm256_cmp_ps(a, b, _CMP_NEQ_UQ)
+#define MT_AND _mm256_and_ps
+#define MT_OR _mm256_or_ps
+#define MT_ANDNOT _mm256_andnot_ps
+#define MT_SIGNS _mm256_movemask_ps
+#define MT_STORE _mm256_storeu_ps
+#include "accel/bvh_wide_mt.h"
 #endif
 
 /* ---- closest hit ------------------------------------------------------ */
