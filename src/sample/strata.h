@@ -15,8 +15,10 @@
 /* 64 sets of 4 tables: a block's 16 pixels draw a few dimensions each,
  * and one table per set (direct-mapped) made two pixels' dimensions
  * that met in a set refill each other at every draw (spheres_dof: a fill
- * per 6 draws, 5 % slower than no tables at all). */
-enum { RTL_STRATA_WAYS = 4, RTL_STRATA_SETS = 64, RTL_STRATA_MIN_N = 8 };
+ * per 6 draws, 5 % slower than no tables at all). Counts under 5 walk:
+ * cornellbox_area at 4 samples rendered 8 % slower with tables, at 5 and
+ * 6 samples 2 % faster, at 8 and 9 3-4 % faster (sampling.md). */
+enum { RTL_STRATA_WAYS = 4, RTL_STRATA_SETS = 64, RTL_STRATA_MIN_N = 5 };
 
 typedef struct rtl_strata_entry {
     uint32_t key, n, cap;

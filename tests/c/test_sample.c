@@ -55,7 +55,7 @@ static void strata_answer_as_the_walk_does_when_evicted(void **state)
     assert_non_null(st);
     for (int round = 0; round < 3; round++)
         for (uint32_t key = 0; key < 1000; key++) {
-            uint32_t n = 8 + key % 300, i = (key * 7 + (uint32_t)round) % n, k = key * 0x9e3779b9u;
+            uint32_t n = RTL_STRATA_MIN_N + key % 300, i = (key * 7 + (uint32_t)round) % n, k = key * 0x9e3779b9u;
             assert_int_equal(rtl_strata_permute(st, i, n, k), rtl_permute(i, n, k));
         }
     rtl_strata_free(st);
