@@ -14,6 +14,7 @@
 #include "accel/morton.h"
 #include "math/float4.h"
 #include "util/alloc.h"
+#include "util/cpu.h"
 
 enum { MAX_BINS = 64, WIDE_NODE = 4096, TASK_ITEMS = RTL_BVH_TASK_ITEMS };
 
@@ -75,6 +76,7 @@ typedef struct builder {
     cursor *cursors;     /* per thread */
     uint32_t taken;      /* nodes handed out as runs, atomically */
     const rtl_bvh_params *p;
+    int avx2; /* bins grown with AVX2 (the same bins) */
 } builder;
 
 /* Node pairs a thread takes at once: one atomic add per run rather than
@@ -183,77 +185,54 @@ static inline int bin_on(const binning *bn, const ref *rf, int axis)
     return (int)(x < (rtl_real)(bn->nbins - 1) ? x : (rtl_real)(bn->nbins - 1));
 }
 
+/* A bin's bounds as (-lo, hi), so that one maximum of eight lanes grows
+ * both halves where the CPU has AVX: max(-a, -b) is -min(a, b) exactly,
+ * zeros' signs and NaN included (either picks its second operand unless
+ * the first is strictly beyond it), so the bins are the same either way. */
+typedef struct bin_box {
+    _Alignas(32) rtl_real nlo[4];
+    rtl_real hi[4];
+} bin_box;
+
+static inline rtl_f4 f4_neg(rtl_f4 a) { return f4_sub(f4_set1(RTL_R(-0.0)), a); }
+
 typedef struct bins {
-    box4 box[3][MAX_BINS];
+    bin_box box[3][MAX_BINS];
     uint32_t count[3][MAX_BINS];
 } bins;
-
-/* One ref into the bins of axes [a0, a0 + na). */
-static inline void bin_ref(bins *out, int a0, int na, rtl_f4 lo, rtl_f4 scale, int32_t last, const ref *rf)
-{
-    rtl_f4 rlo = f4_load(rf->lo), rhi = f4_load(rf->hi);
-    int32_t k[4];
-    f4_bins(f4_mul(f4_sub(f4_add(rlo, rhi), lo), scale), last, k);
-    for (int a = a0; a < a0 + na; a++) {
-        box4_grow(&out->box[a][k[a]], rlo, rhi);
-        out->count[a][k[a]]++;
-    }
-}
-
-/* The refs [rf, end) into nsets sets of bins in turn, then the sets summed
- * into the first; inlined so that nsets and na are constants. */
-static inline __attribute__((always_inline)) void bin_refs(bins *sets, int nsets, int a0, int na, rtl_f4 lo,
-                                                           rtl_f4 scale, int32_t last, const ref *rf,
-                                                           const ref *end)
-{
-    for (int s = 0; s < nsets; s++)
-        for (int a = a0; a < a0 + na; a++)
-            for (int i = 0; i <= last; i++)
-                sets[s].box[a][i] = box4_empty(), sets[s].count[a][i] = 0;
-    for (; rf + nsets <= end; rf += nsets)
-        for (int s = 0; s < nsets; s++)
-            bin_ref(&sets[s], a0, na, lo, scale, last, rf + s);
-    for (int s = 0; rf < end; rf++, s++)
-        bin_ref(&sets[s], a0, na, lo, scale, last, rf);
-    for (int s = 1; s < nsets; s++)
-        for (int a = a0; a < a0 + na; a++)
-            for (int i = 0; i <= last; i++) {
-                box4_grow(&sets[0].box[a][i], f4_load(sets[s].box[a][i].lo), f4_load(sets[s].box[a][i].hi));
-                sets[0].count[a][i] += sets[s].count[a][i];
-            }
-}
 
 /* Nodes of more refs than these bin them into two or four sets of bins. */
 enum { TWO_SETS_FROM = 64, FOUR_SETS_FROM = 128 };
 
-/* Every ref of r into the bins of axes [a0, a1) (one axis or all three):
- * the same arithmetic as bin_on, four lanes at once. Neighbouring refs are
- * neighbours in space and mostly fall in one bin, where each update would
- * wait on the store of the one before: in bigger nodes consecutive refs go
- * to different sets of bins, summed at the end (min, max and counts, so
- * the same bins). */
-static void fill_bins(const builder *b, const range *r, const binning *bn, int a0, int a1, bins out[4])
-{
-    const rtl_f4 lo = f4_load(bn->lo), scale = f4_load(bn->scale);
-    const int32_t last = bn->nbins - 1;
-    const ref *rf = b->refs + r->first, *end = rf + r->count;
-    int sets = r->count > FOUR_SETS_FROM ? 4 : r->count > TWO_SETS_FROM ? 2 : 1;
-    if (a1 - a0 == 3) {
-        if (sets == 4)
-            bin_refs(out, 4, 0, 3, lo, scale, last, rf, end);
-        else if (sets == 2)
-            bin_refs(out, 2, 0, 3, lo, scale, last, rf, end);
-        else
-            bin_refs(out, 1, 0, 3, lo, scale, last, rf, end);
-    } else {
-        if (sets == 4)
-            bin_refs(out, 4, a0, 1, lo, scale, last, rf, end);
-        else if (sets == 2)
-            bin_refs(out, 2, a0, 1, lo, scale, last, rf, end);
-        else
-            bin_refs(out, 1, a0, 1, lo, scale, last, rf, end);
-    }
-}
+/* fill_bins_sse, and fill_bins_avx2 where the build targets x86-64 with
+ * float reals (accel/bvh_bins.h). */
+#define BINS(name) name##_sse
+#define BINS_AVX 0
+#include "accel/bvh_bins.h"
+#undef BINS
+#undef BINS_AVX
+#if defined(__x86_64__) && !defined(RTL_DOUBLE)
+#define HAVE_AVX2_BINS 1
+#ifdef __clang__
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#endif
+#include <immintrin.h>
+#define BINS(name) name##_avx2
+#define BINS_AVX 1
+#include "accel/bvh_bins.h"
+#undef BINS
+#undef BINS_AVX
+#ifdef __clang__
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+#else
+#define HAVE_AVX2_BINS 0
+#endif
 
 typedef struct split {
     rtl_real cost;
@@ -270,7 +249,7 @@ static void best_plane(const builder *b, const bins *bs, int a, int nbins, rtl_r
     rtl_f4 lo = f4_load(acc.lo), hi = f4_load(acc.hi);
     uint32_t n = 0;
     for (int i = nbins - 1; i > 0; i--) {
-        lo = f4_min(lo, f4_load(bs->box[a][i].lo)), hi = f4_max(hi, f4_load(bs->box[a][i].hi));
+        lo = f4_min(lo, f4_neg(f4_load(bs->box[a][i].nlo))), hi = f4_max(hi, f4_load(bs->box[a][i].hi));
         n += bs->count[a][i];
         right_area[i] = f4_half_area(lo, hi);
         right_cnt[i] = n;
@@ -279,7 +258,7 @@ static void best_plane(const builder *b, const bins *bs, int a, int nbins, rtl_r
     n = 0;
     split mine = *best;
     for (int i = 0; i < nbins - 1; i++) {
-        lo = f4_min(lo, f4_load(bs->box[a][i].lo)), hi = f4_max(hi, f4_load(bs->box[a][i].hi));
+        lo = f4_min(lo, f4_neg(f4_load(bs->box[a][i].nlo))), hi = f4_max(hi, f4_load(bs->box[a][i].hi));
         n += bs->count[a][i];
         if (!n || !right_cnt[i + 1])
             continue;
@@ -442,7 +421,12 @@ static uint32_t split_sah(builder *b, const range *r, range *left, range *right)
     }
     bins bs[4];
     int a0 = only < 0 ? 0 : only, a1 = only < 0 ? 3 : only + 1;
-    fill_bins(b, r, &bn, a0, a1, bs);
+#if HAVE_AVX2_BINS
+    if (b->avx2)
+        fill_bins_avx2(b->refs, r, &bn, a0, a1, bs);
+    else
+#endif
+        fill_bins_sse(b->refs, r, &bn, a0, a1, bs);
     split best = {INFINITY, -1, 0};
     rtl_real parent = box4_half_area(&r->box);
     for (int a = a0; a < a1; a++)
@@ -688,7 +672,8 @@ int rtl_bvh_build(rtl_bvh *bvh, const rtl_aabb *boxes, uint32_t n, const rtl_bvh
     int threads = rtl_bvh_threads(p, n);
     size_t capacity = 2 * (size_t)n + (size_t)threads * 2 * RUN_PAIRS;
     builder b = {rtl_alloc_large(n * sizeof(ref)), rtl_alloc_large(capacity * sizeof(rtl_bvh_node)),
-                 calloc((size_t)threads, sizeof(cursor)), FIRST_PAIR, p};
+                 calloc((size_t)threads, sizeof(cursor)), FIRST_PAIR, p,
+                 HAVE_AVX2_BINS && !p->sse_bins && rtl_cpu_has(RTL_ISA_AVX2)};
     bvh->items = rtl_alloc_large(n * sizeof *bvh->items);
     int ok = b.refs && b.nodes && b.cursors && bvh->items;
     if (ok && p->method == RTL_SPLIT_MORTON) {

@@ -49,6 +49,9 @@ typedef struct rtl_bvh_params {
      * its root (bvh-wide collapses it): no renumbering pass and no second
      * copy of the nodes. nnodes still counts the tree's nodes. */
     int thread_order;
+    /* SAH: 1 bins with SSE alone where the CPU has AVX2 (the same tree
+     * either way; for the tests that say so). */
+    int sse_bins;
 } rtl_bvh_params;
 
 typedef struct rtl_bvh {

@@ -18,6 +18,7 @@
 #include "variants.h"
 #include "rtlab.h"
 #include "scene/scene.h"
+#include "util/cpu.h"
 
 /* ---- scenes made in memory ------------------------------------------- */
 
@@ -1105,6 +1106,43 @@ static void a_tree_in_the_threads_order_is_the_sequential_tree(void **state)
     free(boxes);
 }
 
+/* The SAH tree binned with AVX2 (bins as (-lo, hi), one 8-lane maximum)
+ * is the tree binned with SSE, node for node and item for item: on boxes
+ * of every size, flat ones, ones at signed zeros and ones with NaN. */
+static void sah_bins_the_same_tree_with_avx2_and_sse(void **state)
+{
+    (void)state;
+    if (!rtl_cpu_has(RTL_ISA_AVX2))
+        skip();
+    rng_state = 31;
+    enum { N = 30000 };
+    rtl_aabb *boxes = malloc(N * sizeof *boxes);
+    for (int i = 0; i < N; i++) {
+        boxes[i] = random_box(i % 7 ? 0.02f : 0.5f);
+        if (i % 101 == 0)
+            boxes[i].hi = boxes[i].lo; /* flat */
+        if (i % 211 == 0)
+            boxes[i].lo.x = -0.0f, boxes[i].hi.x = 0.0f, boxes[i].lo.y = 0.0f, boxes[i].hi.y = 0.0f;
+        if (i % 997 == 0)
+            boxes[i].lo.z = NAN;
+    }
+    for (int block = 0; block <= 4; block += 4) {
+        rtl_bvh_params p = {.method = RTL_SPLIT_SAH, .bins = 16, .max_leaf = 8, .block = block,
+                            .block_cost = block ? 2.0f : 0.0f, .threads = 2};
+        rtl_bvh avx2, sse;
+        assert_true(rtl_bvh_build(&avx2, boxes, N, &p));
+        p.sse_bins = 1;
+        assert_true(rtl_bvh_build(&sse, boxes, N, &p));
+        assert_int_equal(avx2.nnodes, sse.nnodes);
+        assert_int_equal(avx2.depth, sse.depth);
+        assert_memory_equal(avx2.nodes, sse.nodes, sse.nnodes * sizeof *sse.nodes);
+        assert_memory_equal(avx2.items, sse.items, sse.nitems * sizeof *sse.items);
+        rtl_bvh_free(&avx2);
+        rtl_bvh_free(&sse);
+    }
+    free(boxes);
+}
+
 static void morton_code_interleaves_x_y_z_from_the_top(void **state)
 {
     (void)state;
@@ -1387,6 +1425,7 @@ int main(void)
         cmocka_unit_test(a_small_node_is_a_leaf_exactly_when_binned_sah_says_so),
         cmocka_unit_test(bvh_is_the_same_on_any_thread_count),
         cmocka_unit_test(a_tree_in_the_threads_order_is_the_sequential_tree),
+        cmocka_unit_test(sah_bins_the_same_tree_with_avx2_and_sse),
         cmocka_unit_test(auto_weighs_the_build_against_the_rays),
         cmocka_unit_test(morton_code_interleaves_x_y_z_from_the_top),
         cmocka_unit_test(radix_sort_orders_by_key_and_keeps_ties_in_order),
