@@ -108,10 +108,16 @@ static void set_child_box(rtl_wide_node *w, int k, rtl_aabb b)
     w->b[3][k] = b.hi.y, w->b[4][k] = b.lo.z, w->b[5][k] = b.hi.z;
 }
 
-/* A binary node's area as the collapse weighs it: -1 for a leaf. */
-static float opening_area(const rtl_bvh_node *n)
+/* A binary node's area as the collapse weighs it: -1 for a leaf. An
+ * inner node's children (one cache line: pairs start at even indices) are
+ * fetched now, as the collapse may open it next. */
+static float opening_area(const rtl_bvh_node *nodes, uint32_t i)
 {
-    return n->count ? -1.0f : rtl_aabb_half_area(rtl_bvh_node_box(n));
+    const rtl_bvh_node *n = &nodes[i];
+    if (n->count)
+        return -1.0f;
+    __builtin_prefetch(&nodes[n->left_or_first]);
+    return rtl_aabb_half_area(rtl_bvh_node_box(n));
 }
 
 /* Opens the binary subtree at bn into up to 8 children (the largest first,
@@ -125,7 +131,7 @@ static uint32_t collapse(collapser *c, uint32_t bn, uint32_t depth)
         return add_leaf(c, bn);
     /* Each kid's area, or -1 for a leaf (never opened), worked out once. */
     uint32_t kids[RTL_WIDE] = {n->left_or_first, n->left_or_first + 1}, nk = 2;
-    float area[RTL_WIDE] = {opening_area(&nodes[kids[0]]), opening_area(&nodes[kids[1]])};
+    float area[RTL_WIDE] = {opening_area(nodes, kids[0]), opening_area(nodes, kids[1])};
     while (nk < RTL_WIDE) {
         int best = -1;
         float most = -1.0f;
@@ -136,7 +142,7 @@ static uint32_t collapse(collapser *c, uint32_t bn, uint32_t depth)
             break;
         uint32_t l = nodes[kids[best]].left_or_first;
         kids[best] = l, kids[nk] = l + 1;
-        area[best] = opening_area(&nodes[l]), area[nk++] = opening_area(&nodes[l + 1]);
+        area[best] = opening_area(nodes, l), area[nk++] = opening_area(nodes, l + 1);
     }
     uint32_t index = c->t->nnodes++;
     rtl_wide_node *w = &c->t->nodes[index];
