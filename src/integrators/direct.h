@@ -38,8 +38,13 @@ static inline rtl_ray rtl_shadow_segment(const rtl_tracer *tr, const rtl_surface
     return (rtl_ray){from, v3_sub(at, from), shadow.time};
 }
 
+/* Lights whose points a queue's hits can have drawn together, before
+ * each hit is shaded (rtl_lights_drawn). */
+enum { RTL_DRAWN_MAX = 4 };
+
 /* What a hit shades into: its BSDF, the path's sample and the weight its
- * queued light carries. */
+ * queued light carries; and light i's point for it where bit i of
+ * drawn_lights says it was drawn already (drawn[i]). */
 typedef struct rtl_shading {
     const rtl_tracer *tr;
     rtl_queues *q;
@@ -48,6 +53,8 @@ typedef struct rtl_shading {
     uint32_t slot;
     rtl_vec3 weight;
     rtl_real bounce_pdf_scale; /* the path tracer's: see path.c */
+    const rtl_light_sample *drawn;
+    unsigned drawn_lights;
 } rtl_shading;
 
 /* The factor light sample wi of light l, drawn with solid-angle pdf
@@ -109,17 +116,52 @@ static inline rtl_vec3 rtl_light_from(const rtl_shading *h, rtl_vec3 at, rtl_vec
     return light;
 }
 
-/* Part k of `parts` of light i's light: the point it gives for this
- * sample's point of its dimension (the integrator's `dims` first; the
- * centre before the area-light stage), weighed as weigh says. */
+/* The point light l gives hit s for part k of `parts` of this sample's
+ * point of its dimension (the integrator's `dims` first; the centre
+ * before the area-light stage). */
+static inline rtl_light_sample rtl_light_draw(const rtl_tracer *tr, const rtl_surface *s, const rtl_light *l,
+                                              uint32_t parts, uint32_t k, uint32_t dims)
+{
+    rtl_real u1 = RTL_R(0.5), u2 = RTL_R(0.5);
+    if (l->type->dims && tr->stage >= RTL_STAGE_AREA)
+        rtl_surface_sample_part(tr, s, dims + l->dim, parts, k, &u1, &u2);
+    return l->type->sample(l, s->p, s->n, u1, u2, &tr->light_opt);
+}
+
+/* rtl_light_draw (one part) for the hits s[k] of `lanes`, their samples'
+ * samplers samplers[k], into out[k * stride]: the draws in the sampler's
+ * lanes where the samplers are one array from samplers[0] and the hits at
+ * one depth (a packet of camera rays), then the points one after
+ * another. */
+static inline void rtl_light_draw_n(rtl_tracer *tr, const rtl_surface *s, const rtl_light *l, unsigned lanes,
+                                    uint32_t dims, rtl_pixel_sampler *const *samplers, rtl_light_sample *out,
+                                    int stride)
+{
+    rtl_real u1[RTL_RAYS_MAX], u2[RTL_RAYS_MAX];
+    int k0 = __builtin_ctz(lanes), along = l->type->dims && tr->stage >= RTL_STAGE_AREA;
+    for (unsigned m = lanes; m; m &= m - 1) {
+        int k = __builtin_ctz(m);
+        along &= samplers[k] == samplers[0] + k && s[k].depth == s[k0].depth;
+    }
+    if (along)
+        rtl_sample_2d_n(samplers[0], lanes, rtl_dim_bounce(s[k0].depth, dims + l->dim, tr->bounce_dims), u1, u2);
+    for (unsigned m = lanes; m; m &= m - 1) {
+        int k = __builtin_ctz(m);
+        tr->sampler = samplers[k];
+        out[k * stride] = along ? l->type->sample(l, s[k].p, s[k].n, u1[k], u2[k], &tr->light_opt)
+                                : rtl_light_draw(tr, &s[k], l, 1, 0, dims);
+    }
+}
+
+/* Part k of `parts` of light i's light: its point (rtl_light_draw, or
+ * drawn already), weighed as weigh says. */
 static inline rtl_vec3 rtl_light_part(const rtl_shading *h, const rtl_light *l, int i, uint32_t parts, uint32_t k,
                                       uint32_t dims, rtl_light_weigh weigh)
 {
     const rtl_tracer *tr = h->tr;
-    rtl_real u1 = RTL_R(0.5), u2 = RTL_R(0.5);
-    if (l->type->dims && tr->stage >= RTL_STAGE_AREA)
-        rtl_surface_sample_part(tr, h->s, dims + l->dim, parts, k, &u1, &u2);
-    rtl_light_sample ls = l->type->sample(l, h->s->p, h->s->n, u1, u2, &tr->light_opt);
+    rtl_light_sample ls = parts == 1 && i < RTL_DRAWN_MAX && (h->drawn_lights >> i & 1u)
+                              ? h->drawn[i]
+                              : rtl_light_draw(tr, h->s, l, parts, k, dims);
     rtl_ray_kind kind = l->type->flags & RTL_LIGHT_DELTA ? RTL_RAY_SHADOW : RTL_RAY_AREA_SHADOW;
     return rtl_light_from(h, rtl_vec3_of(ls.at), rtl_vec3_of(ls.intensity), kind, (uint32_t)i,
                           RTL_R(1.0) / (rtl_real)parts, rtl_lanes4_w(ls.intensity), weigh);
@@ -147,6 +189,37 @@ static inline rtl_vec3 rtl_light_of(const rtl_shading *h, const rtl_light *l, in
     return v3_scale(sum, RTL_R(1.0) / (rtl_real)parts);
 }
 
+/* The sampled lights (an area light's point is a chain of a square root
+ * and two divisions, a delta light's a copy) whose point a hit draws
+ * one of, among the first RTL_DRAWN_MAX, as bits: what a packet's hits
+ * gain by drawing together first. */
+static inline unsigned rtl_lights_drawn(const rtl_tracer *tr)
+{
+    const struct rtl_scene *sc = tr->scene;
+    unsigned m = 0;
+    for (int i = 0; i < sc->nlights && i < RTL_DRAWN_MAX; i++) {
+        const rtl_light *l = &sc->lights[i];
+        if (l->type->dims && tr->stage >= RTL_STAGE_AREA && (int)tr->stage >= l->type->stage &&
+            rtl_light_parts(tr, l) == 1)
+            m |= 1u << i;
+    }
+    return m;
+}
+
+/* Path p's shading point at its hit, at the path's depth; returns what
+ * Beer's law keeps of the light over the distance p's ray travelled
+ * inside its medium ((1, 1, 1) outside one, where x 1 changes nothing). */
+static inline rtl_vec3 rtl_hit_point(const rtl_tracer *tr, const rtl_path *p, const rtl_hit *hit, rtl_surface *s)
+{
+    rtl_surface_at(tr, &p->ray, hit, s);
+    s->depth = p->depth;
+    rtl_vec3 a = p->medium.absorption;
+    if (a.x == RTL_R(0.0) && a.y == RTL_R(0.0) && a.z == RTL_R(0.0))
+        return v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0));
+    rtl_real dist = hit->t * v3_len(p->ray.d);
+    return v3(rtl_exp(-a.x * dist), rtl_exp(-a.y * dist), rtl_exp(-a.z * dist));
+}
+
 /* What an integrator does with a hit's shading point: the light it
  * sends back along p's ray, its queued rays weighed by `weight`. */
 typedef rtl_vec3 (*rtl_surface_shader)(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, rtl_surface *s,
@@ -162,13 +235,7 @@ static inline rtl_vec3 rtl_shade_hit(const rtl_tracer *tr, rtl_queues *q, const 
     if (tr->stage == RTL_STAGE_HIT)
         return v3(RTL_R(255.0), RTL_R(255.0), RTL_R(255.0));
     rtl_surface s;
-    rtl_surface_at(tr, &p->ray, hit, &s);
-    s.depth = p->depth;
-    rtl_vec3 a = p->medium.absorption;
-    if (a.x == RTL_R(0.0) && a.y == RTL_R(0.0) && a.z == RTL_R(0.0))
-        return shade(tr, q, p, &s, p->weight);
-    rtl_real dist = hit->t * v3_len(p->ray.d);
-    rtl_vec3 kept = v3(rtl_exp(-a.x * dist), rtl_exp(-a.y * dist), rtl_exp(-a.z * dist));
+    rtl_vec3 kept = rtl_hit_point(tr, p, hit, &s);
     return v3_mul(shade(tr, q, p, &s, v3_mul(p->weight, kept)), kept);
 }
 

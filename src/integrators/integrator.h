@@ -30,6 +30,16 @@ typedef struct rtl_integrator {
      * added to the sample's colour later; with q NULL (or no room) they
      * are traced at once and their light is in what is returned. */
     rtl_vec3 (*shade)(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, const rtl_hit *hit);
+    /* Optional (NULL: shade one path at a time): shade for the n paths
+     * of a packet (n at most RTL_RAYS_MAX), path k's hit hits[k] where
+     * bit k of found is set, its sample's sampler samplers[k] (which
+     * tr->sampler is to be while its path is worked on); out[k] what shade
+     * returns for it, the same values, each path's rays queued in the
+     * paths' order. So that an integrator can take a step for every path
+     * before the next step, where one path's chains of dependent
+     * operations would wait on each other. */
+    void (*shade_n)(rtl_tracer *tr, rtl_queues *q, const rtl_path *paths, const rtl_hit *hits, unsigned found, int n,
+                    rtl_pixel_sampler *const *samplers, rtl_vec3 *out);
 } rtl_integrator;
 
 int rtl_integrator_type_count(void);

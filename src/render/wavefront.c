@@ -56,13 +56,17 @@ static rtl_vec3 clamped(const rtl_tracer *tr, rtl_vec3 c)
     return v3(rtl_minf(c.x, m), rtl_minf(c.y, m), rtl_minf(c.z, m));
 }
 
-/* Shades path p, found hit or not, and adds what it sends back, weighed,
- * into its sample. */
+/* What path p sends back, c, weighed, into its sample. */
+static void add_light(rtl_wave *w, const rtl_path *p, rtl_vec3 c)
+{
+    w->colour[p->slot] = v3_add(w->colour[p->slot], v3_mul(p->weight, c));
+}
+
+/* Shades path p, found hit or not, and adds what it sends back. */
 static void shade_path(rtl_tracer *tr, rtl_wave *w, const rtl_path *p, const rtl_hit *hit)
 {
     tr->sampler = &w->ps[p->slot];
-    rtl_vec3 c = tr->integrator->shade(tr, &w->q, p, hit);
-    w->colour[p->slot] = v3_add(w->colour[p->slot], v3_mul(p->weight, c));
+    add_light(w, p, tr->integrator->shade(tr, &w->q, p, hit));
 }
 
 /* The hits of paths[0..n) (one queue), found alone or in packets of 16,
@@ -85,6 +89,16 @@ static void trace_paths(rtl_tracer *tr, rtl_wave *w, const rtl_path *paths, size
             rays[j] = paths[b + j].ray;
         unsigned active = (1u << k) - 1; /* k <= RTL_RAYS_MAX = 16 */
         unsigned found = rtl_closest_hits(tr, rays, active, paths[b].kind, hits);
+        if (tr->integrator->shade_n) {
+            rtl_pixel_sampler *samplers[RTL_RAYS_MAX];
+            rtl_vec3 c[RTL_RAYS_MAX];
+            for (int j = 0; j < k; j++)
+                samplers[j] = &w->ps[paths[b + j].slot];
+            tr->integrator->shade_n(tr, &w->q, &paths[b], hits, found, k, samplers, c);
+            for (int j = 0; j < k; j++)
+                add_light(w, &paths[b + j], c[j]);
+            continue;
+        }
         for (int j = 0; j < k; j++)
             shade_path(tr, w, &paths[b + j], found >> j & 1 ? &hits[j] : NULL);
     }

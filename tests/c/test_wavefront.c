@@ -102,6 +102,14 @@ static void wavefront_traces_the_recursive_rays_of_lens_motion_and_area_light_sa
     same_rays_and_picture(DEMO_SAMPLED, 40, 30, 3, 3); /* primary, reflection, area shadow */
 }
 
+/* One light sample a hit: a packet's hits draw their area-light points
+ * together, in the sampler's lanes, before each is shaded. */
+static void wavefront_traces_the_recursive_rays_of_area_light_points_drawn_together(void **state)
+{
+    (void)state;
+    same_rays_and_picture(DEMO_SAMPLED, 40, 30, 1, 3);
+}
+
 static void wavefront_traces_the_recursive_rays_of_moving_transformed_instances(void **state)
 {
     (void)state;
@@ -208,6 +216,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(wavefront_traces_the_recursive_rays_of_glass_mirrors_and_point_lights),
         cmocka_unit_test(wavefront_traces_the_recursive_rays_of_lens_motion_and_area_light_samples),
+        cmocka_unit_test(wavefront_traces_the_recursive_rays_of_area_light_points_drawn_together),
         cmocka_unit_test(wavefront_traces_the_recursive_rays_of_moving_transformed_instances),
         cmocka_unit_test(wavefront_traces_the_recursive_rays_of_random_scenes),
         cmocka_unit_test(wavefront_is_taken_on_a_structure_with_packets),
