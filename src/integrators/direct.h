@@ -128,21 +128,23 @@ static inline rtl_light_sample rtl_light_draw(const rtl_tracer *tr, const rtl_su
     return l->type->sample(l, s->p, s->n, u1, u2, &tr->light_opt);
 }
 
-/* rtl_light_draw (one part) for the hits s[k] of `lanes`, their samples'
- * samplers samplers[k], into out[k * stride]: the draws in the sampler's
- * lanes where the samplers are one array from samplers[0] and the hits at
- * one depth (a packet of camera rays), then the points one after
- * another. */
-static inline void rtl_light_draw_n(rtl_tracer *tr, const rtl_surface *s, const rtl_light *l, unsigned lanes,
+/* rtl_light_draw (one part) for the hits s[k] of `lanes` among a packet
+ * of n, their samples' samplers samplers[k], into out[k * stride]: the
+ * draws in the sampler's lanes where the packet is whole and its
+ * samplers one array from samplers[0] (rtl_sample_2d_n reads all 16) and
+ * the hits at one depth (a packet of camera rays), then the points one
+ * after another. */
+static inline void rtl_light_draw_n(rtl_tracer *tr, const rtl_surface *s, const rtl_light *l, unsigned lanes, int n,
                                     uint32_t dims, rtl_pixel_sampler *const *samplers, rtl_light_sample *out,
                                     int stride)
 {
+    _Static_assert(RTL_RAYS_MAX == 16, "rtl_sample_2d_n's lanes");
     rtl_real u1[RTL_RAYS_MAX], u2[RTL_RAYS_MAX];
-    int k0 = __builtin_ctz(lanes), along = l->type->dims && tr->stage >= RTL_STAGE_AREA;
-    for (unsigned m = lanes; m; m &= m - 1) {
-        int k = __builtin_ctz(m);
-        along &= samplers[k] == samplers[0] + k && s[k].depth == s[k0].depth;
-    }
+    int k0 = __builtin_ctz(lanes), along = n == RTL_RAYS_MAX && l->type->dims && tr->stage >= RTL_STAGE_AREA;
+    for (int k = 0; along && k < n; k++)
+        along = samplers[k] == samplers[0] + k;
+    for (unsigned m = lanes; m; m &= m - 1)
+        along &= s[__builtin_ctz(m)].depth == s[k0].depth;
     if (along)
         rtl_sample_2d_n(samplers[0], lanes, rtl_dim_bounce(s[k0].depth, dims + l->dim, tr->bounce_dims), u1, u2);
     for (unsigned m = lanes; m; m &= m - 1) {

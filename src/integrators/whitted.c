@@ -137,7 +137,7 @@ static void shade_n(rtl_tracer *tr, rtl_queues *q, const rtl_path *paths, const 
     }
     for (unsigned m = lit ? lights : 0; m; m &= m - 1) {
         int i = __builtin_ctz(m);
-        rtl_light_draw_n(tr, s, &tr->scene->lights[i], lit, DIMS, samplers, &drawn[0][i], RTL_DRAWN_MAX);
+        rtl_light_draw_n(tr, s, &tr->scene->lights[i], lit, n, DIMS, samplers, &drawn[0][i], RTL_DRAWN_MAX);
     }
     for (unsigned m = todo; m; m &= m - 1) {
         int k = __builtin_ctz(m);
