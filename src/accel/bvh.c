@@ -213,23 +213,14 @@ enum { TWO_SETS_FROM = 64, FOUR_SETS_FROM = 128 };
 #undef BINS_AVX
 #if defined(__x86_64__) && !defined(RTL_DOUBLE)
 #define HAVE_AVX2_BINS 1
-#ifdef __clang__
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#endif
+RTL_TARGET_PUSH(RTL_AVX2_FEATURES)
 #include <immintrin.h>
 #define BINS(name) name##_avx2
 #define BINS_AVX 1
 #include "accel/bvh_bins.h"
 #undef BINS
 #undef BINS_AVX
-#ifdef __clang__
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+RTL_TARGET_POP
 #else
 #define HAVE_AVX2_BINS 0
 #endif

@@ -8,6 +8,7 @@
 
 #include "accel/bvh_wide.h"
 #include "accel/prim.h"
+#include "util/cpu.h"
 
 #define WIDE_Q 0
 #define WIDE_AVX 0
@@ -26,12 +27,7 @@ const rtl_wide_kernels rtl_wide_sse = {"sse", closest_sse, any_sse, closest_n_ss
 #undef WIDE_Q
 const rtl_wide_kernels rtl_wide_sse_q = {"sse", closest_sse_q, any_sse_q, closest_n_sse_q, any_n_sse_q};
 
-#ifdef __clang__
-#pragma clang attribute push(__attribute__((target("avx2,fma"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
-#endif
+RTL_TARGET_PUSH(RTL_AVX2_FEATURES)
 #define WIDE_AVX 1
 #define WIDE_Q 0
 #define KERNEL(name) name##_avx2
@@ -44,22 +40,13 @@ const rtl_wide_kernels rtl_wide_sse_q = {"sse", closest_sse_q, any_sse_q, closes
 #undef KERNEL
 #undef WIDE_Q
 #undef WIDE_AVX
-#ifdef __clang__
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+RTL_TARGET_POP
 const rtl_wide_kernels rtl_wide_avx2 = {"avx2", closest_avx2, any_avx2, closest_n_avx2, any_n_avx2};
 const rtl_wide_kernels rtl_wide_avx2_q = {"avx2", closest_avx2_q, any_avx2_q, closest_n_avx2_q, any_n_avx2_q};
 
 /* The AVX2 kernels again with AVX-512's encoding: 32 vector registers and
  * masked compares for the compiler to use. */
-#ifdef __clang__
-#pragma clang attribute push(__attribute__((target("avx2,fma,avx512f,avx512vl"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2,fma,avx512f,avx512vl")
-#endif
+RTL_TARGET_PUSH(RTL_AVX512_FEATURES)
 #define WIDE_AVX 1
 #define WIDE_Q 0
 #define KERNEL(name) name##_avx512
@@ -72,10 +59,6 @@ const rtl_wide_kernels rtl_wide_avx2_q = {"avx2", closest_avx2_q, any_avx2_q, cl
 #undef KERNEL
 #undef WIDE_Q
 #undef WIDE_AVX
-#ifdef __clang__
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+RTL_TARGET_POP
 const rtl_wide_kernels rtl_wide_avx512 = {"avx512", closest_avx512, any_avx512, closest_n_avx512, any_n_avx512};
 const rtl_wide_kernels rtl_wide_avx512_q = {"avx512", closest_avx512_q, any_avx512_q, closest_n_avx512_q, any_n_avx512_q};

@@ -96,8 +96,8 @@ static inline __attribute__((always_inline)) void rays_lanes(const rtl_camera *c
         const rtl_real *time, rtl_ray *out
 static void rays_sse(RAYS_ARGS) { rays_lanes(cam, n, x, y, lu, lv, time, out); }
 #if defined(__x86_64__)
-__attribute__((target("avx2"))) static void rays_avx2(RAYS_ARGS) { rays_lanes(cam, n, x, y, lu, lv, time, out); }
-__attribute__((target("avx2,avx512f,avx512vl"))) static void rays_avx512(RAYS_ARGS)
+RTL_TARGET(RTL_AVX2_FEATURES) static void rays_avx2(RAYS_ARGS) { rays_lanes(cam, n, x, y, lu, lv, time, out); }
+RTL_TARGET(RTL_AVX512_FEATURES) static void rays_avx512(RAYS_ARGS)
 {
     rays_lanes(cam, n, x, y, lu, lv, time, out);
 }

@@ -21,9 +21,13 @@ static inline uint64_t rtl_mix64(uint64_t x)
 
 /* What the key of a dimension of a pixel's samples hashes; under the
  * correlated-samples bug every dimension has dimension 0's. */
+static inline uint64_t rtl_dim_salt(int correlated, uint32_t dim)
+{
+    return ((uint64_t)(correlated ? 0 : dim) + 1) * 0x9e3779b97f4a7c15ull;
+}
 static inline uint64_t rtl_dim_seed(const rtl_pixel_sampler *s, uint32_t dim)
 {
-    return s->key ^ (((uint64_t)(s->correlated ? 0 : dim) + 1) * 0x9e3779b97f4a7c15ull);
+    return s->key ^ rtl_dim_salt(s->correlated, dim);
 }
 
 /* The key of a dimension of a pixel's samples. */

@@ -22,7 +22,7 @@
 #define RTL_LANES_INLINE __attribute__((always_inline))
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-enum { RTL_LANES = 16 };
+enum { RTL_LANES = 16, RTL_LANES_ALL = (1 << RTL_LANES) - 1 };
 
 typedef uint32_t rtl_u32v __attribute__((vector_size(4 * RTL_LANES)));
 typedef int32_t rtl_i32v __attribute__((vector_size(4 * RTL_LANES)));

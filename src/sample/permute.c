@@ -37,11 +37,11 @@ static inline RTL_LANES_INLINE void fill_lanes(uint32_t n, uint32_t key, uint32_
 /* One wrapper per instruction set, the same source in each. */
 static void fill_sse(uint32_t n, uint32_t key, uint32_t *out) { fill_lanes(n, key, out); }
 #if defined(__x86_64__)
-__attribute__((target("avx2"))) static void fill_avx2(uint32_t n, uint32_t key, uint32_t *out)
+RTL_TARGET(RTL_AVX2_FEATURES) static void fill_avx2(uint32_t n, uint32_t key, uint32_t *out)
 {
     fill_lanes(n, key, out);
 }
-__attribute__((target("avx2,avx512f,avx512vl"))) static void fill_avx512(uint32_t n, uint32_t key, uint32_t *out)
+RTL_TARGET(RTL_AVX512_FEATURES) static void fill_avx512(uint32_t n, uint32_t key, uint32_t *out)
 {
     fill_lanes(n, key, out);
 }

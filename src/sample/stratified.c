@@ -4,6 +4,8 @@
  * (rtl_permute), jittered within it: a square count takes a sqrt(N) x
  * sqrt(N) grid in 2D, any other N strata along each axis (a Latin
  * hypercube). */
+#include <string.h>
+
 #include "sample/hash.h"
 #include "sample/lanes.h"
 #include "sample/strata.h"
@@ -39,13 +41,23 @@ static void stratified_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a,
 
 /* ---- 16 pixels' samples at once ---------------------------------------- */
 
-/* The lanes' keys of dimension dim (rtl_dim_key), 8 to a half. */
-static inline RTL_LANES_INLINE void dim_keys(const rtl_pixel_sampler *s, uint32_t dim, rtl_u64v *lo,
-                                                           rtl_u64v *hi)
+/* The lanes' keys of dimension dim (rtl_dim_key), 8 to a half, where the
+ * lanes agree on `correlated` (lanes_isa). Each half is built as one
+ * vector: written a lane at a time, the keys went through the stack,
+ * whose small stores a wide load cannot be forwarded from. */
+static inline RTL_LANES_INLINE void dim_keys(const rtl_pixel_sampler *s, int correlated, uint32_t dim,
+                                                           rtl_u64v *lo, rtl_u64v *hi)
 {
-    for (int k = 0; k < RTL_LANES / 2; k++)
-        (*lo)[k] = rtl_dim_seed(&s[k], dim), (*hi)[k] = rtl_dim_seed(&s[k + RTL_LANES / 2], dim);
-    *lo = rtl_mix64_lanes(*lo), *hi = rtl_mix64_lanes(*hi);
+    const uint64_t salt = rtl_dim_salt(correlated, dim);
+    typedef uint64_t u64x2 __attribute__((vector_size(16)));
+    typedef uint64_t u64x4 __attribute__((vector_size(32)));
+#define PAIR(o) ((u64x2){s[o].key, s[o + 1].key})
+#define QUAD(o) __builtin_shufflevector(PAIR(o), PAIR(o + 2), 0, 1, 2, 3)
+#define KEYS(o) ((rtl_u64v)__builtin_shufflevector((u64x4)QUAD(o), (u64x4)QUAD(o + 4), 0, 1, 2, 3, 4, 5, 6, 7))
+    *lo = rtl_mix64_lanes(KEYS(0) ^ salt), *hi = rtl_mix64_lanes(KEYS(RTL_LANES / 2) ^ salt);
+#undef KEYS
+#undef QUAD
+#undef PAIR
 }
 
 /* rtl_permute(index, n, key) in the lanes of todo (0 where n <= 1). */
@@ -58,10 +70,8 @@ static inline RTL_LANES_INLINE rtl_u32v permute_index(uint32_t index, uint32_t n
 
 static inline RTL_LANES_INLINE rtl_i32v lanes_of(unsigned lanes)
 {
-    rtl_i32v m;
-    for (int k = 0; k < RTL_LANES; k++)
-        m[k] = -(int32_t)(lanes >> k & 1);
-    return m;
+    const rtl_u32v bit = {1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768};
+    return (rtl_i32v)((bit & lanes) != 0);
 }
 
 /* stratified_2d of each lane, as its scalar code does it. */
@@ -70,15 +80,15 @@ static inline RTL_LANES_INLINE void lanes_2d(const rtl_pixel_sampler *s, unsigne
 {
     const rtl_pixel_sampler *s0 = &s[__builtin_ctz(lanes)];
     rtl_u64v klo, khi;
-    dim_keys(s, dim, &klo, &khi);
+    dim_keys(s, s0->correlated, dim, &klo, &khi);
     rtl_u64v hlo = rtl_mix64_lanes(klo + s0->index), hhi = rtl_mix64_lanes(khi + s0->index);
     rtl_realv ja = rtl_unit24_lanes(hlo, hhi), jb = rtl_unit24_lanes(hlo << 24, hhi << 24), va, vb;
     rtl_i32v todo = lanes_of(lanes);
     rtl_u32v cell = permute_index(s0->index, s0->spp, rtl_lanes_low32(klo, khi), todo);
     if (s0->root) {
-        rtl_u64v clo, chi;
-        for (int k = 0; k < RTL_LANES / 2; k++)
-            clo[k] = cell[k], chi[k] = cell[k + RTL_LANES / 2];
+        rtl_u64v clo = __builtin_convertvector(__builtin_shufflevector(cell, cell, 0, 1, 2, 3, 4, 5, 6, 7), rtl_u64v);
+        rtl_u64v chi =
+            __builtin_convertvector(__builtin_shufflevector(cell, cell, 8, 9, 10, 11, 12, 13, 14, 15), rtl_u64v);
         rtl_u32v row = rtl_lanes_low32((clo * s0->root_magic) >> 42, (chi * s0->root_magic) >> 42); /* div_by */
         va = (__builtin_convertvector((rtl_i32v)(cell - row * s0->root), rtl_realv) + ja) * s0->inv_root;
         vb = (__builtin_convertvector((rtl_i32v)row, rtl_realv) + jb) * s0->inv_root;
@@ -86,6 +96,10 @@ static inline RTL_LANES_INLINE void lanes_2d(const rtl_pixel_sampler *s, unsigne
         rtl_u32v other = permute_index(s0->index, s0->spp, rtl_lanes_low32(klo >> 32, khi >> 32), todo);
         va = (__builtin_convertvector((rtl_i32v)cell, rtl_realv) + ja) * s0->inv_spp;
         vb = (__builtin_convertvector((rtl_i32v)other, rtl_realv) + jb) * s0->inv_spp;
+    }
+    if (lanes == RTL_LANES_ALL) { /* a whole packet: two vector stores */
+        memcpy(a, &va, sizeof va), memcpy(b, &vb, sizeof vb);
+        return;
     }
     for (unsigned m = lanes; m; m &= m - 1) {
         int k = __builtin_ctz(m);
@@ -99,10 +113,14 @@ static inline RTL_LANES_INLINE void lanes_1d(const rtl_pixel_sampler *s, unsigne
 {
     const rtl_pixel_sampler *s0 = &s[__builtin_ctz(lanes)];
     rtl_u64v klo, khi;
-    dim_keys(s, dim, &klo, &khi);
+    dim_keys(s, s0->correlated, dim, &klo, &khi);
     rtl_u32v stratum = permute_index(s0->index, s0->spp, rtl_lanes_low32(klo, khi), lanes_of(lanes));
     rtl_realv j = rtl_unit24_lanes(rtl_mix64_lanes(klo + s0->index), rtl_mix64_lanes(khi + s0->index));
     rtl_realv vv = (__builtin_convertvector((rtl_i32v)stratum, rtl_realv) + j) * s0->inv_spp;
+    if (lanes == RTL_LANES_ALL) {
+        memcpy(v, &vv, sizeof vv);
+        return;
+    }
     for (unsigned m = lanes; m; m &= m - 1) {
         int k = __builtin_ctz(m);
         v[k] = vv[k];
@@ -119,8 +137,8 @@ static void lanes_1d_sse(const rtl_pixel_sampler *s, unsigned lanes, uint32_t di
     lanes_1d(s, lanes, dim, v);
 }
 #if defined(__x86_64__)
-#define AVX2 __attribute__((target("avx2")))
-#define AVX512 __attribute__((target("avx2,avx512f,avx512vl")))
+#define AVX2 RTL_TARGET(RTL_AVX2_FEATURES)
+#define AVX512 RTL_TARGET(RTL_AVX512_FEATURES)
 AVX2 static void lanes_2d_avx2(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim, rtl_real *a, rtl_real *b)
 {
     lanes_2d(s, lanes, dim, a, b);
@@ -145,7 +163,7 @@ AVX512 static void lanes_1d_avx512(const rtl_pixel_sampler *s, unsigned lanes, u
 #endif
 
 /* The lanes can go together when they draw one sample index of one count
- * (a wave's camera rays do), in the set their sampler was given. -1: one
+ * under one correlated-samples setting (a wave's camera rays do), in the set their sampler was given. -1: one
  * lane at a time. */
 static int lanes_isa(const rtl_pixel_sampler *s, unsigned lanes)
 {
@@ -154,7 +172,7 @@ static int lanes_isa(const rtl_pixel_sampler *s, unsigned lanes)
         return -1;
     for (unsigned m = lanes; m; m &= m - 1) {
         const rtl_pixel_sampler *t = &s[__builtin_ctz(m)];
-        if (t->index != s0->index || t->spp != s0->spp)
+        if (t->index != s0->index || t->spp != s0->spp || t->correlated != s0->correlated)
             return -1;
     }
     return s0->isa;

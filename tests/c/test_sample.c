@@ -62,13 +62,15 @@ static void strata_answer_as_the_walk_does_when_evicted(void **state)
 }
 
 /* Each lane's values drawn 16 pixels at a time in SIMD set isa, tables
- * st (or none), against the ones its sampler draws alone. */
-static void assert_lanes_draw_alone(int isa, rtl_strata *st, uint32_t count, unsigned mask, uint32_t index)
+ * st (or none), the lanes of `correlated` under the correlated bug,
+ * against the ones its sampler draws alone. */
+static void assert_lanes_draw_alone(int isa, rtl_strata *st, uint32_t count, unsigned mask, unsigned correlated,
+                                    uint32_t index)
 {
     rtl_pixel_sampler s[16] = {{0}};
     for (int k = 0; k < 16; k++) {
         rtl_sampler_start(&s[k], 3, 1000u + 17u * (uint32_t)k, count, index);
-        s[k].strata = st, s[k].isa = isa, s[k].correlated = k == 5 || k == 12;
+        s[k].strata = st, s[k].isa = isa, s[k].correlated = correlated >> k & 1;
     }
     float a[16], b[16], v[16];
     for (uint32_t dim = 0; dim < 4; dim++) {
@@ -80,8 +82,9 @@ static void assert_lanes_draw_alone(int isa, rtl_strata *st, uint32_t count, uns
             float wa, wb, wv = rtl_sample_1d(&s[k], dim);
             rtl_sample_2d(&s[k], dim, &wa, &wb);
             if (a[k] != wa || b[k] != wb || v[k] != wv)
-                fail_msg("%s, tables %d: n %u dim %u lane %d: (%.9g %.9g) %.9g, alone (%.9g %.9g) %.9g",
-                         rtl_isa_name((rtl_isa)isa), st != NULL, count, dim, k, a[k], b[k], v[k], wa, wb, wv);
+                fail_msg("%s, tables %d, correlated %#x: n %u dim %u lane %d: (%.9g %.9g) %.9g, alone (%.9g %.9g) %.9g",
+                         rtl_isa_name((rtl_isa)isa), st != NULL, correlated, count, dim, k, a[k], b[k], v[k], wa, wb,
+                         wv);
         }
     }
 }
@@ -89,23 +92,26 @@ static void assert_lanes_draw_alone(int isa, rtl_strata *st, uint32_t count, uns
 /* Drawn 16 pixels at a time, in the lanes of every SIMD set the CPU has
  * (the set their samplers carry), with permutation tables and without,
  * each lane's values are the ones its sampler draws alone: square and
- * other counts, every lane or some, a lane under the correlated bug. */
+ * other counts, every lane or some, no lane, every lane or two under the
+ * correlated bug. */
 static void lanes_draw_what_each_sampler_draws_alone(void **state)
 {
     (void)state;
     static const uint32_t counts[] = {1, 7, 16, 100, 1000};
     static const unsigned masks[] = {0xffff, 0x8421, 0x0001, 0x7ffe};
+    static const unsigned correlated[] = {0, 0xffff, 1u << 5 | 1u << 12};
     for (int isa = 0; isa < RTL_ISA_COUNT; isa++) {
         if (!rtl_cpu_has((rtl_isa)isa))
             continue;
         rtl_strata *st = rtl_strata_new(isa);
         assert_non_null(st);
         for (size_t c = 0; c < sizeof counts / sizeof counts[0]; c++)
-            for (size_t m = 0; m < sizeof masks / sizeof masks[0]; m++) {
-                uint32_t index = (uint32_t)(c * 7 + m) % counts[c];
-                assert_lanes_draw_alone(isa, st, counts[c], masks[m], index);
-                assert_lanes_draw_alone(isa, NULL, counts[c], masks[m], index);
-            }
+            for (size_t m = 0; m < sizeof masks / sizeof masks[0]; m++)
+                for (size_t r = 0; r < sizeof correlated / sizeof correlated[0]; r++) {
+                    uint32_t index = (uint32_t)(c * 7 + m) % counts[c];
+                    assert_lanes_draw_alone(isa, st, counts[c], masks[m], correlated[r], index);
+                    assert_lanes_draw_alone(isa, NULL, counts[c], masks[m], correlated[r], index);
+                }
         rtl_strata_free(st);
     }
 }
