@@ -20,7 +20,7 @@ static void round_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pi
                        int y1, void *arg)
 {
     const sample_round *r = arg;
-    rtl_wave *w = rtl_wave_new(tr, 0);
+    rtl_wave *w = rtl_wave_new(tr, pl, 0);
     for (int y = y0; y < y1; y++)
         for (int x = x0; x < x1; x++) {
             size_t at = (size_t)y * r->width + x;

@@ -19,7 +19,7 @@ typedef struct rtl_pixel_plan {
     float adaptive;    /* the target; 0: every pixel takes spp */
     uint32_t min_spp;  /* adaptive: the first round's */
     int window;        /* adaptive: the neighbourhood's radius (0: the pixel alone) */
-    int isa;           /* the camera's and the sampler's lanes' instruction set: the CPU's best, asked once */
+    int isa; /* the instruction set of the camera's and the samplers' lanes and tables: the CPU's best, once */
 } rtl_pixel_plan;
 
 rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_params *p, int moving);

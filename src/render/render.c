@@ -15,7 +15,7 @@
 static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0,
                          int x1, int y1, void *img)
 {
-    rtl_wave *w = rtl_wave_new(tr, RTL_WAVE_STRATA);
+    rtl_wave *w = rtl_wave_new(tr, pl, RTL_WAVE_STRATA);
     for (int y = y0; y < y1; y++)
         for (int x = x0; x < x1; x++) {
             rtl_pixel_sums ps = {0};

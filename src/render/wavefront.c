@@ -25,7 +25,6 @@
 #include "render/wavefront.h"
 #include "sample/strata.h"
 #include "util/alloc.h"
-#include "util/cpu.h"
 
 /* A block wave: a 4x4 block's pixels times WAVE_SAMPLES sample indices,
  * the slot of pixel j's sample i0 + k being k * BLOCK + j, so that a
@@ -222,7 +221,7 @@ void rtl_wave_free(rtl_wave *w)
  * block made a wave of one 1.5x slower on two threads. */
 static void *own_lines(size_t n, size_t size) { return rtl_calloc_large(1, (n * size + 63) & ~(size_t)63); }
 
-rtl_wave *rtl_wave_new(const rtl_tracer *tr, int flags)
+rtl_wave *rtl_wave_new(const rtl_tracer *tr, const rtl_pixel_plan *pl, int flags)
 {
     int block = flags & RTL_WAVE_BLOCK;
     const struct rtl_scene *sc = tr->scene;
@@ -251,7 +250,7 @@ rtl_wave *rtl_wave_new(const rtl_tracer *tr, int flags)
         return NULL;
     }
     /* Without memory for tables the samplers walk their permutations. */
-    w->strata = flags & RTL_WAVE_STRATA ? rtl_strata_new(rtl_cpu_best()) : NULL;
+    w->strata = flags & RTL_WAVE_STRATA ? rtl_strata_new(pl->isa) : NULL;
     for (uint32_t k = 0; k < w->slots; k++)
         w->ps[k].strata = w->strata;
     return w;
@@ -281,7 +280,7 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *
 void rtl_wavefront_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0, int x1,
                         int y1, void *img)
 {
-    rtl_wave *w = rtl_wave_new(tr, RTL_WAVE_BLOCK | RTL_WAVE_STRATA);
+    rtl_wave *w = rtl_wave_new(tr, pl, RTL_WAVE_BLOCK | RTL_WAVE_STRATA);
     rtl_tracer t = *tr;
     for (int by = y0; by < y1; by += BH)
         for (int bx = x0; bx < x1; bx += BW) {

@@ -11,10 +11,12 @@
  * time, their rays in packets (the wavefront render); else one sample,
  * its rays one at a time (the recursive render). RTL_WAVE_STRATA: its
  * samplers keep permutation tables (sample/strata.h), for a caller that
- * draws each pixel's samples together. NULL on no memory. */
+ * draws each pixel's samples together, filled in the SIMD set of the
+ * render's pixel plan pl (the one choice its samplers' and camera's
+ * lanes use). NULL on no memory. */
 typedef struct rtl_wave rtl_wave;
 enum { RTL_WAVE_BLOCK = 1, RTL_WAVE_STRATA = 2 };
-rtl_wave *rtl_wave_new(const rtl_tracer *tr, int flags);
+rtl_wave *rtl_wave_new(const rtl_tracer *tr, const rtl_pixel_plan *pl, int flags);
 void rtl_wave_free(rtl_wave *w);
 
 /* Traces pixel (x, y)'s samples ps->n .. upto-1 into ps, a sample at a

@@ -29,7 +29,8 @@ int rtl_cpu_best(void);
 /* Every function between the two compiled for a set. */
 #define RTL_PRAGMA(x) _Pragma(#x)
 #ifdef __clang__
-#define RTL_TARGET_PUSH(features) RTL_PRAGMA(clang attribute push(__attribute__((target(features))), apply_to = function))
+#define RTL_TARGET_PUSH(features)                                                                                      \
+    RTL_PRAGMA(clang attribute push(__attribute__((target(features))), apply_to = function))
 #define RTL_TARGET_POP RTL_PRAGMA(clang attribute pop)
 #else
 #define RTL_TARGET_PUSH(features) RTL_PRAGMA(GCC push_options) RTL_PRAGMA(GCC target(features))
