@@ -106,10 +106,14 @@ static inline rtl_vec3 rtl_light_from(const rtl_shading *h, rtl_vec3 at, rtl_vec
     __asm__("" : "+x"(f.x), "+x"(f.y), "+x"(f.z));
 #endif
     rtl_vec3 light = v3_mul(f, e);
+    rtl_shadow *sh = shadows && h->q ? rtl_queue_shadow(h->q) : NULL;
+    if (sh) {
+        sh->seg.o = seg.o, sh->seg.d = seg.d, sh->seg.time = seg.time;
+        sh->light = v3_mul(h->weight, v3_scale(light, share));
+        sh->slot = h->slot, sh->key = key, sh->kind = kind;
+        return v3(0, 0, 0);
+    }
     if (shadows && h->q) {
-        rtl_shadow sh = {seg, v3_mul(h->weight, v3_scale(light, share)), h->slot, key, kind};
-        if (rtl_queue_shadow(h->q, &sh))
-            return v3(0, 0, 0);
         if (!now && rtl_occluded(tr, seg.o, at, seg.time, kind)) /* no room in the queue: now */
             return v3(0, 0, 0);
     }

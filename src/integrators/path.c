@@ -255,8 +255,11 @@ static rtl_vec3 onward(const rtl_shading *h, const bounce_choice *ch, rtl_medium
         rtl_vec3 bw;
         if (!bounce(h, n > 1 ? &split : ch, medium, n, k, &next, &bw))
             continue;
-        if (h->q && rtl_queue_path(h->q, QUEUE_BOUNCE, &next))
+        rtl_path *queued = h->q ? rtl_queue_path(h->q, QUEUE_BOUNCE) : NULL;
+        if (queued) {
+            *queued = next;
             continue;
+        }
         c = v3_add(c, v3_mul(bw, rtl_integrator_radiance(tr, &next)));
     }
     return c;

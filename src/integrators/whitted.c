@@ -32,14 +32,18 @@ static rtl_vec3 follow(const rtl_shading *h, const rtl_bsdf_sample *lobe)
     const rtl_tracer *tr = h->tr;
     rtl_ray r = lobe->side == RTL_R(0.0) ? rtl_spawn_ray(tr, h->s, lobe->wi)
                                          : rtl_spawn_ray_side(tr, h->s, lobe->wi, lobe->side);
-    rtl_path next = {r, v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0)), lobe->medium, h->slot, h->s->depth + 1, lobe->kind,
-                     RTL_R(0.0), h->s->p, h->s->n};
-    if (h->q) {
-        next.weight = v3_mul(h->weight, v3_scale(lobe->weight, lobe->share));
-        if (rtl_queue_path(h->q, lobe->kind == RTL_RAY_REFRACTION ? QUEUE_REFRACTED : QUEUE_REFLECTED, &next))
-            return v3(0, 0, 0);
-        /* No room: the whole subtree now, its own rays not queued. */
+    const rtl_vec3 weight = h->q ? v3_mul(h->weight, v3_scale(lobe->weight, lobe->share)) : v3(1, 1, 1);
+    rtl_path *queued = h->q ? rtl_queue_path(h->q, lobe->kind == RTL_RAY_REFRACTION ? QUEUE_REFRACTED : QUEUE_REFLECTED)
+                            : NULL;
+    if (queued) {
+        queued->ray.o = r.o, queued->ray.d = r.d, queued->ray.time = r.time;
+        queued->weight = weight, queued->medium = lobe->medium, queued->slot = h->slot;
+        queued->depth = h->s->depth + 1, queued->kind = lobe->kind, queued->pdf = RTL_R(0.0);
+        queued->from_p = h->s->p, queued->from_n = h->s->n;
+        return v3(0, 0, 0);
     }
+    /* No queue, or no room in it: the whole subtree now, its own rays not queued. */
+    rtl_path next = {r, weight, lobe->medium, h->slot, h->s->depth + 1, lobe->kind, RTL_R(0.0), h->s->p, h->s->n};
     return v3_scale(v3_mul(lobe->weight, rtl_integrator_radiance(tr, &next)), lobe->share);
 }
 

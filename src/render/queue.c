@@ -2,8 +2,7 @@
 
 #include <stdlib.h>
 
-/* Room for one more of `size` bytes at *at, doubling. */
-static int room(void **at, size_t n, size_t *cap, size_t size)
+int rtl_queue_grow(void **at, size_t n, size_t *cap, size_t size)
 {
     if (n < *cap)
         return 1;
@@ -12,24 +11,6 @@ static int room(void **at, size_t n, size_t *cap, size_t size)
     if (!p)
         return 0;
     *at = p, *cap = c;
-    return 1;
-}
-
-int rtl_queue_path(rtl_queues *q, int queue, const rtl_path *p)
-{
-    rtl_path_list *l = &q->next[queue];
-    if (!room((void **)&l->at, l->n, &l->cap, sizeof *l->at))
-        return 0;
-    l->at[l->n++] = *p;
-    return 1;
-}
-
-int rtl_queue_shadow(rtl_queues *q, const rtl_shadow *s)
-{
-    rtl_shadow_list *l = &q->shadows;
-    if (!room((void **)&l->at, l->n, &l->cap, sizeof *l->at))
-        return 0;
-    l->at[l->n++] = *s;
     return 1;
 }
 
