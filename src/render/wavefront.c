@@ -104,11 +104,18 @@ static void trace_paths(rtl_tracer *tr, rtl_wave *w, const rtl_path *paths, size
 }
 
 /* The queue's shadow segments grouped by light (a stable counting sort
- * by key), or, with no memory to sort them into, in their order. */
+ * by key), or, with no memory to sort them into, in their order. Keys
+ * in order already (one light's segments) are their own grouping: no
+ * copies. */
 static const rtl_shadow *grouped(rtl_wave *w)
 {
     const rtl_shadow_list *in = &w->q.shadows;
     rtl_shadow_list *g = &w->grouped;
+    size_t i = 1;
+    while (i < in->n && in->at[i - 1].key <= in->at[i].key)
+        i++;
+    if (i >= in->n)
+        return in->at;
     if (g->cap < in->n) {
         rtl_shadow *at = realloc(g->at, in->cap * sizeof *at);
         if (!at)
