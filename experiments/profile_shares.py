@@ -25,7 +25,7 @@ CATEGORIES = [
     ("primitive tests", r"packets?_closest|packets?_any|packet2?_mt|sphere_closest|sphere_any|tri_watertight|prim_tri|leaf_"),
     ("traversal", r"walk_|closest_n_|any_n_|^closest_(sse|avx)|^any_(sse|avx)|node_hits|rays_make|rtl_closest_hit|rtl_occluded|plane|instance_space|rtl_wide"),
     ("sampler", r"stratified|permute|rtl_sample|sampler_|halton|sobol|independent|mix64|^fill_|^lanes_[12]d|strata"),
-    ("light sampling", r"rtl_light|^sample$|light_sample|surface_sample|environment|emitter|pdf|mesh_sample|distribution|^find$|^weigh$|^choose"),
+    ("light sampling", r"rtl_light|local_light|^sample$|light_sample|surface_sample|environment|emitter|pdf|mesh_sample|distribution|^find$|^weigh$|^choose"),
     ("shading", r"shade|bsdf|eval|powf|expf|sincos|fmaxf|fminf|glossy|surface_at|normal|texture|fresnel|brdf|lobe|checker|decal"),
     ("ray set-up", r"camera_ray|rays_(sse|avx)|pixel_sample_ray|spawn"),
     ("queues and wave", r"queue|trace_shadows|trace_paths|run_paths|wavefront|grouped|pixel_add|pixel_store|wave_|memset|memcpy"),
