@@ -41,14 +41,14 @@ static rtl_real scrambled_base3(uint32_t i, uint32_t n, uint64_t key, uint64_t p
 static rtl_real halton_1d(const rtl_pixel_sampler *s, uint32_t dim)
 {
     uint64_t k = rtl_dim_key(s, dim);
-    uint32_t i = rtl_strata_permute(s->strata, s->index, s->spp, (uint32_t)k);
+    uint32_t i = rtl_strata_permute(rtl_strata_for(s, dim), s->index, s->spp, (uint32_t)k);
     return scrambled_base2(i, s->spp, rtl_mix64(k + 1), rtl_mix64(k + s->index));
 }
 
 static void halton_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a, rtl_real *b)
 {
     uint64_t k = rtl_dim_key(s, dim);
-    uint32_t i = rtl_strata_permute(s->strata, s->index, s->spp, (uint32_t)k);
+    uint32_t i = rtl_strata_permute(rtl_strata_for(s, dim), s->index, s->spp, (uint32_t)k);
     uint64_t point = rtl_mix64(k + s->index);
     *a = scrambled_base2(i, s->spp, rtl_mix64(k + 1), point);
     *b = scrambled_base3(i, s->spp, rtl_mix64(k + 2), point << 24);

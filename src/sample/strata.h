@@ -8,6 +8,7 @@
 #ifndef RTL_STRATA_H
 #define RTL_STRATA_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "sample/sampler.h"
@@ -18,7 +19,7 @@
  * per 6 draws, 5 % slower than no tables at all). Counts under 5 walk:
  * cornellbox_area at 4 samples rendered 8 % slower with tables, at 5 and
  * 6 samples 2 % faster, at 8 and 9 3-4 % faster (sampling.md). */
-enum { RTL_STRATA_WAYS = 4, RTL_STRATA_SETS = 64, RTL_STRATA_MIN_N = 5 };
+enum { RTL_STRATA_WAYS = 4, RTL_STRATA_SETS = 64, RTL_STRATA_MIN_N = 5, RTL_STRATA_DIMS = 8 };
 
 typedef struct rtl_strata_entry {
     uint32_t key, n, cap;
@@ -38,6 +39,17 @@ void rtl_strata_free(rtl_strata *st);
 
 /* A table of set `set` filled for (key, n); NULL without memory for it. */
 const uint32_t *rtl_strata_fill(rtl_strata *st, uint32_t set, uint32_t key, uint32_t n);
+
+/* The tables sampler s draws dimension dim from: its own for the first
+ * RTL_STRATA_DIMS dimensions, none (the walk) past them. A block's 16
+ * pixels take 128 of the 256 tables so; a path tracer's deeper bounces,
+ * each drawn a few times before its table was evicted, refilled them at
+ * every draw: walking past dimension 8 made the HW6 Cornell box 4 %
+ * faster at 64 samples and the HW3 scenes no slower (sampling.md). */
+static inline rtl_strata *rtl_strata_for(const rtl_pixel_sampler *s, uint32_t dim)
+{
+    return dim < RTL_STRATA_DIMS ? s->strata : NULL;
+}
 
 /* rtl_permute(i, n, key), from st's table of (key, n) (filled first when
  * it holds another). st NULL, a small n, or i outside [0, n): walked. */

@@ -19,7 +19,7 @@ static inline uint32_t div_by(uint32_t x, uint64_t magic) { return (uint32_t)(((
 static rtl_real stratified_1d(const rtl_pixel_sampler *s, uint32_t dim)
 {
     uint64_t k = rtl_dim_key(s, dim);
-    uint32_t stratum = rtl_strata_permute(s->strata, s->index, s->spp, (uint32_t)k);
+    uint32_t stratum = rtl_strata_permute(rtl_strata_for(s, dim), s->index, s->spp, (uint32_t)k);
     return ((rtl_real)stratum + rtl_unit24(rtl_mix64(k + s->index))) * s->inv_spp;
 }
 
@@ -30,13 +30,13 @@ static void stratified_2d(const rtl_pixel_sampler *s, uint32_t dim, rtl_real *a,
     uint64_t h = rtl_mix64(k + s->index);
     rtl_real ja = rtl_unit24(h), jb = rtl_unit24(h << 24);
     if (s->root) {
-        uint32_t cell = rtl_strata_permute(s->strata, s->index, s->spp, (uint32_t)k), row = div_by(cell, s->root_magic);
+        uint32_t cell = rtl_strata_permute(rtl_strata_for(s, dim), s->index, s->spp, (uint32_t)k), row = div_by(cell, s->root_magic);
         *a = ((rtl_real)(cell - row * s->root) + ja) * s->inv_root;
         *b = ((rtl_real)row + jb) * s->inv_root;
         return;
     }
-    *a = ((rtl_real)rtl_strata_permute(s->strata, s->index, s->spp, (uint32_t)k) + ja) * s->inv_spp;
-    *b = ((rtl_real)rtl_strata_permute(s->strata, s->index, s->spp, (uint32_t)(k >> 32)) + jb) * s->inv_spp;
+    *a = ((rtl_real)rtl_strata_permute(rtl_strata_for(s, dim), s->index, s->spp, (uint32_t)k) + ja) * s->inv_spp;
+    *b = ((rtl_real)rtl_strata_permute(rtl_strata_for(s, dim), s->index, s->spp, (uint32_t)(k >> 32)) + jb) * s->inv_spp;
 }
 
 /* ---- 16 pixels' samples at once ---------------------------------------- */

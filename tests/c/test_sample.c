@@ -61,6 +61,46 @@ static void strata_answer_as_the_walk_does_when_evicted(void **state)
     rtl_strata_free(st);
 }
 
+/* The tables a sampler's draws have filled. */
+static int strata_filled(const rtl_strata *st)
+{
+    int n = 0;
+    for (int set = 0; set < RTL_STRATA_SETS; set++)
+        for (int w = 0; w < RTL_STRATA_WAYS; w++)
+            n += st->e[set][w].perm != NULL;
+    return n;
+}
+
+/* A sampler with tables fills one for each of its first RTL_STRATA_DIMS
+ * dimensions it draws and walks the permutations of the later ones
+ * (the stratified and the halton sampler), with the same values. */
+static void strata_hold_only_the_first_dimensions(void **state)
+{
+    (void)state;
+    const rtl_sampler_type *types[] = {&rtl_sampler_stratified, &rtl_sampler_halton};
+    for (size_t t = 0; t < sizeof types / sizeof types[0]; t++) {
+        rtl_strata *st = rtl_strata_new(rtl_cpu_best());
+        assert_non_null(st);
+        rtl_pixel_sampler s = {.type = types[t]}, walked = {.type = types[t]};
+        rtl_sampler_start(&s, 5, 77, 64, 9);
+        rtl_sampler_start(&walked, 5, 77, 64, 9);
+        s.strata = st;
+        for (uint32_t dim = RTL_STRATA_DIMS; dim < RTL_STRATA_DIMS + 20; dim++) {
+            float a, b, wa, wb;
+            rtl_sample_2d(&s, dim, &a, &b);
+            rtl_sample_2d(&walked, dim, &wa, &wb);
+            assert_true(a == wa && b == wb && rtl_sample_1d(&s, dim) == rtl_sample_1d(&walked, dim));
+        }
+        if (strata_filled(st) != 0)
+            fail_msg("%s: %d tables filled past dimension %d", types[t]->name, strata_filled(st), RTL_STRATA_DIMS);
+        float a, b;
+        rtl_sample_2d(&s, RTL_STRATA_DIMS - 1, &a, &b);
+        if (strata_filled(st) == 0)
+            fail_msg("%s: no table filled for dimension %d", types[t]->name, RTL_STRATA_DIMS - 1);
+        rtl_strata_free(st);
+    }
+}
+
 /* Each lane's values drawn 16 pixels at a time in SIMD set isa, tables
  * st (or none), the lanes of `correlated` under the correlated bug,
  * against the ones its sampler draws alone. */
@@ -270,6 +310,7 @@ int main(void)
         cmocka_unit_test(permutation_is_a_bijection_of_every_size),
         cmocka_unit_test(a_filled_table_is_the_walked_permutation),
         cmocka_unit_test(strata_answer_as_the_walk_does_when_evicted),
+        cmocka_unit_test(strata_hold_only_the_first_dimensions),
         cmocka_unit_test(lanes_draw_what_each_sampler_draws_alone),
         cmocka_unit_test(every_1d_stratum_gets_one_sample),
         cmocka_unit_test(every_cell_of_a_square_count_gets_one_sample),
