@@ -197,7 +197,10 @@ static int brdf_bounce(const rtl_shading *h, rtl_medium medium, rtl_real u1, rtl
 }
 
 /* The ray onward for this sample's part k of n (the splitting), its
- * throughput factor into *bw; 0 where the path ends here. */
+ * throughput factor into *bw: 2 where it is queued (written into the
+ * queue's slot in place: built here and copied, it stalled store
+ * forwarding), 1 where it is in *next to be traced now (no queue, or no
+ * room in it), 0 where the path ends here. */
 static int bounce(const rtl_shading *h, const bounce_choice *ch, rtl_medium medium, uint32_t n, uint32_t k,
                   rtl_path *next, rtl_vec3 *bw)
 {
@@ -234,8 +237,11 @@ static int bounce(const rtl_shading *h, const bounce_choice *ch, rtl_medium medi
     }
     *bw = v3_scale(lobe.weight, RTL_R(1.0) / (rtl_real)n);
     rtl_ray r = lobe.side == RTL_R(0.0) ? rtl_spawn_ray(tr, s, lobe.wi) : rtl_spawn_ray_side(tr, s, lobe.wi, lobe.side);
-    *next = (rtl_path){r, v3_mul(h->weight, *bw), lobe.medium, h->slot, s->depth + 1, lobe.kind, pdf, s->p, s->n};
-    return 1;
+    rtl_path *queued = h->q ? rtl_queue_path(h->q, QUEUE_BOUNCE) : NULL, *out = queued ? queued : next;
+    out->ray.o = r.o, out->ray.d = r.d, out->ray.time = r.time;
+    out->weight = v3_mul(h->weight, *bw), out->medium = lobe.medium, out->slot = h->slot;
+    out->depth = s->depth + 1, out->kind = lobe.kind, out->pdf = pdf, out->from_p = s->p, out->from_n = s->n;
+    return queued ? 2 : 1;
 }
 
 /* The rays onward, queued with their throughput, or traced now: what they
@@ -253,13 +259,8 @@ static rtl_vec3 onward(const rtl_shading *h, const bounce_choice *ch, rtl_medium
         }
         rtl_path next;
         rtl_vec3 bw;
-        if (!bounce(h, n > 1 ? &split : ch, medium, n, k, &next, &bw))
-            continue;
-        rtl_path *queued = h->q ? rtl_queue_path(h->q, QUEUE_BOUNCE) : NULL;
-        if (queued) {
-            *queued = next;
-            continue;
-        }
+        if (bounce(h, n > 1 ? &split : ch, medium, n, k, &next, &bw) != 1)
+            continue; /* ended, or queued */
         c = v3_add(c, v3_mul(bw, rtl_integrator_radiance(tr, &next)));
     }
     return c;
