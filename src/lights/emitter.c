@@ -29,7 +29,7 @@ int rtl_light_of_mesh(rtl_light *l, const struct rtl_scene *s, uint32_t object, 
     l->radiance = s->materials[o->material].emission;
     l->eps = s->shadow_eps;
     l->ntris = mesh->count;
-    l->tris = malloc(((size_t)mesh->count * 9 + 1) * sizeof *l->tris);
+    l->tris = malloc(((size_t)mesh->count * RTL_LIGHT_TRI_REALS + 1) * sizeof *l->tris);
     float *areas = malloc(((size_t)mesh->count + 1) * sizeof *areas);
     if (!l->tris || !areas) {
         free(areas);
@@ -42,8 +42,12 @@ int rtl_light_of_mesh(rtl_light *l, const struct rtl_scene *s, uint32_t object, 
         rtl_vec3 v[3];
         for (int k = 0; k < 3; k++) {
             v[k] = rtl_mat4_point(m, s->vertices[ti->vi[k]]);
-            l->tris[t * 9 + k * 3] = v[k].x, l->tris[t * 9 + k * 3 + 1] = v[k].y, l->tris[t * 9 + k * 3 + 2] = v[k].z;
+            rtl_real *c = l->tris + (size_t)t * RTL_LIGHT_TRI_REALS + k * 3;
+            c[0] = v[k].x, c[1] = v[k].y, c[2] = v[k].z;
         }
+        rtl_vec3 nt = v3_normalize(v3_cross(v3_sub(v[1], v[0]), v3_sub(v[2], v[0])));
+        rtl_real *c = l->tris + (size_t)t * RTL_LIGHT_TRI_REALS + 9;
+        c[0] = nt.x, c[1] = nt.y, c[2] = nt.z;
         rtl_real a = RTL_R(0.5) * v3_len(v3_cross(v3_sub(v[1], v[0]), v3_sub(v[2], v[0])));
         areas[t] = (float)a;
         l->area += a;
@@ -78,14 +82,6 @@ int rtl_light_of_sphere(rtl_light *l, const struct rtl_scene *s, uint32_t object
     return 1;
 }
 
-/* |cos| between an emitter's normal at `at` and the way to p (0 at p):
- * the cosine by which an area sample's light falls off, from either side. */
-static rtl_real cos_towards(rtl_vec3 n, rtl_vec3 at, rtl_vec3 p)
-{
-    rtl_vec3 to_p = v3_sub(p, at);
-    rtl_real d = v3_len(to_p);
-    return d > RTL_R(0.0) ? rtl_fabs(v3_dot(n, to_p)) / d : RTL_R(0.0);
-}
 
 /* A pdf by area at `at` (normal n) as one by solid angle seen from p:
  * times d^2 / |cos|; 0 where the light is seen edge on. */
@@ -94,6 +90,20 @@ static rtl_real area_to_solid_angle(rtl_real pdf_area, rtl_vec3 n, rtl_vec3 at, 
     rtl_vec3 to_p = v3_sub(p, at);
     rtl_real d2 = v3_dot(to_p, to_p), c = rtl_fabs(v3_dot(n, to_p));
     return c > RTL_R(0.0) ? pdf_area * d2 * rtl_sqrt(d2) / c : RTL_R(0.0);
+}
+
+/* An area sample's two terms, the way to p worked out once (one square
+ * root, where the two apart took two): into *cos_l the |cos| between the
+ * emitter's normal n at `at` and the way to p (0 at p), by which its
+ * light falls off from either side, and into *pdf area_to_solid_angle's
+ * pdf. Returns n . (p - at), the side of the emitter p is on. */
+static rtl_real area_terms(rtl_real pdf_area, rtl_vec3 n, rtl_vec3 at, rtl_vec3 p, rtl_real *cos_l, rtl_real *pdf)
+{
+    rtl_vec3 to_p = v3_sub(p, at);
+    rtl_real d2 = v3_dot(to_p, to_p), d = rtl_sqrt(d2), side = v3_dot(n, to_p), c = rtl_fabs(side);
+    *cos_l = d > RTL_R(0.0) ? c / d : RTL_R(0.0);
+    *pdf = c > RTL_R(0.0) ? pdf_area * d2 * d / c : RTL_R(0.0);
+    return side;
 }
 
 /* ---- a mesh --------------------------------------------------------------- */
@@ -107,13 +117,11 @@ static rtl_light_sample mesh_sample(const rtl_light *l, rtl_vec3 p, rtl_vec3 n, 
     uint32_t t = (uint32_t)(u * (rtl_real)l->ntris);
     t = t < l->ntris ? t : l->ntris - 1;
     rtl_real f = u * (rtl_real)l->ntris - (rtl_real)t, r = rtl_sqrt(rtl_fmax(RTL_R(0.0), f));
-    const rtl_real *c = l->tris + (size_t)t * 9;
-    rtl_vec3 a = v3(c[0], c[1], c[2]), b = v3(c[3], c[4], c[5]), d = v3(c[6], c[7], c[8]);
+    const rtl_real *c = l->tris + (size_t)t * RTL_LIGHT_TRI_REALS;
+    rtl_vec3 a = v3(c[0], c[1], c[2]), b = v3(c[3], c[4], c[5]), d = v3(c[6], c[7], c[8]), nt = v3(c[9], c[10], c[11]);
     /* A point uniform on the triangle: barycentrics (1 - r, v r, ...). */
     rtl_vec3 at = v3_add(v3_add(v3_scale(a, RTL_R(1.0) - r), v3_scale(b, v * r)), v3_scale(d, r - v * r));
-    rtl_vec3 nt = v3_normalize(v3_cross(v3_sub(b, a), v3_sub(d, a)));
-    rtl_real side = v3_dot(nt, v3_sub(p, at)), cos_l = cos_towards(nt, at, p);
-    rtl_real pdf = area_to_solid_angle(RTL_R(1.0) / l->area, nt, at, p);
+    rtl_real cos_l, pdf, side = area_terms(RTL_R(1.0) / l->area, nt, at, p, &cos_l, &pdf);
     at = v3_madd(at, nt, side >= RTL_R(0.0) ? l->eps : -l->eps);
     return (rtl_light_sample){rtl_lanes4_of(at), rtl_lanes4_with(v3_scale(l->radiance, l->area * cos_l), pdf)};
 }
@@ -162,8 +170,8 @@ static rtl_light_sample sphere_sample(const rtl_light *l, rtl_vec3 p, rtl_vec3 n
         rtl_real z = RTL_R(1.0) - RTL_R(2.0) * u1, s = rtl_sqrt(rtl_fmax(RTL_R(0.0), RTL_R(1.0) - z * z));
         rtl_real phi = RTL_R(6.283185307179586) * u2;
         rtl_vec3 nrm = v3(s * rtl_cos(phi), s * rtl_sin(phi), z), at = v3_madd(l->position, nrm, l->size);
-        rtl_real cos_l = cos_towards(nrm, at, p), pdf = area_to_solid_angle(RTL_R(1.0) / (FOUR_PI * r2), nrm, at, p);
-        at = v3_madd(at, nrm, v3_dot(nrm, v3_sub(p, at)) >= RTL_R(0.0) ? l->eps : -l->eps); /* towards p */
+        rtl_real cos_l, pdf, side = area_terms(RTL_R(1.0) / (FOUR_PI * r2), nrm, at, p, &cos_l, &pdf);
+        at = v3_madd(at, nrm, side >= RTL_R(0.0) ? l->eps : -l->eps); /* towards p */
         return (rtl_light_sample){rtl_lanes4_of(at), rtl_lanes4_with(v3_scale(l->radiance, FOUR_PI * r2 * cos_l), pdf)};
     }
     /* The cone it subtends: cos theta uniform in [cos theta_max, 1]. */

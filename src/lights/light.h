@@ -35,6 +35,8 @@ static inline rtl_real rtl_lanes4_w(rtl_lanes4 l) { return l.w; }
 /* x, y, z and a fourth lane of 0. */
 static inline rtl_lanes4 rtl_lanes4_of(rtl_vec3 v) { return rtl_lanes4_with(v, RTL_R(0.0)); }
 
+enum { RTL_LIGHT_TRI_REALS = 12 }; /* an emitting mesh's triangle in rtl_light.tris */
+
 struct rtl_scene;
 struct rtl_geometry;
 struct rtl_mipmap;
@@ -145,8 +147,9 @@ struct rtl_light {
     /* environment: the texels' distribution; emitting mesh: its
      * triangles' by area */
     struct rtl_distribution2d *dist;
-    /* emitting mesh: its triangles in world space (9 reals each) and their
-     * area; emitting sphere: its world centre is `position`, its radius
+    /* emitting mesh: its triangles in world space (RTL_LIGHT_TRI_REALS
+     * each: the three corners, then the unit normal, worked out once
+     * rather than at every sample) and their area; emitting sphere: its world centre is `position`, its radius
      * `size`; both: how far off the emitter a shadow ray to it ends (the
      * scene's ShadowRayEpsilon) */
     rtl_real *tris;

@@ -353,7 +353,8 @@ static void every_area_light_and_emitter_draws_directions_by_its_pdf(void **stat
     rtl_light inside = {.type = &rtl_light_sphere, .position = v3(0, 0.2f, 0.3f), .size = 1, .radiance = one};
     assert_light_follows_its_pdf(&inside, "LightSphere seen from inside (by area)");
     /* A 2 x 2 quad at 0.6 of two triangles of unequal area: by area. */
-    rtl_real tris[18] = {-0.7f, -1, 0.6f, 1.3f, -1, 0.6f, 1.3f, 1, 0.6f, -0.7f, -1, 0.6f, 1.3f, 1, 0.6f, -0.7f, 1, 0.6f};
+    rtl_real tris[2 * RTL_LIGHT_TRI_REALS] = {-0.7f, -1, 0.6f, 1.3f, -1, 0.6f, 1.3f, 1, 0.6f, 0, 0, 1,
+                                              -0.7f, -1, 0.6f, 1.3f, 1,  0.6f, -0.7f, 1, 0.6f, 0, 0, 1};
     float areas[2] = {2, 2};
     rtl_light mesh = {.type = &rtl_light_mesh, .position = v3(0.3f, 0, 0.6f), .tris = tris, .ntris = 2, .area = 4,
                       .radiance = one};
