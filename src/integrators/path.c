@@ -238,9 +238,7 @@ static int bounce(const rtl_shading *h, const bounce_choice *ch, rtl_medium medi
     *bw = v3_scale(lobe.weight, RTL_R(1.0) / (rtl_real)n);
     rtl_ray r = lobe.side == RTL_R(0.0) ? rtl_spawn_ray(tr, s, lobe.wi) : rtl_spawn_ray_side(tr, s, lobe.wi, lobe.side);
     rtl_path *queued = h->q ? rtl_queue_path(h->q, QUEUE_BOUNCE) : NULL, *out = queued ? queued : next;
-    out->ray.o = r.o, out->ray.d = r.d, out->ray.time = r.time;
-    out->weight = v3_mul(h->weight, *bw), out->medium = lobe.medium, out->slot = h->slot;
-    out->depth = s->depth + 1, out->kind = lobe.kind, out->pdf = pdf, out->from_p = s->p, out->from_n = s->n;
+    rtl_path_set(out, r, v3_mul(h->weight, *bw), lobe.medium, h->slot, s->depth + 1, lobe.kind, pdf, s->p, s->n);
     return queued ? 2 : 1;
 }
 

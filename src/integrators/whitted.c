@@ -35,15 +35,11 @@ static rtl_vec3 follow(const rtl_shading *h, const rtl_bsdf_sample *lobe)
     const rtl_vec3 weight = h->q ? v3_mul(h->weight, v3_scale(lobe->weight, lobe->share)) : v3(1, 1, 1);
     rtl_path *queued = h->q ? rtl_queue_path(h->q, lobe->kind == RTL_RAY_REFRACTION ? QUEUE_REFRACTED : QUEUE_REFLECTED)
                             : NULL;
-    if (queued) {
-        queued->ray.o = r.o, queued->ray.d = r.d, queued->ray.time = r.time;
-        queued->weight = weight, queued->medium = lobe->medium, queued->slot = h->slot;
-        queued->depth = h->s->depth + 1, queued->kind = lobe->kind, queued->pdf = RTL_R(0.0);
-        queued->from_p = h->s->p, queued->from_n = h->s->n;
+    rtl_path next, *out = queued ? queued : &next;
+    rtl_path_set(out, r, weight, lobe->medium, h->slot, h->s->depth + 1, lobe->kind, RTL_R(0.0), h->s->p, h->s->n);
+    if (queued)
         return v3(0, 0, 0);
-    }
     /* No queue, or no room in it: the whole subtree now, its own rays not queued. */
-    rtl_path next = {r, weight, lobe->medium, h->slot, h->s->depth + 1, lobe->kind, RTL_R(0.0), h->s->p, h->s->n};
     return v3_scale(v3_mul(lobe->weight, rtl_integrator_radiance(tr, &next)), lobe->share);
 }
 

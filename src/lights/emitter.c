@@ -45,10 +45,10 @@ int rtl_light_of_mesh(rtl_light *l, const struct rtl_scene *s, uint32_t object, 
             rtl_real *c = l->tris + (size_t)t * RTL_LIGHT_TRI_REALS + k * 3;
             c[0] = v[k].x, c[1] = v[k].y, c[2] = v[k].z;
         }
-        rtl_vec3 nt = v3_normalize(v3_cross(v3_sub(v[1], v[0]), v3_sub(v[2], v[0])));
+        rtl_vec3 cross = v3_cross(v3_sub(v[1], v[0]), v3_sub(v[2], v[0])), nt = v3_normalize(cross);
         rtl_real *c = l->tris + (size_t)t * RTL_LIGHT_TRI_REALS + 9;
         c[0] = nt.x, c[1] = nt.y, c[2] = nt.z;
-        rtl_real a = RTL_R(0.5) * v3_len(v3_cross(v3_sub(v[1], v[0]), v3_sub(v[2], v[0])));
+        rtl_real a = RTL_R(0.5) * v3_len(cross);
         areas[t] = (float)a;
         l->area += a;
         centroid = v3_madd(centroid, v3_add(v3_add(v[0], v[1]), v[2]), a / RTL_R(3.0));
@@ -81,7 +81,6 @@ int rtl_light_of_sphere(rtl_light *l, const struct rtl_scene *s, uint32_t object
     l->size = sp->r * lo;
     return 1;
 }
-
 
 /* A pdf by area at `at` (normal n) as one by solid angle seen from p:
  * times d^2 / |cos|; 0 where the light is seen edge on. */

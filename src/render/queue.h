@@ -29,6 +29,16 @@ typedef struct rtl_path {
     rtl_vec3 from_p, from_n;
 } rtl_path;
 
+/* *p made path ray r of weight `weight` (field by field, so that a slot
+ * of a queue is filled in place: rtl_queue_path). */
+static inline void rtl_path_set(rtl_path *p, rtl_ray r, rtl_vec3 weight, rtl_medium medium, uint32_t slot, int depth,
+                                rtl_ray_kind kind, rtl_real pdf, rtl_vec3 from_p, rtl_vec3 from_n)
+{
+    p->ray.o = r.o, p->ray.d = r.d, p->ray.time = r.time;
+    p->weight = weight, p->medium = medium, p->slot = slot, p->depth = depth, p->kind = kind;
+    p->pdf = pdf, p->from_p = from_p, p->from_n = from_n;
+}
+
 /* A shadow segment seg.o to seg.o + seg.d: `light` goes to the sample in
  * `slot` unless something blocks it. key is the light's index in the
  * scene's table: the segments to one light trace together. */
