@@ -249,13 +249,88 @@ static inline __attribute__((always_inline)) void KERNEL(packets_closest)(const 
         KERNEL(packet_closest)(&t->packets[p], g, w, c);
 }
 
+/* ---- a leaf's spheres, up to four in one pass -------------------------- */
+
+/* How many of objects [o, end) from o, up to four, are spheres without a
+ * transform, into idx; 0 for fewer than two (one goes alone, as before). */
+static inline int KERNEL(plain_spheres)(const rtl_wide_tree *t, const rtl_geometry *g, uint32_t o, uint32_t end,
+                                        uint32_t *idx)
+{
+    int n = 0;
+    for (; o < end && n < RTL_PACKET && t->objects[o].tree < 0 && g->sphere_xform[t->objects[o].index] < 0; o++)
+        idx[n++] = t->objects[o].index;
+    return n >= 2 ? n : 0;
+}
+
+/* Spheres idx[0, n) against one ray: the lanes whose root
+ * rtl_sphere_intersect() takes in (tmin, tmax), and those roots. Its
+ * operations in its order, lane for lane (the build contracts nothing
+ * into FMA; the square root and the divisions round as the scalar ones),
+ * so each lane's root is the scalar test's to the bit. A sphere's 16
+ * bytes load as (cx, cy, cz, r), four of them transposed. */
+static inline unsigned KERNEL(spheres_hit)(const rtl_geometry *g, const uint32_t *idx, int n, const rtl_ray *r,
+                                           float tmin, float tmax, float *t_out)
+{
+    _Static_assert(sizeof(rtl_sphere_geom) == 4 * sizeof(float), "a sphere loads as one vector");
+    typedef float v4 __attribute__((vector_size(16)));
+    __m128 s0 = _mm_loadu_ps(&g->spheres[idx[0]].c.x), s1 = _mm_loadu_ps(&g->spheres[idx[1]].c.x);
+    __m128 s2 = _mm_loadu_ps(&g->spheres[idx[n > 2 ? 2 : 0]].c.x), s3 = _mm_loadu_ps(&g->spheres[idx[n > 3 ? 3 : 0]].c.x);
+    _MM_TRANSPOSE4_PS(s0, s1, s2, s3);
+    const float a = v3_dot(r->d, r->d);
+    if (a == 0.0f)
+        return 0;
+    const v4 ocx = (v4)_mm_set1_ps(r->o.x) - (v4)s0, ocy = (v4)_mm_set1_ps(r->o.y) - (v4)s1,
+             ocz = (v4)_mm_set1_ps(r->o.z) - (v4)s2, rad = (v4)s3;
+    const v4 dx = (v4)_mm_set1_ps(r->d.x), dy = (v4)_mm_set1_ps(r->d.y), dz = (v4)_mm_set1_ps(r->d.z);
+    const v4 av = (v4)_mm_set1_ps(a), lo = (v4)_mm_set1_ps(tmin);
+    v4 b = ocx * dx + ocy * dy + ocz * dz;
+    v4 c = (ocx * ocx + ocy * ocy + ocz * ocz) - rad * rad;
+    v4 disc = b * b - av * c;
+    v4 sq = (v4)_mm_sqrt_ps((__m128)disc), nb = -b;
+    v4 t1 = (nb - sq) / av, t2 = (nb + sq) / av;
+    __m128 near = _mm_cmpgt_ps((__m128)t1, (__m128)lo);
+    __m128 t = _mm_or_ps(_mm_and_ps(near, (__m128)t1), _mm_andnot_ps(near, (__m128)t2));
+    __m128 ok = _mm_and_ps(_mm_cmpge_ps((__m128)disc, _mm_setzero_ps()), _mm_cmpgt_ps(t, (__m128)lo));
+    ok = _mm_and_ps(ok, _mm_cmplt_ps(t, _mm_set1_ps(tmax)));
+    _mm_storeu_ps(t_out, t);
+    return (unsigned)_mm_movemask_ps(ok) & ((1u << n) - 1);
+}
+
+/* rtl_sphere_closest on each of them, in their order: tested at once
+ * against the closest hit so far, each hit then offered to keep (whose
+ * order on (t, id) makes the closest the same as one after another). */
+static inline void KERNEL(spheres_closest)(const rtl_geometry *g, const uint32_t *idx, int n, const rtl_wide_ray *w,
+                                           rtl_wide_closest *c)
+{
+    float tmax = c->found ? rtl_next_up(c->tmax) : c->tmax, th[RTL_PACKET];
+    c->prims += (uint64_t)n;
+    for (unsigned hits = KERNEL(spheres_hit)(g, idx, n, w->r, w->q->tmin, tmax, th); hits; hits &= hits - 1) {
+        int k = __builtin_ctz(hits);
+        KERNEL(keep)(c, th[k], 0.0f, 0.0f, g->ntris + idx[k], RTL_NO_INST);
+    }
+}
+
+/* Whether one of them occludes r within q, all counted as tested. */
+static inline int KERNEL(spheres_any)(const rtl_geometry *g, const uint32_t *idx, int n, const rtl_ray *r,
+                                      const rtl_query *q, uint64_t *prims)
+{
+    float th[RTL_PACKET];
+    *prims += (uint64_t)n;
+    return KERNEL(spheres_hit)(g, idx, n, r, q->tmin, q->tmax, th) != 0;
+}
+
 static inline void KERNEL(leaf_closest)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
                                         const rtl_wide_ray *w, const rtl_wide_leaf *lf, rtl_wide_closest *c)
 {
     KERNEL(packets_closest)(t, g, lf, w, c);
-    for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects; o++) {
+    for (uint32_t o = lf->first_object, end = o + lf->nobjects; o < end; o++) {
         const rtl_wide_object *ob = &t->objects[o];
-        if (ob->tree >= 0) {
+        uint32_t idx[RTL_PACKET];
+        int n = KERNEL(plain_spheres)(t, g, o, end, idx);
+        if (n) {
+            KERNEL(spheres_closest)(g, idx, n, w, c);
+            o += (uint32_t)n - 1;
+        } else if (ob->tree >= 0) {
             KERNEL(mesh_closest)(wd, g, ob, w, c);
         } else {
             c->prims++;
@@ -427,9 +502,15 @@ static inline int KERNEL(leaf_any)(const rtl_wide *wd, const rtl_wide_tree *t, c
 {
     if (KERNEL(packets_any)(t, g, lf, w, prims))
         return 1;
-    for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects; o++) {
+    for (uint32_t o = lf->first_object, end = o + lf->nobjects; o < end; o++) {
         const rtl_wide_object *ob = &t->objects[o];
-        if (ob->tree >= 0) {
+        uint32_t idx[RTL_PACKET];
+        int n = KERNEL(plain_spheres)(t, g, o, end, idx);
+        if (n) {
+            if (KERNEL(spheres_any)(g, idx, n, w->r, w->q, prims))
+                return 1;
+            o += (uint32_t)n - 1;
+        } else if (ob->tree >= 0) {
             if (KERNEL(mesh_any)(wd, g, ob, w, boxes, prims))
                 return 1;
         } else {

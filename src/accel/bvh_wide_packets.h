@@ -248,8 +248,19 @@ static void KERNEL(leaf_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
         const rtl_wide_ray w = {p->r[i], p->q, id_delta, inst};
         KERNEL(packets_closest)(t, g, lf, &w, p->c[i]);
     }
-    for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects; o++) {
+    for (uint32_t o = lf->first_object, end = o + lf->nobjects; o < end; o++) {
         const rtl_wide_object *ob = &t->objects[o];
+        uint32_t idx[RTL_PACKET];
+        int n = KERNEL(plain_spheres)(t, g, o, end, idx);
+        if (n) {
+            for (unsigned m = rays; m; m &= m - 1) {
+                int i = __builtin_ctz(m);
+                const rtl_wide_ray w = {p->r[i], p->q, id_delta, inst};
+                KERNEL(spheres_closest)(g, idx, n, &w, p->c[i]);
+            }
+            o += (uint32_t)n - 1;
+            continue;
+        }
         if (ob->tree >= 0) {
             KERNEL(mesh_closest_n)(wd, g, ob, p, rays);
             continue;
@@ -361,8 +372,17 @@ static unsigned KERNEL(leaf_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
         const rtl_wide_ray w = {p->r[i], p->q, 0, RTL_NO_INST};
         hit |= (unsigned)KERNEL(packets_any)(t, g, lf, &w, &p->prims) << i;
     }
-    for (uint32_t o = lf->first_object; o < lf->first_object + lf->nobjects && (rays & ~hit); o++) {
+    for (uint32_t o = lf->first_object, end = o + lf->nobjects; o < end && (rays & ~hit); o++) {
         const rtl_wide_object *ob = &t->objects[o];
+        uint32_t idx[RTL_PACKET];
+        int n = KERNEL(plain_spheres)(t, g, o, end, idx);
+        if (n) {
+            for (unsigned m = rays & ~hit; m; m &= m - 1)
+                hit |= (unsigned)KERNEL(spheres_any)(g, idx, n, p->r[__builtin_ctz(m)], p->q, &p->prims)
+                       << __builtin_ctz(m);
+            o += (uint32_t)n - 1;
+            continue;
+        }
         if (ob->tree >= 0) {
             hit |= KERNEL(mesh_any_n)(wd, g, ob, p, rays & ~hit);
             continue;

@@ -387,6 +387,32 @@ static void every_accelerator_matches_naive_on_random_soups(void **state)
     }
 }
 
+/* A ray from among the spheres of a_leaf_s_spheres_hit_together_as_alone,
+ * often inside one or two of them (their far root). */
+static rtl_ray inner_ray(void)
+{
+    rtl_vec3 o = v3(frand(-1, 1), frand(-1, 1), frand(-1, 1));
+    return (rtl_ray){o, v3(frand(-1, 1), frand(-1, 1), frand(-1, 1)), 0};
+}
+
+/* bvh-wide tests a leaf's spheres without a transform together, up to
+ * four in one SIMD pass: two to six overlapping and nested spheres (one
+ * leaf, its spheres in batches of 2, 3, 4 and the rest), rays from
+ * outside and from inside them, hit as naive hits them one at a time. */
+static void a_leaf_s_spheres_hit_together_as_alone(void **state)
+{
+    (void)state;
+    for (uint32_t n = 2; n <= 6; n++) {
+        rng_state = 40 + n;
+        struct rtl_scene *s = make_scene(0, 0, 0, 0, random_tri);
+        for (uint32_t i = 0; i < n; i++)
+            add_sphere(s, v3(frand(-1, 1), frand(-1, 1), frand(-1, 1)), frand(0.3f, 1.5f));
+        assert_true(gate_scene(s, 600, random_ray, 0, &opt_longest) > 50);
+        assert_true(gate_scene(s, 600, inner_ray, 0, &opt_longest) > 300);
+        rtl_scene_destroy(s);
+    }
+}
+
 static void random_split_axis_matches_naive(void **state)
 {
     (void)state;
@@ -1403,6 +1429,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_accelerator_matches_naive_on_random_soups),
+        cmocka_unit_test(a_leaf_s_spheres_hit_together_as_alone),
         cmocka_unit_test(random_split_axis_matches_naive),
         cmocka_unit_test(culling_matches_naive_with_culling),
         cmocka_unit_test(ties_on_shared_edges_resolve_like_naive),
