@@ -298,9 +298,12 @@ static inline unsigned KERNEL(spheres_hit)(const rtl_geometry *g, const uint32_t
 
 /* rtl_sphere_closest on each of them, in their order: tested at once
  * against the closest hit so far, each hit then offered to keep (whose
- * order on (t, id) makes the closest the same as one after another). */
-static inline void KERNEL(spheres_closest)(const rtl_geometry *g, const uint32_t *idx, int n, const rtl_wide_ray *w,
-                                           rtl_wide_closest *c)
+ * order on (t, id) makes the closest the same as one after another).
+ * Out of line, as spheres_any is: inlined, the batch grew every walk by
+ * a quarter, and scenes without spheres rendered 1.5-2.4 % slower
+ * (chessboard_arealight_dof; out of line 0.9-1.4 %). */
+static __attribute__((noinline)) void KERNEL(spheres_closest)(const rtl_geometry *g, const uint32_t *idx, int n,
+                                                              const rtl_wide_ray *w, rtl_wide_closest *c)
 {
     float tmax = c->found ? rtl_next_up(c->tmax) : c->tmax, th[RTL_PACKET];
     c->prims += (uint64_t)n;
@@ -311,8 +314,8 @@ static inline void KERNEL(spheres_closest)(const rtl_geometry *g, const uint32_t
 }
 
 /* Whether one of them occludes r within q, all counted as tested. */
-static inline int KERNEL(spheres_any)(const rtl_geometry *g, const uint32_t *idx, int n, const rtl_ray *r,
-                                      const rtl_query *q, uint64_t *prims)
+static __attribute__((noinline)) int KERNEL(spheres_any)(const rtl_geometry *g, const uint32_t *idx, int n,
+                                                         const rtl_ray *r, const rtl_query *q, uint64_t *prims)
 {
     float th[RTL_PACKET];
     *prims += (uint64_t)n;
