@@ -396,9 +396,11 @@ static rtl_ray inner_ray(void)
 }
 
 /* bvh-wide tests a leaf's spheres without a transform together, up to
- * four in one SIMD pass: two to six overlapping and nested spheres (one
- * leaf, its spheres in batches of 2, 3, 4 and the rest), rays from
- * outside and from inside them, hit as naive hits them one at a time. */
+ * four in one SIMD pass: two to six overlapping and nested spheres, few
+ * and close enough that leaves hold runs of them for the batches of 2, 3
+ * and 4 (the test fails with the fourth lane loading the third sphere),
+ * rays from outside and from inside them, hit as naive hits them one at
+ * a time. */
 static void a_leaf_s_spheres_hit_together_as_alone(void **state)
 {
     (void)state;
