@@ -149,9 +149,9 @@ struct rtl_light {
     struct rtl_distribution2d *dist;
     /* emitting mesh: its triangles in world space (RTL_LIGHT_TRI_REALS
      * each: the three corners, then the unit normal, worked out once
-     * rather than at every sample) and their area; emitting sphere: its world centre is `position`, its radius
-     * `size`; both: how far off the emitter a shadow ray to it ends (the
-     * scene's ShadowRayEpsilon) */
+     * rather than at every sample) and their area; emitting sphere: its
+     * world centre is `position`, its radius `size`; both: how far off
+     * the emitter a shadow ray to it ends (the scene's ShadowRayEpsilon) */
     rtl_real *tris;
     uint32_t ntris;
     rtl_real area, eps;
