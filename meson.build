@@ -156,12 +156,31 @@ if embree_dep.found()
   core_args += '-DRTL_HAVE_EMBREE'
 endif
 
+# The direct light's lanes, compiled without errno for the maths and
+# without traps, which change no value but let GCC vectorise their square
+# roots and divisions (src/integrators/direct_lanes.c); one archive for
+# each core.
+lanes_sources = files('src/integrators/direct_lanes.c')
+lanes_args = ['-fno-math-errno', '-fno-trapping-math']
+double_names = ['-DRTL_DOUBLE', '-include', meson.current_source_dir() / 'src/api/double_names.h']
+lanes_double = static_library('rtlab_lanes_double', lanes_sources,
+  include_directories : inc,
+  c_args : double_args + double_names + lanes_args,
+  gnu_symbol_visibility : 'hidden',
+  pic : true)
+lanes = static_library('rtlab_lanes', lanes_sources,
+  include_directories : inc,
+  c_args : core_args + lanes_args,
+  gnu_symbol_visibility : 'hidden',
+  pic : true)
+
 # The double core: its public functions renamed rtld_* (a header forced
 # into every file), so that both libraries live in one process.
 double_core = static_library('rtlab_core_double', double_sources,
   include_directories : inc,
   dependencies : [m_dep, omp_dep, threads_dep, cjson_dep, png_dep, stb_dep, exr_dep],
-  c_args : double_args + ['-DRTL_DOUBLE', '-include', meson.current_source_dir() / 'src/api/double_names.h'],
+  c_args : double_args + double_names,
+  link_whole : lanes_double,
   gnu_symbol_visibility : 'hidden',
   pic : true)
 librtlab_double = shared_library('rtlab_double',
@@ -177,6 +196,7 @@ core = static_library('rtlab_core', core_sources,
   include_directories : inc,
   dependencies : core_deps,
   c_args : core_args,
+  link_whole : lanes,
   gnu_symbol_visibility : 'hidden',
   pic : true)
 

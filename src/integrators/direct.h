@@ -55,6 +55,7 @@ typedef struct rtl_shading {
     rtl_real bounce_pdf_scale; /* the path tracer's: see path.c */
     const rtl_light_sample *drawn;
     unsigned drawn_lights;
+    int lights_queued; /* every light's segment queued already (the ray tracer's lanes, whitted.c) */
 } rtl_shading;
 
 /* The factor light sample wi of light l, drawn with solid-angle pdf

@@ -275,7 +275,7 @@ static rtl_vec3 shade_surface(const rtl_tracer *tr, rtl_queues *q, const rtl_pat
     rtl_vec3 c = emitted(tr, p, s);
     if (s->depth >= interactions(tr))
         return c;
-    rtl_shading h = {tr, q, s, &b, p->slot, weight, RTL_R(0.0), NULL, 0};
+    rtl_shading h = {tr, q, s, &b, p->slot, weight, RTL_R(0.0), NULL, 0, 0};
     rtl_real u1 = RTL_R(0.5), u2 = RTL_R(0.5);
     rtl_surface_sample(tr, s, DIM_DIRECTION, &u1, &u2);
     bounce_choice ch;

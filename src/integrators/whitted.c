@@ -6,6 +6,7 @@
  * refracted ones; a bounce draws one sampler dimension of its own (the
  * glossy point), then the lights'. */
 #include "integrators/direct.h"
+#include "integrators/direct_lanes.h"
 #include "textures/decal.h"
 
 enum { QUEUE_REFLECTED, QUEUE_REFRACTED, QUEUES };
@@ -17,7 +18,7 @@ static rtl_vec3 local_light(const rtl_shading *h)
 {
     const struct rtl_scene *sc = h->tr->scene;
     rtl_vec3 c = v3_mul(h->b->ka, sc->ambient_light);
-    if (h->tr->stage < RTL_STAGE_DIFFUSE)
+    if (h->tr->stage < RTL_STAGE_DIFFUSE || h->lights_queued)
         return c;
     for (int i = 0; i < sc->nlights; i++)
         if ((int)h->tr->stage >= sc->lights[i].type->stage)
@@ -44,7 +45,8 @@ static rtl_vec3 follow(const rtl_shading *h, const rtl_bsdf_sample *lobe)
 }
 
 /* A hit of BSDF b shaded: local light, its own light, its lobes; the
- * lights' points drawn already where drawn_lights says (rtl_shading).
+ * lights' points drawn already where drawn_lights says, or their
+ * segments queued already (`queued`: rtl_shading).
  * Inlined into each caller, so that shade_surface's constant "none"
  * folds away the test of each light sample (as the weigh argument of
  * rtl_light_of does). */
@@ -52,9 +54,9 @@ static inline __attribute__((always_inline)) rtl_vec3 shade_bsdf(const rtl_trace
                                                                  const rtl_path *p, rtl_surface *s,
                                                                  const rtl_bsdf *b, rtl_vec3 weight,
                                                                  const rtl_light_sample *drawn,
-                                                                 unsigned drawn_lights)
+                                                                 unsigned drawn_lights, int queued)
 {
-    const rtl_shading h = {tr, q, s, b, p->slot, weight, RTL_R(1.0), drawn, drawn_lights};
+    const rtl_shading h = {tr, q, s, b, p->slot, weight, RTL_R(1.0), drawn, drawn_lights, queued};
     rtl_vec3 c = b->local ? local_light(&h) : v3(0, 0, 0);
     /* An emitter's own light (homework 6), from either side. */
     const rtl_vec3 e = s->material->emission;
@@ -83,7 +85,7 @@ static rtl_vec3 shade_surface(const rtl_tracer *tr, rtl_queues *q, const rtl_pat
 {
     rtl_bsdf b;
     bsdf_of(tr, s, &b);
-    return b.replaced ? b.replacement : shade_bsdf(tr, q, p, s, &b, weight, NULL, 0);
+    return b.replaced ? b.replacement : shade_bsdf(tr, q, p, s, &b, weight, NULL, 0, 0);
 }
 
 static rtl_vec3 shade(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, const rtl_hit *hit)
@@ -94,6 +96,174 @@ static rtl_vec3 shade(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, co
                    ? behind
                    : rtl_lights_escaped(tr->scene, &p->ray, &tr->light_opt);
     return rtl_shade_hit(tr, q, p, hit, shade_surface);
+}
+
+/* A packet's direct light in lanes (direct_lanes.h): each light's
+ * segment and light for every hit at once, then queued hit by hit in the
+ * lights' order, as each hit's shading would queue them. At most
+ * LANE_LIGHTS lights, and only for a packet of LANES_MIN specular hits
+ * or more: below half the lanes the copies in and out cost more than
+ * the lanes save. */
+enum { LANE_LIGHTS = 4, LANES_MIN = 8 };
+typedef struct lane_lights {
+    rtl_direct_out out[LANE_LIGHTS];
+    unsigned front[LANE_LIGHTS]; /* the hits light i is in front of */
+    unsigned taken;              /* the lights at their stage */
+} lane_lights;
+
+/* Whether every material is the course's Blinn-Phong with a specular
+ * term: where the lanes pay. A hit's half vector and power are the
+ * longest chain of its scalar light (two square roots and three
+ * divisions where a diffuse hit has one and two), and that is what the
+ * lanes shorten; on diffuse hits their copies in and out cost more than
+ * they save (cornellbox_area 4-5 % slower with every Blinn-Phong hit in
+ * lanes), and in a scene of a few specular materials (the Cornell boxes)
+ * a packet rarely has enough specular hits to fill them, while its
+ * shading in a batch costs 3 % (cornellbox_brushed_metal). */
+static int all_specular(const struct rtl_scene *sc)
+{
+    for (int m = 0; m < sc->nmaterials; m++) {
+        const rtl_material *mat = &sc->materials[m];
+        rtl_vec3 ks = mat->specular_reflectance;
+        if (mat->brdf != &rtl_bsdf_blinn_phong || (ks.x == RTL_R(0.0) && ks.y == RTL_R(0.0) && ks.z == RTL_R(0.0)))
+            return 0;
+    }
+    return 1;
+}
+
+/* The lights a hit takes, as bits, where the lanes work them out: 0
+ * where they would not pay, or where a light takes several samples or a
+ * setting changes the segment or the BRDF (fast-math, the scaled offset,
+ * the bugs of the shadow epsilon and of a time per ray): those hits are
+ * shaded one at a time. */
+static unsigned lights_laned(const rtl_tracer *tr)
+{
+    const struct rtl_scene *sc = tr->scene;
+    if (tr->fast || tr->stage < RTL_STAGE_SHADOWS || tr->offset != RTL_OFFSET_FIXED ||
+        tr->bugs & (RTL_BUG_NO_SHADOW_EPSILON | RTL_BUG_TIME_PER_RAY) || sc->nlights > LANE_LIGHTS ||
+        !all_specular(sc))
+        return 0;
+    unsigned taken = 0;
+    for (int i = 0; i < sc->nlights; i++) {
+        if ((int)tr->stage < sc->lights[i].type->stage)
+            continue;
+        if (rtl_light_parts(tr, &sc->lights[i]) != 1)
+            return 0;
+        taken |= 1u << i;
+    }
+    return taken;
+}
+
+/* The segments of lights `taken` (lights_laned) for the hits of `lit`
+ * whose BRDF is the course's Blinn-Phong with its specular term on, into
+ * *ll; each light's point drawn already where drawn_lights says, else
+ * drawn here as rtl_light_part draws it. Returns the hits done, which
+ * then take no light of their own; none where fewer than LANES_MIN are,
+ * or the queue has no room for their segments. */
+static unsigned lights_in_lanes(rtl_tracer *tr, rtl_queues *q, const rtl_path *paths, const rtl_surface *s,
+                                const rtl_bsdf *b, const rtl_vec3 *kept, unsigned lit,
+                                rtl_pixel_sampler *const *samplers, rtl_light_sample drawn[][RTL_DRAWN_MAX],
+                                unsigned drawn_lights, unsigned taken, lane_lights *ll)
+{
+    const struct rtl_scene *sc = tr->scene;
+    unsigned lanes = 0;
+    for (unsigned m = lit; m; m &= m - 1) {
+        int k = __builtin_ctz(m);
+        lanes |= (unsigned)(b[k].brdf == &rtl_bsdf_blinn_phong && b[k].lobe_ks) << k;
+    }
+    int nlanes = __builtin_popcount(lanes);
+    if (nlanes < LANES_MIN || !taken || !rtl_queue_shadows_room(q, (size_t)nlanes * (size_t)sc->nlights))
+        return 0;
+    ll->taken = taken;
+    /* The lanes not done hold the first hit's values: every lane computes on a hit. */
+    int from[RTL_DIRECT_LANES], k0 = __builtin_ctz(lanes);
+    for (int k = 0; k < RTL_DIRECT_LANES; k++)
+        from[k] = lanes >> k & 1 ? k : k0;
+    rtl_direct_lanes in;
+    in.eps = sc->shadow_eps;
+    in.ks_on = 0;
+#define LANE(field, k, v) (in.field[0][k] = (v).x, in.field[1][k] = (v).y, in.field[2][k] = (v).z)
+    for (int k = 0; k < RTL_DIRECT_LANES; k++) {
+        const rtl_surface *h = &s[from[k]];
+        const rtl_bsdf *f = &b[from[k]];
+        LANE(p, k, h->p), LANE(n, k, h->n), LANE(ng, k, h->ng), LANE(wo, k, h->wo);
+        LANE(kd, k, f->kd), LANE(ks, k, f->ks), LANE(weight, k, v3_mul(paths[from[k]].weight, kept[from[k]]));
+        in.exponent[k] = f->exponent;
+        in.ks_on |= (unsigned)(f->lobe_ks != 0) << k;
+    }
+    for (unsigned m = ll->taken; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        const rtl_light *l = &sc->lights[i];
+        for (int k = 0; k < RTL_DIRECT_LANES; k++) {
+            int j = from[k];
+            rtl_light_sample ls;
+            if (i < RTL_DRAWN_MAX && drawn_lights >> i & 1)
+                ls = drawn[j][i];
+            else
+                tr->sampler = samplers[j], ls = rtl_light_draw(tr, &s[j], l, 1, 0, DIMS);
+            LANE(at, k, rtl_vec3_of(ls.at)), LANE(intensity, k, rtl_vec3_of(ls.intensity));
+        }
+        ll->front[i] = rtl_direct_lanes_run(samplers[k0]->isa, &in, lanes, &ll->out[i]);
+    }
+#undef LANE
+    return lanes;
+}
+
+/* Hit k's segments from lights_in_lanes, queued in the lights' order (as
+ * its shading would queue them). */
+static void queue_lanes(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, const rtl_surface *s, int k,
+                        const lane_lights *ll)
+{
+    for (unsigned m = ll->taken; m; m &= m - 1) {
+        int i = __builtin_ctz(m);
+        if (!(ll->front[i] >> k & 1))
+            continue;
+        const rtl_direct_out *o = &ll->out[i];
+        rtl_shadow *sh = rtl_queue_shadow(q); /* room made by lights_in_lanes */
+        sh->seg.o = v3(o->o[0][k], o->o[1][k], o->o[2][k]);
+        sh->seg.d = v3(o->d[0][k], o->d[1][k], o->d[2][k]);
+        sh->seg.time = s->time;
+        sh->light = v3(o->light[0][k], o->light[1][k], o->light[2][k]);
+        sh->slot = p->slot, sh->key = (uint32_t)i;
+        sh->kind = tr->scene->lights[i].type->flags & RTL_LIGHT_DELTA ? RTL_RAY_SHADOW : RTL_RAY_AREA_SHADOW;
+    }
+}
+
+/* The hits of `todo` shaded in order (shade_n), the segments of those of
+ * `laned` queued from the lanes first. Inlined, so that the copy without
+ * lanes folds their test away. */
+static inline __attribute__((always_inline)) void
+shade_each(rtl_tracer *tr, rtl_queues *q, const rtl_path *paths, rtl_surface *s, const rtl_bsdf *b,
+           const rtl_vec3 *kept, rtl_pixel_sampler *const *samplers, rtl_light_sample drawn[][RTL_DRAWN_MAX],
+           unsigned todo, unsigned lit, unsigned lights, unsigned laned, const lane_lights *ll, rtl_vec3 *out)
+{
+    for (unsigned m = todo; m; m &= m - 1) {
+        int k = __builtin_ctz(m);
+        tr->sampler = samplers[k];
+        if (laned >> k & 1)
+            queue_lanes(tr, q, &paths[k], &s[k], k, ll);
+        rtl_vec3 c = shade_bsdf(tr, q, &paths[k], &s[k], &b[k], v3_mul(paths[k].weight, kept[k]), drawn[k],
+                                lit >> k & 1 ? lights : 0, laned >> k & 1);
+        out[k] = v3_mul(c, kept[k]);
+    }
+}
+
+/* shade_each with the packet's light in lanes, where lights_in_lanes
+ * takes it (returns 1; else 0 and nothing is shaded). Out of line, with
+ * the lanes' 2 KiB on its own frame: the packets that shade without
+ * them (every packet of most scenes) run the code they ran before. */
+static __attribute__((noinline)) int shade_in_lanes(rtl_tracer *tr, rtl_queues *q, const rtl_path *paths,
+                                                    rtl_surface *s, const rtl_bsdf *b, const rtl_vec3 *kept,
+                                                    rtl_pixel_sampler *const *samplers,
+                                                    rtl_light_sample drawn[][RTL_DRAWN_MAX], unsigned todo,
+                                                    unsigned lit, unsigned lights, unsigned taken, rtl_vec3 *out)
+{
+    lane_lights ll;
+    unsigned laned = lights_in_lanes(tr, q, paths, s, b, kept, lit, samplers, drawn, lights, taken, &ll);
+    if (!laned)
+        return 0;
+    shade_each(tr, q, paths, s, b, kept, samplers, drawn, todo, lit, lights, laned, &ll, out);
+    return 1;
 }
 
 /* shade for a packet's paths, a step at a time where a sampled light
@@ -107,8 +277,8 @@ static rtl_vec3 shade(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, co
 static void shade_n(rtl_tracer *tr, rtl_queues *q, const rtl_path *paths, const rtl_hit *hits, unsigned found, int n,
                     rtl_pixel_sampler *const *samplers, rtl_vec3 *out)
 {
-    unsigned lights = rtl_lights_drawn(tr);
-    if (!lights) {
+    unsigned lights = rtl_lights_drawn(tr), laned_lights = lights_laned(tr);
+    if (!lights && !laned_lights) {
         for (int k = 0; k < n; k++) {
             tr->sampler = samplers[k];
             out[k] = shade(tr, q, &paths[k], found >> k & 1 ? &hits[k] : NULL);
@@ -139,13 +309,9 @@ static void shade_n(rtl_tracer *tr, rtl_queues *q, const rtl_path *paths, const 
         int i = __builtin_ctz(m);
         rtl_light_draw_n(tr, s, &tr->scene->lights[i], lit, n, DIMS, samplers, &drawn[0][i], RTL_DRAWN_MAX);
     }
-    for (unsigned m = todo; m; m &= m - 1) {
-        int k = __builtin_ctz(m);
-        tr->sampler = samplers[k];
-        rtl_vec3 c = shade_bsdf(tr, q, &paths[k], &s[k], &b[k], v3_mul(paths[k].weight, kept[k]), drawn[k],
-                                lit >> k & 1 ? lights : 0);
-        out[k] = v3_mul(c, kept[k]);
-    }
+    if (!(lit && laned_lights &&
+          shade_in_lanes(tr, q, paths, s, b, kept, samplers, drawn, todo, lit, lights, laned_lights, out)))
+        shade_each(tr, q, paths, s, b, kept, samplers, drawn, todo, lit, lights, 0, NULL, out);
 }
 
 const rtl_integrator rtl_integrator_whitted = {

@@ -93,6 +93,16 @@ static inline rtl_shadow *rtl_queue_shadow(rtl_queues *q)
     return &l->at[l->n++];
 }
 
+/* Room for n more shadow segments; 0 when out of memory. */
+static inline int rtl_queue_shadows_room(rtl_queues *q, size_t n)
+{
+    rtl_shadow_list *l = &q->shadows;
+    while (l->cap - l->n < n)
+        if (!rtl_queue_grow((void **)&l->at, l->cap, &l->cap, sizeof *l->at))
+            return 0;
+    return 1;
+}
+
 void rtl_queues_free(rtl_queues *q);
 
 #endif

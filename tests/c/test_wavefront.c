@@ -15,9 +15,12 @@
 
 #include "fixtures.h"
 #include "image/image.h"
+#include "integrators/direct.h"
+#include "integrators/direct_lanes.h"
 #include "render/render.h"
 #include "rtlab.h"
 #include "scene/scene.h"
+#include "util/cpu.h"
 
 #define DEMO RTLAB_SOURCE_ROOT "/experiments/scenes/demo.json"
 #define DEMO_SAMPLED RTLAB_SOURCE_ROOT "/experiments/scenes/demo_sampled.json"
@@ -185,6 +188,99 @@ static void wavefront_traces_the_recursive_rays_of_random_scenes(void **state)
         same_rays_and_picture(random_scene(seed), 16, 16, 1 + (int)(seed % 3), 0);
 }
 
+/* Every material the course's Blinn-Phong with a specular term, so that
+ * the wavefront works out its hits' direct light in lanes: two point
+ * lights and an area light; one material's ks is 0 in two channels. */
+static const char specular_text[] =
+    "{\"Scene\": {\"MaxRecursionDepth\": \"3\", \"Cameras\": {\"Camera\": {\"Position\": \"0 0.5 5\","
+    " \"Gaze\": \"0 -0.1 -1\", \"Up\": \"0 1 0\", \"NearPlane\": \"-1 1 -1 1\", \"NearDistance\": \"1.5\","
+    " \"ImageResolution\": \"24 24\", \"NumSamples\": \"4\", \"ImageName\": \"s.png\"}},"
+    " \"Lights\": {\"AmbientLight\": \"20 20 20\", \"PointLight\": [{\"_id\": \"1\", \"Position\": \"2 4 3\","
+    " \"Intensity\": \"3000 2000 1000\"}, {\"_id\": \"2\", \"Position\": \"-3 2 -1\", \"Intensity\": \"900 900 900\"}],"
+    " \"AreaLight\": {\"Position\": \"0 3 0\", \"Normal\": \"0 -1 0\", \"Size\": \"1.5\", \"Radiance\": \"2000 2000 2000\"}},"
+    " \"Materials\": {\"Material\": [{\"_id\": \"1\", \"AmbientReflectance\": \"1 1 1\","
+    " \"DiffuseReflectance\": \"0.7 0.5 0.3\", \"SpecularReflectance\": \"0.4 0.4 0.4\", \"PhongExponent\": \"30\"},"
+    " {\"_id\": \"2\", \"AmbientReflectance\": \"0.2 0.2 0.2\", \"DiffuseReflectance\": \"0.1 0.6 0.2\","
+    " \"SpecularReflectance\": \"0 0 0.9\", \"PhongExponent\": \"3.5\"}]},"
+    " \"VertexData\": {\"_data\": \"0 -1 0  -1 0 -1  1 0.3 -1.5  1.5 0.8 0  -1.2 0.4 0.5\"},"
+    " \"Objects\": {\"Plane\": {\"Material\": \"1\", \"Point\": \"1\", \"Normal\": \"0 1 0\"},"
+    " \"Mesh\": {\"Material\": \"2\", \"Faces\": {\"_data\": \"2 3 4\"}},"
+    " \"Sphere\": [{\"Material\": \"1\", \"Center\": \"4\", \"Radius\": \"0.6\"},"
+    " {\"Material\": \"2\", \"Center\": \"5\", \"Radius\": \"0.4\"}]}}}";
+
+static void wavefront_traces_the_recursive_rays_of_specular_hits_lit_in_lanes(void **state)
+{
+    (void)state;
+    same_rays_and_picture(fixture_write(fixture_dir(), "spec.json", specular_text, strlen(specular_text)), 24, 24, 1,
+                          3); /* primary, shadow, area shadow */
+}
+
+static float between(unsigned *st, float lo, float hi) { return (float)uniform(st, lo, hi); }
+static rtl_vec3 unit_dir(unsigned *st)
+{
+    return v3_normalize(v3(between(st, -1, 1), between(st, -1, 1), between(st, -1, 1)));
+}
+
+/* rtl_direct_lanes_run gives each lane the segment and light
+ * rtl_light_from queues for its hit, bit for bit, and the same lanes in
+ * front, on every instruction set the CPU has: random hits, some with no
+ * specular term, light points on both sides and far and near. */
+static void direct_light_lanes_are_the_scalar_light_bit_for_bit(void **state)
+{
+    (void)state;
+    struct rtl_scene sc = {.shadow_eps = 1e-3f};
+    const rtl_tracer tr = {.scene = &sc, .stage = RTL_STAGE_GLOSSY, .offset = RTL_OFFSET_FIXED};
+    unsigned st = 7;
+    for (int round = 0; round < 64; round++) {
+        rtl_direct_lanes in;
+        rtl_surface s[RTL_DIRECT_LANES];
+        rtl_bsdf b[RTL_DIRECT_LANES];
+        memset(s, 0, sizeof s);
+        rtl_vec3 at[RTL_DIRECT_LANES], e[RTL_DIRECT_LANES], w[RTL_DIRECT_LANES];
+        in.eps = sc.shadow_eps, in.ks_on = 0;
+        for (int k = 0; k < RTL_DIRECT_LANES; k++) {
+            s[k].p = v3(between(&st, -5, 5), between(&st, -5, 5), between(&st, -5, 5));
+            s[k].ng = unit_dir(&st), s[k].n = v3_normalize(v3_madd(s[k].ng, unit_dir(&st), 0.3f));
+            s[k].wo = unit_dir(&st), s[k].time = between(&st, 0, 1);
+            b[k] = (rtl_bsdf){.brdf = &rtl_bsdf_blinn_phong, .exponent = between(&st, 1, 200), .lobe_ks = next(&st) % 4 != 0,
+                              .kd = v3(between(&st, 0, 1), between(&st, 0, 1), between(&st, 0, 1)),
+                              .ks = v3(between(&st, 0, 1), between(&st, 0, 1), between(&st, 0, 1))};
+            at[k] = v3_madd(s[k].p, unit_dir(&st), between(&st, 0.01f, 20));
+            e[k] = v3(between(&st, 0, 5000), between(&st, 0, 5000), between(&st, 0, 5000));
+            w[k] = v3(between(&st, 0, 1), between(&st, 0, 1), between(&st, 0, 1));
+            const rtl_vec3 v[9] = {s[k].p, s[k].n, s[k].ng, s[k].wo, b[k].kd, b[k].ks, w[k], at[k], e[k]};
+            rtl_real(*to[9])[RTL_DIRECT_LANES] = {in.p, in.n, in.ng, in.wo, in.kd, in.ks, in.weight, in.at, in.intensity};
+            for (int j = 0; j < 9; j++)
+                to[j][0][k] = v[j].x, to[j][1][k] = v[j].y, to[j][2][k] = v[j].z;
+            in.exponent[k] = b[k].exponent, in.ks_on |= (unsigned)b[k].lobe_ks << k;
+        }
+        for (int isa = 0; isa < RTL_ISA_COUNT; isa++) {
+            if (!rtl_cpu_has((rtl_isa)isa))
+                continue;
+            rtl_direct_out out;
+            unsigned lanes = next(&st) & 0xffffu, front = rtl_direct_lanes_run(isa, &in, lanes, &out);
+            for (int k = 0; k < RTL_DIRECT_LANES; k++) {
+                rtl_queues q = {0};
+                const rtl_shading h = {&tr, &q, &s[k], &b[k], 0, w[k], 1, NULL, 0, 0};
+                rtl_light_from(&h, at[k], e[k], RTL_RAY_SHADOW, 0, 1, 0, NULL);
+                assert_int_equal(front >> k & 1, (lanes >> k & 1) && q.shadows.n == 1);
+                if (front >> k & 1) {
+                    const rtl_shadow *sh = &q.shadows.at[0];
+                    const float got[9] = {out.o[0][k], out.o[1][k], out.o[2][k], out.d[0][k], out.d[1][k],
+                                          out.d[2][k], out.light[0][k], out.light[1][k], out.light[2][k]};
+                    const float want[9] = {sh->seg.o.x, sh->seg.o.y, sh->seg.o.z, sh->seg.d.x, sh->seg.d.y,
+                                           sh->seg.d.z, sh->light.x, sh->light.y, sh->light.z};
+                    for (int j = 0; j < 9; j++)
+                        if (memcmp(&got[j], &want[j], sizeof got[j]))
+                            fail_msg("%s round %d lane %d: value %d is %.9g, alone %.9g", rtl_isa_name((rtl_isa)isa),
+                                     round, k, j, got[j], want[j]);
+                }
+                rtl_queues_free(&q);
+            }
+        }
+    }
+}
+
 /* The log would be vacuous if the wavefront fell back to the recursive
  * path: its camera rays come in packets, which a one-ray-at-a-time render
  * never asks for, so the box tests it counts differ. */
@@ -219,6 +315,8 @@ int main(void)
         cmocka_unit_test(wavefront_traces_the_recursive_rays_of_area_light_points_drawn_together),
         cmocka_unit_test(wavefront_traces_the_recursive_rays_of_moving_transformed_instances),
         cmocka_unit_test(wavefront_traces_the_recursive_rays_of_random_scenes),
+        cmocka_unit_test(wavefront_traces_the_recursive_rays_of_specular_hits_lit_in_lanes),
+        cmocka_unit_test(direct_light_lanes_are_the_scalar_light_bit_for_bit),
         cmocka_unit_test(wavefront_is_taken_on_a_structure_with_packets),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
