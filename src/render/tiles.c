@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "integrators/integrator.h"
+#include "render/wavefront.h"
 
 /* 32x32 tiles: each claim of a tile moves a cache line between the cores,
  * and 16x16 ones made bunny_with_plane's two-thread render 5 % slower. */
@@ -39,7 +40,9 @@ void rtl_render_tiles(const struct rtl_scene *scene, rtl_context *ctx, const rtl
     {
         rtl_pixel_sampler sampler = {0};
         rtl_tracer tr = rtl_tracer_make(scene, ctx, p, per_thread ? &per_thread[omp_get_thread_num()] : NULL);
+        rtl_wave *wave = NULL;
         tr.sampler = &sampler;
+        tr.wave = &wave;
         tr.camera = cam;
         tr.footprint_scale = pl && pl->jitter && pl->spp > 1 ? RTL_R(1.0) / rtl_sqrt((rtl_real)pl->spp) : RTL_R(1.0);
         /* Dynamic scheduling: tiles differ a lot in cost (sky vs. glass). */
@@ -55,6 +58,7 @@ void rtl_render_tiles(const struct rtl_scene *scene, rtl_context *ctx, const rtl
             fn(&tr, cam, pl, x0, y0, x1, y1, arg);
             atomic_fetch_add_explicit(&ctx->progress_done, 1, memory_order_relaxed);
         }
+        rtl_wave_free(wave);
     }
 }
 
