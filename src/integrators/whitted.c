@@ -102,8 +102,9 @@ static rtl_vec3 shade(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, co
  * segment and light for every hit at once, then queued hit by hit in the
  * lights' order, as each hit's shading would queue them. At most
  * LANE_LIGHTS lights, and only for a packet of LANES_MIN specular hits
- * or more: below half the lanes the copies in and out cost more than
- * the lanes save. */
+ * or more: the copies in and out are the same for a packet of one
+ * (without the minimum, hw1's simple took 31.8 ms for 29.0 on two
+ * threads; spheres_dof, whose packets are full, the same). */
 enum { LANE_LIGHTS = 4, LANES_MIN = 8 };
 typedef struct lane_lights {
     rtl_direct_out out[LANE_LIGHTS];
@@ -116,7 +117,7 @@ typedef struct lane_lights {
  * longest chain of its scalar light (two square roots and three
  * divisions where a diffuse hit has one and two), and that is what the
  * lanes shorten; on diffuse hits their copies in and out cost more than
- * they save (cornellbox_area 4-5 % slower with every Blinn-Phong hit in
+ * they save (cornellbox_area 4-7 % slower with every Blinn-Phong hit in
  * lanes), and in a scene of a few specular materials (the Cornell boxes)
  * a packet rarely has enough specular hits to fill them, while its
  * shading in a batch costs 3 % (cornellbox_brushed_metal). */
