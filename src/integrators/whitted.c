@@ -108,8 +108,9 @@ static rtl_vec3 shade(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, co
 enum { LANE_LIGHTS = 4, LANES_MIN = 8 };
 typedef struct lane_lights {
     rtl_direct_out out[LANE_LIGHTS];
-    unsigned front[LANE_LIGHTS]; /* the hits light i is in front of */
-    unsigned taken;              /* the lights at their stage */
+    unsigned front[LANE_LIGHTS];    /* the hits light i is in front of */
+    rtl_ray_kind kind[LANE_LIGHTS]; /* light i's segments' */
+    unsigned taken;                 /* the lights at their stage */
 } lane_lights;
 
 /* Whether every material is the course's Blinn-Phong with a specular
@@ -173,7 +174,7 @@ static unsigned lights_in_lanes(rtl_tracer *tr, rtl_queues *q, const rtl_path *p
         lanes |= (unsigned)(b[k].brdf == &rtl_bsdf_blinn_phong && b[k].lobe_ks) << k;
     }
     int nlanes = __builtin_popcount(lanes);
-    if (nlanes < LANES_MIN || !taken || !rtl_queue_shadows_room(q, (size_t)nlanes * (size_t)sc->nlights))
+    if (nlanes < LANES_MIN || !rtl_queue_shadows_room(q, (size_t)nlanes * (size_t)sc->nlights))
         return 0;
     ll->taken = taken;
     /* The lanes not done hold the first hit's values: every lane computes on a hit. */
@@ -182,7 +183,7 @@ static unsigned lights_in_lanes(rtl_tracer *tr, rtl_queues *q, const rtl_path *p
         from[k] = lanes >> k & 1 ? k : k0;
     rtl_direct_lanes in;
     in.eps = sc->shadow_eps;
-    in.ks_on = 0;
+    in.ks_on = (1u << RTL_DIRECT_LANES) - 1; /* every lane's hit has its specular term on */
 #define LANE(field, k, v) (in.field[0][k] = (v).x, in.field[1][k] = (v).y, in.field[2][k] = (v).z)
     for (int k = 0; k < RTL_DIRECT_LANES; k++) {
         const rtl_surface *h = &s[from[k]];
@@ -190,21 +191,25 @@ static unsigned lights_in_lanes(rtl_tracer *tr, rtl_queues *q, const rtl_path *p
         LANE(p, k, h->p), LANE(n, k, h->n), LANE(ng, k, h->ng), LANE(wo, k, h->wo);
         LANE(kd, k, f->kd), LANE(ks, k, f->ks), LANE(weight, k, v3_mul(paths[from[k]].weight, kept[from[k]]));
         in.exponent[k] = f->exponent;
-        in.ks_on |= (unsigned)(f->lobe_ks != 0) << k;
     }
-    for (unsigned m = ll->taken; m; m &= m - 1) {
+    for (unsigned m = taken; m; m &= m - 1) {
         int i = __builtin_ctz(m);
         const rtl_light *l = &sc->lights[i];
-        for (int k = 0; k < RTL_DIRECT_LANES; k++) {
-            int j = from[k];
+        /* The points of the hits done, drawn once each; the other lanes copy the first's. */
+        for (unsigned d = lanes; d; d &= d - 1) {
+            int k = __builtin_ctz(d);
             rtl_light_sample ls;
             if (i < RTL_DRAWN_MAX && drawn_lights >> i & 1)
-                ls = drawn[j][i];
+                ls = drawn[k][i];
             else
-                tr->sampler = samplers[j], ls = rtl_light_draw(tr, &s[j], l, 1, 0, DIMS);
+                tr->sampler = samplers[k], ls = rtl_light_draw(tr, &s[k], l, 1, 0, DIMS);
             LANE(at, k, rtl_vec3_of(ls.at)), LANE(intensity, k, rtl_vec3_of(ls.intensity));
         }
+        for (unsigned d = ~lanes & ((1u << RTL_DIRECT_LANES) - 1); d; d &= d - 1)
+            for (int c = 0, k = __builtin_ctz(d); c < 3; c++)
+                in.at[c][k] = in.at[c][k0], in.intensity[c][k] = in.intensity[c][k0];
         ll->front[i] = rtl_direct_lanes_run(samplers[k0]->isa, &in, lanes, &ll->out[i]);
+        ll->kind[i] = l->type->flags & RTL_LIGHT_DELTA ? RTL_RAY_SHADOW : RTL_RAY_AREA_SHADOW;
     }
 #undef LANE
     return lanes;
@@ -212,8 +217,7 @@ static unsigned lights_in_lanes(rtl_tracer *tr, rtl_queues *q, const rtl_path *p
 
 /* Hit k's segments from lights_in_lanes, queued in the lights' order (as
  * its shading would queue them). */
-static void queue_lanes(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, const rtl_surface *s, int k,
-                        const lane_lights *ll)
+static void queue_lanes(rtl_queues *q, const rtl_path *p, const rtl_surface *s, int k, const lane_lights *ll)
 {
     for (unsigned m = ll->taken; m; m &= m - 1) {
         int i = __builtin_ctz(m);
@@ -225,8 +229,7 @@ static void queue_lanes(const rtl_tracer *tr, rtl_queues *q, const rtl_path *p, 
         sh->seg.d = v3(o->d[0][k], o->d[1][k], o->d[2][k]);
         sh->seg.time = s->time;
         sh->light = v3(o->light[0][k], o->light[1][k], o->light[2][k]);
-        sh->slot = p->slot, sh->key = (uint32_t)i;
-        sh->kind = tr->scene->lights[i].type->flags & RTL_LIGHT_DELTA ? RTL_RAY_SHADOW : RTL_RAY_AREA_SHADOW;
+        sh->slot = p->slot, sh->key = (uint32_t)i, sh->kind = ll->kind[i];
     }
 }
 
@@ -242,7 +245,7 @@ shade_each(rtl_tracer *tr, rtl_queues *q, const rtl_path *paths, rtl_surface *s,
         int k = __builtin_ctz(m);
         tr->sampler = samplers[k];
         if (laned >> k & 1)
-            queue_lanes(tr, q, &paths[k], &s[k], k, ll);
+            queue_lanes(q, &paths[k], &s[k], k, ll);
         rtl_vec3 c = shade_bsdf(tr, q, &paths[k], &s[k], &b[k], v3_mul(paths[k].weight, kept[k]), drawn[k],
                                 lit >> k & 1 ? lights : 0, laned >> k & 1);
         out[k] = v3_mul(c, kept[k]);
@@ -251,7 +254,7 @@ shade_each(rtl_tracer *tr, rtl_queues *q, const rtl_path *paths, rtl_surface *s,
 
 /* shade_each with the packet's light in lanes, where lights_in_lanes
  * takes it (returns 1; else 0 and nothing is shaded). Out of line, with
- * the lanes' 2 KiB on its own frame: the packets that shade without
+ * the lanes' 4.6 KiB on its own frame: the packets that shade without
  * them (every packet of most scenes) run the code they ran before. */
 static __attribute__((noinline)) int shade_in_lanes(rtl_tracer *tr, rtl_queues *q, const rtl_path *paths,
                                                     rtl_surface *s, const rtl_bsdf *b, const rtl_vec3 *kept,
