@@ -29,7 +29,7 @@ if course_scenes_hw5 == ''
   course_scenes_hw5 = meson.project_source_root() / '..' / 'shared' / 'scenes' / 'course' / 'hw5'
 endif
 
-conformance = executable('conformance', 'c/conformance.c', dependencies : [core_dep],
+conformance = executable('conformance', 'c/conformance.c', dependencies : [core_dep, omp_dep],
   c_args : ['-DRTLAB_SOURCE_ROOT="@0@"'.format(meson.project_source_root())])
 test('conformance', conformance, suite : 'conformance', timeout : 3600, is_parallel : false,
   env : {'RTLAB_COURSE_SCENES_DEFAULT' : course_scenes,

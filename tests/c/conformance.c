@@ -57,13 +57,15 @@
  *                        references being made at the full count
  *   RTLAB_GATE_SPP       samples per pixel of the HW3 structure gate (2)
  *   RTLAB_ACCEL          accelerator whose renders are compared with the
- *                        references (default bvh-sah)
+ *                        references (default bvh-wide)
  *   RTLAB_GATE           1 (default) or 0: run the accelerator gate
- *   RTLAB_MAX_COST       rays x primitives above which naive and mesh-aabb,
- *                        which test every primitive, render no full image of a
- *                        scene (default 1e10; the rays are those of the
- *                        reference structure's render at the gate's settings);
- *                        the ray sample still covers them
+ *   RTLAB_MAX_COST       primitive tests above which a structure renders no
+ *                        full image of a scene (default 1e10): the rays of the
+ *                        reference structure's render at the gate's settings
+ *                        times every primitive for naive and mesh-aabb, which
+ *                        test them all, and times the structure's tests per
+ *                        camera ray on a sample of pixels for the others; the
+ *                        ray sample still covers them
  *   RTLAB_RAY_SAMPLE     camera rays per image in the ray sample (default 20000)
  *   RTLAB_CONFORMANCE_OUT  folder to write the renders to (optional)
  */
@@ -193,23 +195,52 @@ static double gate_ray_count(rtl_scene *s, int cam)
     return rays;
 }
 
-/* Every other accelerator must produce the same bytes; the brute-force
- * ones only where the scene is small enough to render that way. For HW3,
+/* The primitive tests a camera ray costs the named structure, on a grid
+ * of about 1,000 of the camera's pixels at time 0. */
+static double tests_per_ray(rtl_scene *s, int cam, const char *accel)
+{
+    const rtl_build_options opt = {.split_axis = RTL_AXIS_LONGEST, .sah_bins = 16};
+    rtl_accel *acc = rtl_accel_build(rtl_accel_find(accel), s->ctx->geom, &opt);
+    const rtl_camera *c = &s->cameras[cam];
+    long npix = (long)c->width * c->height, step = npix / 1000 > 0 ? npix / 1000 : 1, n = 0;
+    rtl_counters k = {0};
+    for (long p = 0; acc && p < npix; p += step, n++) {
+        rtl_ray r = rtl_camera_ray(c, (int)(p % c->width), (int)(p / c->width));
+        rtl_query q = {.tmin = 0.0f, .tmax = INFINITY, .counters = &k};
+        rtl_hit h;
+        rtl_accel_closest(acc, &r, &q, &h);
+    }
+    rtl_accel_release(acc);
+    return n ? (double)k.prim_tests / (double)n : 0.0;
+}
+
+/* Every other accelerator must produce the same bytes, but for those whose
+ * full image would cost more than RTLAB_MAX_COST primitive tests: naive
+ * and mesh-aabb priced at every primitive a ray (they test all, or all of
+ * every mesh whose box it enters), the others at their tests per camera
+ * ray on a sample of pixels (a uniform grid over a small dense mesh in a
+ * big room tests thousands: ton_Roosendaal_smooth). For HW3,
  * want is the reference structure's render at the gate's samples, and the
  * other instance layout and motion mode must give it too. */
 static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
 {
     const char *name = rtl_scene_camera_image_name(s, cam);
-    double cost = gate_ray_count(s, cam) * (double)rtl_scene_primitive_count(s);
+    double rays = gate_ray_count(s, cam), cost = rays * (double)rtl_scene_primitive_count(s);
     size_t n = (size_t)want->width * want->height * 3;
     static const char *const hw3_variants[][2] = {{NULL, NULL}, {"instances", "flatten"}, {"motion", "lerp"}};
+    double tests = 0; /* the structure's price, found at its first variant */
     for (int a = 0, k = 0; a < rtl_accel_count(); k = in_hw3 && k + 1 < 3 ? k + 1 : (a++, 0)) {
         const char *other = rtl_accel_name(a);
-        if ((!strcmp(other, ref_accel) && !k) || !strcmp(other, "auto"))
+        if (!strcmp(other, "auto"))
             continue;
-        if ((!strcmp(other, "naive") || !strcmp(other, "mesh-aabb")) && cost > max_cost) {
-            printf("pend  %-36s %-10s %.1e ray-primitives is over RTLAB_MAX_COST (rays sampled below)\n", name,
-                   other, cost);
+        if (!k)
+            tests = !strcmp(other, "naive") || !strcmp(other, "mesh-aabb") ? cost
+                                                                           : rays * tests_per_ray(s, cam, other);
+        if (!strcmp(other, ref_accel) && !k)
+            continue;
+        if (tests > max_cost) {
+            printf("pend  %-36s %-10s %.1e primitive tests is over RTLAB_MAX_COST (rays sampled below)\n", name,
+                   other, tests);
             pending++;
             continue;
         }
@@ -262,6 +293,8 @@ static int sample_naive(rtl_scene *s, int cam, const rtl_accel *naive, sampled *
     if (!sm->rays || !sm->found || !sm->hits || !sm->origins || !sm->blocked)
         return 0;
     const rtl_tracer tr = {.scene = s, .geom = s->ctx->geom, .accel = naive, .stage = RTL_STAGE_GLOSSY};
+    /* Each ray on its own: naive tests every primitive, so both cores. */
+#pragma omp parallel for schedule(dynamic, 64)
     for (long i = 0; i < n; i++) {
         long p = i * step;
         rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
@@ -311,13 +344,14 @@ static int hit_light(const rtl_scene *s, const rtl_hit *h)
  * seen from below, and 14 closest hits, of 85,086 queries). */
 static long gate_variant_rays(const rtl_scene *s, const sampled *sm, const rtl_accel *acc, int exact, long *rays)
 {
-    long bad = 0, nl = light_count(s) > 0 ? light_count(s) : 1;
+    long bad = 0, traced = 0, nl = light_count(s) > 0 ? light_count(s) : 1;
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : bad, traced)
     for (long i = 0; i < sm->n; i++) {
         rtl_query q = {.tmin = 0.0f, .tmax = INFINITY};
         rtl_hit got;
         int hit = rtl_accel_closest(acc, &sm->rays[i], &q, &got);
         const rtl_hit *w = &sm->hits[i];
-        ++*rays;
+        ++traced;
         if (hit != sm->found[i] || (hit && (w->prim != got.prim || w->t != got.t))) {
             bad++;
             continue;
@@ -329,9 +363,10 @@ static long gate_variant_rays(const rtl_scene *s, const sampled *sm, const rtl_a
             rtl_ray sr = {o, v3_sub(rtl_light_centre(&s->lights[l], o), o), sm->rays[i].time};
             rtl_query sq = {.tmin = 0.0f, .tmax = 1.0f};
             bad += rtl_accel_any(acc, &sr, &sq) != sm->blocked[i * nl + l];
-            ++*rays;
+            ++traced;
         }
     }
+    *rays += traced;
     return bad;
 }
 
@@ -721,7 +756,9 @@ int main(void)
         hw3_spp = atoi(getenv("RTLAB_HW3_SPP")) > 0 ? atoi(getenv("RTLAB_HW3_SPP")) : 0;
     if (getenv("RTLAB_GATE_SPP") && atoi(getenv("RTLAB_GATE_SPP")) > 0)
         gate_spp = atoi(getenv("RTLAB_GATE_SPP"));
-    ref_accel = getenv("RTLAB_ACCEL") ? getenv("RTLAB_ACCEL") : "bvh-sah";
+    /* The fastest structure: every other must give its bytes, so the choice
+     * moves no check, and bvh-sah's HW3 renders took twice as long. */
+    ref_accel = getenv("RTLAB_ACCEL") ? getenv("RTLAB_ACCEL") : "bvh-wide";
     out_dir = getenv("RTLAB_CONFORMANCE_OUT");
     gate = !getenv("RTLAB_GATE") || strcmp(getenv("RTLAB_GATE"), "0");
     max_cost = getenv("RTLAB_MAX_COST") ? atof(getenv("RTLAB_MAX_COST")) : 1e10;
