@@ -22,6 +22,7 @@ rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_param
     pl.min_spp = p->adaptive_min > 0 ? (uint32_t)p->adaptive_min : 1;
     pl.window = p->adaptive_window > 0 ? p->adaptive_window : 0;
     pl.isa = rtl_cpu_best();
+    pl.moments = pl.adaptive > 0.0f ? RTL_MOMENTS_CLAMPED : pl.spp > 1 ? RTL_MOMENTS_VARIANCE : RTL_MOMENTS_NONE;
     return pl;
 }
 
@@ -85,20 +86,27 @@ void rtl_pixel_sample_rays(const rtl_camera *cam, const rtl_pixel_plan *pl, rtl_
     rtl_camera_rays_at(cam, pl->isa, n, fx, fy, lu, lv, t, out);
 }
 
-void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c)
+void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c, int moments)
 {
     if (!(isfinite(c.x) && isfinite(c.y) && isfinite(c.z))) {
         ps->nonfinite++;
         c = v3(0, 0, 0);
     }
     ps->sum = ps->n ? v3_add(ps->sum, c) : c;
+    ps->n++;
+    if (moments == RTL_MOMENTS_NONE)
+        return;
     const rtl_real v[3] = {c.x, c.y, c.z};
     for (int k = 0; k < 3; k++) {
-        double x = (double)v[k], cl = x < 0.0 ? 0.0 : x > 255.0 ? 255.0 : x;
+        double x = (double)v[k];
         ps->s1[k] += x, ps->s2[k] += x * x;
+    }
+    if (moments != RTL_MOMENTS_CLAMPED)
+        return;
+    for (int k = 0; k < 3; k++) {
+        double x = (double)v[k], cl = x < 0.0 ? 0.0 : x > 255.0 ? 255.0 : x;
         ps->c1[k] += cl, ps->c2[k] += cl * cl;
     }
-    ps->n++;
 }
 
 /* The sample variance over n of sums s1, s2 of n values: the variance of

@@ -20,6 +20,7 @@ typedef struct rtl_pixel_plan {
     uint32_t min_spp;  /* adaptive: the first round's */
     int window;        /* adaptive: the neighbourhood's radius (0: the pixel alone) */
     int isa; /* the instruction set of the camera's and the samplers' lanes and tables: the CPU's best, once */
+    int moments; /* what the pixels' sums keep beyond their sum (rtl_pixel_moments) */
 } rtl_pixel_plan;
 
 rtl_pixel_plan rtl_pixel_plan_make(const rtl_camera *cam, const rtl_render_params *p, int moving);
@@ -47,10 +48,18 @@ typedef struct rtl_pixel_sums {
     uint32_t nonfinite; /* samples that were NaN or infinite, taken as black */
 } rtl_pixel_sums;
 
-/* One more sample, of colour c, into ps; a NaN or infinite one is counted
- * and taken as black, as pbrt does, so that one bad sample neither turns
- * the pixel's mean into NaN nor goes unseen. */
-void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c);
+/* What a pixel's sums keep beyond their sum and count: the moments of the
+ * variance plane (a sampled render's) and those of the clamped values
+ * (adaptive sampling's test). At one sample a pixel neither is read, and
+ * their twelve double sums were 5 % of a render's instructions (hw1
+ * simple, callgrind). */
+enum rtl_pixel_moments { RTL_MOMENTS_NONE, RTL_MOMENTS_VARIANCE, RTL_MOMENTS_CLAMPED };
+
+/* One more sample, of colour c, into ps, with the moments a plan's
+ * `moments` asks for; a NaN or infinite one is counted and taken as
+ * black, as pbrt does, so that one bad sample neither turns the pixel's
+ * mean into NaN nor goes unseen. */
+void rtl_pixel_add(rtl_pixel_sums *ps, rtl_vec3 c, int moments);
 
 /* Whether the standard error of the pixel's clamped mean is above target
  * (levels of 255) in some channel. */

@@ -207,7 +207,8 @@ static void run_block(rtl_tracer *tr, rtl_wave *w, const rtl_camera *cam, const 
     run_paths(tr, w);
     for (uint32_t i = i0; i < i1; i++)
         for (unsigned m = pixels; m; m &= m - 1)
-            rtl_pixel_add(&sums[__builtin_ctz(m)], clamped(tr, w->colour[(i - i0) * BLOCK + (uint32_t)__builtin_ctz(m)]));
+            rtl_pixel_add(&sums[__builtin_ctz(m)], clamped(tr, w->colour[(i - i0) * BLOCK + (uint32_t)__builtin_ctz(m)]),
+                          pl->moments);
 }
 
 void rtl_wave_free(rtl_wave *w)
@@ -270,7 +271,7 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *
         for (uint32_t i = ps->n; i < upto; i++) {
             rtl_path p = {rtl_pixel_sample_ray(cam, pl, tr->sampler, x, y, i), v3(RTL_R(1.0), RTL_R(1.0), RTL_R(1.0)),
                           RTL_AIR, 0, 0, RTL_RAY_PRIMARY, RTL_R(0.0), v3(0, 0, 0), v3(0, 0, 0)};
-            rtl_pixel_add(ps, clamped(tr, rtl_integrator_radiance(tr, &p)));
+            rtl_pixel_add(ps, clamped(tr, rtl_integrator_radiance(tr, &p)), pl->moments);
         }
         return;
     }
@@ -280,7 +281,7 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *
             w->now[k].n = 0;
         start_sample(w, 0, rtl_pixel_sample_ray(cam, pl, &w->ps[0], x, y, i));
         run_paths(&t, w);
-        rtl_pixel_add(ps, clamped(tr, w->colour[0]));
+        rtl_pixel_add(ps, clamped(tr, w->colour[0]), pl->moments);
     }
 }
 

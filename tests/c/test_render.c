@@ -572,9 +572,9 @@ static void a_nonfinite_sample_is_counted_and_taken_as_black(void **state)
 {
     (void)state;
     rtl_pixel_sums ps = {0};
-    rtl_pixel_add(&ps, v3(NAN, 1, 1));
-    rtl_pixel_add(&ps, v3(4, 2, INFINITY));
-    rtl_pixel_add(&ps, v3(3, 3, 3));
+    rtl_pixel_add(&ps, v3(NAN, 1, 1), RTL_MOMENTS_VARIANCE);
+    rtl_pixel_add(&ps, v3(4, 2, INFINITY), RTL_MOMENTS_VARIANCE);
+    rtl_pixel_add(&ps, v3(3, 3, 3), RTL_MOMENTS_VARIANCE);
     assert_int_equal(ps.nonfinite, 2);
     assert_int_equal(ps.n, 3);
     struct rtl_image *img = rtl_image_alloc(1, 1);
