@@ -15,14 +15,14 @@
 static void uniform_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0,
                          int x1, int y1, void *img)
 {
-    rtl_wave *w = rtl_wave_new(tr, pl, RTL_WAVE_STRATA);
+    rtl_wave *w = rtl_wave_for_tile(tr, pl, RTL_WAVE_STRATA);
     for (int y = y0; y < y1; y++)
         for (int x = x0; x < x1; x++) {
             rtl_pixel_sums ps = {0};
             rtl_pixel_add_samples(tr, w, cam, pl, x, y, pl->spp, &ps);
             rtl_pixel_store(img, x, y, &ps);
         }
-    rtl_wave_free(w);
+    rtl_wave_done(tr, w);
 }
 
 /* The camera's path tracer, each setting that is not "scene" in place of

@@ -55,9 +55,10 @@ typedef struct rtl_tracer {
     rtl_real footprint_scale;
     rtl_light_options light_opt; /* what every light is asked with: stage, bugs, env-sampler */
     rtl_path_options path; /* the path tracer's estimators (integrators/path.c), the camera's */
-    /* NULL, or where the thread keeps its wavefront wave from one tile to
-     * the next (render/tiles.c frees it): made once a render, not once a
-     * tile, its pages faulted in and zeroed once. */
+    /* NULL, or where the thread keeps its wave from one tile to the next,
+     * on either render path (rtl_wave_for_tile; render/tiles.c frees it):
+     * made once a render, not once a tile, its pages faulted in and zeroed
+     * once. */
     struct rtl_wave **wave;
 } rtl_tracer;
 

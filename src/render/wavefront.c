@@ -264,6 +264,22 @@ rtl_wave *rtl_wave_new(const rtl_tracer *tr, const rtl_pixel_plan *pl, int flags
     return w;
 }
 
+rtl_wave *rtl_wave_for_tile(const rtl_tracer *tr, const rtl_pixel_plan *pl, int flags)
+{
+    if (tr->wave && *tr->wave)
+        return *tr->wave;
+    rtl_wave *w = rtl_wave_new(tr, pl, flags);
+    if (tr->wave)
+        *tr->wave = w;
+    return w;
+}
+
+void rtl_wave_done(const rtl_tracer *tr, rtl_wave *w)
+{
+    if (!tr->wave)
+        rtl_wave_free(w);
+}
+
 void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *cam, const rtl_pixel_plan *pl, int x,
                            int y, uint32_t upto, rtl_pixel_sums *ps)
 {
@@ -288,9 +304,7 @@ void rtl_pixel_add_samples(const rtl_tracer *tr, rtl_wave *w, const rtl_camera *
 void rtl_wavefront_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_pixel_plan *pl, int x0, int y0, int x1,
                         int y1, void *img)
 {
-    rtl_wave *w = tr->wave && *tr->wave ? *tr->wave : rtl_wave_new(tr, pl, RTL_WAVE_BLOCK | RTL_WAVE_STRATA);
-    if (tr->wave)
-        *tr->wave = w; /* kept for the thread's next tile */
+    rtl_wave *w = rtl_wave_for_tile(tr, pl, RTL_WAVE_BLOCK | RTL_WAVE_STRATA);
     rtl_tracer t = *tr;
     for (int by = y0; by < y1; by += BH)
         for (int bx = x0; bx < x1; bx += BW) {
@@ -308,6 +322,5 @@ void rtl_wavefront_tile(const rtl_tracer *tr, const rtl_camera *cam, const rtl_p
                 rtl_pixel_store(img, bx + j % BW, by + j / BW, &sums[j]);
             }
         }
-    if (!tr->wave)
-        rtl_wave_free(w);
+    rtl_wave_done(tr, w);
 }

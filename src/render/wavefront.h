@@ -19,6 +19,14 @@ enum { RTL_WAVE_BLOCK = 1, RTL_WAVE_STRATA = 2 };
 rtl_wave *rtl_wave_new(const rtl_tracer *tr, const rtl_pixel_plan *pl, int flags);
 void rtl_wave_free(rtl_wave *w);
 
+/* The wave for a tile: the one the thread kept from its last tile (the
+ * tracer's `wave`, which rtl_render_tiles frees), or a new one made with
+ * flags, kept there; without a slot, a new one that rtl_wave_done frees.
+ * Making one a tile, its arrays zeroed and its tables set up, was 1.6 %
+ * of spheres_dof's instructions (docs/performance.md, item 12). */
+rtl_wave *rtl_wave_for_tile(const rtl_tracer *tr, const rtl_pixel_plan *pl, int flags);
+void rtl_wave_done(const rtl_tracer *tr, rtl_wave *w);
+
 /* Traces pixel (x, y)'s samples ps->n .. upto-1 into ps, a sample at a
  * time through w (made without RTL_WAVE_BLOCK), each sample's terms summed as the
  * wavefront render sums them. w NULL (no memory for one): each path depth
