@@ -251,28 +251,46 @@ static rtl_ray timed_ray(void)
 static const rtl_build_options opt_longest = {.split_axis = RTL_AXIS_LONGEST, .sah_bins = 16};
 static const rtl_build_options opt_random = {.split_axis = RTL_AXIS_RANDOM, .sah_bins = 16};
 
-/* The structure's packet queries on n rays sharing q (a random subset of
- * them active) against naive a ray at a time. */
-static void gate_packet(const rtl_accel *naive, const rtl_accel *acc, const rtl_ray *rays, int n, const rtl_query *q,
-                        const char *label, int i)
+/* ---- naive's answers ---------------------------------------------------
+ * A gate's rays and naive's answers on them, worked out once for every
+ * structure and variant checked on them: naive's queries, made again for
+ * each, were 87 % of this file's time (perf). */
+
+/* Packets: the last 16 rays as they came (incoherent) and a ray's
+ * coherent neighbours, every PACKET_EVERY rays; a structure without
+ * packet queries (one ray at a time, accel.c) takes the incoherent ones
+ * every SPARSE_EVERY rays only. */
+enum { PACKET_EVERY = 2 * RTL_RAYS_MAX, SPARSE_EVERY = 16 * RTL_RAYS_MAX };
+
+typedef struct gate_ray {
+    rtl_ray r;
+    float tmax;
+    int found[2], any[2]; /* [watertight] */
+    rtl_hit want[2];
+} gate_ray;
+
+typedef struct gate_packet {
+    rtl_ray rays[RTL_RAYS_MAX];
+    rtl_query q;
+    unsigned active, found, any;
+    rtl_hit want[RTL_RAYS_MAX];
+    int at;       /* the ray it came with */
+    int coherent; /* 16 rays about one, else 16 as they came */
+} gate_packet;
+
+typedef struct gate_rays {
+    int n, npackets, cull, hits;
+    gate_ray *rays;
+    gate_packet *packets;
+} gate_rays;
+
+/* The query of a gate's ray, without or with the watertight test. */
+static rtl_query gate_query(const rtl_ray *r, float tmax, int cull, int wt)
 {
-    unsigned active = ((1u << n) - 1) & ((unsigned)(frand(0, 1) * 65536.0f) | (frand(0, 1) < 0.5f ? 0xffffu : 1u));
-    rtl_hit got[RTL_RAYS_MAX];
-    unsigned found = rtl_accel_closest_n(acc, rays, active, q, got), any = rtl_accel_any_n(acc, rays, active, q);
-    if ((found | any) & ~active)
-        fail_msg("%s packet at ray %d: a ray outside the packet answered", label, i);
-    for (int j = 0; j < n; j++) {
-        if (!(active >> j & 1))
-            continue;
-        rtl_hit want;
-        int w = rtl_accel_closest(naive, &rays[j], q, &want), h = found >> j & 1;
-        if (w != h || (w && (want.prim != got[j].prim || want.t != got[j].t || want.inst != got[j].inst)))
-            fail_msg("%s%s packet at ray %d, lane %d: naive %s prim %u t %.9g, got %s prim %u t %.9g", label,
-                     q->watertight ? " watertight" : "", i, j, w ? "hit" : "miss", want.prim, want.t,
-                     h ? "hit" : "miss", got[j].prim, got[j].t);
-        if (rtl_accel_any(naive, &rays[j], q) != (int)(any >> j & 1))
-            fail_msg("%s packet at ray %d, lane %d: any-hit differs from naive", label, i, j);
-    }
+    rtl_query q = {.tmin = 0.0f, .tmax = tmax, .cull = cull, .watertight = wt};
+    if (wt)
+        q.shear = rtl_tri_shear_make(r);
+    return q;
 }
 
 /* 16 rays about r, as a pixel block's camera rays or a tile's shadow rays
@@ -290,57 +308,116 @@ static void coherent_packet(const rtl_ray *r, rtl_ray *out)
     }
 }
 
-/* Checks one accelerator against naive on nrays rays; returns how many
- * rays hit anything. */
-static int gate_built(const rtl_accel *naive, const rtl_accel *acc, const gate_variant *v, int nrays,
-                      rtl_ray (*ray)(void), int cull)
+/* A packet of rays sharing q, a random subset of them active, with
+ * naive's answers a ray at a time. */
+static void packet_answers(const rtl_accel *naive, const rtl_ray *rays, const rtl_query *q, int at, int coherent,
+                           gate_packet *p)
 {
-    int hits = 0;
-    rtl_ray packet[RTL_RAYS_MAX];
-    for (int i = 0; i < nrays; i++) {
-        rtl_ray r = ray();
-        packet[i % RTL_RAYS_MAX] = r;
-        float tmax = frand(0, 1) < 0.5f ? INFINITY : frand(0.1f, 20.0f);
-        /* Both triangle tests: every structure must match naive with either. */
-        for (int wt = 0; wt < 2; wt++) {
-            rtl_query q = {.tmin = 0.0f, .tmax = tmax, .cull = cull, .watertight = wt};
-            if (wt)
-                q.shear = rtl_tri_shear_make(&r);
-            rtl_hit want = {0, 0, 0, RTL_NO_PRIM, RTL_NO_INST}, got = {0, 0, 0, RTL_NO_PRIM, RTL_NO_INST};
-            int w = rtl_accel_closest(naive, &r, &q, &want), h = rtl_accel_closest(acc, &r, &q, &got);
-            if (w != h || (w && (want.prim != got.prim || want.t != got.t)))
-                fail_msg("%s%s ray %d: naive %s prim %u t %.9g, got %s prim %u t %.9g", v->label,
-                         wt ? " watertight" : "", i, w ? "hit" : "miss", want.prim, want.t, h ? "hit" : "miss",
-                         got.prim, got.t);
-            if (rtl_accel_any(naive, &r, &q) != rtl_accel_any(acc, &r, &q))
-                fail_msg("%s%s ray %d: any-hit differs from naive", v->label, wt ? " watertight" : "", i);
-            hits += w && !wt;
-            /* Packets: now and then the last 16 rays as they came
-             * (incoherent), and a ray's coherent neighbours; a structure
-             * without packet queries (one ray at a time, accel.c) rarely. */
-            if (wt)
-                continue;
-            int every = acc->q.closest_n ? 2 * RTL_RAYS_MAX : 16 * RTL_RAYS_MAX;
-            if (i % every == RTL_RAYS_MAX - 1)
-                gate_packet(naive, acc, packet, RTL_RAYS_MAX, &q, v->label, i);
-            if (acc->q.closest_n && i % every == 0) {
-                rtl_ray near[RTL_RAYS_MAX];
-                coherent_packet(&r, near);
-                gate_packet(naive, acc, near, RTL_RAYS_MAX, &q, v->label, i);
-            }
+    memcpy(p->rays, rays, sizeof p->rays);
+    p->q = *q, p->at = at, p->coherent = coherent;
+    p->active = (unsigned)(frand(0, 1) * 65536.0f) | (frand(0, 1) < 0.5f ? 0xffffu : 1u);
+    p->active &= (1u << RTL_RAYS_MAX) - 1;
+    p->found = p->any = 0;
+    for (int j = 0; j < RTL_RAYS_MAX; j++)
+        if (p->active >> j & 1) {
+            p->found |= (unsigned)rtl_accel_closest(naive, &rays[j], q, &p->want[j]) << j;
+            p->any |= (unsigned)rtl_accel_any(naive, &rays[j], q) << j;
         }
-    }
-    return hits;
 }
 
-static int gate_one(const rtl_geometry *g, const rtl_accel *naive, const gate_variant *v, const rtl_accel_type *t,
-                    int nrays, rtl_ray (*ray)(void), int cull)
+/* nrays rays of `ray` (any tmax, or a random one), the packets made of
+ * them, and naive's answers on both. */
+static gate_rays gate_rays_make(const rtl_accel *naive, int nrays, rtl_ray (*ray)(void), int cull)
 {
-    rtl_accel *acc = rtl_accel_build(t, g, &v->opt);
-    if (!acc)
-        fail_msg("%s: %s", v->label, rtl_get_error_message());
-    int hits = gate_built(naive, acc, v, nrays, ray, cull);
-    rtl_accel_release(acc);
+    gate_rays g = {nrays, 0, cull, 0, calloc((size_t)nrays + 1, sizeof(gate_ray)),
+                   calloc((size_t)(2 * (nrays / PACKET_EVERY + 1)), sizeof(gate_packet))};
+    assert_true(g.rays && g.packets);
+    rtl_ray last[RTL_RAYS_MAX];
+    for (int i = 0; i < nrays; i++) {
+        gate_ray *x = &g.rays[i];
+        x->r = ray();
+        x->tmax = frand(0, 1) < 0.5f ? INFINITY : frand(0.1f, 20.0f);
+        for (int wt = 0; wt < 2; wt++) {
+            rtl_query q = gate_query(&x->r, x->tmax, cull, wt);
+            x->found[wt] = rtl_accel_closest(naive, &x->r, &q, &x->want[wt]);
+            x->any[wt] = rtl_accel_any(naive, &x->r, &q);
+        }
+        g.hits += x->found[0];
+        last[i % RTL_RAYS_MAX] = x->r;
+        rtl_query q = gate_query(&x->r, x->tmax, cull, 0);
+        if (i % PACKET_EVERY == RTL_RAYS_MAX - 1)
+            packet_answers(naive, last, &q, i, 0, &g.packets[g.npackets++]);
+        if (i % PACKET_EVERY == 0) {
+            rtl_ray near[RTL_RAYS_MAX];
+            coherent_packet(&x->r, near);
+            packet_answers(naive, near, &q, i, 1, &g.packets[g.npackets++]);
+        }
+    }
+    return g;
+}
+
+static void gate_rays_free(gate_rays *g)
+{
+    free(g->rays);
+    free(g->packets);
+}
+
+/* The structure's packet queries on p against naive's answers. */
+static void gate_packet_check(const rtl_accel *acc, const gate_packet *p, const char *label)
+{
+    rtl_hit got[RTL_RAYS_MAX];
+    unsigned found = rtl_accel_closest_n(acc, p->rays, p->active, &p->q, got);
+    unsigned any = rtl_accel_any_n(acc, p->rays, p->active, &p->q);
+    if ((found | any) & ~p->active)
+        fail_msg("%s packet at ray %d: a ray outside the packet answered", label, p->at);
+    for (int j = 0; j < RTL_RAYS_MAX; j++) {
+        if (!(p->active >> j & 1))
+            continue;
+        const rtl_hit *want = &p->want[j];
+        int w = p->found >> j & 1, h = found >> j & 1;
+        if (w != h || (w && (want->prim != got[j].prim || want->t != got[j].t || want->inst != got[j].inst)))
+            fail_msg("%s packet at ray %d, lane %d: naive %s prim %u t %.9g, got %s prim %u t %.9g", label, p->at, j,
+                     w ? "hit" : "miss", want->prim, want->t, h ? "hit" : "miss", got[j].prim, got[j].t);
+        if ((p->any >> j & 1) != (any >> j & 1))
+            fail_msg("%s packet at ray %d, lane %d: any-hit differs from naive", label, p->at, j);
+    }
+}
+
+/* Checks one accelerator against naive's answers on a gate's rays, each
+ * with both triangle tests (every structure must match naive with
+ * either), and on its packets; returns how many rays hit anything. */
+static int gate_built(const rtl_accel *acc, const gate_rays *g, const gate_variant *v)
+{
+    for (int i = 0; i < g->n; i++) {
+        const gate_ray *x = &g->rays[i];
+        for (int wt = 0; wt < 2; wt++) {
+            rtl_query q = gate_query(&x->r, x->tmax, g->cull, wt);
+            rtl_hit got = {0, 0, 0, RTL_NO_PRIM, RTL_NO_INST};
+            const rtl_hit *want = &x->want[wt];
+            int w = x->found[wt], h = rtl_accel_closest(acc, &x->r, &q, &got);
+            if (w != h || (w && (want->prim != got.prim || want->t != got.t)))
+                fail_msg("%s%s ray %d: naive %s prim %u t %.9g, got %s prim %u t %.9g", v->label,
+                         wt ? " watertight" : "", i, w ? "hit" : "miss", want->prim, want->t, h ? "hit" : "miss",
+                         got.prim, got.t);
+            if (x->any[wt] != rtl_accel_any(acc, &x->r, &q))
+                fail_msg("%s%s ray %d: any-hit differs from naive", v->label, wt ? " watertight" : "", i);
+        }
+    }
+    for (int k = 0; k < g->npackets; k++) {
+        const gate_packet *p = &g->packets[k];
+        if (acc->q.closest_n || (!p->coherent && p->at % SPARSE_EVERY == RTL_RAYS_MAX - 1))
+            gate_packet_check(acc, p, v->label);
+    }
+    return g->hits;
+}
+
+/* gate_built on one accelerator of naive's answers made here. */
+static int gate_with_naive(const rtl_accel *naive, const rtl_accel *acc, const gate_variant *v, int nrays,
+                           rtl_ray (*ray)(void), int cull)
+{
+    gate_rays g = gate_rays_make(naive, nrays, ray, cull);
+    int hits = gate_built(acc, &g, v);
+    gate_rays_free(&g);
     return hits;
 }
 
@@ -351,19 +428,23 @@ static int gate(const rtl_geometry *g, int nrays, rtl_ray (*ray)(void), int cull
 {
     rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g, opt);
     assert_non_null(naive);
-    int hits = 0;
-    uint64_t saved = rng_state;
+    gate_rays answers = gate_rays_make(naive, nrays, ray, cull);
+    rtl_accel_release(naive);
     for (int a = 0; a < rtl_accel_type_count(); a++) {
         const rtl_accel_type *t = rtl_accel_type_at(a);
         if (!strcmp(t->name, "naive") || t->choose || !strcmp(t->name, "embree"))
             continue;
         gate_variant v[GATE_MAX_VARIANTS];
         for (int k = 0, n = gate_variants(t, *opt, v); k < n; k++) {
-            rng_state = saved;
-            hits = gate_one(g, naive, &v[k], t, nrays, ray, cull);
+            rtl_accel *acc = rtl_accel_build(t, g, &v[k].opt);
+            if (!acc)
+                fail_msg("%s: %s", v[k].label, rtl_get_error_message());
+            gate_built(acc, &answers, &v[k]);
+            rtl_accel_release(acc);
         }
     }
-    rtl_accel_release(naive);
+    int hits = answers.hits;
+    gate_rays_free(&answers);
     return hits;
 }
 
@@ -409,7 +490,7 @@ static void a_leaf_s_spheres_hit_together_as_alone(void **state)
         struct rtl_scene *s = make_scene(0, 0, 0, 0, random_tri);
         for (uint32_t i = 0; i < n; i++)
             add_sphere(s, v3(frand(-1, 1), frand(-1, 1), frand(-1, 1)), frand(0.3f, 1.5f));
-        assert_true(gate_scene(s, 600, random_ray, 0, &opt_longest) > 50);
+        assert_true(gate_scene(s, 1000, random_ray, 0, &opt_longest) > 50);
         assert_true(gate_scene(s, 600, inner_ray, 0, &opt_longest) > 300);
         rtl_scene_destroy(s);
     }
@@ -640,7 +721,7 @@ static void refitted_trees_find_what_naive_finds(void **state)
         gate_variant v = {opt_longest, ""};
         snprintf(v.label, sizeof v.label, "%s refitted", t->name);
         rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g2, &opt_longest);
-        assert_true(gate_built(naive, a2, &v, 3000, random_ray, 0) > 300);
+        assert_true(gate_with_naive(naive, a2, &v, 3000, random_ray, 0) > 300);
         rtl_accel_release(naive);
         rtl_accel_release(a2);
         rtl_geometry_free(g2);
@@ -717,7 +798,7 @@ static void an_instance_that_only_moved_keeps_its_mesh_tree(void **state)
     rtl_geometry_free(g1);
     gate_variant v = {opt_longest, "bvh-sah moved instance"};
     rtl_accel *naive = rtl_accel_build(rtl_accel_find("naive"), g2, &opt_longest);
-    assert_true(gate_built(naive, a2, &v, 2000, random_ray, 0) > 200);
+    assert_true(gate_with_naive(naive, a2, &v, 2000, random_ray, 0) > 200);
     rtl_accel_release(naive), rtl_accel_release(a2);
     rtl_geometry_free(g2);
     rtl_scene_destroy(s);
