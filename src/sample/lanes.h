@@ -50,6 +50,22 @@ static inline uint32_t rtl_permute_mask(uint32_t n)
     return w;
 }
 
+/* All ones in the lanes where x < y, for x and y below 2^31 (the samplers'
+ * counts are at most 2^21: render.c), from a subtraction's sign: GCC 12
+ * lowers a comparison of vectors wider than the target's registers
+ * (AVX2's 8 lanes, SSE's 4) one lane at a time, through the stack, where
+ * it splits sums and shifts into whole registers; the comparisons were a
+ * third of the stratified sampler's instructions on AVX2 (callgrind). */
+static inline RTL_LANES_INLINE rtl_i32v rtl_lanes_below(rtl_u32v x, uint32_t y) { return (rtl_i32v)(x - y) >> 31; }
+
+/* All ones in the lanes whose bit of `lanes` is set, with no comparison
+ * (rtl_lanes_below): a set bit's value plus 2^31 - 1 has the sign bit. */
+static inline RTL_LANES_INLINE rtl_i32v rtl_lanes_of(unsigned lanes)
+{
+    const rtl_u32v bit = {1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768};
+    return (rtl_i32v)((bit & lanes) + 0x7fffffffu) >> 31;
+}
+
 static inline RTL_LANES_INLINE int rtl_lanes_any(rtl_i32v m)
 {
     rtl_u64v q = (rtl_u64v)m;
@@ -69,13 +85,13 @@ static inline RTL_LANES_INLINE rtl_u32v rtl_permute_lanes(rtl_u32v i, rtl_u32v k
     rtl_u32v got = i;
     while (rtl_lanes_any(todo)) {
         RTL_PERMUTE_STEPS(i, key, w);
-        rtl_i32v land = (rtl_i32v)(i < n) & todo;
+        rtl_i32v land = rtl_lanes_below(i, n) & todo;
         got = (got & ~(rtl_u32v)land) | (i & (rtl_u32v)land);
         todo &= ~land;
     }
     got += key & (n - 1); /* the rotation, as rtl_permute's */
-    got -= (rtl_u32v)(got >= n) & n;
-    got -= (rtl_u32v)(got >= n) & n;
+    got -= ~(rtl_u32v)rtl_lanes_below(got, n) & n;
+    got -= ~(rtl_u32v)rtl_lanes_below(got, n) & n;
     return got;
 }
 

@@ -29,7 +29,7 @@ static inline RTL_LANES_INLINE void fill_lanes(uint32_t n, uint32_t key, uint32_
         lane[k] = (uint32_t)k, keys[k] = key;
     for (uint32_t i0 = 0; i0 < n; i0 += RTL_LANES) {
         rtl_u32v i = lane + i0;
-        rtl_u32v got = rtl_permute_lanes(i, keys, n, (rtl_i32v)(i < n));
+        rtl_u32v got = rtl_permute_lanes(i, keys, n, rtl_lanes_below(i, n));
         __builtin_memcpy(out + i0, &got, sizeof got);
     }
 }

@@ -68,12 +68,6 @@ static inline RTL_LANES_INLINE rtl_u32v permute_index(uint32_t index, uint32_t n
     return n > 1 ? rtl_permute_lanes(i + index, key, n, todo) : i;
 }
 
-static inline RTL_LANES_INLINE rtl_i32v lanes_of(unsigned lanes)
-{
-    const rtl_u32v bit = {1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768};
-    return (rtl_i32v)((bit & lanes) != 0);
-}
-
 /* stratified_2d of each lane, as its scalar code does it. */
 static inline RTL_LANES_INLINE void lanes_2d(const rtl_pixel_sampler *s, unsigned lanes, uint32_t dim,
                                                            rtl_real *a, rtl_real *b)
@@ -83,7 +77,7 @@ static inline RTL_LANES_INLINE void lanes_2d(const rtl_pixel_sampler *s, unsigne
     dim_keys(s, s0->correlated, dim, &klo, &khi);
     rtl_u64v hlo = rtl_mix64_lanes(klo + s0->index), hhi = rtl_mix64_lanes(khi + s0->index);
     rtl_realv ja = rtl_unit24_lanes(hlo, hhi), jb = rtl_unit24_lanes(hlo << 24, hhi << 24), va, vb;
-    rtl_i32v todo = lanes_of(lanes);
+    rtl_i32v todo = rtl_lanes_of(lanes);
     rtl_u32v cell = permute_index(s0->index, s0->spp, rtl_lanes_low32(klo, khi), todo);
     if (s0->root) {
         rtl_u64v clo = __builtin_convertvector(__builtin_shufflevector(cell, cell, 0, 1, 2, 3, 4, 5, 6, 7), rtl_u64v);
@@ -114,7 +108,7 @@ static inline RTL_LANES_INLINE void lanes_1d(const rtl_pixel_sampler *s, unsigne
     const rtl_pixel_sampler *s0 = &s[__builtin_ctz(lanes)];
     rtl_u64v klo, khi;
     dim_keys(s, s0->correlated, dim, &klo, &khi);
-    rtl_u32v stratum = permute_index(s0->index, s0->spp, rtl_lanes_low32(klo, khi), lanes_of(lanes));
+    rtl_u32v stratum = permute_index(s0->index, s0->spp, rtl_lanes_low32(klo, khi), rtl_lanes_of(lanes));
     rtl_realv j = rtl_unit24_lanes(rtl_mix64_lanes(klo + s0->index), rtl_mix64_lanes(khi + s0->index));
     rtl_realv vv = (__builtin_convertvector((rtl_i32v)stratum, rtl_realv) + j) * s0->inv_spp;
     if (lanes == RTL_LANES_ALL) {
