@@ -48,7 +48,9 @@ static void hit_normals(const rtl_tracer *tr, const rtl_hit *h, const hit_on *on
     const rtl_geometry *g = tr->geom;
     uint32_t prim = h->prim;
     if (prim < g->ntris) {
-        *ng = world_normal(tr, on, rtl_tri_normal(&g->tris[on->stored]));
+        /* Without a transform or fast-math, the normal made at layout. */
+        *ng = on->xform || tr->fast ? world_normal(tr, on, rtl_tri_normal(&g->tris[on->stored]))
+                                    : g->tri_normals[on->stored];
         *ns = *ng;
         const rtl_tri_info *ti = &g->tri_info[on->stored];
         if (g->meshes[on->inst->mesh].smooth && tr->stage >= RTL_STAGE_SMOOTH) {

@@ -380,11 +380,13 @@ static int copy_sources(builder *b)
 
 static int make_tris(rtl_geometry *g)
 {
-    if (g->nstored && !(g->tris = rtl_alloc_large((size_t)g->nstored * sizeof *g->tris)))
+    if (g->nstored && (!(g->tris = rtl_alloc_large((size_t)g->nstored * sizeof *g->tris)) ||
+                       !(g->tri_normals = rtl_alloc_large((size_t)g->nstored * sizeof *g->tri_normals))))
         return 0;
     for (uint32_t t = 0; t < g->nstored; t++) {
         const uint32_t *vi = g->tri_info[t].vi;
         g->tris[t] = rtl_tri_geom_make(g->vertices[vi[0]], g->vertices[vi[1]], g->vertices[vi[2]]);
+        g->tri_normals[t] = v3_normalize(rtl_tri_normal(&g->tris[t]));
     }
     return 1;
 }
@@ -426,6 +428,7 @@ void rtl_geometry_free(rtl_geometry *g)
     free(g->vertices);
     free(g->normals);
     free(g->tris);
+    free(g->tri_normals);
     free(g->tri_info);
     free(g->tri_uv);
     free(g->instance_object);
@@ -460,7 +463,8 @@ uint32_t rtl_geometry_instance_of(const rtl_geometry *g, uint32_t id)
 double rtl_geometry_bytes(const rtl_geometry *g)
 {
     return (double)g->nvertices * sizeof *g->vertices + (double)g->nnormals * sizeof *g->normals +
-           (double)g->nstored * (sizeof *g->tris + sizeof *g->tri_info) + (double)g->nmeshes * sizeof *g->meshes +
+           (double)g->nstored * (sizeof *g->tris + sizeof *g->tri_normals + sizeof *g->tri_info) +
+           (double)g->nmeshes * sizeof *g->meshes +
            (double)g->ninstances * sizeof *g->instances + (double)g->nxforms * sizeof *g->xforms +
            (double)g->nspheres * (sizeof *g->spheres + sizeof *g->sphere_xform + sizeof *g->sphere_material) +
            (double)g->nplanes * (sizeof *g->planes + sizeof *g->plane_material);

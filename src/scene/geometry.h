@@ -58,6 +58,11 @@ typedef struct rtl_geometry {
     uint32_t nnormals;
 
     rtl_tri_geom *tris; /* Moller-Trumbore form of each stored triangle */
+    /* Each stored triangle's unit geometric normal, normalize(e1 x e2):
+     * the world normal of an untransformed one, made once, not at every
+     * hit, whose square root and division were the longest chain of a
+     * Cornell box hit's set-up (render/trace.c). */
+    rtl_vec3 *tri_normals;
     rtl_tri_info *tri_info;
     rtl_tri_uv *tri_uv; /* NULL: no texture coordinates in the scene */
     uint32_t nstored;
