@@ -233,9 +233,12 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
         const char *other = rtl_accel_name(a);
         if (!strcmp(other, "auto"))
             continue;
+        /* The reference made want, so its other layouts are affordable
+         * without a build to price them. */
         if (!k)
             tests = !strcmp(other, "naive") || !strcmp(other, "mesh-aabb") ? cost
-                                                                           : rays * tests_per_ray(s, cam, other);
+                    : !strcmp(other, ref_accel)                             ? 0.0
+                                                                            : rays * tests_per_ray(s, cam, other);
         if (!strcmp(other, ref_accel) && !k)
             continue;
         if (tests > max_cost) {
