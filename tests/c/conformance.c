@@ -233,14 +233,14 @@ static void gate_images(rtl_scene *s, int cam, const rtl_image *want)
         const char *other = rtl_accel_name(a);
         if (!strcmp(other, "auto"))
             continue;
-        /* The reference made want, so its other layouts are affordable
+        /* The reference made want: its other layouts are affordable
          * without a build to price them. */
-        if (!k)
-            tests = !strcmp(other, "naive") || !strcmp(other, "mesh-aabb") ? cost
-                    : !strcmp(other, ref_accel)                             ? 0.0
-                                                                            : rays * tests_per_ray(s, cam, other);
-        if (!strcmp(other, ref_accel) && !k)
+        if (!k && !strcmp(other, ref_accel)) {
+            tests = 0.0;
             continue;
+        }
+        if (!k)
+            tests = !strcmp(other, "naive") || !strcmp(other, "mesh-aabb") ? cost : rays * tests_per_ray(s, cam, other);
         if (tests > max_cost) {
             printf("pend  %-36s %-10s %.1e primitive tests is over RTLAB_MAX_COST (rays sampled below)\n", name,
                    other, tests);
