@@ -5,6 +5,8 @@
  *                  0: two SSE halves
  *   WIDE_Q         1: the tree's nodes are compressed (rtl_wide_qnode,
  *                  bvh-wide-q), decoded here; 0: float nodes
+ *   WIDE_512       1: AVX-512, whose 16 lanes hold a whole packet of rays
+ *                  in the hybrid walk (bvh_wide_packets.h)
  * No include guard: it is meant to be included more than once. */
 
 #if WIDE_AVX
@@ -397,16 +399,18 @@ static inline uint32_t KERNEL(order)(const NODE_T *n, unsigned hits, const float
 }
 
 /* Nearest child first; entries that lie beyond the closest hit when
- * popped are skipped. Inline: the world's walk is one per query, and its
- * call would cost as much as a node. */
+ * popped are skipped. From node `from` of t: its root, or the node where a
+ * packet's hybrid walk (bvh_wide_packets.h) leaves the ray alone. Inline:
+ * the world's walk is one per query, and its call would cost as much as a
+ * node. */
 static inline void KERNEL(walk_closest)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
-                                        const rtl_wide_ray *w, rtl_wide_closest *c)
+                                        const rtl_wide_ray *w, rtl_wide_closest *c, uint32_t from)
 {
     const KERNEL(box_ray) br = KERNEL(box_ray_make)(w->r);
     const VEC tmin = VSET1(w->q->tmin);
     KERNEL(entry) stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1];
     int sp = 0;
-    uint32_t ref = t->root;
+    uint32_t ref = from;
     for (;;) {
         if (!(ref & RTL_WIDE_LEAF)) {
             const NODE_T *n = &NODES(t)[ref];
@@ -443,7 +447,7 @@ static __attribute__((noinline)) void KERNEL(mesh_closest)(const rtl_wide *wd, c
     rtl_local l;
     rtl_instance_space(g, in->xform, &r, &q, &l);
     const rtl_wide_ray mw = {r, q, in->first - g->meshes[in->mesh].first, ob->index};
-    KERNEL(walk_closest)(wd, &wd->meshes[ob->tree], g, &mw, c);
+    KERNEL(walk_closest)(wd, &wd->meshes[ob->tree], g, &mw, c, wd->meshes[ob->tree].root);
 }
 
 static int KERNEL(closest)(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
@@ -451,7 +455,7 @@ static int KERNEL(closest)(const void *impl, const rtl_geometry *g, const rtl_ra
     const rtl_wide *wd = impl;
     rtl_wide_closest c = {hit, 0, q->tmax, 0, 0};
     const rtl_wide_ray w = {r, q, 0, RTL_NO_INST};
-    KERNEL(walk_closest)(wd, &wd->world, g, &w, &c);
+    KERNEL(walk_closest)(wd, &wd->world, g, &w, &c, wd->world.root);
     RTL_COUNT(q->counters, box_tests, c.boxes);
     RTL_COUNT(q->counters, prim_tests, c.prims);
     return c.found;
@@ -525,14 +529,15 @@ static inline int KERNEL(leaf_any)(const rtl_wide *wd, const rtl_wide_tree *t, c
     return 0;
 }
 
+/* From node `from` of t, as walk_closest. */
 static inline int KERNEL(walk_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
-                                   const rtl_wide_ray *w, uint64_t *boxes, uint64_t *prims)
+                                   const rtl_wide_ray *w, uint64_t *boxes, uint64_t *prims, uint32_t from)
 {
     const KERNEL(box_ray) br = KERNEL(box_ray_make)(w->r);
     const VEC tmin = VSET1(w->q->tmin), tmax = VSET1(w->q->tmax);
     uint32_t stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1];
     int sp = 0;
-    uint32_t ref = t->root;
+    uint32_t ref = from;
     for (;;) {
         if (!(ref & RTL_WIDE_LEAF)) {
             const NODE_T *n = &NODES(t)[ref];
@@ -567,7 +572,7 @@ static __attribute__((noinline)) int KERNEL(mesh_any)(const rtl_wide *wd, const 
     rtl_local l;
     rtl_instance_space(g, in->xform, &r, &q, &l);
     const rtl_wide_ray mw = {r, q, 0, ob->index};
-    return KERNEL(walk_any)(wd, &wd->meshes[ob->tree], g, &mw, boxes, prims);
+    return KERNEL(walk_any)(wd, &wd->meshes[ob->tree], g, &mw, boxes, prims, wd->meshes[ob->tree].root);
 }
 
 static int KERNEL(any)(const void *impl, const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
@@ -575,7 +580,7 @@ static int KERNEL(any)(const void *impl, const rtl_geometry *g, const rtl_ray *r
     const rtl_wide *wd = impl;
     uint64_t boxes = 0, prims = 0;
     const rtl_wide_ray w = {r, q, 0, RTL_NO_INST};
-    int hit = KERNEL(walk_any)(wd, &wd->world, g, &w, &boxes, &prims);
+    int hit = KERNEL(walk_any)(wd, &wd->world, g, &w, &boxes, &prims, wd->world.root);
     RTL_COUNT(q->counters, box_tests, boxes);
     RTL_COUNT(q->counters, prim_tests, prims);
     return hit;

@@ -10,6 +10,7 @@
 #include "accel/prim.h"
 #include "util/cpu.h"
 
+#define WIDE_512 0
 #define WIDE_Q 0
 #define WIDE_AVX 0
 #define KERNEL(name) name##_sse
@@ -47,6 +48,8 @@ const rtl_wide_kernels rtl_wide_avx2_q = {"avx2", closest_avx2_q, any_avx2_q, cl
 /* The AVX2 kernels again with AVX-512's encoding: 32 vector registers and
  * masked compares for the compiler to use. */
 RTL_TARGET_PUSH(RTL_AVX512_FEATURES)
+#undef WIDE_512
+#define WIDE_512 1
 #define WIDE_AVX 1
 #define WIDE_Q 0
 #define KERNEL(name) name##_avx512
@@ -59,6 +62,7 @@ RTL_TARGET_PUSH(RTL_AVX512_FEATURES)
 #undef KERNEL
 #undef WIDE_Q
 #undef WIDE_AVX
+#undef WIDE_512
 RTL_TARGET_POP
 const rtl_wide_kernels rtl_wide_avx512 = {"avx512", closest_avx512, any_avx512, closest_n_avx512, any_n_avx512};
 const rtl_wide_kernels rtl_wide_avx512_q = {"avx512", closest_avx512_q, any_avx512_q, closest_n_avx512_q, any_n_avx512_q};

@@ -11,7 +11,8 @@
  * each of them tests its triangles as it would alone: every ray gets the
  * hit it gets alone, because a closest hit does not depend on the order in
  * which boxes are visited (ties go to the lower id, accel/prim.h). Rays
- * whose signs differ go one at a time. */
+ * whose signs differ walk the hybrid way (below): each box tested by each
+ * ray, many rays at once. */
 
 #if WIDE_AVX
 #define VSUB _mm256_sub_ps
@@ -20,6 +21,9 @@
 #define VOR _mm256_or_ps
 #define VANDNOT _mm256_andnot_ps
 #define VCMPLT(a, b) _mm256_cmp_ps(a, b, _CMP_LT_OQ)
+#define VCMPLE(a, b) _mm256_cmp_ps(a, b, _CMP_LE_OQ)
+#define VLOADU _mm256_loadu_ps
+#define VFIRST _mm256_cvtss_f32
 #define VSIGNS(a) (unsigned)_mm256_movemask_ps(a)
 /* Every lane: the least (greatest) of v's lanes. */
 static inline __m256 KERNEL(all_min)(__m256 v)
@@ -41,6 +45,9 @@ static inline __m256 KERNEL(all_max)(__m256 v)
 #define VOR _mm_or_ps
 #define VANDNOT _mm_andnot_ps
 #define VCMPLT _mm_cmplt_ps
+#define VCMPLE _mm_cmple_ps
+#define VLOADU _mm_loadu_ps
+#define VFIRST _mm_cvtss_f32
 #define VSIGNS(a) (unsigned)_mm_movemask_ps(a)
 static inline __m128 KERNEL(all_min)(__m128 v)
 {
@@ -71,8 +78,9 @@ typedef struct KERNEL(rays) {
 } KERNEL(rays);
 
 /* Fills p's box-test form of the rays in active (p->r) and their frustum;
- * 0 when their directions' signs differ (no one near plane per axis).
- * inv and oi are box_ray_make's, a lane a ray. */
+ * 0 when their directions' signs differ (no one near plane per axis, and
+ * no frustum: the hybrid walk below takes them). inv and oi are
+ * box_ray_make's, a lane a ray, filled either way. */
 static int KERNEL(rays_make)(KERNEL(rays) *p, unsigned active)
 {
     float o[3][RTL_RAYS_MAX] __attribute__((aligned(32))), d[3][RTL_RAYS_MAX] __attribute__((aligned(32)));
@@ -85,7 +93,7 @@ static int KERNEL(rays_make)(KERNEL(rays) *p, unsigned active)
         p->tmax[i] = !(active >> i & 1) ? -INFINITY : p->c[i] ? p->c[i]->tmax : p->q->tmax;
     }
     const VEC sign = VSET1(-0.0f), tiny = VSET1(1e-18f), one = VSET1(1.0f);
-    int signs = 0;
+    int agree = 1;
     for (int a = 0; a < 3; a++) {
         VEC ilo = VSET1(INFINITY), ihi = VSET1(-INFINITY), olo = ilo, ohi = ihi;
         unsigned neg = 0;
@@ -101,9 +109,7 @@ static int KERNEL(rays_make)(KERNEL(rays) *p, unsigned active)
             neg |= VSIGNS(dv) << h;
         }
         neg &= active;
-        if (neg && neg != active)
-            return 0;
-        signs |= (neg != 0) << a;
+        agree &= !neg || neg == active;
         p->near[a] = 2 * a + (neg != 0);
         p->ilo[a] = KERNEL(all_min)(ilo), p->ihi[a] = KERNEL(all_max)(ihi);
         olo = KERNEL(all_min)(olo), ohi = KERNEL(all_max)(ohi);
@@ -112,7 +118,7 @@ static int KERNEL(rays_make)(KERNEL(rays) *p, unsigned active)
     for (unsigned m = ~active & ((1u << p->lanes) - 1); m; m &= m - 1)
         for (int a = 0; a < 3; a++)
             p->inv[a][__builtin_ctz(m)] = p->oi[a][__builtin_ctz(m)] = 0.0f;
-    return 1;
+    return agree;
 }
 
 /* A bit per child of n that some ray of the packet may enter before tmax,
@@ -207,6 +213,147 @@ static inline int KERNEL(descend)(const NODE_T *n, KERNEL(rays) *p, VEC tmin, fl
     return 1;
 }
 
+/* ---- rays whose signs differ: the hybrid walk ---------------------------
+ * Without one near plane per axis there is no frustum, so the packet walks
+ * as Embree's hybrid traversal does: each child of a node is tested by
+ * every ray still in the walk, a lane a ray, and pushed with the rays that
+ * enter it and their entry distances; once a popped node has half the
+ * packet's rays or fewer still short of their closest hit, each walks that
+ * subtree alone. The top of the tree, which incoherent rays from
+ * neighbouring pixels share, is read once for all of them, and each ray's
+ * own walk starts below it. (Half: on Embree's diffuse rays, packets of
+ * 16 were fastest at 8 of the 16, against 12 and a fixed 3, 5 or 9;
+ * docs/performance.md.) */
+
+/* The rays of the packet that pass child k of n by their own box test:
+ * node_hits' arithmetic with each ray's near and far plane the nearer and
+ * the farther of the two (lo * inv - oi and hi * inv - oi keep the order
+ * of lo and hi, or its reverse, under rounding: the values node_hits
+ * takes by the sign of the direction). Their entry distances into t; the
+ * least of them into *least, which orders the children. With AVX-512 a
+ * packet of more than 8 rays is one vector (lanes_enter16). */
+#if WIDE_512
+static inline unsigned KERNEL(lanes_enter16)(const KERNEL(rays) *p, const NODE_T *n, int k, float tmin, float *t,
+                                             float *least)
+{
+    const __m512 widen = _mm512_set1_ps(1.0f + 0x1p-20f);
+    __m512 t0 = _mm512_set1_ps(tmin), t1 = _mm512_loadu_ps(p->tmax);
+    for (int a = 0; a < 3; a++) {
+        const __m512 inv = _mm512_loadu_ps(p->inv[a]), oi = _mm512_loadu_ps(p->oi[a]);
+        const __m512 ta = _mm512_fmsub_ps(_mm512_set1_ps(KERNEL(plane)(n, 2 * a, k)), inv, oi);
+        const __m512 tb = _mm512_fmsub_ps(_mm512_set1_ps(KERNEL(plane)(n, 2 * a + 1, k)), inv, oi);
+        t0 = _mm512_max_ps(_mm512_min_ps(ta, tb), t0);
+        t1 = _mm512_min_ps(_mm512_max_ps(ta, tb), t1);
+    }
+    const __mmask16 in = _mm512_cmp_ps_mask(t0, _mm512_mul_ps(t1, widen), _CMP_LE_OQ);
+    _mm512_storeu_ps(t, t0);
+    *least = _mm512_mask_reduce_min_ps(in, t0);
+    return in;
+}
+#endif
+
+static inline unsigned KERNEL(lanes_enter)(const KERNEL(rays) *p, const NODE_T *n, int k, float tmin, float *t,
+                                           float *least)
+{
+#if WIDE_512
+    if (p->lanes > LANES)
+        return KERNEL(lanes_enter16)(p, n, k, tmin, t, least);
+#endif
+    const VEC widen = VSET1(1.0f + 0x1p-20f), inf = VSET1(INFINITY);
+    VEC lo[3], hi[3];
+    for (int a = 0; a < 3; a++)
+        lo[a] = VSET1(KERNEL(plane)(n, 2 * a, k)), hi[a] = VSET1(KERNEL(plane)(n, 2 * a + 1, k));
+    unsigned mask = 0;
+    VEC near = inf;
+    for (int h = 0; h < p->lanes; h += LANES) {
+        VEC t0 = VSET1(tmin), t1 = VLOAD(p->tmax + h);
+        for (int a = 0; a < 3; a++) {
+            const VEC inv = VLOAD(p->inv[a] + h), oi = VLOAD(p->oi[a] + h);
+            const VEC ta = VPLANE(lo[a], inv, oi), tb = VPLANE(hi[a], inv, oi);
+            t0 = VMAX(VMIN(ta, tb), t0);
+            t1 = VMIN(VMAX(ta, tb), t1);
+        }
+        const VEC in = VCMPLE(t0, VMUL(t1, widen));
+        VSTORE(t + h, t0);
+        mask |= VSIGNS(in) << h;
+        near = VMIN(near, VOR(VAND(in, t0), VANDNOT(in, inf)));
+    }
+    *least = VFIRST(KERNEL(all_min)(near));
+    return mask;
+}
+
+/* The rays of `rays` whose entry distance t is within their closest hit. */
+static inline unsigned KERNEL(lanes_short)(const KERNEL(rays) *p, const float *t, unsigned rays)
+{
+#if WIDE_512
+    if (p->lanes > LANES)
+        return rays & _mm512_cmp_ps_mask(_mm512_loadu_ps(t), _mm512_loadu_ps(p->tmax), _CMP_LE_OQ);
+#endif
+    unsigned mask = 0;
+    for (int h = 0; h < p->lanes; h += LANES)
+        mask |= VSIGNS(VCMPLE(VLOADU(t + h), VLOAD(p->tmax + h))) << h;
+    return rays & mask;
+}
+
+/* The hybrid walk's stack: a node, the rays that enter it and their entry
+ * distances. */
+typedef struct KERNEL(hstack) {
+    uint32_t ref[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1];
+    unsigned rays[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1];
+    float t[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1][RTL_RAYS_MAX];
+    int sp;
+    int alone; /* rays few enough to walk on alone: half the packet's */
+} KERNEL(hstack);
+
+/* The children of n that the rays `live` enter: all but the nearest (by
+ * their least entry distance) pushed, farthest first, and the nearest
+ * into *ref and *live (which its rays entered just now: no test of their
+ * distance). 0 when no ray enters any. */
+static inline int KERNEL(hybrid_descend)(const rtl_wide_tree *t, const NODE_T *n, KERNEL(rays) *p, float tmin,
+                                         uint32_t *ref, unsigned *live, KERNEL(hstack) *s)
+{
+    float dist[RTL_WIDE][RTL_RAYS_MAX] __attribute__((aligned(32))), least[RTL_WIDE];
+    unsigned rays[RTL_WIDE], hits = 0;
+    int order[RTL_WIDE], ne = 0;
+    /* The children fill the first slots (bvh_wide.c's collapse). */
+    for (int k = 0; k < RTL_WIDE && n->child[k] != RTL_WIDE_EMPTY; k++) {
+        rays[k] = *live & KERNEL(lanes_enter)(p, n, k, tmin, dist[k], &least[k]);
+        if (!rays[k])
+            continue;
+        hits |= 1u << k;
+        int j = ne++;
+        for (; j > 0 && least[order[j - 1]] < least[k]; j--)
+            order[j] = order[j - 1];
+        order[j] = k;
+    }
+    p->boxes += (uint64_t)RTL_WIDE * (uint64_t)__builtin_popcount(*live);
+    if (!ne)
+        return 0;
+    KERNEL(prefetch_children)(t, n, hits);
+    for (int i = 0; i < ne - 1; i++, s->sp++) {
+        int k = order[i];
+        s->ref[s->sp] = n->child[k], s->rays[s->sp] = rays[k];
+        memcpy(s->t[s->sp], dist[k], sizeof dist[k]);
+    }
+    *ref = n->child[order[ne - 1]], *live = rays[order[ne - 1]];
+    return 1;
+}
+
+/* The next entry of the stack with a ray still short of its closest hit,
+ * into *ref and *live; 0 when there is none. */
+static inline int KERNEL(hybrid_pop)(const KERNEL(rays) *p, KERNEL(hstack) *s, uint32_t *ref, unsigned *live)
+{
+    while (s->sp) {
+        --s->sp;
+        *live = KERNEL(lanes_short)(p, s->t[s->sp], s->rays[s->sp]);
+        if (*live) {
+            *ref = s->ref[s->sp];
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* The rays of p in `rays` carried into instance in's space, as the packet
  * sub (their states, for closest hits, p's own). */
 static inline void KERNEL(sub_packet)(const rtl_geometry *g, const rtl_instance *in, const KERNEL(rays) *p,
@@ -239,9 +386,12 @@ static __attribute__((noinline)) void KERNEL(mesh_closest_n)(const rtl_wide *wd,
     p->boxes += sub.boxes, p->prims += sub.prims;
 }
 
-static void KERNEL(leaf_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
-                                   KERNEL(rays) *p, const rtl_wide_leaf *lf, unsigned rays, uint32_t id_delta,
-                                   uint32_t inst)
+/* Always inlined: the frustum and the hybrid walks both call it, and GCC
+ * then put it out of line, which with rtl_xform_ray out of line too cost
+ * cornellbox_boxes_dynamic 5-8 % of its render. */
+static inline __attribute__((always_inline)) void
+KERNEL(leaf_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g, KERNEL(rays) *p,
+                       const rtl_wide_leaf *lf, unsigned rays, uint32_t id_delta, uint32_t inst)
 {
     for (unsigned m = rays; m; m &= m - 1) {
         int i = __builtin_ctz(m);
@@ -276,6 +426,39 @@ static void KERNEL(leaf_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
         p->tmax[__builtin_ctz(m)] = p->c[__builtin_ctz(m)]->tmax;
 }
 
+/* The hybrid walk of the rays `active` of p (rays_make filled their
+ * lanes). Out of line: its stack (32 KiB) stays off the frame of the
+ * frustum walk that calls it. */
+static __attribute__((noinline)) void KERNEL(hybrid_closest)(const rtl_wide *wd, const rtl_wide_tree *t,
+                                                              const rtl_geometry *g, KERNEL(rays) *p, unsigned active,
+                                                              uint32_t id_delta, uint32_t inst)
+{
+    const float tmin = p->q->tmin;
+    KERNEL(hstack) s;
+    s.sp = 0, s.alone = __builtin_popcount(active) / 2;
+    uint32_t ref = t->root;
+    unsigned live = active;
+    for (;;) {
+        if (ref & RTL_WIDE_LEAF) {
+            if (ref != RTL_WIDE_EMPTY) {
+                const rtl_wide_leaf lf = rtl_wide_leaf_of(t, ref);
+                KERNEL(leaf_closest_n)(wd, t, g, p, &lf, live, id_delta, inst);
+            }
+        } else if (__builtin_popcount(live) <= s.alone) {
+            for (unsigned m = live; m; m &= m - 1) {
+                int i = __builtin_ctz(m);
+                const rtl_wide_ray w = {p->r[i], p->q, id_delta, inst};
+                KERNEL(walk_closest)(wd, t, g, &w, p->c[i], ref);
+                p->tmax[i] = p->c[i]->tmax;
+            }
+        } else if (KERNEL(hybrid_descend)(t, &NODES(t)[ref], p, tmin, &ref, &live, &s)) {
+            continue;
+        }
+        if (!KERNEL(hybrid_pop)(p, &s, &ref, &live))
+            return;
+    }
+}
+
 static float KERNEL(farthest)(const KERNEL(rays) *p, unsigned active)
 {
     float f = -INFINITY;
@@ -289,12 +472,16 @@ static float KERNEL(farthest)(const KERNEL(rays) *p, unsigned active)
 static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
                                    KERNEL(rays) *p, unsigned active, uint32_t id_delta, uint32_t inst)
 {
-    if (__builtin_popcount(active) < 2 || !KERNEL(rays_make)(p, active)) {
+    if (__builtin_popcount(active) < 2) {
         for (; active; active &= active - 1) {
             int i = __builtin_ctz(active);
             const rtl_wide_ray w = {p->r[i], p->q, id_delta, inst};
-            KERNEL(walk_closest)(wd, t, g, &w, p->c[i]);
+            KERNEL(walk_closest)(wd, t, g, &w, p->c[i], t->root);
         }
+        return;
+    }
+    if (!KERNEL(rays_make)(p, active)) {
+        KERNEL(hybrid_closest)(wd, t, g, p, active, id_delta, inst);
         return;
     }
     const VEC tmin = VSET1(p->q->tmin);
@@ -362,9 +549,11 @@ static __attribute__((noinline)) unsigned KERNEL(mesh_any_n)(const rtl_wide *wd,
     return hit;
 }
 
-/* The rays of `rays` that a primitive of the leaf occludes. */
-static unsigned KERNEL(leaf_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
-                                   KERNEL(rays) *p, const rtl_wide_leaf *lf, unsigned rays)
+/* The rays of `rays` that a primitive of the leaf occludes (always
+ * inlined, as leaf_closest_n). */
+static inline __attribute__((always_inline)) unsigned
+KERNEL(leaf_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g, KERNEL(rays) *p,
+                   const rtl_wide_leaf *lf, unsigned rays)
 {
     unsigned hit = 0;
     for (unsigned m = rays; m; m &= m - 1) {
@@ -395,18 +584,53 @@ static unsigned KERNEL(leaf_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
     return hit;
 }
 
+/* The hybrid walk for any hits: an occluded ray's tmax becomes -inf, so
+ * that it enters nothing more. */
+static __attribute__((noinline)) unsigned KERNEL(hybrid_any)(const rtl_wide *wd, const rtl_wide_tree *t,
+                                                              const rtl_geometry *g, KERNEL(rays) *p, unsigned active)
+{
+    const float tmin = p->q->tmin;
+    KERNEL(hstack) s;
+    s.sp = 0, s.alone = __builtin_popcount(active) / 2;
+    uint32_t ref = t->root;
+    unsigned live = active, hit = 0;
+    for (;;) {
+        unsigned got = 0;
+        if (ref & RTL_WIDE_LEAF) {
+            if (ref != RTL_WIDE_EMPTY) {
+                const rtl_wide_leaf lf = rtl_wide_leaf_of(t, ref);
+                got = KERNEL(leaf_any_n)(wd, t, g, p, &lf, live);
+            }
+        } else if (__builtin_popcount(live) <= s.alone) {
+            for (unsigned m = live; m; m &= m - 1) {
+                int i = __builtin_ctz(m);
+                const rtl_wide_ray w = {p->r[i], p->q, 0, RTL_NO_INST};
+                got |= (unsigned)KERNEL(walk_any)(wd, t, g, &w, &p->boxes, &p->prims, ref) << i;
+            }
+        } else if (KERNEL(hybrid_descend)(t, &NODES(t)[ref], p, tmin, &ref, &live, &s)) {
+            continue;
+        }
+        for (unsigned m = got; m; m &= m - 1)
+            p->tmax[__builtin_ctz(m)] = -INFINITY;
+        if ((hit |= got) == active || !KERNEL(hybrid_pop)(p, &s, &ref, &live))
+            return hit;
+    }
+}
+
 static unsigned KERNEL(walk_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
                                    KERNEL(rays) *p, unsigned active)
 {
-    if (__builtin_popcount(active) < 2 || !KERNEL(rays_make)(p, active)) {
+    if (__builtin_popcount(active) < 2) {
         unsigned hit = 0;
         for (; active; active &= active - 1) {
             int i = __builtin_ctz(active);
             const rtl_wide_ray w = {p->r[i], p->q, 0, RTL_NO_INST};
-            hit |= (unsigned)KERNEL(walk_any)(wd, t, g, &w, &p->boxes, &p->prims) << i;
+            hit |= (unsigned)KERNEL(walk_any)(wd, t, g, &w, &p->boxes, &p->prims, t->root) << i;
         }
         return hit;
     }
+    if (!KERNEL(rays_make)(p, active))
+        return KERNEL(hybrid_any)(wd, t, g, p, active);
     const VEC tmin = VSET1(p->q->tmin);
     const float tfar = p->q->tmax;
     KERNEL(pentry) stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1];
@@ -455,4 +679,7 @@ static unsigned KERNEL(any_n)(const void *impl, const rtl_geometry *g, const rtl
 #undef VOR
 #undef VANDNOT
 #undef VCMPLT
+#undef VCMPLE
+#undef VLOADU
+#undef VFIRST
 #undef VSIGNS

@@ -36,8 +36,12 @@ typedef struct rtl_instance {
 } rtl_instance;
 
 /* A world ray in the object's space at the ray's time. A moving object
- * moved by t * motion is the same as the ray moved back by it. */
-static inline rtl_ray rtl_xform_ray(const rtl_xform *x, const rtl_ray *r)
+ * moved by t * motion is the same as the ray moved back by it. Always
+ * inlined: bvh-wide's kernels call it for every ray of a packet that
+ * enters an instance, and when GCC put it out of line there (once the
+ * hybrid walk was added) the calls were 7.6 % of cornellbox_boxes_dynamic's
+ * instructions (callgrind, 2 samples). */
+static inline __attribute__((always_inline)) rtl_ray rtl_xform_ray(const rtl_xform *x, const rtl_ray *r)
 {
     rtl_vec3 o = x->moving ? v3_madd(r->o, x->motion, -r->time) : r->o;
     return (rtl_ray){rtl_affine_point(&x->to_object, o), rtl_affine_dir(&x->to_object, r->d), r->time};
