@@ -221,9 +221,9 @@ static inline int KERNEL(descend)(const NODE_T *n, KERNEL(rays) *p, VEC tmin, fl
  * packet's rays or fewer still short of their closest hit, each walks that
  * subtree alone. The top of the tree, which incoherent rays from
  * neighbouring pixels share, is read once for all of them, and each ray's
- * own walk starts below it. (Half: on Embree's diffuse rays, packets of
- * 16 were fastest at 8 of the 16, against 12 and a fixed 3, 5 or 9;
- * docs/performance.md.) */
+ * own walk starts below it. (Half: on Embree's diffuse rays a fixed 3, 5
+ * or 9 rays, or three quarters of the packet, were no faster;
+ * docs/performance.md, issue 36's item 17.) */
 
 /* The rays of the packet that pass child k of n by their own box test:
  * node_hits' arithmetic with each ray's near and far plane the nearer and
@@ -302,7 +302,6 @@ typedef struct KERNEL(hstack) {
     unsigned rays[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1];
     float t[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1][RTL_RAYS_MAX];
     int sp;
-    int alone; /* rays few enough to walk on alone: half the packet's */
 } KERNEL(hstack);
 
 /* The children of n that the rays `live` enter: all but the nearest (by
@@ -426,6 +425,20 @@ KERNEL(leaf_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geo
         p->tmax[__builtin_ctz(m)] = p->c[__builtin_ctz(m)]->tmax;
 }
 
+/* Each ray of `rays` walks t alone from node `from`: a packet of one, or
+ * the rays the hybrid walk leaves. */
+static inline void KERNEL(alone_closest)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                         KERNEL(rays) *p, unsigned rays, uint32_t from, uint32_t id_delta,
+                                         uint32_t inst)
+{
+    for (; rays; rays &= rays - 1) {
+        int i = __builtin_ctz(rays);
+        const rtl_wide_ray w = {p->r[i], p->q, id_delta, inst};
+        KERNEL(walk_closest)(wd, t, g, &w, p->c[i], from);
+        p->tmax[i] = p->c[i]->tmax;
+    }
+}
+
 /* The hybrid walk of the rays `active` of p (rays_make filled their
  * lanes). Out of line: its stack (32 KiB) stays off the frame of the
  * frustum walk that calls it. */
@@ -434,8 +447,9 @@ static __attribute__((noinline)) void KERNEL(hybrid_closest)(const rtl_wide *wd,
                                                               uint32_t id_delta, uint32_t inst)
 {
     const float tmin = p->q->tmin;
+    const int alone = __builtin_popcount(active) / 2; /* rays few enough to walk on alone */
     KERNEL(hstack) s;
-    s.sp = 0, s.alone = __builtin_popcount(active) / 2;
+    s.sp = 0;
     uint32_t ref = t->root;
     unsigned live = active;
     for (;;) {
@@ -444,13 +458,8 @@ static __attribute__((noinline)) void KERNEL(hybrid_closest)(const rtl_wide *wd,
                 const rtl_wide_leaf lf = rtl_wide_leaf_of(t, ref);
                 KERNEL(leaf_closest_n)(wd, t, g, p, &lf, live, id_delta, inst);
             }
-        } else if (__builtin_popcount(live) <= s.alone) {
-            for (unsigned m = live; m; m &= m - 1) {
-                int i = __builtin_ctz(m);
-                const rtl_wide_ray w = {p->r[i], p->q, id_delta, inst};
-                KERNEL(walk_closest)(wd, t, g, &w, p->c[i], ref);
-                p->tmax[i] = p->c[i]->tmax;
-            }
+        } else if (__builtin_popcount(live) <= alone) {
+            KERNEL(alone_closest)(wd, t, g, p, live, ref, id_delta, inst);
         } else if (KERNEL(hybrid_descend)(t, &NODES(t)[ref], p, tmin, &ref, &live, &s)) {
             continue;
         }
@@ -473,11 +482,7 @@ static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
                                    KERNEL(rays) *p, unsigned active, uint32_t id_delta, uint32_t inst)
 {
     if (__builtin_popcount(active) < 2) {
-        for (; active; active &= active - 1) {
-            int i = __builtin_ctz(active);
-            const rtl_wide_ray w = {p->r[i], p->q, id_delta, inst};
-            KERNEL(walk_closest)(wd, t, g, &w, p->c[i], t->root);
-        }
+        KERNEL(alone_closest)(wd, t, g, p, active, t->root, id_delta, inst);
         return;
     }
     if (!KERNEL(rays_make)(p, active)) {
@@ -584,14 +589,28 @@ KERNEL(leaf_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometr
     return hit;
 }
 
+/* The rays of `rays` occluded, each walking t alone from node `from`. */
+static inline unsigned KERNEL(alone_any)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
+                                         KERNEL(rays) *p, unsigned rays, uint32_t from)
+{
+    unsigned hit = 0;
+    for (; rays; rays &= rays - 1) {
+        int i = __builtin_ctz(rays);
+        const rtl_wide_ray w = {p->r[i], p->q, 0, RTL_NO_INST};
+        hit |= (unsigned)KERNEL(walk_any)(wd, t, g, &w, &p->boxes, &p->prims, from) << i;
+    }
+    return hit;
+}
+
 /* The hybrid walk for any hits: an occluded ray's tmax becomes -inf, so
  * that it enters nothing more. */
 static __attribute__((noinline)) unsigned KERNEL(hybrid_any)(const rtl_wide *wd, const rtl_wide_tree *t,
                                                               const rtl_geometry *g, KERNEL(rays) *p, unsigned active)
 {
     const float tmin = p->q->tmin;
+    const int alone = __builtin_popcount(active) / 2;
     KERNEL(hstack) s;
-    s.sp = 0, s.alone = __builtin_popcount(active) / 2;
+    s.sp = 0;
     uint32_t ref = t->root;
     unsigned live = active, hit = 0;
     for (;;) {
@@ -601,12 +620,8 @@ static __attribute__((noinline)) unsigned KERNEL(hybrid_any)(const rtl_wide *wd,
                 const rtl_wide_leaf lf = rtl_wide_leaf_of(t, ref);
                 got = KERNEL(leaf_any_n)(wd, t, g, p, &lf, live);
             }
-        } else if (__builtin_popcount(live) <= s.alone) {
-            for (unsigned m = live; m; m &= m - 1) {
-                int i = __builtin_ctz(m);
-                const rtl_wide_ray w = {p->r[i], p->q, 0, RTL_NO_INST};
-                got |= (unsigned)KERNEL(walk_any)(wd, t, g, &w, &p->boxes, &p->prims, ref) << i;
-            }
+        } else if (__builtin_popcount(live) <= alone) {
+            got = KERNEL(alone_any)(wd, t, g, p, live, ref);
         } else if (KERNEL(hybrid_descend)(t, &NODES(t)[ref], p, tmin, &ref, &live, &s)) {
             continue;
         }
@@ -620,15 +635,8 @@ static __attribute__((noinline)) unsigned KERNEL(hybrid_any)(const rtl_wide *wd,
 static unsigned KERNEL(walk_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
                                    KERNEL(rays) *p, unsigned active)
 {
-    if (__builtin_popcount(active) < 2) {
-        unsigned hit = 0;
-        for (; active; active &= active - 1) {
-            int i = __builtin_ctz(active);
-            const rtl_wide_ray w = {p->r[i], p->q, 0, RTL_NO_INST};
-            hit |= (unsigned)KERNEL(walk_any)(wd, t, g, &w, &p->boxes, &p->prims, t->root) << i;
-        }
-        return hit;
-    }
+    if (__builtin_popcount(active) < 2)
+        return KERNEL(alone_any)(wd, t, g, p, active, t->root);
     if (!KERNEL(rays_make)(p, active))
         return KERNEL(hybrid_any)(wd, t, g, p, active);
     const VEC tmin = VSET1(p->q->tmin);
