@@ -29,6 +29,12 @@ rtl_error rtl_png_write(const struct rtl_image *img, const char *path)
         return rtl_fail(RTL_ERROR_IO, "%s: PNG write failed (disk full?)", path);
     }
     png_init_io(png, f);
+    /* One filter and zlib's fastest level: libpng's default (every filter
+     * tried on every row, level 6) took 46-58 ms on an 800x800 image, as
+     * long as a Whitted render of it; this takes 10-13 ms for files
+     * 1.3-1.5x larger (docs/performance.md, "Time to the image"). */
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+    png_set_compression_level(png, 1);
     png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
