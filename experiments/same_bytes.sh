@@ -26,11 +26,14 @@ render() { # name, then rtlab's arguments: one render, its images' checksums
     (cd "$dir" && find . -type f | sort | xargs sha256sum | sed "s|  ./|  $name/|") >> "$OUT/sums.txt"
 }
 
+# A course scene's name with its folder's (hw1 and hw2 both have a spheres.json).
+course_name() { local n=${1#"$SH"/}; n=${n%.json}; echo "${n//\//-}"; }
+
 course=("$SH"/hw1/*.json "$SH"/hw1/akif_uslu/*.json "$SH"/hw2/*.json "$SH"/hw2/akif_uslu/*.json)
 sampled=("$SH"/hw3/*.json "$SH"/hw3/ramazan_tokay/*.json)
 for path in wavefront recursive; do
     for prec in float double; do
-        for sc in "${course[@]}"; do render "course-$path-$prec-$(basename "$sc" .json)" --render $path --precision $prec "$sc"; done
+        for sc in "${course[@]}"; do render "course-$path-$prec-$(course_name "$sc")" --render $path --precision $prec "$sc"; done
         for sc in "${sampled[@]}"; do render "hw3-$path-$prec-$(basename "$sc" .json)" --render $path --precision $prec --spp 4 "$sc"; done
     done
 done

@@ -5,7 +5,6 @@
 #include <string.h>
 
 #include "image/formats.h"
-#include "util/alloc.h"
 #include "util/error.h"
 
 static rtl_error exr_fail(const char *path, exr_result_t rv)
@@ -13,26 +12,52 @@ static rtl_error exr_fail(const char *path, exr_result_t rv)
     return rtl_fail(RTL_ERROR_IO, "%s: EXR write failed: %s", path, exr_get_default_error_message(rv));
 }
 
-/* A channel to write: its name and where its first pixel's value lies,
- * stride floats apart. */
+/* The channels a chunk is written from: a chunk's rows are copied into
+ * one small buffer (colour over 255, variance over 255^2, samples), so no
+ * plane of the whole image is made (a fresh 8-16 MiB array costs this
+ * VM's page faults as much as the deflate: docs/performance.md, "Time to
+ * the image"). Each name's values start at plane (0-6) of a pixel's 7. */
 typedef struct channel {
     const char *name;
-    const float *base;
-    int stride;
+    int plane;
 } channel;
 
-static const channel *find_channel(const channel *ch, int n, const char *name)
+static const channel CHANNELS[] = {{"R", 0},       {"G", 1},          {"B", 2},         {"variance.R", 3},
+                                   {"variance.G", 4}, {"variance.B", 5}, {"samples", 6}};
+enum { PLANES = 7 };
+
+static int find_plane(int nch, const char *name)
 {
-    for (int i = 0; i < n; i++)
-        if (!strcmp(ch[i].name, name))
-            return &ch[i];
-    return NULL;
+    for (int i = 0; i < nch; i++)
+        if (!strcmp(CHANNELS[i].name, name))
+            return CHANNELS[i].plane;
+    return 0;
 }
 
-static exr_result_t write_chunks(exr_context_t ctx, const struct rtl_image *img, const channel *ch, int nch)
+/* Rows y0 .. y0 + rows - 1 of img into out, PLANES floats a pixel. */
+static void scale_rows(const struct rtl_image *img, int y0, int rows, float *out)
+{
+    size_t first = (size_t)y0 * img->width, n = (size_t)rows * img->width;
+    for (size_t i = 0; i < n; i++) {
+        const float *c = img->data + (first + i) * 3;
+        float *o = out + i * PLANES;
+        for (int k = 0; k < 3; k++)
+            o[k] = c[k] / 255.0f;
+        if (img->variance)
+            for (int k = 0; k < 3; k++)
+                o[3 + k] = img->variance[(first + i) * 3 + k] / (255.0f * 255.0f);
+        if (img->samples)
+            o[6] = img->samples[first + i];
+    }
+}
+
+static exr_result_t write_chunks(exr_context_t ctx, const struct rtl_image *img, int nch)
 {
     int32_t lines;
     exr_result_t rv = exr_get_scanlines_per_chunk(ctx, 0, &lines);
+    float *buf = rv ? NULL : malloc((size_t)lines * img->width * PLANES * sizeof *buf);
+    if (!rv && !buf)
+        rv = EXR_ERR_OUT_OF_MEMORY;
     exr_encode_pipeline_t enc;
     int have_enc = 0;
     for (int y = 0; rv == EXR_ERR_SUCCESS && y < img->height; y += lines) {
@@ -43,67 +68,48 @@ static exr_result_t write_chunks(exr_context_t ctx, const struct rtl_image *img,
         if (rv)
             break;
         have_enc = 1;
+        scale_rows(img, y, chunk.height, buf);
         for (int c = 0; c < enc.channel_count; c++) {
             /* The header keeps channels sorted by name, not in our order. */
-            const channel *k = find_channel(ch, nch, enc.channels[c].channel_name);
-            enc.channels[c].user_pixel_stride = k->stride * (int32_t)sizeof(float);
-            enc.channels[c].user_line_stride = img->width * k->stride * (int32_t)sizeof(float);
+            const int plane = find_plane(nch, enc.channels[c].channel_name);
+            enc.channels[c].user_pixel_stride = PLANES * (int32_t)sizeof(float);
+            enc.channels[c].user_line_stride = img->width * PLANES * (int32_t)sizeof(float);
             enc.channels[c].user_bytes_per_element = sizeof(float);
             enc.channels[c].user_data_type = EXR_PIXEL_FLOAT;
-            enc.channels[c].encode_from_ptr = (const uint8_t *)(k->base + (size_t)y * img->width * k->stride);
+            enc.channels[c].encode_from_ptr = (const uint8_t *)(buf + plane);
         }
         if (!(rv = exr_encoding_choose_default_routines(ctx, 0, &enc)))
             rv = exr_encoding_run(ctx, 0, &enc);
     }
     if (have_enc)
         exr_encoding_destroy(ctx, &enc);
+    free(buf);
     return rv;
-}
-
-/* Colour over 255 (1.0 is the PNG's white), and for a sampled render its
- * variance over 255^2, into one buffer: 3 or 6 floats a pixel. */
-static float *scaled_planes(const struct rtl_image *img)
-{
-    size_t n = (size_t)img->width * img->height, per = img->variance ? 6 : 3;
-    float *out = rtl_alloc_large(n * per * sizeof *out);
-    if (!out)
-        return NULL;
-    for (size_t i = 0; i < n * 3; i++)
-        out[i] = img->data[i] / 255.0f;
-    if (img->variance)
-        for (size_t i = 0; i < n * 3; i++)
-            out[n * 3 + i] = img->variance[i] / (255.0f * 255.0f);
-    return out;
 }
 
 rtl_error rtl_exr_write(const struct rtl_image *img, const char *path)
 {
-    float *buf = scaled_planes(img);
-    if (!buf)
-        return rtl_fail(RTL_ERROR_OUT_OF_MEMORY, "%s: out of memory for the EXR encoder", path);
-    const float *var = buf + (size_t)img->width * img->height * 3;
-    const channel ch[] = {{"R", buf, 3},          {"G", buf + 1, 3},        {"B", buf + 2, 3},
-                          {"samples", img->samples, 1}, {"variance.R", var, 3}, {"variance.G", var + 1, 3},
-                          {"variance.B", var + 2, 3}};
-    int nch = img->samples && img->variance ? 7 : 3;
+    /* R, G, B; then the variance and sample count of a sampled render. */
+    const int nch = img->samples && img->variance ? 7 : 3;
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     exr_context_t ctx;
     int part;
     exr_result_t rv = exr_start_write(&ctx, path, EXR_WRITE_FILE_DIRECTLY, &init);
-    if (rv) {
-        free(buf);
+    if (rv)
         return exr_fail(path, rv);
-    }
     if (!(rv = exr_add_part(ctx, "rtlab", EXR_STORAGE_SCANLINE, &part)) &&
         !(rv = exr_initialize_required_attr_simple(ctx, part, img->width, img->height, EXR_COMPRESSION_ZIP)))
         for (int c = 0; c < nch && !rv; c++)
-            rv = exr_add_channel(ctx, part, ch[c].name, EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR, 1, 1);
+            rv = exr_add_channel(ctx, part, CHANNELS[c].name, EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR, 1, 1);
+    /* zlib's fastest level: files 1 % larger, the write a third faster
+     * (docs/performance.md, "Time to the image"). */
+    if (!rv)
+        rv = exr_set_zip_compression_level(ctx, part, 1);
     if (!rv)
         rv = exr_write_header(ctx);
     if (!rv)
-        rv = write_chunks(ctx, img, ch, nch);
+        rv = write_chunks(ctx, img, nch);
     exr_result_t fin = exr_finish(&ctx);
-    free(buf);
     if (!rv)
         rv = fin;
     return rv ? exr_fail(path, rv) : RTL_ERROR_NONE;
