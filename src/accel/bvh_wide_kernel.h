@@ -41,6 +41,18 @@
 #define NODES(t) ((t)->nodes)
 #endif
 
+/* The bits set in x: the instruction where this kernel's set has it (GCC
+ * defines __POPCNT__ under the AVX2 and AVX-512 pragmas), else
+ * rtl_popcount's arithmetic, not libgcc's call. */
+static inline int KERNEL(popcount)(unsigned x)
+{
+#ifdef __POPCNT__
+    return __builtin_popcount(x);
+#else
+    return rtl_popcount(x);
+#endif
+}
+
 /* Row r of node n (accel/bvh_wide.h), children h to h + LANES - 1: read,
  * or decoded as the builder checked it, a multiply then an add. */
 static inline VEC KERNEL(planes)(const NODE_T *n, int r, int h)

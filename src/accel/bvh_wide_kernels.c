@@ -8,6 +8,7 @@
 
 #include "accel/bvh_wide.h"
 #include "accel/prim.h"
+#include "util/bits.h"
 #include "util/cpu.h"
 
 #define WIDE_512 0

@@ -187,7 +187,7 @@ static inline int KERNEL(children)(const NODE_T *n, KERNEL(rays) *p, VEC tmin, f
     for (; hits; hits &= hits - 1) {
         int k = __builtin_ctz(hits);
         unsigned rays = live & KERNEL(rays_enter)(p, n, k, tmin);
-        p->boxes += (uint64_t)__builtin_popcount(live);
+        p->boxes += (uint64_t)KERNEL(popcount)(live);
         if (!rays)
             continue;
         int j = ne++;
@@ -325,7 +325,7 @@ static inline int KERNEL(hybrid_descend)(const rtl_wide_tree *t, const NODE_T *n
             order[j] = order[j - 1];
         order[j] = k;
     }
-    p->boxes += (uint64_t)RTL_WIDE * (uint64_t)__builtin_popcount(*live);
+    p->boxes += (uint64_t)RTL_WIDE * (uint64_t)KERNEL(popcount)(*live);
     if (!ne)
         return 0;
     KERNEL(prefetch_children)(t, n, hits);
@@ -447,7 +447,7 @@ static __attribute__((noinline)) void KERNEL(hybrid_closest)(const rtl_wide *wd,
                                                               uint32_t id_delta, uint32_t inst)
 {
     const float tmin = p->q->tmin;
-    const int alone = __builtin_popcount(active) / 2; /* rays few enough to walk on alone */
+    const int alone = KERNEL(popcount)(active) / 2; /* rays few enough to walk on alone */
     KERNEL(hstack) s;
     s.sp = 0;
     uint32_t ref = t->root;
@@ -458,7 +458,7 @@ static __attribute__((noinline)) void KERNEL(hybrid_closest)(const rtl_wide *wd,
                 const rtl_wide_leaf lf = rtl_wide_leaf_of(t, ref);
                 KERNEL(leaf_closest_n)(wd, t, g, p, &lf, live, id_delta, inst);
             }
-        } else if (__builtin_popcount(live) <= alone) {
+        } else if (KERNEL(popcount)(live) <= alone) {
             KERNEL(alone_closest)(wd, t, g, p, live, ref, id_delta, inst);
         } else if (KERNEL(hybrid_descend)(t, &NODES(t)[ref], p, tmin, &ref, &live, &s)) {
             continue;
@@ -481,7 +481,7 @@ static float KERNEL(farthest)(const KERNEL(rays) *p, unsigned active)
 static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
                                    KERNEL(rays) *p, unsigned active, uint32_t id_delta, uint32_t inst)
 {
-    if (__builtin_popcount(active) < 2) {
+    if (KERNEL(popcount)(active) < 2) {
         KERNEL(alone_closest)(wd, t, g, p, active, t->root, id_delta, inst);
         return;
     }
@@ -608,7 +608,7 @@ static __attribute__((noinline)) unsigned KERNEL(hybrid_any)(const rtl_wide *wd,
                                                               const rtl_geometry *g, KERNEL(rays) *p, unsigned active)
 {
     const float tmin = p->q->tmin;
-    const int alone = __builtin_popcount(active) / 2;
+    const int alone = KERNEL(popcount)(active) / 2;
     KERNEL(hstack) s;
     s.sp = 0;
     uint32_t ref = t->root;
@@ -620,7 +620,7 @@ static __attribute__((noinline)) unsigned KERNEL(hybrid_any)(const rtl_wide *wd,
                 const rtl_wide_leaf lf = rtl_wide_leaf_of(t, ref);
                 got = KERNEL(leaf_any_n)(wd, t, g, p, &lf, live);
             }
-        } else if (__builtin_popcount(live) <= alone) {
+        } else if (KERNEL(popcount)(live) <= alone) {
             got = KERNEL(alone_any)(wd, t, g, p, live, ref);
         } else if (KERNEL(hybrid_descend)(t, &NODES(t)[ref], p, tmin, &ref, &live, &s)) {
             continue;
@@ -635,7 +635,7 @@ static __attribute__((noinline)) unsigned KERNEL(hybrid_any)(const rtl_wide *wd,
 static unsigned KERNEL(walk_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g,
                                    KERNEL(rays) *p, unsigned active)
 {
-    if (__builtin_popcount(active) < 2)
+    if (KERNEL(popcount)(active) < 2)
         return KERNEL(alone_any)(wd, t, g, p, active, t->root);
     if (!KERNEL(rays_make)(p, active))
         return KERNEL(hybrid_any)(wd, t, g, p, active);

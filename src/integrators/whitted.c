@@ -8,6 +8,7 @@
 #include "integrators/direct.h"
 #include "integrators/direct_lanes.h"
 #include "textures/decal.h"
+#include "util/bits.h"
 
 enum { QUEUE_REFLECTED, QUEUE_REFRACTED, QUEUES };
 enum { DIM_GLOSSY, DIMS };
@@ -173,7 +174,7 @@ static unsigned lights_in_lanes(rtl_tracer *tr, rtl_queues *q, const rtl_path *p
         int k = __builtin_ctz(m);
         lanes |= (unsigned)(b[k].brdf == &rtl_bsdf_blinn_phong && b[k].lobe_ks) << k;
     }
-    int nlanes = __builtin_popcount(lanes);
+    int nlanes = rtl_popcount(lanes);
     if (nlanes < LANES_MIN || !rtl_queue_shadows_room(q, (size_t)nlanes * (size_t)sc->nlights))
         return 0;
     ll->taken = taken;

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 
 #include "util/alloc.h"
+#include "util/bits.h"
 #include "util/error.h"
 #include "util/timer.h"
 
@@ -80,7 +81,7 @@ static long long shadow_block(const rtl_tracer *tr, const struct rtl_scene *s, c
             rtl_vec3 o = origins[at[j]];
             rays[j] = (rtl_ray){o, v3_sub(rtl_light_centre(&s->lights[l], o), o), time[j]};
         }
-        *occluded += __builtin_popcount(rtl_occluded_n(tr, rays, (1u << n) - 1, RTL_RAY_SHADOW));
+        *occluded += rtl_popcount(rtl_occluded_n(tr, rays, (1u << n) - 1, RTL_RAY_SHADOW));
     }
     return (long long)n * (s->nlights);
 }

@@ -11,6 +11,7 @@
 #include "sample/sampler.h"
 #include "sample/warp.h"
 #include "util/alloc.h"
+#include "util/bits.h"
 #include "util/error.h"
 #include "util/timer.h"
 
@@ -70,7 +71,7 @@ static long long trace_group(const rtl_tracer *tr, const ray_file *f, long at, i
     if (f->kind == 1) {
         if (w == 1)
             return rtl_occluded(tr, rays[0].o, v3_add(rays[0].o, rays[0].d), 0, RTL_RAY_SHADOW);
-        return __builtin_popcount(rtl_occluded_n(tr, rays, active, RTL_RAY_SHADOW));
+        return rtl_popcount(rtl_occluded_n(tr, rays, active, RTL_RAY_SHADOW));
     }
     rtl_hit hits[RTL_RAYS_MAX];
     /* A secondary kind: the cull setting's default culls camera rays

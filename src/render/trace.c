@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "materials/bsdf.h"
+#include "util/bits.h"
 
 /* What a hit is on: for a triangle, its instance and stored triangle. */
 typedef struct hit_on {
@@ -353,7 +354,7 @@ unsigned rtl_closest_hits(const rtl_tracer *tr, const rtl_ray *rays, unsigned ac
         return found;
     }
     rtl_query q = query_for(tr, &rays[__builtin_ctz(active)], kind, INFINITY);
-    RTL_COUNT(tr->counters, rays[kind], (uint64_t)__builtin_popcount(active) - 1);
+    RTL_COUNT(tr->counters, rays[kind], (uint64_t)rtl_popcount(active) - 1);
     found = rtl_accel_closest_n(tr->accel, rays, active, &q, hits);
     log_rays(tr, rays, active, kind, found, hits);
     return found;
@@ -370,7 +371,7 @@ unsigned rtl_occluded_n(const rtl_tracer *tr, const rtl_ray *rays, unsigned acti
         return hit;
     }
     rtl_query q = query_for(tr, &rays[__builtin_ctz(active)], kind, SEGMENT_END);
-    RTL_COUNT(tr->counters, rays[kind], (uint64_t)__builtin_popcount(active) - 1);
+    RTL_COUNT(tr->counters, rays[kind], (uint64_t)rtl_popcount(active) - 1);
     hit = rtl_accel_any_n(tr->accel, rays, active, &q);
     log_rays(tr, rays, active, kind, hit, NULL);
     return hit;

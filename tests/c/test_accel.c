@@ -18,6 +18,7 @@
 #include "variants.h"
 #include "rtlab.h"
 #include "scene/scene.h"
+#include "util/bits.h"
 #include "util/cpu.h"
 
 /* ---- scenes made in memory ------------------------------------------- */
@@ -1508,10 +1509,27 @@ static void slab_box_behind_the_ray_is_missed(void **state)
     assert_true(slab(v3(0, 0, 5), v3(0, 0, 1)) == INFINITY);
 }
 
+/* The packets' lane masks are counted without libgcc's call: every mask
+ * of 16 lanes, and wider words, as the compiler's count. */
+static void popcount_counts_every_bit_of_a_mask(void **state)
+{
+    (void)state;
+    for (unsigned m = 0; m < 1u << 16; m++)
+        assert_int_equal(rtl_popcount(m), __builtin_popcount(m));
+    uint64_t x = 0x9e3779b97f4a7c15ull;
+    for (int i = 0; i < 1 << 16; i++) {
+        x = x * 6364136223846793005ull + 1442695040888963407ull;
+        unsigned w = (unsigned)(x >> 32);
+        assert_int_equal(rtl_popcount(w), __builtin_popcount(w));
+    }
+    assert_int_equal(rtl_popcount(0xffffffffu), 32);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_accelerator_matches_naive_on_random_soups),
+        cmocka_unit_test(popcount_counts_every_bit_of_a_mask),
         cmocka_unit_test(a_leaf_s_spheres_hit_together_as_alone),
         cmocka_unit_test(random_split_axis_matches_naive),
         cmocka_unit_test(culling_matches_naive_with_culling),
