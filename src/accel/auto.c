@@ -2,8 +2,8 @@
  * in docs/accelerators.md (experiments/course_timings.sh, PHASE=total):
  *  - a handful of primitives, few of them triangles: naive (a hierarchy,
  *    or packets of triangles, cost more than they save); under render
- *    packets, only one or two primitives, since bvh-wide's ray packets
- *    pay from three on;
+ *    packets, only one or two primitives, planes counted, since bvh-wide's
+ *    ray packets pay from three on;
  *  - more primitives than a quarter of the rays the structure will serve
  *    (a render's, times the frames of a sequence that reuses it): the
  *    linear BVH, whose build is quickest (1M triangles for one 1024x768
@@ -16,8 +16,10 @@
 
 /* Under render wavefront a tree's packets pay from 3 primitives on: bvh-wide
  * rendered hw1 spheres 1.45x, hw2 spheres 1.18x and simple_transform 1.15x
- * faster than naive, hw1 two_spheres (2 primitives) 0.85x
- * (docs/accelerators.md#auto). */
+ * faster than naive, hw1 two_spheres (2 primitives) 0.85x. Planes count:
+ * every packet tests them, and naive renders the recursive way, so hw2
+ * mirror_room (2 spheres, 5 planes) and hw4 tunnel_of_doom (4 planes)
+ * rendered 1.3-1.5x faster with bvh-wide (docs/accelerators.md#auto). */
 enum { NAIVE_MAX_PRIMS = 16, NAIVE_MAX_TRIS = 8, NAIVE_MAX_PRIMS_PACKETS = 2 };
 
 static const rtl_accel_type *wide(void)
@@ -44,10 +46,14 @@ static const rtl_accel_type *auto_choose(const rtl_geometry *g, const rtl_build_
     double per_ray = tracer() == &rtl_accel_bvh_sah ? 1.0 / 16 : 1.0 / 4;
     /* Only bvh-wide has packet queries (off x86-64, bvh-sah does not). */
     int packets = opt->packets && tracer() == wide();
-    int most = packets ? NAIVE_MAX_PRIMS_PACKETS : NAIVE_MAX_PRIMS;
-    if (bounded <= (uint32_t)most && g->ntris < NAIVE_MAX_TRIS) {
-        snprintf(note, n, "auto chose naive: %u bounded primitives (at most %d%s), %u triangles (fewer than %d)",
-                 bounded, most, packets ? " with packets" : "", g->ntris, NAIVE_MAX_TRIS);
+    if (packets && bounded + g->nplanes <= NAIVE_MAX_PRIMS_PACKETS) {
+        snprintf(note, n, "auto chose naive: %u primitives, planes counted (at most %d with packets)",
+                 bounded + g->nplanes, NAIVE_MAX_PRIMS_PACKETS);
+        return &rtl_accel_naive;
+    }
+    if (!packets && bounded <= NAIVE_MAX_PRIMS && g->ntris < NAIVE_MAX_TRIS) {
+        snprintf(note, n, "auto chose naive: %u bounded primitives (at most %d), %u triangles (fewer than %d)",
+                 bounded, NAIVE_MAX_PRIMS, g->ntris, NAIVE_MAX_TRIS);
         return &rtl_accel_naive;
     }
     if (opt->rays > 0 && bounded > opt->rays * per_ray) {

@@ -283,15 +283,42 @@ static void render_stats_appear_only_after_a_render_with_stats_on(void **state)
     rtl_scene_release(s);
 }
 
+/* The note auto leaves after a commit of scene s under render path
+ * `render` (released with s). */
+static const char *auto_note(rtl_scene *s, const char *render)
+{
+    rtl_settings *st = rtl_settings_new();
+    rtl_settings_set(st, "accel", "auto");
+    rtl_settings_set(st, "render", render);
+    assert_int_equal(rtl_scene_commit(s, st), RTL_ERROR_NONE);
+    rtl_settings_release(st);
+    return rtl_scene_accel_note(s);
+}
+
 static void auto_names_its_choice_and_reason(void **state)
 {
     (void)state;
+    rtl_scene *s = rtl_scene_load(fixture_scene(CAMERA_OK, MATERIALS_TWO, VERTICES_OK,
+                                                OBJECTS_OK ", \"Sphere\": {\"Material\": \"2\", \"Center\": \"3\", \"Radius\": \"0.5\"}"));
+    assert_non_null(s);
+    assert_non_null(strstr(auto_note(s, "wavefront"), "auto chose naive: 2 "));
+    rtl_scene_release(s);
+}
+
+/* A plane is a test every packet makes, so the triangle, sphere and plane
+ * of the fixture are three primitives to the wavefront (a tree's packets
+ * pay from three on) and two bounded ones to the recursive path. */
+static void auto_counts_planes_under_render_packets(void **state)
+{
+    (void)state;
     rtl_scene *s = load_fixture();
-    rtl_settings *st = rtl_settings_new();
-    rtl_settings_set(st, "accel", "auto");
-    assert_int_equal(rtl_scene_commit(s, st), RTL_ERROR_NONE);
-    assert_non_null(strstr(rtl_scene_accel_note(s), "auto chose naive: 2 bounded primitives"));
-    rtl_settings_release(st);
+    const char *note = auto_note(s, "wavefront");
+#if defined(__x86_64__)
+    assert_non_null(strstr(note, "auto chose bvh-wide"));
+#else
+    assert_non_null(strstr(note, "auto chose naive"));
+#endif
+    assert_non_null(strstr(auto_note(s, "recursive"), "auto chose naive: 2 bounded primitives"));
     rtl_scene_release(s);
 }
 
@@ -603,6 +630,7 @@ int main(void)
         cmocka_unit_test(stats_count_one_primary_ray_per_pixel),
         cmocka_unit_test(render_stats_appear_only_after_a_render_with_stats_on),
         cmocka_unit_test(auto_names_its_choice_and_reason),
+        cmocka_unit_test(auto_counts_planes_under_render_packets),
         cmocka_unit_test(bench_hits_and_checksum_agree_across_accelerators),
         cmocka_unit_test(culling_and_build_settings_are_validated),
         cmocka_unit_test(culling_primary_drops_a_triangle_seen_from_behind),
