@@ -28,9 +28,8 @@ static const signed char G[16][3] = {{1, 1, 0},  {-1, 1, 0}, {1, -1, 0}, {-1, -1
                                      {1, 1, 0},  {-1, 1, 0}, {0, -1, 1}, {0, -1, -1}};
 static const unsigned char P[16] = {14, 2, 9, 0, 11, 6, 15, 4, 1, 13, 7, 3, 10, 8, 12, 5};
 
-static int phi(long i) { return P[((i % 16) + 16) % 16]; }
-
-static const signed char *gradient(long i, long j, long k) { return G[phi(i + phi(j + phi(k)))]; }
+/* P[i mod 16] for any i, negative too (two's complement: i & 15). */
+static int phi(long i) { return P[i & 15]; }
 
 static double weight(double t)
 {
@@ -44,32 +43,46 @@ static double weight_slope(double t)
     return a < 1.0 ? -30.0 * t * a * (1.0 - a) * (1.0 - a) : 0.0;
 }
 
-/* noise(p) and, when grad is not NULL, its gradient. */
+/* floor(x) as a lattice index, without libm's call (the build targets
+ * baseline x86-64, which has no rounding instruction): a truncation, one
+ * less below zero; the same index wherever (long)floor(x) is defined. */
+static long cell(double x)
+{
+    long i = (long)x;
+    return (double)i > x ? i - 1 : i;
+}
+
+/* noise(p) and, when grad is not NULL, its gradient. A corner's offset on
+ * an axis is one of two (bit 0 or 1 of the corner on it), so each axis's
+ * two offsets, weights and slopes are made once rather than at each of the
+ * eight corners (the same operations on the same values: the same sums to
+ * the bit), and the lattice hash is shared the same way. */
 static double noise(const double p[3], double grad[3])
 {
-    double base[3], value = 0.0;
-    for (int a = 0; a < 3; a++)
-        base[a] = floor(p[a]);
+    double d[3][2], w[3][2], s[3][2], value = 0.0;
+    long at[3];
+    for (int a = 0; a < 3; a++) {
+        at[a] = cell(p[a]);
+        for (int b = 0; b < 2; b++) {
+            d[a][b] = p[a] - (double)(at[a] + b);
+            w[a][b] = weight(d[a][b]);
+            s[a][b] = grad ? weight_slope(d[a][b]) : 0.0;
+        }
+    }
     if (grad)
         grad[0] = grad[1] = grad[2] = 0.0;
+    int hk[2] = {phi(at[2]), phi(at[2] + 1)};
     for (int c = 0; c < 8; c++) {
-        double d[3], w[3], s[3];
-        long at[3];
-        for (int a = 0; a < 3; a++) {
-            at[a] = (long)base[a] + (c >> a & 1);
-            d[a] = p[a] - (double)at[a];
-            w[a] = weight(d[a]);
-        }
-        const signed char *g = gradient(at[0], at[1], at[2]);
-        double dot = g[0] * d[0] + g[1] * d[1] + g[2] * d[2], wall = w[0] * w[1] * w[2];
+        const int x = c & 1, y = c >> 1 & 1, z = c >> 2;
+        const signed char *g = G[phi(at[0] + x + phi(at[1] + y + hk[z]))];
+        const double dx = d[0][x], dy = d[1][y], dz = d[2][z], wx = w[0][x], wy = w[1][y], wz = w[2][z];
+        double dot = g[0] * dx + g[1] * dy + g[2] * dz, wall = wx * wy * wz;
         value += dot * wall;
         if (!grad)
             continue;
-        for (int a = 0; a < 3; a++)
-            s[a] = weight_slope(d[a]);
-        grad[0] += g[0] * wall + dot * s[0] * w[1] * w[2];
-        grad[1] += g[1] * wall + dot * w[0] * s[1] * w[2];
-        grad[2] += g[2] * wall + dot * w[0] * w[1] * s[2];
+        grad[0] += g[0] * wall + dot * s[0][x] * wy * wz;
+        grad[1] += g[1] * wall + dot * wx * s[1][y] * wz;
+        grad[2] += g[2] * wall + dot * wx * wy * s[2][z];
     }
     return value;
 }
