@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "materials/bsdf.h"
+#include "textures/decal.h"
 #include "util/bits.h"
 
 /* What a hit is on: for a triangle, its instance and stored triangle. */
@@ -226,7 +227,7 @@ static __attribute__((noinline)) void texture_point(const rtl_tracer *tr, const 
     if (!o->ntextures)
         return;
     s->frame = &g->frames[s->object];
-    if (tr->camera)
+    if (tr->camera && rtl_textures_read_footprint(tr->scene, s->object))
         footprint(tr->camera, tr->footprint_scale, s);
     else
         s->dpdx = s->dpdy = v3(0, 0, 0);

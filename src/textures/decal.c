@@ -65,9 +65,19 @@ static void uv_steps(const rtl_surface *s, rtl_vec3 dp, rtl_real *du, rtl_real *
     *du = rtl_fabs((a11 * b0 - a01 * b1) / det), *dv = rtl_fabs((a00 * b1 - a01 * b0) / det);
 }
 
+int rtl_textures_read_footprint(const struct rtl_scene *sc, uint32_t object)
+{
+    const rtl_object *o = &sc->objects[object];
+    for (int i = 0; i < o->ntextures; i++)
+        if (sc->textures[o->texture[i]].image)
+            return 1;
+    return 0;
+}
+
 /* The lookup point: the object-space point, the coordinates, and the
- * footprint in them (the larger of a pixel's steps along x and y). */
-static rtl_texture_at lookup_at(const rtl_surface *s, const rtl_bsdf_options *o)
+ * footprint in them (the larger of a pixel's steps along x and y; 0
+ * where no texture reads it). */
+static rtl_texture_at lookup_at(const rtl_surface *s, const rtl_bsdf_options *o, int footprint)
 {
     rtl_filter finest = o->stage >= RTL_STAGE_TRILINEAR  ? RTL_FILTER_TRILINEAR
                         : o->stage >= RTL_STAGE_BILINEAR ? RTL_FILTER_BILINEAR
@@ -75,6 +85,8 @@ static rtl_texture_at lookup_at(const rtl_surface *s, const rtl_bsdf_options *o)
     rtl_real v = o->bugs & RTL_BUG_TEXTURE_V_FLIP ? RTL_R(1.0) - s->v : s->v;
     rtl_vec3 p = s->frame ? rtl_xform_point_in(s->frame, s->p, s->time) : s->p;
     rtl_texture_at at = {p, s->u, v, 0, 0, finest, o->texture_filter - 1, o->bugs};
+    if (!footprint)
+        return at;
     rtl_real dux, dvx, duy, dvy;
     uv_steps(s, s->dpdx, &dux, &dvx);
     uv_steps(s, s->dpdy, &duy, &dvy);
@@ -101,7 +113,7 @@ void rtl_textures_apply(const rtl_bsdf_options *opt, rtl_surface *s, rtl_bsdf *b
     }
     const struct rtl_scene *sc = opt->scene;
     const rtl_object *o = &sc->objects[s->object];
-    rtl_texture_at at = lookup_at(s, opt);
+    rtl_texture_at at = lookup_at(s, opt, rtl_textures_read_footprint(sc, s->object));
     for (int i = 0; i < o->ntextures; i++) {
         const rtl_texture *t = &sc->textures[o->texture[i]];
         switch (t->decal) {

@@ -16,6 +16,11 @@ struct rtl_bsdf_options;
  * blended, the shading normal bent by a normal or bump map. */
 void rtl_textures_apply(const struct rtl_bsdf_options *o, rtl_surface *s, struct rtl_bsdf *b);
 
+/* 1 when one of object `object`'s textures is an image: only an image's
+ * trilinear lookup reads the pixel's footprint (dp/dx, dp/dy and their
+ * steps in u and v), so a hit on procedural textures alone skips it. */
+int rtl_textures_read_footprint(const struct rtl_scene *sc, uint32_t object);
+
 /* What a camera ray that meets nothing sees of the replace_background
  * texture: its value where the ray crosses cam's image window ((0, 0)
  * the top-left corner). 0 when the scene has none. */
