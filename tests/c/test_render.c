@@ -322,6 +322,35 @@ static void auto_counts_planes_under_render_packets(void **state)
     rtl_scene_release(s);
 }
 
+/* Planes tie as other primitives do: the one first in the file wins.
+ * Planes 1, 2 and 5 are one plane in three colours (5 in the second block
+ * of four the tests take together), 3 and 4 lie behind the camera. */
+static void coincident_planes_show_the_first_of_them(void **state)
+{
+    (void)state;
+#define MAT(id, rgb) "{\"_id\": \"" id "\", \"AmbientReflectance\": \"" rgb "\", \"DiffuseReflectance\": \"0 0 0\"}"
+#define PLANE(mat, pt) "{\"Material\": \"" mat "\", \"Point\": \"" pt "\", \"Normal\": \"0 0 1\"}"
+    const char *path = fixture_scene_lit(CAMERA_OK, "\"AmbientLight\": \"25 25 25\"",
+                                         "\"Material\": [" MAT("1", "1 0 0") ", " MAT("2", "0 1 0") ", " MAT("3", "0 0 1") "]",
+                                         "\"_data\": \"0 0 -2 0 0 5\"",
+                                         "\"Plane\": [" PLANE("1", "1") ", " PLANE("2", "1") ", " PLANE("3", "2") ", "
+                                         PLANE("3", "2") ", " PLANE("3", "1") "]");
+#undef PLANE
+#undef MAT
+    rtl_scene *s = rtl_scene_load(path);
+    assert_non_null(s);
+    const char *accels[] = {"naive", "bvh-sah"};
+    for (int a = 0; a < 2; a++) {
+        rtl_image *img = render_with(s, accels[a], "off");
+        const float *px = rtl_image_data(img) + (4 * 8 + 4) * 3;
+        assert_float_equal(px[0], 25.0f, 1e-4f);
+        assert_float_equal(px[1], 0.0f, 1e-4f);
+        assert_float_equal(px[2], 0.0f, 1e-4f);
+        rtl_image_release(img);
+    }
+    rtl_scene_release(s);
+}
+
 static void bench_hits_and_checksum_agree_across_accelerators(void **state)
 {
     (void)state;
@@ -631,6 +660,7 @@ int main(void)
         cmocka_unit_test(render_stats_appear_only_after_a_render_with_stats_on),
         cmocka_unit_test(auto_names_its_choice_and_reason),
         cmocka_unit_test(auto_counts_planes_under_render_packets),
+        cmocka_unit_test(coincident_planes_show_the_first_of_them),
         cmocka_unit_test(bench_hits_and_checksum_agree_across_accelerators),
         cmocka_unit_test(culling_and_build_settings_are_validated),
         cmocka_unit_test(culling_primary_drops_a_triangle_seen_from_behind),
