@@ -30,9 +30,9 @@ rtl_error rtl_png_write(const struct rtl_image *img, const char *path)
     }
     png_init_io(png, f);
     /* One filter and zlib's fastest level: libpng's default (every filter
-     * tried on every row, level 6) took 46-58 ms on an 800x800 image, as
-     * long as a Whitted render of it; this takes 10-13 ms for files
-     * 1.3-1.5x larger (docs/performance.md, "Time to the image"). */
+     * tried on every row, level 6) took 46-60 ms on an 800x800 image, as
+     * long as a Whitted render of it; this takes 8-14 ms for files
+     * 1.3-1.9x larger (docs/performance.md, "Time to the image"). */
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
     png_set_compression_level(png, 1);
     png_set_IHDR(png, info, (png_uint_32)img->width, (png_uint_32)img->height, 8, PNG_COLOR_TYPE_RGB,
