@@ -52,4 +52,14 @@ typedef uint32_t rtl_real_bits;
 #define rtl_copysign RTL_REAL_FN(copysign)
 #define rtl_nextafter RTL_REAL_FN(nextafter)
 
+/* floor(x) as an integer, without libm's call (the build targets baseline
+ * x86-64, which has no rounding instruction, so floor is a call): a
+ * truncation, one less below zero; the same value wherever (long)floor(x)
+ * is defined. For lattice and texel indices. */
+static inline long rtl_floor_long(double x)
+{
+    long i = (long)x;
+    return (double)i > x ? i - 1 : i;
+}
+
 #endif

@@ -10,7 +10,7 @@
 #include "parse/json_read.h"
 #include "textures/texture.h"
 
-static long cell(rtl_real x, const rtl_texture *t) { return (long)floor(((double)x + t->offset) * t->scale); }
+static long cell(rtl_real x, const rtl_texture *t) { return rtl_floor_long(((double)x + t->offset) * t->scale); }
 
 static rtl_vec3 color(const rtl_texture *t, const rtl_texture_at *at)
 {

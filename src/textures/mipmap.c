@@ -63,8 +63,12 @@ void rtl_mipmap_free(rtl_mipmap *m)
     free(m);
 }
 
+/* i mod n in [0, n): most lookups fall inside the image, which needs no
+ * division (a bilinear lookup made eight). */
 static int wrap(long i, int n)
 {
+    if ((unsigned long)i < (unsigned long)n)
+        return (int)i;
     long r = i % n;
     return (int)(r < 0 ? r + n : r);
 }
@@ -83,16 +87,15 @@ static const rtl_mip_level *level_of(const rtl_mipmap *m, int l)
 rtl_vec3 rtl_mipmap_nearest(const rtl_mipmap *m, int l, rtl_real u, rtl_real v)
 {
     const rtl_mip_level *lv = level_of(m, l);
-    return texel(lv, (long)floor((double)u * lv->w), (long)floor((double)v * lv->h));
+    return texel(lv, rtl_floor_long((double)u * lv->w), rtl_floor_long((double)v * lv->h));
 }
 
 rtl_vec3 rtl_mipmap_bilinear(const rtl_mipmap *m, int l, rtl_real u, rtl_real v)
 {
     const rtl_mip_level *lv = level_of(m, l);
     double x = (double)u * lv->w - 0.5, y = (double)v * lv->h - 0.5;
-    double x0 = floor(x), y0 = floor(y);
-    rtl_real fx = (rtl_real)(x - x0), fy = (rtl_real)(y - y0);
-    long i = (long)x0, j = (long)y0;
+    long i = rtl_floor_long(x), j = rtl_floor_long(y);
+    rtl_real fx = (rtl_real)(x - (double)i), fy = (rtl_real)(y - (double)j);
     rtl_vec3 top = v3_add(v3_scale(texel(lv, i, j), 1 - fx), v3_scale(texel(lv, i + 1, j), fx));
     rtl_vec3 bottom = v3_add(v3_scale(texel(lv, i, j + 1), 1 - fx), v3_scale(texel(lv, i + 1, j + 1), fx));
     return v3_add(v3_scale(top, 1 - fy), v3_scale(bottom, fy));

@@ -43,15 +43,6 @@ static double weight_slope(double t)
     return a < 1.0 ? -30.0 * t * a * (1.0 - a) * (1.0 - a) : 0.0;
 }
 
-/* floor(x) as a lattice index, without libm's call (the build targets
- * baseline x86-64, which has no rounding instruction): a truncation, one
- * less below zero; the same index wherever (long)floor(x) is defined. */
-static long cell(double x)
-{
-    long i = (long)x;
-    return (double)i > x ? i - 1 : i;
-}
-
 /* noise(p) and, when grad is not NULL, its gradient. A corner's offset on
  * an axis is one of two (bit 0 or 1 of the corner on it), so each axis's
  * two offsets, weights and slopes are made once rather than at each of the
@@ -62,7 +53,7 @@ static double noise(const double p[3], double grad[3])
     double d[3][2], w[3][2], s[3][2], value = 0.0;
     long at[3];
     for (int a = 0; a < 3; a++) {
-        at[a] = cell(p[a]);
+        at[a] = rtl_floor_long(p[a]);
         for (int b = 0; b < 2; b++) {
             d[a][b] = p[a] - (double)(at[a] + b);
             w[a][b] = weight(d[a][b]);

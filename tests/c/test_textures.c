@@ -23,6 +23,19 @@
 
 static double perlin(double x, double y, double z) { return rtl_perlin_noise((const double[3]){x, y, z}, NULL); }
 
+/* The lattice and texel indices' floor, without libm's: floor's value
+ * for either sign, at and between integers, tiny and past 2^52. */
+static void floor_long_is_floor_for_every_sign_and_size(void **state)
+{
+    (void)state;
+    const double xs[] = {0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 1e-300, -1e-300, 2.999999, -2.999999, 7.0, -7.0,
+                         0x1p52 + 0.5, -0x1p52 - 0.5, 0x1p60, -0x1p60, 123456.75, -123456.75};
+    for (size_t i = 0; i < sizeof xs / sizeof xs[0]; i++)
+        assert_int_equal(rtl_floor_long(xs[i]), (long)floor(xs[i]));
+    for (double x = -40.0; x <= 40.0; x += 0.0625)
+        assert_int_equal(rtl_floor_long(x), (long)floor(x));
+}
+
 static void perlin_is_zero_at_every_lattice_point(void **state)
 {
     (void)state;
@@ -194,6 +207,7 @@ static void a_sequence_reads_an_image_once_for_every_frame(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(floor_long_is_floor_for_every_sign_and_size),
         cmocka_unit_test(perlin_is_zero_at_every_lattice_point),
         cmocka_unit_test(perlin_matches_values_derived_by_hand_from_the_course_definition),
         cmocka_unit_test(perlin_is_continuous_across_lattice_cells),
