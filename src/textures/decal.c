@@ -74,24 +74,26 @@ int rtl_textures_read_footprint(const struct rtl_scene *sc, uint32_t object)
     return 0;
 }
 
-/* The lookup point: the object-space point, the coordinates, and the
- * footprint in them (the larger of a pixel's steps along x and y; 0
- * where no texture reads it). */
-static rtl_texture_at lookup_at(const rtl_surface *s, const rtl_bsdf_options *o, int footprint)
+/* The lookup point: the object-space point and the coordinates; the
+ * footprint (add_footprint) only for a texture that reads it. */
+static rtl_texture_at lookup_at(const rtl_surface *s, const rtl_bsdf_options *o)
 {
     rtl_filter finest = o->stage >= RTL_STAGE_TRILINEAR  ? RTL_FILTER_TRILINEAR
                         : o->stage >= RTL_STAGE_BILINEAR ? RTL_FILTER_BILINEAR
                                                          : RTL_FILTER_NEAREST;
     rtl_real v = o->bugs & RTL_BUG_TEXTURE_V_FLIP ? RTL_R(1.0) - s->v : s->v;
     rtl_vec3 p = s->frame ? rtl_xform_point_in(s->frame, s->p, s->time) : s->p;
-    rtl_texture_at at = {p, s->u, v, 0, 0, finest, o->texture_filter - 1, o->bugs};
-    if (!footprint)
-        return at;
+    return (rtl_texture_at){p, s->u, v, 0, 0, finest, o->texture_filter - 1, o->bugs};
+}
+
+/* The footprint in (u, v): the larger of a pixel's steps along x and y.
+ * Only an image reads it (rtl_textures_read_footprint). */
+static void add_footprint(const rtl_surface *s, rtl_texture_at *at)
+{
     rtl_real dux, dvx, duy, dvy;
     uv_steps(s, s->dpdx, &dux, &dvx);
     uv_steps(s, s->dpdy, &duy, &dvy);
-    at.width_u = rtl_maxf(dux, duy), at.width_v = rtl_maxf(dvx, dvy);
-    return at;
+    at->width_u = rtl_maxf(dux, duy), at->width_v = rtl_maxf(dvx, dvy);
 }
 
 /* The uv stage: the coordinates as colour, each repeat of the image
@@ -113,9 +115,12 @@ void rtl_textures_apply(const rtl_bsdf_options *opt, rtl_surface *s, rtl_bsdf *b
     }
     const struct rtl_scene *sc = opt->scene;
     const rtl_object *o = &sc->objects[s->object];
-    rtl_texture_at at = lookup_at(s, opt, rtl_textures_read_footprint(sc, s->object));
+    rtl_texture_at at = lookup_at(s, opt);
+    int footprint = 0;
     for (int i = 0; i < o->ntextures; i++) {
         const rtl_texture *t = &sc->textures[o->texture[i]];
+        if (t->image && !footprint)
+            add_footprint(s, &at), footprint = 1;
         switch (t->decal) {
         case RTL_DECAL_REPLACE_KD:
             b->kd = t->type->color(t, &at);
