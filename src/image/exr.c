@@ -51,39 +51,87 @@ static void scale_rows(const struct rtl_image *img, int y0, int rows, float *out
     }
 }
 
+/* exr_encoding_run's last two steps, waiting for the chunk's turn and
+ * writing it, left to write_chunks, which writes the chunks in the file's
+ * order: the chunk stays compressed in its pipeline. */
+static exr_result_t leave_to_caller(exr_encode_pipeline_t *enc)
+{
+    (void)enc;
+    return EXR_ERR_SUCCESS;
+}
+
+/* One chunk scaled into buf and compressed, left in enc to be written. */
+static exr_result_t encode_chunk(exr_context_t ctx, const struct rtl_image *img, int nch,
+                                 const exr_chunk_info_t *chunk, exr_encode_pipeline_t *enc, int *have_enc,
+                                 float *buf)
+{
+    exr_result_t rv = *have_enc ? exr_encoding_update(ctx, 0, chunk, enc) : exr_encoding_initialize(ctx, 0, chunk, enc);
+    if (rv)
+        return rv;
+    *have_enc = 1;
+    scale_rows(img, chunk->start_y, chunk->height, buf);
+    for (int c = 0; c < enc->channel_count; c++) {
+        /* The header keeps channels sorted by name, not in our order. */
+        const int plane = find_plane(nch, enc->channels[c].channel_name);
+        enc->channels[c].user_pixel_stride = PLANES * (int32_t)sizeof(float);
+        enc->channels[c].user_line_stride = img->width * PLANES * (int32_t)sizeof(float);
+        enc->channels[c].user_bytes_per_element = sizeof(float);
+        enc->channels[c].user_data_type = EXR_PIXEL_FLOAT;
+        enc->channels[c].encode_from_ptr = (const uint8_t *)(buf + plane);
+    }
+    if (!(rv = exr_encoding_choose_default_routines(ctx, 0, enc))) {
+        enc->yield_until_ready_fn = leave_to_caller;
+        enc->write_fn = leave_to_caller;
+        rv = exr_encoding_run(ctx, 0, enc);
+    }
+    return rv;
+}
+
+/* The chunks deflated on every core (zlib was most of a write: 80 ms of
+ * an 800x800 sampled image's), each thread a chunk at a time with its own
+ * pipeline, and written one after another in the order of their rows, as
+ * the file's line order asks: the same file as one thread writes. */
 static exr_result_t write_chunks(exr_context_t ctx, const struct rtl_image *img, int nch)
 {
     int32_t lines;
     exr_result_t rv = exr_get_scanlines_per_chunk(ctx, 0, &lines);
-    float *buf = rv ? NULL : malloc((size_t)lines * img->width * PLANES * sizeof *buf);
-    if (!rv && !buf)
-        rv = EXR_ERR_OUT_OF_MEMORY;
-    exr_encode_pipeline_t enc;
-    int have_enc = 0;
-    for (int y = 0; rv == EXR_ERR_SUCCESS && y < img->height; y += lines) {
-        exr_chunk_info_t chunk;
-        if ((rv = exr_write_scanline_chunk_info(ctx, 0, y, &chunk)))
-            break;
-        rv = have_enc ? exr_encoding_update(ctx, 0, &chunk, &enc) : exr_encoding_initialize(ctx, 0, &chunk, &enc);
-        if (rv)
-            break;
-        have_enc = 1;
-        scale_rows(img, y, chunk.height, buf);
-        for (int c = 0; c < enc.channel_count; c++) {
-            /* The header keeps channels sorted by name, not in our order. */
-            const int plane = find_plane(nch, enc.channels[c].channel_name);
-            enc.channels[c].user_pixel_stride = PLANES * (int32_t)sizeof(float);
-            enc.channels[c].user_line_stride = img->width * PLANES * (int32_t)sizeof(float);
-            enc.channels[c].user_bytes_per_element = sizeof(float);
-            enc.channels[c].user_data_type = EXR_PIXEL_FLOAT;
-            enc.channels[c].encode_from_ptr = (const uint8_t *)(buf + plane);
+    if (rv)
+        return rv;
+    const int nchunks = (img->height + lines - 1) / lines;
+    exr_chunk_info_t *chunks = malloc((size_t)nchunks * sizeof *chunks);
+    if (!chunks)
+        return EXR_ERR_OUT_OF_MEMORY;
+    for (int i = 0; i < nchunks && !rv; i++)
+        rv = exr_write_scanline_chunk_info(ctx, 0, i * lines, &chunks[i]);
+    const size_t buf_floats = (size_t)lines * img->width * PLANES;
+#pragma omp parallel if (nchunks > 1 && !rv)
+    {
+        float *buf = malloc(buf_floats * sizeof *buf);
+        exr_encode_pipeline_t enc;
+        int have_enc = 0;
+#pragma omp for ordered schedule(static, 1)
+        for (int i = 0; i < nchunks; i++) {
+            exr_result_t mine;
+#pragma omp atomic read
+            mine = rv;
+            if (!mine)
+                mine = buf ? encode_chunk(ctx, img, nch, &chunks[i], &enc, &have_enc, buf) : EXR_ERR_OUT_OF_MEMORY;
+#pragma omp ordered
+            {
+                if (!rv && !mine)
+                    mine = exr_write_scanline_chunk(ctx, 0, chunks[i].start_y, enc.compressed_buffer,
+                                                    enc.compressed_bytes);
+                if (!rv && mine) {
+#pragma omp atomic write
+                    rv = mine;
+                }
+            }
         }
-        if (!(rv = exr_encoding_choose_default_routines(ctx, 0, &enc)))
-            rv = exr_encoding_run(ctx, 0, &enc);
+        if (have_enc)
+            exr_encoding_destroy(ctx, &enc);
+        free(buf);
     }
-    if (have_enc)
-        exr_encoding_destroy(ctx, &enc);
-    free(buf);
+    free(chunks);
     return rv;
 }
 

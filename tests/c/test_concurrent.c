@@ -96,6 +96,71 @@ static void four_scenes_rendered_at_once_give_the_images_each_gives_alone(void *
         free(jobs[i].alone);
 }
 
+typedef struct write_job {
+    rtl_image *img;
+    char path[512];
+    unsigned char *alone; /* the file written with nothing else running */
+    long n;
+    int same;
+} write_job;
+
+static unsigned char *written(const write_job *w, long *n)
+{
+    unsigned char *b = NULL;
+    FILE *f = rtl_image_write(w->img, w->path) ? NULL : fopen(w->path, "rb");
+    if (f && !fseek(f, 0, SEEK_END) && (*n = ftell(f)) > 0 && (b = malloc((size_t)*n))) {
+        rewind(f);
+        if (fread(b, 1, (size_t)*n, f) != (size_t)*n)
+            free(b), b = NULL;
+    }
+    if (f)
+        fclose(f);
+    return b;
+}
+
+static void *write_one(void *arg)
+{
+    write_job *w = arg;
+    long n = 0;
+    unsigned char *b = written(w, &n);
+    w->same = b && n == w->n && !memcmp(b, w->alone, (size_t)n);
+    free(b);
+    return NULL;
+}
+
+/* Four images written at once, two as EXR (each file's chunks deflated on
+ * threads of its own) and two as PNG: each file is the one written alone. */
+static void four_images_written_at_once_are_the_files_each_writes_alone(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rtlab-concurrent-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    write_job jobs[JOBS];
+    for (int i = 0; i < JOBS; i++) {
+        const int w = 40 + 9 * i, h = 70 + 13 * i;
+        jobs[i].img = rtl_image_new(w, h, i % 2);
+        assert_non_null(jobs[i].img);
+        float *rgb = rtl_image_data(jobs[i].img);
+        for (int k = 0; k < w * h * 3; k++)
+            rgb[k] = (float)((k * (i + 3)) % 256);
+        snprintf(jobs[i].path, sizeof jobs[i].path, "%s/%d.%s", dir, i, i < 2 ? "exr" : "png");
+        assert_non_null(jobs[i].alone = written(&jobs[i], &jobs[i].n));
+    }
+    pthread_t t[JOBS];
+    for (int i = 0; i < JOBS; i++)
+        assert_int_equal(pthread_create(&t[i], NULL, write_one, &jobs[i]), 0);
+    for (int i = 0; i < JOBS; i++)
+        assert_int_equal(pthread_join(t[i], NULL), 0);
+    for (int i = 0; i < JOBS; i++) {
+        if (!jobs[i].same)
+            fail_msg("%s: other bytes than alone", jobs[i].path);
+        remove(jobs[i].path);
+        free(jobs[i].alone);
+        rtl_image_release(jobs[i].img);
+    }
+    remove(dir);
+}
+
 /* Errors are per thread (rtlab.h): what one thread's failed call says is
  * not what another reads. */
 static void *fail_to_load(void *arg)
@@ -124,6 +189,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(four_scenes_rendered_at_once_give_the_images_each_gives_alone),
+        cmocka_unit_test(four_images_written_at_once_are_the_files_each_writes_alone),
         cmocka_unit_test(an_error_in_one_thread_is_not_another_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -4,9 +4,12 @@
 #include <setjmp.h>
 #include <cmocka.h>
 #include <math.h>
+#include <omp.h>
+#include <stdlib.h>
 #include <sys/stat.h>
 
 #include "fixtures.h"
+#include "image/formats.h"
 #include "image/image.h"
 #include "render/render.h"
 #include "rtlab.h"
@@ -145,6 +148,62 @@ static void png_and_exr_are_chosen_by_extension(void **state)
     assert_true(file_starts_with(exr, (const unsigned char[]){0x76, 0x2f, 0x31, 0x01}, 4));
     rtl_image_release(img);
     rtl_scene_release(s);
+}
+
+static unsigned char *file_bytes(const char *path, long *n)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    *n = ftell(f);
+    rewind(f);
+    unsigned char *b = malloc((size_t)*n);
+    assert_non_null(b);
+    assert_int_equal(fread(b, 1, (size_t)*n, f), (size_t)*n);
+    fclose(f);
+    return b;
+}
+
+/* The EXR writer deflates its chunks of 16 rows on every core and writes
+ * them in the order of their rows: the file is the one a single thread
+ * writes, and it reads back as the image (over 255). 101 rows: seven
+ * chunks, the last of five rows; three threads, more than the chunks a
+ * thread would take in turn on two. */
+static void exr_written_on_several_threads_is_the_file_one_thread_writes(void **state)
+{
+    (void)state;
+    rtl_image *img = rtl_image_new(37, 101, 1);
+    assert_non_null(img);
+    float *rgb = rtl_image_data(img), *var = rtl_image_variance(img), *spp = rtl_image_samples(img);
+    for (int i = 0; i < 37 * 101; i++) {
+        for (int k = 0; k < 3; k++)
+            rgb[i * 3 + k] = (float)((i * 7 + k * 131) % 997) * 0.31f, var[i * 3 + k] = (float)(i % 53 + k);
+        spp[i] = (float)(i % 9 + 1);
+    }
+    char one[256], many[256];
+    snprintf(one, sizeof one, "%s/one.exr", fixture_dir());
+    snprintf(many, sizeof many, "%s/many.exr", fixture_dir());
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    assert_int_equal(rtl_image_write(img, one), RTL_ERROR_NONE);
+    omp_set_num_threads(3);
+    assert_int_equal(rtl_image_write(img, many), RTL_ERROR_NONE);
+    omp_set_num_threads(threads);
+    long n1, n2;
+    unsigned char *b1 = file_bytes(one, &n1), *b2 = file_bytes(many, &n2);
+    assert_int_equal(n1, n2);
+    assert_memory_equal(b1, b2, (size_t)n1);
+    int w, h;
+    float *back = rtl_exr_read(many, &w, &h);
+    assert_non_null(back);
+    assert_int_equal(w, 37);
+    assert_int_equal(h, 101);
+    for (int i = 0; i < 37 * 101 * 3; i++)
+        assert_true(back[i] == rgb[i] / 255.0f);
+    free(back);
+    free(b1);
+    free(b2);
+    rtl_image_release(img);
 }
 
 static int count_temporaries(const char *dir)
@@ -651,6 +710,7 @@ int main(void)
         cmocka_unit_test(invalid_thread_count_is_rejected),
         cmocka_unit_test(camera_index_out_of_range_is_an_error),
         cmocka_unit_test(png_and_exr_are_chosen_by_extension),
+        cmocka_unit_test(exr_written_on_several_threads_is_the_file_one_thread_writes),
         cmocka_unit_test(failed_write_leaves_the_target_and_no_temporary),
         cmocka_unit_test(write_into_a_missing_folder_is_an_io_error),
         cmocka_unit_test(write_replaces_an_existing_image_whole),
