@@ -62,10 +62,16 @@ static const rtl_accel_type *auto_choose(const rtl_geometry *g, const rtl_build_
         return &rtl_accel_bvh_lbvh;
     }
     const rtl_accel_type *t = tracer();
+    /* Planes are outside the tree, each tested by every ray: named, so that
+     * a scene of planes alone does not read as an empty one. */
+    char planes[64] = "";
+    if (g->nplanes)
+        snprintf(planes, sizeof planes, " (and %u plane%s, tested by every ray)", g->nplanes, g->nplanes == 1 ? "" : "s");
     if (opt->rays > 0)
-        snprintf(note, n, "auto chose %s: %u bounded primitives for about %.0f rays", t->name, bounded, opt->rays);
+        snprintf(note, n, "auto chose %s: %u bounded primitives for about %.0f rays%s", t->name, bounded, opt->rays,
+                 planes);
     else
-        snprintf(note, n, "auto chose %s: %u bounded primitives", t->name, bounded);
+        snprintf(note, n, "auto chose %s: %u bounded primitives%s", t->name, bounded, planes);
     return t;
 }
 

@@ -381,6 +381,22 @@ static void auto_counts_planes_under_render_packets(void **state)
     rtl_scene_release(s);
 }
 
+/* Planes stay outside the tree, and its note names them: a scene of
+ * planes alone would otherwise read "0 bounded primitives". */
+static void auto_names_the_planes_outside_its_tree(void **state)
+{
+    (void)state;
+#if defined(__x86_64__)
+    rtl_scene *s = load_fixture();
+    const char *note = auto_note(s, "wavefront");
+    assert_non_null(strstr(note, "2 bounded primitives"));
+    assert_non_null(strstr(note, "(and 1 plane, tested by every ray)"));
+    rtl_scene_release(s);
+#else
+    skip();
+#endif
+}
+
 /* Planes tie as other primitives do: the one first in the file wins.
  * Planes 1, 2 and 5 are one plane in three colours (5 in the second block
  * of four the tests take together), 3 and 4 lie behind the camera. */
@@ -720,6 +736,7 @@ int main(void)
         cmocka_unit_test(render_stats_appear_only_after_a_render_with_stats_on),
         cmocka_unit_test(auto_names_its_choice_and_reason),
         cmocka_unit_test(auto_counts_planes_under_render_packets),
+        cmocka_unit_test(auto_names_the_planes_outside_its_tree),
         cmocka_unit_test(coincident_planes_show_the_first_of_them),
         cmocka_unit_test(bench_hits_and_checksum_agree_across_accelerators),
         cmocka_unit_test(culling_and_build_settings_are_validated),
