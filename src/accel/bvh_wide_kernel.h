@@ -41,12 +41,13 @@
 #define NODES(t) ((t)->nodes)
 #endif
 
-/* The bits set in x: the instruction where this kernel's set has it (GCC
- * defines __POPCNT__ under the AVX2 and AVX-512 pragmas), else
+/* The bits set in x: the instruction where this kernel's set has it
+ * (RTL_AVX2_FEATURES asks for POPCNT; GCC defines __POPCNT__ under the
+ * pragma, clang defines no macro for a target attribute), else
  * rtl_popcount's arithmetic, not libgcc's call. */
 static inline int KERNEL(popcount)(unsigned x)
 {
-#ifdef __POPCNT__
+#if defined(__POPCNT__) || (defined(__clang__) && WIDE_AVX)
     return __builtin_popcount(x);
 #else
     return rtl_popcount(x);

@@ -15,7 +15,8 @@ int rtl_cpu_has(rtl_isa isa)
     case RTL_ISA_AVX512:
         return rtl_cpu_has(RTL_ISA_AVX2) && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
                __builtin_cpu_supports("avx512dq");
-    case RTL_ISA_AVX2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case RTL_ISA_AVX2:
+        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("popcnt");
     case RTL_ISA_SSE: return 1;
     default: return 0;
     }

@@ -20,10 +20,11 @@ int rtl_cpu_best(void);
 /* The features a set's code is compiled for: what rtl_cpu_has asks the CPU
  * for, in one list, so that no kernel uses an instruction its check did
  * not ask about. (DQ gives AVX-512 its 64-bit multiplies, the samplers'
- * hashes: without it each was five 32-bit multiplies and shifts.) FMA
+ * hashes: without it each was five 32-bit multiplies and shifts. POPCNT
+ * counts the kernels' mask bits: GCC's avx2 implies it, clang's does not.) FMA
  * changes no result: the build never contracts (-ffp-contract=off). */
-#define RTL_AVX2_FEATURES "avx2,fma"
-#define RTL_AVX512_FEATURES "avx2,fma,avx512f,avx512vl,avx512dq"
+#define RTL_AVX2_FEATURES "avx2,fma,popcnt"
+#define RTL_AVX512_FEATURES "avx2,fma,popcnt,avx512f,avx512vl,avx512dq"
 /* A function compiled for a set. */
 #define RTL_TARGET(features) __attribute__((target(features)))
 /* Every function between the two compiled for a set. */
