@@ -42,16 +42,12 @@ static void set_count(rtl_pixel_sampler *s, uint32_t spp)
     s->inv_root = RTL_R(1.0) / (rtl_real)root;
 }
 
-void rtl_sampler_start(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint32_t spp, uint32_t index)
+void rtl_sampler_restart(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint32_t spp)
 {
-    spp = spp ? spp : 1;
-    /* The same counts every sample of a pixel: worked out once. */
     if (s->spp != spp || !s->root_magic)
         set_count(s, spp);
     s->key = rtl_mix64(rtl_mix64(seed + 0x632be59bd9b4e019ull) ^ pixel);
-    s->index = index;
-    s->correlated = 0;
-    s->spawned = 0;
+    s->seed = seed, s->pixel = pixel;
 }
 
 void rtl_sampler_split(const rtl_pixel_sampler *s, uint32_t parts, uint32_t k, rtl_pixel_sampler *out)

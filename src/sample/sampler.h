@@ -48,6 +48,7 @@ const rtl_sampler_type *rtl_sampler_find(const char *name);
 typedef struct rtl_pixel_sampler {
     const rtl_sampler_type *type; /* NULL: stratified */
     uint64_t key;   /* the hash of (seed, pixel) */
+    uint64_t seed, pixel; /* what key was made of (rtl_sampler_start) */
     uint32_t spp;   /* samples of the pixel */
     uint32_t root;  /* sqrt(spp) when spp is square, else 0 */
     uint32_t index; /* this sample's */
@@ -61,10 +62,26 @@ typedef struct rtl_pixel_sampler {
     int isa; /* the SIMD set (rtl_isa) of the *_n draws' lanes: the pixel plan's; 0 (SSE) runs anywhere */
 } rtl_pixel_sampler;
 
+/* rtl_sampler_start's work for a new pixel or sample count: the key and
+ * what depends on spp alone. */
+void rtl_sampler_restart(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint32_t spp);
+
 /* Starts pixel `pixel`'s sample `index` of `spp`. s is zeroed (and its
- * type set) before its first start: it keeps what depends on spp alone
- * from one to the next. */
-void rtl_sampler_start(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint32_t spp, uint32_t index);
+ * type set) before its first start: it keeps its key and what depends on
+ * spp alone from one sample of a pixel to the next (root_magic, never 0
+ * once made, says they are made). Inline: it runs for every sample, and
+ * out of line its call was most of it (brushed_metal: 51 instructions a
+ * sample, two hashes of its key among them). */
+static inline void rtl_sampler_start(rtl_pixel_sampler *s, uint64_t seed, uint64_t pixel, uint32_t spp,
+                                     uint32_t index)
+{
+    spp = spp ? spp : 1;
+    if (s->spp != spp || !s->root_magic || s->seed != seed || s->pixel != pixel)
+        rtl_sampler_restart(s, seed, pixel, spp);
+    s->index = index;
+    s->correlated = 0;
+    s->spawned = 0;
+}
 
 /* Sample k of `parts` within s's sample: the sample s->index * parts + k
  * of s->spp * parts, so that the parts of all the pixel's samples are

@@ -257,6 +257,23 @@ static void a_sample_depends_on_its_inputs_alone(void **state)
     assert_true(rtl_sample_1d(&t, 11) != a);
 }
 
+/* A sampler keeps its pixel's key from one sample to the next (the
+ * wavefront starts one per slot, reused by the next block's pixels): a
+ * start for another pixel, or another seed, alone of its inputs, draws
+ * what a fresh sampler draws there. */
+static void a_sampler_started_again_draws_as_a_fresh_one(void **state)
+{
+    (void)state;
+    const uint64_t starts[][2] = {{1, 1000}, {1, 1001}, {2, 1001}, {2, 1001}};
+    rtl_pixel_sampler reused = {0};
+    for (size_t k = 0; k < sizeof starts / sizeof starts[0]; k++) {
+        rtl_pixel_sampler fresh = {0};
+        rtl_sampler_start(&reused, starts[k][0], starts[k][1], 25, 7);
+        rtl_sampler_start(&fresh, starts[k][0], starts[k][1], 25, 7);
+        assert_float_equal(rtl_sample_1d(&reused, 11), rtl_sample_1d(&fresh, 11), 0);
+    }
+}
+
 /* Every sampler: values in [0, 1) and one per 1/N stratum of a 1D
  * dimension at a power-of-two count (stratified by its strata, halton and
  * sobol by their base-2 digits), the same values for the same inputs. */
@@ -318,6 +335,7 @@ int main(void)
         cmocka_unit_test(dimensions_are_decorrelated),
         cmocka_unit_test(correlated_samples_bug_gives_every_dimension_the_same_point),
         cmocka_unit_test(a_sample_depends_on_its_inputs_alone),
+        cmocka_unit_test(a_sampler_started_again_draws_as_a_fresh_one),
         cmocka_unit_test(every_sampler_stratifies_1d_and_repeats_itself),
         cmocka_unit_test(sobol_points_are_a_net_in_every_2d_dimension),
     };
