@@ -77,21 +77,59 @@ typedef struct KERNEL(rays) {
     uint64_t boxes, prims;
 } KERNEL(rays);
 
+/* The origins and directions of the LANES rays r[0..] as lanes, o[axis]
+ * and d[axis]: each ray's floats loaded as two vectors, (o, d.x) and (d,
+ * time), and transposed in registers. (Written a float at a time into
+ * arrays that the vectors then read, they stalled every load: a wide load
+ * is not forwarded from narrow stores still in flight, and that loop was
+ * half of rays_make's time on cornellbox_boxes_dynamic, perf.) */
+static inline void KERNEL(ray_lanes)(const rtl_ray *const *r, VEC o[3], VEC d[3])
+{
+    _Static_assert(sizeof(rtl_ray) == 7 * sizeof(float), "a ray of floats: o, d, time");
+#if WIDE_AVX
+#define RL(k, w) _mm256_set_m128(_mm_loadu_ps(&r[(k) + 4]->w.x), _mm_loadu_ps(&r[k]->w.x))
+#define RL_LO(a, b) _mm256_shuffle_ps(a, b, 0x44)
+#define RL_HI(a, b) _mm256_shuffle_ps(a, b, 0xee)
+#define RL_UNPACKLO _mm256_unpacklo_ps
+#define RL_UNPACKHI _mm256_unpackhi_ps
+#else
+#define RL(k, w) _mm_loadu_ps(&r[k]->w.x)
+#define RL_LO(a, b) _mm_movelh_ps(a, b)
+#define RL_HI(a, b) _mm_movehl_ps(b, a)
+#define RL_UNPACKLO _mm_unpacklo_ps
+#define RL_UNPACKHI _mm_unpackhi_ps
+#endif
+    /* (o.x, o.y, o.z, d.x) of rays k (and k + 4), then (d.x, d.y, d.z, time). */
+    VEC a0 = RL(0, o), a1 = RL(1, o), a2 = RL(2, o), a3 = RL(3, o);
+    VEC t0 = RL_UNPACKLO(a0, a1), t1 = RL_UNPACKHI(a0, a1), t2 = RL_UNPACKLO(a2, a3), t3 = RL_UNPACKHI(a2, a3);
+    o[0] = RL_LO(t0, t2), o[1] = RL_HI(t0, t2), o[2] = RL_LO(t1, t3), d[0] = RL_HI(t1, t3);
+    VEC b0 = RL(0, d), b1 = RL(1, d), b2 = RL(2, d), b3 = RL(3, d);
+    t0 = RL_UNPACKLO(b0, b1), t1 = RL_UNPACKHI(b0, b1), t2 = RL_UNPACKLO(b2, b3), t3 = RL_UNPACKHI(b2, b3);
+    d[1] = RL_HI(t0, t2), d[2] = RL_LO(t1, t3);
+#undef RL
+#undef RL_LO
+#undef RL_HI
+#undef RL_UNPACKLO
+#undef RL_UNPACKHI
+}
+
 /* Fills p's box-test form of the rays in active (p->r) and their frustum;
  * 0 when their directions' signs differ (no one near plane per axis, and
  * no frustum: the hybrid walk below takes them). inv and oi are
  * box_ray_make's, a lane a ray, filled either way. */
 static int KERNEL(rays_make)(KERNEL(rays) *p, unsigned active)
 {
-    float o[3][RTL_RAYS_MAX] __attribute__((aligned(32))), d[3][RTL_RAYS_MAX] __attribute__((aligned(32)));
+    enum { HALVES = RTL_RAYS_MAX / LANES };
+    VEC o[HALVES][3], d[HALVES][3];
+    const rtl_ray *r[RTL_RAYS_MAX];
     int top = 32 - __builtin_clz(active);
     p->lanes = (top + LANES - 1) / LANES * LANES;
     for (int i = 0; i < p->lanes; i++) {
-        const rtl_ray *r = p->r[active >> i & 1 ? i : __builtin_ctz(active)];
-        o[0][i] = r->o.x, o[1][i] = r->o.y, o[2][i] = r->o.z;
-        d[0][i] = r->d.x, d[1][i] = r->d.y, d[2][i] = r->d.z;
+        r[i] = p->r[active >> i & 1 ? i : __builtin_ctz(active)];
         p->tmax[i] = !(active >> i & 1) ? -INFINITY : p->c[i] ? p->c[i]->tmax : p->q->tmax;
     }
+    for (int h = 0; h < p->lanes; h += LANES)
+        KERNEL(ray_lanes)(r + h, o[h / LANES], d[h / LANES]);
     const VEC sign = VSET1(-0.0f), tiny = VSET1(1e-18f), one = VSET1(1.0f);
     int agree = 1;
     for (int a = 0; a < 3; a++) {
@@ -99,7 +137,7 @@ static int KERNEL(rays_make)(KERNEL(rays) *p, unsigned active)
         unsigned neg = 0;
         for (int h = 0; h < p->lanes; h += LANES) {
             /* Lanes out of the walk copy a ray that is in it: they widen nothing. */
-            VEC dv = VLOAD(d[a] + h), ov = VLOAD(o[a] + h);
+            VEC dv = d[h / LANES][a], ov = o[h / LANES][a];
             VEC small = VCMPLT(VANDNOT(sign, dv), tiny);
             VEC dd = VOR(VANDNOT(small, dv), VAND(small, VOR(VAND(sign, dv), tiny)));
             VEC inv = VDIV(one, dd);
@@ -468,12 +506,16 @@ static __attribute__((noinline)) void KERNEL(hybrid_closest)(const rtl_wide *wd,
     }
 }
 
-static float KERNEL(farthest)(const KERNEL(rays) *p, unsigned active)
+/* The farthest closest hit of the packet's rays: a maximum over its lanes,
+ * whose rays out of the walk hold -inf (rays_make). (A ray at a time, its
+ * chain of compares was an eighth of the frustum walk's time on
+ * cornellbox_boxes_dynamic, perf.) */
+static float KERNEL(farthest)(const KERNEL(rays) *p)
 {
-    float f = -INFINITY;
-    for (; active; active &= active - 1)
-        f = p->tmax[__builtin_ctz(active)] > f ? p->tmax[__builtin_ctz(active)] : f;
-    return f;
+    VEC f = VLOAD(p->tmax);
+    for (int h = LANES; h < p->lanes; h += LANES)
+        f = VMAX(f, VLOAD(p->tmax + h));
+    return VFIRST(KERNEL(all_max)(f));
 }
 
 /* Nearest child first; an entry beyond every ray's closest hit when popped
@@ -492,7 +534,7 @@ static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
     const VEC tmin = VSET1(p->q->tmin);
     KERNEL(pentry) stack[RTL_BVH_MAX_DEPTH * (RTL_WIDE - 1) + 1];
     int sp = 0;
-    float tfar = KERNEL(farthest)(p, active);
+    float tfar = KERNEL(farthest)(p);
     KERNEL(pentry) cur = {t->root, 0.0f, active};
     for (;;) {
         if (!(cur.ref & RTL_WIDE_LEAF)) {
@@ -501,7 +543,7 @@ static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
         } else if (cur.ref != RTL_WIDE_EMPTY) {
             const rtl_wide_leaf lf = rtl_wide_leaf_of(t, cur.ref);
             KERNEL(leaf_closest_n)(wd, t, g, p, &lf, cur.rays, id_delta, inst);
-            tfar = KERNEL(farthest)(p, active);
+            tfar = KERNEL(farthest)(p);
         }
         do {
             if (sp == 0)
