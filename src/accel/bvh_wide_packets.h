@@ -75,6 +75,12 @@ typedef struct KERNEL(rays) {
     rtl_wide_closest *c[RTL_RAYS_MAX]; /* closest hits: each ray's state */
     const rtl_query *q;
     uint64_t boxes, prims;
+    /* given: the rays' origins and directions as lanes already (a packet
+     * carried into an instance's space in lanes, sub_packet), which
+     * rays_make takes instead of reading r: read back from the rays
+     * just written, each load would wait on their stores. */
+    int given;
+    VEC go[RTL_RAYS_MAX / LANES][3], gd[RTL_RAYS_MAX / LANES][3];
 } KERNEL(rays);
 
 /* The origins and directions of the LANES rays r[0..] as lanes, o[axis]
@@ -83,7 +89,7 @@ typedef struct KERNEL(rays) {
  * arrays that the vectors then read, they stalled every load: a wide load
  * is not forwarded from narrow stores still in flight, and that loop was
  * half of rays_make's time on cornellbox_boxes_dynamic, perf.) */
-static inline void KERNEL(ray_lanes)(const rtl_ray *const *r, VEC o[3], VEC d[3])
+static inline void KERNEL(ray_lanes)(const rtl_ray *const *r, VEC o[3], VEC d[3], VEC *time)
 {
     _Static_assert(sizeof(rtl_ray) == 7 * sizeof(float), "a ray of floats: o, d, time");
 #if WIDE_AVX
@@ -106,6 +112,8 @@ static inline void KERNEL(ray_lanes)(const rtl_ray *const *r, VEC o[3], VEC d[3]
     VEC b0 = RL(0, d), b1 = RL(1, d), b2 = RL(2, d), b3 = RL(3, d);
     t0 = RL_UNPACKLO(b0, b1), t1 = RL_UNPACKHI(b0, b1), t2 = RL_UNPACKLO(b2, b3), t3 = RL_UNPACKHI(b2, b3);
     d[1] = RL_HI(t0, t2), d[2] = RL_LO(t1, t3);
+    if (time)
+        *time = RL_HI(t1, t3);
 #undef RL
 #undef RL_LO
 #undef RL_HI
@@ -129,7 +137,11 @@ static int KERNEL(rays_make)(KERNEL(rays) *p, unsigned active)
         p->tmax[i] = !(active >> i & 1) ? -INFINITY : p->c[i] ? p->c[i]->tmax : p->q->tmax;
     }
     for (int h = 0; h < p->lanes; h += LANES)
-        KERNEL(ray_lanes)(r + h, o[h / LANES], d[h / LANES]);
+        if (p->given)
+            for (int a = 0; a < 3; a++)
+                o[h / LANES][a] = p->go[h / LANES][a], d[h / LANES][a] = p->gd[h / LANES][a];
+        else
+            KERNEL(ray_lanes)(r + h, o[h / LANES], d[h / LANES], NULL);
     const VEC sign = VSET1(-0.0f), tiny = VSET1(1e-18f), one = VSET1(1.0f);
     int agree = 1;
     for (int a = 0; a < 3; a++) {
@@ -391,17 +403,91 @@ static inline int KERNEL(hybrid_pop)(const KERNEL(rays) *p, KERNEL(hstack) *s, u
     return 0;
 }
 
+/* LANES rays, as lanes o, d and time, carried into x's space as
+ * rtl_xform_ray carries each: its operations in its order, lane for lane
+ * (the build contracts nothing into FMA), so the same floats. */
+static inline void KERNEL(xform_lanes)(const rtl_xform *x, VEC o[3], VEC d[3], VEC time)
+{
+    if (x->moving) {
+        const VEC back = -time;
+        o[0] = o[0] + VSET1(x->motion.x) * back, o[1] = o[1] + VSET1(x->motion.y) * back;
+        o[2] = o[2] + VSET1(x->motion.z) * back;
+    }
+    const rtl_real(*m)[4] = x->to_object.m;
+    VEC no[3], nd[3];
+    for (int a = 0; a < 3; a++) {
+        const VEC m0 = VSET1(m[a][0]), m1 = VSET1(m[a][1]), m2 = VSET1(m[a][2]);
+        no[a] = m0 * o[0] + m1 * o[1] + m2 * o[2] + VSET1(m[a][3]);
+        nd[a] = m0 * d[0] + m1 * d[1] + m2 * d[2];
+    }
+    for (int a = 0; a < 3; a++)
+        o[a] = no[a], d[a] = nd[a];
+}
+
+/* The LANES rays of lanes o, d and time written out as rays out[0..]:
+ * ray_lanes' transposition backwards, each ray as (o, d.x) and then (d,
+ * time) over it. */
+static inline void KERNEL(lanes_rays)(const VEC o[3], const VEC d[3], VEC time, rtl_ray *out)
+{
+#if WIDE_AVX
+#define LR_LO(a, b) _mm256_shuffle_ps(a, b, 0x44)
+#define LR_HI(a, b) _mm256_shuffle_ps(a, b, 0xee)
+#define LR_UNPACKLO _mm256_unpacklo_ps
+#define LR_UNPACKHI _mm256_unpackhi_ps
+#define LR_STORE(k, w, v)                                                                                              \
+    (_mm_storeu_ps(&out[k].w.x, _mm256_castps256_ps128(v)), _mm_storeu_ps(&out[(k) + 4].w.x, _mm256_extractf128_ps(v, 1)))
+#else
+#define LR_LO(a, b) _mm_movelh_ps(a, b)
+#define LR_HI(a, b) _mm_movehl_ps(b, a)
+#define LR_UNPACKLO _mm_unpacklo_ps
+#define LR_UNPACKHI _mm_unpackhi_ps
+#define LR_STORE(k, w, v) _mm_storeu_ps(&out[k].w.x, v)
+#endif
+    VEC u0 = LR_UNPACKLO(o[0], o[1]), u1 = LR_UNPACKHI(o[0], o[1]);
+    VEC u2 = LR_UNPACKLO(o[2], d[0]), u3 = LR_UNPACKHI(o[2], d[0]);
+    VEC v0 = LR_UNPACKLO(d[0], d[1]), v1 = LR_UNPACKHI(d[0], d[1]);
+    VEC v2 = LR_UNPACKLO(d[2], time), v3 = LR_UNPACKHI(d[2], time);
+    LR_STORE(0, o, LR_LO(u0, u2)), LR_STORE(0, d, LR_LO(v0, v2));
+    LR_STORE(1, o, LR_HI(u0, u2)), LR_STORE(1, d, LR_HI(v0, v2));
+    LR_STORE(2, o, LR_LO(u1, u3)), LR_STORE(2, d, LR_LO(v1, v3));
+    LR_STORE(3, o, LR_HI(u1, u3)), LR_STORE(3, d, LR_HI(v1, v3));
+#undef LR_LO
+#undef LR_HI
+#undef LR_UNPACKLO
+#undef LR_UNPACKHI
+#undef LR_STORE
+}
+
 /* The rays of p in `rays` carried into instance in's space, as the packet
- * sub (their states, for closest hits, p's own). */
+ * sub (their states, for closest hits, p's own): under a transform in
+ * lanes (ray_lanes, xform_lanes), which sub keeps for its rays_make, and
+ * written out as rays for its leaves' tests. The lanes between rays take
+ * the first ray's, as rays_make's do. */
 static inline void KERNEL(sub_packet)(const rtl_geometry *g, const rtl_instance *in, const KERNEL(rays) *p,
                                       unsigned rays, rtl_ray *local, KERNEL(rays) *sub)
 {
     for (unsigned m = rays; m; m &= m - 1) {
         int i = __builtin_ctz(m);
-        local[i] = in->xform < 0 ? *p->r[i] : rtl_xform_ray(&g->xforms[in->xform], p->r[i]);
         sub->r[i] = &local[i], sub->c[i] = p->c[i];
     }
     sub->q = p->q, sub->boxes = sub->prims = 0;
+    sub->given = in->xform >= 0;
+    if (!sub->given) {
+        for (unsigned m = rays; m; m &= m - 1)
+            local[__builtin_ctz(m)] = *p->r[__builtin_ctz(m)];
+        return;
+    }
+    const rtl_xform *x = &g->xforms[in->xform];
+    const rtl_ray *r[RTL_RAYS_MAX];
+    const int top = 32 - __builtin_clz(rays), lanes = (top + LANES - 1) / LANES * LANES;
+    for (int i = 0; i < lanes; i++)
+        r[i] = p->r[rays >> i & 1 ? i : __builtin_ctz(rays)];
+    for (int h = 0; h < lanes; h += LANES) {
+        VEC *o = sub->go[h / LANES], *d = sub->gd[h / LANES], time;
+        KERNEL(ray_lanes)(r + h, o, d, &time);
+        KERNEL(xform_lanes)(x, o, d, time);
+        KERNEL(lanes_rays)(o, d, time, local + h);
+    }
 }
 
 /* ---- closest hits ------------------------------------------------------ */
@@ -560,7 +646,7 @@ static unsigned KERNEL(closest_n)(const void *impl, const rtl_geometry *g, const
     const rtl_wide *wd = impl;
     rtl_wide_closest c[RTL_RAYS_MAX];
     KERNEL(rays) p;
-    p.q = q, p.boxes = p.prims = 0;
+    p.q = q, p.boxes = p.prims = 0, p.given = 0;
     for (unsigned m = active; m; m &= m - 1) {
         int i = __builtin_ctz(m);
         c[i] = (rtl_wide_closest){&hits[i], 0, q->tmax, 0, 0};
@@ -712,7 +798,7 @@ static unsigned KERNEL(any_n)(const void *impl, const rtl_geometry *g, const rtl
 {
     const rtl_wide *wd = impl;
     KERNEL(rays) p;
-    p.q = q, p.boxes = p.prims = 0;
+    p.q = q, p.boxes = p.prims = 0, p.given = 0;
     for (unsigned m = active; m; m &= m - 1) {
         int i = __builtin_ctz(m);
         p.r[i] = &rays[i], p.c[i] = NULL;
