@@ -464,7 +464,9 @@ RTL_API rtl_image *rtl_image_new(int width, int height, int sampled);
  * 8-bit PNG (clamped to [0,255] and truncated, as the course's references
  * are). The data goes to a temporary file in the same folder
  * that is renamed over path only when complete, so an existing image is
- * never left half-written. */
+ * never left half-written. An EXR's chunks are compressed by an OpenMP
+ * team of the default size (OMP_NUM_THREADS), the same file as one
+ * thread writes. */
 RTL_API rtl_error rtl_image_write(const rtl_image *image, const char *path);
 
 RTL_API void rtl_image_release(rtl_image *image);
