@@ -25,6 +25,16 @@
 #define VLOADU _mm256_loadu_ps
 #define VFIRST _mm256_cvtss_f32
 #define VSIGNS(a) (unsigned)_mm256_movemask_ps(a)
+/* The steps of a 4x4 transposition within each 128-bit half: (a0, a1, b0,
+ * b1), (a2, a3, b2, b3), and the two interleavings. A ray's vector a half:
+ * rays k and k + 4 (VRAY, VRAY_STORE). */
+#define VLO(a, b) _mm256_shuffle_ps(a, b, 0x44)
+#define VHI(a, b) _mm256_shuffle_ps(a, b, 0xee)
+#define VUNPACKLO _mm256_unpacklo_ps
+#define VUNPACKHI _mm256_unpackhi_ps
+#define VRAY(r, k, w) _mm256_set_m128(_mm_loadu_ps(&(r)[(k) + 4]->w.x), _mm_loadu_ps(&(r)[k]->w.x))
+#define VRAY_STORE(out, k, w, v)                                                                                       \
+    (_mm_storeu_ps(&(out)[k].w.x, _mm256_castps256_ps128(v)), _mm_storeu_ps(&(out)[(k) + 4].w.x, _mm256_extractf128_ps(v, 1)))
 /* Every lane: the least (greatest) of v's lanes. */
 static inline __m256 KERNEL(all_min)(__m256 v)
 {
@@ -49,6 +59,12 @@ static inline __m256 KERNEL(all_max)(__m256 v)
 #define VLOADU _mm_loadu_ps
 #define VFIRST _mm_cvtss_f32
 #define VSIGNS(a) (unsigned)_mm_movemask_ps(a)
+#define VLO(a, b) _mm_movelh_ps(a, b)
+#define VHI(a, b) _mm_movehl_ps(b, a)
+#define VUNPACKLO _mm_unpacklo_ps
+#define VUNPACKHI _mm_unpackhi_ps
+#define VRAY(r, k, w) _mm_loadu_ps(&(r)[k]->w.x)
+#define VRAY_STORE(out, k, w, v) _mm_storeu_ps(&(out)[k].w.x, v)
 static inline __m128 KERNEL(all_min)(__m128 v)
 {
     v = _mm_min_ps(v, _mm_shuffle_ps(v, v, 0x4e));
@@ -92,33 +108,15 @@ typedef struct KERNEL(rays) {
 static inline void KERNEL(ray_lanes)(const rtl_ray *const *r, VEC o[3], VEC d[3], VEC *time)
 {
     _Static_assert(sizeof(rtl_ray) == 7 * sizeof(float), "a ray of floats: o, d, time");
-#if WIDE_AVX
-#define RL(k, w) _mm256_set_m128(_mm_loadu_ps(&r[(k) + 4]->w.x), _mm_loadu_ps(&r[k]->w.x))
-#define RL_LO(a, b) _mm256_shuffle_ps(a, b, 0x44)
-#define RL_HI(a, b) _mm256_shuffle_ps(a, b, 0xee)
-#define RL_UNPACKLO _mm256_unpacklo_ps
-#define RL_UNPACKHI _mm256_unpackhi_ps
-#else
-#define RL(k, w) _mm_loadu_ps(&r[k]->w.x)
-#define RL_LO(a, b) _mm_movelh_ps(a, b)
-#define RL_HI(a, b) _mm_movehl_ps(b, a)
-#define RL_UNPACKLO _mm_unpacklo_ps
-#define RL_UNPACKHI _mm_unpackhi_ps
-#endif
     /* (o.x, o.y, o.z, d.x) of rays k (and k + 4), then (d.x, d.y, d.z, time). */
-    VEC a0 = RL(0, o), a1 = RL(1, o), a2 = RL(2, o), a3 = RL(3, o);
-    VEC t0 = RL_UNPACKLO(a0, a1), t1 = RL_UNPACKHI(a0, a1), t2 = RL_UNPACKLO(a2, a3), t3 = RL_UNPACKHI(a2, a3);
-    o[0] = RL_LO(t0, t2), o[1] = RL_HI(t0, t2), o[2] = RL_LO(t1, t3), d[0] = RL_HI(t1, t3);
-    VEC b0 = RL(0, d), b1 = RL(1, d), b2 = RL(2, d), b3 = RL(3, d);
-    t0 = RL_UNPACKLO(b0, b1), t1 = RL_UNPACKHI(b0, b1), t2 = RL_UNPACKLO(b2, b3), t3 = RL_UNPACKHI(b2, b3);
-    d[1] = RL_HI(t0, t2), d[2] = RL_LO(t1, t3);
+    VEC a0 = VRAY(r, 0, o), a1 = VRAY(r, 1, o), a2 = VRAY(r, 2, o), a3 = VRAY(r, 3, o);
+    VEC t0 = VUNPACKLO(a0, a1), t1 = VUNPACKHI(a0, a1), t2 = VUNPACKLO(a2, a3), t3 = VUNPACKHI(a2, a3);
+    o[0] = VLO(t0, t2), o[1] = VHI(t0, t2), o[2] = VLO(t1, t3), d[0] = VHI(t1, t3);
+    VEC b0 = VRAY(r, 0, d), b1 = VRAY(r, 1, d), b2 = VRAY(r, 2, d), b3 = VRAY(r, 3, d);
+    t0 = VUNPACKLO(b0, b1), t1 = VUNPACKHI(b0, b1), t2 = VUNPACKLO(b2, b3), t3 = VUNPACKHI(b2, b3);
+    d[1] = VHI(t0, t2), d[2] = VLO(t1, t3);
     if (time)
-        *time = RL_HI(t1, t3);
-#undef RL
-#undef RL_LO
-#undef RL_HI
-#undef RL_UNPACKLO
-#undef RL_UNPACKHI
+        *time = VHI(t1, t3);
 }
 
 /* Fills p's box-test form of the rays in active (p->r) and their frustum;
@@ -429,33 +427,14 @@ static inline void KERNEL(xform_lanes)(const rtl_xform *x, VEC o[3], VEC d[3], V
  * time) over it. */
 static inline void KERNEL(lanes_rays)(const VEC o[3], const VEC d[3], VEC time, rtl_ray *out)
 {
-#if WIDE_AVX
-#define LR_LO(a, b) _mm256_shuffle_ps(a, b, 0x44)
-#define LR_HI(a, b) _mm256_shuffle_ps(a, b, 0xee)
-#define LR_UNPACKLO _mm256_unpacklo_ps
-#define LR_UNPACKHI _mm256_unpackhi_ps
-#define LR_STORE(k, w, v)                                                                                              \
-    (_mm_storeu_ps(&out[k].w.x, _mm256_castps256_ps128(v)), _mm_storeu_ps(&out[(k) + 4].w.x, _mm256_extractf128_ps(v, 1)))
-#else
-#define LR_LO(a, b) _mm_movelh_ps(a, b)
-#define LR_HI(a, b) _mm_movehl_ps(b, a)
-#define LR_UNPACKLO _mm_unpacklo_ps
-#define LR_UNPACKHI _mm_unpackhi_ps
-#define LR_STORE(k, w, v) _mm_storeu_ps(&out[k].w.x, v)
-#endif
-    VEC u0 = LR_UNPACKLO(o[0], o[1]), u1 = LR_UNPACKHI(o[0], o[1]);
-    VEC u2 = LR_UNPACKLO(o[2], d[0]), u3 = LR_UNPACKHI(o[2], d[0]);
-    VEC v0 = LR_UNPACKLO(d[0], d[1]), v1 = LR_UNPACKHI(d[0], d[1]);
-    VEC v2 = LR_UNPACKLO(d[2], time), v3 = LR_UNPACKHI(d[2], time);
-    LR_STORE(0, o, LR_LO(u0, u2)), LR_STORE(0, d, LR_LO(v0, v2));
-    LR_STORE(1, o, LR_HI(u0, u2)), LR_STORE(1, d, LR_HI(v0, v2));
-    LR_STORE(2, o, LR_LO(u1, u3)), LR_STORE(2, d, LR_LO(v1, v3));
-    LR_STORE(3, o, LR_HI(u1, u3)), LR_STORE(3, d, LR_HI(v1, v3));
-#undef LR_LO
-#undef LR_HI
-#undef LR_UNPACKLO
-#undef LR_UNPACKHI
-#undef LR_STORE
+    VEC u0 = VUNPACKLO(o[0], o[1]), u1 = VUNPACKHI(o[0], o[1]);
+    VEC u2 = VUNPACKLO(o[2], d[0]), u3 = VUNPACKHI(o[2], d[0]);
+    VEC v0 = VUNPACKLO(d[0], d[1]), v1 = VUNPACKHI(d[0], d[1]);
+    VEC v2 = VUNPACKLO(d[2], time), v3 = VUNPACKHI(d[2], time);
+    VRAY_STORE(out, 0, o, VLO(u0, u2)), VRAY_STORE(out, 0, d, VLO(v0, v2));
+    VRAY_STORE(out, 1, o, VHI(u0, u2)), VRAY_STORE(out, 1, d, VHI(v0, v2));
+    VRAY_STORE(out, 2, o, VLO(u1, u3)), VRAY_STORE(out, 2, d, VLO(v1, v3));
+    VRAY_STORE(out, 3, o, VHI(u1, u3)), VRAY_STORE(out, 3, d, VHI(v1, v3));
 }
 
 /* The rays of p in `rays` carried into instance in's space, as the packet
@@ -819,3 +798,9 @@ static unsigned KERNEL(any_n)(const void *impl, const rtl_geometry *g, const rtl
 #undef VLOADU
 #undef VFIRST
 #undef VSIGNS
+#undef VLO
+#undef VHI
+#undef VUNPACKLO
+#undef VUNPACKHI
+#undef VRAY
+#undef VRAY_STORE
