@@ -165,12 +165,16 @@ def test_a_row_that_failed_the_gate_is_marked(page):
 
 
 def test_the_flip_control_changes_the_image_shown(page):
+    from selenium.webdriver.support.ui import WebDriverWait
     box = page.find_element("css selector", ".compare")
     view = box.find_element("css selector", "img.view")
     assert view.get_attribute("src").endswith("-render.png")
     for show in ("reference", "difference", "render"):
         box.find_element("css selector", f"button[data-show='{show}']").click()
         assert view.get_attribute("src").endswith(f"-{show}.png")
+        # The new image loads after the click returns (a missing file
+        # completes too, with no width): read its width once it has.
+        WebDriverWait(page, 10).until(lambda d: d.execute_script("return arguments[0].complete", view))
         assert page.execute_script("return arguments[0].naturalWidth", view) > 0
 
 
