@@ -41,13 +41,14 @@
 #define NODES(t) ((t)->nodes)
 #endif
 
-/* The bits set in x: the instruction where this kernel's set has it
- * (RTL_AVX2_FEATURES asks for POPCNT; GCC defines __POPCNT__ under the
- * pragma, clang defines no macro for a target attribute), else
- * rtl_popcount's arithmetic, not libgcc's call. */
+/* The bits set in x: the instruction in the AVX2 and AVX-512 kernels,
+ * whose feature lists ask for POPCNT (util/cpu.h), else rtl_popcount's
+ * arithmetic, not libgcc's call. (rtl_popcount cannot tell: bits.h is
+ * compiled outside the kernels' target, and clang defines no macro for
+ * a target attribute.) */
 static inline int KERNEL(popcount)(unsigned x)
 {
-#if defined(__POPCNT__) || (defined(__clang__) && WIDE_AVX)
+#if WIDE_AVX
     return __builtin_popcount(x);
 #else
     return rtl_popcount(x);

@@ -103,8 +103,12 @@ static exr_result_t write_chunks(exr_context_t ctx, const struct rtl_image *img,
         return EXR_ERR_OUT_OF_MEMORY;
     for (int i = 0; i < nchunks && !rv; i++)
         rv = exr_write_scanline_chunk_info(ctx, 0, i * lines, &chunks[i]);
+    if (rv) {
+        free(chunks);
+        return rv;
+    }
     const size_t buf_floats = (size_t)lines * img->width * PLANES;
-#pragma omp parallel if (nchunks > 1 && !rv)
+#pragma omp parallel if (nchunks > 1)
     {
         float *buf = malloc(buf_floats * sizeof *buf);
         exr_encode_pipeline_t enc;
