@@ -159,9 +159,13 @@ static inline unsigned KERNEL(node_hits)(const NODE_T *n, const KERNEL(box_ray) 
  * rtl_tri_intersect() would accept (accel/bvh_wide_mt.h). */
 #define MT_NAME KERNEL(packet_mt)
 #define MT_VEC __m128
-#define MT_PACKETS const rtl_wide_packet *pk
-#define MT_LOAD(f) _mm_load_ps(pk->f)
+#define MT_MASK __m128
+#define MT_PARAMS const rtl_wide_packet *pk, const rtl_ray *r
+#define MT_RAY(c) _mm_set1_ps(r->c)
+#define MT_TRI(f) _mm_load_ps(pk->f)
 #define MT_SPLAT _mm_set1_ps
+#define MT_TMAX_T float
+#define MT_TMAX MT_SPLAT
 #define MT_LT _mm_cmplt_ps
 #define MT_GT _mm_cmpgt_ps
 #define MT_NE _mm_cmpneq_ps
@@ -178,18 +182,12 @@ static inline unsigned KERNEL(node_hits)(const NODE_T *n, const KERNEL(box_ray) 
  * leaves' layout): the same operations lane for lane, so the same hits.
  * Bit k of the result is a's lane k, bit 4 + k b's. */
 #define MT_NAME KERNEL(packet2_mt)
-#define MT_VEC __m256
-#define MT_PACKETS const rtl_wide_packet *a, const rtl_wide_packet *b
-#define MT_LOAD(f) _mm256_set_m128(_mm_load_ps(b->f), _mm_load_ps(a->f))
-#define MT_SPLAT _mm256_set1_ps
-#define MT_LT(a, b) _mm256_cmp_ps(a, b, _CMP_LT_OS)
-#define MT_GT(a, b) _mm256_cmp_ps(a, b, _CMP_GT_OS)
-#define MT_NE(a, b) _mm256_cmp_ps(a, b, _CMP_NEQ_UQ)
-#define MT_AND _mm256_and_ps
-#define MT_OR _mm256_or_ps
-#define MT_ANDNOT _mm256_andnot_ps
-#define MT_SIGNS _mm256_movemask_ps
-#define MT_STORE _mm256_storeu_ps
+#define MT_PARAMS const rtl_wide_packet *a, const rtl_wide_packet *b, const rtl_ray *r
+#define MT_RAY(c) _mm256_set1_ps(r->c)
+#define MT_TRI(f) _mm256_set_m128(_mm_load_ps(b->f), _mm_load_ps(a->f))
+#define MT_TMAX_T float
+#define MT_TMAX MT_SPLAT
+#include "accel/bvh_wide_mt256.h"
 #include "accel/bvh_wide_mt.h"
 #endif
 

@@ -8,9 +8,11 @@
  * ray's own entry and exit distance, so a child that any ray enters passes
  * it. A leaf is entered only by the rays whose own box test (the
  * single-ray test's arithmetic, eight or four rays at a time) passes, and
- * each of them tests its triangles as it would alone: every ray gets the
- * hit it gets alone, because a closest hit does not depend on the order in
- * which boxes are visited (ties go to the lower id, accel/prim.h). Rays
+ * each of them tests its triangles as it would alone (or, with AVX and
+ * many rays, each triangle all of them at once: lanes_pay): every ray gets
+ * the hit it gets alone, because a closest hit does not depend on the
+ * order in which boxes and triangles are tested (ties go to the lower id,
+ * accel/prim.h). Rays
  * whose signs differ walk the hybrid way (below): each box tested by each
  * ray, many rays at once. */
 
@@ -97,7 +99,55 @@ typedef struct KERNEL(rays) {
      * just written, each load would wait on their stores. */
     int given;
     VEC go[RTL_RAYS_MAX / LANES][3], gd[RTL_RAYS_MAX / LANES][3];
+#if WIDE_AVX
+    /* The rays' origins and directions, a lane a ray, for rays_mt; with
+     * AVX-512 all 16 lanes filled (a packet of 8 twice). */
+    struct {
+        struct {
+            float x[RTL_RAYS_MAX], y[RTL_RAYS_MAX], z[RTL_RAYS_MAX];
+        } o, d;
+    } ray __attribute__((aligned(64)));
+    int ray_made; /* whether ray holds this packet's rays (rays_make clears it) */
+#endif
 } KERNEL(rays);
+
+#if WIDE_AVX
+/* rays_mt(pk, k, p, h, tmin, tmax, eps, cull, t, u, v): the rays h to h +
+ * RAYS_N - 1 of p that rtl_tri_intersect() would let triangle k of pk
+ * stop, as bits (bit i: ray h + i), each with its own tmax (a lane of the
+ * vector tmax; accel/bvh_wide_mt.h): lane for lane packet_mt's operations,
+ * so the same answers. 16 rays a test with AVX-512, 8 with AVX2. */
+#if WIDE_512
+#define RAYS_N 16 /* rays a rays_mt test */
+#define RAYS_VEC __m512 /* its vector, and that vector's load and splat */
+#define RAYS_LOAD _mm512_load_ps
+#define RAYS_SPLAT _mm512_set1_ps
+#define MT_VEC __m512
+#define MT_MASK __mmask16
+#define MT_SPLAT _mm512_set1_ps
+#define MT_LT(a, b) _mm512_cmp_ps_mask(a, b, _CMP_LT_OS)
+#define MT_GT(a, b) _mm512_cmp_ps_mask(a, b, _CMP_GT_OS)
+#define MT_NE(a, b) _mm512_cmp_ps_mask(a, b, _CMP_NEQ_UQ)
+#define MT_AND(a, b) (__mmask16)((a) & (b))
+#define MT_OR(a, b) (__mmask16)((a) | (b))
+#define MT_ANDNOT(a, b) (__mmask16)(~(a) & (b))
+#define MT_SIGNS(m) (unsigned)(m)
+#define MT_STORE _mm512_storeu_ps
+#else
+#define RAYS_N 8
+#define RAYS_VEC __m256
+#define RAYS_LOAD _mm256_load_ps
+#define RAYS_SPLAT _mm256_set1_ps
+#include "accel/bvh_wide_mt256.h"
+#endif
+#define MT_NAME KERNEL(rays_mt)
+#define MT_PARAMS const rtl_wide_packet *pk, uint32_t k, const KERNEL(rays) *p, int h
+#define MT_RAY(c) RAYS_LOAD(p->ray.c + h)
+#define MT_TRI(f) RAYS_SPLAT(pk->f[k])
+#define MT_TMAX_T RAYS_VEC
+#define MT_TMAX(x) (x)
+#include "accel/bvh_wide_mt.h"
+#endif
 
 /* The origins and directions of the LANES rays r[0..] as lanes, o[axis]
  * and d[axis]: each ray's floats loaded as two vectors, (o, d.x) and (d,
@@ -140,6 +190,11 @@ static int KERNEL(rays_make)(KERNEL(rays) *p, unsigned active)
                 o[h / LANES][a] = p->go[h / LANES][a], d[h / LANES][a] = p->gd[h / LANES][a];
         else
             KERNEL(ray_lanes)(r + h, o[h / LANES], d[h / LANES], NULL);
+#if WIDE_AVX
+    p->ray_made = 0;
+    for (unsigned m = ~active & ((1u << p->lanes) - 1); m; m &= m - 1)
+        p->r[__builtin_ctz(m)] = r[__builtin_ctz(m)]; /* for ray_make */
+#endif
     const VEC sign = VSET1(-0.0f), tiny = VSET1(1e-18f), one = VSET1(1.0f);
     int agree = 1;
     for (int a = 0; a < 3; a++) {
@@ -488,13 +543,92 @@ static __attribute__((noinline)) void KERNEL(mesh_closest_n)(const rtl_wide *wd,
     p->boxes += sub.boxes, p->prims += sub.prims;
 }
 
+#if WIDE_AVX
+/* Whether the leaf's triangles are tested against the rays all at once:
+ * a ray at a time costs a test a pair of packets (packets_closest,
+ * packets_any), all at once a test a triangle for each RAYS_N rays.
+ * (The watertight test is scalar.) */
+static inline int KERNEL(lanes_pay)(const KERNEL(rays) *p, const rtl_wide_leaf *lf, unsigned rays)
+{
+    const unsigned tests = (unsigned)(p->lanes + RAYS_N - 1) / RAYS_N;
+    return lf->npackets && !p->q->watertight &&
+           (unsigned)KERNEL(popcount)(rays) * ((lf->npackets + 1) / 2) > RTL_PACKET * lf->npackets * tests;
+}
+
+/* p->ray, when a leaf first asks for it: most packets never do. */
+static void KERNEL(ray_make)(KERNEL(rays) *p)
+{
+    const int lanes = p->lanes > RAYS_N ? p->lanes : RAYS_N;
+    for (int h = 0; h < lanes; h += LANES) {
+        const int s = h < p->lanes ? h : 0; /* a packet of 8 twice */
+        VEC o[3], d[3];
+        if (p->given)
+            for (int a = 0; a < 3; a++)
+                o[a] = p->go[s / LANES][a], d[a] = p->gd[s / LANES][a];
+        else
+            KERNEL(ray_lanes)(p->r + s, o, d, NULL);
+        VSTORE(p->ray.o.x + h, o[0]), VSTORE(p->ray.o.y + h, o[1]), VSTORE(p->ray.o.z + h, o[2]);
+        VSTORE(p->ray.d.x + h, d[0]), VSTORE(p->ray.d.y + h, d[1]), VSTORE(p->ray.d.z + h, d[2]);
+    }
+    p->ray_made = 1;
+}
+
+/* The closest hits of `rays` on the leaf's triangles, each triangle tested
+ * against all the packet's rays at once (rays_mt), each ray bounded by its
+ * closest hit before the packet (as packet_closest bounds it) and its hits
+ * offered to keep: keep's order on t and id makes the closest the one a ray
+ * at a time finds, in any order of the tests. Out of line, as lanes_any. */
+static __attribute__((noinline)) void KERNEL(lanes_closest)(const rtl_wide_tree *t, const rtl_geometry *g,
+                                                             KERNEL(rays) *p, const rtl_wide_leaf *lf, unsigned rays,
+                                                             uint32_t id_delta, uint32_t inst)
+{
+    float bound[RTL_RAYS_MAX] __attribute__((aligned(64)));
+    float th[RTL_RAYS_MAX], u[RTL_RAYS_MAX], v[RTL_RAYS_MAX];
+    if (!p->ray_made)
+        KERNEL(ray_make)(p);
+    for (int i = 0; i < RTL_RAYS_MAX; i++)
+        bound[i] = -INFINITY;
+    for (uint32_t i = lf->first_packet, end = i + lf->npackets; i < end; i++) {
+        const rtl_wide_packet *pk = &t->packets[i];
+        for (unsigned m = rays; m; m &= m - 1) {
+            rtl_wide_closest *c = p->c[__builtin_ctz(m)];
+            bound[__builtin_ctz(m)] = c->found ? rtl_next_up(c->tmax) : c->tmax;
+            c->prims += pk->count;
+        }
+        for (uint32_t k = 0; k < pk->count; k++) {
+            unsigned hits = 0;
+            for (int h = 0; h < p->lanes; h += RAYS_N)
+                hits |= KERNEL(rays_mt)(pk, k, p, h, p->q->tmin, RAYS_LOAD(bound + h), g->isect_eps, p->q->cull,
+                                        th + h, u + h, v + h)
+                        << h;
+            const uint32_t id = pk->id[k] + id_delta, in = inst != RTL_NO_INST ? inst : pk->inst[k];
+            for (hits &= rays; hits; hits &= hits - 1) {
+                const int j = __builtin_ctz(hits);
+                KERNEL(keep)(p->c[j], th[j], u[j], v[j], id, in);
+            }
+        }
+    }
+}
+#endif
+
 /* Always inlined: the frustum and the hybrid walks both call it, and GCC
  * then put it out of line, which with rtl_xform_ray out of line too cost
- * cornellbox_boxes_dynamic 5-8 % of its render. */
+ * cornellbox_boxes_dynamic 5-8 % of its render. lanes_ok: whether the
+ * leaf may test its triangles against the rays all at once (lanes_pay);
+ * the frustum walks' leaves only, as the hybrid walk's see about 5 rays
+ * (its diffuse packets of 16 were 4-6 % faster without: docs/performance.md,
+ * issue 36's item 21). */
 static inline __attribute__((always_inline)) void
 KERNEL(leaf_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g, KERNEL(rays) *p,
-                       const rtl_wide_leaf *lf, unsigned rays, uint32_t id_delta, uint32_t inst)
+                       const rtl_wide_leaf *lf, unsigned rays, uint32_t id_delta, uint32_t inst, int lanes_ok)
 {
+#if WIDE_AVX
+    if (lanes_ok && KERNEL(lanes_pay)(p, lf, rays))
+        KERNEL(lanes_closest)(t, g, p, lf, rays, id_delta, inst);
+    else
+#else
+    (void)lanes_ok;
+#endif
     for (unsigned m = rays; m; m &= m - 1) {
         int i = __builtin_ctz(m);
         const rtl_wide_ray w = {p->r[i], p->q, id_delta, inst};
@@ -559,7 +693,7 @@ static __attribute__((noinline)) void KERNEL(hybrid_closest)(const rtl_wide *wd,
         if (ref & RTL_WIDE_LEAF) {
             if (ref != RTL_WIDE_EMPTY) {
                 const rtl_wide_leaf lf = rtl_wide_leaf_of(t, ref);
-                KERNEL(leaf_closest_n)(wd, t, g, p, &lf, live, id_delta, inst);
+                KERNEL(leaf_closest_n)(wd, t, g, p, &lf, live, id_delta, inst, 0);
             }
         } else if (KERNEL(popcount)(live) <= alone) {
             KERNEL(alone_closest)(wd, t, g, p, live, ref, id_delta, inst);
@@ -607,7 +741,7 @@ static void KERNEL(walk_closest_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
                 continue;
         } else if (cur.ref != RTL_WIDE_EMPTY) {
             const rtl_wide_leaf lf = rtl_wide_leaf_of(t, cur.ref);
-            KERNEL(leaf_closest_n)(wd, t, g, p, &lf, cur.rays, id_delta, inst);
+            KERNEL(leaf_closest_n)(wd, t, g, p, &lf, cur.rays, id_delta, inst, 1);
             tfar = KERNEL(farthest)(p);
         }
         do {
@@ -661,13 +795,45 @@ static __attribute__((noinline)) unsigned KERNEL(mesh_any_n)(const rtl_wide *wd,
     return hit;
 }
 
-/* The rays of `rays` that a primitive of the leaf occludes (always
- * inlined, as leaf_closest_n). */
-static inline __attribute__((always_inline)) unsigned
-KERNEL(leaf_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g, KERNEL(rays) *p,
-                   const rtl_wide_leaf *lf, unsigned rays)
+#if WIDE_AVX
+/* The rays of `rays` that a triangle of the leaf occludes, each triangle
+ * tested against all the packet's rays at once (rays_mt), as Embree's
+ * hybrid leaves do: where more rays than a packet's triangles reach a
+ * leaf, fewer tests than a ray at a time. The same hits ray for ray. */
+static __attribute__((noinline)) unsigned KERNEL(lanes_any)(const rtl_wide_tree *t, const rtl_geometry *g, KERNEL(rays) *p,
+                                         const rtl_wide_leaf *lf, unsigned rays)
 {
     unsigned hit = 0;
+    const int n = KERNEL(popcount)(rays);
+    float th[RTL_RAYS_MAX], u[RTL_RAYS_MAX], v[RTL_RAYS_MAX];
+    const RAYS_VEC tmax = RAYS_SPLAT(p->q->tmax);
+    if (!p->ray_made)
+        KERNEL(ray_make)(p);
+    for (uint32_t i = lf->first_packet, end = i + lf->npackets; i < end && (rays & ~hit); i++) {
+        const rtl_wide_packet *pk = &t->packets[i];
+        p->prims += (uint64_t)pk->count * (uint64_t)n;
+        for (uint32_t k = 0; k < pk->count; k++)
+            for (int h = 0; h < p->lanes; h += RAYS_N)
+                hit |= KERNEL(rays_mt)(pk, k, p, h, p->q->tmin, tmax, g->isect_eps, p->q->cull, th, u, v) << h;
+    }
+    return hit & rays;
+}
+#endif
+
+/* The rays of `rays` that a primitive of the leaf occludes (always
+ * inlined, and lanes_ok, as leaf_closest_n). */
+static inline __attribute__((always_inline)) unsigned
+KERNEL(leaf_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, const rtl_geometry *g, KERNEL(rays) *p,
+                   const rtl_wide_leaf *lf, unsigned rays, int lanes_ok)
+{
+    unsigned hit = 0;
+#if WIDE_AVX
+    if (lanes_ok && KERNEL(lanes_pay)(p, lf, rays))
+        hit = KERNEL(lanes_any)(t, g, p, lf, rays);
+    else
+#else
+    (void)lanes_ok;
+#endif
     for (unsigned m = rays; m; m &= m - 1) {
         int i = __builtin_ctz(m);
         const rtl_wide_ray w = {p->r[i], p->q, 0, RTL_NO_INST};
@@ -725,7 +891,7 @@ static __attribute__((noinline)) unsigned KERNEL(hybrid_any)(const rtl_wide *wd,
         if (ref & RTL_WIDE_LEAF) {
             if (ref != RTL_WIDE_EMPTY) {
                 const rtl_wide_leaf lf = rtl_wide_leaf_of(t, ref);
-                got = KERNEL(leaf_any_n)(wd, t, g, p, &lf, live);
+                got = KERNEL(leaf_any_n)(wd, t, g, p, &lf, live, 0);
             }
         } else if (KERNEL(popcount)(live) <= alone) {
             got = KERNEL(alone_any)(wd, t, g, p, live, ref);
@@ -758,7 +924,7 @@ static unsigned KERNEL(walk_any_n)(const rtl_wide *wd, const rtl_wide_tree *t, c
                 continue;
         } else if (cur.ref != RTL_WIDE_EMPTY) {
             const rtl_wide_leaf lf = rtl_wide_leaf_of(t, cur.ref);
-            unsigned hit = KERNEL(leaf_any_n)(wd, t, g, p, &lf, cur.rays);
+            unsigned hit = KERNEL(leaf_any_n)(wd, t, g, p, &lf, cur.rays, 1);
             for (unsigned m = hit; m; m &= m - 1)
                 p->tmax[__builtin_ctz(m)] = -INFINITY;
             if (!(live &= ~hit))
@@ -804,3 +970,9 @@ static unsigned KERNEL(any_n)(const void *impl, const rtl_geometry *g, const rtl
 #undef VUNPACKHI
 #undef VRAY
 #undef VRAY_STORE
+#if WIDE_AVX
+#undef RAYS_N
+#undef RAYS_VEC
+#undef RAYS_LOAD
+#undef RAYS_SPLAT
+#endif
