@@ -146,9 +146,20 @@ static int planes_closest(const rtl_geometry *g, const rtl_ray *r, const rtl_que
     return found;
 }
 
-int rtl_accel_closest(const rtl_accel *a, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
+/* Out of line, so that without planes rtl_accel_closest keeps no frame
+ * and its call of the structure is a jump: a single ray's way to the walk
+ * is one frame shorter. */
+static __attribute__((noinline)) int closest_and_planes(const rtl_accel *a, const rtl_ray *r, const rtl_query *q,
+                                                        rtl_hit *hit)
 {
     return planes_closest(a->geom, r, q, a->q.closest(a->impl, a->geom, r, q, hit), hit);
+}
+
+int rtl_accel_closest(const rtl_accel *a, const rtl_ray *r, const rtl_query *q, rtl_hit *hit)
+{
+    if (a->geom->nplanes)
+        return closest_and_planes(a, r, q, hit);
+    return a->q.closest(a->impl, a->geom, r, q, hit);
 }
 
 static int planes_any(const rtl_geometry *g, const rtl_ray *r, const rtl_query *q)
@@ -165,7 +176,9 @@ static int planes_any(const rtl_geometry *g, const rtl_ray *r, const rtl_query *
 
 int rtl_accel_any(const rtl_accel *a, const rtl_ray *r, const rtl_query *q)
 {
-    return planes_any(a->geom, r, q) || a->q.any(a->impl, a->geom, r, q);
+    if (a->geom->nplanes && planes_any(a->geom, r, q))
+        return 1;
+    return a->q.any(a->impl, a->geom, r, q) != 0;
 }
 
 unsigned rtl_accel_closest_n(const rtl_accel *a, const rtl_ray *rays, unsigned active, const rtl_query *q,
