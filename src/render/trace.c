@@ -301,24 +301,26 @@ static void log_ray(rtl_ray_log *log, const rtl_ray *ray, rtl_ray_kind kind, int
         r->hit = *hit;
 }
 
+static inline int closest_unlogged(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_hit *hit)
+{
+    rtl_query q = query_for(tr, ray, kind, INFINITY);
+    return rtl_accel_closest(tr->accel, ray, &q, hit);
+}
+
 /* A logged query is out of line (logged_closest, logged_blocked), so that
  * an unlogged one keeps nothing across its call of the structure: no
  * registers saved and restored around every single ray. */
 static __attribute__((noinline)) int logged_closest(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind,
                                                     rtl_hit *hit)
 {
-    rtl_query q = query_for(tr, ray, kind, INFINITY);
-    int found = rtl_accel_closest(tr->accel, ray, &q, hit);
+    int found = closest_unlogged(tr, ray, kind, hit);
     log_ray(tr->log, ray, kind, found, hit);
     return found;
 }
 
 int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind, rtl_hit *hit)
 {
-    if (tr->log)
-        return logged_closest(tr, ray, kind, hit);
-    rtl_query q = query_for(tr, ray, kind, INFINITY);
-    return rtl_accel_closest(tr->accel, ray, &q, hit);
+    return tr->log ? logged_closest(tr, ray, kind, hit) : closest_unlogged(tr, ray, kind, hit);
 }
 
 /* The segment is closed at the light: a surface through the light blocks
@@ -326,21 +328,23 @@ int rtl_closest_hit(const rtl_tracer *tr, const rtl_ray *ray, rtl_ray_kind kind,
  * ceiling plane, and its reference shows no light from it). */
 #define SEGMENT_END rtl_next_up(RTL_R(1.0))
 
-/* Whether the segment r->o to r->o + r->d is blocked, counted and logged. */
-static __attribute__((noinline)) int logged_blocked(const rtl_tracer *tr, const rtl_ray *r, rtl_ray_kind kind)
+static inline int blocked_unlogged(const rtl_tracer *tr, const rtl_ray *r, rtl_ray_kind kind)
 {
     rtl_query q = query_for(tr, r, kind, SEGMENT_END);
-    int blocked = rtl_accel_any(tr->accel, r, &q);
+    return rtl_accel_any(tr->accel, r, &q);
+}
+
+static __attribute__((noinline)) int logged_blocked(const rtl_tracer *tr, const rtl_ray *r, rtl_ray_kind kind)
+{
+    int blocked = blocked_unlogged(tr, r, kind);
     log_ray(tr->log, r, kind, blocked, NULL);
     return blocked;
 }
 
+/* Whether the segment r->o to r->o + r->d is blocked, counted and logged. */
 static int segment_blocked(const rtl_tracer *tr, const rtl_ray *r, rtl_ray_kind kind)
 {
-    if (tr->log)
-        return logged_blocked(tr, r, kind);
-    rtl_query q = query_for(tr, r, kind, SEGMENT_END);
-    return rtl_accel_any(tr->accel, r, &q);
+    return tr->log ? logged_blocked(tr, r, kind) : blocked_unlogged(tr, r, kind);
 }
 
 int rtl_occluded(const rtl_tracer *tr, rtl_vec3 from, rtl_vec3 to, rtl_real time, rtl_ray_kind kind)
